@@ -1,0 +1,70 @@
+"""The one exception hierarchy of snapfit.
+
+Every error that snapfit raises on purpose derives from :class:`SnapfitError`. Each
+subclass carries structured fields, so callers (the CLI, tests, an editor plugin) never
+have to parse a message to know what went wrong.
+
+This module sits in ``dsl`` because ``dsl`` is the bottom layer: every other package may
+import it, and it imports nothing of theirs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+class SnapfitError(Exception):
+    """Root of every error snapfit raises on purpose."""
+
+
+@dataclass(frozen=True)
+class SourcePos:
+    """A position in a task file: 1-based line and column."""
+
+    file: str
+    line: int
+    col: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem found in a task file.
+
+    ``severity`` is ``"error"`` or ``"warning"``; ``key_path`` is the dotted path of the
+    offending key (``states.find_floor.until[0]``) where one applies; ``source_line`` is the
+    text of the line, for the caret excerpt.
+    """
+
+    message: str
+    pos: SourcePos | None = None
+    key_path: str = ""
+    severity: str = "error"
+    source_line: str = ""
+    hint: str = ""
+
+    def render(self) -> str:
+        """The human text: ``file:line:col: error: message``, excerpt with caret, hint."""
+        where = f"{self.pos}: " if self.pos is not None else ""
+        path = f" [{self.key_path}]" if self.key_path else ""
+        lines = [f"{where}{self.severity}: {self.message}{path}"]
+        if self.source_line and self.pos is not None:
+            lines.append(f"    {self.source_line.rstrip()}")
+            lines.append("    " + " " * max(self.pos.col - 1, 0) + "^")
+        if self.hint:
+            lines.append(f"    hint: {self.hint}")
+        return "\n".join(lines)
+
+
+class TaskFileError(SnapfitError):
+    """A task file (or a task built in code) is invalid. Carries every diagnostic found."""
+
+    def __init__(self, diagnostics: list[Diagnostic]) -> None:
+        self.diagnostics = list(diagnostics)
+        super().__init__("\n".join(d.render() for d in self.diagnostics))
+
+    @property
+    def first(self) -> Diagnostic:
+        return self.diagnostics[0]

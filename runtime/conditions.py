@@ -1,0 +1,152 @@
+"""Compile condition ASTs (``dsl.expr``) into closures, once, before the run.
+
+A compiled condition is a zero-argument callable reading :class:`runtime.signals.Signals`.
+No text is interpreted per tick and nothing is ever ``eval``-ed. Stateful detectors (the
+threshold snap detector) keep their history in a :class:`Detector` that the executor
+resets at every state entry.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections import deque
+from collections.abc import Callable
+
+import numpy as np
+
+from dsl.expr import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from runtime.errors import ConditionError
+from runtime.signals import Signals
+
+Value = Callable[[], float]
+Cond = Callable[[], bool]
+
+_CMP: dict[str, Callable[[float, float], bool]] = {
+    "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+    "==": operator.eq, "!=": operator.ne,
+}
+_ARITH: dict[str, Callable[[float, float], float]] = {
+    "+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv,
+}
+
+
+class Detector:
+    """Threshold snap detector: the signal fell by more than ``drop`` within ``window_ticks``.
+
+    Keeps a monotonic deque of (tick, value) so the window maximum costs O(1) per tick.
+    """
+
+    def __init__(self, source: Value, drop: float, window_ticks: int) -> None:
+        self.source = source
+        self.drop = drop
+        self.window_ticks = max(int(window_ticks), 1)
+        self._maxq: deque[tuple[int, float]] = deque()
+        self._tick = 0
+
+    def reset(self) -> None:
+        self._maxq.clear()
+        self._tick = 0
+
+    def update(self) -> None:
+        """Push this tick's value (called once per tick by the executor)."""
+        v = float(self.source())
+        q = self._maxq
+        while q and q[-1][1] <= v:
+            q.pop()
+        q.append((self._tick, v))
+        while q[0][0] <= self._tick - self.window_ticks:
+            q.popleft()
+        self._last = v
+        self._tick += 1
+
+    def fired(self) -> bool:
+        return bool(self._maxq) and self._maxq[0][1] - self._last > self.drop
+
+
+class CompiledCondition:
+    """A condition closure plus the detectors it owns (updated every tick)."""
+
+    def __init__(self, expr: Expr, fn: Cond, detectors: list[Detector]) -> None:
+        self.expr = expr
+        self.text = expr.to_text()
+        self.fn = fn
+        self.detectors = detectors
+
+
+def compile_condition(expr: Expr, signals: Signals, period_s: float) -> CompiledCondition:
+    """Compile a boolean expression into a closure over ``signals``."""
+    detectors: list[Detector] = []
+    fn = _bool(expr, signals, period_s, detectors)
+    return CompiledCondition(expr, fn, detectors)
+
+
+def _signal(name: str, signals: Signals) -> Value:
+    if name not in signals.index:
+        raise ConditionError(
+            f"unknown signal '{name}'; signals are {', '.join(signals.names())}")
+    kind, i = signals.index[name]
+    arr = signals.array(kind)
+    return lambda: arr[i]
+
+
+def _output_index(e: Expr, signals: Signals, fn: str) -> int:
+    if not isinstance(e, Name) or e.id not in signals.output_names:
+        raise ConditionError(f"{fn}() takes an output name; outputs are "
+                             f"{', '.join(signals.output_names)}")
+    return signals.output_names.index(e.id)
+
+
+def _value(e: Expr, s: Signals, period_s: float, dets: list[Detector]) -> Value:
+    if isinstance(e, Num):
+        v = e.value_si
+        return lambda: v
+    if isinstance(e, Name):
+        return _signal(e.id, s)
+    if isinstance(e, Neg):
+        f = _value(e.operand, s, period_s, dets)
+        return lambda: -f()
+    if isinstance(e, BinOp):
+        a, b = _value(e.left, s, period_s, dets), _value(e.right, s, period_s, dets)
+        op = _ARITH[e.op]
+        return lambda: op(a(), b())
+    if isinstance(e, Call):
+        if e.fn == "abs" and len(e.args) == 1:
+            f = _value(e.args[0], s, period_s, dets)
+            return lambda: abs(f())
+        if e.fn in ("min", "max") and len(e.args) == 2:
+            a, b = (_value(x, s, period_s, dets) for x in e.args)
+            pick = min if e.fn == "min" else max
+            return lambda: pick(a(), b())
+        if e.fn == "travel" and len(e.args) == 1:
+            i = _output_index(e.args[0], s, "travel")
+            y, y0 = s.y, s.y_entry
+            return lambda: y[i] - y0[i]
+        if e.fn == "error" and len(e.args) == 1:
+            i = _output_index(e.args[0], s, "error")
+            y, ref = s.y, s.y_ref
+            return lambda: ref[i] - y[i]
+    raise ConditionError(f"'{e.to_text()}' is not a value the runtime can compute")
+
+
+def _bool(e: Expr, s: Signals, period_s: float, dets: list[Detector]) -> Cond:
+    if isinstance(e, Compare):
+        a, b = _value(e.left, s, period_s, dets), _value(e.right, s, period_s, dets)
+        op = _CMP[e.op]
+        return lambda: bool(op(a(), b()))
+    if isinstance(e, BoolOp):
+        parts = [_bool(x, s, period_s, dets) for x in e.operands]
+        if e.op == "and":
+            return lambda: all(p() for p in parts)
+        return lambda: any(p() for p in parts)
+    if isinstance(e, Not):
+        f = _bool(e.operand, s, period_s, dets)
+        return lambda: not f()
+    if isinstance(e, Call) and e.fn == "snap" and len(e.args) == 3:
+        source = _value(e.args[0], s, period_s, dets)
+        drop, window = e.args[1], e.args[2]
+        if not isinstance(drop, Num) or not isinstance(window, Num):
+            raise ConditionError("snap(signal, drop, window) takes two numbers with units")
+        det = Detector(source, drop.value_si, int(np.ceil(window.value_si / period_s)))
+        dets.append(det)
+        return det.fired
+    raise ConditionError(f"'{e.to_text()}' is not a condition (true or false)")

@@ -1,0 +1,353 @@
+"""The state-machine executor: runs a compiled task against anything that is a ``Robot``.
+
+Lifecycle (each hook runs once, in this order, except ``update`` which runs every tick):
+
+``setup``       bind the tick function to preallocated buffers, compile every condition
+                into closures. Costly; never during motion.
+``initialise``  read the robot once, converge the feature coordinates from the measured
+                flange pose, enter the initial state.
+``update``      one control tick (ARCHITECTURE.md): read sensors -> (estimators) ->
+                controller outputs and forces -> detectors and conditions -> switch state
+                -> joint rates of the active state -> safety -> command -> trace. Returns
+                a :class:`Status`.
+``terminate``   stop the robot and freeze the result.
+
+:func:`run` drives the whole lifecycle and returns a :class:`RunResult`.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from runtime.conditions import CompiledCondition, compile_condition
+from runtime.errors import SafetyAbort
+from runtime.robot import Robot
+from runtime.signals import Signals
+from runtime.trace import StateVisit, Trace, TraceLayout
+from solver.compile import REF_ENTRY, CompiledState, CompiledTask
+
+# A run that reaches no final state in this long is cut short (its states' own timeouts
+# normally end it much earlier). Simulated time [s].
+MAX_EPISODE_S = 120.0
+# Closest |cos(theta)| of a ZYX rotation to its singularity before the run stops: 85 deg.
+SINGULARITY_COS = math.cos(math.radians(85.0))
+# Newton iterations that converge the feature coordinates before the first tick.
+INITIAL_NEWTON_CALLS = 30
+
+
+class Status(enum.Enum):
+    """What one tick left the run in."""
+
+    RUNNING = "running"
+    """Still in a non-final state; call ``update`` again."""
+    SUCCEEDED = "succeeded"
+    """Entered a final state marked ``success``."""
+    FAILED = "failed"
+    """Entered a final state marked ``failure`` (a timeout or guard led there)."""
+    ABORTED = "aborted"
+    """A safety limit was passed; the robot was stopped."""
+    PAUSED = "paused"
+    """Entered the state named by ``stop_at`` (develop-one-step-at-a-time runs)."""
+
+
+@dataclass
+class RunOptions:
+    """Choices of one run. Every field is explicit; none changes the physics."""
+
+    stop_at: str | None = None
+    """Name of a state: the run ends (``PAUSED``) when it is entered."""
+    timed: bool = False
+    """Record the controller's cost per tick [s] (``assembly-run bench``)."""
+    on_transition: Callable[[StateVisit, str], None] | None = None
+    """Called at each transition with the visit just ended and the next state's name."""
+    max_episode_s: float = MAX_EPISODE_S
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """The outcome of a run, as the runtime saw it (no simulator truth in here)."""
+
+    status: Status
+    final_state: str | None
+    reason: str
+    states: tuple[StateVisit, ...]
+    cycle_time_s: float
+    peak_force_n: float
+    peak_torque_nm: float
+    abort: SafetyAbort | None
+    trace: Trace
+    tick_s: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status is Status.SUCCEEDED
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON summary (``assembly-run run --json``) without simulator truth."""
+        out: dict[str, Any] = {
+            "success": self.success,
+            "status": self.status.value,
+            "final_state": self.final_state,
+            "reason": self.reason,
+            "states": [v.to_json() for v in self.states],
+            "cycle_time_s": round(self.cycle_time_s, 6),
+            "peak_force_n": round(self.peak_force_n, 4),
+            "peak_torque_nm": round(self.peak_torque_nm, 5),
+        }
+        if self.abort is not None:
+            a = self.abort
+            out["abort"] = {"limit": a.limit, "measured": a.measured, "threshold": a.threshold,
+                            "unit": a.unit, "state": a.state, "time_s": a.time_s}
+        return out
+
+
+class Executor:
+    """Runs one compiled task on one robot. See the module docstring for the lifecycle."""
+
+    def __init__(self, compiled: CompiledTask, robot: Robot, options: RunOptions,
+                 chi_u_initial: np.ndarray | None = None) -> None:
+        self.compiled = compiled
+        self.robot = robot
+        self.options = options
+        tp = compiled.tick
+        if robot.n_joints != tp.n_joints:
+            raise ValueError(f"robot has {robot.n_joints} joints, task {tp.n_joints}")
+        self._chi_u0 = (np.zeros(tp.n_uncertain) if chi_u_initial is None
+                        else np.asarray(chi_u_initial, dtype=float))
+
+    # --- setup ---------------------------------------------------------------------------
+    def setup(self) -> None:
+        """Allocate every buffer and compile every condition (before any motion)."""
+        c = self.compiled
+        tp = c.tick
+        self.inputs = [np.zeros(n) for n in tp.input_sizes]
+        self.results = [np.zeros(n) for n in tp.output_sizes]
+        (self.in_p, self.in_r, self.in_jq, self.in_chi, self.in_chi_u, self.in_chi_u_dot,
+         self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
+         self.in_weight, self.in_qmax) = self.inputs
+        self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_cos = self.results
+        buf, self._eval = tp.function.buffer()
+        for i, a in enumerate(self.inputs):
+            buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(self.results):
+            buf.set_res(i, memoryview(a))
+        self._buf = buf  # keeps the buffer (and the views) alive
+        self.in_chi_u[:] = self._chi_u0
+        self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
+        # The signals ARE the tick's result buffers: no copy between controller and guards.
+        self.signals = Signals(c.output_names, c.output_is_angle)
+        self.signals.y = self.out_y
+        self.signals.f_y = self.out_fy
+        self.signals.y_ref = self.in_yref
+        period = self.robot.control_period_s
+        self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
+        for st in c.states:
+            trans = [(compile_condition(e, self.signals, period), tgt)
+                     for e, tgt in st.transitions]
+            guards = [compile_condition(e, self.signals, period) for e in st.fail_if]
+            self.conds.append((trans, guards))
+        layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle)
+        self.trace = Trace(layout, tuple(s.name for s in c.states))
+        sl = self.trace.slices
+        self._sl = (sl["time"].start, sl["state"].start, sl["q"], sl["p"], sl["r"],
+                    sl["wrench"], sl["wrench_raw"], sl["y"], sl["f_y"], sl["qdot"])
+        lim = c.task.robot.limits
+        self._max_force = lim.max_force_n
+        self._max_torque = lim.max_torque_nm
+        n_max = int(self.options.max_episode_s / period) + 2
+        self._tick_s = np.zeros(n_max) if self.options.timed else None
+        self._n_ticks = 0
+
+    # --- initialise ----------------------------------------------------------------------
+    def initialise(self) -> None:
+        """Converge the feature coordinates at the current pose and enter the initial state."""
+        self._read()
+        self.in_weight[:] = 0.0
+        for _ in range(INITIAL_NEWTON_CALLS):
+            self._eval()
+            self.in_chi[:] = self.out_chi
+        self.visits: list[StateVisit] = []
+        self.peak_force = 0.0
+        self.peak_torque = 0.0
+        self.status = Status.RUNNING
+        self.abort: SafetyAbort | None = None
+        self.reason = ""
+        self._enter(self.compiled.states[self.compiled.initial], self.robot.time_s)
+
+    def _read(self) -> None:
+        r = self.robot
+        np.copyto(self.in_p, r.flange_position())
+        np.copyto(self.in_r, r.flange_rotation().reshape(9))
+        np.copyto(self.in_jq, r.flange_jacobian().reshape(-1))
+        np.copyto(self.in_w, r.wrench())
+
+    def _enter(self, st: CompiledState, t_s: float) -> None:
+        self.state = st
+        self.t_entry = t_s
+        law = st.law
+        self.in_ff[:] = law.ff
+        self.in_kp[:] = law.kp
+        self.in_kf[:] = law.kf
+        self.in_fd[:] = law.f_d
+        self.in_weight[:] = law.weight
+        self.signals.y_entry[:] = self.out_y
+        self.in_yref[:] = np.where(law.ref_kind == REF_ENTRY, self.out_y + law.ref_value,
+                                   law.ref_value)
+        self.signals.clock[1] = 0.0
+        self.trans, self.guards = self.conds[st.index]
+        for cc, _ in self.trans:
+            for d in cc.detectors:
+                d.reset()
+        for cc in self.guards:
+            for d in cc.detectors:
+                d.reset()
+        if st.final is not None:
+            self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
+        elif self.options.stop_at == st.name:
+            self.status = Status.PAUSED
+
+    def _leave(self, target: int, exit_text: str, t_s: float) -> None:
+        visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text)
+        self.visits.append(visit)
+        nxt = self.compiled.states[target]
+        if self.options.on_transition is not None:
+            self.options.on_transition(visit, nxt.name)
+        self._enter(nxt, t_s)
+        if self.status is not Status.RUNNING and not self.reason:
+            self.reason = f"entered '{nxt.name}' from '{visit.name}' on {exit_text}"
+        self._eval()
+
+    # --- update --------------------------------------------------------------------------
+    def update(self) -> Status:
+        """One control tick. Returns the status after it."""
+        t0 = time.perf_counter()
+        r = self.robot
+        t_s = r.time_s
+        self._read()
+        self._eval()
+        self.in_chi[:] = self.out_chi
+        clock = self.signals.clock
+        clock[0] = t_s
+        clock[1] = t_s - self.t_entry
+        self._safety(t_s)
+        if self.status is Status.RUNNING:
+            self._transitions(t_s)
+        if self.status is Status.RUNNING:
+            r.command_joint_velocities(self.out_qdot)
+        else:
+            r.stop()
+        self._record(t_s)
+        if self._tick_s is not None:
+            self._tick_s[self._n_ticks] = time.perf_counter() - t0
+        self._n_ticks += 1
+        if self.status is Status.RUNNING:
+            r.step()
+            if t_s > self.options.max_episode_s:
+                self.status = Status.FAILED
+                self.reason = f"no final state within {self.options.max_episode_s:g} s"
+        return self.status
+
+    def _safety(self, t_s: float) -> None:
+        w = self.in_w
+        force = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+        torque = math.sqrt(w[3] * w[3] + w[4] * w[4] + w[5] * w[5])
+        if force > self.peak_force:
+            self.peak_force = force
+        if torque > self.peak_torque:
+            self.peak_torque = torque
+        check: tuple[str, float, float, str] | None = None
+        if not (math.isfinite(force) and math.isfinite(torque)
+                and math.isfinite(float(self.out_qdot.sum()))):
+            check = ("diverged", float("nan"), 0.0, "")
+        elif force > self._max_force:
+            check = ("max_force", force, self._max_force, "N")
+        elif torque > self._max_torque:
+            check = ("max_torque", torque, self._max_torque, "N m")
+        elif self.out_cos[0] < SINGULARITY_COS:
+            theta = math.degrees(math.acos(min(float(self.out_cos[0]), 1.0)))
+            check = ("euler_singularity", theta, 85.0, "deg")
+        if check is not None:
+            self.abort = SafetyAbort(check[0], check[1], check[2], check[3], self.state.name, t_s)
+            self.status = Status.ABORTED
+            self.reason = str(self.abort)
+            self.visits.append(StateVisit(self.state.name, self.t_entry, t_s,
+                                          f"safety stop: {check[0]}"))
+
+    def _transitions(self, t_s: float) -> None:
+        for cc in self.guards:
+            for d in cc.detectors:
+                d.update()
+        for cc, _ in self.trans:
+            for d in cc.detectors:
+                d.update()
+        st = self.state
+        for cc in self.guards:
+            if cc.fn():
+                assert st.on_failure is not None
+                self._leave(st.on_failure, f"fail_if {cc.text}", t_s)
+                return
+        for cc, target in self.trans:
+            if cc.fn():
+                self._leave(target, cc.text, t_s)
+                return
+        if st.timeout_s is not None and self.signals.clock[1] >= st.timeout_s:
+            assert st.timeout_target is not None
+            self._leave(st.timeout_target, f"timeout {st.timeout_s:g} s", t_s)
+
+    def _record(self, t_s: float) -> None:
+        row = self.trace.next_row()
+        it, ist, sq, sp, sr, sw, swr, sy, sfy, sqd = self._sl
+        r = self.robot
+        row[it] = t_s
+        row[ist] = self.state.index
+        row[sq] = r.joint_positions()
+        row[sp] = self.in_p
+        row[sr] = self.in_r
+        row[sw] = self.in_w
+        row[swr] = r.wrench_raw()
+        row[sy] = self.out_y
+        row[sfy] = self.out_fy
+        row[sqd] = self.out_qdot if self.status is Status.RUNNING else 0.0
+
+    # --- terminate -----------------------------------------------------------------------
+    def terminate(self) -> RunResult:
+        """Stop the robot and return the result."""
+        self.robot.stop()
+        t_end = self.robot.time_s
+        visits = list(self.visits)
+        if self.status in (Status.SUCCEEDED, Status.FAILED, Status.PAUSED):
+            visits.append(StateVisit(self.state.name, self.t_entry, t_end,
+                                     "final" if self.state.final else "paused"))
+        if self.status is Status.SUCCEEDED and not self.reason:
+            self.reason = f"reached final state '{self.state.name}'"
+        tick_s = self._tick_s[: self._n_ticks].copy() if self._tick_s is not None else None
+        return RunResult(
+            status=self.status,
+            final_state=self.state.name if self.state.final else None,
+            reason=self.reason,
+            states=tuple(visits),
+            cycle_time_s=t_end,
+            peak_force_n=self.peak_force,
+            peak_torque_nm=self.peak_torque,
+            abort=self.abort,
+            trace=self.trace,
+            tick_s=tick_s,
+        )
+
+
+def run(compiled: CompiledTask, robot: Robot, options: RunOptions | None = None,
+        chi_u_initial: np.ndarray | None = None) -> RunResult:
+    """Run ``compiled`` on ``robot`` until a final state, a pause, or a safety stop."""
+    ex = Executor(compiled, robot, options or RunOptions(), chi_u_initial)
+    ex.setup()
+    ex.initialise()
+    while ex.status is Status.RUNNING:
+        ex.update()
+    return ex.terminate()

@@ -1,0 +1,138 @@
+"""The trace of a run: every tick's time, state, joints, flange pose, wrench, outputs, command.
+
+Rows go into preallocated blocks (one slice write per group and tick, no growth per tick).
+``save`` writes ``trace.csv`` (one header row, a ``time_s`` column first: pandas and
+PlotJuggler open it as is) and ``trace.json`` (metadata: column units, state names, the
+run's seed and task, so the file is self-describing and machine-readable).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+_BLOCK_ROWS = 8192
+
+
+@dataclass
+class TraceLayout:
+    """Column groups and their widths, in order."""
+
+    n_joints: int
+    output_names: tuple[str, ...]
+    output_is_angle: tuple[bool, ...]
+
+    def groups(self) -> list[tuple[str, list[str], str]]:
+        """(group, column names, unit) in column order."""
+        outs = list(self.output_names)
+        fy_names = [("M" if a else "F") + o for o, a in zip(outs, self.output_is_angle,
+                                                            strict=True)]
+        wrench = ["fx", "fy", "fz", "mx", "my", "mz"]
+        return [
+            ("time", ["time_s"], "s"),
+            ("state", ["state"], "index"),
+            ("q", [f"q{i}_rad" for i in range(self.n_joints)], "rad"),
+            ("p", ["flange_x_m", "flange_y_m", "flange_z_m"], "m"),
+            ("r", [f"flange_r{i}{j}" for i in range(3) for j in range(3)], "1"),
+            ("wrench", [f"wrench_{c}" for c in wrench], "N, N m"),
+            ("wrench_raw", [f"wrench_raw_{c}" for c in wrench], "N, N m"),
+            ("y", [f"y_{o}" for o in outs], "m or rad"),
+            ("f_y", [f"f_{n}" for n in fy_names], "N or N m"),
+            ("qdot", [f"qdot{i}_rad_s" for i in range(self.n_joints)], "rad/s"),
+        ]
+
+
+class Trace:
+    """A growing table of per-tick rows, and the state names the ``state`` column indexes."""
+
+    def __init__(self, layout: TraceLayout, state_names: tuple[str, ...]) -> None:
+        self.layout = layout
+        self.state_names = state_names
+        self.columns: list[str] = []
+        self.slices: dict[str, slice] = {}
+        col = 0
+        for group, names, _ in layout.groups():
+            self.slices[group] = slice(col, col + len(names))
+            self.columns.extend(names)
+            col += len(names)
+        self.width = col
+        self._blocks: list[np.ndarray] = [np.zeros((_BLOCK_ROWS, col))]
+        self._row = 0
+        self.meta: dict[str, Any] = {}
+
+    def next_row(self) -> np.ndarray:
+        """The row to fill for this tick (a view into the current block)."""
+        if self._row == _BLOCK_ROWS:
+            self._blocks.append(np.zeros((_BLOCK_ROWS, self.width)))
+            self._row = 0
+        row = self._blocks[-1][self._row]
+        self._row += 1
+        return row
+
+    @property
+    def n_rows(self) -> int:
+        return (len(self._blocks) - 1) * _BLOCK_ROWS + self._row
+
+    def table(self) -> np.ndarray:
+        """All rows as one (n_rows, width) array."""
+        full = self._blocks[:-1] + [self._blocks[-1][: self._row]]
+        return np.concatenate(full, axis=0)
+
+    def column(self, name: str) -> np.ndarray:
+        return self.table()[:, self.columns.index(name)]
+
+    def group(self, name: str) -> np.ndarray:
+        return self.table()[:, self.slices[name]]
+
+    def save(self, folder: Path) -> tuple[Path, Path]:
+        """Write ``trace.csv`` and ``trace.json`` into ``folder`` (which must exist)."""
+        csv_path = folder / "trace.csv"
+        meta_path = folder / "trace.json"
+        table = self.table()
+        with csv_path.open("w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(self.columns + ["state_name"])
+            state_col = self.slices["state"].start
+            for row in table:
+                w.writerow([f"{v:.9g}" for v in row] + [self.state_names[int(row[state_col])]])
+        meta = {
+            "format": "snapfit-trace",
+            "version": 1,
+            "rows": int(table.shape[0]),
+            "columns": self.columns + ["state_name"],
+            "groups": {g: {"columns": n, "unit": u} for g, n, u in self.layout.groups()},
+            "states": list(self.state_names),
+            "conventions": {
+                "wrench": "environment on tool, world axes, moment about the flange origin",
+                "flange_r": "rotation matrix of the flange in world, row-major",
+            },
+            **self.meta,
+        }
+        meta_path.write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+        return csv_path, meta_path
+
+
+@dataclass(frozen=True)
+class StateVisit:
+    """One stay in a state: when it began and ended [s], and what ended it."""
+
+    name: str
+    t_start_s: float
+    t_end_s: float
+    exit: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {"name": self.name, "t_start_s": round(self.t_start_s, 6),
+                "t_end_s": round(self.t_end_s, 6), "exit": self.exit}
+
+
+@dataclass
+class TickTimes:
+    """Per-tick controller cost [s], when the run is timed (``assembly-run bench``)."""
+
+    samples: list[float] = field(default_factory=list)

@@ -1,0 +1,39 @@
+"""Output expressions (``outputs:`` of a task) compiled to CasADi expressions.
+
+An output is a feature coordinate or an arithmetic expression of feature coordinates;
+its Jacobian ``H = dy/dchi_f`` maps feature-coordinate rates to output rates.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from dsl.expr import BinOp, Call, Expr, Name, Neg, Num
+from solver.errors import SolverError
+
+_FUNCTIONS = {"sin": ca.sin, "cos": ca.cos, "abs": ca.fabs, "sqrt": ca.sqrt}
+
+
+def output_expr(expr: Expr, symbols: dict[str, ca.SX]) -> ca.SX:
+    """The CasADi expression of an output, given the feature-coordinate symbols by name."""
+    if isinstance(expr, Num):
+        return ca.SX(expr.value_si)
+    if isinstance(expr, Name):
+        if expr.id not in symbols:
+            raise SolverError("output", f"'{expr.id}' is not a feature coordinate")
+        return symbols[expr.id]
+    if isinstance(expr, Neg):
+        return -output_expr(expr.operand, symbols)
+    if isinstance(expr, BinOp):
+        a = output_expr(expr.left, symbols)
+        b = output_expr(expr.right, symbols)
+        if expr.op == "+":
+            return a + b
+        if expr.op == "-":
+            return a - b
+        if expr.op == "*":
+            return a * b
+        return a / b
+    if isinstance(expr, Call) and expr.fn in _FUNCTIONS and len(expr.args) == 1:
+        return _FUNCTIONS[expr.fn](output_expr(expr.args[0], symbols))
+    raise SolverError("output", f"'{expr.to_text()}' is not an expression of coordinates")

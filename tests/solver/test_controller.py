@@ -1,0 +1,96 @@
+"""The fused tick: joint rates realise the desired output rates; forces are dual to rates."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from solver.chain import build_chain, chain_functions
+from solver.controller import build_tick
+from tests.solver.chains import estop_chain
+
+P_O1 = np.array([0.45, 0.02, 0.1])
+R_O1 = np.array([[np.cos(0.1), -np.sin(0.1), 0], [np.sin(0.1), np.cos(0.1), 0], [0, 0, 1]])
+
+
+def _setup(damping: float = 0.0):
+    ce = build_chain("c", estop_chain())
+    tick = build_tick([ce], [(P_O1, R_O1)], ce.chi_f, 6, damping)
+    pose = chain_functions(ce)["pose"]
+    rng = np.random.default_rng(3)
+    chi = np.array([0.003, -0.01, 0.02, 0.05, -0.04, 0.2])
+    chi_u = np.array([0.002])
+    r_o1_o2, p_o1_o2 = (np.array(v) for v in pose(chi, chi_u))
+    r_w_o2 = R_O1 @ r_o1_o2
+    p_w_o2 = P_O1 + R_O1 @ p_o1_o2.ravel()
+    j_q = rng.normal(size=(6, 6))
+    return ce, tick, chi, chi_u, r_w_o2, p_w_o2, j_q, rng
+
+
+def _call(tick, p, r, jq, chi_guess, chi_u, wrench, ff, kp, yref, kf, fd, weight, qmax=1e3):
+    res = tick.function(p, r.ravel(), jq.ravel(), chi_guess, chi_u, np.zeros(chi_u.size),
+                        wrench, ff, kp, yref, kf, fd, weight, qmax)
+    return [np.array(v).ravel() for v in res]
+
+
+def test_tick_recovers_chi_and_realises_velocity() -> None:
+    """With every output velocity-controlled, J_f^-1 J_q qdot equals the commanded rates."""
+    ce, tick, chi, chi_u, r, p, jq, rng = _setup()
+    ff = rng.normal(size=6) * 0.01
+    z = np.zeros(6)
+    chi_out, y, _, qdot, min_cos = _call(tick, p, r, jq, chi + 1e-3, chi_u, z, ff, z, z, z, z,
+                                         np.ones(6))
+    np.testing.assert_allclose(chi_out, chi, atol=1e-10)
+    np.testing.assert_allclose(y, chi, atol=1e-10)
+    j_f = np.array(chain_functions(ce)["j_f"](chi, chi_u))
+    rot = np.kron(np.eye(2), R_O1.T)
+    chi_dot = np.linalg.solve(j_f, rot @ jq @ qdot)
+    np.testing.assert_allclose(chi_dot, ff, atol=1e-8)
+    assert abs(min_cos - abs(np.cos(chi[4]))) < 1e-12
+
+
+def test_force_along_outputs_is_dual_to_rates() -> None:
+    """F_y . chi_dot equals the power wrench . twist of the flange (virtual work)."""
+    ce, tick, chi, chi_u, r, p, jq, rng = _setup()
+    wrench = rng.normal(size=6)
+    z = np.zeros(6)
+    _, _, f_y, _, _ = _call(tick, p, r, jq, chi, chi_u, wrench, z, z, z, z, z, np.ones(6))
+    j_f = np.array(chain_functions(ce)["j_f"](chi, chi_u))
+    chi_dot = rng.normal(size=6)
+    twist_world = np.kron(np.eye(2), R_O1) @ (j_f @ chi_dot)
+    assert abs(f_y @ chi_dot - wrench @ twist_world) < 1e-10
+
+
+def test_force_law_sign_presses_into_contact() -> None:
+    """Below the force setpoint the tool moves towards -y (into the surface pushing back)."""
+    _, tick, chi, chi_u, r, p, jq, _ = _setup()
+    z = np.zeros(6)
+    kf = np.array([0, 0, 1e-3, 0, 0, 0])
+    fd = np.array([0, 0, 20.0, 0, 0, 0])
+    _, _, _, qdot, _ = _call(tick, p, r, jq, chi, chi_u, z, z, z, z, kf, fd, np.ones(6))
+    # Recover the realised chi rates from qdot through the same kinematics.
+    ce = build_chain("c", estop_chain())
+    j_f = np.array(chain_functions(ce)["j_f"](chi, chi_u))
+    chi_dot = np.linalg.solve(j_f, np.kron(np.eye(2), R_O1.T) @ jq @ qdot)
+    assert chi_dot[2] < 0
+    np.testing.assert_allclose(chi_dot[2], -0.02, rtol=1e-6)
+
+
+def test_speed_limit_scales_the_whole_command() -> None:
+    """Joint rates above the limit are scaled down together, keeping the direction."""
+    _, tick, chi, chi_u, r, p, jq, rng = _setup()
+    z = np.zeros(6)
+    ff = rng.normal(size=6)
+    *_, fast, _ = _call(tick, p, r, jq, chi, chi_u, z, ff, z, z, z, z, np.ones(6))
+    *_, slow, _ = _call(tick, p, r, jq, chi, chi_u, z, ff, z, z, z, z, np.ones(6), qmax=0.1)
+    assert np.max(np.abs(slow)) <= 0.1 + 1e-12
+    np.testing.assert_allclose(slow / np.linalg.norm(slow), fast / np.linalg.norm(fast),
+                               atol=1e-12)
+
+
+def test_tick_function_is_sx_and_small() -> None:
+    """The tick is one SX function (no MX), cheap enough to call through a buffer."""
+    _, tick, *_ = _setup()
+    assert isinstance(tick.function, ca.Function)
+    assert tick.function.is_a("SXFunction")
+    assert tick.function.n_instructions() < 20000
