@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.errors import SafetyAbort
 from runtime.robot import Robot
@@ -133,11 +134,12 @@ class Executor:
          self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
          self.in_weight, self.in_qmax) = self.inputs
         self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_cos = self.results
+        buf: Any
         buf, self._eval = tp.function.buffer()
         for i, a in enumerate(self.inputs):
-            buf.set_arg(i, memoryview(a))
+            buf.set_arg(i, a.data)
         for i, a in enumerate(self.results):
-            buf.set_res(i, memoryview(a))
+            buf.set_res(i, a.data)
         self._buf = buf  # keeps the buffer (and the views) alive
         self.in_chi_u[:] = self._chi_u0
         self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
@@ -226,8 +228,31 @@ class Executor:
 
     # --- update --------------------------------------------------------------------------
     def update(self) -> Status:
-        """One control tick. Returns the status after it."""
+        """One control tick, then one control period of the robot. Returns the status."""
         t0 = time.perf_counter()
+        t_s = self.controller_tick()
+        if self._tick_s is not None:
+            self._tick_s[self._n_ticks] = time.perf_counter() - t0
+        self._n_ticks += 1
+        if self.status is Status.RUNNING:
+            try:
+                self.robot.step()
+            except SnapfitError as e:
+                # The robot (or simulator) refused to go on: stop and say why.
+                self._stop_for("diverged", float("nan"), 0.0, "", t_s)
+                self.reason = f"{self.reason} ({e})"
+                self.robot.stop()
+                return self.status
+            if t_s > self.options.max_episode_s:
+                self.status = Status.FAILED
+                self.reason = f"no final state within {self.options.max_episode_s:g} s"
+        return self.status
+
+    def controller_tick(self) -> float:
+        """Everything of a tick but the robot's step: sensors to command and trace row.
+
+        Returns the robot time [s] the tick ran at. ``assembly-run bench`` times this.
+        """
         r = self.robot
         t_s = r.time_s
         self._read()
@@ -244,15 +269,14 @@ class Executor:
         else:
             r.stop()
         self._record(t_s)
-        if self._tick_s is not None:
-            self._tick_s[self._n_ticks] = time.perf_counter() - t0
-        self._n_ticks += 1
-        if self.status is Status.RUNNING:
-            r.step()
-            if t_s > self.options.max_episode_s:
-                self.status = Status.FAILED
-                self.reason = f"no final state within {self.options.max_episode_s:g} s"
-        return self.status
+        return t_s
+
+    def _stop_for(self, limit: str, measured: float, threshold: float, unit: str,
+                  t_s: float) -> None:
+        self.abort = SafetyAbort(limit, measured, threshold, unit, self.state.name, t_s)
+        self.status = Status.ABORTED
+        self.reason = str(self.abort)
+        self.visits.append(StateVisit(self.state.name, self.t_entry, t_s, f"safety stop: {limit}"))
 
     def _safety(self, t_s: float) -> None:
         w = self.in_w
@@ -274,11 +298,7 @@ class Executor:
             theta = math.degrees(math.acos(min(float(self.out_cos[0]), 1.0)))
             check = ("euler_singularity", theta, 85.0, "deg")
         if check is not None:
-            self.abort = SafetyAbort(check[0], check[1], check[2], check[3], self.state.name, t_s)
-            self.status = Status.ABORTED
-            self.reason = str(self.abort)
-            self.visits.append(StateVisit(self.state.name, self.t_entry, t_s,
-                                          f"safety stop: {check[0]}"))
+            self._stop_for(*check, t_s)
 
     def _transitions(self, t_s: float) -> None:
         for cc in self.guards:

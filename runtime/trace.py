@@ -80,7 +80,7 @@ class Trace:
 
     def table(self) -> np.ndarray:
         """All rows as one (n_rows, width) array."""
-        full = self._blocks[:-1] + [self._blocks[-1][: self._row]]
+        full = [*self._blocks[:-1], self._blocks[-1][: self._row]]
         return np.concatenate(full, axis=0)
 
     def column(self, name: str) -> np.ndarray:
@@ -96,7 +96,7 @@ class Trace:
         table = self.table()
         with csv_path.open("w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
-            w.writerow(self.columns + ["state_name"])
+            w.writerow([*self.columns, "state_name"])
             state_col = self.slices["state"].start
             for row in table:
                 w.writerow([f"{v:.9g}" for v in row] + [self.state_names[int(row[state_col])]])
@@ -104,7 +104,7 @@ class Trace:
             "format": "snapfit-trace",
             "version": 1,
             "rows": int(table.shape[0]),
-            "columns": self.columns + ["state_name"],
+            "columns": [*self.columns, "state_name"],
             "groups": {g: {"columns": n, "unit": u} for g, n, u in self.layout.groups()},
             "states": list(self.state_names),
             "conventions": {

@@ -52,8 +52,8 @@ def _transform_pose(t: Transform, symbols: dict[str, ca.SX]) -> Pose:
         yaw, pitch, roll = (symbols[c] for c in t.coords)
         return rot_zyx(yaw, pitch, roll), ca.SX.zeros(3, 1)
     assert isinstance(t, Fixed)
-    roll, pitch, yaw = t.rpy_rad
-    return rot_zyx(yaw, pitch, roll), ca.DM(t.xyz_m)
+    fixed_roll, fixed_pitch, fixed_yaw = t.rpy_rad
+    return rot_zyx(fixed_yaw, fixed_pitch, fixed_roll), ca.SX(ca.DM(t.xyz_m))
 
 
 def twist_jacobian(rotation: ca.SX, position: ca.SX, coords: ca.SX) -> ca.SX:

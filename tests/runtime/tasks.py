@@ -61,7 +61,8 @@ def probe_task(press_n: float = 10.0, max_force_n: float = 60.0) -> Task:
             "down": State(
                 constraints={"z": VelocityMode(velocity_si=-0.02), **hold_rest},
                 transitions=(Transition(condition=Compare(
-                    op=">", left=Name(id="Fz"), right=Num(value_si=3.0, dims=N, unit_text="N", written=3.0)),
+                    op=">", left=Name(id="Fz"),
+                    right=Num(value_si=3.0, dims=N, unit_text="N", written=3.0)),
                     target="press"),),
                 timeout=Timeout(after_s=3.0, target="failed")),
             "press": State(

@@ -1,0 +1,124 @@
+"""Ground truth of the e-stop scene, kept apart from the robot (the runtime never gets it)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim.estop_scene import (
+    BOX_BODY,
+    HOOK_TIP_RADIUS_M,
+    HOOK_TIP_Z_M,
+    N_SLOTS,
+    RIDGE_TOP_HEIGHT_M,
+    SEAT_DEPTH_M,
+    SLOT_OPENING_X_M,
+    SLOT_OPENING_Y_M,
+    SWITCH_BODY,
+    SWITCH_GEOMS,
+    TOOL_LENGTH_NOMINAL_M,
+    hook_joint_name,
+    slot_offset_m,
+)
+from sim.simulation import MujocoSim
+
+SEATED_TOLERANCE_M = 0.001
+"""``seated``: switch bottom within this of the seat [m]."""
+
+HOOK_REST_TOLERANCE_RAD = 0.01
+"""``snapped``: hook within this of its rest stop [rad] (the ridge deflects it ~0.07 rad)."""
+
+
+@dataclass(frozen=True)
+class TruthSnapshot:
+    """What really holds at one instant.
+
+    ``switch_in_slot``: the slot (1..5) whose opening the switch bottom has entered (inside
+    the opening's footprint and below the top surface), else None. ``switch_bottom_in_slot_m``:
+    switch bottom centre in that slot's frame [m] (in slot 3's frame when in none).
+    ``seated``: in a slot with the bottom within ``SEATED_TOLERANCE_M`` of the seat.
+    ``snapped``: in a slot, the ridge's flat face below the hook tip and the hook back at
+    rest (latched). ``hook_angle_rad``: that slot's hook deflection [rad] (0 at rest).
+    ``max_contact_force_n``: largest normal force of any contact on the switch now [N].
+    """
+
+    seated: bool
+    snapped: bool
+    switch_in_slot: int | None
+    switch_bottom_in_slot_m: tuple[float, float, float]
+    hook_angle_rad: float
+    z_u_true_m: float
+    box_position_m: tuple[float, float, float]
+    box_yaw_rad: float
+    max_contact_force_n: float
+
+
+class SimTruth:
+    """Reads the true state of an e-stop episode from the simulation."""
+
+    def __init__(self, sim: MujocoSim) -> None:
+        self._sim = sim
+        self._box = sim.id_of(mujoco.mjtObj.mjOBJ_BODY, BOX_BODY)
+        self._switch = sim.id_of(mujoco.mjtObj.mjOBJ_BODY, SWITCH_BODY)
+        self._switch_geoms = {sim.id_of(mujoco.mjtObj.mjOBJ_GEOM, g) for g in SWITCH_GEOMS}
+        self._hook_qadr = [
+            int(sim.model.jnt_qposadr[sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, hook_joint_name(i))])
+            for i in range(1, N_SLOTS + 1)
+        ]
+        self._force6 = np.zeros(6)
+
+    def snapshot(self) -> TruthSnapshot:
+        """The truth now (reads ``MjData`` as left by the last step)."""
+        m, d = self._sim.model, self._sim.data
+        box_p = d.xpos[self._box].copy()
+        box_r = d.xmat[self._box].reshape(3, 3)
+        bottom = d.xpos[self._switch]  # switch body origin = its bottom centre
+        local = box_r.T @ (bottom - box_p)
+        in_slot: int | None = None
+        rel = local.copy()
+        rel[0] -= slot_offset_m(3)
+        for i in range(1, N_SLOTS + 1):
+            candidate = local - [slot_offset_m(i), 0.0, 0.0]
+            if (
+                abs(candidate[0]) < SLOT_OPENING_X_M / 2
+                and abs(candidate[1]) < SLOT_OPENING_Y_M / 2
+                and candidate[2] < 0.0
+            ):
+                in_slot, rel = i, candidate
+        seated = in_slot is not None and abs(rel[2] + SEAT_DEPTH_M) < SEATED_TOLERANCE_M
+        hook = 0.0
+        snapped = False
+        if in_slot is not None:
+            hook = float(d.qpos[self._hook_qadr[in_slot - 1]])
+            ridge_top = rel[2] + RIDGE_TOP_HEIGHT_M
+            below_tip = ridge_top < HOOK_TIP_Z_M - HOOK_TIP_RADIUS_M / 2
+            snapped = below_tip and hook < HOOK_REST_TOLERANCE_RAD
+        max_force = 0.0
+        for c in range(d.ncon):
+            con = d.contact[c]
+            if con.geom1 in self._switch_geoms or con.geom2 in self._switch_geoms:
+                mujoco.mj_contactForce(m, d, c, self._force6)
+                max_force = max(max_force, float(self._force6[0]))
+        switch_z = float(m.body_pos[self._switch][2])
+        yaw = math.atan2(box_r[1, 0], box_r[0, 0])
+        return TruthSnapshot(
+            seated=bool(seated),
+            snapped=bool(snapped),
+            switch_in_slot=in_slot,
+            switch_bottom_in_slot_m=(float(rel[0]), float(rel[1]), float(rel[2])),
+            hook_angle_rad=hook,
+            z_u_true_m=switch_z - TOOL_LENGTH_NOMINAL_M,
+            box_position_m=(float(box_p[0]), float(box_p[1]), float(box_p[2])),
+            box_yaw_rad=yaw,
+            max_contact_force_n=max_force,
+        )
+
+    def true_slot_frame(self, slot: int) -> tuple[np.ndarray, np.ndarray]:
+        """True world pose (position [m], rotation) of ``slot``'s frame: for tests and sweeps."""
+        d = self._sim.data
+        box_r = d.xmat[self._box].reshape(3, 3).copy()
+        p = d.xpos[self._box] + box_r @ np.array([slot_offset_m(slot), 0.0, 0.0])
+        return p, box_r

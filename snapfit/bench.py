@@ -1,0 +1,105 @@
+"""``assembly-run bench``: what a control tick costs, with a reference measured in the same run.
+
+Absolute times on a shared 2-core machine drift by up to 2x within minutes
+(PERF_NOTES.md), so beside the absolute median and p99 of the tick this reports the tick as
+a ratio to an interleaved ``mj_step`` reference (blocks ABAB, at least 7 pairs), which
+holds to about 1 %.
+
+- ``tick_us_median`` / ``tick_us_p99``: the controller and the conditions of every tick of
+  a whole e-stop run (physics excluded: reading the sensors, the fused CasADi tick,
+  detectors, guards, transitions, command and trace row).
+- ``realtime_factor``: simulated time over wall time of that run, controller in the loop.
+- ``compile_s``: parse, validate and compile of the task file (median of repeats).
+- ``tick_over_mjstep``: median over pairs of (tick block median / mj_step block median).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+import dsl
+from runtime.executor import Executor, RunOptions
+from snapfit.episode import build_episode
+from snapfit.runner import compile_for_scene
+
+PAIRS = 9
+BLOCK = 300
+
+
+def _compile_time(path: Path, repeats: int) -> tuple[float, float]:
+    load_s, total_s = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        task = dsl.load(path)
+        dsl.check(task)
+        t1 = time.perf_counter()
+        compile_for_scene(task)
+        t2 = time.perf_counter()
+        load_s.append(t1 - t0)
+        total_s.append(t2 - t0)
+    return statistics.median(load_s), statistics.median(total_s)
+
+
+def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
+    """Measure the figures above on the task file at ``path``."""
+    load_s, compile_s = _compile_time(path, repeats)
+    task = dsl.load(path)
+    compiled = compile_for_scene(task)
+    ep = build_episode(task, seed)
+    ex = Executor(compiled, ep.robot, RunOptions(timed=True))
+    ex.setup()
+    ex.initialise()
+    t0 = time.perf_counter()
+    while ex.update().value == "running":
+        pass
+    wall = time.perf_counter() - t0
+    result = ex.terminate()
+    assert result.tick_s is not None
+    ticks_us = result.tick_s * 1e6
+
+    # Interleaved reference: the same tick body (no physics) vs mj_step on a copy of the
+    # episode's physics, frozen in the state the run ended in.
+    ref_data = mujoco.MjData(ep.sim.model)
+    mujoco.mj_copyData(ref_data, ep.sim.model, ep.sim.data)
+    ratios, tick_blocks, step_blocks = [], [], []
+    probe = build_episode(task, seed)
+    ex2 = Executor(compiled, probe.robot, RunOptions(timed=True))
+    ex2.setup()
+    ex2.initialise()
+    for _ in range(PAIRS):
+        a = np.empty(BLOCK)
+        for i in range(BLOCK):
+            s = time.perf_counter()
+            ex2.controller_tick()
+            a[i] = time.perf_counter() - s
+        b = np.empty(BLOCK)
+        for i in range(BLOCK):
+            s = time.perf_counter()
+            mujoco.mj_step(ep.sim.model, ref_data)
+            b[i] = time.perf_counter() - s
+        ta, tb = float(np.median(a)), float(np.median(b))
+        tick_blocks.append(ta)
+        step_blocks.append(tb)
+        ratios.append(ta / tb)
+    return {
+        "task": str(path),
+        "seed": seed,
+        "ticks": int(ticks_us.size),
+        "tick_us_median": round(float(np.median(ticks_us)), 2),
+        "tick_us_p99": round(float(np.percentile(ticks_us, 99)), 2),
+        "realtime_factor": round(result.cycle_time_s / wall, 2),
+        "run_success": result.success,
+        "compile_s": round(compile_s, 4),
+        "load_check_s": round(load_s, 4),
+        "tick_over_mjstep": round(statistics.median(ratios), 3),
+        "reference_tick_us_median": round(1e6 * statistics.median(tick_blocks), 2),
+        "reference_mjstep_us_median": round(1e6 * statistics.median(step_blocks), 2),
+        "pairs": PAIRS,
+        "block": BLOCK,
+    }

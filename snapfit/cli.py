@@ -1,0 +1,164 @@
+"""``assembly-run``: check, run and benchmark task files.
+
+Exit codes: 0 success; 1 the task ran but failed or was aborted; 2 bad input (a task file
+error, never a traceback). Every command has ``--help``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import dsl
+from dsl.errors import SnapfitError, TaskFileError
+from runtime.executor import RunOptions
+from snapfit.report import check_text, timeline_text
+from snapfit.runner import compile_for_scene, run_episode, write_outputs
+from solver.errors import SolverError
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+DEFAULT_OUT = Path("runs")
+
+
+def _load(path: str) -> tuple[dsl.Task, list[dsl.Diagnostic]]:
+    task = dsl.load(Path(path))
+    return task, dsl.check(task)
+
+
+def _print_diagnostics(diags: Sequence[dsl.Diagnostic]) -> None:
+    for d in diags:
+        print(d.render(), file=sys.stderr)
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    task, warnings = _load(args.file)
+    from snapfit.episode import check_scene
+
+    check_scene(task)
+    _print_diagnostics(warnings)
+    if args.json:
+        print(dsl.to_json(task))
+    else:
+        print(check_text(task, args.file, len(warnings)))
+    return EXIT_OK
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    task, warnings = _load(args.file)
+    _print_diagnostics(warnings)
+    compiled = compile_for_scene(task)
+    report = run_episode(compiled, args.seed, RunOptions())
+    folder = write_outputs(report, Path(args.out), args.file)
+    if args.json:
+        summary = report.summary()
+        summary["out_dir"] = str(folder)
+        print(json.dumps(summary, indent=2))
+    else:
+        print(f"assembly-run: {args.file}, seed {args.seed}")
+        print(timeline_text(report))
+        print(f"wrote {folder}/ ({', '.join(p.name for p in report.files)})")
+    return EXIT_OK if report.success else EXIT_FAILED
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from snapfit.bench import bench
+
+    figures = bench(Path(args.file), seed=args.seed)
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        for k, v in figures.items():
+            print(f"{k:<28}{v}")
+    return EXIT_OK
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from snapfit.sweep import sweep
+
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    figures = sweep(Path(args.file), seeds, args.workers)
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        for row in figures["rows"]:
+            t = row["sim_truth"]
+            print(f"seed {row['seed']:>4}: {row['status']:<9} {row['cycle_time_s']:6.2f} s  "
+                  f"peak {row['peak_force_n']:5.1f} N  seated {t['seated']!s:<5} "
+                  f"snapped {t['snapped']!s:<5} {'' if row['success'] else row['reason']}")
+        print(f"{figures['success']}/{figures['runs']} succeeded; verdict agrees with truth in "
+              f"{figures['verdict_agrees_with_truth']}/{figures['runs']}; cycle median "
+              f"{figures['cycle_time_s_median']} s, max {figures['cycle_time_s_max']} s; "
+              f"peak force max {figures['peak_force_n_max']} N")
+    return EXIT_OK if figures["success"] == figures["runs"] else EXIT_FAILED
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="assembly-run",
+        description="Check, run and benchmark snapfit task files (force-controlled assembly).")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    c = sub.add_parser("check", help="validate a task file and print a short summary",
+                       description="Validate a task file: syntax, names, units, 6-DOF "
+                       "accounting, modes, reachability. Exit 0 if valid, 2 if not.")
+    c.add_argument("file", help="task file (.yaml)")
+    c.add_argument("--json", action="store_true",
+                   help="print the parsed model as JSON (the golden-file format)")
+    c.set_defaults(fn=cmd_check)
+
+    r = sub.add_parser("run", help="run a task in simulation",
+                       description="Run a task in the MuJoCo simulation; print the state "
+                       "timeline and the result; write trace, summary.json and a plot into "
+                       "a new folder under --out. Exit 0 success, 1 failed or aborted.")
+    r.add_argument("file", help="task file (.yaml)")
+    r.add_argument("--seed", type=int, default=0, help="seed of the sampled uncertainties "
+                   "and the sensor noise (default 0)")
+    r.add_argument("--out", default=str(DEFAULT_OUT),
+                   help="parent folder of the new run folder (default ./runs)")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.set_defaults(fn=cmd_run)
+
+    b = sub.add_parser("bench", help="measure the control tick, real-time factor, compile time",
+                       description="Benchmark: tick latency (median, p99), real-time factor "
+                       "with the 1 kHz controller in the loop, compile time, and the tick as "
+                       "a ratio to an interleaved mj_step reference.")
+    b.add_argument("file", nargs="?", default="tasks/estop_button.yaml",
+                   help="task file (default tasks/estop_button.yaml)")
+    b.add_argument("--seed", type=int, default=0, help="seed of the benchmarked run")
+    b.add_argument("--json", action="store_true", help="print the figures as JSON")
+    b.set_defaults(fn=cmd_bench)
+
+    w = sub.add_parser("sweep", help="run many seeds of a task on a process pool",
+                       description="Run seeds FIRST..FIRST+N-1 of a task in simulation and "
+                       "report successes, agreement with the simulator's truth, cycle times "
+                       "and peak forces. Exit 0 if every run succeeded, else 1.")
+    w.add_argument("file", help="task file (.yaml)")
+    w.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
+    w.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
+    w.add_argument("--workers", type=int, default=2, help="processes (default 2)")
+    w.add_argument("--json", action="store_true", help="print the figures as JSON")
+    w.set_defaults(fn=cmd_sweep)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        code: int = args.fn(args)
+    except TaskFileError as e:
+        _print_diagnostics(e.diagnostics)
+        return EXIT_BAD_INPUT
+    except SolverError as e:
+        print(f"{args.file}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SnapfitError as e:
+        print(f"assembly-run: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

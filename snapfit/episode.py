@@ -1,0 +1,148 @@
+"""One simulated episode of a task: sampled truth, the MuJoCo robot, the ground truth probe.
+
+This is the one place that joins the task model (``dsl``) with the simulator (``sim``): it
+checks that the task's scene and uncertainties are ones the built-in scene knows, samples the
+uncertainties from the seed, builds the scene with that truth, and hands the runtime only the
+``Robot``. The :class:`sim.SimTruth` probe stays here, for the summary's ``sim_truth``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dsl.errors import Diagnostic, TaskFileError
+from dsl.model import Task
+from dsl.units import ANGLE, LENGTH
+from sim import (
+    ESTOP_HOME_Q_BY_SLOT,
+    N_SLOTS,
+    EstopSceneParams,
+    MujocoRobot,
+    MujocoSim,
+    SensorSpec,
+    SimError,
+    SimTruth,
+    build_estop_model,
+    nominal_frames,
+    sample_uncertainties,
+)
+
+# Uncertainties the e-stop scene can vary: task name -> (EstopSceneParams field, dimension).
+ESTOP_UNCERTAINTIES = {
+    "box_x": ("box_dx_m", LENGTH),
+    "box_y": ("box_dy_m", LENGTH),
+    "box_yaw": ("box_yaw_rad", ANGLE),
+    "z_u": ("z_u_m", LENGTH),
+}
+ESTOP_PARAMS = {"slot": int, "friction": float}
+SCENES = ("estop_box",)
+BUILTIN_ROBOTS = ("ur5e",)
+
+
+def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
+    """What the built-in scenes reject in a task: unknown scene, parameter or uncertainty."""
+    out: list[Diagnostic] = []
+    sc = task.scene
+    if sc.name not in SCENES:
+        out.append(Diagnostic(f"unknown scene '{sc.name}'; scenes are {', '.join(SCENES)}",
+                              sc.pos, "scene.name"))
+        return out
+    for key, value in sc.params.items():
+        if key not in ESTOP_PARAMS:
+            out.append(Diagnostic(
+                f"scene 'estop_box' has no parameter '{key}'; parameters are "
+                f"{', '.join(ESTOP_PARAMS)}", sc.pos, f"scene.params.{key}"))
+        elif key == "slot" and not (isinstance(value, int) and 1 <= value <= N_SLOTS):
+            out.append(Diagnostic(f"slot must be a whole number from 1 to {N_SLOTS}, got {value}",
+                                  sc.pos, "scene.params.slot"))
+    for key, dist in sc.uncertainties.items():
+        if key not in ESTOP_UNCERTAINTIES:
+            out.append(Diagnostic(
+                f"scene 'estop_box' has no uncertainty '{key}'; it varies "
+                f"{', '.join(ESTOP_UNCERTAINTIES)}", dist.pos, f"scene.uncertainties.{key}"))
+        elif dist.dims != ESTOP_UNCERTAINTIES[key][1]:
+            want = "a length" if ESTOP_UNCERTAINTIES[key][1] == LENGTH else "an angle"
+            out.append(Diagnostic(f"uncertainty '{key}' must be {want}", dist.pos,
+                                  f"scene.uncertainties.{key}"))
+    rb = task.robot
+    if rb.mjcf is not None or rb.model not in BUILTIN_ROBOTS:
+        out.append(Diagnostic(
+            "scene 'estop_box' is built on the built-in arm; robots are "
+            f"{', '.join(BUILTIN_ROBOTS)} (an MJCF robot needs a scene that loads it)",
+            rb.pos, "robot.mjcf" if rb.mjcf else "robot.model"))
+    return out
+
+
+def check_scene(task: Task, file: str = "") -> None:
+    """Raise :class:`TaskFileError` if the built-in scene cannot run ``task``."""
+    diags = scene_diagnostics(task, file)
+    if diags:
+        raise TaskFileError(diags)
+
+
+def slot_of(task: Task) -> int:
+    return int(task.scene.params.get("slot", 3))
+
+
+def scene_frames(task: Task) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The NOMINAL scene frames the compiler gets (never the sampled truth)."""
+    return nominal_frames(slot_of(task))
+
+
+@dataclass
+class Episode:
+    """A ready episode: the robot for the runtime, the truth probe for the summary."""
+
+    seed: int
+    sampled: dict[str, float]
+    params: EstopSceneParams
+    robot: MujocoRobot
+    truth: SimTruth
+    sim: MujocoSim
+
+    def truth_summary(self) -> dict[str, Any]:
+        snap = self.truth.snapshot()
+        return {
+            "seated": bool(snap.seated),
+            "snapped": bool(snap.snapped),
+            "z_u_true_m": round(float(snap.z_u_true_m), 6),
+            "box_dx_m": round(self.params.box_dx_m, 6),
+            "box_dy_m": round(self.params.box_dy_m, 6),
+            "box_yaw_rad": round(self.params.box_yaw_rad, 6),
+        }
+
+
+def _seeds(seed: int) -> tuple[int, int]:
+    """Independent seeds for the scene truth and the sensor noise, both from the run seed."""
+    a, b = np.random.SeedSequence(seed).generate_state(2)
+    return int(a), int(b)
+
+
+def build_episode(task: Task, seed: int) -> Episode:
+    """Sample the task's uncertainties from ``seed`` and build the simulated episode."""
+    check_scene(task)
+    truth_seed, noise_seed = _seeds(seed)
+    specs = {k: (d.kind, tuple(d.params_si)) for k, d in task.scene.uncertainties.items()}
+    sampled = sample_uncertainties(specs, truth_seed)
+    fields: dict[str, Any] = {ESTOP_UNCERTAINTIES[k][0]: v for k, v in sampled.items()}
+    if "friction" in task.scene.params:
+        fields["friction"] = float(task.scene.params["friction"])
+    params = EstopSceneParams(slot=slot_of(task), **fields)
+    sim = MujocoSim.from_model(build_estop_model(params))
+    rb = task.robot
+    sensor = SensorSpec(filter_window_s=task.scene.sensor.filter_window_s,
+                        noise_force_n=task.scene.sensor.noise_force_n,
+                        noise_torque_nm=task.scene.sensor.noise_torque_nm, seed=noise_seed)
+    try:
+        robot = MujocoRobot(sim, rb.joints, rb.flange, rb.ft_sensor, rb.control_period_s,
+                            sensor, max_joint_speed_rad_s=rb.limits.max_joint_speed_rad_s)
+    except SimError as e:
+        # A joint, site or period the model does not have is a mistake in the task file.
+        raise TaskFileError([Diagnostic(str(e), rb.pos, "robot")]) from e
+    home = rb.home_q_rad if rb.home_q_rad is not None else ESTOP_HOME_Q_BY_SLOT[params.slot]
+    robot.reset(home)
+    return Episode(seed=seed, sampled=sampled, params=params, robot=robot,
+                   truth=SimTruth(sim), sim=sim)

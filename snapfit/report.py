@@ -1,0 +1,37 @@
+"""Human text of a run and of a checked task (what the CLI prints)."""
+
+from __future__ import annotations
+
+from dsl.model import Task
+from snapfit.runner import RunReport
+
+
+def _yes(v: object) -> str:
+    return "yes" if v else "no"
+
+
+def timeline_text(report: RunReport) -> str:
+    """The state timeline (state, start, duration, what ended it) and the result."""
+    r = report.result
+    lines = [f"{'state':<22}{'start [s]':>10}{'dur [s]':>9}  exit"]
+    for v in r.states:
+        lines.append(f"{v.name:<22}{v.t_start_s:>10.3f}{v.t_end_s - v.t_start_s:>9.3f}  {v.exit}")
+    verdict = "SUCCESS" if r.success else r.status.value.upper()
+    lines.append("")
+    lines.append(f"result: {verdict} in {r.cycle_time_s:.3f} s: {r.reason}")
+    lines.append(f"peak force {r.peak_force_n:.2f} N, peak torque {r.peak_torque_nm:.3f} N m")
+    t = report.sim_truth
+    lines.append(f"sim truth: seated {_yes(t.get('seated'))}, snapped {_yes(t.get('snapped'))}, "
+                 f"z_u {1000 * float(t.get('z_u_true_m', 0.0)):+.2f} mm")
+    return "\n".join(lines)
+
+
+def check_text(task: Task, source: str, n_warnings: int) -> str:
+    """The short summary ``assembly-run check`` prints for a valid task."""
+    n_coords = sum(len(c.feature_coords()) for c in task.chains.values())
+    n_unc = sum(len(c.uncertainty_coords()) for c in task.chains.values())
+    return (f"{source}: ok: task '{task.task}', {len(task.chains)} chain(s), "
+            f"{n_coords} feature and {n_unc} uncertainty coordinate(s), "
+            f"{len(task.outputs)} outputs, {len(task.states)} states "
+            f"(initial '{task.initial}', final {', '.join(task.final)}), "
+            f"{n_warnings} warning(s)")

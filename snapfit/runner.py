@@ -1,0 +1,79 @@
+"""Run a task in simulation: compile, build the episode, execute, summarise, write outputs.
+
+The summary is the runtime's verdict (``success``, states, peaks) plus ``sim_truth``, the
+simulator's ground truth, added here and only here, after the run.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from dsl.model import Task
+from runtime.executor import RunOptions, RunResult, run
+from snapfit.episode import Episode, build_episode, check_scene, scene_frames
+from snapfit.outdir import new_run_dir
+from solver.compile import CompiledTask, compile_task
+
+
+def compile_for_scene(task: Task) -> CompiledTask:
+    """Compile ``task`` against the nominal frames of its built-in scene."""
+    check_scene(task)
+    return compile_task(task, scene_frames(task))
+
+
+@dataclass
+class RunReport:
+    """A finished simulated run: the runtime's result and the simulator's truth, apart."""
+
+    task: Task
+    seed: int
+    result: RunResult
+    sim_truth: dict[str, Any]
+    sampled: dict[str, float]
+    wall_s: float
+    out_dir: Path | None = None
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def success(self) -> bool:
+        return self.result.success
+
+    def summary(self) -> dict[str, Any]:
+        out = {"task": self.task.task, "seed": self.seed, **self.result.summary()}
+        out["sim_truth"] = self.sim_truth
+        out["sampled_uncertainties"] = {k: round(v, 6) for k, v in sorted(self.sampled.items())}
+        out["realtime_factor"] = round(self.result.cycle_time_s / max(self.wall_s, 1e-9), 2)
+        return out
+
+
+def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
+                episode: Episode | None = None) -> RunReport:
+    """Run one seeded episode of a compiled task."""
+    ep = episode or build_episode(compiled.task, seed)
+    t0 = time.perf_counter()
+    result = run(compiled, ep.robot, options)
+    wall = time.perf_counter() - t0
+    return RunReport(task=compiled.task, seed=seed, result=result,
+                     sim_truth=ep.truth_summary(), sampled=ep.sampled, wall_s=wall)
+
+
+def write_outputs(report: RunReport, out_parent: Path, source: str) -> Path:
+    """Write trace, summary and plot into a NEW folder under ``out_parent``; return it."""
+    from snapfit.plot import plot_run  # matplotlib only when files are written
+
+    folder = new_run_dir(out_parent, f"{report.task.task}-seed{report.seed}")
+    report.result.trace.meta.update({"task": report.task.task, "source": source,
+                                     "seed": report.seed})
+    csv_path, meta_path = report.result.trace.save(folder)
+    summary_path = folder / "summary.json"
+    summary_path.write_text(json.dumps(report.summary(), indent=2) + "\n", encoding="utf-8")
+    verdict = "success" if report.success else report.result.status.value
+    png = plot_run(report.result.trace, folder / "states.png",
+                   f"{report.task.task}, seed {report.seed}: {verdict}")
+    report.out_dir = folder
+    report.files = [csv_path, meta_path, summary_path, png]
+    return folder
