@@ -135,7 +135,7 @@ class Executor:
          self.in_weight, self.in_qmax) = self.inputs
         self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_cos = self.results
         buf: Any
-        buf, self._eval = tp.function.buffer()
+        buf, self._eval = tp.callable.buffer()
         for i, a in enumerate(self.inputs):
             buf.set_arg(i, a.data)
         for i, a in enumerate(self.results):

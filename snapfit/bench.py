@@ -9,13 +9,17 @@ holds to about 1 %.
   a whole e-stop run (physics excluded: reading the sensors, the fused CasADi tick,
   detectors, guards, transitions, command and trace row).
 - ``realtime_factor``: simulated time over wall time of that run, controller in the loop.
-- ``compile_s``: parse, validate and compile of the task file (median of repeats).
+- ``compile_s``: parse, validate and compile of the task file (median of repeats, the
+  native tick found in its cache); ``compile_cold_s``: the same into an empty cache, C
+  compiler included (the first run of a task on a machine).
 - ``tick_over_mjstep``: median over pairs of (tick block median / mj_step block median).
 """
 
 from __future__ import annotations
 
+import os
 import statistics
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -46,8 +50,25 @@ def _compile_time(path: Path, repeats: int) -> tuple[float, float]:
     return statistics.median(load_s), statistics.median(total_s)
 
 
+def _cold_codegen_s(path: Path) -> float:
+    """Compile once into an empty cache: the first-run cost of building the native tick."""
+    old = os.environ.get("SNAPFIT_CACHE")
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["SNAPFIT_CACHE"] = tmp
+        try:
+            t0 = time.perf_counter()
+            compile_for_scene(dsl.load(path))
+            return time.perf_counter() - t0
+        finally:
+            if old is None:
+                del os.environ["SNAPFIT_CACHE"]
+            else:
+                os.environ["SNAPFIT_CACHE"] = old
+
+
 def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
     """Measure the figures above on the task file at ``path``."""
+    cold_s = _cold_codegen_s(path)
     load_s, compile_s = _compile_time(path, repeats)
     task = dsl.load(path)
     compiled = compile_for_scene(task)
@@ -96,6 +117,8 @@ def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
         "realtime_factor": round(result.cycle_time_s / wall, 2),
         "run_success": result.success,
         "compile_s": round(compile_s, 4),
+        "compile_cold_s": round(cold_s, 4),
+        "tick_backend": compiled.tick.backend_note,
         "load_check_s": round(load_s, 4),
         "tick_over_mjstep": round(statistics.median(ratios), 3),
         "reference_tick_us_median": round(1e6 * statistics.median(tick_blocks), 2),

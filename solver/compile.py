@@ -7,9 +7,11 @@ as typed ASTs: the runtime compiles them into closures once, before the run.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Literal
 
 import casadi as ca
 import numpy as np
@@ -28,6 +30,7 @@ from dsl.model import (
 from solver.chain import build_chain
 from solver.controller import TickProblem, build_tick
 from solver.errors import SolverError
+from solver.native import native_tick
 from solver.outputs import output_expr
 
 FramePose = tuple[np.ndarray, np.ndarray]
@@ -130,10 +133,13 @@ def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, 
     return StateLaw(**arr)
 
 
-def compile_task(task: Task, scene_frames: Mapping[str, FramePose]) -> CompiledTask:
+def compile_task(task: Task, scene_frames: Mapping[str, FramePose],
+                 tick_backend: Literal["native", "vm"] = "native") -> CompiledTask:
     """Compile a task against the NOMINAL poses of the scene's frames.
 
     scene_frames: for each scene frame name, its nominal (position [m], rotation) in world.
+    tick_backend: ``native`` builds the tick as C (cached; falls back to the VM, saying so in
+    ``tick.backend_note``, where no compiler works); ``vm`` keeps CasADi's SX interpreter.
     Raises :class:`SolverError` when a chain cannot be compiled (an ``o1`` that is not a
     scene frame, an ``o2`` that is not the robot's flange, a missing scene frame).
     """
@@ -166,6 +172,9 @@ def compile_task(task: Task, scene_frames: Mapping[str, FramePose]) -> CompiledT
                      for o in task.outputs.values())
     tick = build_tick(chains, world_o1, ca.vertcat(*exprs), len(task.robot.joints),
                       task.defaults.damping)
+    if tick_backend == "native":
+        native, note = native_tick(tick.function)
+        tick = dataclasses.replace(tick, native=native, backend_note=note)
     # Final states need no definition in the file: they end the run.
     names = list(task.states) + [f for f in task.final if f not in task.states]
     index = {n: i for i, n in enumerate(names)}

@@ -66,6 +66,14 @@ class TickProblem:
     n_outputs: int
     input_sizes: tuple[int, ...]
     output_sizes: tuple[int, ...]
+    native: ca.Function | None = None
+    """The same function compiled to machine code (``solver.native``), when built."""
+    backend_note: str = "CasADi VM"
+
+    @property
+    def callable(self) -> ca.Function:
+        """What the runtime calls: the native function if there is one, else the SX one."""
+        return self.native if self.native is not None else self.function
 
 
 def _blockdiag_rot(r: np.ndarray) -> ca.DM:

@@ -1,0 +1,71 @@
+"""The tick as native code: CasADi generates C, the system compiler builds a shared library.
+
+The SX virtual machine evaluates the fused tick in ~14 us; the same function compiled costs
+~1.5 us (PERF_NOTES.md measured the same ratio). Building takes ~0.7 s, so libraries are
+cached by the hash of their C source: a task compiles once per machine, not once per run.
+
+Where no C compiler is found, :func:`native_tick` returns ``None`` and the caller keeps the
+SX function (and says so): correctness never depends on the compiler, only speed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+CC_FLAGS = ("-O2", "-fPIC", "-shared")
+
+
+def cache_dir() -> Path:
+    """Where compiled ticks live: ``$SNAPFIT_CACHE``, else ``$XDG_CACHE_HOME/snapfit``."""
+    env = os.environ.get("SNAPFIT_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "snapfit"
+
+
+def find_compiler() -> str | None:
+    """The C compiler to use: ``$CC`` if set, else ``cc`` or ``gcc`` on the PATH."""
+    for name in (os.environ.get("CC"), "cc", "gcc"):
+        if name and shutil.which(name):
+            return name
+    return None
+
+
+def native_tick(fn: ca.Function) -> tuple[ca.Function | None, str]:
+    """A compiled copy of ``fn`` and a one-line account of how it was obtained.
+
+    Returns ``(None, reason)`` when it cannot be built; the caller falls back to ``fn``.
+    """
+    compiler = find_compiler()
+    if compiler is None:
+        return None, "no C compiler (cc/gcc) found: the tick runs in CasADi's VM"
+    with tempfile.TemporaryDirectory() as tmp:
+        gen = ca.CodeGenerator("tick.c", {"with_header": False})
+        gen.add(fn)
+        gen.generate(tmp + os.sep)
+        source = Path(tmp, "tick.c").read_bytes()
+    digest = hashlib.sha256(source + " ".join(CC_FLAGS).encode()).hexdigest()[:20]
+    folder = cache_dir()
+    lib = folder / f"tick-{digest}.so"
+    how = f"native tick from cache {lib}"
+    if not lib.exists():
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+            src = Path(tmp, "tick.c")
+            src.write_bytes(source)
+            out = Path(tmp, "tick.so")
+            proc = subprocess.run([compiler, *CC_FLAGS, str(src), "-o", str(out)],
+                                  capture_output=True, text=True, check=False)
+            if proc.returncode != 0:
+                return None, f"{compiler} failed ({proc.stderr.strip()[:200]}): VM tick"
+            os.replace(out, lib)  # atomic: parallel runs never load a half-written file
+        how = f"native tick built with {compiler} into {lib}"
+    return ca.external(fn.name(), str(lib)), how
