@@ -25,7 +25,7 @@ class ExprNode(BaseModel):
     pos: SourcePos | None = Field(default=None, exclude=True, repr=False)
 
     def __eq__(self, other: object) -> bool:
-        return type(self) is type(other) and self.to_text() == other.to_text()  # type: ignore[attr-defined]
+        return type(self) is type(other) and self.to_text() == other.to_text()  # type: ignore[attr-defined,unused-ignore]
 
     def __hash__(self) -> int:
         return hash(self.to_text())

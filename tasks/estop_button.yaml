@@ -179,7 +179,10 @@ states:
       - "psi > -0.2 deg -> push"
     timeout: 3 s -> failed
 
-  # 7 push down: z force to 20 N, the psi torque held, until the latch snaps.
+  # 7 push down: z force to 20 N, the psi torque held, until the latch snaps. The torque
+  # leans the switch towards the hook side (+y). The paper used 1 N m on its switch; on this
+  # 14 mm wide one 1 N m wedges it in the guide (measured: 0 of 20 seeds really seated,
+  # while the wedge's stick-slip mimics a snap), so 0.1 N m.
   push:
     description: Push down with 20 N until the snap.
     constraints:
@@ -188,7 +191,7 @@ states:
       z: {force: 20 N, gain: 1 mm/s/N}
       phi: {force: 0 N m}
       theta: {position: 0 deg}
-      psi: {force: 0 N m}
+      psi: {force: 0.1 N m}
     until:
       - "snap(Fz, 8 N, 20 ms) -> seat"
     timeout: 3 s -> failed
@@ -202,7 +205,7 @@ states:
       z: {force: 20 N, gain: 1 mm/s/N}
       phi: {force: 0 N m}
       theta: {position: 0 deg}
-      psi: {force: 0 N m}
+      psi: {force: 0.1 N m}
     until:
       - "time_in_state > 0.15 s -> lift"
     timeout: 1 s -> failed

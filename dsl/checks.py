@@ -1,0 +1,328 @@
+"""Static checks of a built task: names, 6-DOF accounting, units, the state machine.
+
+:func:`check_task` returns every diagnostic, errors and warnings alike; ``dsl.load``
+raises the errors and hands back the warnings. Warnings (the task can run, but likely not
+as meant): an unreachable state; a ZYX ``theta`` that can reach +-90 deg (under force or
+compliant control, under velocity control without a timeout or with one long enough, or a
+position setpoint within 15 deg of it); a force setpoint
+above the robot's limit; an uncertainty coordinate without a declared distribution.
+
+Diagnostics carry a key path (``states.approach.until[0]``); where a model node has no
+position for it, the loader finds it through the front end's source map.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Mapping
+
+from dsl import model as m
+from dsl.errors import Diagnostic, SourcePos
+from dsl.expr import Call, Expr, Name
+from dsl.signals import (
+    Context,
+    TypeProblem,
+    check_condition,
+    output_dims,
+    output_expr_dims,
+    signal_dims,
+    unknown,
+)
+from dsl.units import (
+    ANGLE,
+    ANGULAR_VELOCITY,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    Dims,
+    Quantity,
+    div,
+    format_quantity,
+)
+from dsl.yaml_reader import dims_problem
+
+# A position setpoint this close to +-90 deg makes the ZYX angles ill-conditioned.
+THETA_MARGIN_RAD = math.radians(15.0)
+
+
+class _Found:
+    def __init__(self) -> None:
+        self.diags: list[Diagnostic] = []
+
+    def error(self, message: str, key_path: str, pos: SourcePos | None = None,
+              hint: str = "") -> None:
+        self.diags.append(Diagnostic(message, pos, key_path=key_path, hint=hint))
+
+    def warn(self, message: str, key_path: str, pos: SourcePos | None = None,
+             hint: str = "") -> None:
+        self.diags.append(Diagnostic(message, pos, key_path=key_path, severity="warning",
+                                     hint=hint))
+
+    def problem(self, p: TypeProblem, key_path: str) -> None:
+        self.diags.append(p.diagnostic(key_path))
+
+
+# --- chains and outputs --------------------------------------------------------------------
+
+
+def _check_chains(task: m.Task, f: _Found) -> None:
+    frames = list(task.frames)
+    owners: dict[str, list[str]] = {}
+    for cname, chain in task.chains.items():
+        base = f"chains.{cname}"
+        for key in ("o1", "o2"):
+            ref = getattr(chain, key)
+            if ref not in task.frames:
+                f.error(unknown("frame", ref, frames, "frames"), f"{base}.{key}")
+        for key in ("f1", "f2"):
+            ref = getattr(chain, key)
+            if ref in task.frames:
+                f.error(f"feature frame '{ref}' has the name of an object frame; feature "
+                        f"frames f1 and f2 are new frames of the chain", f"{base}.{key}")
+        feature = chain.feature_coords()
+        if len(feature) != 6:
+            more = "add" if len(feature) < 6 else "remove"
+            f.error(f"chain '{cname}' has {len(feature)} feature coordinates "
+                    f"({', '.join(feature) or 'none'}); a chain o1 -> f1 -> f2 -> o2 closes "
+                    f"6 degrees of freedom: {more} {abs(6 - len(feature))}", base)
+        for link in ("o1_f1", "f1_f2", "f2_o2"):
+            axes: Counter[str] = Counter()
+            for i, t in enumerate(getattr(chain, link)):
+                if isinstance(t, m.Translate):
+                    axes.update(a.axis for a in t.axes)
+                    for a in t.axes:
+                        owners.setdefault(a.coord, []).append(f"{base}.{link}[{i}]")
+                elif isinstance(t, m.RotateZYX):
+                    for c in t.coords:
+                        owners.setdefault(c, []).append(f"{base}.{link}[{i}]")
+            for axis, n in axes.items():
+                if n > 1:
+                    f.error(f"link {link} of chain '{cname}' translates along {axis} {n} "
+                            f"times; each axis at most once per link", f"{base}.{link}")
+        for coord in chain.uncertainty_coords():
+            if coord not in task.scene.uncertainties:
+                f.warn(f"uncertainty coordinate '{coord}' has no distribution in "
+                       f"scene.uncertainties; it is taken as 0", f"{base}")
+    for coord, where in owners.items():
+        if len(where) > 1:
+            f.error(f"coordinate '{coord}' is declared {len(where)} times ({', '.join(where)}); "
+                    "coordinate names are unique in a task", where[-1])
+
+
+def _check_robot(task: m.Task, f: _Found) -> None:
+    home = task.robot.home_q_rad
+    if home is not None and len(home) != len(task.robot.joints):
+        f.error(f"home gives {len(home)} joint angles for {len(task.robot.joints)} joints",
+                "robot.home")
+
+
+def _check_outputs(task: m.Task, f: _Found) -> None:
+    for name, out in task.outputs.items():
+        try:
+            output_expr_dims(out.expr, task)
+        except TypeProblem as p:
+            f.problem(p, f"outputs.{name}")
+
+
+# --- states --------------------------------------------------------------------------------
+
+
+def _expected_dims(mode: str, field: str, out: Dims) -> Dims | None:
+    """The dimension a constraint quantity must have on an output of dimension ``out``."""
+    if field in ("position", "setpoint") and mode == "position":
+        return out
+    if mode == "velocity":
+        return div(out, TIME)
+    effort = {LENGTH: FORCE, ANGLE: TORQUE}.get(out)
+    if effort is None:
+        return None
+    if field == "gain":
+        return FORCE_GAIN if out == LENGTH else TORQUE_GAIN
+    if field == "stiffness":
+        return div(effort, out)
+    return effort
+
+
+def setpoint_units(task: m.Task, quantities: Mapping[str, tuple[Quantity, SourcePos]]
+                   ) -> list[Diagnostic]:
+    """Check the written units of setpoints, gains and stiffnesses against their outputs.
+
+    ``quantities`` maps key paths (``states.s.constraints.z.position``) to the quantity as
+    written; only a text front end has them, a task built in code is SI by construction.
+    """
+    f = _Found()
+    dims = output_dims(task)
+    for path, (q, pos) in quantities.items():
+        parts = path.split(".")
+        # states.<state>.constraints.<output>.<mode>[.<field>]
+        if len(parts) < 5 or parts[0] != "states" or parts[2] != "constraints":
+            continue
+        state, out, mode = parts[1], parts[3], parts[4]
+        field = parts[5] if len(parts) > 5 else mode
+        constraint = task.states[state].constraints.get(out)
+        if out not in dims or constraint is None:
+            continue  # an unknown output is reported on its own
+        mode_name = constraint.mode
+        want = _expected_dims(mode_name, field, dims[out])
+        what = {"gain": "gain", "stiffness": "stiffness"}.get(field, f"{mode_name} setpoint")
+        if want is None:
+            f.error(f"{mode_name} control needs a length or angle output; '{out}' is neither",
+                    path, pos)
+        elif q.dims != want:
+            f.error(dims_problem(f"the {what} of '{out}'", q, want), path, pos)
+    return f.diags
+
+
+def _check_targets(task: m.Task, f: _Found) -> None:
+    names = [*task.states, *task.final]
+    plural = "states"
+
+    def target(name: str, key_path: str, pos: SourcePos | None = None) -> None:
+        if name not in task.states and name not in task.final:
+            f.error(unknown("state", name, names, plural), key_path, pos)
+
+    if task.initial in task.final:
+        f.error(f"the initial state '{task.initial}' is a final state", "initial")
+    else:
+        target(task.initial, "initial")
+    for name in task.final:
+        if name in task.states:
+            f.error(f"final state '{name}' is also defined in states; a final state has no "
+                    "constraints and no exits", f"states.{name}")
+    for sname, state in task.states.items():
+        base = f"states.{sname}"
+        for i, tr in enumerate(state.transitions):
+            target(tr.target, f"{base}.until[{i}]", tr.pos)
+        if state.timeout is not None:
+            target(state.timeout.target, f"{base}.timeout", state.timeout.pos)
+        if state.on_failure is not None:
+            target(state.on_failure, f"{base}.on_failure")
+        if state.fail_if and state.on_failure is None:
+            f.error(f"state '{sname}' has fail_if but no on_failure: name the state to go to",
+                    f"{base}.fail_if")
+        if not state.transitions and state.timeout is None:
+            f.error(f"state '{sname}' has no exit: give it 'until' transitions or a timeout",
+                    base)
+
+
+def _check_state_signals(task: m.Task, f: _Found) -> None:
+    signals, outs = signal_dims(task), output_dims(task)
+    outputs = list(task.outputs)
+    for sname, state in task.states.items():
+        base = f"states.{sname}"
+        for out in state.constraints:
+            if out not in task.outputs:
+                f.error(unknown("output", out, outputs, "outputs"), f"{base}.constraints.{out}")
+
+        def hook(call: Call, out: str, state: m.State = state, sname: str = sname) -> None:
+            if call.fn != "error":
+                return
+            mode = state.constraints.get(out)
+            if not isinstance(mode, m.PositionMode | m.HoldMode):
+                how = f"under {mode.mode} control" if mode is not None else "free"
+                raise TypeProblem(f"error({out}) needs '{out}' under position or hold control "
+                                  f"in state '{sname}'; it is {how} there", call.pos)
+
+        ctx = Context(signals, outs, hook)
+        conds: list[tuple[Expr, str]] = [
+            (tr.condition, f"{base}.until[{i}]") for i, tr in enumerate(state.transitions)]
+        conds += [(c, f"{base}.fail_if[{i}]") for i, c in enumerate(state.fail_if)]
+        for cond, key_path in conds:
+            try:
+                check_condition(cond, ctx)
+            except TypeProblem as p:
+                f.problem(p, key_path)
+
+
+def _check_reachable(task: m.Task, f: _Found) -> None:
+    if task.initial not in task.states:
+        return
+    seen = {task.initial}
+    todo = [task.initial]
+    while todo:
+        state = task.states.get(todo.pop())
+        if state is None:
+            continue
+        nxt = [t.target for t in state.transitions]
+        nxt += [state.timeout.target] if state.timeout is not None else []
+        nxt += [state.on_failure] if state.on_failure is not None else []
+        for name in nxt:
+            if name not in seen:
+                seen.add(name)
+                todo.append(name)
+    for name in [*task.states, *task.final]:
+        if name not in seen:
+            where = f"states.{name}" if name in task.states else f"final.{name}"
+            f.warn(f"state '{name}' is unreachable from '{task.initial}'", where)
+
+
+def _check_theta(task: m.Task, f: _Found) -> None:
+    thetas = {t.coords[1] for ch in task.chains.values() for t in ch.transforms()
+              if isinstance(t, m.RotateZYX) and not t.uncertain}
+    watched = {name for name, out in task.outputs.items()
+               if isinstance(out.expr, Name) and out.expr.id in thetas}
+    hint = "ZYX angles are singular at theta = +-90 deg; keep theta in position control away " \
+           "from it, or turn the chain's frames so the motion uses phi or psi"
+    # Where theta can start: the largest absolute setpoint any state gives it.
+    start = max((abs(c.setpoint_si) for st in task.states.values()
+                 for o, c in st.constraints.items()
+                 if o in watched and isinstance(c, m.PositionMode) and not c.relative),
+                default=0.0)
+    for sname, state in task.states.items():
+        for out in sorted(watched & set(state.constraints)):
+            c = state.constraints[out]
+            path = f"states.{sname}.constraints.{out}"
+            if isinstance(c, m.VelocityMode) and state.timeout is not None:
+                # A timed velocity move is bounded: |v| * timeout from where theta starts.
+                reach = start + abs(c.velocity_si) * state.timeout.after_s
+                if reach >= math.pi / 2 - THETA_MARGIN_RAD:
+                    f.warn(f"'{out}' moves at {format_quantity(c.velocity_si, ANGULAR_VELOCITY)} "
+                           f"for up to {format_quantity(state.timeout.after_s, TIME)} in state "
+                           f"'{sname}' and can come within 15 deg of 90 deg, where the ZYX "
+                           "angles are singular", path, c.pos, hint)
+            elif isinstance(c, m.VelocityMode | m.ForceMode | m.CompliantMode):
+                f.warn(f"'{out}' is under {c.mode} control in state '{sname}' and can reach "
+                       "+-90 deg, where the ZYX angles are singular", path, c.pos, hint)
+            elif isinstance(c, m.PositionMode) and not c.relative and \
+                    abs(abs(c.setpoint_si) - math.pi / 2) < THETA_MARGIN_RAD:
+                f.warn(f"the setpoint of '{out}' in state '{sname}' is "
+                       f"{format_quantity(c.setpoint_si, ANGLE)}, within 15 deg of 90 deg, "
+                       "where the ZYX angles are singular", path, c.pos, hint)
+
+
+def _check_force_limits(task: m.Task, f: _Found) -> None:
+    dims = output_dims(task)
+    lim = task.robot.limits
+    for sname, state in task.states.items():
+        for out, c in state.constraints.items():
+            if not isinstance(c, m.ForceMode) or dims.get(out) not in (LENGTH, ANGLE):
+                continue
+            angle = dims[out] == ANGLE
+            limit, key, effort = ((lim.max_torque_nm, "max_torque", TORQUE) if angle
+                                  else (lim.max_force_n, "max_force", FORCE))
+            if abs(c.setpoint_si) > limit:
+                f.warn(f"the force setpoint of '{out}' in state '{sname}' is "
+                       f"{format_quantity(c.setpoint_si, effort)}, above robot.limits.{key} "
+                       f"{format_quantity(limit, effort)}: the run would stop there",
+                       f"states.{sname}.constraints.{out}.force", c.pos)
+
+
+def check_task(task: m.Task) -> list[Diagnostic]:
+    """Every static problem of ``task``, errors then warnings in the order found."""
+    f = _Found()
+    _check_robot(task, f)
+    _check_chains(task, f)
+    _check_outputs(task, f)
+    _check_targets(task, f)
+    _check_state_signals(task, f)
+    _check_reachable(task, f)
+    _check_theta(task, f)
+    _check_force_limits(task, f)
+    return f.diags
+
+
+__all__ = ["THETA_MARGIN_RAD", "check_task", "setpoint_units"]

@@ -1,0 +1,271 @@
+"""Expression text -> :mod:`dsl.expr` AST, with source positions and plain error messages.
+
+The grammar is ``dsl/expressions.lark`` (package data), compiled once, on first use. No
+text is ever evaluated: the parser builds a tree, and :mod:`dsl.signals` types it.
+
+Every function takes ``start``, the file position of the text's first character, so the
+nodes and the errors point into the task file. A YAML front end passes the position of a
+quoted scalar one column after its opening quote.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from dataclasses import dataclass
+from importlib import resources
+from typing import Any
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
+from lark.tree import Meta
+
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.expr import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.units import UnitError, normalize_unit_text, parse_unit
+
+
+@functools.cache
+def _parser() -> Lark:
+    text = resources.files("dsl").joinpath("expressions.lark").read_text(encoding="utf-8")
+    return Lark(
+        text,
+        parser="lalr",
+        start=["expression", "transition", "timeout"],
+        propagate_positions=True,
+        maybe_placeholders=True,
+    )
+
+
+@dataclass(frozen=True)
+class Target:
+    """The state named after ``->``, with its position."""
+
+    name: str
+    pos: SourcePos
+
+
+class _Locator:
+    """Maps (line, column) inside the text to a file position."""
+
+    def __init__(self, start: SourcePos | None) -> None:
+        self.start = start or SourcePos("<text>", 1, 1)
+
+    def at(self, line: int, col: int) -> SourcePos:
+        if line == 1:
+            return SourcePos(self.start.file, self.start.line, self.start.col + col - 1)
+        return SourcePos(self.start.file, self.start.line + line - 1, col)
+
+    def tok(self, token: Token) -> SourcePos:
+        return self.at(token.line or 1, token.column or 1)
+
+    def meta(self, meta: Meta) -> SourcePos:
+        return self.at(getattr(meta, "line", 1), getattr(meta, "column", 1))
+
+
+class _ToAst(Transformer[Token, Any]):
+    def __init__(self, loc: _Locator) -> None:
+        super().__init__()
+        self.loc = loc
+
+    def expression(self, children: list[Any]) -> Expr:
+        return children[0]
+
+    def transition(self, children: list[Any]) -> tuple[Expr, Target]:
+        return children[0], Target(str(children[1]), self.loc.tok(children[1]))
+
+    def timeout(self, children: list[Any]) -> tuple[Num, Target]:
+        return children[0], Target(str(children[1]), self.loc.tok(children[1]))
+
+    @v_args(meta=True)
+    def or_expr(self, meta: Meta, children: list[Expr]) -> Expr:
+        return BoolOp(op="or", operands=tuple(children), pos=self.loc.meta(meta))
+
+    @v_args(meta=True)
+    def and_expr(self, meta: Meta, children: list[Expr]) -> Expr:
+        return BoolOp(op="and", operands=tuple(children), pos=self.loc.meta(meta))
+
+    @v_args(meta=True)
+    def not_(self, meta: Meta, children: list[Expr]) -> Expr:
+        return Not(operand=children[0], pos=self.loc.meta(meta))
+
+    def comparison(self, children: list[Any]) -> Expr:
+        left, op, right = children
+        return Compare(op=str(op), left=left, right=right,  # type: ignore[arg-type]
+                       pos=self.loc.tok(op))
+
+    def _fold(self, children: list[Any]) -> Expr:
+        node: Expr = children[0]
+        for op, right in zip(children[1::2], children[2::2], strict=True):
+            node = BinOp(op=str(op), left=node, right=right,  # type: ignore[arg-type]
+                         pos=self.loc.tok(op))
+        return node
+
+    def sum(self, children: list[Any]) -> Expr:
+        return self._fold(children)
+
+    def product(self, children: list[Any]) -> Expr:
+        return self._fold(children)
+
+    def neg(self, children: list[Any]) -> Expr:
+        return Neg(operand=children[1], pos=self.loc.tok(children[0]))
+
+    def name(self, children: list[Token]) -> Expr:
+        return Name(id=str(children[0]), pos=self.loc.tok(children[0]))
+
+    def call(self, children: list[Any]) -> Expr:
+        fn = children[0]
+        args = tuple(a for a in children[1:] if a is not None)
+        return Call(fn=str(fn), args=args, pos=self.loc.tok(fn))
+
+    def quantity(self, children: list[Token | None]) -> Num:
+        number, unit = children
+        assert number is not None
+        written = float(number)
+        unit_text = "" if unit is None else normalize_unit_text(str(unit))
+        try:
+            scale, dims = parse_unit(unit_text)
+        except UnitError as e:
+            assert unit is not None
+            at = self.loc.tok(unit)
+            raise _Fail(e.message, SourcePos(at.file, at.line, at.col + e.offset)) from e
+        return Num(
+            value_si=written * scale, unit_text=unit_text, dims=dims, written=written,
+            pos=self.loc.tok(number),
+        )
+
+
+class _Fail(Exception):
+    """Internal: a message and a position, turned into a TaskFileError at the API edge."""
+
+    def __init__(self, message: str, pos: SourcePos, hint: str = "") -> None:
+        super().__init__(message)
+        self.message = message
+        self.pos = pos
+        self.hint = hint
+
+
+# Terminal names as a person reads them, for "expected ..." lists.
+_READABLE = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "UNIT": "a unit",
+    "CMP_OP": "a comparison (< <= > >= == !=)",
+    "PLUS": "'+'",
+    "MINUS": "'-'",
+    "STAR": "'*'",
+    "SLASH": "'/'",
+    "_LPAR": "'('",
+    "_RPAR": "')'",
+    "_COMMA": "','",
+    "_ARROW": "'->'",
+    "_AND": "'and'",
+    "_OR": "'or'",
+    "_NOT": "'not'",
+    "$END": "the end of the text",
+}
+
+# Operators from other languages, with what to write instead.
+_FOREIGN = {
+    "=": "'=' is not an operator here; write '==' to test equality",
+    "&": "write 'and' to join conditions",
+    "|": "write 'or' to join conditions",
+    "!": "write 'not' to negate a condition",
+}
+
+_TRAILING_OP = re.compile(r"(->|\band|\bor|\bnot|<=|>=|==|!=|[<>+\-*/,])\s*$")
+
+_FORM = {
+    "expression": "an expression",
+    "transition": "a transition, written 'CONDITION -> STATE'",
+    "timeout": "a timeout, written 'TIME -> STATE', e.g. '3 s -> failed'",
+}
+
+
+def _expected(names: set[str]) -> str:
+    words = sorted({_READABLE.get(n, n) for n in names})
+    return ", ".join(words)
+
+
+def _check_parens(text: str, loc: _Locator) -> None:
+    opened: list[int] = []
+    for i, ch in enumerate(text):
+        if ch == "(":
+            opened.append(i)
+        elif ch == ")":
+            if not opened:
+                raise _Fail("')' has no matching '('", _offset_pos(text, i, loc))
+            opened.pop()
+    if opened:
+        raise _Fail("'(' is never closed", _offset_pos(text, opened[-1], loc),
+                    hint="unbalanced parentheses: add the missing ')'")
+
+
+def _offset_pos(text: str, index: int, loc: _Locator) -> SourcePos:
+    line = text.count("\n", 0, index) + 1
+    col = index - (text.rfind("\n", 0, index) + 1) + 1
+    return loc.at(line, col)
+
+
+def _explain(e: UnexpectedInput, text: str, form: str, loc: _Locator) -> _Fail:
+    pos = loc.at(e.line if e.line > 0 else 1, e.column if e.column > 0 else 1)
+    if isinstance(e, UnexpectedCharacters):
+        at = e.pos_in_stream or 0
+        ch = text[at:at + 1]
+        if ch in _FOREIGN and not (ch == "=" and text[at + 1:at + 2] == "="):
+            return _Fail(_FOREIGN[ch], pos)
+        return _Fail(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}", pos)
+    if isinstance(e, UnexpectedToken):
+        if e.token.type == "$END":
+            end = _offset_pos(text, len(text.rstrip()), loc)
+            trailing = _TRAILING_OP.search(text)
+            if trailing and trailing.group(1) == "->":
+                return _Fail("the text ends after '->'; name the state to go to", end)
+            if trailing:
+                return _Fail(f"the text ends after '{trailing.group(1)}'; "
+                             "something must follow it", end)
+            if "_ARROW" in e.expected:
+                return _Fail(f"'->' is missing: this must be {_FORM[form]}", end)
+            return _Fail(f"the text ends early; expected {_expected(set(e.expected))}", end)
+        if form != "expression" and "_ARROW" in e.expected and e.token.type == "NAME":
+            return _Fail(f"unexpected {str(e.token)!r}; this must be {_FORM[form]}", pos)
+        return _Fail(f"unexpected {str(e.token)!r}; expected {_expected(set(e.expected))}", pos)
+    return _Fail(f"cannot read {_FORM[form]}", pos)  # pragma: no cover - lark has no others
+
+
+def _parse(text: str, form: str, start: SourcePos | None) -> Any:
+    loc = _Locator(start)
+    try:
+        if text.strip() == "":
+            raise _Fail(f"empty text; expected {_FORM[form]}", loc.at(1, 1))
+        _check_parens(text, loc)
+        try:
+            tree = _parser().parse(text, start=form)
+        except UnexpectedInput as e:
+            raise _explain(e, text, form, loc) from e
+        try:
+            return _ToAst(loc).transform(tree)
+        except VisitError as e:
+            if isinstance(e.orig_exc, _Fail):
+                raise e.orig_exc from e
+            raise
+    except _Fail as f:
+        raise TaskFileError([Diagnostic(f.message, f.pos, hint=f.hint)]) from f
+
+
+def parse_expression(text: str, start: SourcePos | None = None) -> Expr:
+    """Parse an expression or condition (``"abs(error(z)) < 0.5 mm"``, ``"phi + theta"``)."""
+    result: Expr = _parse(text, "expression", start)
+    return result
+
+
+def parse_transition(text: str, start: SourcePos | None = None) -> tuple[Expr, Target]:
+    """Parse ``"COND -> STATE"`` into the condition and the target state."""
+    result: tuple[Expr, Target] = _parse(text, "transition", start)
+    return result
+
+
+def parse_timeout(text: str, start: SourcePos | None = None) -> tuple[Num, Target]:
+    """Parse ``"3 s -> failed"`` into the time (a Num, dims checked by the caller) and target."""
+    result: tuple[Num, Target] = _parse(text, "timeout", start)
+    return result

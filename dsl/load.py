@@ -1,0 +1,103 @@
+"""The entry points: task text or file -> a checked :class:`~dsl.model.Task`.
+
+``load`` and ``load_text`` raise :class:`~dsl.errors.TaskFileError` with every error found
+(syntax, structure, units, names, the state machine) and keep the warnings on the side:
+:func:`check` returns them for a task already built.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+from dsl.checks import check_task, setpoint_units
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.model import Task
+from dsl.yaml_front import parse_yaml
+from dsl.yaml_reader import SourceMap
+
+SYNTAXES = ("yaml",)
+
+
+def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
+    """File order; diagnostics without a position last, in the order they were found."""
+    def key(d: Diagnostic) -> tuple[int, int, int]:
+        return (0, d.pos.line, d.pos.col) if d.pos is not None else (1, 0, 0)
+    return sorted(diags, key=key)
+
+
+def _locate(diags: list[Diagnostic], text: str, source: SourceMap | None) -> list[Diagnostic]:
+    """Fill in positions from the source map and the source line for the caret excerpt."""
+    lines = text.splitlines()
+    out = []
+    for d in diags:
+        pos = d.pos
+        if pos is None and source is not None and d.key_path:
+            pos = source.find(d.key_path)
+        line = ""
+        if pos is not None and 1 <= pos.line <= len(lines):
+            line = lines[pos.line - 1]
+        out.append(dataclasses.replace(d, pos=pos, source_line=d.source_line or line))
+    return _sorted(out)
+
+
+def _split(diags: list[Diagnostic]) -> tuple[list[Diagnostic], list[Diagnostic]]:
+    errors = [d for d in diags if d.severity == "error"]
+    return errors, [d for d in diags if d.severity != "error"]
+
+
+def load_with_warnings(text: str, filename: str, syntax: str = "yaml"
+                       ) -> tuple[Task, list[Diagnostic]]:
+    """Parse and check task text; return the task and its warnings.
+
+    Raises TaskFileError with every error (and no warnings) when the text is not valid.
+    """
+    if syntax not in SYNTAXES:
+        raise TaskFileError([Diagnostic(f"unknown syntax '{syntax}'; syntaxes are "
+                                        f"{', '.join(SYNTAXES)}", SourcePos(filename, 1, 1))])
+    try:
+        task, reader = parse_yaml(text, filename)
+    except TaskFileError as e:
+        raise TaskFileError(_locate(e.diagnostics, text, None)) from None
+    found = setpoint_units(task, reader.quantities) + check_task(task)
+    errors, warnings = _split(_locate(found, text, reader.source))
+    if errors:
+        raise TaskFileError(errors)
+    return task, warnings
+
+
+def load_text(text: str, filename: str = "<text>", syntax: str = "yaml") -> Task:
+    """Parse and check task text. Raises TaskFileError with every error found."""
+    return load_with_warnings(text, filename, syntax)[0]
+
+
+def _read(path: str | Path) -> str:
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        raise TaskFileError([Diagnostic(f"cannot read the task file: {reason}",
+                                        SourcePos(str(path), 1, 1))]) from e
+
+
+def load(path: str | Path) -> Task:
+    """Load and check a task file (``.yaml``/``.yml``). Raises TaskFileError on any error."""
+    return load_text(_read(path), str(path), "yaml")
+
+
+def check(task: Task) -> list[Diagnostic]:
+    """The warnings of a task; raises TaskFileError if the task has errors.
+
+    For a task built in code, or to see the warnings of a loaded one (positions are the
+    nodes' own; source lines are not known here).
+    """
+    errors, warnings = _split(_sorted(check_task(task)))
+    if errors:
+        raise TaskFileError(errors)
+    return warnings
+
+
+def to_json(task: Task) -> str:
+    """The task as JSON, in model order, without source positions (the golden format)."""
+    return json.dumps(task.to_json_dict(), indent=2)

@@ -1,0 +1,313 @@
+"""Signals, functions and the static typing of expressions.
+
+A condition may read, for a task:
+
+- each output by name: its value, a length [m] or an angle [rad];
+- ``F<out>``: the contact force along a length output [N] (``Fz``), and ``M<out>``: the
+  moment about an angle output [N m] (``Mpsi``);
+- ``time_in_state`` and ``time`` [s];
+- the functions in :data:`FUNCTIONS`.
+
+Typing is dimensional: a comparison needs equal dimensions, ``and``/``or``/``not`` need
+conditions, and a condition must be true or false. Output expressions may only combine one
+chain's feature coordinates with ``+ - * /`` and numbers.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Literal, Union
+
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.expr import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.model import Chain, Task, coord_is_angle
+from dsl.units import (
+    ANGLE,
+    DIMENSIONLESS,
+    FORCE,
+    LENGTH,
+    TIME,
+    TORQUE,
+    Dims,
+    dims_noun,
+    dims_unit,
+    dims_words,
+    div,
+    format_quantity,
+    mul,
+)
+
+BOOL: Literal["bool"] = "bool"
+ExprType = Union[Dims, Literal["bool"]]  # noqa: UP007
+
+TIME_SIGNALS = ("time_in_state", "time")
+
+# The functions a condition may call, with the text the language reference shows.
+FUNCTIONS: dict[str, str] = {
+    "abs": "abs(e): the magnitude of e, same dimension",
+    "min": "min(a, b): the smaller of two quantities of one dimension",
+    "max": "max(a, b): the larger of two quantities of one dimension",
+    "travel": "travel(out): how far output out has moved since the state was entered",
+    "error": "error(out): setpoint minus value of a position or hold output",
+    "snap": "snap(F, drop, window): F fell by more than drop within window [s]",
+}
+
+
+class TypeProblem(Exception):
+    """Internal: one typing problem, with the node where it was found."""
+
+    def __init__(self, message: str, pos: SourcePos | None, hint: str = "") -> None:
+        super().__init__(message)
+        self.message = message
+        self.pos = pos
+        self.hint = hint
+
+    def diagnostic(self, key_path: str = "") -> Diagnostic:
+        return Diagnostic(self.message, self.pos, key_path=key_path, hint=self.hint)
+
+
+def _type_words(t: ExprType) -> str:
+    return "a condition" if t == BOOL else dims_words(t)
+
+
+def did_you_mean(name: str, choices: Sequence[str]) -> str:
+    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name``, else ``""``."""
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def unknown(kind: str, name: str, choices: Sequence[str], plural: str) -> str:
+    """``"unknown state 'y_serch' (did you mean 'y_search'?); states are a, b"``."""
+    listed = ", ".join(choices) if choices else "(none)"
+    return f"unknown {kind} '{name}'{did_you_mean(name, choices)}; {plural} are {listed}"
+
+
+def chain_of(task: Task, coord: str) -> tuple[str, Chain] | None:
+    """The chain (name, chain) whose transforms declare ``coord``, or None."""
+    for name, chain in task.chains.items():
+        if coord in chain.feature_coords() or coord in chain.uncertainty_coords():
+            return name, chain
+    return None
+
+
+def _coord_dims(chain: Chain, coord: str) -> Dims:
+    return ANGLE if coord_is_angle(chain, coord) else LENGTH
+
+
+def output_expr_dims(expr: Expr, task: Task) -> Dims:
+    """Dimension of an output expression; raises TypeProblem where it is not valid.
+
+    Only one chain's feature coordinates, numbers and ``+ - * /`` (and unary minus).
+    """
+    chains: dict[str, str] = {}
+
+    def walk(e: Expr) -> Dims:
+        if isinstance(e, Num):
+            return e.dims
+        if isinstance(e, Name):
+            found = chain_of(task, e.id)
+            if found is None:
+                coords = [c for ch in task.chains.values() for c in ch.feature_coords()]
+                raise TypeProblem(unknown("coordinate", e.id, coords, "feature coordinates"),
+                                  e.pos)
+            chain_name, chain = found
+            if e.id not in chain.feature_coords():
+                raise TypeProblem(
+                    f"'{e.id}' is an uncertainty coordinate of chain '{chain_name}'; outputs "
+                    f"use feature coordinates: {', '.join(chain.feature_coords())}", e.pos)
+            chains.setdefault(chain_name, e.id)
+            if len(chains) > 1:
+                a, b = list(chains)
+                raise TypeProblem(f"an output uses one chain; '{chains[a]}' is in chain '{a}' "
+                                  f"and '{e.id}' in chain '{b}'", e.pos)
+            return _coord_dims(chain, e.id)
+        if isinstance(e, Neg):
+            return walk(e.operand)
+        if isinstance(e, BinOp):
+            left, right = walk(e.left), walk(e.right)
+            if e.op in "+-" and left != right:
+                raise TypeProblem(_mismatch_text(e, left, right), e.pos)
+            if e.op == "*":
+                return mul(left, right)
+            if e.op == "/":
+                return div(left, right)
+            return left
+        raise TypeProblem(f"an output is built from feature coordinates, numbers and + - * /; "
+                          f"'{e.to_text()}' is not allowed there", e.pos)
+
+    return walk(expr)
+
+
+def output_dims(task: Task) -> dict[str, Dims]:
+    """Dimension of every output's value; outputs whose expression is invalid are left out."""
+    dims: dict[str, Dims] = {}
+    for name, out in task.outputs.items():
+        try:
+            dims[name] = output_expr_dims(out.expr, task)
+        except TypeProblem:
+            continue
+    return dims
+
+
+def signal_dims(task: Task) -> dict[str, Dims]:
+    """Every name a condition may read, with its dimension, in a stable order."""
+    outs = output_dims(task)
+    sig: dict[str, Dims] = dict(outs)
+    for name, d in outs.items():
+        if d == LENGTH:
+            sig[f"F{name}"] = FORCE
+        elif d == ANGLE:
+            sig[f"M{name}"] = TORQUE
+    for name in TIME_SIGNALS:
+        sig[name] = TIME
+    return sig
+
+
+@dataclass
+class Context:
+    """What typing a condition needs: the signals and outputs, and a hook for calls.
+
+    ``on_output_call`` is told of every ``travel(out)`` / ``error(out)``, so that checks
+    can look at the mode of ``out`` in the state at hand.
+    """
+
+    signals: dict[str, Dims]
+    outputs: dict[str, Dims]
+    on_output_call: Callable[[Call, str], None] | None = None
+
+
+def _mismatch_text(e: BinOp | Compare, left: ExprType, right: ExprType) -> str:
+    verb = {"+": "adds", "-": "subtracts"}.get(e.op, "compares")
+    joiner = {"+": "to", "-": "from"}.get(e.op, "with")
+    first, second = (right, left) if e.op in "+-" else (left, right)
+    return f"'{e.to_text()}' {verb} {_type_words(first)} {joiner} {_type_words(second)}"
+
+
+def _missing_unit(e: Compare, left: ExprType, right: ExprType) -> TypeProblem | None:
+    """The plain message for ``Fz > 10``: a bare number compared with a quantity."""
+    for quantity, number, t in ((e.left, e.right, left), (e.right, e.left, right)):
+        if (isinstance(number, Num) and number.dims == DIMENSIONLESS and t != BOOL
+                and t != DIMENSIONLESS):
+            example = format_quantity(number.value_si, DIMENSIONLESS)
+            return TypeProblem(
+                f"{quantity.to_text()} is {dims_noun(t)}; give the number a unit, e.g. "
+                f"{example} {dims_unit(t)}", number.pos)
+    return None
+
+
+def _numeric(e: Expr, ctx: Context, what: str) -> Dims:
+    t = infer(e, ctx)
+    if t == BOOL:
+        raise TypeProblem(f"{what} needs a quantity; '{e.to_text()}' is a condition", e.pos)
+    return t
+
+
+def _output_arg(call: Call, ctx: Context) -> str:
+    if len(call.args) != 1 or not isinstance(call.args[0], Name):
+        raise TypeProblem(f"{call.fn}() takes one output name, e.g. {call.fn}(z)", call.pos)
+    out = call.args[0].id
+    if out not in ctx.outputs:
+        raise TypeProblem(unknown("output", out, list(ctx.outputs), "outputs"), call.args[0].pos)
+    if ctx.on_output_call is not None:
+        ctx.on_output_call(call, out)
+    return out
+
+
+def _arity(call: Call, n: int, shape: str) -> None:
+    if len(call.args) != n:
+        raise TypeProblem(f"{call.fn}() takes {n} argument{'s' if n > 1 else ''}: {shape}; "
+                          f"got {len(call.args)}", call.pos)
+
+
+def _call(call: Call, ctx: Context) -> ExprType:
+    if call.fn not in FUNCTIONS:
+        raise TypeProblem(unknown("function", call.fn, list(FUNCTIONS), "functions"), call.pos)
+    if call.fn == "abs":
+        _arity(call, 1, "abs(e)")
+        return _numeric(call.args[0], ctx, "abs()")
+    if call.fn in ("min", "max"):
+        _arity(call, 2, f"{call.fn}(a, b)")
+        a = _numeric(call.args[0], ctx, f"{call.fn}()")
+        b = _numeric(call.args[1], ctx, f"{call.fn}()")
+        if a != b:
+            raise TypeProblem(f"'{call.to_text()}' mixes {dims_words(a)} and {dims_words(b)}",
+                              call.pos)
+        return a
+    if call.fn in ("travel", "error"):
+        return ctx.outputs[_output_arg(call, ctx)]
+    _arity(call, 3, "snap(F, drop, window)")
+    signal = _numeric(call.args[0], ctx, "snap()")
+    if signal not in (FORCE, TORQUE):
+        raise TypeProblem(f"snap() watches a force or a torque; '{call.args[0].to_text()}' is "
+                          f"{dims_words(signal)}", call.args[0].pos)
+    drop = _numeric(call.args[1], ctx, "snap()")
+    if drop != signal:
+        raise TypeProblem(f"the drop of snap() must be {dims_words(signal)} like "
+                          f"'{call.args[0].to_text()}'; got {dims_words(drop)}", call.args[1].pos)
+    window = _numeric(call.args[2], ctx, "snap()")
+    if window != TIME:
+        raise TypeProblem(f"the window of snap() is a time [s]; got {dims_words(window)}",
+                          call.args[2].pos)
+    return BOOL
+
+
+def infer(e: Expr, ctx: Context) -> ExprType:
+    """The type of ``e``: a dimension, or BOOL for a condition. Raises TypeProblem."""
+    if isinstance(e, Num):
+        return e.dims
+    if isinstance(e, Name):
+        if e.id not in ctx.signals:
+            raise TypeProblem(unknown("signal", e.id, list(ctx.signals), "signals"), e.pos)
+        return ctx.signals[e.id]
+    if isinstance(e, Neg):
+        return _numeric(e.operand, ctx, "'-'")
+    if isinstance(e, BinOp):
+        left = _numeric(e.left, ctx, f"'{e.op}'")
+        right = _numeric(e.right, ctx, f"'{e.op}'")
+        if e.op in "+-":
+            if left != right:
+                raise TypeProblem(_mismatch_text(e, left, right), e.pos)
+            return left
+        return mul(left, right) if e.op == "*" else div(left, right)
+    if isinstance(e, Compare):
+        lt, rt = infer(e.left, ctx), infer(e.right, ctx)
+        if BOOL in (lt, rt):
+            raise TypeProblem(f"'{e.op}' compares quantities; '{e.to_text()}' compares "
+                              f"{_type_words(lt)} with {_type_words(rt)}", e.pos)
+        if lt != rt:
+            raise _missing_unit(e, lt, rt) or TypeProblem(_mismatch_text(e, lt, rt), e.pos)
+        return BOOL
+    if isinstance(e, BoolOp | Not):
+        word = "not" if isinstance(e, Not) else e.op
+        operands = (e.operand,) if isinstance(e, Not) else e.operands
+        for o in operands:
+            t = infer(o, ctx)
+            if t != BOOL:
+                raise TypeProblem(f"'{word}' joins conditions; '{o.to_text()}' is "
+                                  f"{_type_words(t)}", o.pos)
+        return BOOL
+    assert isinstance(e, Call)
+    return _call(e, ctx)
+
+
+def check_condition(e: Expr, ctx: Context) -> None:
+    """Raise TypeProblem unless ``e`` is a well-typed condition (true or false)."""
+    t = infer(e, ctx)
+    if t != BOOL:
+        raise TypeProblem(f"a condition must be true or false; '{e.to_text()}' is "
+                          f"{_type_words(t)}", e.pos, hint="compare it, e.g. 'Fz > 5 N'")
+
+
+def expr_dims(expr: Expr, task: Task) -> ExprType:
+    """The type of a condition or quantity expression of ``task``: dims, or ``"bool"``.
+
+    For the runtime, which compiles conditions once before a run. Raises TaskFileError
+    when the expression is not well typed.
+    """
+    ctx = Context(signal_dims(task), output_dims(task))
+    try:
+        return infer(expr, ctx)
+    except TypeProblem as p:
+        raise TaskFileError([p.diagnostic()]) from p

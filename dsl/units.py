@@ -1,0 +1,297 @@
+"""Units of task files: dimensions, quantity strings, readable formatting.
+
+Inside snapfit every number is SI. Task files write quantities with units (``"-3 mm"``,
+``"0.5 mm/s/N"``, ``"20 deg/s/(N m)"``); this module turns such text into an SI value and
+a dimension, and back into readable text.
+
+A dimension is a tuple of exponents of (length m, mass kg, time s, angle rad). Angles are
+kept as a dimension of their own, so that a setpoint in ``deg`` cannot be given to a
+length output by mistake.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from dataclasses import dataclass
+
+from dsl.errors import SnapfitError
+
+Dims = tuple[int, int, int, int]
+
+DIMENSIONLESS: Dims = (0, 0, 0, 0)
+LENGTH: Dims = (1, 0, 0, 0)
+MASS: Dims = (0, 1, 0, 0)
+TIME: Dims = (0, 0, 1, 0)
+ANGLE: Dims = (0, 0, 0, 1)
+FORCE: Dims = (1, 1, -2, 0)
+TORQUE: Dims = (2, 1, -2, 0)
+VELOCITY: Dims = (1, 0, -1, 0)
+ANGULAR_VELOCITY: Dims = (0, 0, -1, 1)
+RATE: Dims = (0, 0, -1, 0)
+STIFFNESS: Dims = (0, 1, -2, 0)
+ANGULAR_STIFFNESS: Dims = (2, 1, -2, -1)
+FORCE_GAIN: Dims = (0, -1, 1, 0)
+TORQUE_GAIN: Dims = (-2, -1, 1, 1)
+
+
+def mul(a: Dims, b: Dims) -> Dims:
+    """Dimension of a product."""
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3])
+
+
+def div(a: Dims, b: Dims) -> Dims:
+    """Dimension of a quotient."""
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3])
+
+
+def power(a: Dims, n: int) -> Dims:
+    """Dimension of ``a`` raised to the integer power ``n``."""
+    return (a[0] * n, a[1] * n, a[2] * n, a[3] * n)
+
+
+# Unit symbols: scale to SI and dimension. Prefixed forms are listed, not derived, so the
+# set is closed and the "did you mean" list stays short.
+UNITS: dict[str, tuple[float, Dims]] = {
+    "m": (1.0, LENGTH),
+    "cm": (1e-2, LENGTH),
+    "mm": (1e-3, LENGTH),
+    "um": (1e-6, LENGTH),
+    "kg": (1.0, MASS),
+    "g": (1e-3, MASS),
+    "s": (1.0, TIME),
+    "ms": (1e-3, TIME),
+    "rad": (1.0, ANGLE),
+    "deg": (math.pi / 180.0, ANGLE),
+    "N": (1.0, FORCE),
+    "mN": (1e-3, FORCE),
+    "kN": (1e3, FORCE),
+    "Nm": (1.0, TORQUE),
+    "Nmm": (1e-3, TORQUE),
+    "Hz": (1.0, RATE),
+}
+
+# Readable unit per dimension for format_quantity and messages: (unit text, noun).
+_DISPLAY: dict[Dims, tuple[str, str]] = {
+    DIMENSIONLESS: ("", "a plain number"),
+    LENGTH: ("mm", "a length"),
+    ANGLE: ("deg", "an angle"),
+    MASS: ("kg", "a mass"),
+    TIME: ("s", "a time"),
+    FORCE: ("N", "a force"),
+    TORQUE: ("N m", "a torque"),
+    VELOCITY: ("mm/s", "a velocity"),
+    ANGULAR_VELOCITY: ("deg/s", "an angular velocity"),
+    RATE: ("/s", "a rate"),
+    STIFFNESS: ("N/m", "a stiffness"),
+    ANGULAR_STIFFNESS: ("N m/rad", "a rotational stiffness"),
+    FORCE_GAIN: ("mm/s/N", "a force gain"),
+    TORQUE_GAIN: ("deg/s/(N m)", "a torque gain"),
+}
+
+
+class UnitError(SnapfitError):
+    """A quantity or unit text could not be read. ``offset``: 0-based index of the fault."""
+
+    def __init__(self, message: str, offset: int = 0, hint: str = "") -> None:
+        self.message = message
+        self.offset = offset
+        self.hint = hint
+        super().__init__(message)
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A quantity as read: SI value, dimension, the unit as written and the written number."""
+
+    value_si: float
+    dims: Dims
+    unit_text: str
+    written: float
+
+
+_TOKEN = re.compile(r"\s*(?:(?P<word>[A-Za-z]+)|(?P<one>1)|(?P<pow>\^\s*-?\d+)|(?P<op>[*/()]))")
+_NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)")
+
+
+class _UnitParser:
+    """Recursive descent over unit text: products (space or ``*``), quotients, parentheses.
+
+    Operators are left-associative with equal precedence, the way units are read aloud:
+    ``mm/s/N`` is ``(mm/s)/N`` and ``N m/rad`` is ``(N m)/rad``.
+    """
+
+    def __init__(self, text: str, base: int) -> None:
+        self.text = text
+        self.base = base
+        self.tokens: list[tuple[str, str, int]] = []
+        i = 0
+        while i < len(text):
+            if text[i:].strip() == "":
+                break
+            m = _TOKEN.match(text, i)
+            if m is None:
+                j = i + len(text[i:]) - len(text[i:].lstrip())
+                raise UnitError(f"unexpected {text[j]!r} in unit {text.strip()!r}", base + j)
+            kind = m.lastgroup or ""
+            start = m.start(kind)
+            self.tokens.append((kind, m.group(kind), start))
+            i = m.end()
+        self.i = 0
+
+    def _peek(self) -> tuple[str, str, int] | None:
+        return self.tokens[self.i] if self.i < len(self.tokens) else None
+
+    def parse(self) -> tuple[float, Dims]:
+        tok = self._peek()
+        if tok is not None and tok[1] == "/":
+            # A leading slash reads as "1/": "8 /s".
+            scale, dims = 1.0, DIMENSIONLESS
+        else:
+            scale, dims = self._factor()
+        while (tok := self._peek()) is not None and tok[1] != ")":
+            if tok[1] == "/":
+                self.i += 1
+                s2, d2 = self._factor()
+                scale, dims = scale / s2, div(dims, d2)
+            else:
+                if tok[1] == "*":
+                    self.i += 1
+                s2, d2 = self._factor()
+                scale, dims = scale * s2, mul(dims, d2)
+        return scale, dims
+
+    def _factor(self) -> tuple[float, Dims]:
+        tok = self._peek()
+        if tok is None:
+            raise UnitError(f"unit {self.text.strip()!r} ends early", self.base + len(self.text))
+        kind, value, at = tok
+        self.i += 1
+        if kind == "word":
+            if value not in UNITS:
+                raise unknown_unit(value, self.base + at)
+            scale, dims = UNITS[value]
+        elif kind == "one":
+            scale, dims = 1.0, DIMENSIONLESS
+        elif value == "(":
+            scale, dims = self.parse()
+            close = self._peek()
+            if close is None or close[1] != ")":
+                raise UnitError(f"unbalanced '(' in unit {self.text.strip()!r}", self.base + at)
+            self.i += 1
+        else:
+            raise UnitError(f"unexpected {value!r} in unit {self.text.strip()!r}", self.base + at)
+        nxt = self._peek()
+        if nxt is not None and nxt[0] == "pow":
+            self.i += 1
+            n = int(nxt[1].lstrip("^").strip())
+            scale, dims = scale**n, power(dims, n)
+        return scale, dims
+
+
+def unknown_unit(word: str, offset: int = 0) -> UnitError:
+    """The error for a unit symbol that is not in :data:`UNITS`, with a suggestion."""
+    # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first.
+    close = [u for u in UNITS if u.lower() == word.lower()]
+    close = close or difflib.get_close_matches(word, list(UNITS), n=1, cutoff=0.5)
+    guess = f" (did you mean '{close[0]}'?)" if close else ""
+    return UnitError(
+        f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}", offset
+    )
+
+
+def parse_unit(text: str, offset: int = 0) -> tuple[float, Dims]:
+    """Scale to SI and dimension of unit text (``"mm/s"``, ``"N m"``, ``"/s"``).
+
+    ``offset`` is added to error offsets, for callers that parse a unit inside longer text.
+    An empty text is dimensionless with scale 1.
+    """
+    if text.strip() == "":
+        return 1.0, DIMENSIONLESS
+    parser = _UnitParser(text, offset)
+    scale, dims = parser.parse()
+    rest = parser._peek()
+    if rest is not None:
+        raise UnitError(f"unbalanced ')' in unit {text.strip()!r}", offset + rest[2])
+    return scale, dims
+
+
+def normalize_unit_text(text: str) -> str:
+    """The unit as written, with runs of blanks collapsed to one space."""
+    return " ".join(text.split())
+
+
+def parse_quantity(text: str) -> Quantity:
+    """Read ``"-3 mm"``, ``"0.5 mm/s/N"``, ``"8 /s"`` or a bare number into a Quantity."""
+    m = _NUMBER.match(text)
+    if m is None:
+        raise UnitError(
+            f"expected a number with a unit, e.g. '10 mm', got {text.strip()!r}",
+            len(text) - len(text.lstrip()),
+        )
+    written = float(m.group(1))
+    unit = text[m.end():]
+    scale, dims = parse_unit(unit, m.end())
+    return Quantity(written * scale, dims, normalize_unit_text(unit), written)
+
+
+def dims_unit(dims: Dims) -> str:
+    """The unit in which :func:`format_quantity` shows a dimension."""
+    if dims in _DISPLAY:
+        return _DISPLAY[dims][0]
+    names = ("m", "kg", "s", "rad")
+    return " ".join(n if e == 1 else f"{n}^{e}" for n, e in zip(names, dims, strict=True) if e)
+
+
+def dims_noun(dims: Dims) -> str:
+    """``"a force"`` for FORCE; ``"a quantity"`` for a dimension without a name."""
+    return _DISPLAY[dims][1] if dims in _DISPLAY else "a quantity"
+
+
+def dims_words(dims: Dims) -> str:
+    """``"a force [N]"``: the dimension in words with its unit, for messages."""
+    unit = dims_unit(dims)
+    return f"{dims_noun(dims)} [{unit}]" if unit else dims_noun(dims)
+
+
+# Units with scale 1 per dimension, for values no decimal in the readable unit gives exactly.
+_SI_UNIT: dict[Dims, str] = {
+    LENGTH: "m",
+    ANGLE: "rad",
+    VELOCITY: "m/s",
+    ANGULAR_VELOCITY: "rad/s",
+    FORCE_GAIN: "m/s/N",
+    TORQUE_GAIN: "rad/s/(N m)",
+    TIME: "s",
+}
+
+
+def _shortest(value_si: float, scale: float) -> str | None:
+    """The shortest decimal text ``w`` with ``w * scale == value_si`` exactly, if any."""
+    for digits in range(1, 18):
+        candidate = float(f"{value_si / scale:.{digits}g}")
+        if candidate * scale == value_si:
+            text = repr(candidate)
+            # repr keeps "20.0"; a quantity reads better as "20".
+            return text[:-2] if text.endswith(".0") else text
+    return None
+
+
+def format_quantity(value_si: float, dims: Dims) -> str:
+    """Readable text for an SI value, exact enough that parse_quantity reads it back.
+
+    Lengths in mm, angles in deg, forces in N, torques in N m, velocities in mm/s or deg/s,
+    times in s (ms below one second); other dimensions in SI base units. A value that no
+    decimal in the readable unit gives exactly is shown in the SI unit (``rad``, ``m``).
+    """
+    unit = dims_unit(dims)
+    if dims == TIME and value_si != 0 and abs(value_si) < 1:
+        unit = "ms"
+    number = _shortest(value_si, parse_unit(unit)[0])
+    if number is None:
+        unit = _SI_UNIT.get(dims, unit)
+        number = _shortest(value_si, parse_unit(unit)[0]) or repr(value_si)
+    if unit.startswith("/"):
+        return f"{number} {unit}"
+    return f"{number} {unit}".strip()

@@ -1,0 +1,313 @@
+"""YAML task files -> :class:`dsl.model.Task`.
+
+The file is composed with PyYAML's safe composer, so every key and value keeps its line
+and column; nothing is constructed as arbitrary Python. Each section is read through one
+key table below (``_TASK``, ``_ROBOT``, ...): a YAML key, the model field it fills, and
+the function that reads its value. A new section is one more entry in ``_TASK``. The
+``states`` section lives in :mod:`dsl.yaml_states`, shared value readers in
+:mod:`dsl.yaml_values`, the reading machinery in :mod:`dsl.yaml_reader`.
+
+A model node's ``pos`` is where its YAML value starts (see dsl.yaml_states for the two
+exceptions).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import yaml
+from yaml.nodes import MappingNode, Node, ScalarNode
+
+from dsl import model as m
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.expr import Name
+from dsl.units import (
+    ANGLE,
+    ANGULAR_VELOCITY,
+    DIMENSIONLESS,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    RATE,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    dims_words,
+)
+from dsl.yaml_reader import Key, Reader, Skip, SourceMap, join
+from dsl.yaml_states import read_state
+from dsl.yaml_values import (
+    expr_value,
+    mapping_of,
+    names_value,
+    one_key,
+    quantity_value,
+    section_value,
+    text_value,
+)
+
+
+def _home(r: Reader, node: Node, path: str) -> tuple[float, ...]:
+    return tuple(r.quantity_of(item, sub, ANGLE, "a joint angle")
+                 for _, item, sub in r.elements(node, path, "home"))
+
+
+# --- robot and scene ---------------------------------------------------------------------
+
+_LIMITS = {
+    "max_force": Key("max_force_n", quantity_value(FORCE, "max_force")),
+    "max_torque": Key("max_torque_nm", quantity_value(TORQUE, "max_torque")),
+    "max_joint_speed": Key("max_joint_speed_rad_s",
+                           quantity_value(ANGULAR_VELOCITY, "max_joint_speed")),
+}
+
+_ROBOT = {
+    "model": Key("model", text_value, required=False),
+    "mjcf": Key("mjcf", text_value, required=False),
+    "joints": Key("joints", names_value),
+    "flange": Key("flange", text_value),
+    "ft_sensor": Key("ft_sensor", text_value),
+    "control_period": Key("control_period_s", quantity_value(TIME, "control_period")),
+    "home": Key("home_q_rad", _home, required=False),
+    "limits": Key("limits", section_value(m.Limits, _LIMITS, "robot.limits")),
+}
+
+_SENSOR = {
+    "filter_window": Key("filter_window_s", quantity_value(TIME, "filter_window")),
+    "noise_force": Key("noise_force_n", quantity_value(FORCE, "noise_force"), required=False),
+    "noise_torque": Key("noise_torque_nm", quantity_value(TORQUE, "noise_torque"), required=False),
+}
+
+
+def _params(r: Reader, node: Node, path: str) -> dict[str, Any]:
+    return {k: r.plain(v, sub) for k, v, sub in r.items(node, path, "scene.params")}
+
+
+def _distribution(r: Reader, node: Node, path: str, name: str) -> m.Distribution:
+    if isinstance(node, ScalarNode):
+        q = r.quantity(node, path)
+        return r.build(m.Distribution, {"kind": "fixed", "params_si": (q.value_si,),
+                                        "dims": q.dims}, node, path)
+    kind, vnode = one_key(r, node, path, ["uniform", "normal"], f"uncertainty '{name}'")
+    sub = join(path, kind)
+    qs = [r.quantity(item, isub) for _, item, isub in r.elements(vnode, sub, kind)]
+    if len(qs) != 2:
+        shape = "[low, high]" if kind == "uniform" else "[mean, std]"
+        raise r.fail(vnode, f"{kind} takes two quantities {shape}, got {len(qs)}", sub)
+    if qs[0].dims != qs[1].dims:
+        raise r.fail(vnode, f"the two values of {kind} must have one dimension; got "
+                     f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}", sub)
+    return r.build(m.Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
+                                    "dims": qs[0].dims}, node, path)
+
+
+_SCENE = {
+    "name": Key("name", text_value),
+    "params": Key("params", _params, required=False),
+    "uncertainties": Key("uncertainties", mapping_of(_distribution, "scene.uncertainties"),
+                         required=False),
+    "sensor": Key("sensor", section_value(m.SensorSpec, _SENSOR, "scene.sensor")),
+}
+
+
+# --- frames, chains, outputs ----------------------------------------------------------------
+
+def _frame(r: Reader, node: Node, path: str, name: str) -> m.FrameSpec:
+    source, vnode = one_key(r, node, path, ["scene", "robot"], f"frame '{name}'")
+    return r.build(m.FrameSpec, {"source": source, "ref": r.text(vnode, join(path, source))},
+                   node, path)
+
+
+def _translate(r: Reader, node: Node, path: str) -> tuple[m.AxisCoord, ...]:
+    axes = []
+    for axis, vnode, sub in r.items(node, path, "translate"):
+        if axis not in ("x", "y", "z"):
+            r.unknown_key(vnode, axis, sub, ["x", "y", "z"], "translate")
+            raise Skip(path)
+        coord = r.text(vnode, sub, "a translated axis")
+        sign = -1 if coord.startswith("-") else 1
+        axes.append(r.build(m.AxisCoord, {"axis": axis, "coord": coord.lstrip("-").strip(),
+                                          "sign": sign}, vnode, sub))
+    return tuple(axes)
+
+
+def _rotate(r: Reader, node: Node, path: str) -> tuple[str, ...]:
+    names = names_value(r, node, path)
+    if len(names) != 3:
+        raise r.fail(node, f"rotate_zyx takes three angle names [phi, theta, psi], got "
+                     f"{len(names)}", path)
+    return names
+
+
+def _fixed(r: Reader, node: Node, path: str) -> dict[str, Any]:
+    fields: dict[str, Any] = {}
+    for key, vnode, sub in r.items(node, path, "fixed"):
+        dims, field = {"xyz": (LENGTH, "xyz_m"), "rpy": (ANGLE, "rpy_rad")}.get(key, (None, ""))
+        if dims is None:
+            r.unknown_key(vnode, key, sub, ["xyz", "rpy"], "fixed")
+            raise Skip(path)
+        values = [r.quantity_of(item, isub, dims, f"each value of {key}")
+                  for _, item, isub in r.elements(vnode, sub, key)]
+        if len(values) != 3:
+            raise r.fail(vnode, f"{key} takes three values, got {len(values)}", sub)
+        fields[field] = tuple(values)
+    return fields
+
+
+_TRANSFORMS = ["translate", "rotate_zyx", "fixed"]
+
+
+def _transform(r: Reader, node: Node, path: str) -> Any:
+    kinds: list[tuple[str, Node, str]] = []
+    uncertain = False
+    failed = False
+    for key, vnode, sub in r.items(node, path, "a chain link"):
+        if key in _TRANSFORMS:
+            kinds.append((key, vnode, sub))
+        elif key == "uncertain":
+            uncertain = r.boolean(vnode, sub, "uncertain")
+        else:
+            r.unknown_key(vnode, key, sub, [*_TRANSFORMS, "uncertain"], "a chain link")
+            failed = True
+    if len(kinds) != 1:
+        raise r.fail(node, "each chain link gives one transform: translate, rotate_zyx or fixed"
+                     + (f"; got {', '.join(k for k, _, _ in kinds)}" if kinds else ""), path)
+    if failed:
+        raise Skip(path)
+    kind, vnode, sub = kinds[0]
+    if kind == "translate":
+        return r.build(m.Translate, {"axes": _translate(r, vnode, sub), "uncertain": uncertain},
+                       node, path)
+    if kind == "rotate_zyx":
+        return r.build(m.RotateZYX, {"coords": _rotate(r, vnode, sub), "uncertain": uncertain},
+                       node, path)
+    if uncertain:
+        raise r.fail(node, "a fixed transform has no coordinates; 'uncertain' applies to "
+                     "translate and rotate_zyx", join(path, "uncertain"))
+    return r.build(m.Fixed, _fixed(r, vnode, sub), node, path)
+
+
+def _link(r: Reader, node: Node, path: str) -> tuple[Any, ...]:
+    out = []
+    failed = False
+    for _, item, sub in r.elements(node, path, "a chain link"):
+        try:
+            out.append(_transform(r, item, sub))
+        except Skip:
+            failed = True
+    if failed:
+        raise Skip(path)
+    return tuple(out)
+
+
+_CHAIN = {
+    "o1": Key("o1", text_value),
+    "f1": Key("f1", text_value),
+    "f2": Key("f2", text_value),
+    "o2": Key("o2", text_value),
+    "o1_f1": Key("o1_f1", _link),
+    "f1_f2": Key("f1_f2", _link),
+    "f2_o2": Key("f2_o2", _link),
+}
+
+
+def _chain(r: Reader, node: Node, path: str, name: str) -> m.Chain:
+    return r.section(node, path, f"chain '{name}'", m.Chain, _CHAIN)
+
+
+def _outputs(r: Reader, node: Node, path: str) -> dict[str, m.Output]:
+    out: dict[str, m.Output] = {}
+    failed = False
+    for _, item, sub in r.elements(node, path, "outputs"):
+        try:
+            if isinstance(item, MappingNode):
+                pairs = list(r.items(item, sub, "an output"))
+                if len(pairs) != 1:
+                    raise r.fail(item, "an output definition is one 'name: expression'", sub)
+                name, vnode, vsub = pairs[0]
+                expr, at = expr_value(r, vnode, vsub, "an output expression"), vnode
+            else:
+                name = r.text(item, sub, "an output")
+                expr, at = Name(id=name, pos=r.pos(item)), item
+            if name in out:
+                raise r.fail(item, f"output '{name}' is declared twice", sub)
+            r.source.values[join("outputs", name)] = r.pos(item)
+            out[name] = r.build(m.Output, {"expr": expr}, at, sub)
+        except Skip:
+            failed = True
+    if failed:
+        raise Skip(path)
+    return out
+
+
+def _final_kind(r: Reader, node: Node, path: str, name: str) -> str:
+    kind = r.text(node, path)
+    if kind not in ("success", "failure"):
+        raise r.fail(node, f"final state '{name}' is 'success' or 'failure', got '{kind}'", path)
+    return kind
+
+
+_DEFAULTS = {
+    "position_gain": Key("position_gain_per_s", quantity_value(RATE, "position_gain")),
+    "force_gain": Key("force_gain_m_per_s_n", quantity_value(FORCE_GAIN, "force_gain")),
+    "torque_gain": Key("torque_gain_rad_per_s_nm", quantity_value(TORQUE_GAIN, "torque_gain")),
+    "damping": Key("damping", quantity_value(DIMENSIONLESS, "damping"), required=False),
+}
+
+# The top level: one entry per section of a task file.
+_TASK = {
+    "task": Key("task", text_value),
+    "version": Key("version", lambda r, n, p: r.integer(n, p, "version"), required=False),
+    "description": Key("description", text_value, required=False),
+    "robot": Key("robot", section_value(m.RobotSpec, _ROBOT, "robot")),
+    "scene": Key("scene", section_value(m.SceneSpec, _SCENE, "scene")),
+    "frames": Key("frames", mapping_of(_frame, "frames")),
+    "chains": Key("chains", mapping_of(_chain, "chains")),
+    "outputs": Key("outputs", _outputs),
+    "defaults": Key("defaults", section_value(m.Defaults, _DEFAULTS, "defaults")),
+    "initial": Key("initial", text_value),
+    "final": Key("final", mapping_of(_final_kind, "final")),
+    "states": Key("states", mapping_of(read_state, "states")),
+}
+
+
+# --- entry point ------------------------------------------------------------------------------
+
+def _yaml_error(e: yaml.YAMLError, filename: str) -> Diagnostic:
+    mark = getattr(e, "problem_mark", None)
+    problem = str(getattr(e, "problem", None) or e)
+    pos = SourcePos(filename, mark.line + 1, mark.column + 1) if mark is not None else None
+    if "'\\t'" in problem:
+        return Diagnostic("a tab character: YAML indents with spaces only", pos,
+                          hint="replace the tab with spaces")
+    context = getattr(e, "context", None)
+    hint = ""
+    context_mark = getattr(e, "context_mark", None)
+    if context and context_mark is not None:
+        hint = f"{context} at line {context_mark.line + 1}"
+    return Diagnostic(f"invalid YAML: {problem}", pos, hint=hint)
+
+
+def parse_yaml(text: str, filename: str) -> tuple[m.Task, Reader]:
+    """Build the Task of a YAML text. Raises TaskFileError with every problem found.
+
+    Returns the reader too: its source map and kept quantities feed the static checks.
+    """
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        raise TaskFileError([_yaml_error(e, filename)]) from e
+    if root is None:
+        raise TaskFileError([Diagnostic("the file is empty; a task file starts with "
+                                        "'task: <name>'", SourcePos(filename, 1, 1))])
+    r = Reader(filename)
+    try:
+        task: m.Task = r.section(root, "", "the task file", m.Task, _TASK)
+    except Skip:
+        raise TaskFileError(r.diags) from None
+    if r.diags:
+        raise TaskFileError(r.diags)
+    return task, r
+
+
+__all__ = ["SourceMap", "parse_yaml"]

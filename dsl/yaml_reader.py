@@ -1,0 +1,251 @@
+"""Reading composed YAML nodes: positions, key paths, typed scalars, collected errors.
+
+:mod:`dsl.yaml_front` holds the table of sections; this module holds the machinery it
+runs on. A :class:`Reader` records a diagnostic for every problem and raises
+:class:`Skip` to abandon the one value at fault, so that independent errors elsewhere in
+the file are still found.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.units import DIMENSIONLESS, Dims, Quantity, UnitError, dims_noun, dims_unit, dims_words
+from dsl.units import parse_quantity as _parse_quantity
+
+_STR = "tag:yaml.org,2002:str"
+_BOOL = "tag:yaml.org,2002:bool"
+_NULL = "tag:yaml.org,2002:null"
+
+
+class Skip(Exception):
+    """The value at hand is wrong; its diagnostic is recorded already."""
+
+
+@dataclass
+class SourceMap:
+    """Where each key path sits in the file: the value's position and the key's."""
+
+    values: dict[str, SourcePos] = field(default_factory=dict)
+    keys: dict[str, SourcePos] = field(default_factory=dict)
+    # Key paths whose value is a block (mapping or list): a problem with the whole block
+    # (a state without exits) is shown at its key, not at its first line.
+    blocks: set[str] = field(default_factory=set)
+
+    def find(self, key_path: str) -> SourcePos | None:
+        """The position of ``key_path``, or of its nearest recorded parent."""
+        if key_path in self.blocks and key_path in self.keys:
+            return self.keys[key_path]
+        path = key_path
+        while path:
+            if path in self.values:
+                return self.values[path]
+            cut = max(path.rfind("."), path.rfind("["))
+            path = path[:cut] if cut > 0 else ""
+        return None
+
+
+def join(path: str, key: str | int) -> str:
+    """``join("states", "a") == "states.a"``; ``join("until", 0) == "until[0]"``."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else key
+
+
+def kind_of(node: Node) -> str:
+    """What a node is, in words, for "expected X, got Y" messages."""
+    if isinstance(node, MappingNode):
+        return "a mapping"
+    if isinstance(node, SequenceNode):
+        return "a list"
+    if node.tag == _NULL:
+        return "nothing"
+    if node.tag == _BOOL:
+        return f"true/false ({node.value})"
+    if node.tag != _STR:
+        return f"a number ({node.value})"
+    return f"'{node.value}'"
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of a YAML mapping: the model field it fills and how its value is read."""
+
+    field: str
+    read: Callable[[Reader, Node, str], Any]
+    required: bool = True
+
+
+class Reader:
+    """Reads one file's composed YAML into model objects, collecting every diagnostic."""
+
+    def __init__(self, filename: str) -> None:
+        self.file = filename
+        self.diags: list[Diagnostic] = []
+        self.source = SourceMap()
+        # Quantities whose dimension depends on the output they act on, by key path; they
+        # are checked once the outputs are known (see dsl.checks.setpoint_units).
+        self.quantities: dict[str, tuple[Quantity, SourcePos]] = {}
+        self._construct = yaml.SafeLoader("")
+
+    # --- positions and errors ---------------------------------------------------------
+
+    def pos(self, node: Node) -> SourcePos:
+        mark = node.start_mark
+        quoted = isinstance(node, ScalarNode) and node.style in ("'", '"')
+        return SourcePos(self.file, mark.line + 1, mark.column + 1 + (1 if quoted else 0))
+
+    def fail(self, where: Node | SourcePos | None, message: str, path: str,
+             hint: str = "") -> Skip:
+        pos = self.pos(where) if isinstance(where, Node) else where
+        self.diags.append(Diagnostic(message, pos, key_path=path, hint=hint))
+        return Skip(message)
+
+    def absorb(self, err: TaskFileError, path: str) -> Skip:
+        """Take over the diagnostics of an error raised by a sub-parser (expressions)."""
+        for d in err.diagnostics:
+            self.diags.append(Diagnostic(d.message, d.pos, key_path=d.key_path or path,
+                                         severity=d.severity, hint=d.hint))
+        return Skip(str(err))
+
+    # --- containers ---------------------------------------------------------------------
+
+    def items(self, node: Node, path: str, what: str) -> Iterator[tuple[str, Node, str]]:
+        """(key, value, key path) of a mapping; duplicate and non-text keys are reported."""
+        if not isinstance(node, MappingNode):
+            raise self.fail(node, f"{what} must be a mapping, got {kind_of(node)}", path)
+        seen: set[str] = set()
+        for knode, vnode in node.value:
+            if not isinstance(knode, ScalarNode):
+                self.fail(knode, f"a key of {what} must be a name, got {kind_of(knode)}", path)
+                continue
+            key = str(knode.value)
+            sub = join(path, key)
+            if key in seen:
+                self.fail(knode, f"duplicate key '{key}' in {what}", sub)
+                continue
+            seen.add(key)
+            self.source.keys[sub] = self.pos(knode)
+            self.source.values[sub] = self.pos(vnode)
+            if isinstance(vnode, MappingNode | SequenceNode) and vnode.flow_style is not True:
+                self.source.blocks.add(sub)
+            yield key, vnode, sub
+
+    def elements(self, node: Node, path: str, what: str) -> Iterator[tuple[int, Node, str]]:
+        if not isinstance(node, SequenceNode):
+            raise self.fail(node, f"{what} must be a list, got {kind_of(node)}", path)
+        for i, item in enumerate(node.value):
+            sub = join(path, i)
+            self.source.values[sub] = self.pos(item)
+            yield i, item, sub
+
+    def unknown_key(self, node: Node, key: str, path: str, valid: list[str], where: str
+                    ) -> str | None:
+        """Report an unknown key; returns the valid key it is close to, if any."""
+        close = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
+        guess = f" (did you mean '{close[0]}'?)" if close else ""
+        self.fail(self.source.keys.get(path, self.pos(node)),
+                  f"unknown key '{key}' in {where}{guess}; valid keys are {', '.join(valid)}",
+                  path)
+        return close[0] if close else None
+
+    def section(self, node: Node, path: str, where: str, model: type[BaseModel],
+                keys: Mapping[str, Key], extra: Mapping[str, Any] | None = None) -> Any:
+        """Read a mapping by its key table and build ``model`` from it."""
+        fields: dict[str, Any] = dict(extra or {})
+        failed = False
+        present: set[str] = set()
+        for key, vnode, sub in self.items(node, path, where):
+            if key not in keys:
+                # A misspelt key is one mistake: its "missing key" is not reported again.
+                meant = self.unknown_key(vnode, key, sub, list(keys), where)
+                present.update([meant] if meant else [])
+                failed = True
+                continue
+            present.add(key)
+            try:
+                fields[keys[key].field] = keys[key].read(self, vnode, sub)
+            except Skip:
+                failed = True
+        missing = [k for k, spec in keys.items() if spec.required and k not in present]
+        for k in missing:
+            self.fail(node, f"missing key '{k}' in {where}", join(path, k))
+        if failed or missing:
+            raise Skip(where)
+        return self.build(model, fields, node, path, keys)
+
+    def build(self, model: type[BaseModel], fields: dict[str, Any], node: Node, path: str,
+              keys: Mapping[str, Key] | None = None) -> Any:
+        """``model(**fields)`` with its position; a ValidationError becomes diagnostics."""
+        try:
+            return model(pos=self.pos(node), **fields)
+        except ValidationError as e:
+            to_key = {spec.field: k for k, spec in (keys or {}).items()}
+            for err in e.errors():
+                loc = list(err["loc"])
+                head = to_key.get(str(loc[0]), str(loc[0])) if loc else ""
+                sub = path
+                for part in [head, *loc[1:]] if loc else []:
+                    sub = join(sub, part if isinstance(part, int) else str(part))
+                msg = str(err["msg"])
+                name = sub.rsplit(".", 1)[-1] or "the value"
+                self.fail(self.source.find(sub), f"{name}: {msg[:1].lower()}{msg[1:]}", sub)
+            raise Skip(path) from e
+
+    # --- scalars ------------------------------------------------------------------------
+
+    def text(self, node: Node, path: str, what: str = "this key") -> str:
+        if not isinstance(node, ScalarNode) or node.tag == _NULL:
+            raise self.fail(node, f"{what} must be a name or text, got {kind_of(node)}", path)
+        return str(node.value)
+
+    def boolean(self, node: Node, path: str, what: str = "this key") -> bool:
+        if not isinstance(node, ScalarNode) or node.tag != _BOOL:
+            raise self.fail(node, f"{what} must be true or false, got {kind_of(node)}", path)
+        return bool(self._construct.construct_object(node))
+
+    def integer(self, node: Node, path: str, what: str = "this key") -> int:
+        if not isinstance(node, ScalarNode) or node.tag != "tag:yaml.org,2002:int":
+            raise self.fail(node, f"{what} must be a whole number, got {kind_of(node)}", path)
+        return int(self._construct.construct_object(node))
+
+    def plain(self, node: Node, path: str) -> Any:
+        """A scalar as YAML reads it: int, float, bool or text."""
+        if not isinstance(node, ScalarNode) or node.tag == _NULL:
+            raise self.fail(node, f"expected a number or a name, got {kind_of(node)}", path)
+        return self._construct.construct_object(node)
+
+    def quantity(self, node: Node, path: str) -> Quantity:
+        """A quantity with any dimension: ``-3 mm``, ``8 /s``, a bare number."""
+        if not isinstance(node, ScalarNode) or node.tag in (_NULL, _BOOL):
+            raise self.fail(node, f"expected a quantity such as '10 mm', got {kind_of(node)}",
+                            path)
+        try:
+            return _parse_quantity(str(node.value))
+        except UnitError as e:
+            at = self.pos(node)
+            where = SourcePos(at.file, at.line, at.col + e.offset)
+            raise self.fail(where, e.message, path, e.hint) from e
+
+    def quantity_of(self, node: Node, path: str, dims: Dims, what: str) -> float:
+        """A quantity that must have ``dims``; returns its SI value."""
+        q = self.quantity(node, path)
+        if q.dims != dims:
+            raise self.fail(node, dims_problem(what, q, dims), path)
+        return q.value_si
+
+
+def dims_problem(what: str, q: Quantity, dims: Dims) -> str:
+    """The message for a quantity with the wrong dimension (or no unit at all)."""
+    if q.dims == DIMENSIONLESS and dims != DIMENSIONLESS:
+        return (f"missing unit: {what} is {dims_noun(dims)}; give the number a unit, "
+                f"e.g. {q.written:g} {dims_unit(dims)}")
+    return f"{what} must be {dims_words(dims)}, got {dims_words(q.dims)} ('{q.unit_text}')"

@@ -1,0 +1,185 @@
+"""The ``states`` section of YAML task files: constraints, transitions, timeouts, guards.
+
+Positions given to model nodes: a :class:`~dsl.model.Transition` and a
+:class:`~dsl.model.Timeout` sit at their target state's name, so that an unknown state is
+pointed at directly.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from yaml.nodes import MappingNode, Node, ScalarNode
+
+from dsl import model as m
+from dsl.errors import TaskFileError
+from dsl.expr import Expr
+from dsl.expressions import parse_timeout, parse_transition
+from dsl.units import RATE, TIME, Quantity
+from dsl.yaml_reader import Key, Reader, Skip, dims_problem, join, kind_of
+from dsl.yaml_values import expr_value, mapping_of, quantity_value, text_value
+
+_MODES = ["position", "hold", "velocity", "force", "compliant"]
+_MODE_KEYS = {
+    "position": ["position", "gain", "relative"],
+    "hold": ["hold", "gain"],
+    "velocity": ["velocity"],
+    "force": ["force", "gain"],
+    "compliant": ["compliant"],
+}
+
+
+def _keep(r: Reader, node: Node, path: str) -> float:
+    """A quantity whose dimension depends on the output: kept for dsl.checks."""
+    q = r.quantity(node, path)
+    r.quantities[path] = (q, r.pos(node))
+    return q.value_si
+
+
+def _compliant(r: Reader, node: Node, path: str) -> dict[str, Any]:
+    keys = {"stiffness": Key("stiffness_si", _keep), "gain": Key("gain_si", _keep, False)}
+    fields: dict[str, Any] = {}
+    present = set()
+    for key, vnode, sub in r.items(node, path, "compliant"):
+        if key not in keys:
+            r.unknown_key(vnode, key, sub, list(keys), "compliant")
+            raise Skip(path)
+        present.add(key)
+        fields[keys[key].field] = keys[key].read(r, vnode, sub)
+    if "stiffness" not in present:
+        raise r.fail(node, "missing key 'stiffness' in compliant", join(path, "stiffness"))
+    return fields
+
+
+def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
+    hint = "e.g. 'z: {position: 25 mm}', 'z: hold' or 'z: {velocity: -8 mm/s}'"
+    if isinstance(node, ScalarNode) and node.value == "hold":
+        return r.build(m.HoldMode, {}, node, path)
+    if not isinstance(node, MappingNode):
+        raise r.fail(node, f"a constraint is 'hold' or a mapping with a mode "
+                     f"({', '.join(_MODES)}); got {kind_of(node)}", path, hint)
+    pairs = {k: (v, sub) for k, v, sub in r.items(node, path, f"the constraint on '{output}'")}
+    modes = [k for k in pairs if k in _MODES]
+    if len(modes) > 1:
+        raise r.fail(node, f"two modes for '{output}': {' and '.join(modes)}; give exactly one",
+                     path)
+    valid = _MODE_KEYS[modes[0]] if modes else [*_MODES, "gain", "relative"]
+    bad = [k for k in pairs if k not in valid]
+    for k in bad:
+        r.unknown_key(pairs[k][0], k, pairs[k][1], valid, f"the constraint on '{output}'")
+    if bad:
+        raise Skip(path)
+    if not modes:
+        raise r.fail(node, f"missing mode: give one of {', '.join(_MODES)}", path, hint)
+    mode = modes[0]
+    v, sub = pairs[mode]
+    fields: dict[str, Any] = {}
+    if "gain" in pairs:
+        gnode, gsub = pairs["gain"]
+        if mode in ("position", "hold"):
+            fields["gain_per_s"] = r.quantity_of(gnode, gsub, RATE, "a position gain")
+        else:
+            fields["gain_si"] = _keep(r, gnode, gsub)
+    if mode == "position":
+        fields["setpoint_si"] = _keep(r, v, sub)
+        if "relative" in pairs:
+            fields["relative"] = r.boolean(*pairs["relative"], "relative")
+        return r.build(m.PositionMode, fields, node, path)
+    if mode == "hold":
+        if not (isinstance(v, ScalarNode) and v.tag == "tag:yaml.org,2002:bool" and
+                v.value.lower() == "true"):
+            raise r.fail(v, "write 'hold' alone, or 'hold: true' with a gain", sub)
+        return r.build(m.HoldMode, fields, node, path)
+    if mode == "velocity":
+        return r.build(m.VelocityMode, {"velocity_si": _keep(r, v, sub)}, node, path)
+    if mode == "force":
+        fields["setpoint_si"] = _keep(r, v, sub)
+        return r.build(m.ForceMode, fields, node, path)
+    return r.build(m.CompliantMode, {**fields, **_compliant(r, v, sub)}, node, path)
+
+
+def _constraints(r: Reader, node: Node, path: str) -> dict[str, Any]:
+    read = mapping_of(_constraint, "constraints")
+    return read(r, node, path)
+
+
+def _transition(r: Reader, node: Node, path: str) -> m.Transition:
+    if isinstance(node, MappingNode):
+        pairs = {k: (v, sub) for k, v, sub in r.items(node, path, "a transition")}
+        bad = [k for k in pairs if k not in ("when", "goto")]
+        for k in bad:
+            r.unknown_key(pairs[k][0], k, pairs[k][1], ["when", "goto"], "a transition")
+        for k in ("when", "goto"):
+            if k not in pairs:
+                r.fail(node, f"missing key '{k}' in a transition", join(path, k))
+        if bad or len(pairs) - len(bad) < 2:
+            raise Skip(path)
+        cond = expr_value(r, *pairs["when"], "a condition")
+        gnode, gsub = pairs["goto"]
+        return r.build(m.Transition, {"condition": cond, "target": r.text(gnode, gsub)},
+                       gnode, path)
+    text = r.text(node, path, "a transition")
+    try:
+        cond, target = parse_transition(text, r.pos(node))
+    except TaskFileError as e:
+        raise r.absorb(e, path) from e
+    return m.Transition(condition=cond, target=target.name, pos=target.pos)
+
+
+def _until(r: Reader, node: Node, path: str) -> tuple[m.Transition, ...]:
+    out = []
+    failed = False
+    for _, item, sub in r.elements(node, path, "until"):
+        try:
+            out.append(_transition(r, item, sub))
+        except Skip:
+            failed = True
+    if failed:
+        raise Skip(path)
+    return tuple(out)
+
+
+def _timeout(r: Reader, node: Node, path: str) -> m.Timeout:
+    if isinstance(node, MappingNode):
+        keys = {"after": Key("after_s", quantity_value(TIME, "timeout after")),
+                "goto": Key("target", text_value)}
+        timeout: m.Timeout = r.section(node, path, "timeout", m.Timeout, keys)
+        return m.Timeout(after_s=timeout.after_s, target=timeout.target,
+                         pos=r.source.values[join(path, "goto")])
+    text = r.text(node, path, "timeout")
+    try:
+        num, target = parse_timeout(text, r.pos(node))
+    except TaskFileError as e:
+        raise r.absorb(e, path) from e
+    if num.dims != TIME:
+        written = num.written if num.written is not None else num.value_si
+        q = Quantity(num.value_si, num.dims, num.unit_text, written)
+        raise r.fail(num.pos, dims_problem("a timeout", q, TIME), path)
+    return r.build(m.Timeout, {"after_s": num.value_si, "target": target.name}, node, path)
+
+
+def _fail_if(r: Reader, node: Node, path: str) -> tuple[Expr, ...]:
+    out = []
+    failed = False
+    for _, item, sub in r.elements(node, path, "fail_if"):
+        try:
+            out.append(expr_value(r, item, sub, "a condition"))
+        except Skip:
+            failed = True
+    if failed:
+        raise Skip(path)
+    return tuple(out)
+
+
+_STATE = {
+    "description": Key("description", text_value, required=False),
+    "constraints": Key("constraints", _constraints),
+    "until": Key("transitions", _until, required=False),
+    "timeout": Key("timeout", _timeout, required=False),
+    "fail_if": Key("fail_if", _fail_if, required=False),
+    "on_failure": Key("on_failure", text_value, required=False),
+}
+
+
+def read_state(r: Reader, node: Node, path: str, name: str) -> m.State:
+    return r.section(node, path, f"state '{name}'", m.State, _STATE)

@@ -1,0 +1,77 @@
+"""Readers of YAML values shared by the sections of :mod:`dsl.yaml_front`.
+
+Each reader takes ``(reader, node, key_path)`` and returns a model value, or records a
+diagnostic and raises :class:`~dsl.yaml_reader.Skip`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from yaml.nodes import Node
+
+from dsl import model as m
+from dsl.errors import TaskFileError
+from dsl.expr import Expr
+from dsl.expressions import parse_expression
+from dsl.units import Dims
+from dsl.yaml_reader import Key, Reader, Skip
+
+
+def quantity_value(dims: Dims, what: str) -> Any:
+    """A reader of a quantity that must have ``dims``; gives its SI value."""
+    def read(r: Reader, node: Node, path: str) -> float:
+        return r.quantity_of(node, path, dims, what)
+    return read
+
+
+def text_value(r: Reader, node: Node, path: str) -> str:
+    return r.text(node, path)
+
+
+def names_value(r: Reader, node: Node, path: str) -> tuple[str, ...]:
+    what = path.rsplit(".", 1)[-1]
+    return tuple(r.text(item, sub, f"each entry of {what}")
+                 for _, item, sub in r.elements(node, path, what))
+
+
+def section_value(model: type[m.Node], keys: dict[str, Key], where: str) -> Any:
+    def read(r: Reader, node: Node, path: str) -> Any:
+        return r.section(node, path, where, model, keys)
+    return read
+
+
+def mapping_of(read_one: Any, what: str) -> Any:
+    """A mapping name -> value, each value read by ``read_one(r, node, path, name)``."""
+    def read(r: Reader, node: Node, path: str) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        failed = False
+        for key, vnode, sub in r.items(node, path, what):
+            try:
+                out[key] = read_one(r, vnode, sub, key)
+            except Skip:
+                failed = True
+        if failed:
+            raise Skip(path)
+        return out
+    return read
+
+
+def one_key(r: Reader, node: Node, path: str, choices: list[str], what: str) -> tuple[str, Node]:
+    """A mapping with exactly one key from ``choices``: ``{uniform: [...]}``, ``{scene: x}``."""
+    pairs = list(r.items(node, path, what))
+    if len(pairs) != 1:
+        raise r.fail(node, f"{what} must have exactly one key: one of {', '.join(choices)}", path)
+    key, vnode, sub = pairs[0]
+    if key not in choices:
+        r.unknown_key(vnode, key, sub, choices, what)
+        raise Skip(path)
+    return key, vnode
+
+
+def expr_value(r: Reader, node: Node, path: str, what: str) -> Expr:
+    text = r.text(node, path, what)
+    try:
+        return parse_expression(text, r.pos(node))
+    except TaskFileError as e:
+        raise r.absorb(e, path) from e

@@ -1,0 +1,1 @@
+# mistake: the file holds nothing but this comment

@@ -1,0 +1,88 @@
+"""The assembly-run CLI: exit codes, outputs that never overwrite, JSON shapes, --help."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from snapfit.cli import build_parser, main
+
+ROOT = Path(__file__).resolve().parents[2]
+ESTOP = str(ROOT / "tasks" / "estop_button.yaml")
+BAD = ROOT / "tests" / "bad_tasks"
+
+
+def test_check_ok(capsys: pytest.CaptureFixture[str]) -> None:
+    """check on the shipped task exits 0 and prints a one-line summary."""
+    assert main(["check", ESTOP]) == 0
+    assert ": ok: task 'estop_button'" in capsys.readouterr().out
+
+
+def test_check_json_mirrors_sections(capsys: pytest.CaptureFixture[str]) -> None:
+    """check --json prints the model with the file's sections as top-level keys."""
+    assert main(["check", ESTOP, "--json"]) == 0
+    model = json.loads(capsys.readouterr().out)
+    for key in ("robot", "scene", "frames", "chains", "outputs", "states"):
+        assert key in model
+    assert '"pos":' not in json.dumps(model)
+
+
+def test_bad_file_exits_2_without_traceback() -> None:
+    """Every file of the bad-input corpus: exit 2, a file:line:col message, no traceback."""
+    files = sorted(BAD.glob("*.yaml"))
+    assert len(files) >= 20
+    for f in files:
+        proc = subprocess.run([sys.executable, "-m", "snapfit.cli", "check", str(f)],
+                              capture_output=True, text=True, cwd=ROOT, check=False)
+        if proc.returncode == 0:
+            continue  # a warning-only file (pinned by the dsl golden tests)
+        assert proc.returncode == 2, (f, proc.stderr)
+        assert "Traceback" not in proc.stderr, f
+        assert ":" in proc.stderr.splitlines()[0]
+
+
+def test_missing_file_is_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
+    """A file that does not exist is a task-file error (exit 2), not a crash."""
+    assert main(["check", "no/such/task.yaml"]) == 2
+    assert "no/such/task.yaml" in capsys.readouterr().err
+
+
+def test_run_json_and_new_folder_each_time(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    """run --json has the summary keys; a second run makes a second folder, keeping the first."""
+    assert main(["run", ESTOP, "--seed", "1", "--out", str(tmp_path), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    for key in ("success", "states", "cycle_time_s", "peak_force_n", "peak_torque_nm"):
+        assert key in s
+    assert {"name", "t_start_s", "t_end_s", "exit"} <= set(s["states"][0])
+    assert {"seated", "snapped", "z_u_true_m"} <= set(s["sim_truth"])
+    first = Path(s["out_dir"])
+    marker = first / "keep.txt"
+    marker.write_text("mine")
+    assert main(["run", ESTOP, "--seed", "1", "--out", str(tmp_path), "--json"]) == 0
+    second = Path(json.loads(capsys.readouterr().out)["out_dir"])
+    assert second != first and marker.read_text() == "mine"
+    for name in ("trace.csv", "trace.json", "summary.json", "states.png"):
+        assert (second / name).exists()
+
+
+def test_failed_task_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A task that runs but cannot succeed (timeout into a failure state) exits 1."""
+    text = Path(ESTOP).read_text().replace("timeout: 4 s -> failed", "timeout: 0.05 s -> failed", 1)
+    bad = tmp_path / "short.yaml"
+    bad.write_text(text)
+    assert main(["run", str(bad), "--out", str(tmp_path / "runs")]) == 1
+    out = capsys.readouterr().out
+    assert "FAILED" in out and "timeout" in out
+
+
+@pytest.mark.parametrize("command", ["check", "run", "bench", "sweep"])
+def test_help_on_every_command(command: str) -> None:
+    """Every command answers --help (exit 0)."""
+    with pytest.raises(SystemExit) as e:
+        build_parser().parse_args([command, "--help"])
+    assert e.value.code == 0

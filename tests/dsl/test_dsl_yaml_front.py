@@ -1,0 +1,167 @@
+"""dsl.yaml_front and dsl.load: YAML forms -> the task model, positions, collected errors."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from pydantic import BaseModel
+
+import dsl
+from dsl import model as m
+from dsl.errors import SourcePos, TaskFileError
+from dsl.expr import Compare, ExprNode
+from dsl.units import ANGLE, LENGTH
+
+ROOT = Path(__file__).resolve().parents[2]
+MINIMAL = (Path(__file__).parent / "data" / "minimal.yaml").read_text()
+SHIPPED = "tasks/estop_button.yaml"
+
+
+def _front(text: str) -> m.Task:
+    from dsl.yaml_front import parse_yaml
+    return parse_yaml(text, "t.yaml")[0]
+
+
+def _edit(old: str, new: str) -> str:
+    assert old in MINIMAL
+    return MINIMAL.replace(old, new)
+
+
+def _nodes(obj: object) -> list[BaseModel]:
+    found: list[BaseModel] = []
+    if isinstance(obj, BaseModel):
+        found.append(obj)
+        for name in type(obj).model_fields:
+            found += _nodes(getattr(obj, name))
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            found += _nodes(v)
+    elif isinstance(obj, tuple | list):
+        for v in obj:
+            found += _nodes(v)
+    return found
+
+
+def test_shipped_task_reads_into_si_values() -> None:
+    """The shipped file's quantities arrive in SI, the grasp error as an uncertain -z_u."""
+    task = _front((ROOT / SHIPPED).read_text())
+    assert task.robot.control_period_s == 0.001
+    assert task.robot.limits.max_joint_speed_rad_s == pytest.approx(math.pi / 3)
+    assert task.defaults.torque_gain_rad_per_s_nm == pytest.approx(math.radians(20))
+    grasp = task.chains["switch"].f2_o2[1]
+    assert isinstance(grasp, m.Translate) and grasp.uncertain
+    assert grasp.axes[0].coord == "z_u" and grasp.axes[0].sign == -1
+    assert task.chains["switch"].feature_coords() == ("x", "y", "z", "phi", "theta", "psi")
+    assert task.scene.uncertainties["z_u"].dims == LENGTH
+    assert task.scene.uncertainties["box_yaw"].dims == ANGLE
+    z = task.states["fast_z_search"].constraints["z"]
+    assert isinstance(z, m.VelocityMode) and z.velocity_si == pytest.approx(-0.04)
+
+
+def test_every_model_node_has_a_source_position() -> None:
+    """Each node built from YAML (expressions included) knows where it was written."""
+    task = _front((ROOT / SHIPPED).read_text())
+    nodes = _nodes(task)
+    assert len(nodes) > 50
+    for node in nodes:
+        assert isinstance(node, m.Node | ExprNode)
+        assert node.pos is not None and node.pos.file == "t.yaml", node
+
+
+def test_positions_of_quoted_conditions_skip_the_quote() -> None:
+    """A condition inside double quotes points at its own first character."""
+    task = _front(MINIMAL)
+    tr = task.states["search"].transitions[0]
+    line = MINIMAL.splitlines().index('      - "Fz > 4 N -> done"') + 1
+    assert isinstance(tr.condition, Compare)
+    assert tr.condition.left.pos == SourcePos("t.yaml", line, 10)
+    assert tr.pos == SourcePos("t.yaml", line, 22)  # the target state
+
+
+def test_transition_and_timeout_mappings_equal_the_text_forms() -> None:
+    """``{when, goto}`` and ``{after, goto}`` build the same model as the arrow text."""
+    text = _edit('      - "Fz > 4 N -> done"', "      - {when: Fz > 4 N, goto: done}")
+    text = text.replace("    timeout: 3 s -> failed", "    timeout: {after: 3000 ms, goto: failed}")
+    assert _front(text) == _front(MINIMAL)
+
+
+def test_constraint_forms() -> None:
+    """All constraint forms: hold, position (gain, relative), velocity, force, compliant."""
+    text = _edit("      psi: hold\n", "      psi: hold\n"
+                 "      x: {position: 2 mm, gain: 4 /s, relative: true}\n"
+                 "      y: {force: 3 N, gain: 0.2 mm/s/N}\n"
+                 "      phi: {compliant: {stiffness: 2 N m/rad, gain: 10 deg/s/(N m)}}\n"
+                 "      theta: {hold: true, gain: 2 /s}\n")
+    c = _front(text).states["search"].constraints
+    assert c["psi"] == m.HoldMode()
+    assert c["x"] == m.PositionMode(setpoint_si=0.002, gain_per_s=4.0, relative=True)
+    y = c["y"]
+    assert isinstance(y, m.ForceMode) and y.setpoint_si == 3.0
+    assert y.gain_si == pytest.approx(0.0002)
+    phi = c["phi"]
+    assert isinstance(phi, m.CompliantMode) and phi.stiffness_si == 2.0
+    assert c["theta"] == m.HoldMode(gain_per_s=2.0)
+
+
+def test_output_expressions_distributions_and_home() -> None:
+    """``{name: expr}`` outputs, normal and fixed uncertainties, and a home posture."""
+    text = _edit("outputs: [x, y, z, phi, theta, psi]",
+                 'outputs: [x, y, z, phi, theta, psi, {tilt: "phi + theta"}]')
+    text = text.replace("    z_u: {uniform: [-5 mm, 5 mm]}",
+                        "    z_u: {normal: [0 mm, 2 mm]}\n    box_yaw: 1 deg")
+    text = text.replace("  control_period: 1 ms",
+                        "  control_period: 1 ms\n"
+                        "  home: [0 deg, -90 deg, 90 deg, 0 deg, 0 deg, 0 rad]")
+    task = _front(text)
+    assert task.outputs["tilt"].expr.to_text() == "phi + theta"
+    assert task.scene.uncertainties["z_u"] == m.Distribution(kind="normal", params_si=(0, 0.002),
+                                                             dims=LENGTH)
+    assert task.scene.uncertainties["box_yaw"].kind == "fixed"
+    assert task.robot.home_q_rad == pytest.approx((0, -math.pi / 2, math.pi / 2, 0, 0, 0))
+
+
+def test_independent_errors_are_all_reported() -> None:
+    """Errors in different sections are collected, in file order, not only the first."""
+    text = _edit("  flange: flange\n", "  flange: flange\n  colour: red\n")
+    text = text.replace("max_force: 60 N", "max_force: 60 mm")
+    text = text.replace("{position: 25 mm}", "{position: 25 mm, speed: 3}")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "t.yaml")
+    keys = [d.key_path for d in e.value.diagnostics]
+    assert keys == ["robot.colour", "robot.limits.max_force",
+                    "states.approach.constraints.z.speed"]
+
+
+def test_load_reads_a_file_and_dumps_json_in_model_order(tmp_path: Path) -> None:
+    """load() reads a path; to_json keeps the model's field order, without positions."""
+    path = tmp_path / "t.yaml"
+    path.write_text(MINIMAL)
+    task = dsl.load(path)
+    data = json.loads(dsl.to_json(task))
+    assert list(data)[:4] == ["task", "version", "description", "robot"]
+    assert '"pos"' not in dsl.to_json(task)
+
+
+def test_a_missing_file_is_a_task_file_error(tmp_path: Path) -> None:
+    """An unreadable path raises TaskFileError, not OSError."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load(tmp_path / "nope.yaml")
+    assert e.value.first.message == "cannot read the task file: No such file or directory"
+
+
+def test_an_unknown_syntax_is_refused() -> None:
+    """load_text names the syntaxes it knows."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(MINIMAL, "t", syntax="toml")
+    assert e.value.first.message == "unknown syntax 'toml'; syntaxes are yaml"
+
+
+@pytest.mark.parametrize("text", ["[1, 2]", "task: [", "- a\n- b\n", "task: x\nrobot: 3\n",
+                                  "states: {a: {constraints: 3}}", "\x00"])
+def test_malformed_input_never_escapes_as_another_exception(text: str) -> None:
+    """Whatever the input, load_text raises TaskFileError (or returns a task)."""
+    with pytest.raises(TaskFileError):
+        dsl.load_text(text, "t.yaml")
