@@ -58,6 +58,20 @@ class Status(enum.Enum):
     """Entered the state named by ``stop_at`` (develop-one-step-at-a-time runs)."""
 
 
+@dataclass(frozen=True)
+class Resume:
+    """Where a resumed run starts: the state to enter and what came before it.
+
+    Built from a snapshot that a ``stop_at`` run saved; the robot must already be restored
+    to that snapshot's physical state.
+    """
+
+    state: str
+    visits: tuple[StateVisit, ...] = ()
+    peak_force_n: float = 0.0
+    peak_torque_nm: float = 0.0
+
+
 @dataclass
 class RunOptions:
     """Choices of one run. Every field is explicit; none changes the physics."""
@@ -66,9 +80,12 @@ class RunOptions:
     """Name of a state: the run ends (``PAUSED``) when it is entered."""
     timed: bool = False
     """Record the controller's cost per tick [s] (``assembly-run bench``)."""
-    on_transition: Callable[[StateVisit, str], None] | None = None
-    """Called at each transition with the visit just ended and the next state's name."""
+    on_transition: Callable[[StateVisit, str], bool | None] | None = None
+    """Called at each transition with the visit just ended and the next state's name;
+    returning ``False`` pauses the run there (``--step``'s quit)."""
     max_episode_s: float = MAX_EPISODE_S
+    resume: Resume | None = None
+    """Start in this state instead of the task's initial one (``run --from SNAPSHOT``)."""
 
 
 @dataclass(frozen=True)
@@ -175,13 +192,17 @@ class Executor:
         for _ in range(INITIAL_NEWTON_CALLS):
             self._eval()
             self.in_chi[:] = self.out_chi
-        self.visits: list[StateVisit] = []
-        self.peak_force = 0.0
-        self.peak_torque = 0.0
+        res = self.options.resume
+        self.visits: list[StateVisit] = list(res.visits) if res else []
+        self.peak_force = res.peak_force_n if res else 0.0
+        self.peak_torque = res.peak_torque_nm if res else 0.0
         self.status = Status.RUNNING
         self.abort: SafetyAbort | None = None
         self.reason = ""
-        self._enter(self.compiled.states[self.compiled.initial], self.robot.time_s)
+        first = self.compiled.state_index(res.state) if res else self.compiled.initial
+        self._enter(self.compiled.states[first], self.robot.time_s)
+        if res is not None and self.status is Status.PAUSED:
+            self.status = Status.RUNNING  # resuming at the state we paused on goes on
 
     def _read(self) -> None:
         r = self.robot
@@ -219,9 +240,13 @@ class Executor:
         visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text)
         self.visits.append(visit)
         nxt = self.compiled.states[target]
+        go_on = True
         if self.options.on_transition is not None:
-            self.options.on_transition(visit, nxt.name)
+            go_on = self.options.on_transition(visit, nxt.name) is not False
         self._enter(nxt, t_s)
+        if not go_on and self.status is Status.RUNNING:
+            self.status = Status.PAUSED
+            self.reason = f"paused on entering '{nxt.name}'"
         if self.status is not Status.RUNNING and not self.reason:
             self.reason = f"entered '{nxt.name}' from '{visit.name}' on {exit_text}"
         self._eval()
@@ -347,6 +372,8 @@ class Executor:
                                      "final" if self.state.final else "paused"))
         if self.status is Status.SUCCEEDED and not self.reason:
             self.reason = f"reached final state '{self.state.name}'"
+        if self.status is Status.PAUSED and not self.reason:
+            self.reason = f"paused on entering '{self.state.name}'"
         tick_s = self._tick_s[: self._n_ticks].copy() if self._tick_s is not None else None
         return RunResult(
             status=self.status,

@@ -47,20 +47,10 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    task, warnings = _load(args.file)
-    _print_diagnostics(warnings)
-    compiled = compile_for_scene(task)
-    report = run_episode(compiled, args.seed, RunOptions())
-    folder = write_outputs(report, Path(args.out), args.file)
-    if args.json:
-        summary = report.summary()
-        summary["out_dir"] = str(folder)
-        print(json.dumps(summary, indent=2))
-    else:
-        print(f"assembly-run: {args.file}, seed {args.seed}")
-        print(timeline_text(report))
-        print(f"wrote {folder}/ ({', '.join(p.name for p in report.files)})")
-    return EXIT_OK if report.success else EXIT_FAILED
+    from snapfit.run_command import run_command
+
+    return run_command(args.file, args.seed, args.out, args.json, args.until,
+                       args.from_snapshot, args.step)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -119,6 +109,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default=str(DEFAULT_OUT),
                    help="parent folder of the new run folder (default ./runs)")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--until", metavar="STATE",
+                   help="stop when STATE is entered and save snapshot.json in the run folder")
+    r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
+                   help="resume from a snapshot saved by --until (same seed, same truth)")
+    r.add_argument("--step", action="store_true",
+                   help="pause at each transition: Enter goes on, q stops there")
     r.set_defaults(fn=cmd_run)
 
     b = sub.add_parser("bench", help="measure the control tick, real-time factor, compile time",

@@ -37,6 +37,8 @@ class RunReport:
     wall_s: float
     out_dir: Path | None = None
     files: list[Path] = field(default_factory=list)
+    robot_state: dict[str, Any] | None = None
+    """The robot's simulator state when the run paused (for a snapshot), else None."""
 
     @property
     def success(self) -> bool:
@@ -51,14 +53,23 @@ class RunReport:
 
 
 def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
-                episode: Episode | None = None) -> RunReport:
-    """Run one seeded episode of a compiled task."""
+                episode: Episode | None = None,
+                robot_state: dict[str, Any] | None = None) -> RunReport:
+    """Run one seeded episode of a compiled task.
+
+    robot_state: a snapshot's robot state to restore before running (``run --from``); the
+    episode is rebuilt from ``seed`` first, so the scene's sampled truth is the same.
+    """
     ep = episode or build_episode(compiled.task, seed)
+    if robot_state is not None:
+        ep.robot.restore_state(robot_state)
     t0 = time.perf_counter()
     result = run(compiled, ep.robot, options)
     wall = time.perf_counter() - t0
-    return RunReport(task=compiled.task, seed=seed, result=result,
-                     sim_truth=ep.truth_summary(), sampled=ep.sampled, wall_s=wall)
+    report = RunReport(task=compiled.task, seed=seed, result=result,
+                       sim_truth=ep.truth_summary(), sampled=ep.sampled, wall_s=wall)
+    report.robot_state = ep.robot.save_state() if result.status.value == "paused" else None
+    return report
 
 
 def write_outputs(report: RunReport, out_parent: Path, source: str) -> Path:

@@ -1,0 +1,104 @@
+"""Snapshots: where a ``run --until STATE`` stopped, so ``run --from SNAPSHOT`` goes on.
+
+A snapshot is JSON data (never pickle): the run's seed (so the resumed episode samples the
+same truth), the state that was entered, the visits before it and the peaks so far, the
+robot's full simulator state (``MujocoRobot.save_state``), and the hash of the task file it
+was taken with. The task file may change between the two runs: that is the point (add the
+next state, try only that), so a changed file is reported, not refused; a snapshot whose
+state the task no longer has is refused.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from dsl.errors import Diagnostic, TaskFileError
+from dsl.model import Task
+from runtime.executor import Resume, RunResult
+from runtime.trace import StateVisit
+
+FORMAT = "snapfit-snapshot"
+VERSION = 1
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The data of a snapshot file."""
+
+    task: str
+    source_sha256: str
+    seed: int
+    state: str
+    time_s: float
+    visits: tuple[StateVisit, ...]
+    peak_force_n: float
+    peak_torque_nm: float
+    robot: dict[str, Any]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT, "version": VERSION, "task": self.task,
+            "source_sha256": self.source_sha256, "seed": self.seed, "state": self.state,
+            "time_s": self.time_s, "visits": [v.to_json() for v in self.visits],
+            "peak_force_n": self.peak_force_n, "peak_torque_nm": self.peak_torque_nm,
+            "robot": self.robot,
+        }
+
+    def resume(self) -> Resume:
+        return Resume(state=self.state, visits=self.visits, peak_force_n=self.peak_force_n,
+                      peak_torque_nm=self.peak_torque_nm)
+
+
+def take(result: RunResult, task: Task, source: Path, seed: int,
+         robot_state: dict[str, Any]) -> Snapshot:
+    """The snapshot of a run that paused on entering a state."""
+    paused = result.states[-1]
+    return Snapshot(task=task.task, source_sha256=file_sha256(source), seed=seed,
+                    state=paused.name, time_s=paused.t_start_s, visits=result.states[:-1],
+                    peak_force_n=result.peak_force_n, peak_torque_nm=result.peak_torque_nm,
+                    robot=robot_state)
+
+
+def save(snapshot: Snapshot, path: Path) -> Path:
+    """Write ``path``; never overwrite an existing file."""
+    with path.open("x", encoding="utf-8") as fh:
+        json.dump(snapshot.to_json(), fh)
+        fh.write("\n")
+    return path
+
+
+def _bad(path: Path, message: str) -> TaskFileError:
+    return TaskFileError([Diagnostic(message, None, "", source_line="", hint=str(path))])
+
+
+def load(path: Path, task: Task) -> Snapshot:
+    """Read a snapshot for ``task``; a wrong or foreign file is a clear error (exit 2)."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise _bad(path, f"cannot read snapshot {path}: {e}") from e
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise _bad(path, f"{path} is not a snapfit snapshot")
+    if data.get("version") != VERSION:
+        raise _bad(path, f"snapshot {path} has version {data.get('version')}; "
+                   f"this snapfit reads version {VERSION}")
+    if data["task"] != task.task:
+        raise _bad(path, f"snapshot {path} is of task '{data['task']}', not '{task.task}'")
+    states = list(task.states) + list(task.final)
+    if data["state"] not in states:
+        raise _bad(path, f"snapshot {path} stopped entering state '{data['state']}', which "
+                   f"the task no longer has; states are {', '.join(states)}")
+    visits = tuple(StateVisit(v["name"], v["t_start_s"], v["t_end_s"], v["exit"])
+                   for v in data["visits"])
+    return Snapshot(task=data["task"], source_sha256=data["source_sha256"],
+                    seed=int(data["seed"]), state=data["state"], time_s=float(data["time_s"]),
+                    visits=visits, peak_force_n=float(data["peak_force_n"]),
+                    peak_torque_nm=float(data["peak_torque_nm"]), robot=data["robot"])

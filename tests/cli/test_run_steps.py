@@ -1,0 +1,72 @@
+"""Developing one step at a time: --until saves a snapshot, --from resumes, --step pauses."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+from runtime.trace import StateVisit
+from snapfit.cli import main
+from snapfit.run_command import step_prompt
+
+ROOT = Path(__file__).resolve().parents[2]
+ESTOP = str(ROOT / "tasks" / "estop_button.yaml")
+
+
+def _run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict]:  # type: ignore[type-arg]
+    code = main(["run", ESTOP, "--json", *args])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_until_then_from_finishes_the_task(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    """--until x_search ends with x_search and a snapshot; --from it runs on to success."""
+    code, s = _run_json(capsys, "--until", "x_search", "--out", str(tmp_path))
+    assert code == 0 and s["status"] == "paused"
+    assert s["states"][-1]["name"] == "x_search"
+    snapshot = Path(s["snapshot"])
+    assert json.loads(snapshot.read_text())["format"] == "snapfit-snapshot"
+    code, r = _run_json(capsys, "--from", str(snapshot), "--out", str(tmp_path))
+    assert code == 0 and r["success"]
+    names = [v["name"] for v in r["states"]]
+    assert names[: len(s["states"]) - 1] == [v["name"] for v in s["states"][:-1]]
+    assert names[len(s["states"]) - 1] == "x_search"
+    assert r["sim_truth"]["seated"] and r["sim_truth"]["snapped"]
+
+
+def test_until_unknown_state_is_bad_input(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """An --until state the task lacks: exit 2 with a did-you-mean, nothing run."""
+    assert main(["run", ESTOP, "--until", "x_serch", "--out", str(tmp_path)]) == 2
+    assert "did you mean 'x_search'" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+
+def test_from_a_file_that_is_not_a_snapshot(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """--from a JSON file of another kind: exit 2, says it is not a snapshot."""
+    other = tmp_path / "x.json"
+    other.write_text('{"hello": 1}')
+    assert main(["run", ESTOP, "--from", str(other), "--out", str(tmp_path)]) == 2
+    assert "not a snapfit snapshot" in capsys.readouterr().err
+
+
+def test_step_prompt_goes_on_and_stops() -> None:
+    """The --step prompt shows the transition; Enter goes on, q stops."""
+    out = io.StringIO()
+    visit = StateVisit("y_search", 1.0, 2.5, "Fy < -3 N")
+    assert step_prompt(io.StringIO("\n"), out)(visit, "x_search") is True
+    assert "y_search -> x_search" in out.getvalue() and "Fy < -3 N" in out.getvalue()
+    assert step_prompt(io.StringIO("q\n"), io.StringIO())(visit, "x_search") is False
+
+
+def test_step_quit_pauses_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    """--step with 'q' at the first transition pauses the run in the second state."""
+    monkeypatch.setattr("sys.stdin", io.StringIO("q\n"))
+    assert main(["run", ESTOP, "--step", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "approach -> fast_z_search" in out and "PAUSED" in out
