@@ -65,3 +65,16 @@ def test_every_shipped_task_runs(path: Path) -> None:
     """Every file in tasks/ parses, compiles and succeeds in simulation (seed 0)."""
     report = run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions())
     assert report.success, report.result.reason
+
+
+def test_force_limit_stops_the_simulated_arm(tmp_path: Path) -> None:
+    """With max_force below the 20 N push, the run stops the arm and names max_force."""
+    text = ESTOP.read_text().replace("max_force: 60 N", "max_force: 15 N")
+    path = tmp_path / "low_limit.yaml"
+    path.write_text(text)
+    report = run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions())
+    r = report.result
+    assert r.status is Status.ABORTED
+    assert r.abort is not None and r.abort.limit == "max_force"
+    assert r.abort.measured > 15.0
+    assert "max_force" in r.reason and r.states[-1].exit == "safety stop: max_force"

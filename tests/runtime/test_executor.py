@@ -69,3 +69,23 @@ def test_trace_saves_csv_and_json(tmp_path: Path) -> None:
     meta = json.loads(meta_path.read_text())
     assert meta["rows"] == result.trace.n_rows
     assert meta["columns"] == header
+
+
+class _DivergingRobot(FakeRobot):
+    """A fake robot whose wrench turns NaN after 0.1 s, as a diverging simulation would."""
+
+    def step(self) -> None:
+        super().step()
+        if self.t > 0.1:
+            self._w[:] = np.nan
+
+
+def test_divergence_stops_the_robot_and_says_so() -> None:
+    """A non-finite reading aborts the run with limit 'diverged' and stops the robot."""
+    compiled = compile_task(probe_task(), {"slot": SLOT})
+    robot = _DivergingRobot(Q0, floor_z_m=0.1)
+    result = run(compiled, robot, RunOptions())
+    assert result.status is Status.ABORTED
+    assert result.abort is not None and result.abort.limit == "diverged"
+    assert robot.stopped
+    assert result.states[-1].exit == "safety stop: diverged"
