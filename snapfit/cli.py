@@ -14,9 +14,7 @@ from pathlib import Path
 
 import dsl
 from dsl.errors import SnapfitError, TaskFileError
-from runtime.executor import RunOptions
-from snapfit.report import check_text, timeline_text
-from snapfit.runner import compile_for_scene, run_episode, write_outputs
+from snapfit.report import check_text
 from solver.errors import SolverError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
