@@ -14,10 +14,11 @@ from pathlib import Path
 from dsl.checks import check_task, setpoint_units
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.model import Task
+from dsl.task_front import parse_task
 from dsl.yaml_front import parse_yaml
 from dsl.yaml_reader import SourceMap
 
-SYNTAXES = ("yaml",)
+SYNTAXES = ("yaml", "task")
 
 
 def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
@@ -57,11 +58,16 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml"
         raise TaskFileError([Diagnostic(f"unknown syntax '{syntax}'; syntaxes are "
                                         f"{', '.join(SYNTAXES)}", SourcePos(filename, 1, 1))])
     try:
-        task, reader = parse_yaml(text, filename)
+        if syntax == "task":
+            task, front = parse_task(text, filename)
+            source, quantities = front.source, front.quantities
+        else:
+            task, reader = parse_yaml(text, filename)
+            source, quantities = reader.source, reader.quantities
     except TaskFileError as e:
         raise TaskFileError(_locate(e.diagnostics, text, None)) from None
-    found = setpoint_units(task, reader.quantities) + check_task(task)
-    errors, warnings = _split(_locate(found, text, reader.source))
+    found = setpoint_units(task, quantities) + check_task(task)
+    errors, warnings = _split(_locate(found, text, source))
     if errors:
         raise TaskFileError(errors)
     return task, warnings
@@ -81,9 +87,22 @@ def _read(path: str | Path) -> str:
                                         SourcePos(str(path), 1, 1))]) from e
 
 
+def syntax_of(path: str | Path) -> str:
+    """The syntax of a task file by its extension: ``"task"`` for ``.task``, else ``"yaml"``."""
+    return "task" if Path(path).suffix == ".task" else "yaml"
+
+
 def load(path: str | Path) -> Task:
-    """Load and check a task file (``.yaml``/``.yml``). Raises TaskFileError on any error."""
-    return load_text(_read(path), str(path), "yaml")
+    """Load and check a task file (``.yaml``/``.yml`` or ``.task``, by its extension).
+
+    Raises TaskFileError on any error.
+    """
+    return load_text(_read(path), str(path), syntax_of(path))
+
+
+def load_file_with_warnings(path: str | Path) -> tuple[Task, list[Diagnostic]]:
+    """Load and check a task file; return it with its warnings, each with its source line."""
+    return load_with_warnings(_read(path), str(path), syntax_of(path))
 
 
 def check(task: Task) -> list[Diagnostic]:

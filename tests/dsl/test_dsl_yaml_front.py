@@ -156,7 +156,7 @@ def test_an_unknown_syntax_is_refused() -> None:
     """load_text names the syntaxes it knows."""
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(MINIMAL, "t", syntax="toml")
-    assert e.value.first.message == "unknown syntax 'toml'; syntaxes are yaml"
+    assert e.value.first.message == "unknown syntax 'toml'; syntaxes are yaml, task"
 
 
 @pytest.mark.parametrize("text", ["[1, 2]", "task: [", "- a\n- b\n", "task: x\nrobot: 3\n",

@@ -19,7 +19,7 @@ from tests.golden import assert_golden
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = ROOT / "tasks" / "estop_button.yaml"
-TASK_FILES = sorted((ROOT / "tasks").glob("*.yaml"))
+TASK_FILES = sorted([*(ROOT / "tasks").glob("*.yaml"), *(ROOT / "tasks").glob("*.task")])
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,7 @@ def test_run_summary_golden(compiled, request: pytest.FixtureRequest) -> None:  
 
 @pytest.mark.parametrize("path", TASK_FILES, ids=[p.name for p in TASK_FILES])
 def test_every_shipped_task_runs(path: Path) -> None:
-    """Every file in tasks/ parses, compiles and succeeds in simulation (seed 0)."""
+    """Every file in tasks/, in both syntaxes, parses, compiles and succeeds (seed 0)."""
     report = run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions())
     assert report.success, report.result.reason
 

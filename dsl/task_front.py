@@ -1,0 +1,481 @@
+"""``.task`` files -> :class:`dsl.model.Task`: the operator's syntax, the same model.
+
+The text is parsed by :mod:`dsl.task_parser` (grammar ``dsl/task.lark``); each top-level
+statement is then read by one function of the table ``_SECTIONS`` below, into the fields
+of the model. States live in :mod:`dsl.task_states`, the reading machinery in
+:mod:`dsl.task_build`. Key paths and the model are the YAML front end's, so
+``dsl.checks`` runs unchanged and ``load_text(yaml) == load_text(task)`` for one task.
+
+A model node's ``pos`` is where its statement (or, for a link's transform, its keyword)
+starts; a transition and a timeout sit at their target state's name, as in YAML.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from lark import Token, Tree
+
+from dsl import model as m
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.expr import Expr, Name
+from dsl.task_build import Builder, Skip, TaskSource, subtrees, tokens
+from dsl.task_parser import parse_tree
+from dsl.task_states import order_constraints, read_state
+from dsl.units import (
+    ANGLE,
+    ANGULAR_VELOCITY,
+    DIMENSIONLESS,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    RATE,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    dims_words,
+)
+
+Fields = dict[str, Any]
+
+# --- robot ---------------------------------------------------------------------------------
+
+_LIMITS = {
+    "force": ("max_force_n", "max_force", FORCE),
+    "torque": ("max_torque_nm", "max_torque", TORQUE),
+    "joint_speed": ("max_joint_speed_rad_s", "max_joint_speed", ANGULAR_VELOCITY),
+}
+
+
+def _limits(b: Builder, tree: Tree[Token]) -> m.Limits:
+    fields: Fields = {}
+    seen: dict[str, Any] = {}
+    failed = False
+    for item in subtrees(tree, "limit"):
+        word = str(item.children[0])
+        field, key, dims = _LIMITS[word]
+        path = f"robot.limits.{key}"
+        try:
+            b.once(seen, word, item, f"the {word} limit", path)
+            b.mark(path, item.children[1], anchor=False)
+            fields[field] = b.quantity_of(item.children[1], path, dims, f"the {word} limit")
+        except Skip:
+            failed = True
+    missing = [w for w in _LIMITS if w not in seen]
+    if missing:
+        raise b.fail(tree, f"missing limit {' and '.join(missing)}: 'limits' gives force, "
+                     "torque and joint_speed", "robot.limits")
+    if failed:
+        raise Skip("robot.limits")
+    names = {f: f"{k}" for f, k, _ in _LIMITS.values()}
+    return b.build(m.Limits, fields, tree, "robot.limits", names)
+
+
+def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
+    fields: Fields = {}
+    head = tree.children[0]
+    if isinstance(head, Token):
+        fields["model"] = b.text_of(head)
+    seen: dict[str, Any] = {}
+    failed = False
+    for item in subtrees(tree):
+        word = str(item.data)
+        key = {"period": "control_period"}.get(word, word)
+        path = f"robot.{key}"
+        try:
+            b.once(seen, word, item, f"'{word}'", path)
+            b.mark(path, item)
+            args = item.children
+            if word in ("mjcf", "flange", "ft_sensor"):
+                fields[word] = b.text_of(args[0])
+            elif word == "joints":
+                fields["joints"] = tuple(str(t) for t in tokens(item))
+            elif word == "period":
+                fields["control_period_s"] = b.quantity_of(args[0], path, TIME,
+                                                           "the control period")
+            elif word == "home":
+                fields["home_q_rad"] = tuple(
+                    b.quantity_of(q, f"{path}[{i}]", ANGLE, "a joint angle")
+                    for i, q in enumerate(args))
+            else:
+                fields["limits"] = _limits(b, item)
+        except Skip:
+            failed = True
+    _require(b, seen, ["joints", "flange", "ft_sensor", "period", "limits"], tree, "robot",
+             "the robot block")
+    if failed:
+        raise Skip("robot")
+    return b.build(m.RobotSpec, fields, tree, "robot")
+
+
+def _require(b: Builder, seen: dict[str, Any], words: list[str], tree: Item, path: str,
+             where: str) -> None:
+    missing = [w for w in words if w not in seen]
+    for w in missing:
+        b.fail(tree, f"missing '{w}' in {where}", f"{path}.{w}" if path else w)
+    if missing:
+        raise Skip(path)
+
+
+Item = Tree[Token] | Token
+
+# --- scene ---------------------------------------------------------------------------------
+
+_SENSOR = {
+    "filter": ("filter_window_s", "filter_window", TIME),
+    "force_noise": ("noise_force_n", "noise_force", FORCE),
+    "torque_noise": ("noise_torque_nm", "noise_torque", TORQUE),
+}
+
+
+def _sensor(b: Builder, tree: Tree[Token]) -> m.SensorSpec:
+    fields: Fields = {}
+    seen: dict[str, Any] = {}
+    failed = False
+    for item in subtrees(tree, "sensor_item"):
+        word = str(item.children[0])
+        field, key, dims = _SENSOR[word]
+        path = f"scene.sensor.{key}"
+        try:
+            b.once(seen, word, item, f"the sensor's {word}", path)
+            b.mark(path, item.children[1], anchor=False)
+            fields[field] = b.quantity_of(item.children[1], path, dims, f"the sensor {word}")
+        except Skip:
+            failed = True
+    if "filter" not in seen:
+        b.fail(tree, "missing 'filter' in the sensor line: 'sensor filter 10 ms'",
+               "scene.sensor.filter_window")
+        raise Skip("scene.sensor")
+    if failed:
+        raise Skip("scene.sensor")
+    return b.build(m.SensorSpec, fields, tree, "scene.sensor",
+                   {f: k for f, k, _ in _SENSOR.values()})
+
+
+def _param(b: Builder, tree: Tree[Token]) -> tuple[str, int | float | str]:
+    name, value = tree.children
+    if isinstance(value, Tree):  # a signed number
+        text = "".join(str(c) for c in value.children if c is not None)
+        return str(name), int(text) if text.lstrip("-").isdigit() else float(text)
+    return str(name), b.text_of(value)
+
+
+_DISTRIBUTIONS = {"uniform": 2, "normal": 2, "fixed": 1}
+
+
+def _uncertain(b: Builder, tree: Tree[Token], path: str) -> m.Distribution:
+    kind_tok, *qtrees = tree.children[2:]
+    assert isinstance(kind_tok, Token)
+    kind = b.choice(kind_tok, list(_DISTRIBUTIONS), "distribution", path)
+    qs = [b.quantity(q, f"{path}[{i}]") for i, q in enumerate(qtrees)]
+    want = _DISTRIBUTIONS[kind]
+    if len(qs) != want:
+        shape = {"uniform": "(low, high)", "normal": "(mean, std)", "fixed": "(value)"}[kind]
+        raise b.fail(kind_tok, f"{kind} takes {want} quantit{'ies' if want > 1 else 'y'} "
+                     f"{shape}, got {len(qs)}", path)
+    if len({q.dims for q in qs}) > 1:
+        raise b.fail(kind_tok, f"the two values of {kind} must have one dimension; got "
+                     f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}", path)
+    return b.build(m.Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
+                                    "dims": qs[0].dims}, tree, path)
+
+
+def _scene(b: Builder, tree: Tree[Token]) -> m.SceneSpec:
+    head = tree.children[0]
+    assert isinstance(head, Token)
+    params: dict[str, int | float | str] = {}
+    uncertainties: dict[str, m.Distribution] = {}
+    fields: Fields = {"name": b.text_of(head), "params": params,
+                      "uncertainties": uncertainties}
+    seen: dict[str, Any] = {}
+    failed = False
+    for item in subtrees(tree):
+        try:
+            if item.data == "param":
+                name, value = _param(b, item)
+                path = f"scene.params.{name}"
+                b.once(seen, path, item, f"scene parameter '{name}'", path)
+                b.mark(path, item, anchor=False)
+                params[name] = value
+            elif item.data == "uncertain":
+                name = str(item.children[1])
+                path = f"scene.uncertainties.{name}"
+                b.once(seen, path, item, f"uncertainty '{name}'", path)
+                b.mark(path, item)
+                uncertainties[name] = _uncertain(b, item, path)
+            else:
+                b.once(seen, "sensor", item, "the 'sensor' line", "scene.sensor")
+                b.mark("scene.sensor", item)
+                fields["sensor"] = _sensor(b, item)
+        except Skip:
+            failed = True
+    _require(b, seen, ["sensor"], tree, "scene", "the scene block")
+    if failed:
+        raise Skip("scene")
+    return b.build(m.SceneSpec, fields, tree, "scene")
+
+
+# --- frames, chains, outputs ------------------------------------------------------------------
+
+def _frame(b: Builder, tree: Tree[Token], path: str) -> m.FrameSpec:
+    _, source, ref = tree.children
+    assert isinstance(source, Token)
+    kind = b.choice(source, ["scene", "robot"], "frame source", path)
+    return b.build(m.FrameSpec, {"source": kind, "ref": b.text_of(ref)}, tree, path)
+
+
+def _translate(b: Builder, tree: Tree[Token], path: str) -> m.Translate:
+    axes = []
+    for i, ax in enumerate(subtrees(tree, "axis")):
+        axis_tok, minus, coord = ax.children
+        assert isinstance(axis_tok, Token)
+        axis = b.choice(axis_tok, ["x", "y", "z"], "axis", f"{path}.axes[{i}]")
+        name = str(coord) if coord is not None else axis
+        axes.append(b.build(m.AxisCoord, {"axis": axis, "coord": name,
+                                          "sign": -1 if minus is not None else 1}, ax, path))
+    return b.build(m.Translate, {"axes": tuple(axes), "uncertain": tree.children[0] is not None},
+                   tree, path)
+
+
+def _fixed(b: Builder, tree: Tree[Token], path: str) -> m.Fixed:
+    if tree.children[0] is not None:
+        raise b.fail(tree, "a fixed transform has no coordinates; 'uncertain' applies to "
+                     "translate and rotate_zyx", path)
+    fields: Fields = {}
+    for vec in subtrees(tree, "vector"):
+        name_tok, *qtrees = vec.children
+        assert isinstance(name_tok, Token)
+        name = b.choice(name_tok, ["xyz", "rpy"], "fixed part", path)
+        field, dims = {"xyz": ("xyz_m", LENGTH), "rpy": ("rpy_rad", ANGLE)}[name]
+        if field in fields:
+            raise b.fail(vec, f"{name} is given twice in one fixed transform", path)
+        if len(qtrees) != 3:
+            raise b.fail(vec, f"{name} takes three values, got {len(qtrees)}", path)
+        fields[field] = tuple(b.quantity_of(q, f"{path}.{name}[{i}]", dims,
+                                            f"each value of {name}")
+                              for i, q in enumerate(qtrees))
+    return b.build(m.Fixed, fields, tree, path)
+
+
+def _transform(b: Builder, tree: Tree[Token], path: str) -> Any:
+    if tree.data == "translate":
+        return _translate(b, tree, path)
+    if tree.data == "rotate":
+        coords = tuple(str(t) for t in tokens(tree) if t.type == "NAME")
+        return b.build(m.RotateZYX, {"coords": coords, "uncertain": tree.children[0] is not None},
+                       tree, path)
+    return _fixed(b, tree, path)
+
+
+_LINKS = ["o1_f1", "f1_f2", "f2_o2"]
+
+
+def _chain(b: Builder, tree: Tree[Token], path: str) -> m.Chain:
+    _, o1, f1, f2, o2, *links = tree.children
+    fields: Fields = {}
+    for key, tok in zip(("o1", "f1", "f2", "o2"), (o1, f1, f2, o2), strict=True):
+        b.mark(f"{path}.{key}", tok, anchor=False)
+        fields[key] = str(tok)
+    seen: dict[str, Any] = {}
+    failed = False
+    for link in links:
+        assert isinstance(link, Tree)
+        name_tok = link.children[0]
+        assert isinstance(name_tok, Token)
+        try:
+            name = b.choice(name_tok, _LINKS, "link", f"{path}.{name_tok}")
+            sub = f"{path}.{name}"
+            b.once(seen, name, link, f"link {name}", sub)
+            b.mark(sub, link)
+            out = []
+            for i, t in enumerate(subtrees(link)):
+                b.mark(f"{sub}[{i}]", t, anchor=False)
+                try:
+                    out.append(_transform(b, t, f"{sub}[{i}]"))
+                except Skip:
+                    failed = True
+            fields[name] = tuple(out)
+        except Skip:
+            failed = True
+    missing = [k for k in _LINKS if k not in seen]
+    if missing and not failed:
+        b.fail(tree, f"missing link {', '.join(missing)} in chain '{tree.children[0]}': a chain "
+               "gives o1_f1, f1_f2 and f2_o2", f"{path}.{missing[0]}")
+    if failed or missing:
+        raise Skip(path)
+    return b.build(m.Chain, fields, tree, path)
+
+
+def _output(b: Builder, tree: Tree[Token], outputs: dict[str, m.Output]) -> None:
+    pairs: list[tuple[Token, Expr]]
+    if tree.data == "outputs":
+        pairs = [(t, Name(id=str(t), pos=b.pos(t))) for t in tokens(tree)]
+    else:
+        name, expr = tree.children
+        assert isinstance(name, Token)
+        pairs = [(name, b.expr(expr, f"outputs.{name}"))]
+    for tok, expr_node in pairs:
+        path = f"outputs.{tok}"
+        if str(tok) in outputs:
+            raise b.fail(tok, f"output '{tok}' is declared twice", path)
+        b.mark(path, tok)
+        outputs[str(tok)] = b.build(m.Output, {"expr": expr_node}, tok, path)
+
+
+# --- gains, start and end ---------------------------------------------------------------------
+
+_DEFAULTS = {
+    "position_gain": ("position_gain_per_s", RATE, "a position gain"),
+    "force_gain": ("force_gain_m_per_s_n", FORCE_GAIN, "a force gain"),
+    "torque_gain": ("torque_gain_rad_per_s_nm", TORQUE_GAIN, "a torque gain"),
+    "damping": ("damping", DIMENSIONLESS, "the damping"),
+}
+
+
+def _defaults(b: Builder, tree: Tree[Token]) -> m.Defaults:
+    fields: Fields = {}
+    seen: dict[str, Any] = {}
+    failed = False
+    for item in subtrees(tree, "default"):
+        word = str(item.children[0])
+        field, dims, what = _DEFAULTS[word]
+        path = f"defaults.{word}"
+        try:
+            b.once(seen, word, item, f"'{word}'", path)
+            b.mark(path, item.children[1], anchor=False)
+            fields[field] = b.quantity_of(item.children[1], path, dims, what)
+        except Skip:
+            failed = True
+    _require(b, seen, ["position_gain", "force_gain", "torque_gain"], tree, "defaults",
+             "the defaults line")
+    if failed:
+        raise Skip("defaults")
+    return b.build(m.Defaults, fields, tree, "defaults", {f: k for k, (f, _, _) in
+                                                          _DEFAULTS.items()})
+
+
+def _final(b: Builder, tree: Tree[Token], final: dict[str, str]) -> None:
+    for item in subtrees(tree, "final_item"):
+        name, kind = item.children
+        assert isinstance(name, Token) and isinstance(kind, Token)
+        path = f"final.{name}"
+        if str(name) in final:
+            raise b.fail(name, f"final state '{name}' is given twice", path)
+        b.mark(path, name, anchor=False)
+        if str(kind) not in ("success", "failure"):
+            raise b.fail(kind, f"final state '{name}' is 'success' or 'failure', got '{kind}'",
+                         path)
+        final[str(name)] = str(kind)
+
+
+# --- the task ---------------------------------------------------------------------------------
+
+class _Task:
+    """The fields of the Task, filled statement by statement."""
+
+    def __init__(self, b: Builder) -> None:
+        self.b = b
+        self.fields: Fields = {"frames": {}, "chains": {}, "outputs": {}, "final": {},
+                               "states": {}}
+        self.seen: dict[str, Any] = {}
+
+    def one(self, key: str, tree: Tree[Token], what: str,
+            read: Callable[[Builder, Tree[Token]], Any], field: str) -> None:
+        self.b.once(self.seen, key, tree, what, key)
+        self.b.mark(key, tree)
+        self.fields[field] = read(self.b, tree)
+
+    def named(self, section: str, tree: Tree[Token], what: str,
+              read: Callable[[Builder, Tree[Token], str], Any]) -> None:
+        name = str(tree.children[0])
+        path = f"{section}.{name}"
+        if name in self.fields[section]:
+            raise self.b.fail(tree.children[0], f"{what} '{name}' is defined twice", path)
+        self.seen.setdefault(section, tree)
+        self.b.mark(path, tree)
+        self.fields[section][name] = read(self.b, tree, path)
+
+    def task_line(self, tree: Tree[Token]) -> None:
+        name, version, description = tree.children
+        assert name is not None
+        self.b.once(self.seen, "task", tree, "the 'task' line", "task")
+        self.b.mark("task", tree)
+        self.fields["task"] = self.b.text_of(name)
+        if version is not None:
+            self.fields["version"] = int(str(version)[1:])
+        if description is not None:
+            self.fields["description"] = self.b.text_of(description)
+
+    def section(self, tree: Tree[Token]) -> None:
+        kind = str(tree.data)
+        if kind == "task_line":
+            self.task_line(tree)
+        elif kind == "robot":
+            self.one("robot", tree, "the robot block", _robot, "robot")
+        elif kind == "scene":
+            self.one("scene", tree, "the scene block", _scene, "scene")
+        elif kind == "frame":
+            self.named("frames", tree, "frame", _frame)
+        elif kind == "chain":
+            self.named("chains", tree, "chain", _chain)
+        elif kind in ("outputs", "output"):
+            self.seen.setdefault("outputs", tree)
+            _output(self.b, tree, self.fields["outputs"])
+        elif kind == "defaults":
+            self.one("defaults", tree, "the 'defaults' line", _defaults, "defaults")
+        elif kind == "initial":
+            self.b.once(self.seen, "initial", tree, "the 'start' line", "initial")
+            self.b.mark("initial", tree)
+            self.fields["initial"] = str(tree.children[0])
+        elif kind == "final":
+            self.seen.setdefault("final", tree)
+            self.b.mark("final", tree)
+            _final(self.b, tree, self.fields["final"])
+        else:
+            self.named("states", tree, "state", read_state)
+
+
+# The statements a task must have, with how each is written.
+_REQUIRED = {
+    "task": "'task NAME'", "robot": "a 'robot' block", "scene": "a 'scene' block",
+    "frames": "'frame' lines", "chains": "a 'chain' block", "outputs": "an 'outputs' line",
+    "defaults": "a 'defaults' line", "initial": "a 'start STATE' line",
+    "final": "a 'final' line", "states": "'state' blocks",
+}
+
+
+def parse_task(text: str, filename: str) -> tuple[m.Task, TaskSource]:
+    """Build the Task of ``.task`` text. Raises TaskFileError with every problem found.
+
+    Returns what the front end learnt of the text too: its source map and kept quantities
+    feed the static checks, its anchors and spellings the formatter.
+    """
+    tree = parse_tree(text, filename)
+    b = Builder(text, filename)
+    sections = subtrees(tree)
+    if not sections:
+        raise TaskFileError([Diagnostic("the file is empty; a task file starts with "
+                                        "'task NAME'", SourcePos(filename, 1, 1))])
+    t = _Task(b)
+    failed = False
+    for item in sections:
+        try:
+            t.section(item)
+        except Skip:
+            failed = True
+    first = b.pos(sections[0])
+    for key, how in _REQUIRED.items():
+        if key not in t.seen and not (key == "task" and "task" in t.fields):
+            b.fail(first, f"missing {key} in the task file: write {how}", key)
+    if b.diags or failed:
+        raise TaskFileError(b.diags)
+    t.fields["states"] = order_constraints(t.fields["states"], list(t.fields["outputs"]))
+    try:
+        task: m.Task = b.build(m.Task, t.fields, first, "")
+    except Skip:
+        raise TaskFileError(b.diags) from None
+    return task, b.out
+
+
+__all__ = ["TaskSource", "parse_task"]

@@ -1,0 +1,297 @@
+"""``.task`` text -> Lark parse tree, with layout tokens and plain syntax-error messages.
+
+The grammar is ``dsl/task.lark`` (package data), compiled once, on first use; it imports
+the expression rules of ``dsl/expressions.lark``. Indentation is turned into ``_INDENT``
+and ``_DEDENT`` tokens by :class:`_Layout`, whose state lives in one ``process`` call (so
+one compiled parser serves any number of parses).
+
+When the file does not parse, every top-level block is parsed on its own (the other
+blocks blanked out, so line numbers stay), and the first error of each failing block is
+reported: independent mistakes in two states are both shown.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import re
+from collections.abc import Iterator
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
+
+
+class LayoutError(Exception):
+    """Internal: bad indentation, found while turning line starts into block tokens."""
+
+    def __init__(self, message: str, line: int, col: int, hint: str = "") -> None:
+        super().__init__(message)
+        self.message = message
+        self.line = line
+        self.col = col
+        self.hint = hint
+
+
+class _Layout:
+    """Post-lexer: ``_NL`` tokens -> ``_INDENT`` / ``_DEDENT`` by the next line's indentation."""
+
+    always_accept = ("_NL",)
+
+    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
+        levels = [0]
+        last: Token | None = None
+        for tok in stream:
+            last = tok
+            if tok.type != "_NL":
+                yield tok
+                continue
+            yield tok
+            head, _, seg = tok.value.rpartition("\n")
+            indent = seg[:len(seg) - len(seg.lstrip(" \t"))]
+            line = (tok.line or 1) + head.count("\n") + 1
+            if "\t" in indent:
+                raise LayoutError("a tab in the indentation: .task files indent with spaces",
+                                  line, indent.index("\t") + 1,
+                                  hint="replace the tab with spaces (the formatter uses 4)")
+            if seg.lstrip(" ").startswith("#"):
+                continue  # a comment on the last line of the file: no code follows
+            width = len(indent)
+            if width > levels[-1]:
+                levels.append(width)
+                yield Token.new_borrow_pos("_INDENT", indent, tok)
+                continue
+            if width not in levels:
+                valid = " or ".join(str(n) for n in levels)
+                raise LayoutError(f"bad indentation: this line is indented by {width} spaces, "
+                                  f"which matches no open block; indent it by {valid}",
+                                  line, width + 1,
+                                  hint="indent every line of a block by the same amount")
+            while width < levels[-1]:
+                levels.pop()
+                yield Token.new_borrow_pos("_DEDENT", indent, tok)
+        while len(levels) > 1:
+            levels.pop()
+            yield Token("_DEDENT", "", 0, last.line if last else 1, 1)
+
+
+@functools.cache
+def parser() -> Lark:
+    """The compiled .task parser (LALR, contextual lexer), built on first use."""
+    return Lark.open_from_package(
+        "dsl", "task.lark", ("",),
+        parser="lalr", postlex=_Layout(), propagate_positions=True, maybe_placeholders=True,
+    )
+
+
+# --- readable errors -------------------------------------------------------------------------
+
+_READABLE = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "UNIT": "a unit",
+    "PER_UNIT": "a unit",
+    "STRING": "a text in double quotes",
+    "VERSION": "a version such as v1",
+    "MINUS": "'-'",
+    "expressions__CMP_OP": "a comparison (< <= > >= == !=)",
+    "_NL": "the end of the line",
+    "_INDENT": "an indented block",
+    "_DEDENT": "the end of the block",
+    "$END": "the end of the file",
+}
+
+# Words from other languages (or from the YAML syntax), with what to write instead.
+_INSTEAD = {
+    "velocity": "a velocity is written 'move OUT at -8 mm/s'",
+    "position": "a position is written 'move OUT to 25 mm' ('by' for a relative move)",
+    "initial": "the initial state is written 'start STATE'",
+    "goto": "a transition is written 'until CONDITION -> STATE'",
+    "when": "a transition is written 'until CONDITION -> STATE'",
+    "description": "a description is the text in quotes after the name: "
+                   "'state NAME \"text\":' or 'task NAME v1 \"text\"'",
+    "control_period": "the control period is written 'period 1 ms'",
+    "frames": "each frame is one line: 'frame NAME = scene REF' or 'frame NAME = robot REF'",
+    "chains": "each chain is a block: 'chain NAME: o1 -> f1 -> f2 -> o2'",
+    "states": "each state is a block: 'state NAME \"description\":'",
+    "uncertainties": "each uncertainty is one line: 'uncertain NAME uniform(-3 mm, 3 mm)'",
+}
+
+_FOREIGN = {
+    "=": "'=' is not an operator here; write '==' to test equality",
+    "&": "write 'and' to join conditions",
+    "|": "write 'or' to join conditions",
+    "!": "write 'not' to negate a condition",
+}
+
+_EXPR_TOKENS = {"expressions__CMP_OP", "expressions__PLUS", "expressions__STAR",
+                "expressions__SLASH", "_expressions__AND", "_expressions__OR", "_ARROW"}
+
+_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def _keyword(name: str) -> str | None:
+    """The keyword a terminal stands for, if it is one (``FLANGE`` -> ``flange``)."""
+    term = next((t for t in parser().terminals if t.name == name), None)
+    if term is None or term.pattern.type != "str":
+        return None
+    value = str(term.pattern.value)
+    return value if _WORD.match(value) else None
+
+
+def _literal(name: str) -> str:
+    if name in _READABLE:
+        return _READABLE[name]
+    term = next((t for t in parser().terminals if t.name == name), None)
+    if term is not None and term.pattern.type == "str":
+        return f"'{term.pattern.value}'"
+    return name.lower()
+
+
+def _expected(names: set[str]) -> str:
+    return ", ".join(sorted({_literal(n) for n in names}))
+
+
+def _context(lines: list[str], line: int) -> str:
+    """Where a line sits: 'state \\'approach\\'', 'the robot block' or 'the task file'."""
+    text = lines[line - 1] if 0 < line <= len(lines) else ""
+    width = len(text) - len(text.lstrip(" "))
+    for above in reversed(lines[:line - 1]):
+        bare = above.strip()
+        if not bare or bare.startswith("#") or len(above) - len(above.lstrip(" ")) >= width:
+            continue
+        words = bare.replace(":", " ").split()
+        if words[0] in ("state", "chain") and len(words) > 1:
+            return f"{words[0]} '{words[1]}'"
+        return f"the {words[0]} block"
+    return "the task file"
+
+
+def _unknown_word(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic | None:
+    words = sorted(w for w in (_keyword(n) for n in expected) if w)
+    if not words or any(n in expected for n in ("NAME", "STRING")):
+        return None
+    word = str(tok)
+    pos = SourcePos("", tok.line or 1, tok.column or 1)
+    where = _context(lines, tok.line or 1)
+    close = difflib.get_close_matches(word, words, n=1, cutoff=0.6)
+    guess = f" (did you mean '{close[0]}'?)" if close else ""
+    return Diagnostic(f"unknown keyword '{word}' in {where}{guess}; expected one of "
+                      f"{', '.join(words)}", pos, hint=_INSTEAD.get(word, ""))
+
+
+def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic:
+    pos = SourcePos("", tok.line or 1, tok.column or 1)
+    words = lines[pos.line - 1].split() if 0 < pos.line <= len(lines) else []
+    first = words[0].rstrip(":;,") if words else ""
+    if "_COLON" in expected:
+        return Diagnostic("missing ':' at the end of the line: a block header ends with ':'",
+                          pos)
+    if "_ARROW" in expected and first in ("until", "timeout"):
+        form = "until CONDITION -> STATE" if first == "until" else "timeout TIME -> STATE"
+        return Diagnostic(f"'->' is missing: this must be written '{form}'", pos)
+    return Diagnostic(f"the line ends early; expected {_expected(expected)}", pos)
+
+
+def _unclosed(text: str) -> int | None:
+    """The 1-based column of the last '(' of ``text`` that no ')' closes, if any."""
+    opened: list[int] = []
+    for i, ch in enumerate(text):
+        if ch == "(":
+            opened.append(i + 1)
+        elif ch == ")" and opened:
+            opened.pop()
+    return opened[-1] if opened else None
+
+
+def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
+    line, col = max(e.line, 1), max(e.column, 1)
+    pos = SourcePos("", line, col)
+    if isinstance(e, UnexpectedCharacters):
+        at = e.pos_in_stream or 0
+        ch = text[at:at + 1]
+        if ch == '"':
+            return Diagnostic("unterminated text: the '\"' here is not closed on its line", pos,
+                              hint="a text in double quotes ends on the line it starts on")
+        if ch in _FOREIGN:
+            return Diagnostic(_FOREIGN[ch], pos)
+        return Diagnostic(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}",
+                          pos)
+    if not isinstance(e, UnexpectedToken):  # pragma: no cover - lark raises no other kind
+        return Diagnostic("cannot read this line", pos)
+    tok, expected = e.token, set(e.expected)
+    at = tok.start_pos or 0
+    if str(tok) == ">" and text[at - 1:at] == "-":
+        return Diagnostic("the condition ends after an operator: something must follow it "
+                          "before '->'", SourcePos("", line, max(col - 1, 1)))
+    if "_RPAR" in expected and tok.type in ("_ARROW", "_NL", "_COLON"):
+        opened = _unclosed(lines[line - 1][:col - 1]) if line <= len(lines) else None
+        if opened is not None:
+            return Diagnostic("'(' is never closed", SourcePos("", line, opened),
+                              hint="unbalanced parentheses: add the missing ')'")
+    if tok.type == "_EQ" and expected & _EXPR_TOKENS:
+        return Diagnostic(_FOREIGN["="], pos)
+    if tok.type == "_INDENT":
+        return Diagnostic("unexpected indentation: only the lines of a block are indented, "
+                          "under a header that ends with ':'", pos)
+    if "_INDENT" in expected:
+        return Diagnostic("expected an indented block under the line ending with ':'", pos)
+    if tok.type == "$END":
+        return Diagnostic(f"the file ends early; expected {_expected(expected)}",
+                          SourcePos("", len(lines) or 1, 1))
+    if tok.type in ("_NL", "_DEDENT"):
+        return _at_line_end(tok, expected, lines)
+    unknown = _unknown_word(tok, expected, lines) if _WORD.match(str(tok)) else None
+    if unknown is not None:
+        return unknown
+    if "_COLON" in expected and tok.type in ("NAME", "STRING", "_COMMA", "_SEMI"):
+        return Diagnostic(f"unexpected {str(tok)!r}; expected {_expected(expected)}", pos,
+                          hint="a block header ends with ':'")
+    return Diagnostic(f"unexpected {str(tok)!r}; expected {_expected(expected)}", pos)
+
+
+def _first_error(text: str, lines: list[str]) -> Diagnostic | None:
+    try:
+        parser().parse(text)
+    except LayoutError as e:
+        return Diagnostic(e.message, SourcePos("", e.line, e.col), hint=e.hint)
+    except UnexpectedInput as e:
+        return _explain(e, text, lines)
+    return None
+
+
+def _blocks(lines: list[str]) -> list[tuple[int, int]]:
+    """(first, end) line indices of each top-level block: a line at column 1 and its body."""
+    starts = [i for i, ln in enumerate(lines)
+              if ln[:1] not in ("", " ", "\t", "#") and ln.strip()]
+    return list(zip(starts, [*starts[1:], len(lines)][:len(starts)], strict=True))
+
+
+def _with_file(d: Diagnostic, filename: str) -> Diagnostic:
+    assert d.pos is not None
+    return Diagnostic(d.message, SourcePos(filename, d.pos.line, d.pos.col), hint=d.hint)
+
+
+def parse_tree(text: str, filename: str) -> Tree[Token]:
+    """Parse ``.task`` text. Raises TaskFileError with the first error of each bad block."""
+    if not text.endswith("\n"):
+        text += "\n"
+    lines = text.split("\n")
+    try:
+        return parser().parse(text)
+    except (LayoutError, UnexpectedInput):
+        pass
+    found: list[Diagnostic] = []
+    for first, end in _blocks(lines):
+        alone = "\n" * first + "\n".join(lines[first:end]) + "\n" * (len(lines) - end + 1)
+        d = _first_error(alone, lines)
+        if d is not None and d not in found:
+            found.append(d)
+    if not found:
+        # The blocks parse one by one but not together (a header in the wrong place):
+        # report the whole file's first error.
+        d = _first_error(text, lines)
+        assert d is not None
+        found.append(d)
+    raise TaskFileError([_with_file(d, filename) for d in found])

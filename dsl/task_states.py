@@ -1,0 +1,150 @@
+"""The ``state`` blocks of ``.task`` files: constraints, transitions, timeouts, guards.
+
+A constraint names its output and its mode in words (``move z to 16 mm``, ``move z at
+-40 mm/s``, ``hold x y``, ``force z 3 N gain 1 mm/s/N``); the key paths of its quantities
+are the YAML ones (``states.s.constraints.z.velocity``), so ``dsl.checks`` checks their
+units against the output. Constraints are stored in the order of the task's outputs (see
+:func:`order_constraints`), whatever order a state writes them in.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from lark import Token, Tree
+
+from dsl import model as m
+from dsl.task_build import Builder, Skip, subtrees, tokens
+from dsl.units import RATE, TIME
+
+_CONSTRAINTS = ("move_to", "move_by", "move_at", "hold", "force", "compliant")
+
+
+def _gain(b: Builder, tree: Any, path: str, position: bool) -> dict[str, float]:
+    """The optional ``gain Q`` of a constraint, as the model field it fills."""
+    if tree is None:
+        return {}
+    q = tree.children[0]
+    if position:
+        return {"gain_per_s": b.quantity_of(q, f"{path}.gain", RATE, "a position gain")}
+    return {"gain_si": b.keep(q, f"{path}.gain")}
+
+
+def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
+    kind = str(tree.data)
+    args = tree.children
+    if kind in ("move_to", "move_by"):
+        fields = {"setpoint_si": b.keep(args[1], f"{path}.position"),
+                  "relative": kind == "move_by", **_gain(b, args[2], path, True)}
+        return b.build(m.PositionMode, fields, tree, path)
+    if kind == "move_at":
+        return b.build(m.VelocityMode, {"velocity_si": b.keep(args[1], f"{path}.velocity")},
+                       tree, path)
+    if kind == "hold":
+        return b.build(m.HoldMode, _gain(b, args[-1], path, True), tree, path)
+    if kind == "force":
+        fields = {"setpoint_si": b.keep(args[1], f"{path}.force"),
+                  **_gain(b, args[2], path, False)}
+        return b.build(m.ForceMode, fields, tree, path)
+    fields = {"stiffness_si": b.keep(args[1], f"{path}.compliant.stiffness"),
+              **_gain(b, args[2], path, False)}
+    return b.build(m.CompliantMode, fields, tree, path, {"stiffness_si": "compliant.stiffness"})
+
+
+class _State:
+    """The fields of one State, filled statement by statement."""
+
+    def __init__(self, b: Builder, name: str, path: str) -> None:
+        self.b, self.name, self.path = b, name, path
+        self.constraints: dict[str, Any] = {}
+        self.first: dict[str, Any] = {}
+        self.transitions: list[m.Transition] = []
+        self.fail_if: list[Any] = []
+        self.fields: dict[str, Any] = {}
+        self.seen: dict[str, Any] = {}
+
+    def constraint(self, tree: Tree[Token]) -> None:
+        outs = [t for t in tokens(tree) if t.type == "NAME"]
+        outs = outs if tree.data == "hold" else outs[:1]
+        for tok in outs:
+            out = str(tok)
+            path = f"{self.path}.constraints.{out}"
+            if out in self.first:
+                line = self.b.pos(self.first[out]).line
+                raise self.b.fail(tok, f"'{out}' is constrained twice in state '{self.name}' "
+                                  f"(first at line {line}); give each output one constraint",
+                                  path)
+            self.first[out] = tok
+            self.b.mark(path, tok)
+            self.constraints[out] = _constraint(self.b, tree, out, path)
+
+    def exit(self, tree: Tree[Token]) -> None:
+        kind = str(tree.data)
+        b = self.b
+        if kind == "until":
+            i = len(self.transitions)
+            path = f"{self.path}.until[{i}]"
+            b.mark(path, tree)
+            cond_tree, target = tree.children
+            assert isinstance(target, Token)
+            cond = b.expr(cond_tree, path)
+            self.transitions.append(m.Transition(condition=cond, target=str(target),
+                                                 pos=b.pos(target)))
+        elif kind == "fail_if":
+            path = f"{self.path}.fail_if[{len(self.fail_if)}]"
+            b.mark(path, tree)
+            self.b.out.source.values.setdefault(f"{self.path}.fail_if", b.pos(tree))
+            self.fail_if.append(b.expr(tree.children[0], path))
+        elif kind == "timeout":
+            path = f"{self.path}.timeout"
+            b.once(self.seen, kind, tree, f"the timeout of state '{self.name}'", path)
+            b.mark(path, tree)
+            qty, target = tree.children
+            assert isinstance(target, Token)
+            after = b.quantity_of(qty, path, TIME, "a timeout")
+            self.fields["timeout"] = b.build(m.Timeout, {"after_s": after, "target": str(target)},
+                                             target, path)
+        else:
+            path = f"{self.path}.on_failure"
+            b.once(self.seen, kind, tree, f"the on_failure of state '{self.name}'", path)
+            b.mark(path, tree)
+            self.fields["on_failure"] = str(tree.children[0])
+
+
+def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
+    """One ``state NAME "description":`` block."""
+    name = str(tree.children[0])
+    s = _State(b, name, path)
+    description = tree.children[1]
+    if description is not None:
+        s.fields["description"] = b.text_of(description)
+    failed = False
+    for item in subtrees(tree):
+        try:
+            if item.data in _CONSTRAINTS:
+                s.constraint(item)
+            else:
+                s.exit(item)
+        except Skip:
+            failed = True
+    if failed:
+        raise Skip(path)
+    fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
+              "fail_if": tuple(s.fail_if)}
+    return b.build(m.State, fields, tree, path, {"transitions": "until"})
+
+
+def order_constraints(states: dict[str, m.State], outputs: list[str]) -> dict[str, m.State]:
+    """The states with their constraints in output order (unknown outputs last, as written).
+
+    The order of a mapping is not part of its meaning, but it is part of ``to_json``: this
+    makes the JSON of a ``.task`` file equal to that of a YAML file that lists constraints
+    by output, as the shipped tasks do.
+    """
+    rank = {name: i for i, name in enumerate(outputs)}
+    out = {}
+    for name, state in states.items():
+        keys = sorted(state.constraints, key=lambda k: rank.get(k, len(rank)))
+        constraints = {k: state.constraints[k] for k in keys}
+        out[name] = state.model_copy(update={"constraints": constraints})
+    return out

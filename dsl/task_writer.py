@@ -1,0 +1,302 @@
+"""A Task -> canonical ``.task`` text, such that ``load_text(write_task(t), syntax="task") == t``.
+
+The text is built as :class:`Line` objects, each with the key paths of the statements it
+holds (its anchors): :mod:`dsl.task_format` uses them to put a file's comments back next
+to their statements. Quantities are shown in readable units (``dsl.units.format_quantity``)
+unless a ``spell`` function gives the text an author wrote for that key path.
+
+Canonical layout: sections in the order task, robot, scene, frames, chains, outputs,
+defaults, start, final, states; one statement per line, blocks indented by 4 spaces, one
+blank line before each block; in a state, constraints in output order (all plain ``hold``
+outputs with one gain on one line, after the others), then ``until``, ``fail_if``, ``on_failure``,
+``timeout``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from dsl import model as m
+from dsl.expr import Name
+from dsl.signals import output_dims
+from dsl.units import (
+    ANGLE,
+    DIMENSIONLESS,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    RATE,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    Dims,
+    UnitError,
+    div,
+    format_quantity,
+    parse_quantity,
+)
+
+INDENT = "    "
+DEFAULT_DAMPING = m.Defaults.model_fields["damping"].default
+
+Spell = Callable[[str], str | None]
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+@dataclass(frozen=True)
+class Line:
+    """One line of output: its text, depth, anchors, and whether a blank line precedes it."""
+
+    text: str
+    depth: int = 0
+    anchors: tuple[str, ...] = ()
+    blank_before: bool = False
+
+
+def text(value: str) -> str:
+    """A name as it is, anything else as a JSON string (which the grammar reads back)."""
+    if _NAME.match(value):
+        return value
+    quoted = json.dumps(value, ensure_ascii=False)
+    # Characters that some readers take for line ends stay escaped.
+    for ch in ("\x85", "\u2028", "\u2029"):
+        quoted = quoted.replace(ch, f"\\u{ord(ch):04x}")
+    return quoted
+
+
+class _Writer:
+    def __init__(self, task: m.Task, spell: Spell | None) -> None:
+        self.task = task
+        self.spell = spell
+        self.lines: list[Line] = []
+        self.dims = output_dims(task)
+
+    def add(self, line: str, depth: int = 0, anchors: tuple[str, ...] = (),
+            blank: bool = False) -> None:
+        self.lines.append(Line(line, depth, anchors, blank))
+
+    def q(self, path: str, value_si: float, dims: Dims) -> str:
+        """A quantity: as the author spelt it if that still says this value, else readable."""
+        written = self.spell(path) if self.spell is not None else None
+        if written is not None:
+            try:
+                back = parse_quantity(written)
+            except UnitError:  # pragma: no cover - the front end read this very text
+                back = None
+            # The value decides, not the unit: a wrong unit stays for dsl.checks to report.
+            if back is not None and back.value_si == value_si:
+                return written
+        return format_quantity(value_si, dims)
+
+    # --- sections -----------------------------------------------------------------------
+
+    def header(self) -> None:
+        t = self.task
+        words = ["task", text(t.task), f"v{t.version}"]
+        if t.description:
+            words.append(text(t.description))
+        self.add(" ".join(words), anchors=("task",))
+
+    def robot(self) -> None:
+        r = self.task.robot
+        self.add(f"robot {text(r.model)}:" if r.model else "robot:", anchors=("robot",),
+                 blank=True)
+        if r.mjcf is not None:
+            self.add(f"mjcf {text(r.mjcf)}", 1, ("robot.mjcf",))
+        self.add("joints " + " ".join(r.joints), 1, ("robot.joints",))
+        self.add(f"flange {text(r.flange)}", 1, ("robot.flange",))
+        self.add(f"ft_sensor {text(r.ft_sensor)}", 1, ("robot.ft_sensor",))
+        self.add(f"period {self.q('robot.control_period', r.control_period_s, TIME)}", 1,
+                 ("robot.control_period",))
+        if r.home_q_rad is not None:
+            home = ", ".join(self.q(f"robot.home[{i}]", v, ANGLE)
+                             for i, v in enumerate(r.home_q_rad))
+            self.add(f"home {home}", 1, ("robot.home",))
+        lim = r.limits
+        parts = [f"force {self.q('robot.limits.max_force', lim.max_force_n, FORCE)}",
+                 f"torque {self.q('robot.limits.max_torque', lim.max_torque_nm, TORQUE)}",
+                 "joint_speed " + self.q("robot.limits.max_joint_speed",
+                                         lim.max_joint_speed_rad_s, div(ANGLE, TIME))]
+        self.add("limits " + ", ".join(parts), 1, ("robot.limits",))
+
+    def scene(self) -> None:
+        s = self.task.scene
+        params = "".join(f" {k}={_param(v)}" for k, v in s.params.items())
+        self.add(f"scene {text(s.name)}{params}:", anchors=("scene",), blank=True)
+        for name, dist in s.uncertainties.items():
+            path = f"scene.uncertainties.{name}"
+            values = ", ".join(self.q(f"{path}[{i}]", v, dist.dims)
+                               for i, v in enumerate(dist.params_si))
+            self.add(f"uncertain {name} {dist.kind}({values})", 1, (path,))
+        sensor = s.sensor
+        parts = ["filter " + self.q("scene.sensor.filter_window", sensor.filter_window_s, TIME)]
+        if sensor.noise_force_n:
+            parts.append("force_noise " + self.q("scene.sensor.noise_force",
+                                                 sensor.noise_force_n, FORCE))
+        if sensor.noise_torque_nm:
+            parts.append("torque_noise " + self.q("scene.sensor.noise_torque",
+                                                  sensor.noise_torque_nm, TORQUE))
+        self.add("sensor " + ", ".join(parts), 1, ("scene.sensor",))
+
+    def frames(self) -> None:
+        for i, (name, frame) in enumerate(self.task.frames.items()):
+            self.add(f"frame {name} = {frame.source} {text(frame.ref)}",
+                     anchors=(f"frames.{name}",), blank=i == 0)
+
+    def transform(self, t: m.Transform, path: str) -> str:
+        if isinstance(t, m.Fixed):
+            parts = ["fixed"]
+            for name, values, dims in (("xyz", t.xyz_m, LENGTH), ("rpy", t.rpy_rad, ANGLE)):
+                if any(values):
+                    shown = ", ".join(self.q(f"{path}.{name}[{i}]", v, dims)
+                                      for i, v in enumerate(values))
+                    parts.append(f"{name}({shown})")
+            return " ".join(parts)
+        prefix = "uncertain " if t.uncertain else ""
+        if isinstance(t, m.RotateZYX):
+            return f"{prefix}rotate_zyx {' '.join(t.coords)}"
+        axes = [a.axis if (a.coord == a.axis and a.sign == 1)
+                else f"{a.axis}={'-' if a.sign < 0 else ''}{a.coord}" for a in t.axes]
+        return f"{prefix}translate {' '.join(axes)}"
+
+    def chains(self) -> None:
+        for name, ch in self.task.chains.items():
+            base = f"chains.{name}"
+            self.add(f"chain {name}: {ch.o1} -> {ch.f1} -> {ch.f2} -> {ch.o2}",
+                     anchors=(base,), blank=True)
+            for link in ("o1_f1", "f1_f2", "f2_o2"):
+                parts = [self.transform(t, f"{base}.{link}[{i}]")
+                         for i, t in enumerate(getattr(ch, link))]
+                body = f" {'; '.join(parts)}" if parts else ""
+                self.add(f"{link}:{body}", 1, (f"{base}.{link}",))
+
+    def outputs(self) -> None:
+        plain: list[str] = []
+        first = True
+
+        def flush() -> None:
+            nonlocal first
+            if plain:
+                self.add("outputs " + " ".join(plain), anchors=tuple(f"outputs.{n}" for n in plain),
+                         blank=first)
+                plain.clear()
+                first = False
+
+        for name, out in self.task.outputs.items():
+            if isinstance(out.expr, Name) and out.expr.id == name:
+                plain.append(name)
+                continue
+            flush()
+            self.add(f"output {name} = {out.expr.to_text()}", anchors=(f"outputs.{name}",),
+                     blank=first)
+            first = False
+        flush()
+
+    def defaults(self) -> None:
+        d = self.task.defaults
+        parts = [f"position_gain {self.q('defaults.position_gain', d.position_gain_per_s, RATE)}",
+                 f"force_gain {self.q('defaults.force_gain', d.force_gain_m_per_s_n, FORCE_GAIN)}",
+                 "torque_gain " + self.q("defaults.torque_gain", d.torque_gain_rad_per_s_nm,
+                                         TORQUE_GAIN)]
+        if d.damping != DEFAULT_DAMPING:
+            parts.append(f"damping {self.q('defaults.damping', d.damping, DIMENSIONLESS)}")
+        self.add("defaults " + ", ".join(parts), anchors=("defaults",), blank=True)
+
+    def ends(self) -> None:
+        self.add(f"start {self.task.initial}", anchors=("initial",), blank=True)
+        finals = ", ".join(f"{name} {kind}" for name, kind in self.task.final.items())
+        self.add(f"final {finals}", anchors=("final",))
+
+    # --- states -------------------------------------------------------------------------
+
+    def constraint(self, out: str, c: m.Constraint, path: str) -> str:
+        dims = self.dims.get(out, DIMENSIONLESS)
+        effort = {LENGTH: FORCE, ANGLE: TORQUE}.get(dims, DIMENSIONLESS)
+        gain_dims = {LENGTH: FORCE_GAIN, ANGLE: TORQUE_GAIN}.get(dims, DIMENSIONLESS)
+        if isinstance(c, m.PositionMode):
+            how = "by" if c.relative else "to"
+            line = f"move {out} {how} {self.q(f'{path}.position', c.setpoint_si, dims)}"
+            return line + self.gain(path, c.gain_per_s, RATE)
+        if isinstance(c, m.VelocityMode):
+            return f"move {out} at {self.q(f'{path}.velocity', c.velocity_si, div(dims, TIME))}"
+        if isinstance(c, m.ForceMode):
+            return (f"force {out} {self.q(f'{path}.force', c.setpoint_si, effort)}"
+                    + self.gain(path, c.gain_si, gain_dims))
+        assert isinstance(c, m.CompliantMode)
+        stiffness = self.q(f"{path}.compliant.stiffness", c.stiffness_si, div(effort, dims))
+        return f"compliant {out} stiffness {stiffness}" + self.gain(path, c.gain_si, gain_dims)
+
+    def gain(self, path: str, value: float | None, dims: Dims) -> str:
+        return "" if value is None else f" gain {self.q(f'{path}.gain', value, dims)}"
+
+    def state(self, name: str, s: m.State) -> None:
+        base = f"states.{name}"
+        desc = f" {text(s.description)}" if s.description else ""
+        self.add(f"state {name}{desc}:", anchors=(base,), blank=True)
+        holds: dict[float | None, list[str]] = {}
+        for out, c in s.constraints.items():
+            if isinstance(c, m.HoldMode):
+                holds.setdefault(c.gain_per_s, []).append(out)
+            else:
+                self.add(self.constraint(out, c, f"{base}.constraints.{out}"), 1,
+                         (f"{base}.constraints.{out}",))
+        # What does not move is held: one line per gain, after the constraints that act.
+        for gain, group in holds.items():
+            line = "hold " + " ".join(group) + self.gain(f"{base}.constraints.{group[0]}",
+                                                          gain, RATE)
+            self.add(line, 1, tuple(f"{base}.constraints.{o}" for o in group))
+        for i, tr in enumerate(s.transitions):
+            self.add(f"until {tr.condition.to_text()} -> {tr.target}", 1, (f"{base}.until[{i}]",))
+        for i, cond in enumerate(s.fail_if):
+            self.add(f"fail_if {cond.to_text()}", 1, (f"{base}.fail_if[{i}]",))
+        if s.on_failure is not None:
+            self.add(f"on_failure {s.on_failure}", 1, (f"{base}.on_failure",))
+        if s.timeout is not None:
+            after = self.q(f"{base}.timeout", s.timeout.after_s, TIME)
+            self.add(f"timeout {after} -> {s.timeout.target}", 1, (f"{base}.timeout",))
+
+    def write(self) -> list[Line]:
+        self.header()
+        self.robot()
+        self.scene()
+        self.frames()
+        self.chains()
+        self.outputs()
+        self.defaults()
+        self.ends()
+        for name, s in self.task.states.items():
+            self.state(name, s)
+        return self.lines
+
+
+def _param(value: int | float | str) -> str:
+    if isinstance(value, str):
+        return text(value)
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def task_lines(task: m.Task, spell: Spell | None = None) -> list[Line]:
+    """The canonical lines of ``task``; ``spell(key_path)`` may give a quantity's text."""
+    return _Writer(task, spell).write()
+
+
+def render(lines: list[Line]) -> str:
+    """Lines -> text: 4 spaces per depth, the blank lines, one final newline."""
+    out: list[str] = []
+    for line in lines:
+        if line.blank_before and out:
+            out.append("")
+        out.append(INDENT * line.depth + line.text)
+    return "\n".join(out) + "\n"
+
+
+def write_task(task: m.Task) -> str:
+    """The canonical ``.task`` text of ``task`` (no comments; see dsl.task_format)."""
+    return render(task_lines(task))
+
+
+__all__ = ["Line", "render", "task_lines", "write_task"]
