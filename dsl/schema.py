@@ -1,0 +1,270 @@
+"""The JSON Schema (draft 2020-12) of the YAML task format, generated, never hand-written.
+
+The schema describes the YAML surface an editor sees (quantity strings such as
+``"60 N"``, ``hold``, ``"COND -> STATE"``, ``{uniform: [lo, hi]}``), not the SI model.
+It is built from three sources so that it cannot drift from the reader:
+
+- the YAML front end's key tables (``dsl.yaml_writer.SECTIONS``): which keys a section
+  has, which are required, which model field each fills;
+- the model's types: a ``Literal`` gives an enum (frame sources, final kinds,
+  distribution kinds), a transform or constraint union gives its alternatives (each
+  named by its ``kind`` or ``mode``), a field's unit suffix gives its dimension;
+- the model's docstrings, as ``description``, so that an editor shows them as help.
+
+The few surface forms read by hand-written readers (a transition's ``{when, goto}``, the
+two values of ``uniform``) are marked where they are built.
+"""
+
+from __future__ import annotations
+
+import inspect
+import re
+import types
+from typing import Annotated, Any, Literal, Union, get_args, get_origin
+
+from pydantic.fields import FieldInfo
+
+from dsl import model as m
+from dsl.expr import Expr
+from dsl.units import DIMENSIONLESS, UNITS, Dims, dims_words
+from dsl.yaml_states import _MODE_KEYS
+from dsl.yaml_writer import SECTIONS, field_dims
+
+SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+# Longest symbols first, so that "mm" is tried before "m"; a symbol ends at a non-letter.
+_SYMBOL = "|".join(sorted(map(re.escape, UNITS), key=len, reverse=True))
+_UNIT_TOKEN = rf"\s*(?:(?:{_SYMBOL})(?![A-Za-z])|1|\^\s*-?\d+|[*/()])"
+_NAME = r"[A-Za-z_][A-Za-z0-9_]*"
+_PLAIN = {int: "integer", float: "number", str: "string", bool: "boolean"}
+
+
+def _doc(obj: Any) -> str:
+    """The first paragraph of a docstring, on one line."""
+    text = inspect.getdoc(obj) or ""
+    return " ".join(text.split("\n\n", 1)[0].split())
+
+
+def quantity_schema(dims: Dims | None, what: str = "") -> dict[str, Any]:
+    """A quantity string: a number and a unit (``dims`` None: the output's dimension)."""
+    if dims == DIMENSIONLESS:
+        return {"description": f"{what}a plain number",
+                "anyOf": [{"type": "number"},
+                          {"type": "string", "pattern": rf"^\s*{_NUMBER}\s*$"}]}
+    words = dims_words(dims) if dims is not None else "in the unit of the output it acts on"
+    return {"type": "string", "pattern": rf"^\s*{_NUMBER}(?:{_UNIT_TOKEN})+\s*$",
+            "description": f"{what}a quantity with a unit, {words}"}
+
+
+def _strip_optional(ann: Any) -> Any:
+    if get_origin(ann) in (Union, types.UnionType):
+        args = [a for a in get_args(ann) if a is not type(None)]
+        if len(args) == 1:
+            return args[0]
+    return ann
+
+
+def _union_members(ann: Any) -> tuple[type[m.Node], ...]:
+    """The classes of a discriminated union (``Annotated[Union[...], Field(...)]``)."""
+    if get_origin(ann) is Annotated:
+        ann = get_args(ann)[0]
+    return tuple(a for a in get_args(ann) if isinstance(a, type) and issubclass(a, m.Node))
+
+
+def _tag(cls: type[m.Node], field: str) -> str:
+    """The ``kind``/``mode`` name of one member of a discriminated union."""
+    return str(cls.model_fields[field].default)
+
+
+def _stem(field: str) -> str:
+    """``setpoint_si`` -> ``setpoint``, ``xyz_m`` -> ``xyz``: the YAML name of a field."""
+    return field.rsplit("_", 1)[0] if "_" in field else field
+
+
+def _one_key(key: str, value: dict[str, Any], description: str,
+             extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    return {"type": "object", "description": description,
+            "properties": {key: value, **(extra or {})}, "required": [key],
+            "additionalProperties": False}
+
+
+class _Builder:
+    def section(self, cls: type[m.Node]) -> dict[str, Any]:
+        """A section read by a key table: its keys, the required ones, nothing else."""
+        props: dict[str, Any] = {}
+        required = []
+        for key, spec in SECTIONS[cls].items():
+            info = cls.model_fields[spec.field]
+            props[key] = self.field(cls, spec.field, info)
+            if spec.required:
+                required.append(key)
+        out: dict[str, Any] = {"type": "object", "description": _doc(cls), "properties": props,
+                               "additionalProperties": False}
+        if required:
+            out["required"] = required
+        return out
+
+    def field(self, owner: type[m.Node], field: str, info: FieldInfo) -> dict[str, Any]:
+        ann = _strip_optional(info.annotation)
+        if owner is m.Task and field == "outputs":
+            return self.outputs()
+        return self.of_type(ann, field)
+
+    def of_type(self, ann: Any, field: str) -> dict[str, Any]:
+        origin = get_origin(ann)
+        if isinstance(ann, type) and ann in SECTIONS:
+            return self.section(ann)
+        if ann == m.Transform:
+            return self.transform()
+        if ann == m.Constraint:
+            return self.constraint()
+        if ann == Expr:
+            return {"type": "string", "description": "a condition, e.g. 'Fz > 5 N'"}
+        if ann is m.Distribution:
+            return self.distribution()
+        if ann is m.FrameSpec:
+            return self.frame()
+        if ann is m.Transition:
+            return self.transition()
+        if ann is m.Timeout:
+            return self.timeout()
+        if origin is dict:
+            value = self.of_type(get_args(ann)[1], field)
+            return {"type": "object", "additionalProperties": value}
+        if origin is tuple:
+            args = get_args(ann)
+            if len(args) == 2 and args[1] is Ellipsis:
+                return {"type": "array", "items": self.of_type(args[0], field)}
+            return {"type": "array", "prefixItems": [self.of_type(a, field) for a in args],
+                    "minItems": len(args), "maxItems": len(args), "items": False}
+        if origin is Literal:
+            return {"enum": list(get_args(ann))}
+        if origin in (Union, types.UnionType) and set(get_args(ann)) <= set(_PLAIN):
+            # Plain YAML scalars, as written (scene parameters): no units.
+            return {"type": sorted({_PLAIN[a] for a in get_args(ann)})}
+        if origin in (Union, types.UnionType):
+            return {"anyOf": [self.of_type(a, field) for a in get_args(ann)]}
+        if ann is float:
+            return quantity_schema(None if field.endswith("_si") else field_dims(field))
+        if ann is bool:
+            return {"type": "boolean"}
+        if ann is int:
+            return {"type": "integer"}
+        if ann is str:
+            return {"type": "string"}
+        raise TypeError(f"dsl.schema has no YAML form for field '{field}' of type {ann!r}")
+
+    # --- surface forms of the hand-written readers ---------------------------------------
+
+    def outputs(self) -> dict[str, Any]:
+        named = {"type": "object", "minProperties": 1, "maxProperties": 1,
+                 "additionalProperties": {"type": "string"},
+                 "description": "'name: expression' of feature coordinates"}
+        return {"type": "array", "description": _doc(m.Output),
+                "items": {"anyOf": [{"type": "string", "description": "a feature coordinate"},
+                                    named]}}
+
+    def distribution(self) -> dict[str, Any]:
+        kinds = get_args(m.Distribution.model_fields["kind"].annotation)
+        alternatives = []
+        for kind in kinds:
+            if kind == "fixed":
+                alternatives.append(quantity_schema(None, "fixed: "))
+                continue
+            # Two values each (yaml_front._distribution): [low, high] or [mean, std].
+            pair = {"type": "array", "items": quantity_schema(None), "minItems": 2,
+                    "maxItems": 2}
+            alternatives.append(_one_key(kind, pair, f"{kind} distribution"))
+        return {"description": _doc(m.Distribution), "anyOf": alternatives}
+
+    def frame(self) -> dict[str, Any]:
+        sources = get_args(m.FrameSpec.model_fields["source"].annotation)
+        return {"description": _doc(m.FrameSpec),
+                "oneOf": [_one_key(s, {"type": "string"}, f"a frame of the {s}")
+                          for s in sources]}
+
+    def transform(self) -> dict[str, Any]:
+        alternatives = []
+        for cls in _union_members(m.Transform):
+            kind = _tag(cls, "kind")
+            extra = ({"uncertain": {"type": "boolean", "description": "coordinates of this "
+                                    "transform are uncertainty coordinates"}}
+                     if "uncertain" in cls.model_fields else None)
+            alternatives.append(_one_key(kind, self.transform_body(cls), _doc(cls), extra))
+        return {"description": "one transform of a chain link", "oneOf": alternatives}
+
+    def transform_body(self, cls: type[m.Node]) -> dict[str, Any]:
+        if cls is m.Translate:
+            axes = get_args(m.AxisCoord.model_fields["axis"].annotation)
+            coord = {"type": "string", "pattern": rf"^\s*-?\s*{_NAME}\s*$",
+                     "description": "the coordinate along this axis; '-name' for -1"}
+            return {"type": "object", "properties": dict.fromkeys(axes, coord),
+                    "minProperties": 1, "additionalProperties": False}
+        if cls is m.RotateZYX:
+            return self.of_type(cls.model_fields["coords"].annotation, "coords")
+        fields = {f: i for f, i in cls.model_fields.items() if f not in ("kind", "pos")}
+        return {"type": "object", "additionalProperties": False,
+                "properties": {_stem(f): self.of_type(i.annotation, f)
+                               for f, i in fields.items()}}
+
+    def constraint(self) -> dict[str, Any]:
+        alternatives: list[dict[str, Any]] = []
+        for cls in _union_members(m.Constraint):
+            mode = _tag(cls, "mode")
+            fields = {_stem(f): (f, i) for f, i in cls.model_fields.items()
+                      if f not in ("mode", "pos")}
+            props: dict[str, Any] = {}
+            for key in _MODE_KEYS[mode]:
+                if key in fields and key != mode:
+                    f, info = fields[key]
+                    props[key] = self.of_type(_strip_optional(info.annotation), f)
+                elif key == mode and "setpoint" in fields:
+                    props[key] = quantity_schema(None, "setpoint: ")
+                elif key == mode and key in fields:
+                    f, info = fields[key]
+                    props[key] = self.of_type(_strip_optional(info.annotation), f)
+                elif key == mode and set(fields) - set(_MODE_KEYS[mode]):
+                    # The mode's own fields sit under its key: {compliant: {stiffness: ...}}.
+                    inner = {k: self.of_type(_strip_optional(i.annotation), f)
+                             for k, (f, i) in fields.items()}
+                    need = [k for k, (_, i) in fields.items() if i.is_required()]
+                    props[key] = {"type": "object", "properties": inner, "required": need,
+                                  "additionalProperties": False}
+                else:
+                    props[key] = {"const": True}
+            alternatives.append({"type": "object", "description": _doc(cls),
+                                 "properties": props, "required": [mode],
+                                 "additionalProperties": False})
+            if mode == "hold":
+                alternatives.append({"const": "hold", "description": _doc(cls)})
+        return {"description": "a constraint on one output: 'hold' or {mode: setpoint, ...}",
+                "oneOf": alternatives}
+
+    def transition(self) -> dict[str, Any]:
+        # The long form's keys are those of yaml_states._transition.
+        long = {"type": "object", "properties": {"when": {"type": "string"},
+                                                 "goto": {"type": "string"}},
+                "required": ["when", "goto"], "additionalProperties": False}
+        short = {"type": "string", "pattern": rf"->\s*{_NAME}\s*$",
+                 "description": "'CONDITION -> STATE'"}
+        return {"description": _doc(m.Transition), "anyOf": [short, long]}
+
+    def timeout(self) -> dict[str, Any]:
+        # The long form's keys are those of yaml_states._timeout.
+        long = {"type": "object", "properties": {"after": quantity_schema(field_dims("after_s")),
+                                                 "goto": {"type": "string"}},
+                "required": ["after", "goto"], "additionalProperties": False}
+        short = {"type": "string",
+                 "pattern": rf"^\s*{_NUMBER}(?:{_UNIT_TOKEN})+\s*->\s*{_NAME}\s*$",
+                 "description": "'TIME -> STATE', e.g. '3 s -> failed'"}
+        return {"description": _doc(m.Timeout), "anyOf": [short, long]}
+
+
+def task_schema() -> dict[str, Any]:
+    """The JSON Schema of a YAML task file, as a JSON-ready dict."""
+    body = _Builder().section(m.Task)
+    return {"$schema": SCHEMA_DIALECT, "title": "snapfit YAML task file", **body}
+
+
+__all__ = ["SCHEMA_DIALECT", "quantity_schema", "task_schema"]

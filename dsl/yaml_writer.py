@@ -1,0 +1,313 @@
+"""A :class:`dsl.model.Task` -> YAML task text, in the style of the shipped task files.
+
+Quantities are written with readable units (``format_quantity``), constraints in their
+short forms (``hold``, ``{position: 5 mm}``), transitions as ``"COND -> STATE"`` and
+timeouts as ``3 s -> failed``. ``dsl.load_text(write_yaml(t)) == t`` for every task a
+YAML file can express (model equality ignores positions).
+
+The sections are written through the YAML front end's own key tables (``SECTIONS``), so a
+key added to a table is written without a change here; a field's unit comes from its
+name's suffix (``FIELD_DIMS``), the model's naming convention. ``dsl.schema`` reads the
+same two tables.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import yaml
+
+from dsl import model as m
+from dsl.checks import _expected_dims  # the writer must write the dimension the checker wants
+from dsl.errors import SnapfitError
+from dsl.expr import Name
+from dsl.signals import output_dims
+from dsl.units import (
+    ANGLE,
+    ANGULAR_VELOCITY,
+    DIMENSIONLESS,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    RATE,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    Dims,
+    format_quantity,
+)
+from dsl.yaml_front import (
+    _CHAIN,
+    _DEFAULTS,
+    _LIMITS,
+    _ROBOT,
+    _SCENE,
+    _SENSOR,
+    _TASK,
+)
+from dsl.yaml_reader import Key
+from dsl.yaml_states import _STATE
+
+# Model classes read by a key table: the YAML key -> field mapping of each section.
+SECTIONS: dict[type[m.Node], Mapping[str, Key]] = {
+    m.Task: _TASK,
+    m.RobotSpec: _ROBOT,
+    m.Limits: _LIMITS,
+    m.SceneSpec: _SCENE,
+    m.SensorSpec: _SENSOR,
+    m.Chain: _CHAIN,
+    m.Defaults: _DEFAULTS,
+    m.State: _STATE,
+}
+
+# Unit suffixes of model field names (see dsl.model), longest first so that ``_rad_s``
+# wins over ``_s``. ``_si`` fields take the dimension of the output they act on.
+FIELD_DIMS: tuple[tuple[str, Dims], ...] = (
+    ("_rad_per_s_nm", TORQUE_GAIN),
+    ("_m_per_s_n", FORCE_GAIN),
+    ("_rad_s", ANGULAR_VELOCITY),
+    ("_per_s", RATE),
+    ("_rad", ANGLE),
+    ("_nm", TORQUE),
+    ("_n", FORCE),
+    ("_m", LENGTH),
+    ("_s", TIME),
+)
+
+# Float fields without a unit suffix: plain numbers.
+DIMENSIONLESS_FIELDS = frozenset({"damping"})
+
+
+class NotWritableError(SnapfitError):
+    """The task holds a value that a YAML task file cannot express. ``field``: where."""
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        super().__init__(f"{field}: {message}")
+
+
+def field_dims(field: str) -> Dims:
+    """The dimension of a float model field, from its name's unit suffix."""
+    if field in DIMENSIONLESS_FIELDS:
+        return DIMENSIONLESS
+    for suffix, dims in FIELD_DIMS:
+        if field.endswith(suffix):
+            return dims
+    raise NotWritableError(field, "no unit suffix known for this field; add it to "
+                           "dsl.yaml_writer.FIELD_DIMS")
+
+
+def setpoint_dims(mode: str, field: str, out_dims: Dims) -> Dims | None:
+    """The dimension of a constraint quantity (``field``: the mode's key, ``gain`` or
+    ``stiffness``) on an output of dimension ``out_dims``; None where the mode does not
+    apply to such an output. The one rule, shared with ``dsl.checks``."""
+    return _expected_dims(mode, field, out_dims)
+
+
+# --- YAML styling: which nodes are flow, which strings quoted ------------------------------
+
+
+class _Flow(dict[str, Any]):
+    """A mapping written on one line: ``{position: 5 mm}``."""
+
+
+class _FlowList(list[Any]):
+    """A list written on one line: ``[phi, theta, psi]``."""
+
+
+class _Quoted(str):
+    """A string written in double quotes (conditions, which hold ``<`` and ``>``)."""
+
+    __slots__ = ()
+
+
+class _Dumper(yaml.SafeDumper):
+    def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
+        # Indent block lists under their key ("  - item"), as the shipped files do.
+        super().increase_indent(flow, False)
+
+
+def _represent_flow(d: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
+    return d.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=True)
+
+
+def _represent_flow_list(d: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
+    return d.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
+
+
+def _represent_quoted(d: yaml.SafeDumper, data: str) -> yaml.Node:
+    return d.represent_scalar("tag:yaml.org,2002:str", str(data), style='"')
+
+
+def _represent_dict(d: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
+    return d.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=False)
+
+
+_Dumper.add_representer(_Flow, _represent_flow)
+_Dumper.add_representer(_FlowList, _represent_flow_list)
+_Dumper.add_representer(_Quoted, _represent_quoted)
+_Dumper.add_representer(dict, _represent_dict)
+
+
+# --- values -------------------------------------------------------------------------------
+
+
+def _quantity(value_si: float, dims: Dims) -> Any:
+    text = format_quantity(value_si, dims)
+    # A plain number reads better unquoted; the reader takes either.
+    return float(text) if dims == DIMENSIONLESS else text
+
+
+def _distribution(d: m.Distribution) -> Any:
+    if d.kind == "fixed":
+        return _quantity(d.params_si[0], d.dims)
+    return _Flow({d.kind: _FlowList(_quantity(p, d.dims) for p in d.params_si)})
+
+
+def _transform(t: m.Translate | m.RotateZYX | m.Fixed) -> dict[str, Any]:
+    if isinstance(t, m.Translate):
+        axes = _Flow({a.axis: ("-" if a.sign == -1 else "") + a.coord for a in t.axes})
+        out: dict[str, Any] = {"translate": axes}
+    elif isinstance(t, m.RotateZYX):
+        out = {"rotate_zyx": _FlowList(t.coords)}
+    else:
+        parts = _Flow()
+        for field, value in (("xyz_m", t.xyz_m), ("rpy_rad", t.rpy_rad)):
+            if any(value):
+                key = field.rsplit("_", 1)[0]
+                parts[key] = _FlowList(_quantity(v, field_dims(field)) for v in value)
+        return {"fixed": parts}
+    if t.uncertain:
+        out["uncertain"] = True
+    return out
+
+
+def _outputs(outputs: Mapping[str, m.Output]) -> Any:
+    items = [name if isinstance(o.expr, Name) and o.expr.id == name
+             else _Flow({name: o.expr.to_text()}) for name, o in outputs.items()]
+    return _FlowList(items) if all(isinstance(i, str) for i in items) else items
+
+
+def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
+    def q(value_si: float, field: str) -> Any:
+        want = setpoint_dims(c.mode, field, out_dims) if out_dims is not None else None
+        if want is None:
+            raise NotWritableError(f"constraints.{output}", f"{c.mode} control on an output "
+                                   "that is neither a length nor an angle")
+        return _quantity(value_si, want)
+
+    if isinstance(c, m.HoldMode):
+        if c.gain_per_s is None:
+            return "hold"
+        return _Flow({"hold": True, "gain": _quantity(c.gain_per_s, RATE)})
+    out = _Flow()
+    if isinstance(c, m.PositionMode):
+        out["position"] = q(c.setpoint_si, "position")
+        if c.relative:
+            out["relative"] = True
+        if c.gain_per_s is not None:
+            out["gain"] = _quantity(c.gain_per_s, RATE)
+        return out
+    if isinstance(c, m.VelocityMode):
+        return _Flow({"velocity": q(c.velocity_si, "velocity")})
+    if isinstance(c, m.ForceMode):
+        out["force"] = q(c.setpoint_si, "force")
+    else:
+        inner = _Flow({"stiffness": q(c.stiffness_si, "stiffness")})
+        if c.gain_si is not None:
+            inner["gain"] = q(c.gain_si, "gain")
+        return _Flow({"compliant": inner})
+    if c.gain_si is not None:
+        out["gain"] = q(c.gain_si, "gain")
+    return out
+
+
+class _Writer:
+    """Turns model nodes into plain YAML data, section by section, through the key tables."""
+
+    def __init__(self, task: m.Task) -> None:
+        self.out_dims = output_dims(task)
+
+    def section(self, node: m.Node, table: Mapping[str, Key]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, spec in table.items():
+            value = getattr(node, spec.field)
+            if value is None and isinstance(node, m.RobotSpec) and spec.field == "model":
+                raise NotWritableError("robot.model", "a YAML file cannot say 'no model'; "
+                                       "an absent key means the default model")
+            if value is None or (not spec.required and value in ("", (), {})):
+                continue  # absent optional keys stay absent
+            out[key] = self.value(node, spec.field, value)
+        return out
+
+    def value(self, owner: m.Node, field: str, value: Any) -> Any:
+        if isinstance(value, m.Node) and type(value) in SECTIONS:
+            return self.section(value, SECTIONS[type(value)])
+        if isinstance(owner, m.State):
+            return self.state_value(owner, field, value)
+        if isinstance(owner, m.Chain) and isinstance(value, tuple):
+            return [_transform(t) for t in value]
+        if field == "outputs":
+            return _outputs(value)
+        if isinstance(value, dict):
+            return {k: self.item(v) for k, v in value.items()}
+        if isinstance(value, float):
+            return _quantity(value, field_dims(field))
+        if isinstance(value, tuple) and all(isinstance(v, float) for v in value):
+            return _FlowList(_quantity(v, field_dims(field)) for v in value)
+        if isinstance(value, tuple):
+            return _FlowList(value)
+        return value
+
+    def item(self, v: Any) -> Any:
+        if isinstance(v, m.Distribution):
+            return _distribution(v)
+        if isinstance(v, m.FrameSpec):
+            return _Flow({v.source: v.ref})
+        if isinstance(v, m.Node) and type(v) in SECTIONS:
+            return self.section(v, SECTIONS[type(v)])
+        return v
+
+    def state_value(self, state: m.State, field: str, value: Any) -> Any:
+        if field == "constraints":
+            return {o: _constraint(c, self.out_dims.get(o), o) for o, c in value.items()}
+        if field == "transitions":
+            return [_Quoted(f"{t.condition.to_text()} -> {t.target}") for t in value]
+        if field == "timeout":
+            return f"{format_quantity(value.after_s, TIME)} -> {value.target}"
+        if field == "fail_if":
+            return [_Quoted(c.to_text()) for c in value]
+        return value
+
+
+def write_yaml(task: m.Task) -> str:
+    """The task as YAML task-file text; ``dsl.load_text`` reads it back to an equal task.
+
+    Raises NotWritableError for a value no YAML file can express (a task built in code
+    with ``robot.model = None``).
+    """
+    data = _Writer(task).section(task, _TASK)
+    text: str = yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True,
+                          width=10_000, default_flow_style=False)
+    # A blank line around each top-level block and between states, as a person writes them.
+    lines: list[str] = []
+    in_states = False
+    for line in text.splitlines():
+        top = not line.startswith(" ")
+        if top and lines and (lines[-1].startswith(" ") or line.endswith(":")):
+            lines.append("")
+        elif in_states and _is_state_head(line) and lines[-1] != "states:":
+            lines.append("")
+        if top:
+            in_states = line == "states:"
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def _is_state_head(line: str) -> bool:
+    return line.startswith("  ") and not line.startswith("   ")
+
+
+__all__ = ["DIMENSIONLESS_FIELDS", "FIELD_DIMS", "SECTIONS", "NotWritableError", "field_dims",
+           "setpoint_dims", "write_yaml"]

@@ -1,0 +1,169 @@
+"""``assembly-run explain``: a task file in words, for the operator who reads it.
+
+Four parts: the kinematic chains (frames ``o1 -> f1 -> f2 -> o2``, each link's transforms,
+which coordinates are feature and which uncertain), each state's constraint table (output,
+mode, setpoint and gain with units; a gain taken from ``defaults`` says so), the
+transition graph (every exit with its condition, timeouts and failure edges), and the
+warnings with their positions. Only :func:`explain_text` formats; nothing here decides.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from dsl import model as m
+from dsl.errors import Diagnostic
+from dsl.signals import output_dims
+from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
+from dsl.yaml_writer import field_dims, setpoint_dims
+from snapfit.graph import state_graph
+
+
+def _q(value_si: float, dims: Dims | None) -> str:
+    return format_quantity(value_si, dims) if dims is not None else f"{value_si:g} (SI)"
+
+
+def _table(rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    return [(indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True))).rstrip()
+            for r in rows]
+
+
+# --- chains ------------------------------------------------------------------------------
+
+
+def _transform_text(t: m.Translate | m.RotateZYX | m.Fixed) -> tuple[str, str]:
+    """(what the transform does, which coordinates it brings and of which kind)."""
+    if isinstance(t, m.Fixed):
+        parts = []
+        for field, value in (("xyz_m", t.xyz_m), ("rpy_rad", t.rpy_rad)):
+            if any(value):
+                dims = field_dims(field)
+                parts.append(f"{field.split('_')[0]} [{', '.join(_q(v, dims) for v in value)}]")
+        return "fixed " + (", ".join(parts) or "identity"), "-"
+    kind = "uncertain" if t.uncertain else "feature"
+    if isinstance(t, m.Translate):
+        axes = ", ".join(f"{a.axis}: {'-' if a.sign == -1 else ''}{a.coord}" for a in t.axes)
+        return f"translate {axes}", f"{kind} {', '.join(a.coord for a in t.axes)}"
+    return f"rotate_zyx {', '.join(t.coords)}", f"{kind} {', '.join(t.coords)}"
+
+
+def _chain_lines(task: m.Task, name: str, chain: m.Chain) -> list[str]:
+    lines = [f"chain {name}: {chain.o1} -> {chain.f1} -> {chain.f2} -> {chain.o2}"]
+    for role in ("o1", "o2"):
+        ref = getattr(chain, role)
+        frame = task.frames.get(ref)
+        where = f"{frame.source} frame '{frame.ref}'" if frame is not None else "not a frame"
+        lines.append(f"  {role} = {ref}: {where}")
+    for link, (a, b) in (("o1_f1", (chain.o1, chain.f1)), ("f1_f2", (chain.f1, chain.f2)),
+                         ("f2_o2", (chain.f2, chain.o2))):
+        lines.append(f"  {link}: {a} -> {b}")
+        rows = [_transform_text(t) for t in getattr(chain, link)]
+        lines += _table(rows, "    ") if rows else ["    (identity)"]
+    lines.append(f"  feature coordinates: {', '.join(chain.feature_coords()) or 'none'}")
+    unc = []
+    for c in chain.uncertainty_coords():
+        d = task.scene.uncertainties.get(c)
+        unc.append(f"{c} ~ {_distribution(d)}" if d is not None else f"{c} (no distribution)")
+    lines.append(f"  uncertainty coordinates: {', '.join(unc) or 'none'}")
+    return lines
+
+
+def _distribution(d: m.Distribution) -> str:
+    values = ", ".join(format_quantity(p, d.dims) for p in d.params_si)
+    return values if d.kind == "fixed" else f"{d.kind} [{values}]"
+
+
+# --- states ------------------------------------------------------------------------------
+
+
+def _default_gain(task: m.Task, mode: str, out: Dims | None) -> str:
+    """The gain a constraint without its own takes from ``defaults``, marked as such."""
+    d = task.defaults
+    if mode in ("position", "hold"):
+        value, field = d.position_gain_per_s, "position_gain_per_s"
+    elif mode in ("force", "compliant") and out in (LENGTH, ANGLE):
+        value, field = ((d.force_gain_m_per_s_n, "force_gain_m_per_s_n") if out == LENGTH
+                        else (d.torque_gain_rad_per_s_nm, "torque_gain_rad_per_s_nm"))
+    else:
+        return "-"
+    return f"{format_quantity(value, field_dims(field))} (default)"
+
+
+def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) -> list[str]:
+    def sd(field: str) -> Dims | None:
+        return setpoint_dims(c.mode, field, dims) if dims is not None else None
+
+    gain = _default_gain(task, c.mode, dims)
+    if isinstance(c, m.PositionMode):
+        setpoint = _q(c.setpoint_si, sd("position")) + (" (relative)" if c.relative else "")
+        if c.gain_per_s is not None:
+            gain = format_quantity(c.gain_per_s, RATE)
+    elif isinstance(c, m.HoldMode):
+        setpoint = "entry value"
+        if c.gain_per_s is not None:
+            gain = format_quantity(c.gain_per_s, RATE)
+    elif isinstance(c, m.VelocityMode):
+        setpoint = _q(c.velocity_si, sd("velocity"))
+    elif isinstance(c, m.ForceMode):
+        setpoint = _q(c.setpoint_si, sd("force"))
+        if c.gain_si is not None:
+            gain = _q(c.gain_si, sd("gain"))
+    else:
+        setpoint = f"stiffness {_q(c.stiffness_si, sd('stiffness'))}"
+        if c.gain_si is not None:
+            gain = _q(c.gain_si, sd("gain"))
+    return [out, c.mode, setpoint, gain]
+
+
+def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
+    head = f"state {name}" + (" (initial)" if name == task.initial else "")
+    lines = [head + (f": {state.description}" if state.description else "")]
+    dims = output_dims(task)
+    rows = [["output", "mode", "setpoint", "gain"]]
+    rows += [_constraint_row(task, o, c, dims.get(o)) for o, c in state.constraints.items()]
+    lines += _table(rows)
+    free = [o for o in task.outputs if o not in state.constraints]
+    if free:
+        lines.append(f"  free: {', '.join(free)}")
+    return lines
+
+
+def _graph_lines(task: m.Task) -> list[str]:
+    finals = ", ".join(f"{n} ({k})" for n, k in task.final.items())
+    lines = [f"transitions (initial {task.initial}; final {finals})"]
+    rows = []
+    for e in state_graph(task).edges:
+        how = {"transition": "when", "timeout": "timeout", "failure": "fail_if"}[e.kind]
+        rows.append([e.source, "->", e.target, how, e.label.removeprefix("fail_if ")])
+    lines += _table(rows)
+    for name, state in task.states.items():
+        if state.timeout is None:
+            lines.append(f"  {name} has no timeout")
+    return lines
+
+
+def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> str:
+    """The operator's reading of ``task`` (loaded from ``source``) and its warnings."""
+    lines = [f"task {task.task} (version {task.version}), from {source}"]
+    if task.description:
+        lines.append(f"  {task.description}")
+    lines.append(f"  robot {task.robot.model or task.robot.mjcf}, control period "
+                 f"{format_quantity(task.robot.control_period_s, TIME)}; scene {task.scene.name}")
+    lines.append("")
+    for name, chain in task.chains.items():
+        lines += [*_chain_lines(task, name, chain), ""]
+    dims = output_dims(task)
+    lines.append("outputs")
+    lines += _table([[o, out.expr.to_text(), dims_words(dims[o]) if o in dims else "?"]
+                     for o, out in task.outputs.items()])
+    lines.append("")
+    for name, state in task.states.items():
+        lines += [*_state_lines(task, name, state), ""]
+    lines += [*_graph_lines(task), ""]
+    lines.append(f"warnings: {len(warnings) or 'none'}")
+    lines += ["  " + line for w in warnings for line in w.render().splitlines()]
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["explain_text"]

@@ -1,0 +1,83 @@
+"""assembly-run fmt: conversion both ways without loss, and -o never overwrites a file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import dsl
+from snapfit.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+TASK_FILES = sorted(p for p in (ROOT / "tasks").iterdir() if p.suffix in (".yaml", ".task"))
+ESTOP = ROOT / "tasks" / "estop_button.yaml"
+
+
+def _convert(path: Path, to: str, out: Path) -> Path:
+    assert main(["fmt", str(path), "--to", to, "-o", str(out)]) == 0
+    return out
+
+
+@pytest.mark.parametrize("path", TASK_FILES, ids=lambda p: p.name)
+def test_converting_to_the_other_syntax_and_back_keeps_the_model(path: Path,
+                                                                 tmp_path: Path) -> None:
+    """Every file in tasks/: converted to the other syntax, parsed back, the same to_json."""
+    to = "task" if path.suffix == ".yaml" else "yaml"
+    out = _convert(path, to, tmp_path / f"converted.{to}")
+    assert dsl.to_json(dsl.load(out)) == dsl.to_json(dsl.load(path))
+
+
+@pytest.mark.parametrize("path", [p for p in TASK_FILES if p.suffix == ".yaml"],
+                         ids=lambda p: p.name)
+def test_yaml_to_yaml_is_canonical_and_lossless(path: Path, tmp_path: Path) -> None:
+    """fmt X.yaml --to yaml gives the same model, and formatting that again changes nothing."""
+    first = _convert(path, "yaml", tmp_path / "a.yaml")
+    second = _convert(first, "yaml", tmp_path / "b.yaml")
+    assert dsl.to_json(dsl.load(first)) == dsl.to_json(dsl.load(path))
+    assert second.read_text() == first.read_text()
+
+
+def test_fmt_prints_on_stdout_without_o(capsys: pytest.CaptureFixture[str]) -> None:
+    """Without -o the converted text is the whole of stdout."""
+    assert main(["fmt", str(ESTOP), "--to", "yaml"]) == 0
+    assert capsys.readouterr().out == dsl.write_yaml(dsl.load(ESTOP))
+
+
+def test_o_never_overwrites_an_existing_file(tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    """-o onto an existing file: exit 2, a message naming it, the file untouched."""
+    existing = tmp_path / "mine.yaml"
+    existing.write_text("my notes\n")
+    assert main(["fmt", str(ESTOP), "--to", "yaml", "-o", str(existing)]) == 2
+    assert "exists" in capsys.readouterr().err
+    assert existing.read_text() == "my notes\n"
+
+
+def test_o_onto_the_input_itself_is_refused(tmp_path: Path) -> None:
+    """Not even the file being reformatted is overwritten: nothing the user had is lost."""
+    mine = tmp_path / "task.yaml"
+    mine.write_text(ESTOP.read_text())
+    assert main(["fmt", str(mine), "--to", "yaml", "-o", str(mine)]) == 2
+    assert mine.read_text() == ESTOP.read_text()
+
+
+def test_a_bad_input_file_is_reported_and_nothing_written(tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str]
+                                                          ) -> None:
+    """fmt on an invalid task: the diagnostics, exit 2, no output file."""
+    out = tmp_path / "out.yaml"
+    bad = ROOT / "tests" / "bad_tasks" / "unknown_key.yaml"
+    assert main(["fmt", str(bad), "--to", "yaml", "-o", str(out)]) == 2
+    assert "unknown key 'filter_windwo'" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_fmt_task_to_task_keeps_comments(tmp_path: Path) -> None:
+    """fmt X.task --to task reformats through dsl.format_task, which keeps comments."""
+    task_text = dsl.write_task(dsl.load(ESTOP))
+    src = tmp_path / "t.task"
+    src.write_text("# kept: a note for the operator\n" + task_text)
+    out = _convert(src, "task", tmp_path / "u.task")
+    assert "# kept: a note for the operator" in out.read_text()
+    assert dsl.to_json(dsl.load(out)) == dsl.to_json(dsl.load(ESTOP))
