@@ -1,0 +1,185 @@
+"""Build a task in Python, run it in simulation, save it as a task file.
+
+The library API builds the same frozen :class:`dsl.model.Task` a task file loads into,
+from objects rather than text: quantities with units (``5 * mm``), signals whose
+comparisons are conditions (``Fz > 10 * N``), and a builder that reads like the task
+(frames, a chain, outputs, states with their constraints and exits). See ``docs/api.md``
+for the whole e-stop task built this way.
+
+Errors name the user's line: every builder call records where it was made, and
+``TaskBuilder.build()`` raises one :class:`~dsl.errors.TaskFileError` with every error,
+each at the line of the call at fault.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import dsl
+from dsl.errors import SnapfitError
+from dsl.model import Task
+from runtime.executor import RunOptions
+from snapfit.builder.caller import caller_pos
+from snapfit.builder.parts import (
+    constant,
+    estop_box,
+    fixed,
+    ft_sensor,
+    gains,
+    limits,
+    normal,
+    rotate_zyx,
+    scene,
+    translate,
+    uniform,
+    ur5e,
+)
+from snapfit.builder.signals import (
+    Condition,
+    F,
+    Fx,
+    Fy,
+    Fz,
+    M,
+    Mphi,
+    Mpsi,
+    Mtheta,
+    Signal,
+    error,
+    maximum,
+    minimum,
+    signal,
+    snap,
+    time_in_state,
+    travel,
+)
+from snapfit.builder.state import FinalState, StateBuilder
+from snapfit.builder.task import ChainBuilder, TaskBuilder
+from snapfit.quantities import (
+    DimensionError,
+    N,
+    Nm,
+    Quantity,
+    Unit,
+    deg,
+    deg_s,
+    m,
+    m_s,
+    mm,
+    mm_s,
+    ms,
+    rad,
+    rad_s,
+    s,
+)
+from snapfit.report import timeline_text
+from snapfit.runner import RunReport, compile_for_scene, run_episode, write_outputs
+
+# Task-file syntax by extension, and the dsl function that writes it.
+WRITERS = {".yaml": "write_yaml", ".yml": "write_yaml", ".task": "write_task"}
+
+
+class SaveError(SnapfitError):
+    """A task could not be saved: unknown extension, existing file, or no writer yet."""
+
+
+def _task(task: Task | TaskBuilder) -> Task:
+    return task.build() if isinstance(task, TaskBuilder) else task
+
+
+def run(task: Task | TaskBuilder, seed: int = 0, out: str | Path | None = None) -> RunReport:
+    """Run ``task`` once in the simulated e-stop cell: what ``assembly-run run`` does.
+
+    ``seed`` draws the scene's uncertainties and the sensor noise. With ``out``, the trace,
+    ``summary.json`` and the plot are written into a new folder under ``out``
+    (``report.out_dir``). ``report.summary()`` is the CLI's JSON summary and
+    ``timeline_text(report)`` its text. Raises TaskFileError for an invalid task.
+    """
+    source = caller_pos()
+    model = _task(task)
+    dsl.check(model)
+    report = run_episode(compile_for_scene(model), seed, RunOptions())
+    if out is not None:
+        where = f"{source.file}:{source.line}" if source is not None else "<python>"
+        write_outputs(report, Path(out), where)
+    return report
+
+
+def save(task: Task | TaskBuilder, path: str | Path) -> Path:
+    """Write ``task`` as a task file: ``.yaml``/``.yml`` or ``.task``, by extension.
+
+    Never overwrites: an existing ``path`` is a SaveError. Returns the path written.
+    """
+    target = Path(path)
+    name = WRITERS.get(target.suffix)
+    if name is None:
+        raise SaveError(f"cannot save '{target}': the extension must be one of "
+                        f"{', '.join(WRITERS)}")
+    writer = getattr(dsl, name, None)
+    if writer is None:
+        raise SaveError(f"cannot save '{target}': this dsl has no {name}() yet, the "
+                        f"{target.suffix} writer")
+    text = writer(_task(task))
+    try:
+        with target.open("x", encoding="utf-8") as f:
+            f.write(text)
+    except FileExistsError as e:
+        raise SaveError(f"'{target}' exists; save() never overwrites a file") from e
+    return target
+
+
+__all__ = [
+    "ChainBuilder",
+    "Condition",
+    "DimensionError",
+    "F",
+    "FinalState",
+    "Fx",
+    "Fy",
+    "Fz",
+    "M",
+    "Mphi",
+    "Mpsi",
+    "Mtheta",
+    "N",
+    "Nm",
+    "Quantity",
+    "RunReport",
+    "SaveError",
+    "Signal",
+    "StateBuilder",
+    "TaskBuilder",
+    "Unit",
+    "constant",
+    "deg",
+    "deg_s",
+    "error",
+    "estop_box",
+    "fixed",
+    "ft_sensor",
+    "gains",
+    "limits",
+    "m",
+    "m_s",
+    "maximum",
+    "minimum",
+    "mm",
+    "mm_s",
+    "ms",
+    "normal",
+    "rad",
+    "rad_s",
+    "rotate_zyx",
+    "run",
+    "s",
+    "save",
+    "scene",
+    "signal",
+    "snap",
+    "time_in_state",
+    "timeline_text",
+    "translate",
+    "travel",
+    "uniform",
+    "ur5e",
+]

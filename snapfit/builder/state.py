@@ -1,0 +1,205 @@
+"""One state of the machine, built call by call: a constraint per output, then its exits.
+
+::
+
+    search = t.state("fast_z_search", "Down fast to just above the box.")
+    search.hold(x, y, phi, theta, psi)
+    search.move(z, -40 * mm_s)
+    search.until(z < 9 * mm, "slow_z_search")
+    search.timeout(2 * s, failed)
+
+Each call records the caller's line; problems that need the whole task (an unknown target,
+a force setpoint on an angle output) are reported by ``TaskBuilder.build()`` at that line.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+from dsl import model as m
+from dsl.errors import SourcePos
+from dsl.expr import Name
+from dsl.units import RATE, TIME
+from snapfit.builder.caller import caller_pos
+from snapfit.builder.parts import make
+from snapfit.builder.record import Record
+from snapfit.builder.signals import Signal, as_condition
+from snapfit.quantities import Quantity, as_quantity, si
+
+
+class Named(Protocol):
+    """Anything a transition may go to: a state or final-state handle."""
+
+    @property
+    def name(self) -> str: ...
+
+
+Target = str | Named
+Output = Signal | str
+
+
+def target_name(target: Target) -> str:
+    """The state name of a transition target (a name or a handle)."""
+    if isinstance(target, str):
+        return target
+    name = getattr(target, "name", None)
+    if isinstance(name, str):
+        return name
+    raise TypeError(f"a transition goes to a state: its name or its handle, got {target!r}")
+
+
+def output_name(out: Output) -> str:
+    """The name of an output given as its handle (from ``outputs()``) or its name."""
+    if isinstance(out, str):
+        return out
+    if isinstance(out, Signal) and isinstance(out.node, Name):
+        return out.node.id
+    raise TypeError(f"a constraint acts on an output: its handle or its name, got {out!r}")
+
+
+class FinalState:
+    """A final state (``success`` or ``failure``): a target with no constraints or exits."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __repr__(self) -> str:
+        return f"FinalState({self.name!r})"
+
+
+class StateBuilder:
+    """The builder of one state; ``TaskBuilder.state()`` makes it, ``build()`` reads it."""
+
+    def __init__(self, name: str, description: str, record: Record,
+                 pos: SourcePos | None) -> None:
+        self.name = name
+        self.description = description
+        self.pos = pos
+        self._record = record
+        self._base = f"states.{name}"
+        self._constraints: dict[str, tuple[m.Constraint, SourcePos | None]] = {}
+        self._transitions: list[m.Transition] = []
+        self._fail_if: list[m.Transition] = []
+        self._timeout: m.Timeout | None = None
+        record.at(self._base, pos)
+
+    def __repr__(self) -> str:
+        return f"StateBuilder({self.name!r})"
+
+    # --- constraints ---------------------------------------------------------------------
+
+    def _constrain(self, out: Output, mode: m.Constraint, pos: SourcePos | None,
+                   quantities: dict[str, Quantity]) -> None:
+        name = output_name(out)
+        path = f"{self._base}.constraints.{name}"
+        if name in self._constraints:
+            first, where = self._constraints[name]
+            at = f" (at line {where.line})" if where is not None else ""
+            self._record.problem(f"output '{name}' already has a {first.mode} constraint in "
+                                 f"state '{self.name}'{at}; give each output one constraint",
+                                 pos, path)
+            return
+        self._constraints[name] = (mode, pos)
+        self._record.at(path, pos)
+        for field, q in quantities.items():
+            key = f"{path}.{mode.mode}" + ("" if field == mode.mode else f".{field}")
+            self._record.quantity(key, q, pos)
+
+    def _rate(self, gain: Quantity | None) -> float | None:
+        return None if gain is None else si(gain, RATE, "a position gain")
+
+    def position(self, out: Output, setpoint: Quantity, *, relative: bool = False,
+                 gain: Quantity | None = None) -> None:
+        """Position control of ``out`` to ``setpoint`` (added to the entry value if
+        ``relative``); ``gain`` [1/s] overrides the default position gain."""
+        pos = caller_pos()
+        q = as_quantity(setpoint, "a position setpoint")
+        mode = m.PositionMode(setpoint_si=q.value_si, relative=relative,
+                              gain_per_s=self._rate(gain), pos=pos)
+        self._constrain(out, mode, pos, {"position": q})
+
+    def hold(self, *outs: Output, gain: Quantity | None = None) -> None:
+        """Hold each of ``outs`` at the value it had when the state was entered."""
+        pos = caller_pos()
+        rate = self._rate(gain)
+        for out in outs:
+            self._constrain(out, m.HoldMode(gain_per_s=rate, pos=pos), pos, {})
+
+    def move(self, out: Output, velocity: Quantity) -> None:
+        """Velocity control: move ``out`` at ``velocity`` (the search of a guarded motion)."""
+        pos = caller_pos()
+        q = as_quantity(velocity, "a velocity")
+        self._constrain(out, m.VelocityMode(velocity_si=q.value_si, pos=pos), pos,
+                        {"velocity": q})
+
+    def force(self, out: Output, setpoint: Quantity, *, gain: Quantity | None = None) -> None:
+        """Force control of ``out`` to ``setpoint`` (a force on a length output, a torque on
+        an angle output); ``gain`` overrides the default force or torque gain."""
+        pos = caller_pos()
+        q = as_quantity(setpoint, "a force setpoint")
+        g = None if gain is None else as_quantity(gain, "a force gain")
+        mode = m.ForceMode(setpoint_si=q.value_si,
+                           gain_si=None if g is None else g.value_si, pos=pos)
+        self._constrain(out, mode, pos, {"force": q, **({"gain": g} if g else {})})
+
+    def compliant(self, out: Output, stiffness: Quantity, *,
+                  gain: Quantity | None = None) -> None:
+        """A spring of ``stiffness`` around the entry value of ``out``."""
+        pos = caller_pos()
+        k = as_quantity(stiffness, "a stiffness")
+        g = None if gain is None else as_quantity(gain, "a compliance gain")
+        mode = make(m.CompliantMode, "compliant()", stiffness_si=k.value_si,
+                    gain_si=None if g is None else g.value_si)
+        self._constrain(out, mode, pos, {"stiffness": k, **({"gain": g} if g else {})})
+
+    # --- exits ---------------------------------------------------------------------------
+
+    def until(self, condition: object, target: Target) -> None:
+        """Leave for ``target`` when ``condition`` holds; checked every tick, in call order."""
+        pos = caller_pos()
+        cond = as_condition(condition, "until()")
+        self._record.at(f"{self._base}.until[{len(self._transitions)}]", pos)
+        self._transitions.append(m.Transition(condition=cond.node, target=target_name(target),
+                                              pos=pos))
+
+    def fail_if(self, condition: object, target: Target) -> None:
+        """A guard: when ``condition`` holds, the state leaves for ``target`` (its failure
+        state, one per state)."""
+        pos = caller_pos()
+        cond = as_condition(condition, "fail_if()")
+        name = target_name(target)
+        if self._fail_if and self._fail_if[0].target != name:
+            self._record.problem(f"state '{self.name}' already fails to "
+                                 f"'{self._fail_if[0].target}'; a state has one failure state",
+                                 pos, f"{self._base}.on_failure")
+        self._record.at(f"{self._base}.fail_if[{len(self._fail_if)}]", pos)
+        self._record.at(f"{self._base}.on_failure", pos)
+        self._fail_if.append(m.Transition(condition=cond.node, target=name, pos=pos))
+
+    def timeout(self, after: Quantity, target: Target) -> None:
+        """Leave for ``target`` when the state has lasted ``after`` (a time)."""
+        pos = caller_pos()
+        what = f"the timeout of state '{self.name}'"
+        timeout = make(m.Timeout, what, after_s=si(after, TIME, what), target=target_name(target))
+        if self._timeout is not None:
+            self._record.problem(f"state '{self.name}' already has a timeout; give it one",
+                                 pos, f"{self._base}.timeout")
+            return
+        self._timeout = timeout
+        self._record.at(f"{self._base}.timeout", pos)
+
+    # --- the model -----------------------------------------------------------------------
+
+    def build(self, output_order: list[str]) -> m.State:
+        """The frozen state; constraints in the task's output order (then any others)."""
+        rank = {name: i for i, name in enumerate(output_order)}
+        names = sorted(self._constraints, key=lambda n: rank.get(n, len(rank)))
+        return m.State(
+            description=self.description,
+            constraints={n: self._constraints[n][0] for n in names},
+            transitions=tuple(self._transitions),
+            timeout=self._timeout,
+            fail_if=tuple(t.condition for t in self._fail_if),
+            on_failure=self._fail_if[0].target if self._fail_if else None,
+            pos=self.pos,
+        )

@@ -1,0 +1,302 @@
+"""Physical quantities for tasks built in Python: ``5 * mm``, ``-40 * mm_s``, ``0.5 * mm_s / N``.
+
+A :class:`Unit` is a scale to SI, a dimension (the ``dsl.units`` exponent tuple of length,
+mass, time, angle) and its text. A number times a unit is a :class:`Quantity`, which keeps
+the number as written and the unit, so that a condition built from it reads as the user
+wrote it (``Fz > 10 N``) and its SI value is computed exactly as a task file's ``"10 N"``
+is. Adding or comparing quantities of different dimensions raises :class:`DimensionError`
+at the line that did it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from dsl.errors import TaskFileError
+from dsl.units import (
+    ANGLE,
+    ANGULAR_VELOCITY,
+    DIMENSIONLESS,
+    FORCE,
+    FORCE_GAIN,
+    LENGTH,
+    RATE,
+    TIME,
+    TORQUE,
+    TORQUE_GAIN,
+    UNITS,
+    VELOCITY,
+    Dims,
+    dims_noun,
+    dims_words,
+    div,
+    mul,
+)
+from snapfit.builder.caller import caller_pos, diagnostic
+
+Number = int | float
+
+
+class DimensionError(TaskFileError, TypeError):
+    """A quantity of the wrong dimension, or a number without a unit, in code.
+
+    A :class:`~dsl.errors.TaskFileError` with one diagnostic at the caller's line, and a
+    ``TypeError``, as Python raises for other operands that do not fit.
+    """
+
+    def __init__(self, message: str, hint: str = "") -> None:
+        super().__init__([diagnostic(message, caller_pos(), hint=hint)])
+
+
+def _wrap_divisor(text: str) -> str:
+    # "deg/s" / "N m" must read "deg/s/(N m)": units are read left to right.
+    return f"({text})" if any(c in text for c in " /*") else text
+
+
+@dataclass(frozen=True)
+class Unit:
+    """A unit: ``scale`` to SI, dimension ``dims``, and ``text`` as a task file writes it."""
+
+    scale: float
+    dims: Dims
+    text: str
+
+    def inverse(self) -> Unit:
+        return Unit(1.0 / self.scale, div(DIMENSIONLESS, self.dims),
+                    f"/{_wrap_divisor(self.text)}")
+
+    def __mul__(self, other: Unit | Number) -> Unit | Quantity:
+        if isinstance(other, Unit):
+            text = f"{self.text} {other.text}".strip()
+            return Unit(self.scale * other.scale, mul(self.dims, other.dims), text)
+        if isinstance(other, int | float):
+            return Quantity(float(other), self)
+        return NotImplemented
+
+    def __rmul__(self, number: Number) -> Quantity:
+        if isinstance(number, int | float):
+            return Quantity(float(number), self)
+        return NotImplemented
+
+    def __truediv__(self, other: Unit) -> Unit:
+        if isinstance(other, Unit):
+            if not self.text:
+                return other.inverse()
+            return Unit(self.scale / other.scale, div(self.dims, other.dims),
+                        f"{self.text}/{_wrap_divisor(other.text)}")
+        return NotImplemented
+
+    def __rtruediv__(self, number: Number) -> Quantity:
+        if isinstance(number, int | float):
+            return Quantity(float(number), self.inverse())
+        return NotImplemented
+
+    def __str__(self) -> str:
+        return self.text
+
+
+ONE = Unit(1.0, DIMENSIONLESS, "")
+
+
+def _unit(symbol: str, text: str | None = None) -> Unit:
+    scale, dims = UNITS[symbol]
+    return Unit(scale, dims, text or symbol)
+
+
+m = _unit("m")
+mm = _unit("mm")
+rad = _unit("rad")
+deg = _unit("deg")
+N = _unit("N")
+Nm = Unit(1.0, TORQUE, "N m")
+s = _unit("s")
+ms = _unit("ms")
+m_s = Unit(1.0, VELOCITY, "m/s")
+mm_s = Unit(1e-3, VELOCITY, "mm/s")
+rad_s = Unit(1.0, ANGULAR_VELOCITY, "rad/s")
+deg_s = Unit(math.pi / 180.0, ANGULAR_VELOCITY, "deg/s")
+
+# How a hint spells a quantity of each dimension in Python.
+_PY_UNIT: dict[Dims, str] = {
+    LENGTH: "* mm", ANGLE: "* deg", FORCE: "* N", TORQUE: "* Nm", TIME: "* s",
+    VELOCITY: "* mm_s", ANGULAR_VELOCITY: "* deg_s", RATE: "/ s",
+    FORCE_GAIN: "* mm_s / N", TORQUE_GAIN: "* deg_s / Nm",
+}
+
+
+def example(number: float, dims: Dims) -> str:
+    """``"10 * N"``: how to write ``number`` as a quantity of ``dims`` in Python."""
+    return f"{number:g} {_PY_UNIT.get(dims, '')}".strip()
+
+
+@dataclass(frozen=True, eq=False)
+class Quantity:
+    """A number as written and its unit. ``value_si`` is ``written * unit.scale``."""
+
+    written: float
+    unit: Unit
+
+    @property
+    def value_si(self) -> float:
+        return self.written * self.unit.scale
+
+    @property
+    def dims(self) -> Dims:
+        return self.unit.dims
+
+    @property
+    def unit_text(self) -> str:
+        return self.unit.text
+
+    def to(self, unit: Unit) -> float:
+        """The value in ``unit`` (``(5 * mm).to(m) == 0.005``); the dimensions must agree."""
+        _same_dims(self, _as_quantity(unit), "convert", "to")
+        return self.value_si / unit.scale
+
+    # --- arithmetic ------------------------------------------------------------------------
+
+    def _sum(self, other: object, sign: int, verb: str) -> Quantity:
+        q = _as_quantity(other)
+        _same_dims(self, q, verb, "+" if sign > 0 else "-")
+        return Quantity(self.written + sign * q.value_si / self.unit.scale, self.unit)
+
+    def __add__(self, other: Quantity | Number) -> Quantity:
+        return self._sum(other, 1, "add")
+
+    def __radd__(self, other: Number) -> Quantity:
+        return _as_quantity(other)._sum(self, 1, "add")
+
+    def __sub__(self, other: Quantity | Number) -> Quantity:
+        return self._sum(other, -1, "subtract")
+
+    def __rsub__(self, other: Number) -> Quantity:
+        return _as_quantity(other)._sum(self, -1, "subtract")
+
+    def __mul__(self, other: Quantity | Unit | Number) -> Quantity:
+        if isinstance(other, int | float):
+            return Quantity(self.written * other, self.unit)
+        if isinstance(other, Unit):
+            return Quantity(self.written, self.unit * other)  # type: ignore[arg-type]
+        if isinstance(other, Quantity):
+            return Quantity(self.written * other.written,
+                            self.unit * other.unit)  # type: ignore[arg-type]
+        return NotImplemented
+
+    def __rmul__(self, other: Number) -> Quantity:
+        return self.__mul__(other)
+
+    def __truediv__(self, other: Quantity | Unit | Number) -> Quantity:
+        if isinstance(other, int | float):
+            return Quantity(self.written / other, self.unit)
+        if isinstance(other, Unit):
+            return Quantity(self.written, self.unit / other)
+        if isinstance(other, Quantity):
+            return Quantity(self.written / other.written, self.unit / other.unit)
+        return NotImplemented
+
+    def __rtruediv__(self, other: Number) -> Quantity:
+        if isinstance(other, int | float):
+            return Quantity(other / self.written, self.unit.inverse())
+        return NotImplemented
+
+    def __neg__(self) -> Quantity:
+        return Quantity(-self.written, self.unit)
+
+    def __pos__(self) -> Quantity:
+        return self
+
+    def __abs__(self) -> Quantity:
+        return Quantity(abs(self.written), self.unit)
+
+    # --- comparison of two quantities (a signal on either side builds a condition) --------
+
+    def _key(self, other: object, verb: str) -> tuple[float, float] | None:
+        if not isinstance(other, Quantity | int | float):
+            return None
+        q = _as_quantity(other)
+        _same_dims(self, q, verb, "and")
+        return self.value_si, q.value_si
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Quantity):
+            return NotImplemented
+        return self.dims == other.dims and self.value_si == other.value_si
+
+    def __hash__(self) -> int:
+        return hash((self.dims, self.value_si))
+
+    def __lt__(self, other: object) -> bool:
+        k = self._key(other, "compare")
+        return NotImplemented if k is None else k[0] < k[1]
+
+    def __le__(self, other: object) -> bool:
+        k = self._key(other, "compare")
+        return NotImplemented if k is None else k[0] <= k[1]
+
+    def __gt__(self, other: object) -> bool:
+        k = self._key(other, "compare")
+        return NotImplemented if k is None else k[0] > k[1]
+
+    def __ge__(self, other: object) -> bool:
+        k = self._key(other, "compare")
+        return NotImplemented if k is None else k[0] >= k[1]
+
+    def __str__(self) -> str:
+        return f"{self.written:g} {self.unit.text}".strip()
+
+    def __repr__(self) -> str:
+        return f"Quantity({self})"
+
+
+def _as_quantity(value: object) -> Quantity:
+    if isinstance(value, Quantity):
+        return value
+    if isinstance(value, Unit):
+        return Quantity(1.0, value)
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return Quantity(float(value), ONE)
+    raise TypeError(f"expected a quantity such as 5 * mm, got {type(value).__name__}")
+
+
+def _same_dims(a: Quantity, b: Quantity, verb: str, op: str) -> None:
+    """Raise DimensionError unless ``a`` and ``b`` have one dimension (``op`` joins them)."""
+    if a.dims != b.dims:
+        joiner = {"add": "to", "subtract": "from", "convert": "to"}.get(verb, "with")
+        first, second = (b, a) if verb in ("add", "subtract") else (a, b)
+        raise DimensionError(f"cannot {verb} {dims_words(first.dims)} {joiner} "
+                             f"{dims_words(second.dims)}: {a} {op} {b}")
+
+
+def si(value: object, dims: Dims, what: str) -> float:
+    """The SI value of ``value``, which must be a quantity of dimension ``dims``.
+
+    ``what`` names it in the message (``"the timeout of state 'push'"``). A bare number is
+    a missing unit, even where it would be SI already: numbers that matter carry units.
+    """
+    if isinstance(value, Quantity):
+        if value.dims != dims:
+            raise DimensionError(f"{what} must be {dims_words(dims)}, got "
+                                 f"{dims_words(value.dims)} ({value})")
+        return value.value_si
+    if isinstance(value, int | float) and not isinstance(value, bool) and dims != DIMENSIONLESS:
+        raise DimensionError(f"missing unit: {what} is {dims_noun(dims)}; give the number a "
+                             f"unit, e.g. {example(value, dims)}")
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return float(value)
+    raise DimensionError(f"{what} must be {dims_words(dims)}, got {type(value).__name__}")
+
+
+def as_quantity(value: object, what: str) -> Quantity:
+    """``value`` as a Quantity (a bare number is dimensionless); anything else is an error."""
+    if isinstance(value, Quantity | Unit) or (
+            isinstance(value, int | float) and not isinstance(value, bool)):
+        return _as_quantity(value)
+    raise DimensionError(f"{what} must be a quantity such as 5 * mm, got "
+                         f"{type(value).__name__}")
+
+
+__all__ = [
+    "ONE", "DimensionError", "N", "Nm", "Quantity", "Unit", "deg", "deg_s", "m", "m_s", "mm",
+    "mm_s", "ms", "rad", "rad_s", "s", "si",
+]

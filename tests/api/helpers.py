@@ -1,0 +1,54 @@
+"""A small valid task to break on purpose: the shipped task's robot and scene, one chain."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import dsl
+from dsl.model import Task
+from snapfit.api import (
+    Signal,
+    StateBuilder,
+    TaskBuilder,
+    rotate_zyx,
+    s,
+    time_in_state,
+    translate,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+ESTOP = ROOT / "tasks" / "estop_button.yaml"
+
+
+def shipped() -> Task:
+    return dsl.load(ESTOP)
+
+
+def next_line() -> int:
+    """The line after the caller's: where the call under test is written."""
+    return sys._getframe(1).f_lineno + 1
+
+
+def small_task() -> tuple[TaskBuilder, tuple[Signal, ...]]:
+    """A builder with robot, scene, gains, two frames, a 6-DOF chain, outputs and finals."""
+    y = shipped()
+    t = TaskBuilder("small", robot=y.robot, scene=y.scene, gains=y.defaults)
+    t.frame("slot", scene="slot")
+    t.frame("flange", robot="flange")
+    c = t.chain("c", o1="slot", f1="f1", f2="f2", o2="flange")
+    c.o1_f1(translate(x="x", y="y", z="z"))
+    c.f1_f2(rotate_zyx("phi", "theta", "psi"))
+    c.f2_o2()
+    outs = t.outputs("x", "y", "z", "phi", "theta", "psi")
+    t.success("done")
+    t.failure("failed")
+    return t, outs
+
+
+def holding(t: TaskBuilder, name: str, outs: tuple[Signal, ...]) -> StateBuilder:
+    """A valid state holding ``outs``, leaving for 'done' after 1 s (no timeout yet)."""
+    st = t.state(name)
+    st.hold(*outs)
+    st.until(time_in_state > 1 * s, "done")
+    return st

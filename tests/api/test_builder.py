@@ -1,0 +1,182 @@
+"""The builder: what it makes of each call, the problems it reports, save()."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl import model as m
+from dsl.errors import TaskFileError
+from snapfit.api import (
+    DimensionError,
+    Fz,
+    N,
+    SaveError,
+    deg,
+    fixed,
+    mm,
+    mm_s,
+    s,
+    save,
+    translate,
+    uniform,
+)
+from tests.api.helpers import holding, shipped, small_task
+
+
+def _messages(build: object) -> list[str]:
+    with pytest.raises(TaskFileError) as info:
+        build()  # type: ignore[operator]
+    return [d.message for d in info.value.diagnostics]
+
+
+def test_constraints_follow_the_output_order() -> None:
+    """Constraints are listed in output order whatever the call order (as a YAML file)."""
+    t, (x, y, z, *rest) = small_task()
+    st = t.state("a")
+    st.move(z, -1 * mm_s)
+    st.hold(x, y, *rest)
+    st.timeout(1 * s, "done")
+    t.initial(st)
+    assert list(t.build().states["a"].constraints) == ["x", "y", "z", "phi", "theta", "psi"]
+
+
+def test_a_second_constraint_on_one_output_is_reported() -> None:
+    """One constraint per output: the second call is an error at its line."""
+    t, outs = small_task()
+    st = holding(t, "a", outs)
+    st.move(outs[2], 1 * mm_s)
+    t.initial(st)
+    (msg,) = _messages(t.build)
+    assert msg.startswith("output 'z' already has a hold constraint in state 'a'")
+
+
+def test_a_chain_without_a_link_is_reported() -> None:
+    """A chain needs its three links; a missing one is named."""
+    t, outs = small_task()
+    c = t.chain("other", o1="slot", f1="g1", f2="g2", o2="flange")
+    c.o1_f1(translate(x="u"))
+    c.f2_o2(fixed(xyz=(0 * mm, 0 * mm, 1 * mm)))
+    t.initial(holding(t, "a", outs))
+    assert "chain 'other' has no f1_f2 link: call .f1_f2(...) on it" in _messages(t.build)
+
+
+def test_two_failure_targets_in_one_state_are_reported() -> None:
+    """fail_if names the state's one failure state; a second, different one is an error."""
+    t, outs = small_task()
+    st = holding(t, "a", outs)
+    st.fail_if(Fz > 50 * N, "failed")
+    st.fail_if(Fz < -50 * N, "done")
+    t.initial(st)
+    assert _messages(t.build) == ["state 'a' already fails to 'failed'; a state has one "
+                                  "failure state"]
+
+
+def test_fail_if_sets_the_guard_and_its_target() -> None:
+    """fail_if(cond, target) gives the state's fail_if list and on_failure."""
+    t, outs = small_task()
+    st = holding(t, "a", outs)
+    st.fail_if(Fz > 50 * N, "failed")
+    t.initial(st)
+    state = t.build().states["a"]
+    assert [c.to_text() for c in state.fail_if] == ["Fz > 50 N"]
+    assert state.on_failure == "failed"
+
+
+def test_no_initial_state_is_reported() -> None:
+    """The initial state is a consequential choice: never taken silently."""
+    t, outs = small_task()
+    holding(t, "a", outs)
+    assert "no initial state: call initial(state) on the task builder" in _messages(t.build)
+
+
+def test_a_string_condition_is_refused() -> None:
+    """Conditions are objects; text is never parsed (or evaluated) by the API."""
+    t, outs = small_task()
+    st = holding(t, "a", outs)
+    with pytest.raises(TypeError, match="a string is never parsed here"):
+        st.until("Fz > 5 N", "done")
+
+
+def test_limits_and_distributions_check_units() -> None:
+    """Robot limits and uncertainties take quantities of their dimension."""
+    from snapfit.api import Nm, deg_s, limits
+
+    with pytest.raises(DimensionError, match="the force limit must be a force"):
+        limits(force=60 * Nm, torque=5 * Nm, joint_speed=60 * deg_s)
+    with pytest.raises(DimensionError, match="mix a length"):
+        uniform(-3 * mm, 3 * deg)
+    with pytest.raises(TaskFileError, match="greater than 0"):
+        limits(force=-1 * N, torque=5 * Nm, joint_speed=60 * deg_s)
+
+
+def test_build_keeps_warnings() -> None:
+    """Warnings do not stop build(); they are kept on the builder."""
+    t, outs = small_task()
+    t.initial(holding(t, "a", outs))
+    t.state("orphan").timeout(1 * s, "done")
+    t.build()
+    assert any("unreachable" in w.message for w in t.warnings)
+
+
+# --- save ------------------------------------------------------------------------------------
+
+
+def test_save_refuses_an_unknown_extension(tmp_path: Path) -> None:
+    """The syntax is chosen by extension; others are named in the error."""
+    with pytest.raises(SaveError, match=r"\.yaml, \.yml, \.task"):
+        save(shipped(), tmp_path / "task.json")
+
+
+def test_save_without_a_writer_is_a_clear_error(tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    """Until dsl has a writer, saving to its syntax says which writer is missing."""
+    monkeypatch.delattr(dsl, "write_task", raising=False)
+    with pytest.raises(SaveError, match=r"no write_task\(\) yet"):
+        save(shipped(), tmp_path / "t.task")
+    assert not (tmp_path / "t.task").exists()
+
+
+def test_save_writes_and_never_overwrites(tmp_path: Path,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """save() writes the writer's text, and refuses a path that exists."""
+    monkeypatch.setattr(dsl, "write_task", lambda task: f"task {task.task}\n", raising=False)
+    path = save(shipped(), tmp_path / "t.task")
+    assert path.read_text(encoding="utf-8") == "task estop_button\n"
+    with pytest.raises(SaveError, match="never overwrites"):
+        save(shipped(), path)
+    assert path.read_text(encoding="utf-8") == "task estop_button\n"
+
+
+@pytest.mark.skipif(not hasattr(dsl, "write_yaml"), reason="dsl.write_yaml not landed yet")
+def test_saved_yaml_loads_back_equal(tmp_path: Path) -> None:
+    """A task saved as YAML loads back into an equal task."""
+    task = shipped()
+    path = save(task, tmp_path / "estop.yaml")
+    assert dsl.to_json(dsl.load(path)) == dsl.to_json(task)
+
+
+def test_model_nodes_are_the_dsl_model() -> None:
+    """The parts are dsl.model nodes, not look-alikes."""
+    assert isinstance(translate(z="-z_u", uncertain=True), m.Translate)
+    assert translate(z="-z_u").axes[0].sign == -1
+
+
+# --- run -------------------------------------------------------------------------------------
+
+
+def test_run_with_out_writes_the_cli_files(tmp_path: Path) -> None:
+    """run(task, seed, out) writes trace, summary and plot into a new folder, as the CLI."""
+    import json
+
+    from snapfit.api import run
+
+    report = run(shipped(), seed=1, out=tmp_path)
+    assert report.success, report.result.reason
+    assert report.out_dir is not None and report.out_dir.parent == tmp_path
+    assert {p.name for p in report.files} == {"trace.csv", "trace.json", "summary.json",
+                                             "states.png"}
+    written = json.loads((report.out_dir / "summary.json").read_text(encoding="utf-8"))
+    assert written["success"] is True and written["seed"] == 1

@@ -1,0 +1,83 @@
+"""docs/api.md runs: its python blocks build the shipped e-stop task, run it, save it.
+
+The blocks are our own documentation, executed as the user would paste them (never task
+text). Each is compiled with the page's file name and line numbers, so a failure points at
+the line of docs/api.md.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+import pytest
+
+import dsl
+from snapfit.api import RunReport, SaveError
+from tests.api.helpers import ROOT, shipped
+
+DOC = ROOT / "docs" / "api.md"
+_BLOCK = re.compile(r"^```python\n(.*?)^```", re.M | re.S)
+
+
+def python_blocks(text: str) -> list[tuple[int, str]]:
+    """(first line, code) of every ```python block of a markdown text."""
+    return [(text.count("\n", 0, b.start(1)) + 1, b.group(1)) for b in _BLOCK.finditer(text)]
+
+
+@pytest.fixture(scope="module")
+def doc() -> dict[str, Any]:
+    """The namespace after running every block in order; a missing writer is noted."""
+    ns: dict[str, Any] = {"__name__": "docs_api"}
+    missing: list[str] = []
+    for first, code in python_blocks(DOC.read_text(encoding="utf-8")):
+        padded = "\n" * (first - 1) + code
+        try:
+            exec(compile(padded, str(DOC), "exec"), ns)
+        except SaveError as e:
+            missing.append(str(e))
+    ns["_missing_writers"] = missing
+    return ns
+
+
+def test_doc_has_the_example_blocks() -> None:
+    """The page shows the task, the run, the save and the error example."""
+    assert len(python_blocks(DOC.read_text(encoding="utf-8"))) >= 5
+
+
+def test_doc_example_equals_the_shipped_task(doc: dict[str, Any]) -> None:
+    """The task built in the docs is the YAML task: same JSON, same model."""
+    task = doc["task"]
+    assert dsl.to_json(task) == dsl.to_json(shipped())
+    assert task == shipped()
+    assert dsl.check(task) == []
+
+
+def test_doc_example_runs_to_success(doc: dict[str, Any]) -> None:
+    """run(task, seed=0) in the docs succeeds, with the CLI's summary."""
+    report = doc["report"]
+    assert isinstance(report, RunReport)
+    assert report.success, report.result.reason
+    assert doc["summary"]["success"] is True
+
+
+def test_doc_error_example_prints_what_the_page_shows(doc: dict[str, Any]) -> None:
+    """The error example's diagnostics point at its own lines of docs/api.md, and their
+    text is the ```text block the page shows after it."""
+    text = DOC.read_text(encoding="utf-8")
+    lines = text.splitlines()
+    problems = doc["problems"]
+    assert [lines[d.pos.line - 1].split("(")[0] for d in problems] == ["down.move",
+                                                                       "down.timeout"]
+    assert all(d.pos.file == str(DOC) for d in problems)
+    shown = text.split("prints\n\n```text\n", 1)[1].split("```", 1)[0]
+    rendered = "\n".join(d.render() for d in problems).replace(str(DOC), "docs/api.md")
+    assert rendered + "\n" == shown
+
+
+def test_doc_save_block(doc: dict[str, Any]) -> None:
+    """The save block writes both syntaxes once both writers exist in dsl."""
+    if doc["_missing_writers"]:
+        pytest.skip("; ".join(doc["_missing_writers"]))
+    assert dsl.to_json(dsl.load(doc["saved_yaml"])) == dsl.to_json(shipped())
+    assert doc["saved_task"].exists()
