@@ -1,7 +1,8 @@
-"""MuJoCo simulation for snapfit: the UR5e-class arm, the e-stop scene, the simulated robot
-(the runtime's ``Robot`` protocol), ground truth and uncertainty sampling."""
+"""MuJoCo simulation for snapfit: the UR5e-class arm (or an MJCF arm named by file), the
+e-stop scene, the simulated robot (the runtime's ``Robot`` protocol), ground truth and
+uncertainty sampling."""
 
-from sim.errors import SimDivergedError, SimError
+from sim.errors import RobotModelError, SimDivergedError, SimError
 from sim.estop_scene import (
     ESTOP_HOME_Q,
     ESTOP_HOME_Q_BY_SLOT,
@@ -20,6 +21,7 @@ from sim.estop_scene import (
     estop_mjcf,
     nominal_frames,
 )
+from sim.mjcf_robot import MjcfRobot
 from sim.robot import MujocoRobot, SensorSpec
 from sim.simulation import MujocoSim
 from sim.truth import SimTruth, TruthSnapshot
@@ -50,8 +52,10 @@ __all__ = [
     "UR5E_JOINT_NAMES",
     "UR5E_MAX_JOINT_SPEED_RAD_S",
     "EstopSceneParams",
+    "MjcfRobot",
     "MujocoRobot",
     "MujocoSim",
+    "RobotModelError",
     "SensorSpec",
     "SimDivergedError",
     "SimError",

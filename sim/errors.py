@@ -19,3 +19,15 @@ class SimDivergedError(SimError):
         self.time_s = time_s
         self.reason = reason
         super().__init__(f"simulation diverged at t = {time_s:.4f} s: {reason}")
+
+
+class RobotModelError(SimError):
+    """A robot's MJCF file cannot carry a scene: it fails to load, or lacks what is named.
+
+    ``field`` names the robot description's attribute at fault: ``"mjcf"`` (the file),
+    ``"joints"``, ``"flange_site"`` or ``"ft_site"``; the message names the MJCF element.
+    """
+
+    def __init__(self, message: str, field: str) -> None:
+        self.field = field
+        super().__init__(message)

@@ -1,4 +1,8 @@
-"""The e-stop scene: the UR5e-class arm holds a switch and pushes it into a snap latch.
+"""The e-stop scene: an arm holds a switch and pushes it into a snap latch.
+
+The arm is the built-in UR5e-class arm or any MJCF arm named by file (:class:`MjcfRobot`);
+both go the same way (:mod:`sim.assembly`): the robot's spec gets the scene's parts
+(:func:`parts_mjcf`) at the world origin and the tool (:func:`tool_mjcf`) at its flange.
 
 Geometry (all lengths [m]; the box frame sits at the centre of the box's top surface, z
 up, x along the row of five slots, y across; slot ``i`` is at x = (i - 3) * pitch):
@@ -15,10 +19,9 @@ up, x along the row of five slots, y across; slot ``i`` is at x = (i - 3) * pitc
   hook tip's centre 1.5 mm before the switch bottom reaches the seat, so the hook snaps
   back over the ridge's flat face and latches the switch.
 
-Contact settings follow the project's MuJoCo notes: 1 ms, ``implicitfast``, elliptic cone,
-``impratio`` 10, ``solref 0.005 1``, ``solimp 0.95 0.99 0.0005``, margin 0. The collision
-flags are pinned: ``multiccd`` and ``nativeccd`` enabled (the 4.x defaults, stated so a
-version change cannot silently alter the snap signature).
+Contact settings and options follow the project's MuJoCo notes (:mod:`sim.physics`): 1 ms,
+``implicitfast``, elliptic cone, ``impratio`` 10, ``solref 0.005 1``, ``solimp 0.95 0.99
+0.0005``, margin 0 on the scene's geoms; collision flags pinned (``multiccd``, ``nativeccd``).
 
 Collision bits: bit 0 = arm and tool adapter, bit 1 = switch. The arm collides with the
 floor and the box (safety); the switch with the box's plate, guides, seats and the hooks;
@@ -36,13 +39,10 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from sim.assembly import AssembledScene, assemble_scene
 from sim.errors import SimError
-from sim.ur5e import (
-    ur5e_actuator_xml,
-    ur5e_default_xml,
-    ur5e_sensor_xml,
-    ur5e_worldbody_xml,
-)
+from sim.mjcf_robot import ARM_COLLISION_BITS, MjcfRobot, prepare_arm
+from sim.physics import contact_default_xml
 
 FloatArray = NDArray[np.float64]
 
@@ -99,6 +99,8 @@ BOX_TOP_NOMINAL_M = (0.45, 0.0, 0.10)
 BOX_HALF_X_M = 0.12
 BOX_HALF_Y_M = 0.03
 
+TOOL_BODY = "tool_mount"
+"""The tool's root body, at the flange pose in the F/T site's body: adapter and switch."""
 SWITCH_BODY = "switch"
 SWITCH_GEOMS = ("switch_block", "switch_ridge")
 BOX_BODY = "box"
@@ -292,80 +294,128 @@ def _hook_xml(slot: int, x_m: float) -> str:
 </body>"""
 
 
-def _tool_xml() -> tuple[str, str]:
-    """Assets and the tool text inside the arm's ``tool`` body (tool z = flange z)."""
+def _defaults_xml(classes: str) -> str:
+    """The ``<default>`` block of a scene piece: the project's contact settings, ``classes``."""
+    return f"<default>\n{contact_default_xml()}\n{classes}\n</default>"
+
+
+def _piece_mjcf(name: str, classes: str, assets: str, worldbody: str) -> str:
+    return f"""<mujoco model="{name}">
+<compiler angle="radian" autolimits="true"/>
+{_defaults_xml(classes)}
+<asset>
+{assets}
+</asset>
+<worldbody>
+{worldbody}
+</worldbody>
+</mujoco>"""
+
+
+def parts_mjcf() -> str:
+    """The MJCF document of the scene's world: floor, light, the box with its hooks."""
+    box_assets, box_body = _box_xml()
+    classes = """<default class="plate"><geom contype="0" conaffinity="3" rgba="0.9 0.8 0.2 1"/>
+</default>
+<default class="outer"><geom contype="0" conaffinity="1" rgba="0.9 0.8 0.2 1"/></default>
+<default class="guide"><geom contype="0" conaffinity="2" rgba="0.5 0.5 0.5 1"/></default>
+<default class="hook"><geom contype="0" conaffinity="2" rgba="0.2 0.2 0.9 1"/></default>
+<default class="visual"><geom contype="0" conaffinity="0" mass="0" rgba="0.2 0.2 0.9 1"/>
+</default>"""
+    world = f"""<light pos="0.4 0 1.5" dir="0 0 -1"/>
+<geom name="floor" type="plane" size="1 1 0.01" contype="0" conaffinity="1"/>
+{box_body}"""
+    return _piece_mjcf("estop_parts", classes, box_assets, world)
+
+
+def tool_mjcf() -> str:
+    """The MJCF document of the tool: one body ``TOOL_BODY``, its frame the flange's.
+
+    The adapter collides like the arm (bit 0); the switch hangs ``TOOL_LENGTH_NOMINAL_M``
+    below the flange, turned so its z axis points back up at it.
+    """
     adapter_len = TOOL_LENGTH_NOMINAL_M - SWITCH_HEIGHT_M
     asset = f'<mesh name="switch_ridge" vertex="{_fmt(_ridge_vertices())}"/>'
-    body = f"""<geom name="adapter" type="box" size="0.015 0.012 {adapter_len / 2:.9g}"
- pos="0 0 {adapter_len / 2:.9g}" mass="0.15" class="arm"/>
+    classes = f"""<default class="adapter"><geom contype="{ARM_COLLISION_BITS[0]}"
+ conaffinity="{ARM_COLLISION_BITS[1]}" group="1" rgba="0.6 0.65 0.7 1"/></default>
+<default class="switch"><geom contype="2" conaffinity="0" rgba="0.8 0.1 0.1 1"/></default>"""
+    body = f"""<body name="{TOOL_BODY}" gravcomp="1">
+<geom name="adapter" type="box" size="0.015 0.012 {adapter_len / 2:.9g}"
+ pos="0 0 {adapter_len / 2:.9g}" mass="0.15" class="adapter"/>
 <body name="{SWITCH_BODY}" pos="0 0 {TOOL_LENGTH_NOMINAL_M:.9g}" quat="0 1 0 0" gravcomp="1">
 <site name="switch_tip" pos="0 0 0" size="0.002"/>
 <geom name="switch_block" type="box" class="switch"
  size="{SWITCH_SIZE_X_M / 2:.9g} {SWITCH_SIZE_Y_M / 2:.9g} {SWITCH_HEIGHT_M / 2:.9g}"
  pos="0 0 {SWITCH_HEIGHT_M / 2:.9g}" mass="{SWITCH_MASS_KG}"/>
 <geom name="switch_ridge" type="mesh" mesh="switch_ridge" class="switch" mass="0.001"/>
+</body>
 </body>"""
-    return asset, body
+    return _piece_mjcf("estop_tool", classes, asset, body)
 
 
-def estop_mjcf() -> str:
-    """The MJCF text of the nominal scene (no per-episode deviations)."""
-    box_assets, box_body = _box_xml()
-    tool_asset, tool_body = _tool_xml()
-    return f"""<mujoco model="estop_scene">
-<compiler angle="radian" autolimits="true"/>
-<option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10">
-  <flag multiccd="enable" nativeccd="enable" contact="enable" gravity="enable"
-   filterparent="enable"/>
-</option>
-<default>
-  <geom solref="0.005 1" solimp="0.95 0.99 0.0005" margin="0" friction="0.3 0.005 0.0001"/>
-  {ur5e_default_xml()}
-  <default class="switch"><geom contype="2" conaffinity="0" rgba="0.8 0.1 0.1 1"/></default>
-  <default class="plate"><geom contype="0" conaffinity="3" rgba="0.9 0.8 0.2 1"/></default>
-  <default class="outer"><geom contype="0" conaffinity="1" rgba="0.9 0.8 0.2 1"/></default>
-  <default class="guide"><geom contype="0" conaffinity="2" rgba="0.5 0.5 0.5 1"/></default>
-  <default class="hook"><geom contype="0" conaffinity="2" rgba="0.2 0.2 0.9 1"/></default>
-  <default class="visual"><geom contype="0" conaffinity="0" mass="0" rgba="0.2 0.2 0.9 1"/>
-  </default>
-</default>
-<asset>
-{box_assets}
-{tool_asset}
-</asset>
-<worldbody>
-<light pos="0.4 0 1.5" dir="0 0 -1"/>
-<geom name="floor" type="plane" size="1 1 0.01" contype="0" conaffinity="1"/>
-{ur5e_worldbody_xml(tool_body)}
-{box_body}
-</worldbody>
-<actuator>
-{ur5e_actuator_xml()}
-</actuator>
-<sensor>
-{ur5e_sensor_xml()}
-</sensor>
-</mujoco>"""
+def estop_spec(robot: MjcfRobot | None = None) -> AssembledScene:
+    """The nominal scene (no per-episode deviations) around ``robot`` (None: built-in arm).
+
+    Raises :class:`RobotModelError` if the robot file cannot carry the scene.
+    """
+    return assemble_scene(prepare_arm(robot), parts_mjcf(), tool_mjcf())
 
 
-@lru_cache(maxsize=1)
-def _base_model() -> mujoco.MjModel:
+def estop_mjcf(robot: MjcfRobot | None = None) -> str:
+    """The MJCF text of the nominal scene around ``robot`` (None: the built-in arm)."""
+    spec = estop_spec(robot).spec
+    _compile(spec, robot)
+    return str(spec.to_xml())
+
+
+@dataclass(frozen=True)
+class _BaseScene:
+    model: mujoco.MjModel
+    scene_geoms: NDArray[np.intp]
+
+
+def _compile(spec: mujoco.MjSpec, robot: MjcfRobot | None) -> mujoco.MjModel:
     try:
-        return mujoco.MjModel.from_xml_string(estop_mjcf())
+        return spec.compile()
     except ValueError as e:
-        raise SimError(f"the e-stop scene failed to compile: {e}") from e
+        where = "" if robot is None else f" around {robot.path}"
+        raise SimError(f"the e-stop scene{where} failed to compile: {e}") from e
+
+
+@lru_cache(maxsize=8)
+def _base_scene(robot: MjcfRobot | None, stamp: tuple[int, int] | None) -> _BaseScene:
+    """``stamp`` (the file's mtime [ns] and size) keys the cache, so an edit is picked up."""
+    scene = estop_spec(robot)
+    model = _compile(scene.spec, robot)
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in scene.scene_geoms]
+    return _BaseScene(model, np.array(ids, dtype=np.intp))
+
+
+def _file_stamp(robot: MjcfRobot | None) -> tuple[int, int] | None:
+    if robot is None or not robot.path.is_file():
+        return None
+    st = robot.path.stat()
+    return st.st_mtime_ns, st.st_size
 
 
 def _yaw_quat(yaw_rad: float) -> FloatArray:
     return np.array([math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2)])
 
 
-def build_estop_model(params: EstopSceneParams) -> mujoco.MjModel:
-    """A fresh model of the scene with the episode's true box pose, grasp offset, friction."""
+def build_estop_model(
+    params: EstopSceneParams, robot: MjcfRobot | None = None
+) -> mujoco.MjModel:
+    """A fresh model of the scene with the episode's true box pose, grasp offset, friction.
+
+    ``robot``: the arm, from an MJCF file; None for the built-in UR5e-class arm. The
+    friction applies to the scene's own geoms (box, hooks, floor, tool); the robot's keep
+    theirs. Raises :class:`RobotModelError` naming the robot element at fault.
+    """
     _check_slot(params.slot)
     if params.friction <= 0.0:
         raise SimError(f"friction must be positive, got {params.friction}")
-    model = copy.deepcopy(_base_model())
+    base = _base_scene(robot, _file_stamp(robot))
+    model = copy.deepcopy(base.model)
     box = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, BOX_BODY)
     model.body_pos[box] = np.array(BOX_TOP_NOMINAL_M) + np.array(
         [params.box_dx_m, params.box_dy_m, 0.0]
@@ -373,7 +423,7 @@ def build_estop_model(params: EstopSceneParams) -> mujoco.MjModel:
     model.body_quat[box] = _yaw_quat(params.box_yaw_rad)
     switch = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, SWITCH_BODY)
     model.body_pos[switch] = [0.0, 0.0, TOOL_LENGTH_NOMINAL_M + params.z_u_m]
-    model.geom_friction[:, 0] = params.friction
+    model.geom_friction[base.scene_geoms, 0] = params.friction
     return model
 
 

@@ -21,10 +21,11 @@ Frames: body ``link<i>`` carries joint ``i``; its frame is DH frame ``i-1`` rota
 ``q_i`` about z. DH frame ``i`` sits in body ``link<i>`` at ``Tz(d_i) Tx(a_i) Rx(alpha_i)``.
 The ``flange`` site is DH frame 6 (z out of the flange). A massless ``tool`` body welded at
 the flange holds the ``ft_sensor`` site and the wrist ``<force>``/``<torque>`` sensors; a
-scene attaches its tool geometry to that body (see :func:`ur5e_mjcf`).
+scene mounts its tool in that body (``sim.estop_scene`` does, at the flange pose).
 
 Collision bits: arm geoms have ``contype=1 conaffinity=0`` so they never collide with
-each other, only with scene geoms whose ``conaffinity`` has bit 0 (floor, box).
+each other, only with scene geoms whose ``conaffinity`` has bit 0 (floor, box). Their
+contact parameters are the project's (``sim.physics``), written into the arm's own file.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
+
+from sim.physics import contact_default_xml
 
 FloatArray = NDArray[np.float64]
 
@@ -203,21 +206,27 @@ def ur5e_sensor_xml() -> str:
     )
 
 
-def ur5e_mjcf(tool_xml: str = "") -> str:
-    """A complete MJCF document with the arm alone (1 ms timestep, implicitfast)."""
+def ur5e_mjcf(tool_xml: str = "", with_sensors: bool = True) -> str:
+    """A complete MJCF document with the arm alone (1 ms timestep, implicitfast).
+
+    ``with_sensors``: include the wrist ``<force>``/``<torque>`` sensors (a scene adds them
+    at the ``ft_sensor`` site when a robot file has none).
+    """
+    sensors = f"<sensor>\n{ur5e_sensor_xml()}\n</sensor>" if with_sensors else ""
     return f"""<mujoco model="ur5e_class">
 <compiler angle="radian" autolimits="true"/>
 <option timestep="0.001" integrator="implicitfast"/>
-<default>{ur5e_default_xml()}</default>
+<default>
+{contact_default_xml()}
+{ur5e_default_xml()}
+</default>
 <worldbody>
 {ur5e_worldbody_xml(tool_xml)}
 </worldbody>
 <actuator>
 {ur5e_actuator_xml()}
 </actuator>
-<sensor>
-{ur5e_sensor_xml()}
-</sensor>
+{sensors}
 </mujoco>"""
 
 

@@ -9,6 +9,7 @@ uncertainties from the seed, builds the scene with that truth, and hands the run
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -20,8 +21,10 @@ from sim import (
     ESTOP_HOME_Q_BY_SLOT,
     N_SLOTS,
     EstopSceneParams,
+    MjcfRobot,
     MujocoRobot,
     MujocoSim,
+    RobotModelError,
     SensorSpec,
     SimError,
     SimTruth,
@@ -40,10 +43,14 @@ ESTOP_UNCERTAINTIES = {
 ESTOP_PARAMS = {"slot": int, "friction": float}
 SCENES = ("estop_box",)
 BUILTIN_ROBOTS = ("ur5e",)
+# RobotModelError.field -> the task file's key.
+_ROBOT_KEYS = {"mjcf": "robot.mjcf", "joints": "robot.joints", "flange_site": "robot.flange",
+               "ft_site": "robot.ft_sensor"}
 
 
 def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
-    """What the built-in scenes reject in a task: unknown scene, parameter or uncertainty."""
+    """What the built-in scenes reject in a task: unknown scene, parameter, uncertainty or
+    robot model; an MJCF robot file that is missing or comes without ``robot.home``."""
     out: list[Diagnostic] = []
     sc = task.scene
     if sc.name not in SCENES:
@@ -68,12 +75,38 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
             out.append(Diagnostic(f"uncertainty '{key}' must be {want}", dist.pos,
                                   f"scene.uncertainties.{key}"))
     rb = task.robot
-    if rb.mjcf is not None or rb.model not in BUILTIN_ROBOTS:
+    if rb.mjcf is not None:
+        path = robot_mjcf_path(task)
+        if not path.is_file():
+            out.append(Diagnostic(f"no MJCF file at {path} (a relative robot.mjcf is taken from "
+                                  "the task file's folder)", rb.pos, "robot.mjcf"))
+        if rb.home_q_rad is None:
+            out.append(Diagnostic(
+                "robot.home is required for an MJCF robot: the built-in home angles are for "
+                "the built-in arm only; give the joint angles of a pose with the switch clear "
+                "above the slot", rb.pos, "robot.home"))
+    elif rb.model not in BUILTIN_ROBOTS:
         out.append(Diagnostic(
-            "scene 'estop_box' is built on the built-in arm; robots are "
-            f"{', '.join(BUILTIN_ROBOTS)} (an MJCF robot needs a scene that loads it)",
-            rb.pos, "robot.mjcf" if rb.mjcf else "robot.model"))
+            f"unknown robot model '{rb.model}'; robots are {', '.join(BUILTIN_ROBOTS)} "
+            "(or name an MJCF file with robot.mjcf)", rb.pos, "robot.model"))
     return out
+
+
+def robot_mjcf_path(task: Task) -> Path:
+    """The task's ``robot.mjcf`` as a path: relative ones against the task file's folder."""
+    assert task.robot.mjcf is not None
+    path = Path(task.robot.mjcf).expanduser()
+    if not path.is_absolute() and task.pos is not None and task.pos.file:
+        path = Path(task.pos.file).parent / path
+    return path.absolute()
+
+
+def _robot_model_of(task: Task) -> MjcfRobot | None:
+    """The scene's robot: None for the built-in arm, else the task's MJCF file."""
+    rb = task.robot
+    if rb.mjcf is None:
+        return None
+    return MjcfRobot(robot_mjcf_path(task), rb.joints, rb.flange, rb.ft_sensor)
 
 
 def check_scene(task: Task, file: str = "") -> None:
@@ -131,8 +164,13 @@ def build_episode(task: Task, seed: int) -> Episode:
     if "friction" in task.scene.params:
         fields["friction"] = float(task.scene.params["friction"])
     params = EstopSceneParams(slot=slot_of(task), **fields)
-    sim = MujocoSim.from_model(build_estop_model(params))
     rb = task.robot
+    try:
+        model = build_estop_model(params, _robot_model_of(task))
+    except RobotModelError as e:
+        # The robot file lacks what the task names: a mistake in the task file (or the robot's).
+        raise TaskFileError([Diagnostic(str(e), rb.pos, _ROBOT_KEYS[e.field])]) from e
+    sim = MujocoSim.from_model(model)
     sensor = SensorSpec(filter_window_s=task.scene.sensor.filter_window_s,
                         noise_force_n=task.scene.sensor.noise_force_n,
                         noise_torque_nm=task.scene.sensor.noise_torque_nm, seed=noise_seed)

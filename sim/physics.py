@@ -1,0 +1,66 @@
+"""The physics settings every snapfit scene pins (the project's MuJoCo notes, measured).
+
+One place for the numbers, so the built-in arm, the e-stop scene and the tool agree.
+
+- Contact: a contact's parameters mix those of its two geoms; the notes found these stable
+  (``solref`` 5 ms critically damped, a hard ``solimp``, no margin: a margin floats parts
+  apart by more than the clearance).
+- Options: 1 ms, ``implicitfast``, elliptic cone, ``impratio`` 10. Every other option is
+  reset to MuJoCo's default, whatever a robot file sets, and the collision flags are
+  stated: ``multiccd`` and ``nativeccd`` on (the 4.x defaults, pinned so a version change
+  or a robot file cannot silently alter the snap signature), nothing disabled, nothing
+  extra enabled.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+CONTACT_SOLREF = (0.005, 1.0)
+"""Contact time constant [s] and damping ratio."""
+
+CONTACT_SOLIMP = (0.95, 0.99, 0.0005)
+"""Contact impedance: d0, dwidth, width [m]."""
+
+CONTACT_FRICTION = (0.3, 0.005, 0.0001)
+"""Sliding, torsional [m] and rolling [m] friction; a scene may override the sliding one."""
+
+
+def contact_default_xml() -> str:
+    """The ``<geom>`` line of a ``<default>`` block with these settings and zero margin."""
+    def fmt(values: tuple[float, ...]) -> str:
+        return " ".join(f"{v:g}" for v in values)
+
+    return (
+        f'<geom solref="{fmt(CONTACT_SOLREF)}" solimp="{fmt(CONTACT_SOLIMP)}" margin="0" '
+        f'friction="{fmt(CONTACT_FRICTION)}"/>'
+    )
+
+
+TIMESTEP_S = 0.001
+"""Physics timestep [s]."""
+
+IMPRATIO = 10.0
+"""Frictional-to-normal constraint impedance ratio (100 cut creep, 10 is enough here)."""
+
+_OPTION_FIELDS = (
+    "ccd_iterations", "ccd_tolerance", "cone", "density", "disableactuator", "disableflags",
+    "enableflags", "gravity", "impratio", "integrator", "iterations", "jacobian",
+    "ls_iterations", "ls_tolerance", "magnetic", "noslip_iterations", "noslip_tolerance",
+    "o_friction", "o_margin", "o_solimp", "o_solref", "sdf_initpoints", "sdf_iterations",
+    "sleep_tolerance", "solver", "timestep", "tolerance", "viscosity", "wind",
+)
+"""Every field of ``MjSpec.option`` (mujoco 4.0): all of them are pinned."""
+
+
+def pin_options(spec: mujoco.MjSpec) -> None:
+    """Set every physics option of ``spec`` to the project's values (see the module doc)."""
+    defaults = mujoco.MjSpec().option
+    for name in _OPTION_FIELDS:
+        setattr(spec.option, name, getattr(defaults, name))
+    spec.option.timestep = TIMESTEP_S
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = IMPRATIO
+    spec.option.disableflags = 0
+    spec.option.enableflags = 0
