@@ -74,10 +74,19 @@ def _check_chains(task: m.Task, f: _Found) -> None:
     owners: dict[str, list[str]] = {}
     for cname, chain in task.chains.items():
         base = f"chains.{cname}"
-        for key in ("o1", "o2"):
+        for key, source in (("o1", "scene"), ("o2", "robot")):
             ref = getattr(chain, key)
             if ref not in task.frames:
                 f.error(unknown("frame", ref, frames, "frames"), f"{base}.{key}")
+            elif task.frames[ref].source != source:
+                # The loop closes from the work object (a scene frame) to the robot.
+                f.error(f"{key} '{ref}' must be a {source} frame; it is a "
+                        f"{task.frames[ref].source} frame", f"{base}.{key}")
+        if chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
+                and task.frames[chain.o2].ref != task.robot.flange:
+            f.error(f"o2 '{chain.o2}' must be the robot's flange '{task.robot.flange}' (the "
+                    f"site the Jacobian is taken at); it is '{task.frames[chain.o2].ref}'",
+                    f"{base}.o2")
         for key in ("f1", "f2"):
             ref = getattr(chain, key)
             if ref in task.frames:

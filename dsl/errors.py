@@ -51,11 +51,27 @@ class Diagnostic:
         path = f" [{self.key_path}]" if self.key_path else ""
         lines = [f"{where}{self.severity}: {self.message}{path}"]
         if self.source_line and self.pos is not None:
-            lines.append(f"    {self.source_line.rstrip()}")
+            # Control characters (a NUL, say) would garble the terminal: show them as '?'.
+            shown = "".join(c if c == "\t" or c >= " " else "?" for c in self.source_line)
+            lines.append(f"    {shown.rstrip()}")
             lines.append("    " + " " * max(self.pos.col - 1, 0) + "^")
         if self.hint:
             lines.append(f"    hint: {self.hint}")
         return "\n".join(lines)
+
+
+# Unit suffixes of model field names, longest first: the words a task file uses are the
+# names without them (``gain_si`` is written ``gain``, ``after_s`` is ``after``).
+_FIELD_SUFFIXES = ("_rad_per_s_nm", "_m_per_s_n", "_rad_s", "_per_s", "_si", "_nm", "_rad",
+                   "_s", "_n", "_m")
+
+
+def field_word(field: str) -> str:
+    """The task-file word for a model field name: its unit suffix dropped."""
+    for suffix in _FIELD_SUFFIXES:
+        if field.endswith(suffix) and len(field) > len(suffix):
+            return field[: -len(suffix)]
+    return field
 
 
 class TaskFileError(SnapfitError):

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_serializer
+from pydantic import BaseModel, ConfigDict, Field, field_serializer, model_validator
 
 from dsl.errors import SourcePos
 from dsl.expr import Expr
@@ -45,7 +45,9 @@ class Node(BaseModel):
 
 
 class Limits(Node):
-    """Safety limits: the run stops the robot when a measured value passes one."""
+    """Safety limits. The run stops the robot when the contact force or torque passes its
+    limit; joint rates are scaled down (all together, keeping the direction) to the joint
+    speed limit, never stopping the run."""
 
     max_force_n: float = Field(gt=0)
     max_torque_nm: float = Field(gt=0)
@@ -77,6 +79,17 @@ class Distribution(Node):
     kind: Literal["uniform", "normal", "fixed"]
     params_si: tuple[float, ...]
     dims: tuple[int, int, int, int] = (0, 0, 0, 0)
+
+    @model_validator(mode="after")
+    def _sane(self) -> Distribution:
+        n = {"uniform": 2, "normal": 2, "fixed": 1}[self.kind]
+        if len(self.params_si) != n:
+            raise ValueError(f"{self.kind} takes {n} value(s), got {len(self.params_si)}")
+        if self.kind == "uniform" and self.params_si[0] > self.params_si[1]:
+            raise ValueError("uniform(lo, hi) needs lo <= hi")
+        if self.kind == "normal" and self.params_si[1] < 0:
+            raise ValueError("normal(mean, std) needs std >= 0")
+        return self
 
 
 class SensorSpec(Node):
@@ -205,14 +218,14 @@ class PositionMode(Node):
     mode: Literal["position"] = "position"
     setpoint_si: float
     relative: bool = False
-    gain_per_s: float | None = None
+    gain_per_s: float | None = Field(default=None, gt=0)
 
 
 class HoldMode(Node):
     """Position control to the value the output had when the state was entered."""
 
     mode: Literal["hold"] = "hold"
-    gain_per_s: float | None = None
+    gain_per_s: float | None = Field(default=None, gt=0)
 
 
 class VelocityMode(Node):
@@ -231,7 +244,7 @@ class ForceMode(Node):
 
     mode: Literal["force"] = "force"
     setpoint_si: float
-    gain_si: float | None = None
+    gain_si: float | None = Field(default=None, gt=0)
 
 
 class CompliantMode(Node):
@@ -239,7 +252,7 @@ class CompliantMode(Node):
 
     mode: Literal["compliant"] = "compliant"
     stiffness_si: float = Field(gt=0)
-    gain_si: float | None = None
+    gain_si: float | None = Field(default=None, gt=0)
 
 
 Constraint = Annotated[

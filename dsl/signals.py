@@ -250,6 +250,12 @@ def _call(call: Call, ctx: Context) -> ExprType:
     if window != TIME:
         raise TypeProblem(f"the window of snap() is a time [s]; got {dims_words(window)}",
                           call.args[2].pos)
+    # The detector is set up once, before the run: its drop and window are numbers, not
+    # signals, and both positive.
+    for arg, what in ((call.args[1], "drop"), (call.args[2], "window")):
+        if not isinstance(arg, Num) or arg.value_si <= 0:
+            raise TypeProblem(f"the {what} of snap() must be a positive number with a unit, "
+                              f"like 8 N or 20 ms; got '{arg.to_text()}'", arg.pos)
     return BOOL
 
 

@@ -273,7 +273,20 @@ _TASK = {
 
 # --- entry point ------------------------------------------------------------------------------
 
-def _yaml_error(e: yaml.YAMLError, filename: str) -> Diagnostic:
+def _offset_pos(text: str, offset: int, filename: str) -> SourcePos:
+    """Line and column of a character offset into ``text``."""
+    before = text[:offset]
+    line = before.count("\n") + 1
+    return SourcePos(filename, line, offset - (before.rfind("\n") + 1) + 1)
+
+
+def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
+    if isinstance(e, yaml.reader.ReaderError):
+        # Raised before any token, with a character offset instead of a mark.
+        code = e.character if isinstance(e.character, int) else ord(e.character)
+        return Diagnostic(f"a character YAML does not allow (code #x{code:04x})",
+                          _offset_pos(text, e.position, filename),
+                          hint="task files are plain UTF-8 text; remove the character")
     mark = getattr(e, "problem_mark", None)
     problem = str(getattr(e, "problem", None) or e)
     pos = SourcePos(filename, mark.line + 1, mark.column + 1) if mark is not None else None
@@ -296,7 +309,7 @@ def parse_yaml(text: str, filename: str) -> tuple[m.Task, Reader]:
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as e:
-        raise TaskFileError([_yaml_error(e, filename)]) from e
+        raise TaskFileError([_yaml_error(e, filename, text)]) from e
     if root is None:
         raise TaskFileError([Diagnostic("the file is empty; a task file starts with "
                                         "'task: <name>'", SourcePos(filename, 1, 1))])

@@ -17,7 +17,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word
 from dsl.units import DIMENSIONLESS, Dims, Quantity, UnitError, dims_noun, dims_unit, dims_words
 from dsl.units import parse_quantity as _parse_quantity
 
@@ -191,11 +191,11 @@ class Reader:
             to_key = {spec.field: k for k, spec in (keys or {}).items()}
             for err in e.errors():
                 loc = list(err["loc"])
-                head = to_key.get(str(loc[0]), str(loc[0])) if loc else ""
+                head = to_key.get(str(loc[0]), field_word(str(loc[0]))) if loc else ""
                 sub = path
                 for part in [head, *loc[1:]] if loc else []:
                     sub = join(sub, part if isinstance(part, int) else str(part))
-                msg = str(err["msg"])
+                msg = str(err["msg"]).removeprefix("Value error, ")
                 name = sub.rsplit(".", 1)[-1] or "the value"
                 self.fail(self.source.find(sub), f"{name}: {msg[:1].lower()}{msg[1:]}", sub)
             raise Skip(path) from e

@@ -102,6 +102,11 @@ def _names(expr: Expr) -> set[str]:
     return found
 
 
+def _given(gain: float | None, default: float) -> float:
+    """The constraint's own gain, or the defaults table's when it names none."""
+    return default if gain is None else gain
+
+
 def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, ...],
          is_angle: tuple[bool, ...]) -> StateLaw:
     n = len(outputs)
@@ -114,19 +119,19 @@ def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, 
         arr["weight"][i] = 1.0
         force_gain = d.torque_gain_rad_per_s_nm if is_angle[i] else d.force_gain_m_per_s_n
         if isinstance(c, PositionMode):
-            arr["kp"][i] = c.gain_per_s or d.position_gain_per_s
+            arr["kp"][i] = _given(c.gain_per_s, d.position_gain_per_s)
             arr["ref_kind"][i] = REF_ENTRY if c.relative else REF_SETPOINT
             arr["ref_value"][i] = c.setpoint_si
         elif isinstance(c, HoldMode):
-            arr["kp"][i] = c.gain_per_s or d.position_gain_per_s
+            arr["kp"][i] = _given(c.gain_per_s, d.position_gain_per_s)
             arr["ref_kind"][i] = REF_ENTRY
         elif isinstance(c, VelocityMode):
             arr["ff"][i] = c.velocity_si
         elif isinstance(c, ForceMode):
-            arr["kf"][i] = c.gain_si or force_gain
+            arr["kf"][i] = _given(c.gain_si, force_gain)
             arr["f_d"][i] = c.setpoint_si
         elif isinstance(c, CompliantMode):
-            gain = c.gain_si or force_gain
+            gain = _given(c.gain_si, force_gain)
             arr["kf"][i] = gain
             arr["kp"][i] = gain * c.stiffness_si
             arr["ref_kind"][i] = REF_ENTRY
