@@ -8,10 +8,21 @@ dimension (see ``dsl.units`` for the dimension tuples).
 
 from dsl.errors import Diagnostic, SnapfitError, SourcePos, TaskFileError
 from dsl.expressions import parse_expression, parse_timeout, parse_transition
-from dsl.load import check, load, load_text, load_with_warnings, to_json
+from dsl.load import (
+    check,
+    load,
+    load_file_with_warnings,
+    load_text,
+    load_with_warnings,
+    to_json,
+)
 from dsl.model import Task
+from dsl.schema import task_schema
 from dsl.signals import FUNCTIONS, expr_dims, output_dims, signal_dims
+from dsl.task_format import format_task
+from dsl.task_writer import write_task
 from dsl.units import Dims, format_quantity, parse_quantity
+from dsl.yaml_writer import write_yaml
 
 __all__ = [
     "FUNCTIONS",
@@ -24,7 +35,9 @@ __all__ = [
     "check",
     "expr_dims",
     "format_quantity",
+    "format_task",
     "load",
+    "load_file_with_warnings",
     "load_text",
     "load_with_warnings",
     "output_dims",
@@ -33,5 +46,8 @@ __all__ = [
     "parse_timeout",
     "parse_transition",
     "signal_dims",
+    "task_schema",
     "to_json",
+    "write_task",
+    "write_yaml",
 ]

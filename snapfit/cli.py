@@ -22,8 +22,8 @@ DEFAULT_OUT = Path("runs")
 
 
 def _load(path: str) -> tuple[dsl.Task, list[dsl.Diagnostic]]:
-    task = dsl.load(Path(path))
-    return task, dsl.check(task)
+    """The task and its warnings, each warning with its file position and source line."""
+    return dsl.load_file_with_warnings(Path(path))
 
 
 def _print_diagnostics(diags: Sequence[dsl.Diagnostic]) -> None:
@@ -37,6 +37,10 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     check_scene(task)
     _print_diagnostics(warnings)
+    if args.strict and warnings:
+        print(f"{args.file}: error: {len(warnings)} warning(s), treated as errors (--strict)",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
     if args.json:
         print(dsl.to_json(task))
     else:
@@ -83,6 +87,72 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK if figures["success"] == figures["runs"] else EXIT_FAILED
 
 
+# --- operator tools: fmt, schema, explain -----------------------------------------------------
+
+SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
+
+
+class OutputExistsError(SnapfitError):
+    """``-o PATH`` names a file that exists: the tools never overwrite what the user has."""
+
+
+def _write_new(path: str | None, text: str) -> None:
+    """Print ``text``, or write it to a file that must not exist yet."""
+    if path is None:
+        sys.stdout.write(text)
+        return
+    out = Path(path)
+    if out.exists():
+        raise OutputExistsError(f"{path} exists; -o never overwrites a file (choose a new "
+                                "name, or remove the old file first)")
+    out.write_text(text, encoding="utf-8")
+    print(f"wrote {path}", file=sys.stderr)
+
+
+def cmd_fmt(args: argparse.Namespace) -> int:
+    source = Path(args.file)
+    task = dsl.load(source)  # every direction starts from a valid, readable file
+    if args.to == "task" and source.suffix in SYNTAX_SUFFIXES["task"]:
+        text = dsl.format_task(source.read_text(encoding="utf-8"), args.file)
+    elif args.to == "task":
+        text = dsl.write_task(task)
+    else:
+        text = dsl.write_yaml(task)
+        # The writer's promise, checked before anything is written: the same task back.
+        if dsl.load_text(text, args.file) != task:
+            raise SnapfitError(f"{args.file}: the YAML written would not read back to the "
+                               "same task; nothing was written (please report this)")
+    _write_new(args.output, text)
+    return EXIT_OK
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from dsl.schema import task_schema
+
+    _write_new(args.output, json.dumps(task_schema(), indent=2) + "\n")
+    return EXIT_OK
+
+
+def cmd_explain(args: argparse.Namespace) -> int:
+    from snapfit.explain import explain_text
+    from snapfit.graph import PICTURE_SUFFIXES, GraphError, write_graph
+
+    picture = Path(args.graph) if args.graph is not None else None
+    if picture is not None:
+        # Refuse before any work, so a bad --graph leaves nothing half done.
+        if picture.suffix.lower() not in PICTURE_SUFFIXES:
+            raise GraphError(f"--graph {args.graph}: the picture is .png or .svg")
+        for p in (picture, picture.with_suffix(".mmd")):
+            if p.exists():
+                raise OutputExistsError(f"{p} exists; --graph never overwrites a file")
+    task, warnings = _load(args.file)
+    print(explain_text(task, warnings, args.file), end="")
+    if picture is not None:
+        written = write_graph(task, picture)
+        print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="assembly-run",
@@ -92,16 +162,18 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="validate a task file and print a short summary",
                        description="Validate a task file: syntax, names, units, 6-DOF "
                        "accounting, modes, reachability. Exit 0 if valid, 2 if not.")
-    c.add_argument("file", help="task file (.yaml)")
+    c.add_argument("file", help="task file (.yaml or .task)")
     c.add_argument("--json", action="store_true",
                    help="print the parsed model as JSON (the golden-file format)")
+    c.add_argument("--strict", action="store_true",
+                   help="treat warnings as errors: exit 2 if there is any warning")
     c.set_defaults(fn=cmd_check)
 
     r = sub.add_parser("run", help="run a task in simulation",
                        description="Run a task in the MuJoCo simulation; print the state "
                        "timeline and the result; write trace, summary.json and a plot into "
                        "a new folder under --out. Exit 0 success, 1 failed or aborted.")
-    r.add_argument("file", help="task file (.yaml)")
+    r.add_argument("file", help="task file (.yaml or .task)")
     r.add_argument("--seed", type=int, default=0, help="seed of the sampled uncertainties "
                    "and the sensor noise (default 0)")
     r.add_argument("--out", default=str(DEFAULT_OUT),
@@ -129,12 +201,43 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Run seeds FIRST..FIRST+N-1 of a task in simulation and "
                        "report successes, agreement with the simulator's truth, cycle times "
                        "and peak forces. Exit 0 if every run succeeded, else 1.")
-    w.add_argument("file", help="task file (.yaml)")
+    w.add_argument("file", help="task file (.yaml or .task)")
     w.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
     w.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
     w.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     w.add_argument("--json", action="store_true", help="print the figures as JSON")
     w.set_defaults(fn=cmd_sweep)
+
+    f = sub.add_parser("fmt", help="convert a task file between .task and YAML, or reformat it",
+                       description="Convert a task file to the other syntax, or rewrite it in "
+                       "canonical layout. '--to task' on a .task file keeps its comments; "
+                       "'--to yaml' writes canonical YAML from the parsed task, so YAML "
+                       "comments are NOT kept. The result goes to stdout, or to -o PATH, which "
+                       "must not exist yet (an existing file is never overwritten; exit 2).")
+    f.add_argument("file", help="task file (.yaml or .task)")
+    f.add_argument("--to", required=True, choices=("task", "yaml"), help="syntax to write")
+    f.add_argument("-o", "--output", metavar="PATH", default=None,
+                   help="write here instead of stdout; refused if PATH exists")
+    f.set_defaults(fn=cmd_fmt)
+
+    s = sub.add_parser("schema", help="print the JSON Schema of the YAML task format",
+                       description="Print the JSON Schema (draft 2020-12) of YAML task files, "
+                       "generated from the task model and the YAML reader's key tables, with "
+                       "the model's docstrings as descriptions (editor help and completion).")
+    s.add_argument("-o", "--output", metavar="PATH", default=None,
+                   help="write here instead of stdout; refused if PATH exists")
+    s.set_defaults(fn=cmd_schema)
+
+    e = sub.add_parser("explain", help="describe a task: chains, constraints, transitions",
+                       description="Print a task in words: each chain's frames, links and "
+                       "coordinates (feature or uncertain), each state's constraint table "
+                       "(output, mode, setpoint, gain, with units), every transition, "
+                       "timeout and failure edge, and the warnings with their positions.")
+    e.add_argument("file", help="task file (.yaml or .task)")
+    e.add_argument("--graph", metavar="PATH", default=None,
+                   help="also draw the state graph into PATH (.png or .svg) and write its "
+                   "Mermaid text to PATH with the suffix .mmd; neither may exist yet")
+    e.set_defaults(fn=cmd_explain)
     return p
 
 

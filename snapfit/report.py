@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dsl.model import Task
-from snapfit.runner import RunReport
+
+if TYPE_CHECKING:  # the report formats a run; it needs no solver or simulator to load
+    from snapfit.runner import RunReport
 
 
 def _yes(v: object) -> str:

@@ -39,8 +39,8 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
                 from_snapshot: str | None, step: bool) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed)."""
     path = Path(file)
-    task = dsl.load(path)
-    for w in dsl.check(task):
+    task, warnings = dsl.load_file_with_warnings(path)
+    for w in warnings:
         print(w.render(), file=sys.stderr)
     compiled = compile_for_scene(task)
     names = [st.name for st in compiled.states]
