@@ -34,6 +34,7 @@ from dsl.units import (
     TIME,
     TORQUE,
     TORQUE_GAIN,
+    Dims,
     dims_words,
 )
 
@@ -48,20 +49,36 @@ _LIMITS = {
 }
 
 
-def _limits(b: Builder, tree: Tree[Token]) -> m.Limits:
+KeyedQuantities = dict[str, tuple[str, str, Dims]]
+
+
+def _keyed_quantities(b: Builder, tree: Tree[Token], rule: str, table: KeyedQuantities,
+                      section: str, what: str) -> tuple[Fields, dict[str, Any], bool]:
+    """Read a line of ``word quantity, ...`` items (limits, sensor) into model fields.
+
+    ``table`` maps each word to (model field, YAML key, dimension); ``what`` names an item
+    in messages, with ``{word}`` for its word. Returns the fields, the words seen, and
+    whether any item failed.
+    """
     fields: Fields = {}
     seen: dict[str, Any] = {}
     failed = False
-    for item in subtrees(tree, "limit"):
+    for item in subtrees(tree, rule):
         word = str(item.children[0])
-        field, key, dims = _LIMITS[word]
-        path = f"robot.limits.{key}"
+        field, key, dims = table[word]
+        path = f"{section}.{key}"
         try:
-            b.once(seen, word, item, f"the {word} limit", path)
+            b.once(seen, word, item, what.format(word=word), path)
             b.mark(path, item.children[1], anchor=False)
-            fields[field] = b.quantity_of(item.children[1], path, dims, f"the {word} limit")
+            fields[field] = b.quantity_of(item.children[1], path, dims, what.format(word=word))
         except Skip:
             failed = True
+    return fields, seen, failed
+
+
+def _limits(b: Builder, tree: Tree[Token]) -> m.Limits:
+    fields, seen, failed = _keyed_quantities(b, tree, "limit", _LIMITS, "robot.limits",
+                                             "the {word} limit")
     missing = [w for w in _LIMITS if w not in seen]
     if missing:
         raise b.fail(tree, f"missing limit {' and '.join(missing)}: 'limits' gives force, "
@@ -130,19 +147,8 @@ _SENSOR = {
 
 
 def _sensor(b: Builder, tree: Tree[Token]) -> m.SensorSpec:
-    fields: Fields = {}
-    seen: dict[str, Any] = {}
-    failed = False
-    for item in subtrees(tree, "sensor_item"):
-        word = str(item.children[0])
-        field, key, dims = _SENSOR[word]
-        path = f"scene.sensor.{key}"
-        try:
-            b.once(seen, word, item, f"the sensor's {word}", path)
-            b.mark(path, item.children[1], anchor=False)
-            fields[field] = b.quantity_of(item.children[1], path, dims, f"the sensor {word}")
-        except Skip:
-            failed = True
+    fields, seen, failed = _keyed_quantities(b, tree, "sensor_item", _SENSOR, "scene.sensor",
+                                             "the sensor's {word}")
     if "filter" not in seen:
         b.fail(tree, "missing 'filter' in the sensor line: 'sensor filter 10 ms'",
                "scene.sensor.filter_window")

@@ -7,13 +7,13 @@ import math
 from pathlib import Path
 
 import pytest
-from pydantic import BaseModel
 
 import dsl
 from dsl import model as m
 from dsl.errors import SourcePos, TaskFileError
 from dsl.expr import Compare, ExprNode
 from dsl.units import ANGLE, LENGTH
+from tests.model_walk import model_nodes
 
 ROOT = Path(__file__).resolve().parents[2]
 MINIMAL = (Path(__file__).parent / "data" / "minimal.yaml").read_text()
@@ -28,21 +28,6 @@ def _front(text: str) -> m.Task:
 def _edit(old: str, new: str) -> str:
     assert old in MINIMAL
     return MINIMAL.replace(old, new)
-
-
-def _nodes(obj: object) -> list[BaseModel]:
-    found: list[BaseModel] = []
-    if isinstance(obj, BaseModel):
-        found.append(obj)
-        for name in type(obj).model_fields:
-            found += _nodes(getattr(obj, name))
-    elif isinstance(obj, dict):
-        for v in obj.values():
-            found += _nodes(v)
-    elif isinstance(obj, tuple | list):
-        for v in obj:
-            found += _nodes(v)
-    return found
 
 
 def test_shipped_task_reads_into_si_values() -> None:
@@ -64,7 +49,7 @@ def test_shipped_task_reads_into_si_values() -> None:
 def test_every_model_node_has_a_source_position() -> None:
     """Each node built from YAML (expressions included) knows where it was written."""
     task = _front((ROOT / SHIPPED).read_text())
-    nodes = _nodes(task)
+    nodes = model_nodes(task)
     assert len(nodes) > 50
     for node in nodes:
         assert isinstance(node, m.Node | ExprNode)

@@ -5,12 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from pydantic import BaseModel
 
 import dsl
 from dsl.errors import TaskFileError
 from dsl.expr import ExprNode
 from dsl.task_front import parse_task
+from tests.model_walk import model_nodes
 
 ROOT = Path(__file__).resolve().parents[2]
 TASKS = sorted((ROOT / "tasks").glob("*.task"))
@@ -19,21 +19,6 @@ SHIPPED = ROOT / "tasks" / "estop_button.task"
 
 def _rel(path: Path) -> str:
     return path.relative_to(ROOT).as_posix()
-
-
-def _nodes(obj: object) -> list[BaseModel]:
-    found: list[BaseModel] = []
-    if isinstance(obj, BaseModel):
-        found.append(obj)
-        for name in type(obj).model_fields:
-            found += _nodes(getattr(obj, name))
-    elif isinstance(obj, dict):
-        for v in obj.values():
-            found += _nodes(v)
-    elif isinstance(obj, tuple | list):
-        for v in obj:
-            found += _nodes(v)
-    return found
 
 
 def test_there_is_a_shipped_task_file() -> None:
@@ -73,7 +58,7 @@ def test_load_picks_the_syntax_by_extension(tmp_path: Path) -> None:
 def test_every_node_of_the_shipped_task_has_a_position_in_its_file() -> None:
     """Each model and expression node carries a SourcePos inside the .task file."""
     task, _ = parse_task(SHIPPED.read_text(encoding="utf-8"), "e.task")
-    nodes = _nodes(task)
+    nodes = model_nodes(task)
     assert len(nodes) > 100
     lines = SHIPPED.read_text(encoding="utf-8").split("\n")
     for node in nodes:
