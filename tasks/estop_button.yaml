@@ -67,17 +67,19 @@ final:
   failed: failure
 
 states:
-  # 1 start: above the box, in front of the slot, the switch tilted so that one corner
-  # (towards +y and -x) hangs lowest. That corner goes into the slot first.
+  # 1 start: above the box, beside the slot on its +y side, the switch tilted so that one
+  # corner (towards -y and -x) hangs lowest. That corner goes into the slot first. It
+  # searches towards the -y wall: the +y edge has the keyway for the switch's ridge, whose
+  # notch would catch the corner.
   approach:
-    description: Go above the box, in front of the slot, the switch tilted corner-first.
+    description: Go above the box, beside the slot, the switch tilted corner-first.
     constraints:
       x: {position: 3.5 mm}
-      y: {position: -18.5 mm}
+      y: {position: 18.5 mm}
       z: {position: 16 mm}
       phi: {position: 0 deg}
       theta: {position: 12 deg}
-      psi: {position: -12 deg}
+      psi: {position: 12 deg}
     until:
       - "abs(error(y)) < 0.3 mm and abs(error(z)) < 0.3 mm and abs(error(theta)) < 0.2 deg and abs(error(psi)) < 0.2 deg -> fast_z_search"
     timeout: 4 s -> failed
@@ -116,29 +118,44 @@ states:
     timeout: 3 s -> failed
 
   # 3 y search: slide towards the slot keeping 3 N on the box top. The corner drops into
-  # the opening and stops at its far (+y) wall.
+  # the opening and stops at its far (-y) wall.
   y_search:
-    description: Slide in +y with the contact force held until the far slot wall.
+    description: Slide in -y with the contact force held until the far slot wall.
     constraints:
       x: hold
-      y: {velocity: 12 mm/s}
+      y: {velocity: -12 mm/s}
       z: {force: 3 N, gain: 1 mm/s/N}
       phi: hold
       theta: hold
       psi: hold
     until:
-      - "Fy < -3 N -> x_search"
+      - "Fy > 3 N -> y_contact"
     fail_if:
-      - "travel(y) > 25 mm"
+      - "travel(y) < -25 mm"
     on_failure: failed
     timeout: 4 s -> failed
+
+  # 3.5 hold the new contact a moment: hitting the wall overshoots to about 9 N, whose
+  # friction alone is close to the x search's 3 N guard.
+  y_contact:
+    description: Hold the far-wall contact until the impact has died out.
+    constraints:
+      x: hold
+      y: {force: 3 N, gain: 1 mm/s/N}
+      z: {force: 3 N, gain: 1 mm/s/N}
+      phi: hold
+      theta: hold
+      psi: hold
+    until:
+      - "time_in_state > 0.15 s -> x_search"
+    timeout: 1 s -> failed
 
   # 4 x search: keep pressing on the far wall and the floor, move in -x to the side wall.
   x_search:
     description: Slide in -x, pressed into the far wall, until the side wall.
     constraints:
       x: {velocity: -8 mm/s}
-      y: {force: -3 N, gain: 1 mm/s/N}
+      y: {force: 3 N, gain: 1 mm/s/N}
       z: {force: 3 N, gain: 1 mm/s/N}
       phi: hold
       theta: hold
@@ -156,7 +173,7 @@ states:
     description: Level the switch about y, pressed into the slot corner.
     constraints:
       x: {force: 3 N, gain: 1 mm/s/N}
-      y: {force: -3 N, gain: 1 mm/s/N}
+      y: {force: 3 N, gain: 1 mm/s/N}
       z: {force: 3 N, gain: 1 mm/s/N}
       phi: hold
       theta: {velocity: -15 deg/s}
@@ -170,13 +187,13 @@ states:
     description: Level the switch about x until it drops into the opening.
     constraints:
       x: {force: 3 N, gain: 1 mm/s/N}
-      y: {force: -3 N, gain: 1 mm/s/N}
+      y: {force: 3 N, gain: 1 mm/s/N}
       z: {force: 3 N, gain: 1 mm/s/N}
       phi: hold
       theta: {position: 0 deg}
-      psi: {velocity: 15 deg/s}
+      psi: {velocity: -15 deg/s}
     until:
-      - "psi > -0.2 deg -> push"
+      - "psi < 0.2 deg -> push"
     timeout: 3 s -> failed
 
   # 7 push down: z force to 20 N, the psi torque held, until the latch snaps. The torque
