@@ -233,6 +233,29 @@ def _explain(e: UnexpectedInput, text: str, form: str, loc: _Locator) -> _Fail:
     return _Fail(f"cannot read {_FORM[form]}", pos)  # pragma: no cover - lark has no others
 
 
+_LAST_WORD = re.compile(r"^(?P<head>.*\S)\s+(?P<name>[A-Za-z_]\w*)\s*$", re.S)
+
+
+def _missing_arrow(text: str, form: str, loc: _Locator) -> _Fail | None:
+    """``Fz > 3 N done`` / ``2 s failed``: the target is there, only ``->`` is missing."""
+    if form == "expression" or "->" in text:
+        return None
+    m = _LAST_WORD.match(text)
+    if m is None:
+        return None
+    try:
+        _parser().parse(text, start="expression")
+        return None  # a whole condition (or time) alone: the target is missing too
+    except UnexpectedInput:
+        pass
+    try:
+        _parser().parse(f"{m.group('head')} -> {m.group('name')}", start=form)
+    except UnexpectedInput:
+        return None
+    return _Fail(f"'->' is missing before '{m.group('name')}': this must be {_FORM[form]}",
+                 _offset_pos(text, m.start("name"), loc))
+
+
 def _parse(text: str, form: str, start: SourcePos | None) -> Any:
     loc = _Locator(start)
     try:
@@ -242,7 +265,7 @@ def _parse(text: str, form: str, start: SourcePos | None) -> Any:
         try:
             tree = _parser().parse(text, start=form)
         except UnexpectedInput as e:
-            raise _explain(e, text, form, loc) from e
+            raise _missing_arrow(text, form, loc) or _explain(e, text, form, loc) from e
         try:
             return _ToAst(loc).transform(tree)
         except VisitError as e:

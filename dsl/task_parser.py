@@ -181,6 +181,21 @@ def _unknown_word(tok: Token, expected: set[str], lines: list[str]) -> Diagnosti
                       f"{', '.join(words)}", pos, hint=_INSTEAD.get(word, ""))
 
 
+def _missing_arrow(tok: Token, lines: list[str]) -> Diagnostic | None:
+    """``until Fz > 3 N done`` / ``timeout 2 s failed``: only the ``->`` is missing."""
+    line = lines[tok.line - 1] if tok.line and 0 < tok.line <= len(lines) else ""
+    code = line.split("#", 1)[0]
+    words = code.split()
+    if len(words) < 3 or words[0] not in ("until", "timeout") or "->" in code:
+        return None
+    name = words[-1]
+    if not _WORD.match(name) or code.rstrip().rfind(name) + 1 != tok.column:
+        return None
+    form = "until CONDITION -> STATE" if words[0] == "until" else "timeout TIME -> STATE"
+    return Diagnostic(f"'->' is missing before '{name}': this must be written '{form}'",
+                      SourcePos("", tok.line or 1, tok.column or 1))
+
+
 def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic:
     pos = SourcePos("", tok.line or 1, tok.column or 1)
     words = lines[pos.line - 1].split() if 0 < pos.line <= len(lines) else []
@@ -242,6 +257,9 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
                           SourcePos("", len(lines) or 1, 1))
     if tok.type in ("_NL", "_DEDENT"):
         return _at_line_end(tok, expected, lines)
+    arrow = _missing_arrow(tok, lines)
+    if arrow is not None:
+        return arrow
     unknown = _unknown_word(tok, expected, lines) if _WORD.match(str(tok)) else None
     if unknown is not None:
         return unknown
