@@ -55,10 +55,24 @@ class Limits(Node):
 
 
 class RobotSpec(Node):
-    """The robot: a built-in model or an MJCF file, and how to talk to it."""
+    """The robot: a built-in model or an MJCF file, and how to talk to it.
+
+    ``model`` names a built-in arm (``ur5e`` when neither is given); ``mjcf`` a robot file.
+    A robot is one or the other: with ``mjcf``, ``model`` is None.
+    """
 
     model: str | None = "ur5e"
     mjcf: str | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _model_or_file(cls, data: Any) -> Any:
+        if isinstance(data, dict) and data.get("mjcf") is not None:
+            if data.get("model") is not None:
+                raise ValueError("give either model (a built-in arm) or mjcf (a robot file), "
+                                 "not both")
+            data = {**data, "model": None}
+        return data
     joints: tuple[str, ...]
     flange: str
     ft_sensor: str

@@ -233,7 +233,8 @@ class _Writer:
         out: dict[str, Any] = {}
         for key, spec in table.items():
             value = getattr(node, spec.field)
-            if value is None and isinstance(node, m.RobotSpec) and spec.field == "model":
+            if (value is None and isinstance(node, m.RobotSpec) and spec.field == "model"
+                    and node.mjcf is None):
                 raise NotWritableError("robot.model", "a YAML file cannot say 'no model'; "
                                        "an absent key means the default model")
             if value is None or (not spec.required and value in ("", (), {})):

@@ -42,7 +42,7 @@ def test_every_construct_of_the_model_survives_the_round_trip() -> None:
     fixed distributions, relative moves, gains, compliance, expression outputs, damping,
     texts that are not names, an empty link."""
     task = dsl.load(ROOT / "tasks" / "estop_button.yaml")
-    robot = task.robot.model_copy(update={"mjcf": "arms/my arm.xml",
+    robot = task.robot.model_copy(update={"model": None, "mjcf": "arms/my arm.xml",
                                           "home_q_rad": (0.0, -1.5, 1.5, 0.0, 1.2, 0.25)})
     scene = task.scene.model_copy(update={
         "params": {"slot": 3, "scale": 1.5, "mode": "fast", "label": "two words", "k": -2},
