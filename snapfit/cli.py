@@ -153,6 +153,28 @@ def cmd_explain(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _seed(text: str) -> int:
+    """A seed: a whole number >= 0 (numpy's SeedSequence takes no negative seeds)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, not '{text}'") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, not {value}")
+    return value
+
+
+def _count(text: str) -> int:
+    """A count: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not '{text}'") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="assembly-run",
@@ -174,7 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "timeline and the result; write trace, summary.json and a plot into "
                        "a new folder under --out. Exit 0 success, 1 failed or aborted.")
     r.add_argument("file", help="task file (.yaml or .task)")
-    r.add_argument("--seed", type=int, default=0, help="seed of the sampled uncertainties "
+    r.add_argument("--seed", type=_seed, default=0, help="seed of the sampled uncertainties "
                    "and the sensor noise (default 0)")
     r.add_argument("--out", default=str(DEFAULT_OUT),
                    help="parent folder of the new run folder (default ./runs)")
@@ -193,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "a ratio to an interleaved mj_step reference.")
     b.add_argument("file", nargs="?", default="tasks/estop_button.yaml",
                    help="task file (default tasks/estop_button.yaml)")
-    b.add_argument("--seed", type=int, default=0, help="seed of the benchmarked run")
+    b.add_argument("--seed", type=_seed, default=0, help="seed of the benchmarked run")
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.set_defaults(fn=cmd_bench)
 
@@ -202,9 +224,9 @@ def build_parser() -> argparse.ArgumentParser:
                        "report successes, agreement with the simulator's truth, cycle times "
                        "and peak forces. Exit 0 if every run succeeded, else 1.")
     w.add_argument("file", help="task file (.yaml or .task)")
-    w.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
-    w.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
-    w.add_argument("--workers", type=int, default=2, help="processes (default 2)")
+    w.add_argument("--seeds", type=_count, default=20, help="number of seeds (default 20)")
+    w.add_argument("--first-seed", type=_seed, default=0, help="first seed (default 0)")
+    w.add_argument("--workers", type=_count, default=2, help="processes (default 2)")
     w.add_argument("--json", action="store_true", help="print the figures as JSON")
     w.set_defaults(fn=cmd_sweep)
 

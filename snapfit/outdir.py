@@ -5,6 +5,19 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+from dsl.errors import SnapfitError
+
+
+class OutDirError(SnapfitError):
+    """``--out`` cannot hold run folders (it is a file, or cannot be created)."""
+
+
+def check_out_parent(parent: Path) -> None:
+    """Fail early, before a run, if ``parent`` cannot hold run folders."""
+    if parent.exists() and not parent.is_dir():
+        raise OutDirError(f"--out {parent} is a file; give a folder (a new run folder is made "
+                          "inside it)")
+
 
 def new_run_dir(parent: Path, label: str) -> Path:
     """Create and return ``parent/<label>-<UTC time>[-k]``; an existing folder is never reused.
@@ -12,7 +25,11 @@ def new_run_dir(parent: Path, label: str) -> Path:
     ``mkdir(exist_ok=False)`` makes the claim atomic, so two runs started in the same second
     (or on a process pool) get different folders.
     """
-    parent.mkdir(parents=True, exist_ok=True)
+    check_out_parent(parent)
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutDirError(f"cannot make the folder {parent}: {e.strerror or e}") from e
     stamp = time.strftime("%Y%m%d-%H%M%S", time.gmtime())
     base = f"{label}-{stamp}"
     for k in range(1000):

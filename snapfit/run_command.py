@@ -18,6 +18,7 @@ from dsl.errors import Diagnostic, TaskFileError
 from runtime.executor import RunOptions
 from runtime.trace import StateVisit
 from snapfit import snapshot as snap
+from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, write_outputs
 
@@ -39,6 +40,7 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
                 from_snapshot: str | None, step: bool) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed)."""
     path = Path(file)
+    check_out_parent(Path(out))  # a bad --out is found before the run, not after it
     task, warnings = dsl.load_file_with_warnings(path)
     for w in warnings:
         print(w.render(), file=sys.stderr)

@@ -12,8 +12,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from runtime.executor import RunOptions, RunResult, run
+from sim import SimError
 from snapfit.episode import Episode, build_episode, check_scene, scene_frames
 from snapfit.outdir import new_run_dir
 from solver.compile import CompiledTask, compile_task
@@ -62,7 +64,12 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
     """
     ep = episode or build_episode(compiled.task, seed)
     if robot_state is not None:
-        ep.robot.restore_state(robot_state)
+        try:
+            ep.robot.restore_state(robot_state)
+        except (KeyError, TypeError, ValueError, SimError) as e:
+            raise TaskFileError([Diagnostic(
+                f"the snapshot's robot state does not fit this scene ({type(e).__name__}: "
+                f"{e}); take a new snapshot with --until")]) from e
     t0 = time.perf_counter()
     result = run(compiled, ep.robot, options)
     wall = time.perf_counter() - t0

@@ -90,15 +90,22 @@ def load(path: Path, task: Task) -> Snapshot:
     if data.get("version") != VERSION:
         raise _bad(path, f"snapshot {path} has version {data.get('version')}; "
                    f"this snapfit reads version {VERSION}")
-    if data["task"] != task.task:
-        raise _bad(path, f"snapshot {path} is of task '{data['task']}', not '{task.task}'")
+    if data.get("task") != task.task:
+        raise _bad(path, f"snapshot {path} is of task '{data.get('task')}', not '{task.task}'")
     states = list(task.states) + list(task.final)
-    if data["state"] not in states:
-        raise _bad(path, f"snapshot {path} stopped entering state '{data['state']}', which "
-                   f"the task no longer has; states are {', '.join(states)}")
-    visits = tuple(StateVisit(v["name"], v["t_start_s"], v["t_end_s"], v["exit"])
-                   for v in data["visits"])
-    return Snapshot(task=data["task"], source_sha256=data["source_sha256"],
-                    seed=int(data["seed"]), state=data["state"], time_s=float(data["time_s"]),
-                    visits=visits, peak_force_n=float(data["peak_force_n"]),
-                    peak_torque_nm=float(data["peak_torque_nm"]), robot=data["robot"])
+    if data.get("state") not in states:
+        raise _bad(path, f"snapshot {path} stopped entering state '{data.get('state')}', "
+                   f"which the task no longer has; states are {', '.join(states)}")
+    try:
+        visits = tuple(StateVisit(str(v["name"]), float(v["t_start_s"]), float(v["t_end_s"]),
+                                  str(v["exit"])) for v in data["visits"])
+        seed = int(data["seed"])
+        if seed < 0 or not isinstance(data["robot"], dict):
+            raise ValueError("bad seed or robot state")
+        return Snapshot(task=data["task"], source_sha256=str(data["source_sha256"]), seed=seed,
+                        state=data["state"], time_s=float(data["time_s"]), visits=visits,
+                        peak_force_n=float(data["peak_force_n"]),
+                        peak_torque_nm=float(data["peak_torque_nm"]), robot=data["robot"])
+    except (KeyError, TypeError, ValueError) as e:
+        raise _bad(path, f"snapshot {path} is damaged ({type(e).__name__}: {e}); take a new "
+                   "one with --until") from e

@@ -86,3 +86,13 @@ def test_help_on_every_command(command: str) -> None:
     with pytest.raises(SystemExit) as e:
         build_parser().parse_args([command, "--help"])
     assert e.value.code == 0
+
+
+def test_out_that_is_a_file_is_refused_before_the_run(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """--out naming a file: exit 2 with a message, the file untouched, nothing run."""
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    assert main(["run", ESTOP, "--out", str(target)]) == 2
+    assert "is a file" in capsys.readouterr().err
+    assert target.read_text() == "mine"

@@ -70,3 +70,32 @@ def test_step_quit_pauses_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert main(["run", ESTOP, "--step", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "approach -> fast_z_search" in out and "PAUSED" in out
+
+
+def test_a_damaged_snapshot_is_bad_input(tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    """A snapshot with fields missing, or a robot state of another model: exit 2, no trace."""
+    base = {"format": "snapfit-snapshot", "version": 1, "task": "estop_button",
+            "state": "push"}
+    missing = tmp_path / "missing.json"
+    missing.write_text(json.dumps(base))
+    assert main(["run", ESTOP, "--from", str(missing), "--out", str(tmp_path)]) == 2
+    assert "is damaged" in capsys.readouterr().err
+    wrong = tmp_path / "wrong.json"
+    wrong.write_text(json.dumps({**base, "source_sha256": "", "seed": 0, "time_s": 1.0,
+                                 "visits": [], "peak_force_n": 0.0, "peak_torque_nm": 0.0,
+                                 "robot": {"physics": [1.0, 2.0]}}))
+    assert main(["run", ESTOP, "--from", str(wrong), "--out", str(tmp_path / "r")]) == 2
+    assert "does not fit this scene" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args", [["run", ESTOP, "--seed", "-1"],
+                                  ["sweep", ESTOP, "--seeds", "0"],
+                                  ["bench", ESTOP, "--seed", "x"]])
+def test_bad_numbers_on_the_command_line_exit_2(args: list[str],
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """A negative seed, zero seeds, a seed that is not a number: argparse's exit 2."""
+    with pytest.raises(SystemExit) as e:
+        main(args)
+    assert e.value.code == 2
+    assert "whole number" in capsys.readouterr().err
