@@ -276,6 +276,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SnapfitError as e:
         print(f"assembly-run: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as e:
+        # A path the user gave that cannot be written or read (a missing folder, no
+        # permission): bad input, said plainly.
+        where = f": {e.filename}" if e.filename else ""
+        print(f"assembly-run: error: {e.strerror or e}{where}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return code
 
 

@@ -96,3 +96,15 @@ def test_out_that_is_a_file_is_refused_before_the_run(tmp_path: Path,
     assert main(["run", ESTOP, "--out", str(target)]) == 2
     assert "is a file" in capsys.readouterr().err
     assert target.read_text() == "mine"
+
+
+@pytest.mark.parametrize("args", [["schema", "-o", "{missing}/schema.json"],
+                                  ["fmt", ESTOP, "--to", "task", "-o", "{missing}/x.task"],
+                                  ["explain", ESTOP, "--graph", "{missing}/g.png"]])
+def test_writing_into_a_missing_folder_is_bad_input(args: list[str], tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """An output path in a folder that does not exist: exit 2, a plain message."""
+    missing = str(tmp_path / "no" / "such")
+    assert main([a.format(missing=missing) for a in args]) == 2
+    err = capsys.readouterr().err
+    assert "No such file or directory" in err and "Traceback" not in err
