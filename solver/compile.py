@@ -138,6 +138,22 @@ def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, 
     return StateLaw(**arr)
 
 
+def _check_independent(names: tuple[str, ...], exprs: list[ca.SX], chi_f: ca.SX) -> None:
+    """Outputs that are functions of each other cannot all be controlled: say so.
+
+    The rank of dy/dchi_f is taken at a few seeded random points; outputs are dependent
+    only if it is short of their number at every one of them.
+    """
+    h = ca.Function("h", [chi_f], [ca.jacobian(ca.vertcat(*exprs), chi_f)])
+    rng = np.random.default_rng(0)
+    ranks = [int(np.linalg.matrix_rank(np.array(h(rng.uniform(-0.5, 0.5, chi_f.numel()))),
+                                       tol=1e-9)) for _ in range(3)]
+    if max(ranks) < len(names):
+        raise SolverError("outputs", f"the outputs {', '.join(names)} are not independent "
+                          f"(rank {max(ranks)} of {len(names)}): one is a function of the "
+                          "others, so no motion can set them all")
+
+
 def compile_task(task: Task, scene_frames: Mapping[str, FramePose],
                  tick_backend: Literal["native", "vm"] = "native") -> CompiledTask:
     """Compile a task against the NOMINAL poses of the scene's frames.
@@ -175,6 +191,7 @@ def compile_task(task: Task, scene_frames: Mapping[str, FramePose],
     exprs = [output_expr(o.expr, symbols) for o in task.outputs.values()]
     is_angle = tuple(any(is_angle_coord.get(n, False) for n in _names(o.expr))
                      for o in task.outputs.values())
+    _check_independent(output_names, exprs, ca.vertcat(*[c.chi_f for c in chains]))
     tick = build_tick(chains, world_o1, ca.vertcat(*exprs), len(task.robot.joints),
                       task.defaults.damping)
     if tick_backend == "native":

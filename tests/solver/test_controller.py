@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import casadi as ca
 import numpy as np
 
@@ -94,3 +96,42 @@ def test_tick_function_is_sx_and_small() -> None:
     assert isinstance(tick.function, ca.Function)
     assert tick.function.is_a("SXFunction")
     assert tick.function.n_instructions() < 20000
+
+
+def test_expression_outputs_are_realised() -> None:
+    """Outputs y = (x + y, x - y, z, phi, theta + psi, psi): the tick realises ydot_d."""
+    ce = build_chain("c", estop_chain())
+    c = ce.chi_f
+    outputs = ca.vertcat(c[0] + c[1], c[0] - c[1], c[2], c[3], c[4] + c[5], c[5])
+    tick = build_tick([ce], [(P_O1, R_O1)], outputs, 6, 0.0)
+    _, _, chi, chi_u, r, p, jq, rng = _setup()
+    ff = rng.normal(size=6) * 0.01
+    z = np.zeros(6)
+    _, y, _, qdot, _ = _call(tick, p, r, jq, chi, chi_u, z, ff, z, z, z, z, np.ones(6))
+    h = np.array([[1, 1, 0, 0, 0, 0], [1, -1, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0],
+                  [0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 1, 1], [0, 0, 0, 0, 0, 1]], dtype=float)
+    np.testing.assert_allclose(y, h @ chi, atol=1e-10)
+    j_f = np.array(chain_functions(ce)["j_f"](chi, chi_u))
+    chi_dot = np.linalg.solve(j_f, np.kron(np.eye(2), R_O1.T) @ jq @ qdot)
+    np.testing.assert_allclose(h @ chi_dot, ff, atol=1e-8)
+
+
+def test_dependent_outputs_are_refused_at_compile() -> None:
+    """Outputs where one is a function of the others: compile_task raises a SolverError."""
+    import dsl
+    from solver.compile import compile_task
+    from solver.errors import SolverError
+
+    text = (Path(__file__).resolve().parents[2] / "tests" / "dsl" / "data" / "minimal.yaml"
+            ).read_text()
+    text = text.replace("outputs: [x, y, z, phi, theta, psi]",
+                        'outputs: [x, y, z, phi, theta, {tilt: "2 * theta"}]')
+    text = text.replace("      psi:", "      tilt:")
+    task = dsl.load_text(text, "dependent.yaml")
+    frames = {"slot": (P_O1, R_O1)}
+    try:
+        compile_task(task, frames, tick_backend="vm")
+    except SolverError as e:
+        assert "not independent (rank 5 of 6)" in str(e)
+    else:
+        raise AssertionError("dependent outputs were compiled")
