@@ -74,6 +74,12 @@ def field_word(field: str) -> str:
     return field
 
 
+def retagged(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
+    """A sub-parser's diagnostics (expressions) taken over at ``path``, where they have none."""
+    return [Diagnostic(d.message, d.pos, key_path=d.key_path or path, severity=d.severity,
+                       hint=d.hint) for d in diagnostics]
+
+
 class TaskFileError(SnapfitError):
     """A task file (or a task built in code) is invalid. Carries every diagnostic found."""
 

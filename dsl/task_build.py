@@ -19,7 +19,7 @@ from typing import Any
 from lark import Token, Tree
 from pydantic import BaseModel, ValidationError
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word
+from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagged
 from dsl.expr import Expr
 from dsl.expressions import parse_expression
 from dsl.units import Dims, Quantity, UnitError, normalize_unit_text, parse_quantity
@@ -72,9 +72,7 @@ class Builder:
         return Skip(message)
 
     def absorb(self, err: TaskFileError, path: str) -> Skip:
-        for d in err.diagnostics:
-            self.diags.append(Diagnostic(d.message, d.pos, key_path=d.key_path or path,
-                                         severity=d.severity, hint=d.hint))
+        self.diags.extend(retagged(err.diagnostics, path))
         return Skip(str(err))
 
     def mark(self, path: str, item: Item, anchor: bool = True) -> SourcePos:

@@ -188,16 +188,7 @@ def _transform(r: Reader, node: Node, path: str) -> Any:
 
 
 def _link(r: Reader, node: Node, path: str) -> tuple[Any, ...]:
-    out = []
-    failed = False
-    for _, item, sub in r.elements(node, path, "a chain link"):
-        try:
-            out.append(_transform(r, item, sub))
-        except Skip:
-            failed = True
-    if failed:
-        raise Skip(path)
-    return tuple(out)
+    return r.each(node, path, "a chain link", _transform)
 
 
 _CHAIN = {

@@ -11,15 +11,17 @@ from __future__ import annotations
 import difflib
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 from pydantic import BaseModel, ValidationError
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word
+from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagged
 from dsl.units import DIMENSIONLESS, Dims, Quantity, UnitError, dims_noun, dims_unit, dims_words
 from dsl.units import parse_quantity as _parse_quantity
+
+T = TypeVar("T")
 
 _STR = "tag:yaml.org,2002:str"
 _BOOL = "tag:yaml.org,2002:bool"
@@ -111,10 +113,22 @@ class Reader:
 
     def absorb(self, err: TaskFileError, path: str) -> Skip:
         """Take over the diagnostics of an error raised by a sub-parser (expressions)."""
-        for d in err.diagnostics:
-            self.diags.append(Diagnostic(d.message, d.pos, key_path=d.key_path or path,
-                                         severity=d.severity, hint=d.hint))
+        self.diags.extend(retagged(err.diagnostics, path))
         return Skip(str(err))
+
+    def each(self, node: Node, path: str, what: str,
+             read_one: Callable[[Reader, Node, str], T]) -> tuple[T, ...]:
+        """Read every element of a list with ``read_one``; report all that fail, then Skip."""
+        out: list[T] = []
+        failed = False
+        for _, item, sub in self.elements(node, path, what):
+            try:
+                out.append(read_one(self, item, sub))
+            except Skip:
+                failed = True
+        if failed:
+            raise Skip(path)
+        return tuple(out)
 
     # --- containers ---------------------------------------------------------------------
 

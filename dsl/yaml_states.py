@@ -127,16 +127,7 @@ def _transition(r: Reader, node: Node, path: str) -> m.Transition:
 
 
 def _until(r: Reader, node: Node, path: str) -> tuple[m.Transition, ...]:
-    out = []
-    failed = False
-    for _, item, sub in r.elements(node, path, "until"):
-        try:
-            out.append(_transition(r, item, sub))
-        except Skip:
-            failed = True
-    if failed:
-        raise Skip(path)
-    return tuple(out)
+    return r.each(node, path, "until", _transition)
 
 
 def _timeout(r: Reader, node: Node, path: str) -> m.Timeout:
@@ -158,17 +149,12 @@ def _timeout(r: Reader, node: Node, path: str) -> m.Timeout:
     return r.build(m.Timeout, {"after_s": num.value_si, "target": target.name}, node, path)
 
 
+def _condition(r: Reader, node: Node, path: str) -> Expr:
+    return expr_value(r, node, path, "a condition")
+
+
 def _fail_if(r: Reader, node: Node, path: str) -> tuple[Expr, ...]:
-    out = []
-    failed = False
-    for _, item, sub in r.elements(node, path, "fail_if"):
-        try:
-            out.append(expr_value(r, item, sub, "a condition"))
-        except Skip:
-            failed = True
-    if failed:
-        raise Skip(path)
-    return tuple(out)
+    return r.each(node, path, "fail_if", _condition)
 
 
 _STATE = {
