@@ -6,6 +6,7 @@ whether they run in this process, on a pool, or (later) on a Dask cluster.
 
 from __future__ import annotations
 
+import functools
 import statistics
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -14,12 +15,18 @@ from typing import Any
 import dsl
 from runtime.executor import RunOptions
 from snapfit.runner import compile_for_scene, run_episode
+from solver.compile import CompiledTask
+
+
+@functools.lru_cache(maxsize=4)
+def _compiled(path: str) -> CompiledTask:
+    """The task compiled once per worker process, not once per seed."""
+    return compile_for_scene(dsl.load(Path(path)))
 
 
 def _one(args: tuple[str, int]) -> dict[str, Any]:
     path, seed = args
-    task = dsl.load(Path(path))
-    report = run_episode(compile_for_scene(task), seed, RunOptions())
+    report = run_episode(_compiled(path), seed, RunOptions())
     s = report.summary()
     return {k: s[k] for k in ("seed", "success", "status", "reason", "cycle_time_s",
                               "peak_force_n", "peak_torque_nm", "sim_truth",
