@@ -167,23 +167,15 @@ def test_the_builder_keeps_parameter_names() -> None:
 
 def test_the_builder_warns_of_an_unused_parameter_and_refuses_a_shadowing_one() -> None:
     """The checks of parameters are the model's, so the builder gives the files' messages."""
-    from snapfit.api import N, TaskBuilder, rotate_zyx, s, translate
-    shipped = dsl.load(ROOT / "tasks" / "estop_button.yaml")
+    from snapfit.api import N, TaskBuilder, s
+    from tests.api.helpers import holding, small_task
 
     def task(names: tuple[str, ...]) -> TaskBuilder:
-        t = TaskBuilder("p", robot=shipped.robot, scene=shipped.scene, gains=shipped.defaults)
+        t, outs = small_task()
         for name in names:
             t.param(name, 2 * N)
-        t.frame("slot", scene="slot")
-        t.frame("flange", robot="flange")
-        chain = t.chain("c", o1="slot", f1="a", f2="b", o2="flange")
-        chain.o1_f1(translate(x="x", y="y", z="z"))
-        chain.f1_f2(rotate_zyx("phi", "theta", "psi"))
-        chain.f2_o2()
-        outs = t.outputs("x", "y", "z", "phi", "theta", "psi")
-        state = t.state("s")
-        state.hold(*outs)
-        state.timeout(1 * s, t.success("done"))
+        state = holding(t, "s", outs)
+        state.timeout(5 * s, "failed")
         t.initial(state)
         return t
 

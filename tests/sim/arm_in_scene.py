@@ -20,19 +20,20 @@ from sim import (
 
 def arm_in_scene(scene: EstopSceneParams | mujoco.MjModel | None = None,
                  home_slot: int | None = None, sensor: FtSensorParams | None = None,
-                 period_s: float = 0.001) -> tuple[MujocoRobot, SimTruth]:
+                 period_s: float = 0.001, latency_s: float = 0.0
+                 ) -> tuple[MujocoRobot, SimTruth]:
     """The robot (reset: settled at home, F/T tared) and the truth probe of one scene.
 
     ``scene``: the scene's parameters (default: nominal), or a model already built (the
     scene around an arm from a file, with the built-in arm's names). ``home_slot``: the slot
     whose home pose the arm starts in (default: the scene's slot; 3 for a built model).
     ``sensor``: the F/T sensor (default: 10 ms filter, no noise). ``period_s`` [s]: the
-    control period.
+    control period. ``latency_s`` [s]: the command latency.
     """
     params = scene if isinstance(scene, EstopSceneParams) else EstopSceneParams()
     model = scene if isinstance(scene, mujoco.MjModel) else build_estop_model(params)
     sim = MujocoSim.from_model(model)
     robot = MujocoRobot(sim, UR5E_JOINT_NAMES, UR5E_FLANGE_SITE, UR5E_FT_SITE, period_s,
-                        sensor or FtSensorParams())
+                        sensor or FtSensorParams(), latency_s=latency_s)
     robot.reset(ESTOP_HOME_Q_BY_SLOT[params.slot if home_slot is None else home_slot])
     return robot, SimTruth(sim)

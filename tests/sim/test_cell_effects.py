@@ -10,11 +10,7 @@ import numpy as np
 import pytest
 
 from sim import (
-    ESTOP_HOME_Q,
     TOOL_LENGTH_NOMINAL_M,
-    UR5E_FLANGE_SITE,
-    UR5E_FT_SITE,
-    UR5E_JOINT_NAMES,
     FtSensorParams,
     MujocoRobot,
     SimError,
@@ -30,12 +26,7 @@ _QDOT = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.5])
 def _delayed_robot(latency_s: float, sensor: FtSensorParams | None = None,
                    period_s: float = 0.001) -> MujocoRobot:
     """The built-in arm at home in the nominal scene, with a command latency."""
-    sensor = sensor or FtSensorParams()
-    sim = arm_in_scene(sensor=sensor)[0]._sim
-    delayed = MujocoRobot(sim, UR5E_JOINT_NAMES, UR5E_FLANGE_SITE, UR5E_FT_SITE, period_s,
-                          sensor, latency_s=latency_s)
-    delayed.reset(ESTOP_HOME_Q)
-    return delayed
+    return arm_in_scene(sensor=sensor, period_s=period_s, latency_s=latency_s)[0]
 
 
 def test_a_command_takes_effect_latency_later_and_stop_empties_the_line() -> None:

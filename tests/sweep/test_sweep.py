@@ -39,6 +39,20 @@ def local_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, dict[str
     return proc.returncode, {"stdout": json.loads(proc.stdout), "stderr": proc.stderr}, out
 
 
+def _sweep_with_a_run_stored(out: Path, *args: str, new_session: bool = False,
+                             why: str = "interrupted") -> subprocess.Popen[str]:
+    """A sweep of ESTOP_TASK in a child process, returned once its first summary is stored
+    (240 s at most); it must not have ended before then."""
+    proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
+                             *args, "--out", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=new_session)
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
+        assert proc.poll() is None, f"the sweep ended before it could be {why}"
+        time.sleep(0.05)
+    return proc
+
+
 def test_a_clean_sweep_exits_0_and_writes_its_folder(
         local_sweep: tuple[int, dict[str, Any], Path]) -> None:
     """Every run succeeded and agrees with the truth: exit 0; the new folder holds the
@@ -247,14 +261,7 @@ def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: P
     """SIGINT to a sweep on two local processes: exit 130, no traceback from the workers,
     every finished run stored, and the message names the --resume command."""
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
-                             "--seeds", "6", "--workers", "2", "--out", str(out)],
-                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
-    deadline = time.monotonic() + 240
-    while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
-        assert proc.poll() is None, "the sweep ended before it could be interrupted"
-        time.sleep(0.05)
+    proc = _sweep_with_a_run_stored(out, "--seeds", "6", "--workers", "2", new_session=True)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole foreground group
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -287,14 +294,8 @@ def test_a_killed_local_worker_loses_no_finished_run(tmp_path: Path) -> None:
     """SIGKILL one of the two worker processes mid-sweep: exit 1 with the --resume command,
     every finished run stored; the resume then completes the report."""
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
-                             "--seeds", "5", "--workers", "2", "--out", str(out)],
-                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
-    deadline = time.monotonic() + 240
-    while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
-        assert proc.poll() is None, "the sweep ended before a worker could be killed"
-        time.sleep(0.05)
+    proc = _sweep_with_a_run_stored(out, "--seeds", "5", "--workers", "2", new_session=True,
+                                    why="a worker could be killed")
     workers = _children(proc.pid)
     assert workers, "no worker processes found"
     os.kill(workers[0], signal.SIGKILL)
@@ -321,14 +322,8 @@ def test_a_killed_dask_worker_loses_no_run(tmp_path: Path) -> None:
     (tmp_path / "dask").mkdir()
     with local_cluster(tmp_path / "dask") as cluster:
         out = tmp_path / "out"
-        proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
-                                 "--seeds", "4", "--scheduler", cluster.address, "--out",
-                                 str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
-                                stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 240
-        while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
-            assert proc.poll() is None, "the sweep ended before a worker could be killed"
-            time.sleep(0.05)
+        proc = _sweep_with_a_run_stored(out, "--seeds", "4", "--scheduler", cluster.address,
+                                        why="a worker could be killed")
         os.killpg(cluster.workers[0].pid, signal.SIGKILL)
         _, err = proc.communicate(timeout=240)
     assert proc.returncode == 0, err
