@@ -30,3 +30,12 @@ def assert_golden(name: str, text: str, request: pytest.FixtureRequest) -> None:
             expected.splitlines(keepends=True), text.splitlines(keepends=True),
             fromfile=f"tests/golden/{name}", tofile="actual"))
         pytest.fail(f"output differs from tests/golden/{name}:\n{diff}", pytrace=False)
+
+
+def assert_distinct_mistakes(corpus: list[Path], at_least: int) -> None:
+    """A bad-input corpus: at least ``at_least`` files, each stating its one mistake on its
+    first line (``# mistake: ...``), no two the same mistake."""
+    mistakes = [p.read_text(encoding="utf-8").splitlines()[0] for p in corpus]
+    assert len(corpus) >= at_least
+    assert all(line.startswith("# mistake: ") for line in mistakes)
+    assert len(set(mistakes)) == len(mistakes)

@@ -13,7 +13,7 @@ import pytest
 import dsl
 from dsl.errors import TaskFileError
 from dsl.yaml.front import parse_yaml
-from tests.golden import assert_golden
+from tests.golden import assert_distinct_mistakes, assert_golden
 
 ROOT = Path(__file__).resolve().parents[2]
 TASKS = sorted((ROOT / "tasks").glob("*.yaml"))
@@ -41,10 +41,7 @@ def test_each_shipped_task_passes_every_check_without_warnings(path: Path) -> No
 
 def test_the_bad_input_corpus_covers_at_least_22_mistakes() -> None:
     """Each corpus file states its one mistake on its first line; the mistakes differ."""
-    mistakes = [p.read_text(encoding="utf-8").splitlines()[0] for p in BAD]
-    assert len(BAD) >= 22
-    assert all(line.startswith("# mistake: ") for line in mistakes)
-    assert len(set(mistakes)) == len(mistakes)
+    assert_distinct_mistakes(BAD, 22)
 
 
 def _report(path: Path) -> str:

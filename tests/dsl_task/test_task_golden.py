@@ -11,7 +11,7 @@ import pytest
 
 import dsl
 from dsl.errors import TaskFileError
-from tests.golden import assert_golden
+from tests.golden import assert_distinct_mistakes, assert_golden
 
 ROOT = Path(__file__).resolve().parents[2]
 BAD = sorted((ROOT / "tests" / "bad_tasks").glob("*.task"))
@@ -23,10 +23,7 @@ def _rel(path: Path) -> str:
 
 def test_the_task_corpus_covers_at_least_15_different_mistakes() -> None:
     """Each .task corpus file states its one mistake on its first line; the mistakes differ."""
-    mistakes = [p.read_text(encoding="utf-8").splitlines()[0] for p in BAD]
-    assert len(BAD) >= 15
-    assert all(line.startswith("# mistake: ") for line in mistakes)
-    assert len(set(mistakes)) == len(mistakes)
+    assert_distinct_mistakes(BAD, 15)
 
 
 def _report(path: Path) -> str:

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
+import numpy as np
 
 from sim import (
     ESTOP_HOME_Q_BY_SLOT,
@@ -37,3 +40,25 @@ def arm_in_scene(scene: EstopSceneParams | mujoco.MjModel | None = None,
                         sensor or FtSensorParams(), latency_s=latency_s)
     robot.reset(ESTOP_HOME_Q_BY_SLOT[params.slot if home_slot is None else home_slot])
     return robot, SimTruth(sim)
+
+
+def replays_exactly(robot: MujocoRobot, drive: Callable[[int], None], ticks: int) -> bool:
+    """Save the robot's state (through JSON, as a snapshot file holds it), run ``ticks``
+    ticks calling ``drive(tick)`` before each step, restore, run them again: True if
+    joints, raw and filtered wrench and flange position are the same bit for bit."""
+    import json
+
+    snapshot = json.loads(json.dumps(robot.save_state()))
+
+    def run() -> np.ndarray:
+        out = []
+        for i in range(ticks):
+            drive(i)
+            robot.step()
+            out.append(np.concatenate([robot.joint_positions(), robot.wrench_raw(),
+                                       robot.wrench(), robot.flange_position()]))
+        return np.array(out)
+
+    first = run()
+    robot.restore_state(snapshot)
+    return bool(np.array_equal(run(), first))

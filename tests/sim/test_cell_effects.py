@@ -4,7 +4,6 @@ sensor latency; each one against the same run without it."""
 from __future__ import annotations
 
 import itertools
-import json
 
 import numpy as np
 import pytest
@@ -17,7 +16,7 @@ from sim import (
     nominal_frames,
 )
 from sim.robot import _steps_of
-from tests.sim.arm_in_scene import arm_in_scene
+from tests.sim.arm_in_scene import arm_in_scene, replays_exactly
 from tests.sim.cartesian_press import press_at
 
 _QDOT = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.5])
@@ -129,17 +128,7 @@ def test_snapshots_carry_the_delay_lines() -> None:
     delayed.command_joint_velocities(_QDOT)
     for _ in range(50):
         delayed.step()
-    snapshot = json.loads(json.dumps(delayed.save_state()))
-
-    def run() -> np.ndarray:
-        out = []
-        for i in range(200):
-            delayed.command_joint_velocities(_QDOT * (1 if i % 20 < 10 else -1))
-            delayed.step()
-            out.append(np.concatenate([delayed.joint_positions(), delayed.wrench_raw()]))
-        return np.array(out)
-
-    first = run()
-    delayed.restore_state(snapshot)
-    assert np.array_equal(run(), first)
+    assert replays_exactly(
+        delayed, lambda i: delayed.command_joint_velocities(_QDOT * (1 if i % 20 < 10 else -1)),
+        200)
 

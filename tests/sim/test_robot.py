@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import pathlib
 
@@ -24,7 +23,7 @@ from sim import (
     nominal_frames,
 )
 from sim.estop_scene import SWITCH_GEOMS
-from tests.sim.arm_in_scene import arm_in_scene
+from tests.sim.arm_in_scene import arm_in_scene, replays_exactly
 from tests.sim.cartesian_press import press_at
 
 
@@ -137,28 +136,7 @@ def test_save_and_restore_resume_the_run_exactly() -> None:
     robot.command_joint_velocities(qdot)
     for _ in range(100):
         robot.step()
-    snapshot = json.loads(json.dumps(robot.save_state()))
-
-    def run() -> np.ndarray:
-        out = []
-        for _ in range(5000 // 50):
-            robot.step()
-            out.append(
-                np.concatenate(
-                    [
-                        robot.joint_positions(),
-                        robot.wrench_raw(),
-                        robot.wrench(),
-                        robot.flange_position(),
-                    ]
-                )
-            )
-        return np.array(out)
-
-    first = run()
-    robot.restore_state(snapshot)
-    second = run()
-    assert np.array_equal(first, second)
+    assert replays_exactly(robot, lambda tick: None, 100)
 
 
 def test_divergence_raises_and_sets_the_flag(
