@@ -40,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, extract_contacts, sweep_request
 from learn.errors import ModelError
 
@@ -203,15 +204,10 @@ def save_model(model: dict[str, Any], path: Path | str) -> None:
 def load_model(path: Path | str) -> dict[str, Any]:
     """A model written by :func:`save_model`; another format or version is refused."""
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, ValueError) as e:
-        raise ApproachModelError(path, f"cannot read the model ({e})") from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise ApproachModelError(path, f"not an approach model (format must be {FORMAT!r})")
-    if data.get("version") != VERSION:
-        raise ApproachModelError(path, f"model version {data.get('version')!r} is not "
-                                       f"supported (this snapfit reads version {VERSION})")
-    return data
+        return read_versioned(path, FORMAT, VERSION, "an approach model",
+                              "assembly-run learn approach")
+    except VersionedFileError as e:
+        raise ApproachModelError(path, e.reason) from None
 
 
 def profiles_of(model: dict[str, Any]) -> list[Profile]:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
 
 SNAP_MODEL_FORMAT = "snapfit-snap-model"
@@ -108,11 +109,11 @@ class SnapModel:
         def bad(reason: str) -> ModelError:
             return ModelError(where, reason)
 
-        if not isinstance(data, dict) or data.get("format") != SNAP_MODEL_FORMAT:
-            raise bad(f"not a snap model (format is not {SNAP_MODEL_FORMAT!r})")
-        if data.get("version") != SNAP_MODEL_VERSION:
-            raise bad(f"snap model version {data.get('version')!r}; this snapfit reads "
-                      f"version {SNAP_MODEL_VERSION}: remake it with `assembly-run learn snap`")
+        try:
+            data = check_versioned(data, SNAP_MODEL_FORMAT, SNAP_MODEL_VERSION, "a snap model",
+                                   "assembly-run learn snap")
+        except VersionedFileError as e:
+            raise bad(e.reason) from None
         try:
             w = data["window"]
             layout = WindowLayout(channels=tuple(str(c) for c in w["channels"]),

@@ -18,6 +18,7 @@ from typing import Any
 
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.versioned import VersionedFileError, read_versioned
 from runtime.executor import Resume, RunResult
 from runtime.trace import StateVisit
 
@@ -93,14 +94,9 @@ def _bad(path: Path, message: str) -> TaskFileError:
 def load(path: Path, task: Task) -> Snapshot:
     """Read a snapshot for ``task``; a wrong or foreign file is a clear error (exit 2)."""
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as e:
-        raise _bad(path, f"cannot read snapshot {path}: {e}") from e
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise _bad(path, f"{path} is not a snapfit snapshot")
-    if data.get("version") != VERSION:
-        raise _bad(path, f"snapshot {path} has version {data.get('version')}; "
-                   f"this snapfit reads version {VERSION}")
+        data = read_versioned(path, FORMAT, VERSION, "a snapfit snapshot")
+    except VersionedFileError as e:
+        raise _bad(path, f"{path}: {e.reason}") from None
     if data.get("task") != task.task:
         raise _bad(path, f"snapshot {path} is of task '{data.get('task')}', not '{task.task}'")
     states = list(task.states) + list(task.final)

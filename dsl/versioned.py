@@ -1,0 +1,49 @@
+"""Versioned JSON files (learned models, snapshots): the one check of their format and version.
+
+Every data file snapfit writes for itself to read back carries ``"format"`` (what it is) and
+``"version"`` (of its layout). A file of another format or version is refused with the same
+words wherever it is read; the caller wraps the reason in its own error (the file's path and
+the error class that says which kind of file failed).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from dsl.errors import SnapfitError
+
+
+class VersionedFileError(SnapfitError):
+    """``reason``: why the file cannot be used, in words, without its path."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+def check_versioned(data: object, fmt: str, version: int, what: str,
+                    remake: str = "") -> dict[str, Any]:
+    """``data`` as a dict if it is a ``fmt`` document of ``version``; else VersionedFileError.
+
+    ``what``: the kind of file with its article ("a snap model"); ``remake``: the command that
+    makes a current one, named in the version message.
+    """
+    if not isinstance(data, dict) or data.get("format") != fmt:
+        raise VersionedFileError(f"not {what} (format must be {fmt!r})")
+    if data.get("version") != version:
+        hint = f": remake it with `{remake}`" if remake else ""
+        raise VersionedFileError(f"{what.split(' ', 1)[-1]} version {data.get('version')!r} is "
+                                 f"not supported (this snapfit reads version {version}){hint}")
+    return data
+
+
+def read_versioned(path: Path | str, fmt: str, version: int, what: str,
+                   remake: str = "") -> dict[str, Any]:
+    """Read and check a versioned JSON file (see :func:`check_versioned`)."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise VersionedFileError(f"cannot read {what.split(' ', 1)[-1]} ({e})") from None
+    return check_versioned(data, fmt, version, what, remake)
