@@ -15,6 +15,7 @@ file address them by those names. A robot element with one of those names is an 
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import mujoco
@@ -24,6 +25,8 @@ from numpy.typing import NDArray
 from sim.arm import ArmFile, PreparedArm
 from sim.errors import RobotModelError, SimError
 from sim.physics import contact_default_xml, pin_options
+
+FloatArray = NDArray[np.float64]
 
 _PARTS_PREFIX = "scene/"
 _TOOL_PREFIX = "tool/"
@@ -133,3 +136,16 @@ def file_stamp(robot: ArmFile | None) -> tuple[int, int] | None:
         return None
     st = robot.path.stat()
     return st.st_mtime_ns, st.st_size
+
+
+def episode_model(base: CompiledScene, body: str, pos_m: FloatArray, quat: FloatArray,
+                  friction: float) -> mujoco.MjModel:
+    """A fresh copy of a scene's compiled model for one episode: the scene's part ``body`` at
+    its true pose (``pos_m`` [m], ``quat`` w x y z, in its parent's frame) and the scene's own
+    geoms given the sliding ``friction``. The cached base stays nominal."""
+    model = copy.deepcopy(base.model)
+    part = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+    model.body_pos[part] = pos_m
+    model.body_quat[part] = quat
+    model.geom_friction[base.scene_geoms, 0] = friction
+    return model

@@ -30,7 +30,6 @@ nothing else is tested, which keeps ``mj_step`` cheap.
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -45,6 +44,7 @@ from sim.assembly import (
     CompiledScene,
     assemble_scene,
     compile_scene,
+    episode_model,
     file_stamp,
     piece_mjcf,
 )
@@ -384,16 +384,11 @@ def build_estop_model(
         raise SimError(f"friction must be positive, got {params.friction}")
     if params.hook_stiffness_nm_rad <= 0.0:
         raise SimError(f"the latch stiffness must be positive, got {params.hook_stiffness_nm_rad}")
-    base = _base_scene(robot, file_stamp(robot))
-    model = copy.deepcopy(base.model)
-    box = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, BOX_BODY)
-    model.body_pos[box] = np.array(BOX_TOP_NOMINAL_M) + np.array(
-        [params.box_dx_m, params.box_dy_m, 0.0]
-    )
-    model.body_quat[box] = _yaw_quat(params.box_yaw_rad)
+    box_pos = np.array(BOX_TOP_NOMINAL_M) + np.array([params.box_dx_m, params.box_dy_m, 0.0])
+    model = episode_model(_base_scene(robot, file_stamp(robot)), BOX_BODY, box_pos,
+                          _yaw_quat(params.box_yaw_rad), params.friction)
     switch = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, SWITCH_BODY)
     model.body_pos[switch] = [0.0, 0.0, TOOL_LENGTH_NOMINAL_M + params.z_u_m]
-    model.geom_friction[base.scene_geoms, 0] = params.friction
     for i in range(1, N_SLOTS + 1):
         hook = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, hook_joint_name(i))
         model.jnt_stiffness[hook] = params.hook_stiffness_nm_rad

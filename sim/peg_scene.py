@@ -29,30 +29,26 @@ the floor with the arm only.
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
 from functools import lru_cache
 
 import mujoco
 import numpy as np
-from numpy.typing import NDArray
 
 from sim.arm import ARM_COLLISION_BITS, ArmFile, prepare_arm
 from sim.assembly import (
     AssembledScene,
     CompiledScene,
+    FloatArray,
     assemble_scene,
     compile_scene,
+    episode_model,
     file_stamp,
     piece_mjcf,
 )
-from sim.assembly import (
-    xyz_text as _fmt,  # short: it sits inside long MJCF f-strings
-)
+from sim.assembly import xyz_text as _fmt  # short: it sits inside long MJCF f-strings
 from sim.errors import SimError
-
-FloatArray = NDArray[np.float64]
 
 PEG_LENGTH_M = 0.040
 PEG_MASS_KG = 0.03
@@ -252,15 +248,11 @@ def build_peg_model(p: PegSceneParams, robot: ArmFile | None = None) -> mujoco.M
     the robot element at fault.
     """
     check_dimensions(p)
-    base = _base_scene(p.dimensions, robot, file_stamp(robot))
-    model = copy.deepcopy(base.model)
-    part = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PART_BODY)
-    offset = np.array([0.0, p.part_dy_m, p.part_dz_m])
-    model.body_pos[part] = np.array(PART_TOP_NOMINAL_M) + offset
-    model.body_quat[part] = [math.cos(p.part_theta_rad / 2), math.sin(p.part_theta_rad / 2),
-                             0.0, 0.0]
-    model.geom_friction[base.scene_geoms, 0] = p.friction
-    return model
+    part_pos = np.array(PART_TOP_NOMINAL_M) + np.array([0.0, p.part_dy_m, p.part_dz_m])
+    part_quat = np.array([math.cos(p.part_theta_rad / 2), math.sin(p.part_theta_rad / 2), 0.0,
+                          0.0])
+    return episode_model(_base_scene(p.dimensions, robot, file_stamp(robot)), PART_BODY,
+                         part_pos, part_quat, p.friction)
 
 
 def nominal_frames() -> dict[str, tuple[FloatArray, FloatArray]]:
