@@ -206,7 +206,23 @@ class Distribution(Node):
             raise ValueError("uniform(lo, hi) needs lo <= hi")
         if self.kind == "normal" and self.params_si[1] < 0:
             raise ValueError("normal(mean, std) needs std >= 0")
+        bound = _UNCERTAINTY_BOUND_SI.get(self.dims, _ANY_UNCERTAINTY_BOUND_SI)
+        for v in self.params_si:
+            if abs(v) > bound:  # the readers have refused non-finite values already
+                what = _UNCERTAINTY_NOUN.get(self.dims, "an uncertainty")
+                raise ValueError(
+                    f"{u.format_quantity(v, self.dims)} is out of range; {what} is between "
+                    f"{u.format_quantity(-bound, self.dims)} and "
+                    f"{u.format_quantity(bound, self.dims)}")
         return self
+
+
+# How far a declared uncertainty may reach (each parameter, SI): a part is off by mm or
+# degrees, never by kilometres; a bound keeps a sampled pose inside what the simulator can
+# integrate (1e308 mm put the box where MuJoCo's state overflows).
+_UNCERTAINTY_BOUND_SI: dict[tuple[int, int, int, int], float] = {u.LENGTH: 1.0, u.ANGLE: math.pi}
+_ANY_UNCERTAINTY_BOUND_SI = 1e6
+_UNCERTAINTY_NOUN = {u.LENGTH: "an uncertainty of a length", u.ANGLE: "an uncertainty of an angle"}
 
 
 class SensorSpec(Node):
