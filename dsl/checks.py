@@ -13,6 +13,7 @@ position for it, the loader finds it through the front end's source map.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
 from collections.abc import Mapping
@@ -43,6 +44,8 @@ THETA_MARGIN_RAD = math.radians(15.0)
 class _Found:
     def __init__(self) -> None:
         self.diags: list[Diagnostic] = []
+        self.incomplete_chain = False
+        """A chain lacks coordinates: the names it lacks are not reported again elsewhere."""
 
     def error(self, message: str, key_path: str, pos: SourcePos | None = None,
               hint: str = "") -> None:
@@ -73,7 +76,15 @@ def _check_chains(task: m.Task, f: _Found) -> None:
                 # The loop closes from the work object (a scene frame) to the robot.
                 f.error(f"{key} '{ref}' must be a {source} frame; it is a "
                         f"{task.frames[ref].source} frame", f"{base}.{key}")
+        robot_sites = (task.robot.flange, task.robot.ft_sensor)
         if chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
+                and task.frames[chain.o2].ref not in robot_sites:
+            # Not a site the robot section names: say so, before what o2 must be.
+            f.error(f"the robot has no site '{task.frames[chain.o2].ref}'; its sites are "
+                    f"'{task.robot.flange}' (robot.flange) and '{task.robot.ft_sensor}' "
+                    f"(robot.ft_sensor)", f"frames.{chain.o2}",
+                    hint=f"a chain ends at the flange: write 'robot {task.robot.flange}'")
+        elif chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
                 and task.frames[chain.o2].ref != task.robot.flange:
             f.error(f"o2 '{chain.o2}' must be the robot's flange '{task.robot.flange}' (the "
                     f"site the Jacobian is taken at); it is '{task.frames[chain.o2].ref}'",
@@ -89,6 +100,7 @@ def _check_chains(task: m.Task, f: _Found) -> None:
             f.error(f"chain '{cname}' has {len(feature)} feature coordinates "
                     f"({', '.join(feature) or 'none'}); a chain o1 -> f1 -> f2 -> o2 closes "
                     f"6 degrees of freedom: {more} {abs(6 - len(feature))}", base)
+            f.incomplete_chain = True
         for link in ("o1_f1", "f1_f2", "f2_o2"):
             axes: Counter[str] = Counter()
             for i, t in enumerate(getattr(chain, link)):
@@ -363,7 +375,28 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_force_limits(task, f)
     f.diags.extend(estimator_diagnostics(task))
     _check_limits_within_range(task, f)
+    if f.incomplete_chain:
+        # Every use of a coordinate the chain lacks would repeat the chain's one error.
+        kept = [d for d in f.diags if not _knock_on(d)]
+        left_out = len(f.diags) - len(kept)
+        if left_out:
+            first = next(i for i, d in enumerate(kept) if d.message.startswith("chain '"))
+            kept[first] = dataclasses.replace(kept[first], hint=(
+                f"{left_out} more errors about names the chain lacks are left out; the "
+                f"outputs and conditions are checked once the chain is whole"))
+        return kept
     return f.diags
+
+
+_KNOCK_ON = ("unknown coordinate ", "unknown output ", "unknown signal or parameter ",
+             "unknown signal ")
+
+
+def _knock_on(d: Diagnostic) -> bool:
+    """An unknown-name error in the outputs or the states: what a short chain causes."""
+    where = d.key_path or ""
+    return (d.severity == "error" and where.startswith(("outputs", "states", "estimators"))
+            and d.message.startswith(_KNOCK_ON))
 
 
 __all__ = ["THETA_MARGIN_RAD", "check_task", "setpoint_units"]

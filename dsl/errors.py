@@ -111,3 +111,9 @@ class TaskFileError(SnapfitError):
     @property
     def first(self) -> Diagnostic:
         return self.diagnostics[0]
+
+
+class TaskWarning(UserWarning):
+    """A warning about a task built in Python (``TaskBuilder.build()``), shown through
+    Python's ``warnings`` so that it reaches the user; the diagnostics stay in
+    ``TaskBuilder.warnings``."""

@@ -216,8 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "timeline and the result; write trace, summary.json and a plot into "
                        "a new folder under --out. Exit 0 success, 1 failed or aborted.")
     r.add_argument("file", help="task file (.yaml or .task)")
-    r.add_argument("--seed", type=_seed, default=0, help="seed of the sampled uncertainties "
-                   "and the sensor noise (default 0)")
+    r.add_argument("--seed", type=_seed, default=None, help="seed of the sampled uncertainties "
+                   "and the sensor noise (default 0; with --from, the snapshot's)")
     r.add_argument("--out", default=str(DEFAULT_OUT),
                    help="parent folder of the new run folder (default ./runs)")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")

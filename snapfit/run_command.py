@@ -37,12 +37,13 @@ def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
     return ask
 
 
-def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None,
+def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
                 params: Mapping[str, str] | None = None) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
-    ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text."""
+    ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
+    ``seed``: None for the default (0, or the snapshot's with ``from_snapshot``)."""
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
     task, warnings = dsl.load_file_with_warnings(path, params)
@@ -60,12 +61,19 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
     robot_state = None
     if from_snapshot is not None:
         shot = snap.load(Path(from_snapshot), task)
+        if seed is not None and seed != shot.seed:
+            # The snapshot's truth was sampled from its seed: another one cannot be resumed.
+            raise TaskFileError([Diagnostic(
+                f"--seed {seed}: the snapshot {from_snapshot} was taken with seed {shot.seed}, "
+                f"and a resumed run keeps the snapshot's seed (its sampled truth); leave out "
+                f"--seed, or take a snapshot of seed {seed} with --until")])
         seed = shot.seed
         robot_state = shot.robot
         options.resume = shot.resume()
         if shot.source_sha256 != snap.file_sha256(path):
             print(f"note: {file} changed since the snapshot was taken; resuming in "
                   f"'{shot.state}' with the new file", file=sys.stderr)
+    seed = 0 if seed is None else seed
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
+import warnings
 from collections.abc import Collection
 from typing import Any, Literal
 
@@ -28,7 +29,7 @@ from dsl.builder.record import Record
 from dsl.builder.signal_objects import Signal
 from dsl.builder.state import FinalState, StateBuilder, Target, target_name
 from dsl.checks import check_task, setpoint_units
-from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.errors import Diagnostic, SourcePos, TaskFileError, TaskWarning
 from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.params import check_params
@@ -259,7 +260,8 @@ class TaskBuilder:
         )
 
     def build(self) -> m.Task:
-        """The checked task. Raises TaskFileError with every error; keeps ``warnings``.
+        """The checked task. Raises TaskFileError with every error; keeps ``warnings`` and
+        shows each as a :class:`~dsl.errors.TaskWarning` (Python's ``warnings``).
 
         Runs the checks of ``dsl.load`` (names, 6-DOF accounting, units of conditions and of
         setpoints against their outputs, the state machine); every diagnostic is placed at
@@ -275,6 +277,8 @@ class TaskBuilder:
         self.warnings = [d for d in placed if d.severity != "error"]
         if errors:
             raise TaskFileError(errors)
+        for w in self.warnings:  # shown, not only kept: nobody reads t.warnings unasked
+            warnings.warn(w.render(), TaskWarning, stacklevel=2)
         return task
 
 

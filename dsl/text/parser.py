@@ -222,6 +222,40 @@ def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic
     return Diagnostic(f"the line ends early; expected {_expected(expected)}", pos)
 
 
+_CMP = ("<", ">", "<=", ">=", "==", "!=")
+_MOVE_AT = re.compile(r"\s*move\s+\w+\s+at\b")
+_FIRST_CMP = re.compile(r"(<=|>=|==|!=|<|>)")
+
+
+def _indented_line(tok: Token, lines: list[str]) -> SourcePos:
+    """Where an unexpected ``_INDENT`` is: the first code line after its ``_NL`` (the token
+    itself sits at the end of the line before)."""
+    for n in range(tok.line or 1, len(lines)):  # lines[n] is line n + 1
+        code = lines[n].split("#", 1)[0]
+        if code.strip():
+            return SourcePos("", n + 1, len(code) - len(code.lstrip(" ")) + 1)
+    return SourcePos("", tok.line or 1, tok.column or 1)
+
+
+def _chained_comparison(tok: Token, lines: list[str]) -> Diagnostic | None:
+    """``until 3 N < Fz < 10 N -> S``: a second comparison after the first one."""
+    line = lines[tok.line - 1] if tok.line and 0 < tok.line <= len(lines) else ""
+    col = (tok.column or 1) - 1
+    head = re.match(r"\s*(until|fail_if)\s+", line)
+    if head is None:
+        return None
+    left = line[head.end():col]
+    first = _FIRST_CMP.search(left)
+    if first is None:
+        return None
+    a, op1, b = left[:first.start()].strip(), first.group(0), left[first.end():].strip()
+    c = line[col + len(str(tok)):].split("->", 1)[0].split("#", 1)[0].strip()
+    written = f"{a} {op1} {b} and {b} {tok} {c}" if a and b and c else "A < X and X < B"
+    return Diagnostic("comparisons cannot be chained: join two comparisons with 'and'",
+                      SourcePos("", tok.line or 1, tok.column or 1),
+                      hint=f"write '{written}'")
+
+
 def _unclosed(text: str) -> int | None:
     """The 1-based column of the last '(' of ``text`` that no ')' closes, if any."""
     opened: list[int] = []
@@ -262,7 +296,17 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
         return Diagnostic(_FOREIGN["="], pos)
     if tok.type == "_INDENT":
         return Diagnostic("unexpected indentation: only the lines of a block are indented, "
-                          "under a header that ends with ':'", pos)
+                          "under a header that ends with ':'", _indented_line(tok, lines),
+                          hint="indent this line like the line above it")
+    if str(tok) in _CMP:
+        chained = _chained_comparison(tok, lines)
+        if chained is not None:
+            return chained
+    if tok.type == "_GAIN" and _MOVE_AT.match(lines[line - 1] if line <= len(lines) else ""):
+        return Diagnostic("a velocity move takes no gain: 'move OUT at V' commands the "
+                          "velocity itself", pos,
+                          hint="a gain belongs to 'move OUT to P', 'move OUT by D', 'hold', "
+                               "'force' and 'compliant'; remove 'gain ...' here")
     if "_INDENT" in expected:
         return Diagnostic("expected an indented block under the line ending with ':'", pos)
     if tok.type == "$END":

@@ -328,8 +328,19 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
         return Diagnostic("a tab character: YAML indents with spaces only", pos,
                           hint="replace the tab with spaces")
     context = getattr(e, "context", None)
-    hint = ""
     context_mark = getattr(e, "context_mark", None)
+    if mark is not None and "expected <block end>" in problem and context_mark is not None:
+        # PyYAML's words for a line that is indented less than its block but more than the
+        # block's parent: name the two indentations instead.
+        above = [ln for ln in text.split("\n")[context_mark.line:mark.line]
+                 if ln.strip() and not ln.lstrip().startswith("#")]
+        inner = len(above[-1]) - len(above[-1].lstrip(" ")) if above else context_mark.column
+        ways = sorted({inner, context_mark.column})
+        return Diagnostic(f"bad indentation: this line is indented by {mark.column} spaces, "
+                          f"which matches no mapping above it; indent it by "
+                          f"{' or '.join(str(w) for w in ways)}", pos,
+                          hint="indent every key of a mapping by the same amount")
+    hint = ""
     if context and context_mark is not None:
         hint = f"{context} at line {context_mark.line + 1}"
     return Diagnostic(f"invalid YAML: {problem}", pos, hint=hint)
