@@ -30,6 +30,7 @@ from snapfit.errors import (
 )
 from snapfit.learn_command import add_learn_parser
 from snapfit.report import check_text
+from snapfit.watched_robot import Watcher
 from solver.errors import SolverError
 
 DEFAULT_OUT = Path("runs")
@@ -66,7 +67,36 @@ def cmd_run(args: argparse.Namespace) -> int:
     from snapfit.run_command import run_command
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
-                       args.from_snapshot, args.step, params=parse_overrides(args.param))
+                       args.from_snapshot, args.step, params=parse_overrides(args.param),
+                       watch=watch_of(args))
+
+
+def _watch_options(r: argparse.ArgumentParser) -> None:
+    """``run --video/--camera/--fps`` and ``run --view`` (docs/watching.md)."""
+    r.add_argument("--video", metavar="FILE.mp4",
+                   help="record the run offscreen into a NEW MP4 file (needs the extra "
+                   "snapfit[video]): the state and the contact force drawn on each frame")
+    r.add_argument("--camera", default="slot",
+                   help="the video's camera: overview, slot (default), side, or a camera "
+                   "of the model")
+    r.add_argument("--fps", type=float, default=30.0,
+                   help="video frames per second of simulated time (30 to 240, default 30)")
+    r.add_argument("--view", action="store_true",
+                   help="watch the run in MuJoCo's interactive viewer (needs a display)")
+
+
+def watch_of(args: argparse.Namespace) -> Watcher | None:
+    """The watcher ``run``'s options ask for (a recorder, a viewer), or None."""
+    if args.video is None and not args.view:
+        return None
+    from snapfit.video import VideoRecorder, Viewer, check_video_path
+
+    if args.video is not None and args.view:
+        raise UsageError("--video and --view: give one of them")
+    if args.view:
+        return Viewer()
+    check_video_path(Path(args.video), args.fps)
+    return VideoRecorder(Path(args.video), args.camera, args.fps)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -228,6 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     _param_option(r)
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
+    _watch_options(r)
     r.set_defaults(fn=cmd_run)
 
     b = sub.add_parser("bench", help="measure the control tick, real-time factor, compile time",

@@ -18,10 +18,12 @@ from dsl.errors import Diagnostic, TaskFileError
 from runtime.executor import RunOptions, Status
 from runtime.trace import StateVisit
 from snapfit import snapshot as snap
-from snapfit.errors import InternalError
+from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
+from snapfit.video import VideoRecorder
+from snapfit.watched_robot import Watcher
 
 
 def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
@@ -39,7 +41,7 @@ def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
 
 def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
-                params: Mapping[str, str] | None = None) -> int:
+                params: Mapping[str, str] | None = None, watch: Watcher | None = None) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
@@ -77,9 +79,11 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:
-        report = run_episode(compiled, seed, options, robot_state=robot_state)
-    except TaskFileError:
-        folder.rmdir()  # the snapshot did not fit: nothing ran, leave no empty folder
+        report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch)
+    except (TaskFileError, UsageError):
+        # The snapshot did not fit, or the video cannot be made (no camera of that name, no
+        # offscreen OpenGL): nothing ran, leave no empty folder.
+        folder.rmdir()
         raise
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
@@ -101,5 +105,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         if shot_path is not None:
             print(f"snapshot: {shot_path}  (go on with: assembly-run run {file} "
                   f"--from {shot_path})")
+        if isinstance(watch, VideoRecorder):
+            print(f"video: {watch.path} ({watch.frames} frames at {watch.fps:g} per simulated "
+                  f"second, camera {watch.camera}, rendered with {watch.backend})")
     paused_as_asked = report.result.status is Status.PAUSED
     return 0 if report.success or paused_as_asked else 1

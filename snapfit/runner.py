@@ -18,6 +18,7 @@ from runtime.executor import RunOptions, RunResult, Status, run
 from sim import SimError
 from snapfit.episode import Episode, build_episode, check_scene, scene_frames
 from snapfit.outdir import new_run_dir
+from snapfit.watched_robot import Watcher
 from solver.compile import CompiledTask, compile_task
 from solver.errors import SolverError
 
@@ -82,11 +83,13 @@ class RunReport:
 
 def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
                 episode: Episode | None = None,
-                robot_state: dict[str, Any] | None = None) -> RunReport:
+                robot_state: dict[str, Any] | None = None,
+                watch: Watcher | None = None) -> RunReport:
     """Run one seeded episode of a compiled task.
 
     robot_state: a snapshot's robot state to restore before running (``run --from``); the
     episode is rebuilt from ``seed`` first, so the scene's sampled truth is the same.
+    watch: a video recorder or a viewer (``run --video``, ``run --view``), closed after.
     """
     ep = episode or build_episode(compiled.task, seed)
     if robot_state is not None:
@@ -97,7 +100,14 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
                 f"the snapshot's robot state does not fit this scene ({type(e).__name__}: "
                 f"{e}); take a new snapshot with --until")]) from e
     t0 = time.perf_counter()
-    result = run(compiled, ep.robot, options)
+    if watch is None:
+        result = run(compiled, ep.robot, options)
+    else:
+        options = options or RunOptions()
+        try:
+            result = run(compiled, watch.attach(compiled.task, ep, options), options)
+        finally:
+            watch.close()
     wall = time.perf_counter() - t0
     report = RunReport(task=compiled.task, seed=seed, result=result,
                        sim_truth=ep.truth_summary(), sampled=ep.sampled, wall_s=wall)
