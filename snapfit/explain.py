@@ -17,6 +17,7 @@ from dsl.signal_typing import constraint_dims, output_dims
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
 from dsl.yaml.writer import field_dims
 from snapfit.graph import state_graph
+from snapfit.scene_text import scene_lines
 
 
 def _quantity(value_si: float, dims: Dims | None) -> str:
@@ -162,6 +163,7 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> s
     lines.append(f"  robot {task.robot.model or task.robot.mjcf}, control period "
                  f"{format_quantity(task.robot.control_period_s, TIME)}; scene {task.scene.name}")
     lines.append("")
+    lines += scene_lines(task)
     if task.params:
         lines.append("parameters")
         lines += _table([[name, p.text, "" if p.text == (v := format_quantity(
