@@ -69,20 +69,42 @@ class Detector:
 
 
 class CompiledCondition:
-    """A condition closure plus the detectors it owns (updated every tick)."""
+    """A condition closure plus the detectors it owns (updated every tick).
 
-    def __init__(self, expr: Expr, fn: Cond, detectors: list[Detector]) -> None:
+    ``readings``: each side of each comparison that is not a plain number, with a closure
+    reading its value, so that a transition can say what tripped it (``run --step``);
+    read only when the condition fires, never per tick."""
+
+    def __init__(self, expr: Expr, fn: Cond, detectors: list[Detector],
+                 readings: list[tuple[Expr, Value]] | None = None) -> None:
         self.expr = expr
         self.text = expr.to_text()
         self.fn = fn
         self.detectors = detectors
+        self.readings = readings or []
+
+    def read(self) -> tuple[tuple[Expr, float], ...]:
+        """The values of the compared quantities now [SI]."""
+        return tuple((e, float(v())) for e, v in self.readings)
+
+
+def _compared(e: Expr) -> list[Expr]:
+    """The non-number sides of the comparisons in ``e``, in the order written."""
+    if isinstance(e, Compare):
+        return [side for side in (e.left, e.right) if not isinstance(side, Num)]
+    if isinstance(e, BoolOp):
+        return [x for op in e.operands for x in _compared(op)]
+    if isinstance(e, Not):
+        return _compared(e.operand)
+    return []
 
 
 def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float) -> CompiledCondition:
     """Compile a boolean expression into a closure over ``signals``."""
     detectors: list[Detector] = []
     fn = _bool(expr, signals, period_s, detectors)
-    return CompiledCondition(expr, fn, detectors)
+    readings = [(side, _value(side, signals, period_s, [])) for side in _compared(expr)]
+    return CompiledCondition(expr, fn, detectors, readings)
 
 
 def _signal(name: str, signals: SignalBuffer) -> Value:

@@ -265,8 +265,9 @@ class Executor:
         elif self.options.stop_at == st.name:
             self.status = Status.PAUSED
 
-    def _leave(self, target: int, exit_text: str, t_s: float) -> None:
-        visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text)
+    def _leave(self, target: int, exit_text: str, t_s: float,
+               readings: tuple[tuple[Any, float], ...] = ()) -> None:
+        visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text, readings)
         self.visits.append(visit)
         nxt = self.compiled.states[target]
         go_on = True
@@ -388,11 +389,11 @@ class Executor:
         for cc in self.guards:
             if cc.fn():
                 assert st.on_failure is not None
-                self._leave(st.on_failure, f"fail_if {cc.text}", t_s)
+                self._leave(st.on_failure, f"fail_if {cc.text}", t_s, cc.read())
                 return
         for cc, target in self.trans:
             if cc.fn():
-                self._leave(target, cc.text, t_s)
+                self._leave(target, cc.text, t_s, cc.read())
                 return
         if st.timeout_s is not None and self.signals.clock[1] >= st.timeout_s:
             assert st.timeout_target is not None

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -134,6 +134,9 @@ class StateVisit:
     t_start_s: float
     t_end_s: float
     exit: str
+    readings: tuple[tuple[Any, float], ...] = field(default=(), compare=False)
+    """What tripped the exit: each compared quantity (an expression) and its value [SI]
+    when the condition fired; empty for a timeout or a resumed visit."""
 
     def to_json(self) -> dict[str, Any]:
         return {"name": self.name, "t_start_s": round(self.t_start_s, 6),

@@ -9,6 +9,7 @@ cross the main sequence. No graphviz: the layout is simple enough to do by hand.
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -26,8 +27,9 @@ NodeKind = Literal["initial", "state", "success", "failure"]
 
 PICTURE_SUFFIXES = (".png", ".svg")
 
-# Edge labels in the picture are cut to this many characters (the Mermaid text is full).
-LABEL_CHARS = 26
+# Edge labels in the picture are wrapped, never cut, at this many characters a line: a
+# condition shown in part ("abs(error(x)) < 0.3 mm an...") hid what the edge waits for.
+LABEL_CHARS = 34
 
 
 class GraphError(UsageError):
@@ -112,11 +114,12 @@ _FILL = {"initial": "#dde8f8", "state": "#f4f4f4", "success": "#d8f0d8", "failur
 _EDGE = {"border": "#444444", "success": "#2e7d32", "failure": "#c62828"}
 _EDGE_COLOUR: dict[EdgeKind, str] = {"transition": "#222222", "timeout": "#8a6d00",
                                      "failure": "#c62828"}
-_BOX_W, _BOX_H, _ROW = 2.6, 0.5, 1.0
+_BOX_W, _BOX_H, _ROW = 2.6, 0.5, 1.1
 
 
-def _short(text: str) -> str:
-    return text if len(text) <= LABEL_CHARS else text[:LABEL_CHARS - 1].rstrip() + "…"
+def _wrapped(text: str, width: int = LABEL_CHARS) -> str:
+    """The whole label, broken at spaces into lines of at most ``width`` characters."""
+    return textwrap.fill(text, width, break_long_words=False, break_on_hyphens=False)
 
 
 def layout(graph: StateGraph) -> dict[str, tuple[float, float]]:
@@ -145,11 +148,10 @@ def _merged(graph: StateGraph) -> dict[tuple[str, str], list[GraphEdge]]:
     return out
 
 
-def _label(edges: list[GraphEdge]) -> str:
-    parts = []
-    for e in edges:
-        parts.append({"failure": "fail_if", "timeout": e.label}.get(e.kind, _short(e.label)))
-    return " / ".join(parts)
+def _label(edges: list[GraphEdge], width: int = LABEL_CHARS) -> str:
+    """Every exit between two states, each whole (a fail_if with its conditions), one
+    paragraph each."""
+    return "\n".join(_wrapped(e.label, width) for e in edges)
 
 
 def draw_graph(graph: StateGraph, path: Path, title: str) -> Path:
@@ -189,8 +191,9 @@ def draw_graph(graph: StateGraph, path: Path, title: str) -> Path:
 def _draw_edge(ax: Axes, a: tuple[float, float], b: tuple[float, float], step: int,
                edges: list[GraphEdge], target_kind: NodeKind) -> None:
     colour = _EDGE_COLOUR[edges[0].kind] if target_kind == "failure" else "#222222"
-    label = _label(edges)
     (x0, y0), (x1, y1) = a, b
+    # Between two rows of the column there is room across, not down: wider lines there.
+    label = _label(edges, 2 * LABEL_CHARS if x0 == x1 and step == 1 else LABEL_CHARS)
     if target_kind == "failure":
         start, end, rad = (x0 + _BOX_W / 2, y0), (x1 - _BOX_W / 2, y1), 0.0
         lx, ly, ha = x0 + _BOX_W / 2 + 0.1, y0 + 0.08, "left"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import math
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -15,6 +16,9 @@ from typing import TextIO
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
+from dsl.model import Task
+from dsl.signal_typing import expr_dims
+from dsl.units import ANGLE, LENGTH, format_quantity
 from runtime.executor import RunOptions, Status
 from runtime.trace import StateVisit
 from snapfit import snapshot as snap
@@ -26,12 +30,36 @@ from snapfit.video import VideoRecorder
 from snapfit.watched_robot import Watcher
 
 
-def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
-    """The ``--step`` callback: show each transition, wait for Enter; ``q`` pauses there."""
+def tripping_values(visit: StateVisit, task: Task | None) -> str:
+    """``Fy = 3.02 N, travel(y) = -9.1 mm``: the compared quantities when the exit fired."""
+    shown = []
+    for expr, value in visit.readings:
+        dims = expr_dims(expr, task) if task is not None else None
+        # 4 digits in the unit the file most likely uses: enough to see how far past its
+        # bound a value went.
+        if dims == ANGLE:
+            text = f"{math.degrees(value):.4g} deg"
+        elif dims == LENGTH:
+            text = f"{value * 1000:.4g} mm"
+        elif isinstance(dims, tuple):
+            number, _, unit = format_quantity(value, dims).partition(" ")
+            text = f"{float(number):.4g} {unit}".rstrip()
+        else:
+            text = f"{value:.4g}"
+        shown.append(f"{expr.to_text()} = {text}")
+    return ", ".join(shown)
+
+
+def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
+                ) -> Callable[[StateVisit, str], bool]:
+    """The ``--step`` callback: show each transition and the values that tripped it, wait
+    for Enter; ``q`` pauses there. ``task``: for the values' units (SI without it)."""
 
     def ask(visit: StateVisit, nxt: str) -> bool:
+        values = tripping_values(visit, task)
         out.write(f"[t = {visit.t_end_s:7.3f} s] {visit.name} -> {nxt}  ({visit.exit})\n"
-                  f"  Enter: go on, q: stop here > ")
+                  + (f"  values: {values}\n" if values else "")
+                  + "  Enter: go on, q: stop here > ")
         out.flush()
         answer = inp.readline()
         return answer.strip().lower() not in ("q", "quit")
@@ -59,7 +87,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         raise TaskFileError([Diagnostic(
             f"--until: unknown state '{until}'{hint}; states are {', '.join(names)}")])
     options = RunOptions(stop_at=until,
-                         on_transition=step_prompt(sys.stdin, sys.stdout) if step else None)
+                         on_transition=step_prompt(sys.stdin, sys.stdout, task) if step else None)
     robot_state = None
     if from_snapshot is not None:
         shot = snap.load(Path(from_snapshot), task)
