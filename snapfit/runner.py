@@ -131,7 +131,7 @@ def write_outputs(report: RunReport, folder: Path, source: str) -> Path:
     summary_path.write_text(json.dumps(report.summary(), indent=2) + "\n", encoding="utf-8")
     verdict = "success" if report.success else report.result.status.value
     png = plot_run(report.result.trace, folder / "states.png",
-                   f"{report.task.task}, seed {report.seed}: {verdict}")
+                   f"{report.task.task}, seed {report.seed}: {verdict}", report.task)
     report.out_dir = folder
     report.files = [csv_path, meta_path, summary_path, png]
     return folder
