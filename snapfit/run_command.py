@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import math
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -15,21 +16,50 @@ from typing import TextIO
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
+from dsl.model import Task
+from dsl.signal_typing import expr_dims
+from dsl.units import ANGLE, LENGTH, format_quantity
 from runtime.executor import RunOptions, Status
 from runtime.trace import StateVisit
 from snapfit import snapshot as snap
-from snapfit.errors import InternalError
+from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
+from snapfit.video import VideoRecorder
+from snapfit.watched_robot import Watcher
 
 
-def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
-    """The ``--step`` callback: show each transition, wait for Enter; ``q`` pauses there."""
+def tripping_values(visit: StateVisit, task: Task | None) -> str:
+    """``Fy = 3.02 N, travel(y) = -9.1 mm``: the compared quantities when the exit fired."""
+    shown = []
+    for expr, value in visit.readings:
+        dims = expr_dims(expr, task) if task is not None else None
+        # 4 digits in the unit the file most likely uses: enough to see how far past its
+        # bound a value went.
+        if dims == ANGLE:
+            text = f"{math.degrees(value):.4g} deg"
+        elif dims == LENGTH:
+            text = f"{value * 1000:.4g} mm"
+        elif isinstance(dims, tuple):
+            number, _, unit = format_quantity(value, dims).partition(" ")
+            text = f"{float(number):.4g} {unit}".rstrip()
+        else:
+            text = f"{value:.4g}"
+        shown.append(f"{expr.to_text()} = {text}")
+    return ", ".join(shown)
+
+
+def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
+                ) -> Callable[[StateVisit, str], bool]:
+    """The ``--step`` callback: show each transition and the values that tripped it, wait
+    for Enter; ``q`` pauses there. ``task``: for the values' units (SI without it)."""
 
     def ask(visit: StateVisit, nxt: str) -> bool:
+        values = tripping_values(visit, task)
         out.write(f"[t = {visit.t_end_s:7.3f} s] {visit.name} -> {nxt}  ({visit.exit})\n"
-                  f"  Enter: go on, q: stop here > ")
+                  + (f"  values: {values}\n" if values else "")
+                  + "  Enter: go on, q: stop here > ")
         out.flush()
         answer = inp.readline()
         return answer.strip().lower() not in ("q", "quit")
@@ -37,12 +67,13 @@ def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
     return ask
 
 
-def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None,
+def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
-                params: Mapping[str, str] | None = None) -> int:
+                params: Mapping[str, str] | None = None, watch: Watcher | None = None) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
-    ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text."""
+    ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
+    ``seed``: None for the default (0, or the snapshot's with ``from_snapshot``)."""
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
     task, warnings = dsl.load_file_with_warnings(path, params)
@@ -56,22 +87,31 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
         raise TaskFileError([Diagnostic(
             f"--until: unknown state '{until}'{hint}; states are {', '.join(names)}")])
     options = RunOptions(stop_at=until,
-                         on_transition=step_prompt(sys.stdin, sys.stdout) if step else None)
+                         on_transition=step_prompt(sys.stdin, sys.stdout, task) if step else None)
     robot_state = None
     if from_snapshot is not None:
         shot = snap.load(Path(from_snapshot), task)
+        if seed is not None and seed != shot.seed:
+            # The snapshot's truth was sampled from its seed: another one cannot be resumed.
+            raise TaskFileError([Diagnostic(
+                f"--seed {seed}: the snapshot {from_snapshot} was taken with seed {shot.seed}, "
+                f"and a resumed run keeps the snapshot's seed (its sampled truth); leave out "
+                f"--seed, or take a snapshot of seed {seed} with --until")])
         seed = shot.seed
         robot_state = shot.robot
         options.resume = shot.resume()
         if shot.source_sha256 != snap.file_sha256(path):
             print(f"note: {file} changed since the snapshot was taken; resuming in "
                   f"'{shot.state}' with the new file", file=sys.stderr)
+    seed = 0 if seed is None else seed
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:
-        report = run_episode(compiled, seed, options, robot_state=robot_state)
-    except TaskFileError:
-        folder.rmdir()  # the snapshot did not fit: nothing ran, leave no empty folder
+        report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch)
+    except (TaskFileError, UsageError):
+        # The snapshot did not fit, or the video cannot be made (no camera of that name, no
+        # offscreen OpenGL): nothing ran, leave no empty folder.
+        folder.rmdir()
         raise
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
@@ -93,5 +133,8 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
         if shot_path is not None:
             print(f"snapshot: {shot_path}  (go on with: assembly-run run {file} "
                   f"--from {shot_path})")
+        if isinstance(watch, VideoRecorder):
+            print(f"video: {watch.path} ({watch.frames} frames at {watch.fps:g} per simulated "
+                  f"second, camera {watch.camera}, rendered with {watch.backend})")
     paused_as_asked = report.result.status is Status.PAUSED
     return 0 if report.success or paused_as_asked else 1
