@@ -18,6 +18,7 @@ Lifecycle (each hook runs once, in this order, except ``update`` which runs ever
 from __future__ import annotations
 
 import enum
+import itertools
 import math
 import time
 from collections.abc import Callable
@@ -196,8 +197,12 @@ class Executor:
                              tuple(e.name for e in self.estimators))
         self.trace = Trace(layout, tuple(s.name for s in c.states))
         sl = self.trace.slices
-        self._sl = (sl["time"].start, sl["state"].start, sl["q"], sl["p"], sl["r"],
-                    sl["wrench"], sl["wrench_raw"], sl["y"], sl["f_y"], sl["qdot"])
+        self._col_time, self._col_state = sl["time"].start, sl["state"].start
+        body = ("q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot")
+        assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
+            "the trace's groups q .. qdot are adjacent"
+        self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
+        self._qdot_zero = np.zeros(tp.n_joints)
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         lim = c.task.robot.limits
         self._max_force = lim.max_force_n
@@ -400,18 +405,14 @@ class Executor:
 
     def _record(self, t_s: float) -> None:
         row = self.trace.next_row()
-        it, ist, sq, sp, sr, sw, swr, sy, sfy, sqd = self._sl
         r = self.robot
-        row[it] = t_s
-        row[ist] = self.state.index
-        row[sq] = r.joint_positions()
-        row[sp] = self.in_p
-        row[sr] = self.in_r
-        row[sw] = self.in_w
-        row[swr] = r.wrench_raw()
-        row[sy] = self.out_y
-        row[sfy] = self.out_fy
-        row[sqd] = self.out_qdot if self.status is Status.RUNNING else 0.0
+        row[self._col_time] = t_s
+        row[self._col_state] = self.state.index
+        # The groups q .. qdot are adjacent in the row (TraceLayout's order): one
+        # concatenate into them costs a fifth of eight slice assignments.
+        qdot = self.out_qdot if self.status is Status.RUNNING else self._qdot_zero
+        np.concatenate((r.joint_positions(), self.in_p, self.in_r, self.in_w, r.wrench_raw(),
+                        self.out_y, self.out_fy, qdot), out=row[self._cols_body])
         if self.estimators:
             col = self._sl_est
             for est in self.estimators:

@@ -232,6 +232,9 @@ class MujocoRobot:
         self._slots = list(self._ring)  # row views: the ring's slot i is self._slots[i]
         self._inv_window = 1.0 / window
         self._on_physics_step = on_physics_step
+        # The default sensor: sampled every step, no reading delay, no bias drift.
+        self._plain = (self._sample_steps == 1 and not len(self._reading_line)
+                       and not self._drifting)
         self._refresh_kinematics()
 
     def _actuator_of(self, joint: int, name: str) -> int:
@@ -310,6 +313,7 @@ class MujocoRobot:
         q_ref, dq, ctrl, act = self._q_ref, self._dq, self._ctrl, self._act
         line = self._cmd_line
         np.multiply(self._qdot_cmd, self._dt, out=dq)  # the command holds for the period
+        on_step = self._on_physics_step
         for _ in range(self._substeps):
             if len(line):  # the command of latency_s ago takes effect now
                 row = line[self._cmd_idx]
@@ -320,8 +324,8 @@ class MujocoRobot:
             ctrl[act] = q_ref
             mujoco.mj_step(m, d)
             self._sample_wrench()
-            if self._on_physics_step is not None:
-                self._on_physics_step()
+            if on_step is not None:
+                on_step()
         np.multiply(self._ring_sum, self._inv_window, out=self._filtered)
         self._check_divergence()
         self._refresh_kinematics()
@@ -411,7 +415,8 @@ class MujocoRobot:
             "reading_line": self._reading_line.tolist(),
             "reading_idx": self._reading_idx,
             "hold": self._hold,
-            "sample": self._sample.tolist(),
+            # The plain sensor's output is wrench_raw itself (it does not keep _sample).
+            "sample": (self._raw if self._plain else self._sample).tolist(),
             "bias": self._bias.tolist(),
             "drift_rng": self._drift_rng.bit_generator.state,
         }
@@ -496,14 +501,17 @@ class MujocoRobot:
         sample = self._sample
         np.subtract(self._tare, reading, out=sample)  # environment on tool
         if self._noise_idx >= _NOISE_BLOCK:
-            self._rng.standard_normal(out=self._noise)
-            self._noise *= self._noise_scale
-            self._noise_idx = 0
+            self._refill_noise()
         sample += self._noise[self._noise_idx]
         self._noise_idx += 1
         if self._drifting:
             self._bias += self._drift_rng.standard_normal(6) * self._drift_step
             sample += self._bias
+
+    def _refill_noise(self) -> None:
+        self._rng.standard_normal(out=self._noise)
+        self._noise *= self._noise_scale
+        self._noise_idx = 0
 
     def _sample_wrench(self) -> None:
         """One physics step of the sensor: its output into the ring's next slot and
@@ -512,8 +520,18 @@ class MujocoRobot:
         slot = self._slots[self._ring_idx]
         ring_sum -= slot  # the oldest sample leaves the window
         self._read_sensor()
-        self._new_sample()
-        np.copyto(slot, self._sample)
+        if self._plain:
+            # A new reading every step, no delay, no drift (the default sensor): the sample
+            # is made in its ring slot, the same operations as _new_sample without a copy
+            # (the output between readings, _sample, is not needed: there is no between).
+            np.subtract(self._tare, self._reading, out=slot)
+            if self._noise_idx >= _NOISE_BLOCK:
+                self._refill_noise()
+            slot += self._noise[self._noise_idx]
+            self._noise_idx += 1
+        else:
+            self._new_sample()
+            np.copyto(slot, self._sample)
         ring_sum += slot
         np.copyto(self._raw, slot)
         self._ring_idx += 1
@@ -533,6 +551,9 @@ class MujocoRobot:
             raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
 
     def _refresh_kinematics(self) -> None:
+        # Not mj_step1 (which would make the next step's mj_step2 do only the rest): it
+        # also remakes the contacts without their forces, and the truth read after a run
+        # (mj_contactForce) would see the new contacts with stale forces.
         m, d = self._m, self._d
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)

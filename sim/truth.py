@@ -209,7 +209,8 @@ class SnapClock:
             int(sim.model.jnt_qposadr[sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, hook_joint_name(i))])
             for i in range(1, N_SLOTS + 1)
         ])
-        self._armed = np.zeros(N_SLOTS, dtype=bool)
+        self._armed = [False] * N_SLOTS
+        self._qpos = sim.data.qpos  # MjData's arrays never move
         self.snap_time_s: float | None = None
 
     def sample(self) -> None:
@@ -217,10 +218,15 @@ class SnapClock:
         self._periods += 1
         if self.snap_time_s is not None:
             return
-        q = self._sim.data.qpos[self._qadr]
-        self._armed |= q > HOOK_DEFLECTED_RAD
-        if bool(np.any(self._armed & (q < HOOK_REST_TOLERANCE_RAD))):
-            self.snap_time_s = self._periods * self._period_s
+        # Plain floats, not numpy: five comparisons in Python cost ~1 us, the same in
+        # numpy (a gather, two compares, an or, np.any) ~5 us, every control period.
+        armed = self._armed
+        for i, q in enumerate(self._qpos.take(self._qadr).tolist()):
+            if q > HOOK_DEFLECTED_RAD:
+                armed[i] = True
+            elif armed[i] and q < HOOK_REST_TOLERANCE_RAD:
+                self.snap_time_s = self._periods * self._period_s
+                return
 
 
 class TruthRecordingRobot(MujocoRobot):
