@@ -21,6 +21,13 @@ from snapfit.errors import EXIT_OK, UsageError
 EFFECTIVE_MASS_KG = 4.0
 
 
+def yaml_twin(task: dsl.Task, task_path: str, command: str) -> str:
+    """The canonical YAML of the profiled task, with a header saying how it is remade."""
+    header = (f"# The YAML twin of {Path(task_path).name}, GENERATED with it by\n"
+              f"#   {command}\n# do not edit; remake both together.\n")
+    return header + dsl.write_yaml(task)
+
+
 def add_parser(learn_sub: argparse._SubParsersAction) -> None:
     a = learn_sub.add_parser(
         "approach", help="learn where guarded searches make contact; a fast speed profile",
@@ -45,6 +52,9 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
     a.add_argument("--task", default=None, help="the task to give the profiles to")
     a.add_argument("--write-task", default=None, metavar="PATH",
                    help="write the profiled task here (.task; must not exist)")
+    a.add_argument("--write-yaml", default=None, metavar="PATH",
+                   help="also write the profiled task's YAML twin here (.yaml; must not "
+                   "exist; needs --write-task)")
     a.set_defaults(fn=cmd_learn_approach)
 
 
@@ -52,7 +62,10 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if (args.task is None) != (args.write_task is None):
         raise UsageError("--task and --write-task go together")
-    for path in (out, Path(args.write_task) if args.write_task else None):
+    if args.write_yaml is not None and args.write_task is None:
+        raise UsageError("--write-yaml needs --write-task (the YAML is that task's twin)")
+    for path in (out, Path(args.write_task) if args.write_task else None,
+                 Path(args.write_yaml) if args.write_yaml else None):
         if path is not None and path.exists():
             raise UsageError(f"{path} exists; nothing is overwritten")
     if not Path(args.sweep).is_dir():
@@ -79,11 +92,22 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
                                      "--speed-factor", f"{args.speed_factor:g}",
                                      "--effective-mass", f"{args.effective_mass:g}",
                                      *[x for st in args.search or [] for x in ("--search", st)],
-                                     "--task", args.task, "--write-task", args.write_task])
+                                     "--task", args.task, "--write-task", args.write_task,
+                                     *(["--write-yaml", args.write_yaml]
+                                       if args.write_yaml else [])])
         stem = Path(args.write_task).stem
         text = profiled_task_text(task, model, str(out), command,
                                   name=stem if stem.isidentifier() else None)
-        dsl.load_text(text, args.write_task, syntax="task")  # it must read back
+        profiled = dsl.load_text(text, args.write_task, syntax="task")  # it must read back
+        yaml_text = None
+        if args.write_yaml is not None:
+            yaml_text = yaml_twin(profiled, args.write_task, command)
+            if dsl.load_text(yaml_text, args.write_yaml, syntax="yaml") != profiled:
+                raise UsageError(f"{args.write_yaml}: the YAML would not read back to the "
+                                 "same task; nothing was written")
         Path(args.write_task).write_text(text, encoding="utf-8")
         print(f"wrote {args.write_task}")
+        if yaml_text is not None:
+            Path(args.write_yaml).write_text(yaml_text, encoding="utf-8")
+            print(f"wrote {args.write_yaml}")
     return EXIT_OK

@@ -1,5 +1,6 @@
-# The YAML twin of estop_button_fast.task (assembly-run fmt estop_button_fast.task --to
-# yaml), which assembly-run learn approach generates; remake both together.
+# The YAML twin of estop_button_fast.task, GENERATED with it by
+#   assembly-run learn approach --from /tmp/sw_train/estop_button-sweep-20261215-154205 --out tasks/models/approach.json --k-sigma 2 --speed-factor 2 --effective-mass 4 --search slow_z_search --search y_search --search x_search --task tasks/estop_button.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
+# do not edit; remake both together.
 task: estop_button_fast
 version: 1
 description: Insert the switch into slot 3 and snap it home.

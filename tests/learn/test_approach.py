@@ -200,3 +200,21 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     assert main(["learn", "approach", "--from", str(tmp_path), "--out",
                  str(tmp_path / "b.json")]) == 2
     assert "not a sweep folder's request file" in capsys.readouterr().err
+
+
+def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    """--write-yaml writes the same task as the .task it writes (read back, compared), with
+    a header naming the command; without --write-task it is refused (exit 2)."""
+    from snapfit.cli import main
+
+    out, task, twin = tmp_path / "m.json", tmp_path / "fast.task", tmp_path / "fast.yaml"
+    base = ["learn", "approach", "--from", str(sweep), "--out", str(out), "--search", "y_search"]
+    assert main([*base, "--write-yaml", str(twin)]) == 2
+    assert "--write-yaml needs --write-task" in capsys.readouterr().err
+    assert not out.exists() and not twin.exists()
+    assert main([*base, "--task", str(TASK), "--write-task", str(task),
+                 "--write-yaml", str(twin)]) == 0
+    assert dsl.load(twin) == dsl.load(task)
+    assert "--write-yaml" in twin.read_text().splitlines()[1]
+    assert "y_search_fast" in dsl.load(twin).states
