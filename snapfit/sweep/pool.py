@@ -6,7 +6,11 @@ so the caller can store it at once: a sweep that is stopped keeps every finished
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import os
 import signal
+import sys
 from collections.abc import Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -15,15 +19,36 @@ from typing import Any
 from dsl.errors import SnapfitError
 from snapfit.sweep.job import SweepJob, run_seed
 
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
 
 class SweepPoolError(SnapfitError):
     """The workers could not be reached or died; the runs finished so far are stored."""
 
 
-def _ignore_interrupt() -> None:
+def _start_worker() -> None:
     """In each worker: Ctrl-C is the parent's to handle (it stores what finished and says
-    how to resume); a worker ends with the pool, without a traceback of its own."""
+    how to resume); a worker ends with the pool, without a traceback of its own.
+
+    Each worker also starts a session of its own (``os.setsid``). Where the kernel
+    schedules by session (Linux autogroup, ``/proc/sys/kernel/sched_autogroup_enabled``),
+    all processes of one session share ONE fair share of the CPU against the other
+    sessions, so on a busy machine the workers of a pool forked in the caller's session
+    got no more CPU together than one worker alone (docs/sweeps.md, "Throughput"). In
+    sessions of their own they are scheduled like Dask workers started in terminals of
+    their own: one share each. Out of the caller's session they no longer get its
+    hang-up, so on Linux each asks the kernel for SIGTERM when the parent dies
+    (``PR_SET_PDEATHSIG``): a killed sweep leaves no worker behind. Ctrl-C never reached
+    them anyway (ignored above)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = os.getppid()
+    with contextlib.suppress(OSError):  # already a session leader: nothing to do
+        os.setsid()
+    if sys.platform == "linux":
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+        if os.getppid() != parent:  # the parent died before the request: go too
+            os._exit(1)
 
 
 class LocalPool:
@@ -39,7 +64,7 @@ class LocalPool:
             for seed in seeds:
                 yield run_seed(job, seed)
             return
-        pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_ignore_interrupt)
+        pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_start_worker)
         try:
             futures: list[Future[dict[str, Any]]] = [pool.submit(run_seed, job, s)
                                                      for s in seeds]
