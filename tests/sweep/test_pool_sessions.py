@@ -26,11 +26,12 @@ from concurrent.futures import ProcessPoolExecutor
 from snapfit.sweep.pool import _start_worker
 
 def ids(_):
+    time.sleep(0.3)  # long enough that both workers take items, not the first alone
     return os.getpid(), os.getsid(0)
 
 if __name__ == "__main__":
     with ProcessPoolExecutor(2, initializer=_start_worker) as pool:
-        got = list(pool.map(ids, range(8)))
+        got = list(pool.map(ids, range(12)))
         print(os.getsid(0), *sorted({pid for pid, _ in got}),
               *sorted({sid for _, sid in got}), flush=True)
         time.sleep(60)  # killed here by the test
