@@ -23,6 +23,7 @@ from dsl.estimator_checks import estimator_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
+from dsl.robots import FLANGE_ROLE
 from dsl.signal_typing import (
     Context,
     TypeProblem,
@@ -74,7 +75,7 @@ def _check_chains(task: m.Task, f: _Found) -> None:
                 f.error(f"{key} '{ref}' must be a {source} frame; it is a "
                         f"{task.frames[ref].source} frame", f"{base}.{key}")
         if chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
-                and task.frames[chain.o2].ref != task.robot.flange:
+                and task.frames[chain.o2].ref not in (task.robot.flange, FLANGE_ROLE):
             f.error(f"o2 '{chain.o2}' must be the robot's flange '{task.robot.flange}' (the "
                     f"site the Jacobian is taken at); it is '{task.frames[chain.o2].ref}'",
                     f"{base}.o2")
@@ -115,7 +116,7 @@ def _check_chains(task: m.Task, f: _Found) -> None:
 
 def _check_robot(task: m.Task, f: _Found) -> None:
     home = task.robot.home_q_rad
-    if home is not None and len(home) != len(task.robot.joints):
+    if home is not None and task.robot.joints and len(home) != len(task.robot.joints):
         f.error(f"home gives {len(home)} joint angles for {len(task.robot.joints)} joints",
                 "robot.home")
 

@@ -167,9 +167,14 @@ class RobotSpec(Node):
                                  "not both")
             data = {**data, "model": None}
         return data
-    joints: tuple[str, ...]
+    joints: tuple[str, ...] = ()
+    """The driven joints, base to flange; empty: the arm's own (the built-in arm's six, or
+    an arm file's hinge joints from the base to the flange)."""
     flange: str
-    ft_sensor: str
+    """The flange: a site of the arm, or (arm files) a body whose frame is the flange."""
+    ft_sensor: str | None = None
+    """The F/T sensor's site; None: the built-in arm's, or one added at an arm file's
+    flange."""
     control_period_s: Annotated[float, Q(
         u.TIME, "period", "a control period", least=PHYSICS_STEP_S, upto=0.1,
         step=PHYSICS_STEP_S, renamed=("control_period",),

@@ -24,4 +24,9 @@ UR5E_FLANGE_SITE = "flange"
 UR5E_FT_SITE = "ft_sensor"
 """The site of the built-in arm's wrist force/torque sensor."""
 
-__all__ = ["UR5E_FLANGE_SITE", "UR5E_FT_SITE", "UR5E_JOINT_NAMES"]
+FLANGE_ROLE = "flange"
+"""What a task's ``frame o2 = robot flange`` may always say: the robot's flange by its role,
+whatever the arm file calls it (``robot.flange``), so a new arm changes only the robot
+section."""
+
+__all__ = ["FLANGE_ROLE", "UR5E_FLANGE_SITE", "UR5E_FT_SITE", "UR5E_JOINT_NAMES"]

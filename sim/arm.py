@@ -1,16 +1,22 @@
-"""An arm for a scene: the built-in arm's MJCF text or an MJCF file named by path.
+"""An arm for a scene: the built-in arm's MJCF text or an MJCF or URDF file named by path.
 
 :func:`prepare_arm` loads the robot into a ``mujoco.MjSpec`` that a scene then extends (the
 robot's spec is the parent, so its compiler settings, defaults and mesh paths, relative to
 its own file, stay as written). It checks what the simulated robot needs and says which
 element is missing:
 
-- each named joint is a hinge or slide joint whose (first) actuator is a position servo
-  with gear 1 (``MujocoRobot`` writes joint angles [rad] or positions [m] as references);
-- the flange site exists, and the F/T site sits on the flange site's body or on a body
-  welded to it (no joint in between), so a tool mounted there moves with the flange and
-  hangs below the sensor;
+- each named joint is a hinge or slide joint; with no joints named, the hinge joints from
+  the base to the flange, in order. Either every joint has a position servo with gear 1
+  (``MujocoRobot`` writes joint references) or none has: torque motors and joints without
+  an actuator are driven by snapfit's own impedance (:mod:`sim.arm_drive`);
+- the flange names a site, or a body (its frame is the flange: a site is added there);
+- the F/T site, when named, sits on the flange site's body or on a body welded to it (no
+  joint in between), so a tool mounted there moves with the flange and hangs below the
+  sensor. When none is named, a massless body welded at the flange carries a new F/T site
+  (a force sensor measures between a site's body and its parent: the tool hangs below it);
 - ``<force>`` and ``<torque>`` sensors at the F/T site; missing ones are added.
+
+Everything added goes into the in-memory ``MjSpec``; the user's file is only read.
 
 It then gives every colliding robot geom ``contype=1 conaffinity=0``: robot geoms never
 collide with each other, only with scene geoms whose ``conaffinity`` has bit 0. Their
@@ -26,6 +32,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from sim.arm_drive import DriveKind, actuation_of, drive_kind
 from sim.errors import RobotModelError
 from sim.ur5e import UR5E_FLANGE_SITE, UR5E_FT_SITE, UR5E_JOINT_NAMES, ur5e_mjcf
 
@@ -36,6 +43,12 @@ ARM_COLLISION_BITS = (1, 0)
 
 BUILTIN_ARM_LABEL = "the built-in arm"
 
+ADDED_FLANGE_SITE = "snapfit_flange"
+"""The site added at a flange given as a body."""
+ADDED_FT_BODY = "snapfit_ft_mount"
+ADDED_FT_SITE = "snapfit_ft_sensor"
+"""The massless body welded at the flange and its F/T site, added when no F/T site is named."""
+
 
 @dataclass(frozen=True)
 class ArmFile:
@@ -43,15 +56,17 @@ class ArmFile:
     scene and the simulated robot use (not a robot itself: :class:`sim.robot.MujocoRobot`
     drives the arm once a scene is built around it).
 
-    ``path``: the file (made absolute). ``joints``: the driven joints, base to flange.
-    ``flange_site``: the flange frame, z out of the flange (the tool axis). ``ft_site``: the
-    wrist force/torque sensor's site, on the flange's body or a body welded to it.
+    ``path``: the file (made absolute; MJCF or URDF). ``joints``: the driven joints, base to
+    flange (empty: the hinge joints from the base to the flange). ``flange_site``: the
+    flange frame, z out of the flange (the tool axis): a site's or a body's name.
+    ``ft_site``: the wrist force/torque sensor's site, on the flange's body or a body
+    welded to it (None: one is added at the flange).
     """
 
     path: Path
     joints: tuple[str, ...]
     flange_site: str
-    ft_site: str
+    ft_site: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "path", Path(self.path).absolute())
@@ -64,7 +79,9 @@ class PreparedArm:
 
     ``spec``: the robot's ``MjSpec`` (sensors added, collision bits set). ``mount_body``: the
     F/T site's body, where the tool goes. ``mount_pos`` [m], ``mount_quat``: the flange
-    site's pose in that body. ``label``: the file name, for messages.
+    site's pose in that body. ``label``: the file name, for messages. ``joints``,
+    ``flange_site``, ``ft_site``: the names the simulated robot uses (the file's, or those
+    added). ``drive``: how the joints are driven (:mod:`sim.arm_drive`).
     """
 
     spec: mujoco.MjSpec
@@ -72,6 +89,10 @@ class PreparedArm:
     mount_pos: FloatArray
     mount_quat: FloatArray
     label: str
+    joints: tuple[str, ...] = ()
+    flange_site: str = ""
+    ft_site: str = ""
+    drive: DriveKind = "servo"
 
 
 def prepare_arm(robot: ArmFile | None) -> PreparedArm:
@@ -79,6 +100,7 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
 
     Raises :class:`RobotModelError` naming the element and attribute at fault.
     """
+    ft: str | None
     if robot is None:
         spec = mujoco.MjSpec.from_string(ur5e_mjcf())
         label = BUILTIN_ARM_LABEL
@@ -96,12 +118,31 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
         model = spec.compile()
     except ValueError as e:
         raise RobotModelError(f"{label}: the robot MJCF does not compile: {e}", "mjcf") from e
+    flange_id = _flange(spec, model, flange, label)
+    if flange_id < 0:  # a body: its frame is the flange
+        body = spec.body(flange)
+        body.add_site(name=ADDED_FLANGE_SITE)
+        flange = ADDED_FLANGE_SITE
+        model = _recompile(spec, label)
+        flange_id = mujoco.mj_name2id(model, _SITE, flange)
     if not joints:
-        raise RobotModelError(f"{label}: no joints named; joints are {_names(model, _JNT)}",
-                              "joints")
+        joints = _chain_joints(model, int(model.site_bodyid[flange_id]))
+        if not joints:
+            raise RobotModelError(f"{label}: no hinge joint between the base and the flange; "
+                                  f"joints are {_names(model, _JNT)}", "joints")
     for name in joints:
         _check_joint(model, name, label)
-    flange_id = _site(model, flange, label, "flange_site")
+    kinds = [actuation_of(model, mujoco.mj_name2id(model, _JNT, j)) for j in joints]
+    drive = drive_kind(kinds)
+    if drive is None:
+        servos = [j for j, k in zip(joints, kinds, strict=True) if k.kind == "servo"]
+        raise RobotModelError(
+            f"{label}: joints {', '.join(servos)} have position servos and the others do "
+            "not; give every joint a <position> servo or none (snapfit then drives them "
+            "all by its impedance)", "joints")
+    if ft is None:
+        ft = _add_ft_mount(spec, model, flange_id)
+        model = _recompile(spec, label)
     ft_id = _site(model, ft, label, "ft_site")
     mount = int(model.site_bodyid[ft_id])
     _check_welded(model, mount, int(model.site_bodyid[flange_id]), flange, ft, label)
@@ -111,7 +152,52 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
     for geom in spec.geoms:
         if geom.contype or geom.conaffinity:
             geom.contype, geom.conaffinity = ARM_COLLISION_BITS
-    return PreparedArm(spec, mount_body, mount_pos, mount_quat, label)
+    return PreparedArm(spec, mount_body, mount_pos, mount_quat, label, tuple(joints), flange,
+                       ft, drive)
+
+
+def _recompile(spec: mujoco.MjSpec, label: str) -> mujoco.MjModel:
+    try:
+        return spec.compile()
+    except ValueError as e:
+        raise RobotModelError(f"{label}: the robot does not compile with the flange and F/T "
+                              f"sites added: {e}", "mjcf") from e
+
+
+def _flange(spec: mujoco.MjSpec, model: mujoco.MjModel, name: str, label: str) -> int:
+    """The flange site's id; -1 when ``name`` is a body (the caller adds a site)."""
+    s = mujoco.mj_name2id(model, _SITE, name)
+    if s >= 0:
+        return int(s)
+    if mujoco.mj_name2id(model, _BODY, name) > 0:
+        return -1
+    raise RobotModelError(
+        f"{label}: no site or body named '{name}'; sites are {_names(model, _SITE)}; bodies "
+        f"are {_names(model, _BODY)}", "flange_site")
+
+
+def _chain_joints(model: mujoco.MjModel, body: int) -> tuple[str, ...]:
+    """The hinge joints from the base to ``body``, base first (a gripper's are not on it)."""
+    names: list[str] = []
+    while body > 0:
+        adr = int(model.body_jntadr[body])
+        for j in reversed(range(adr, adr + int(model.body_jntnum[body]))):
+            if int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_HINGE):
+                names.append(mujoco.mj_id2name(model, _JNT, j) or "")
+        body = int(model.body_parentid[body])
+    return tuple(reversed(names))
+
+
+def _add_ft_mount(spec: mujoco.MjSpec, model: mujoco.MjModel, flange_id: int) -> str:
+    """A massless body welded at the flange site's pose, with an F/T site at its origin."""
+    parent_name = _body_name(model, int(model.site_bodyid[flange_id]))
+    parent = spec.body(parent_name) if parent_name != "world" else spec.worldbody
+    mount = parent.add_body(name=ADDED_FT_BODY, pos=model.site_pos[flange_id],
+                            quat=model.site_quat[flange_id])
+    mount.add_site(name=ADDED_FT_SITE)
+    # URDF import fuses static bodies into their parents: this one must stay a body.
+    spec.compiler.fusestatic = False
+    return ADDED_FT_SITE
 
 
 _JNT = mujoco.mjtObj.mjOBJ_JOINT
@@ -141,34 +227,15 @@ def _check_joint(model: mujoco.MjModel, name: str, label: str) -> None:
         raise RobotModelError(
             f"{label}: <joint name=\"{name}\"> is a {mujoco.mjtJoint(kind).name[6:].lower()} "
             "joint; the robot drives hinge or slide joints", "joints")
-    servo = f'<position joint="{name}" kp="..."/>'
-    for a in range(model.nu):
-        if (int(model.actuator_trntype[a]) == int(mujoco.mjtTrn.mjTRN_JOINT)
-                and model.actuator_trnid[a, 0] == j):
-            break
-    else:
+    act = actuation_of(model, j)
+    if act.problem is not None:
+        a = act.actuator
+        aname = mujoco.mj_id2name(model, _ACT, a) or f"#{a}"
         raise RobotModelError(
-            f"{label}: joint '{name}' has no actuator; the robot drives joint position servos: "
-            f"add {servo} to <actuator>", "joints")
-    act = mujoco.mj_id2name(model, _ACT, a) or f"#{a}"
-    kp = float(model.actuator_gainprm[a, 0])
-    is_position = (
-        int(model.actuator_gaintype[a]) == int(mujoco.mjtGain.mjGAIN_FIXED)
-        and int(model.actuator_biastype[a]) == int(mujoco.mjtBias.mjBIAS_AFFINE)
-        and int(model.actuator_dyntype[a]) != int(mujoco.mjtDyn.mjDYN_INTEGRATOR)
-        and kp > 0.0
-        and model.actuator_biasprm[a, 0] == 0.0
-        and abs(model.actuator_biasprm[a, 1] + kp) <= 1e-12 * kp
-    )
-    if not is_position:
-        raise RobotModelError(
-            f"{label}: <actuator name=\"{act}\"> on joint '{name}' is not a position servo; "
-            f"the robot writes joint references into ctrl: make it {servo}", "joints")
-    if model.actuator_gear[a, 0] != 1.0 or np.any(model.actuator_gear[a, 1:] != 0.0):
-        raise RobotModelError(
-            f"{label}: <position name=\"{act}\"> on joint '{name}' has gear "
-            f"{model.actuator_gear[a, 0]:g}; the robot writes joint references into ctrl and "
-            "needs gear=\"1\"", "joints")
+            f"{label}: <actuator name=\"{aname}\"> on joint '{name}' {act.problem}; the robot "
+            f"writes joint references into a position servo (<position joint=\"{name}\" "
+            "kp=\"...\"/>, gear 1) or drives a torque motor (<motor>) or a bare joint by its "
+            "own impedance", "joints")
 
 
 def _site(model: mujoco.MjModel, name: str, label: str, field: str) -> int:

@@ -36,3 +36,12 @@ class RobotModelError(SimError):
     def __init__(self, message: str, field: str) -> None:
         self.field = field
         super().__init__(message)
+
+
+class UnstableGainError(SimError):
+    """A joint gain the physics step cannot integrate (``sim.arm_drive``): each of
+    ``problems`` names the joint, its gain, the bound and the fix."""
+
+    def __init__(self, problems: list[str]) -> None:
+        self.problems = problems
+        super().__init__("; ".join(problems))

@@ -2,7 +2,11 @@
 
 Drive: like an industrial position interface, each joint velocity command [rad/s] is
 integrated into the joint position servo references every physics step (substeps when
-the control period spans several timesteps), clamped to the joint speed limit.
+the control period spans several timesteps), clamped to the joint speed limit. An arm
+whose joints have torque motors or no actuators is driven to the same references by a
+joint-space impedance computed every physics step (``sim.arm_drive``), written into
+``qfrc_applied``. Before the settle at ``reset`` every joint's gain is checked against the
+physics step (``UnstableGainError`` names the joint, the gain, the bound and the fix).
 
 Interface latency (``latency_s``): a joint command takes effect that long after it is
 sent. The command goes through a delay line of physics steps (a ring of commands): at each
@@ -47,7 +51,16 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from sim.errors import SimDivergedError, SimError
+from sim.arm_drive import (
+    GainReport,
+    actuation_of,
+    drive_kind,
+    gain_reports,
+    impedance_gains,
+    joint_inertias,
+    stability_problems,
+)
+from sim.errors import SimDivergedError, SimError, UnstableGainError
 from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
 
@@ -154,9 +167,27 @@ class MujocoRobot:
         joints = [sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, j) for j in joint_names]
         self._qadr = np.array([m.jnt_qposadr[j] for j in joints], dtype=np.intp)
         self._vadr = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
-        self._act = np.array(
-            [self._actuator_of(j, name) for j, name in zip(joints, joint_names, strict=True)]
-        )
+        self._joint_names = list(joint_names)
+        actuations = [actuation_of(m, j) for j in joints]
+        kind = drive_kind(actuations)
+        if kind is None or any(a.problem is not None for a in actuations):
+            raise SimError("the joints are driven either all by position servos or all by "
+                           "torque (motors or no actuators)")
+        self.drive = kind
+        self._impedance = kind == "impedance"
+        self._servo_kp = [a.kp for a in actuations]
+        self._act = np.array([a.actuator for a in actuations], dtype=np.intp)
+        self._torque_limit = np.array([a.torque_limit_nm for a in actuations])
+        self._w2, self._kd = impedance_gains()
+        self.gains: list[GainReport] = []
+        self._acc = np.zeros(n)
+        self._acc_d = np.zeros(n)
+        self._acc_full = np.zeros(m.nv)
+        self._tau_full = np.zeros(m.nv)
+        self._tau = np.zeros(n)
+        self._bias_arm = np.zeros(n)
+        self._q_now = np.zeros(n)
+        self._qd_now = np.zeros(n)
         self._flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, flange_site)
         self._ft = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, ft_site)
         self._force_adr = self._sensor_adr(mujoco.mjtSensor.mjSENS_FORCE, ft_site)
@@ -234,16 +265,6 @@ class MujocoRobot:
         self._on_physics_step = on_physics_step
         self._refresh_kinematics()
 
-    def _actuator_of(self, joint: int, name: str) -> int:
-        m = self._m
-        for a in range(m.nu):
-            if (
-                m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
-                and m.actuator_trnid[a, 0] == joint
-            ):
-                return a
-        raise SimError(f"joint '{name}' has no actuator; the robot drives position servos")
-
     def _sensor_adr(self, kind: mujoco.mjtSensor, site_name: str) -> int:
         m = self._m
         for s in range(m.nsensor):
@@ -317,7 +338,10 @@ class MujocoRobot:
                 np.copyto(row, self._qdot_cmd)
                 self._cmd_idx = (self._cmd_idx + 1) % len(line)
             q_ref += dq
-            ctrl[act] = q_ref
+            if self._impedance:
+                self._impedance_torque(dq)
+            else:
+                ctrl[act] = q_ref
             mujoco.mj_step(m, d)
             self._sample_wrench()
             if self._on_physics_step is not None:
@@ -358,11 +382,20 @@ class MujocoRobot:
         d.qpos[self._qadr] = home
         self._q_ref[:] = home
         self._qdot_cmd[:] = 0.0
-        d.ctrl[self._act] = home
+        if not self._impedance:
+            d.ctrl[self._act] = home
         self._tare[:] = 0.0
         self._diverged = False
         mujoco.mj_forward(m, d)
+        self.gains = gain_reports(self._joint_names, self.drive, self._servo_kp,
+                                  joint_inertias(m, d, self._vadr), self._dt)
+        problems = stability_problems(self.gains, self._dt)
+        if problems:
+            raise UnstableGainError(problems)
+        self._dq[:] = 0.0
         for _ in range(round(SETTLE_TIME_S / self._dt)):
+            if self._impedance:
+                self._impedance_torque(self._dq)
             mujoco.mj_step(m, d)
         self._check_divergence()
         tool_body = int(m.site_bodyid[self._ft])
@@ -450,7 +483,8 @@ class MujocoRobot:
             self._drift_rng.bit_generator.state = state["drift_rng"]
         else:
             self._sample[:] = self._raw
-        self._d.ctrl[self._act] = self._q_ref
+        if not self._impedance:
+            self._d.ctrl[self._act] = self._q_ref
         mujoco.mj_forward(self._m, self._d)
         self._refresh_kinematics()
 
@@ -520,6 +554,29 @@ class MujocoRobot:
         if self._ring_idx == self._window:
             self._ring_idx = 0
             np.add.reduce(self._ring, axis=0, out=ring_sum)  # drop accumulated round-off
+
+    def _impedance_torque(self, dq: FloatArray) -> None:
+        """The joint torques of the impedance (``sim.arm_drive``) into ``qfrc_applied``: M
+        and ``qfrc_bias`` are those of the last step, ``dq`` this step's reference change."""
+        m, d = self._m, self._d
+        self._qpos.take(self._qadr, out=self._q_now)
+        self._qvel.take(self._vadr, out=self._qd_now)
+        acc, acc_d = self._acc, self._acc_d
+        np.subtract(self._q_ref, self._q_now, out=acc)
+        acc *= self._w2
+        np.multiply(dq, 1.0 / self._dt, out=acc_d)
+        acc_d -= self._qd_now
+        acc_d *= self._kd
+        acc += acc_d
+        self._acc_full[self._vadr] = acc
+        mujoco.mj_mulM(m, d, self._tau_full, self._acc_full)
+        tau = self._tau
+        self._tau_full.take(self._vadr, out=tau)
+        d.qfrc_bias.take(self._vadr, out=self._bias_arm)
+        tau += self._bias_arm
+        np.maximum(tau, -self._torque_limit, out=tau)
+        np.minimum(tau, self._torque_limit, out=tau)
+        d.qfrc_applied[self._vadr] = tau
 
     def _check_divergence(self) -> None:
         w = self._warnings

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -26,7 +25,6 @@ from sim import (
     N_SLOTS,
     PEG_HOME_Q,
     PEG_TOOL_BODY,
-    ArmFile,
     EstopSceneParams,
     FtSensorParams,
     MujocoSim,
@@ -45,6 +43,8 @@ from sim import (
     peg_nominal_frames,
     sample_uncertainties,
 )
+from sim.errors import UnstableGainError
+from snapfit.robot_file import ROBOT_KEYS, arm_file_of, arm_names, resolve_robot, robot_path
 
 # Uncertainties the e-stop scene can vary: task name -> (EstopSceneParams field, dimension).
 ESTOP_UNCERTAINTIES = {
@@ -75,8 +75,7 @@ _SCENE_UNCERTAINTIES: dict[str, Any] = {"estop_box": ESTOP_UNCERTAINTIES,
                                         "peg_in_hole": PEG_UNCERTAINTIES}
 BUILTIN_ROBOTS = ("ur5e",)
 # RobotModelError.field -> the task file's key.
-_ROBOT_KEYS = {"mjcf": "robot.mjcf", "joints": "robot.joints", "flange_site": "robot.flange",
-               "ft_site": "robot.ft_sensor"}
+_ROBOT_KEYS = ROBOT_KEYS
 
 
 def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
@@ -142,11 +141,6 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
         if not path.is_file():
             out.append(Diagnostic(f"no MJCF file at {path} (a relative robot.mjcf is taken from "
                                   "the task file's folder)", rb.pos, "robot.mjcf"))
-        if rb.home_q_rad is None:
-            out.append(Diagnostic(
-                "robot.home is required for an MJCF robot: the built-in home angles are for "
-                "the built-in arm only; give the joint angles of a pose with the tool clear "
-                "above the part", rb.pos, "robot.home"))
     elif rb.model not in BUILTIN_ROBOTS:
         out.append(Diagnostic(
             f"unknown robot model '{rb.model}'; robots are {', '.join(BUILTIN_ROBOTS)} "
@@ -154,21 +148,22 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     return out
 
 
-def robot_mjcf_path(task: Task) -> Path:
-    """The task's ``robot.mjcf`` as a path: relative ones against the task file's folder."""
-    assert task.robot.mjcf is not None
-    path = Path(task.robot.mjcf).expanduser()
-    if not path.is_absolute() and task.pos is not None and task.pos.file:
-        path = Path(task.pos.file).parent / path
-    return path.absolute()
+robot_mjcf_path = robot_path
+_robot_model_of = arm_file_of
 
 
-def _robot_model_of(task: Task) -> ArmFile | None:
-    """The scene's robot: None for the built-in arm, else the task's MJCF file."""
-    rb = task.robot
-    if rb.mjcf is None:
-        return None
-    return ArmFile(robot_mjcf_path(task), rb.joints, rb.flange, rb.ft_sensor)
+def default_home_of(task: Task) -> tuple[float, ...]:
+    """The built-in arm's home in the task's scene [rad] (an arm file's home reaches its
+    flange pose)."""
+    if task.scene.name == "peg_in_hole":
+        return PEG_HOME_Q
+    return ESTOP_HOME_Q_BY_SLOT[slot_of(task)]
+
+
+def resolved(task: Task) -> Task:
+    """``task`` with an arm file's joints and home filled in (``snapfit.robot_file``)."""
+    check_scene(task)
+    return resolve_robot(task, default_home_of(task))
 
 
 def check_scene(task: Task, file: str = "") -> None:
@@ -241,7 +236,7 @@ def _seeds(seed: int) -> tuple[int, int]:
 
 def build_episode(task: Task, seed: int) -> Episode:
     """Sample the task's uncertainties from ``seed`` and build the simulated episode."""
-    check_scene(task)
+    task = resolved(task)
     truth_seed, noise_seed = _seeds(seed)
     specs = {k: (d.kind, tuple(d.params_si)) for k, d in task.scene.uncertainties.items()}
     sampled = sample_uncertainties(specs, truth_seed)
@@ -271,7 +266,9 @@ def build_episode(task: Task, seed: int) -> Episode:
                             sample_period_s=ss.sample_period_s, latency_s=ss.latency_s)
     tool = PEG_TOOL_BODY if isinstance(params, PegSceneParams) else ESTOP_TOOL_BODY
     try:
-        robot = TruthRecordingRobot(sim, rb.joints, rb.flange, rb.ft_sensor, rb.control_period_s,
+        names = arm_names(task)
+        robot = TruthRecordingRobot(sim, names.joints, names.flange_site, names.ft_site,
+                                    rb.control_period_s,
                                     sensor, tool_body=tool,
                                     max_joint_speed_rad_s=rb.limits.max_joint_speed_rad_s,
                                     latency_s=rb.latency_s)
@@ -290,6 +287,9 @@ def build_episode(task: Task, seed: int) -> Episode:
     home = rb.home_q_rad if rb.home_q_rad is not None else default_home
     try:
         robot.reset(home)  # the arm settles at home and the sensor is tared: physics runs
+    except UnstableGainError as e:
+        raise TaskFileError([Diagnostic(f"the arm's joint gains cannot be integrated at the "
+                                        f"physics step: {e}", rb.pos, "robot")]) from e
     except SimDivergedError:
         raise  # the physics failed: the simulator's failure (exit 3), not a mistake of the file
     except SimError as e:

@@ -16,7 +16,7 @@ from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from runtime.executor import RunOptions, RunResult, Status, run
 from sim import SimError
-from snapfit.episode import Episode, build_episode, check_scene, scene_frames
+from snapfit.episode import Episode, build_episode, resolved, scene_frames
 from snapfit.outdir import new_run_dir
 from solver.compile import CompiledTask, compile_task
 from solver.errors import SolverError
@@ -29,7 +29,7 @@ def compile_for_scene(task: Task, tick_backend: Literal["native", "vm"] = "nativ
     A task the solver refuses (outputs that depend on each other, a scene frame the scene
     lacks) is a TaskFileError at the outputs or the chain, like any mistake in the file.
     """
-    check_scene(task)
+    task = resolved(task)
     try:
         return compile_task(task, scene_frames(task), tick_backend)
     except SolverError as e:

@@ -27,6 +27,7 @@ from dsl.model import (
     VelocityMode,
     coord_is_angle,
 )
+from dsl.robots import FLANGE_ROLE
 from solver.chain import build_chain
 from solver.controller import TickProblem, build_tick
 from solver.errors import SolverError
@@ -172,7 +173,7 @@ def compile_task(task: Task, scene_frames: Mapping[str, FramePose],
         o2 = task.frames[chain.o2]
         if o1.source != "scene":
             raise SolverError("chain", f"chain '{name}': o1 '{chain.o1}' must be a scene frame")
-        if o2.source != "robot" or o2.ref != task.robot.flange:
+        if o2.source != "robot" or o2.ref not in (task.robot.flange, FLANGE_ROLE):
             raise SolverError(
                 "chain", f"chain '{name}': o2 '{chain.o2}' must be the robot's flange "
                 f"'{task.robot.flange}'")

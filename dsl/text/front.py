@@ -71,7 +71,7 @@ def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
     supplied = preset_fillable("RobotSpec", fields)  # what a named interface preset gives
     need = [k for k, (f, _) in quantities.items()
             if required(m.RobotSpec, f) and f not in supplied]
-    require(b, seen, ["joints", "flange", "ft_sensor", *need, "limits"], tree, "robot",
+    require(b, seen, ["flange", *need, "limits"], tree, "robot",
              "the robot block")
     if failed:
         raise Skip("robot")

@@ -117,9 +117,11 @@ class _Writer:
             self.add(f"mjcf {text(r.mjcf)}", 1, ("robot.mjcf",))
         if r.interface is not None:
             self.add(f"interface {text(r.interface)}", 1, ("robot.interface",))
-        self.add("joints " + " ".join(r.joints), 1, ("robot.joints",))
+        if r.joints:
+            self.add("joints " + " ".join(r.joints), 1, ("robot.joints",))
         self.add(f"flange {text(r.flange)}", 1, ("robot.flange",))
-        self.add(f"ft_sensor {text(r.ft_sensor)}", 1, ("robot.ft_sensor",))
+        if r.ft_sensor is not None:
+            self.add(f"ft_sensor {text(r.ft_sensor)}", 1, ("robot.ft_sensor",))
         for part in self.keyed(r, "robot"):
             self.add(part, 1, (f"robot.{part.split()[0]}",))
         if r.home_q_rad is not None:

@@ -29,6 +29,7 @@ from sim import (
     build_estop_model,
     estop_mjcf,
 )
+from sim.arm import prepare_arm
 from sim.estop_scene import BOX_BODY, SWITCH_BODY, TOOL_BODY, hook_joint_name
 from sim.physics import _OPTION_FIELDS, CONTACT_SOLREF, IMPRATIO, TIMESTEP_S
 from sim.ur5e import ur5e_mjcf
@@ -252,21 +253,36 @@ def test_unknown_site_lists_the_valid_sites(file_robot: ArmFile, field: str) -> 
     sites = {"flange_site": UR5E_FLANGE_SITE, "ft_site": UR5E_FT_SITE, field: "nope"}
     e = _error(ArmFile(file_robot.path, UR5E_JOINT_NAMES, **sites))
     assert e.field == field
-    assert str(e) == f'{file_robot.path}: no <site name="nope">; sites are flange, ft_sensor'
+    if field == "ft_site":
+        assert str(e) == f'{file_robot.path}: no <site name="nope">; sites are flange, ft_sensor'
+    else:  # a flange may be a body too: both lists
+        assert str(e) == (f"{file_robot.path}: no site or body named 'nope'; sites are flange, "
+                          "ft_sensor; bodies are world, base, link1, link2, link3, link4, "
+                          "link5, link6, tool")
 
 
-def test_a_file_without_actuators_names_the_joint(tmp_path: Path) -> None:
-    e = _error(_toy(tmp_path, actuators=""))
-    assert e.field == "joints"
-    assert "joint 'j1' has no actuator" in str(e)
-    assert '<position joint="j1" kp="..."/>' in str(e)
+def test_a_file_without_actuators_is_driven_by_the_impedance(tmp_path: Path) -> None:
+    assert prepare_arm(_toy(tmp_path, actuators="")).drive == "impedance"
 
 
-def test_an_actuator_that_is_no_position_servo_is_named(tmp_path: Path) -> None:
+def test_torque_motors_are_driven_by_the_impedance(tmp_path: Path) -> None:
+    arm = prepare_arm(_toy(tmp_path, actuators='<motor joint="j1"/><motor joint="j2"/>'))
+    assert arm.drive == "impedance"
+
+
+def test_servos_on_some_joints_only_are_refused(tmp_path: Path) -> None:
     e = _error(_toy(tmp_path, actuators='<motor name="m1" joint="j1"/>'
                                          '<position joint="j2" kp="10"/>'))
     assert e.field == "joints"
-    assert '<actuator name="m1"> on joint \'j1\' is not a position servo' in str(e)
+    assert "joints j2 have position servos and the others do not" in str(e)
+
+
+def test_an_actuator_that_is_neither_servo_nor_motor_is_named(tmp_path: Path) -> None:
+    e = _error(_toy(tmp_path, actuators='<velocity name="v1" joint="j1" kv="10"/>'
+                                         '<position joint="j2" kp="10"/>'))
+    assert e.field == "joints"
+    assert ('<actuator name="v1"> on joint \'j1\' is not a position servo or a torque motor'
+            in str(e))
 
 
 def test_a_geared_position_servo_is_rejected(tmp_path: Path) -> None:

@@ -1,0 +1,170 @@
+"""How snapfit drives an arm's joints: the file's position servos, or its own impedance.
+
+An arm file comes with one of three kinds of actuation per joint:
+
+- a **position servo** (``<position>``, or ``<general>`` with a position bias, gear 1):
+  used as it is; the robot writes joint references into its ``ctrl``;
+- a **torque motor** (``<motor>``: fixed gain, no bias) or **no actuator** (a URDF file):
+  snapfit drives the joint itself with a joint-space impedance at the physics rate,
+
+      tau = M(q) (w^2 (q_ref - q) + 2 zeta w (qd_ref - qd)) + qfrc_bias,
+
+  MuJoCo's joint-space inertia ``M`` (armature included) and bias forces (gravity,
+  Coriolis, centrifugal: ``qfrc_bias``) from the last physics step. Scaling the gains by
+  ``M`` gives every joint the same bandwidth ``w`` whatever its inertia (a computed-torque
+  law); the torque is clipped at the motor's ``ctrlrange`` times its gear, or the joint's
+  ``actuatorfrcrange``.
+
+:func:`stability_problems` checks, before a run, that each joint's gain can be integrated
+at the physics step: a gain ``kp`` [N m/rad] on a joint of inertia ``I`` [kg m^2] (its
+diagonal of ``M`` at home, armature included) rings at ``w = sqrt(kp / I)``; explicit
+integration at step ``dt`` is stable below ``w dt = 2`` and we ask ``w dt <=``
+:data:`MAX_OMEGA_DT` (kp <= I / dt^2), a factor-of-two margin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+IMPEDANCE_BANDWIDTH_HZ = 16.0
+"""The joint-space impedance's natural frequency [Hz] (w = 2 pi f = 100 rad/s). With the
+computed-torque scaling the flange's stiffness is about Lambda w^2: 4 to 10 kg of effective
+mass give 4e4 to 1e5 N/m, the stiffness of the built-in arm's servos (~5e4 N/m). A softer
+arm lags its admittance commands and loses force (issue 10: kp 300 never built up the
+lift's pull)."""
+
+IMPEDANCE_DAMPING_RATIO = 1.0
+"""The impedance's damping ratio zeta: critically damped, no overshoot into a contact."""
+
+MAX_OMEGA_DT = 1.0
+"""The largest ``sqrt(kp / I) * dt`` a joint gain may reach (explicit integration is stable
+below 2)."""
+
+DriveKind = Literal["servo", "impedance"]
+
+
+@dataclass(frozen=True)
+class JointActuation:
+    """What one joint has: ``kind`` ``"servo"`` (position servo ``actuator``), ``"motor"``
+    (torque motor ``actuator``) or ``"none"``; ``kp`` [N m/rad] of a servo (0 otherwise);
+    ``torque_limit_nm`` [N m] of a motor or the joint's force range (inf: none);
+    ``problem``: why the actuator is neither (None when it is one of them)."""
+
+    kind: Literal["servo", "motor", "none"]
+    actuator: int
+    kp: float
+    torque_limit_nm: float
+    problem: str | None = None
+
+
+def actuation_of(model: mujoco.MjModel, joint: int) -> JointActuation:
+    """The first joint-transmission actuator on ``joint`` and what it is."""
+    limit = math.inf
+    if model.jnt_actfrclimited[joint]:
+        limit = float(np.max(np.abs(model.jnt_actfrcrange[joint])))
+    for a in range(model.nu):
+        if (int(model.actuator_trntype[a]) == int(mujoco.mjtTrn.mjTRN_JOINT)
+                and model.actuator_trnid[a, 0] == joint):
+            break
+    else:
+        return JointActuation("none", -1, 0.0, limit)
+    kp = float(model.actuator_gainprm[a, 0])
+    fixed = int(model.actuator_gaintype[a]) == int(mujoco.mjtGain.mjGAIN_FIXED)
+    no_dyn = int(model.actuator_dyntype[a]) == int(mujoco.mjtDyn.mjDYN_NONE)
+    bias = int(model.actuator_biastype[a])
+    gear = float(model.actuator_gear[a, 0])
+    if (fixed and no_dyn and bias == int(mujoco.mjtBias.mjBIAS_NONE)
+            and not np.any(model.actuator_gear[a, 1:] != 0.0)):
+        if model.actuator_ctrllimited[a]:
+            limit = min(limit, float(np.max(np.abs(model.actuator_ctrlrange[a]))) * abs(gear))
+        if model.actuator_forcelimited[a]:
+            limit = min(limit, float(np.max(np.abs(model.actuator_forcerange[a]))))
+        return JointActuation("motor", a, 0.0, limit)
+    is_position = (
+        fixed and bias == int(mujoco.mjtBias.mjBIAS_AFFINE)
+        and int(model.actuator_dyntype[a]) != int(mujoco.mjtDyn.mjDYN_INTEGRATOR)
+        and kp > 0.0 and model.actuator_biasprm[a, 0] == 0.0
+        and abs(model.actuator_biasprm[a, 1] + kp) <= 1e-12 * kp)
+    if not is_position:
+        return JointActuation("servo", a, kp, limit,
+                              problem="is not a position servo or a torque motor")
+    if gear != 1.0 or np.any(model.actuator_gear[a, 1:] != 0.0):
+        return JointActuation("servo", a, kp, limit, problem=f"has gear {gear:g}")
+    return JointActuation("servo", a, kp, limit)
+
+
+def drive_kind(actuations: list[JointActuation]) -> DriveKind | None:
+    """``"servo"`` if every joint has a position servo, ``"impedance"`` if none has; None
+    for a mix (the robot drives all joints one way)."""
+    servos = sum(1 for a in actuations if a.kind == "servo")
+    if servos == len(actuations):
+        return "servo"
+    return "impedance" if servos == 0 else None
+
+
+def impedance_gains(bandwidth_hz: float = IMPEDANCE_BANDWIDTH_HZ,
+                    damping_ratio: float = IMPEDANCE_DAMPING_RATIO) -> tuple[float, float]:
+    """``(w^2 [1/s^2], 2 zeta w [1/s])``: the acceleration gains the impedance scales by M."""
+    w = 2.0 * math.pi * bandwidth_hz
+    return w * w, 2.0 * damping_ratio * w
+
+
+def joint_inertias(model: mujoco.MjModel, data: mujoco.MjData, dofs: NDArray[np.intp]
+                   ) -> FloatArray:
+    """The diagonal of ``M`` [kg m^2] (armature included) at the data's pose, at ``dofs``."""
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    return np.array([full[v, v] for v in dofs])
+
+
+@dataclass(frozen=True)
+class GainReport:
+    """One joint's effective gain: ``kp`` [N m/rad], ``inertia`` [kg m^2], ``bound`` [N m/rad]
+    (``inertia / dt^2 * MAX_OMEGA_DT^2``), ``omega_dt`` (sqrt(kp / I) dt)."""
+
+    joint: str
+    kp: float
+    inertia: float
+    bound: float
+    omega_dt: float
+
+    @property
+    def stable(self) -> bool:
+        return self.kp <= self.bound
+
+
+def gain_reports(names: list[str], kind: DriveKind, servo_kp: list[float],
+                 inertias: FloatArray, dt: float) -> list[GainReport]:
+    """The effective gain of every joint against the physics step ``dt`` [s]: a servo's
+    ``kp``, or the impedance's ``w^2 I``."""
+    w2, _ = impedance_gains()
+    out = []
+    for name, kp_servo, inertia in zip(names, servo_kp, inertias, strict=True):
+        kp = kp_servo if kind == "servo" else w2 * float(inertia)
+        bound = float(inertia) * (MAX_OMEGA_DT / dt) ** 2
+        omega_dt = math.sqrt(kp / inertia) * dt if inertia > 0 else math.inf
+        out.append(GainReport(name, kp, float(inertia), bound, omega_dt))
+    return out
+
+
+def stability_problems(reports: list[GainReport], dt: float) -> list[str]:
+    """A sentence per joint whose gain the step ``dt`` cannot integrate, with the fix."""
+    out = []
+    for r in reports:
+        if r.stable:
+            continue
+        armature = r.kp * (dt / MAX_OMEGA_DT) ** 2 - r.inertia
+        out.append(
+            f"joint '{r.joint}': gain {r.kp:.4g} N m/rad on {r.inertia:.3g} kg m^2 rings at "
+            f"w dt = {r.omega_dt:.2f} with {dt * 1e3:g} ms steps, above {MAX_OMEGA_DT:g} "
+            f"(bound: kp <= I / dt^2 = {r.bound:.4g} N m/rad); lower kp to at most "
+            f"{r.bound:.4g} or add armature=\"{armature:.3g}\" to the joint")
+    return out
