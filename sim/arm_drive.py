@@ -13,7 +13,11 @@ An arm file comes with one of three kinds of actuation per joint:
   Coriolis, centrifugal: ``qfrc_bias``) from the last physics step. Scaling the gains by
   ``M`` gives every joint the same bandwidth ``w`` whatever its inertia (a computed-torque
   law); the torque is clipped at the motor's ``ctrlrange`` times its gear, or the joint's
-  ``actuatorfrcrange``.
+  ``actuatorfrcrange``. The bandwidth is chosen per arm from its inertia: the flange then
+  has the stiffness ``K = m w^2`` along the tool axis, ``m`` the arm's effective mass there
+  at home with the tool (:mod:`sim.effective_mass`), so ``w = sqrt(K / m)`` with ``K`` =
+  :data:`IMPEDANCE_FLANGE_STIFFNESS_N_M`: a light arm gets a high bandwidth, a heavy one a
+  low one, and both press and yield like the same cell.
 
 :func:`stability_problems` checks, before a run, that each joint's gain can be integrated
 at the physics step: a gain ``kp`` [N m/rad] on a joint of inertia ``I`` [kg m^2] (its
@@ -34,12 +38,15 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
-IMPEDANCE_BANDWIDTH_HZ = 16.0
-"""The joint-space impedance's natural frequency [Hz] (w = 2 pi f = 100 rad/s). With the
-computed-torque scaling the flange's stiffness is about Lambda w^2: 4 to 10 kg of effective
-mass give 4e4 to 1e5 N/m, the stiffness of the built-in arm's servos (~5e4 N/m). A softer
-arm lags its admittance commands and loses force (issue 10: kp 300 never built up the
-lift's pull)."""
+IMPEDANCE_FLANGE_STIFFNESS_N_M = 8e4
+"""The flange stiffness [N/m] along the tool axis the impedance's bandwidth is chosen for
+(the built-in arm's servos give ~5e4 N/m). Measured on the e-stop task (20 seeds each, one
+bandwidth for all arms): robosuite's UR5e (2 kg at the flange) needed 30 Hz (16 Hz: 4/20,
+the latch's snap too small to see; 40 Hz: 14/20, raw-force stops), while robosuite's iiwa
+(7 kg) needed 16 Hz (30 Hz: 0/20, impacts of 160-190 N). Both are ~8e4 N/m."""
+
+MAX_BANDWIDTH_HZ = 80.0
+"""The highest bandwidth [Hz] the impedance is given (w dt = 0.5 at 1 ms steps)."""
 
 IMPEDANCE_DAMPING_RATIO = 1.0
 """The impedance's damping ratio zeta: critically damped, no overshoot into a contact."""
@@ -110,10 +117,18 @@ def drive_kind(actuations: list[JointActuation]) -> DriveKind | None:
     return "impedance" if servos == 0 else None
 
 
-def impedance_gains(bandwidth_hz: float = IMPEDANCE_BANDWIDTH_HZ,
-                    damping_ratio: float = IMPEDANCE_DAMPING_RATIO) -> tuple[float, float]:
-    """``(w^2 [1/s^2], 2 zeta w [1/s])``: the acceleration gains the impedance scales by M."""
-    w = 2.0 * math.pi * bandwidth_hz
+def bandwidth_hz(flange_mass_kg: float,
+                 stiffness_n_m: float = IMPEDANCE_FLANGE_STIFFNESS_N_M) -> float:
+    """The impedance's bandwidth [Hz] for an arm of effective mass ``flange_mass_kg`` [kg]
+    at the flange: ``sqrt(K / m) / 2 pi``, at most :data:`MAX_BANDWIDTH_HZ`."""
+    return min(math.sqrt(stiffness_n_m / flange_mass_kg) / (2.0 * math.pi), MAX_BANDWIDTH_HZ)
+
+
+def impedance_gains(bandwidth: float, damping_ratio: float = IMPEDANCE_DAMPING_RATIO
+                    ) -> tuple[float, float]:
+    """``(w^2 [1/s^2], 2 zeta w [1/s])`` for ``bandwidth`` [Hz]: the acceleration gains the
+    impedance scales by M."""
+    w = 2.0 * math.pi * bandwidth
     return w * w, 2.0 * damping_ratio * w
 
 
@@ -142,10 +157,9 @@ class GainReport:
 
 
 def gain_reports(names: list[str], kind: DriveKind, servo_kp: list[float],
-                 inertias: FloatArray, dt: float) -> list[GainReport]:
+                 inertias: FloatArray, dt: float, w2: float = 0.0) -> list[GainReport]:
     """The effective gain of every joint against the physics step ``dt`` [s]: a servo's
-    ``kp``, or the impedance's ``w^2 I``."""
-    w2, _ = impedance_gains()
+    ``kp``, or the impedance's ``w2 I`` (``w2`` [1/s^2])."""
     out = []
     for name, kp_servo, inertia in zip(names, servo_kp, inertias, strict=True):
         kp = kp_servo if kind == "servo" else w2 * float(inertia)

@@ -54,12 +54,14 @@ from numpy.typing import NDArray
 from sim.arm_drive import (
     GainReport,
     actuation_of,
+    bandwidth_hz,
     drive_kind,
     gain_reports,
     impedance_gains,
     joint_inertias,
     stability_problems,
 )
+from sim.effective_mass import effective_mass_kg
 from sim.errors import SimDivergedError, SimError, UnstableGainError
 from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
@@ -178,7 +180,9 @@ class MujocoRobot:
         self._servo_kp = [a.kp for a in actuations]
         self._act = np.array([a.actuator for a in actuations], dtype=np.intp)
         self._torque_limit = np.array([a.torque_limit_nm for a in actuations])
-        self._w2, self._kd = impedance_gains()
+        self._w2, self._kd = 0.0, 0.0
+        self.bandwidth_hz = 0.0  # the impedance's, chosen at reset from the arm at home
+        self.flange_mass_kg = math.nan
         self.gains: list[GainReport] = []
         self._acc = np.zeros(n)
         self._acc_d = np.zeros(n)
@@ -387,8 +391,13 @@ class MujocoRobot:
         self._tare[:] = 0.0
         self._diverged = False
         mujoco.mj_forward(m, d)
+        self.flange_mass_kg = effective_mass_kg(m, d, self._flange,
+                                                d.site_xmat[self._flange].reshape(3, 3)[:, 2])
+        if self._impedance:
+            self.bandwidth_hz = bandwidth_hz(self.flange_mass_kg)
+            self._w2, self._kd = impedance_gains(self.bandwidth_hz)
         self.gains = gain_reports(self._joint_names, self.drive, self._servo_kp,
-                                  joint_inertias(m, d, self._vadr), self._dt)
+                                  joint_inertias(m, d, self._vadr), self._dt, self._w2)
         problems = stability_problems(self.gains, self._dt)
         if problems:
             raise UnstableGainError(problems)

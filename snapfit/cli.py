@@ -161,6 +161,10 @@ def cmd_explain(args: argparse.Namespace) -> int:
                 raise OutputExistsError(f"{p} exists; --graph never overwrites a file")
     task, warnings = _load(args.file)
     print(explain_text(task, warnings, args.file), end="")
+    if task.robot.mjcf is not None:
+        from snapfit.robot_file import drive_lines
+
+        print("\n".join(drive_lines(task)))
     if picture is not None:
         written = write_graph(task, picture)
         print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
@@ -307,10 +311,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from snapfit.compare import add_parser as add_compare
     from snapfit.learn_approach_command import add_parser as add_learn_approach
+    from snapfit.robot_command import add_parser as add_robot
 
     learners = add_learn_parser(sub)  # `learn snap`; the other learners add themselves
     add_learn_approach(learners)
     add_compare(sub)
+    add_robot(sub)
     return p
 
 

@@ -129,3 +129,28 @@ def _solve(file: ArmFile | None, stamp: float, default_home: tuple[float, ...]
     pos, rot = builtin_flange_pose(default_home)
     return solve_home(arm.spec.compile(), arm.joints, arm.flange_site, pos, rot,
                       "the scene's start pose")
+
+
+def drive_lines(task: Task) -> list[str]:
+    """How the arm file's joints are driven, for ``explain``: the drive, the impedance's
+    bandwidth and the flange mass it came from, each joint's gain against the physics
+    step, and the home (seed 0's episode, arm settled at home with the tool)."""
+    from snapfit.episode import build_episode, resolved  # episode imports this module
+
+    given = task.robot.home_q_rad is not None
+    task = resolved(task)
+    robot = build_episode(task, 0).robot
+    lines = ["arm file", f"  joints {' '.join(task.robot.joints)}"]
+    assert task.robot.home_q_rad is not None
+    home = ", ".join(f"{np.degrees(q):.1f}" for q in task.robot.home_q_rad)
+    lines.append(f"  home {home} deg" + ("" if given else " (by IK to the scene's start pose)"))
+    if robot.drive == "impedance":
+        lines.append(f"  drive: snapfit's joint-space impedance (torque motors or no actuators),"
+                     f" {robot.bandwidth_hz:.1f} Hz for {robot.flange_mass_kg:.2f} kg at the "
+                     "flange (with the tool), damping ratio 1")
+    else:
+        lines.append("  drive: the file's position servos, as they are")
+    for g in robot.gains:
+        lines.append(f"    {g.joint}: kp {g.kp:.4g} N m/rad on {g.inertia:.3g} kg m^2, "
+                     f"w dt {g.omega_dt:.3f} (bound kp <= {g.bound:.4g})")
+    return lines

@@ -2,7 +2,7 @@
 
 The file is the built-in arm's own MJCF, so the run must succeed as with ``model: ur5e``;
 what is tested is the path from the task file (``robot.mjcf`` relative to the task's folder,
-``robot.home`` required) through the scene built around that file.
+``robot.home`` given, or found by IK) through the scene built around that file.
 """
 
 from __future__ import annotations
@@ -13,7 +13,6 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl.errors import TaskFileError
 from runtime.executor import Status
 from sim import ESTOP_HOME_Q_BY_SLOT
 from sim.ur5e import ur5e_mjcf
@@ -56,11 +55,22 @@ def test_estop_task_on_an_mjcf_robot_succeeds_seated_and_snapped(
     assert report.sim_truth["seated"] and report.sim_truth["snapped"]
 
 
-def test_an_mjcf_robot_without_home_is_a_task_file_error(tmp_path: Path) -> None:
-    """The built-in home angles are for the built-in arm: an MJCF robot must give its own."""
-    task = dsl.load(_task_with_mjcf_robot(tmp_path, home=False))
-    with pytest.raises(TaskFileError) as info:
-        compile_for_scene(task)
-    text = str(info.value)
-    assert "robot.home is required for an MJCF robot" in text
-    assert "built-in home angles are for the built-in arm only" in text
+def test_an_mjcf_robot_without_home_gets_the_start_pose_by_ik(tmp_path: Path) -> None:
+    """No robot.home: the compiled task's home comes from IK (issue 10) and puts the
+    file's flange where the built-in arm's home puts it."""
+    import mujoco
+    import numpy as np
+
+    from snapfit.robot_file import builtin_flange_pose
+
+    compiled = compile_for_scene(dsl.load(_task_with_mjcf_robot(tmp_path, home=False)))
+    home = compiled.task.robot.home_q_rad
+    assert home is not None and len(home) == 6
+    model = mujoco.MjModel.from_xml_string(ur5e_mjcf())
+    data = mujoco.MjData(model)
+    data.qpos[:6] = home
+    mujoco.mj_kinematics(model, data)
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "flange")
+    pos, rot = builtin_flange_pose(ESTOP_HOME_Q_BY_SLOT[3])
+    assert np.linalg.norm(data.site_xpos[site] - pos) < 1e-4
+    assert np.allclose(data.site_xmat[site].reshape(3, 3), rot, atol=1e-3)
