@@ -2,7 +2,9 @@
 
 Drive: like an industrial position interface, each joint velocity command [rad/s] is
 integrated into the joint position servo references every physics step (substeps when
-the control period spans several timesteps), clamped to the joint speed limit. An arm
+the control period spans several timesteps), clamped to the joint speed limit; each
+reference stays inside its joint's range (and a servo's ``ctrlrange``), so it never winds
+up past a limit. An arm
 whose joints have torque motors or no actuators is driven to the same references by a
 joint-space impedance computed every physics step (``sim.arm_drive``), written into
 ``qfrc_applied``. Before the settle at ``reset`` every joint's gain is checked against the
@@ -191,6 +193,17 @@ class MujocoRobot:
         self._tau = np.zeros(n)
         self._bias_arm = np.zeros(n)
         self._q_now = np.zeros(n)
+        # The references stay inside the joint ranges (and a servo's ctrlrange, which MuJoCo
+        # clamps ctrl to): a reference past a limit would wind up, and the arm would sit at
+        # the limit until the commands had undone the excess.
+        self._q_lo = np.full(n, -math.inf)
+        self._q_hi = np.full(n, math.inf)
+        for i, (j, a) in enumerate(zip(joints, actuations, strict=True)):
+            if m.jnt_limited[j]:
+                self._q_lo[i], self._q_hi[i] = m.jnt_range[j]
+            if a.kind == "servo" and m.actuator_ctrllimited[a.actuator]:
+                lo, hi = m.actuator_ctrlrange[a.actuator]
+                self._q_lo[i], self._q_hi[i] = max(self._q_lo[i], lo), min(self._q_hi[i], hi)
         self._qd_now = np.zeros(n)
         self._flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, flange_site)
         self._ft = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, ft_site)
@@ -342,6 +355,8 @@ class MujocoRobot:
                 np.copyto(row, self._qdot_cmd)
                 self._cmd_idx = (self._cmd_idx + 1) % len(line)
             q_ref += dq
+            np.maximum(q_ref, self._q_lo, out=q_ref)
+            np.minimum(q_ref, self._q_hi, out=q_ref)
             if self._impedance:
                 self._impedance_torque(dq)
             else:

@@ -1,0 +1,44 @@
+"""The servo references stay inside the joint ranges (issue 10): no wind-up past a limit.
+
+Before, ``MujocoRobot`` integrated its references without bound while MuJoCo clamps the
+joint (and ``ctrl`` at ``ctrlrange``), so after pushing into a limit the arm sat there until
+the commands had undone the whole excess.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sim import (
+    ESTOP_HOME_Q_BY_SLOT,
+    UR5E_FLANGE_SITE,
+    UR5E_FT_SITE,
+    UR5E_JOINT_NAMES,
+    EstopSceneParams,
+    FtSensorParams,
+    MujocoRobot,
+    MujocoSim,
+    build_estop_model,
+)
+
+
+def test_a_reference_driven_into_a_limit_stops_there_and_comes_back_at_once() -> None:
+    model = build_estop_model(EstopSceneParams())
+    home = ESTOP_HOME_Q_BY_SLOT[3]
+    wrist = model.joint(UR5E_JOINT_NAMES[5]).id
+    hi = home[5] + 0.05
+    model.jnt_range[wrist] = (home[5] - 0.05, hi)
+    robot = MujocoRobot(MujocoSim.from_model(model), UR5E_JOINT_NAMES, UR5E_FLANGE_SITE,
+                        UR5E_FT_SITE, 0.001, FtSensorParams())
+    robot.reset(home)
+    push = np.zeros(6)
+    push[5] = 0.5  # rad/s: 0.25 rad over the 0.5 s, five times the room to the limit
+    robot.command_joint_velocities(push)
+    for _ in range(500):
+        robot.step()
+    assert robot.servo_references[5] == hi
+    robot.command_joint_velocities(-push)
+    for _ in range(20):
+        robot.step()
+    # Back by 20 ms x 0.5 rad/s at once, not after undoing 0.2 rad of excess.
+    assert abs(robot.servo_references[5] - (hi - 0.01)) < 1e-9
