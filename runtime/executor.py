@@ -29,6 +29,7 @@ import numpy as np
 from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
+from runtime.joint_shaping import JointShaping
 from runtime.robot import Robot
 from runtime.signal_buffer import SignalBuffer
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
@@ -162,6 +163,15 @@ class Executor:
         self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_monitor = self.results
         self._in_r33 = self.in_r.reshape(3, 3)
         self._in_jq6 = self.in_jq.reshape(6, tp.n_joints)
+        # A robot that states its joint limits (sim.MujocoRobot does) gets them kept and,
+        # if redundant, a posture towards where it starts (runtime.joint_shaping).
+        robot = self.robot
+        limits = getattr(robot, "joint_limits", None)
+        self._shaping: JointShaping | None = None
+        if limits is not None:
+            lo, hi = limits()
+            self._shaping = JointShaping(lo, hi, robot.joint_positions().copy(),
+                                         robot.control_period_s)
         buf: Any
         buf, self._eval = tp.callable.buffer()
         for i, a in enumerate(self.inputs):
@@ -321,6 +331,8 @@ class Executor:
         if self.status is Status.RUNNING:
             self._transitions(t_s)
         if self.status is Status.RUNNING:
+            if self._shaping is not None:  # joint limits, posture (runtime.joint_shaping)
+                self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6)
             r.command_joint_velocities(self.out_qdot)
         else:
             r.stop()

@@ -1,0 +1,73 @@
+"""What the controller adds to the task's joint velocities: joint limits and a posture.
+
+The tick's least squares knows the task (the feature coordinates), not the arm's joints.
+:class:`JointShaping` shapes its output before it is commanded:
+
+- **Posture** (an arm with more joints than the six task coordinates): the redundant
+  joints are pulled towards the home pose in the flange Jacobian's null space, where the
+  flange does not move: ``qdot += N N^T k (q_home - q)``, ``N`` the unit null vector (one
+  extra joint: ``J N = 0``). Without it the least squares' minimum-norm solution lets the
+  extra freedom drift (issue 10: 8-11 deg over one cycle). ``N`` is recomputed every
+  :data:`NULL_REFRESH_TICKS` ticks: it turns slowly, and the task's own feedback takes up
+  what a stale one leaks into the flange.
+- **Limits**: each joint's velocity is clamped so that over one period it ends no closer
+  than :data:`LIMIT_MARGIN_RAD` to its limits (a joint already inside the margin may only
+  move away). A clamped joint's share of the task is then missing: the task's feedback
+  makes it up with the other joints where it can.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+POSTURE_GAIN_PER_S = 1.0
+"""How fast the redundant joints return to the home posture [1/s]."""
+LIMIT_MARGIN_RAD = np.radians(2.0)
+"""The distance kept from every joint limit [rad]."""
+NULL_REFRESH_TICKS = 10
+"""Ticks between two computations of the null vector."""
+
+
+class JointShaping:
+    """Limits ``lo``, ``hi`` [rad] (inf: none), the home posture [rad], the period [s]."""
+
+    def __init__(self, lo: FloatArray, hi: FloatArray, home: FloatArray, period_s: float
+                 ) -> None:
+        n = len(home)
+        self._lo = np.asarray(lo, dtype=float) + LIMIT_MARGIN_RAD
+        self._hi = np.asarray(hi, dtype=float) - LIMIT_MARGIN_RAD
+        self._home = np.array(home, dtype=float)
+        self._inv_period = 1.0 / period_s
+        self._redundant = n == 7  # one extra joint: a null vector by one 6x6 solve
+        self._null = np.zeros(n)
+        self._count = 0
+        self._room = np.zeros(n)
+        self._limited = bool(np.any(np.isfinite(self._lo)) or np.any(np.isfinite(self._hi)))
+
+    def apply(self, qdot: FloatArray, q: FloatArray, jac: FloatArray) -> None:
+        """Shape ``qdot`` [rad/s] in place at joint positions ``q``, flange Jacobian ``jac``."""
+        if self._redundant:
+            if self._count == 0:
+                self._refresh_null(jac)
+            self._count = (self._count + 1) % NULL_REFRESH_TICKS
+            null = self._null
+            qdot += null * (POSTURE_GAIN_PER_S * float(np.dot(null, self._home - q)))
+        if self._limited:
+            room = self._room
+            np.subtract(self._hi, q, out=room)
+            room *= self._inv_period
+            np.minimum(qdot, np.maximum(room, 0.0), out=qdot)
+            np.subtract(self._lo, q, out=room)
+            room *= self._inv_period
+            np.maximum(qdot, np.minimum(room, 0.0), out=qdot)
+
+    def _refresh_null(self, jac: FloatArray) -> None:
+        try:
+            x = np.linalg.solve(jac[:, :6], -jac[:, 6])
+            v = np.append(x, 1.0)
+        except np.linalg.LinAlgError:  # the first six columns singular: the general way
+            v = np.linalg.svd(jac)[2][-1]
+        self._null[:] = v / np.linalg.norm(v)

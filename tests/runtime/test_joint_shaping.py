@@ -1,0 +1,51 @@
+"""The controller's joint shaping (issue 10): a posture in the null space, limits kept."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runtime.joint_shaping import LIMIT_MARGIN_RAD, POSTURE_GAIN_PER_S, JointShaping
+
+PERIOD = 0.001
+INF = np.full(7, np.inf)
+
+
+def _jacobian() -> np.ndarray:
+    return np.random.default_rng(3).standard_normal((6, 7))
+
+
+def test_the_posture_moves_only_in_the_null_space_towards_home() -> None:
+    """Off home in the null space, the shaped command leaves the flange still (J qdot = 0)
+    and brings the joints back at the posture gain."""
+    jac = _jacobian()
+    null = np.linalg.svd(jac)[2][-1]
+    home = np.zeros(7)
+    q = home + 0.1 * null
+    shaping = JointShaping(-INF, INF, home, PERIOD)
+    qdot = np.zeros(7)
+    shaping.apply(qdot, q, jac)
+    assert np.allclose(jac @ qdot, 0.0, atol=1e-12)
+    assert np.isclose(float(null @ qdot), -POSTURE_GAIN_PER_S * 0.1)
+
+
+def test_a_six_joint_arm_gets_no_posture() -> None:
+    jac = _jacobian()[:, :6]
+    shaping = JointShaping(-INF[:6], INF[:6], np.zeros(6), PERIOD)
+    qdot = np.full(6, 0.3)
+    shaping.apply(qdot, np.full(6, 0.5), jac)
+    assert np.all(qdot == 0.3)
+
+
+def test_a_joint_never_ends_a_period_inside_the_margin_of_its_limit() -> None:
+    lo, hi = np.full(6, -1.0), np.full(6, 1.0)
+    shaping = JointShaping(lo, hi, np.zeros(6), PERIOD)
+    q = np.array([0.0, 1.0 - LIMIT_MARGIN_RAD - 1e-4, 1.0, -1.0, 0.0, 0.0])
+    qdot = np.array([0.5, 0.5, 0.5, -0.5, -0.5, 0.5])
+    shaping.apply(qdot, q, np.zeros((6, 6)))
+    assert qdot[0] == 0.5  # far from its limits: untouched
+    assert np.isclose(qdot[1], 1e-4 / PERIOD)  # slowed to end at the margin
+    assert qdot[2] == 0.0 and qdot[3] == 0.0  # inside the margin: not any further in
+    assert qdot[4] == -0.5
+    away = np.array([0.0, 0.0, -0.5, 0.5, 0.0, 0.0])
+    shaping.apply(away, q, np.zeros((6, 6)))
+    assert away[2] == -0.5 and away[3] == 0.5  # moving away from the limit is free
