@@ -38,12 +38,14 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
-IMPEDANCE_FLANGE_STIFFNESS_N_M = 8e4
+IMPEDANCE_FLANGE_STIFFNESS_N_M = 1e5
 """The flange stiffness [N/m] along the tool axis the impedance's bandwidth is chosen for
 (the built-in arm's servos give ~5e4 N/m). Measured on the e-stop task (20 seeds each, one
-bandwidth for all arms): robosuite's UR5e (2 kg at the flange) needed 30 Hz (16 Hz: 4/20,
+bandwidth for all arms): robosuite's UR5e (2 kg at the flange) needed ~30 Hz (16 Hz: 4/20,
 the latch's snap too small to see; 40 Hz: 14/20, raw-force stops), while robosuite's iiwa
-(7 kg) needed 16 Hz (30 Hz: 0/20, impacts of 160-190 N). Both are ~8e4 N/m."""
+(7 kg) needed ~16 Hz (30 Hz: 0/20, impacts of 160-190 N): both about 8e4 to 1e5 N/m. With
+8e4 N/m: UR5e 18/20, iiwa 20/20; with 1e5 N/m: 20/20 and 20/20 (true peak contact force up
+to 73 N against 33 N and 66 N at 8e4)."""
 
 MAX_BANDWIDTH_HZ = 80.0
 """The highest bandwidth [Hz] the impedance is given (w dt = 0.5 at 1 ms steps)."""
