@@ -24,6 +24,7 @@ from dsl.estimator_checks import estimator_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
+from dsl.robots import FLANGE_ROLE
 from dsl.signal_typing import (
     Context,
     TypeProblem,
@@ -76,16 +77,18 @@ def _check_chains(task: m.Task, f: _Found) -> None:
                 # The loop closes from the work object (a scene frame) to the robot.
                 f.error(f"{key} '{ref}' must be a {source} frame; it is a "
                         f"{task.frames[ref].source} frame", f"{base}.{key}")
-        robot_sites = (task.robot.flange, task.robot.ft_sensor)
+        robot_sites = tuple(s for s in (task.robot.flange, task.robot.ft_sensor) if s)
         if chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
-                and task.frames[chain.o2].ref not in robot_sites:
+                and task.frames[chain.o2].ref not in (*robot_sites, FLANGE_ROLE):
             # Not a site the robot section names: say so, before what o2 must be.
+            named = " and ".join(f"'{s}' (robot.{k})" for k, s in
+                                 (("flange", task.robot.flange),
+                                  ("ft_sensor", task.robot.ft_sensor)) if s)
             f.error(f"the robot has no site '{task.frames[chain.o2].ref}'; its sites are "
-                    f"'{task.robot.flange}' (robot.flange) and '{task.robot.ft_sensor}' "
-                    f"(robot.ft_sensor)", f"frames.{chain.o2}",
-                    hint=f"a chain ends at the flange: write 'robot {task.robot.flange}'")
+                    f"{named}", f"frames.{chain.o2}",
+                    hint=f"a chain ends at the flange: write 'robot {FLANGE_ROLE}'")
         elif chain.o2 in task.frames and task.frames[chain.o2].source == "robot" \
-                and task.frames[chain.o2].ref != task.robot.flange:
+                and task.frames[chain.o2].ref not in (task.robot.flange, FLANGE_ROLE):
             f.error(f"o2 '{chain.o2}' must be the robot's flange '{task.robot.flange}' (the "
                     f"site the Jacobian is taken at); it is '{task.frames[chain.o2].ref}'",
                     f"{base}.o2")
@@ -127,7 +130,7 @@ def _check_chains(task: m.Task, f: _Found) -> None:
 
 def _check_robot(task: m.Task, f: _Found) -> None:
     home = task.robot.home_q_rad
-    if home is not None and len(home) != len(task.robot.joints):
+    if home is not None and task.robot.joints and len(home) != len(task.robot.joints):
         f.error(f"home gives {len(home)} joint angles for {len(task.robot.joints)} joints",
                 "robot.home")
 
