@@ -23,6 +23,7 @@ from dsl.estimator_checks import estimator_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
+from dsl.setpoint_checks import setpoint_diagnostics
 from dsl.signal_typing import (
     Context,
     TypeProblem,
@@ -358,6 +359,7 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_outputs(task, f)
     _check_targets(task, f)
     _check_state_signals(task, f)
+    f.diags.extend(setpoint_diagnostics(task))
     _check_reachable(task, f)
     _check_theta(task, f)
     _check_force_limits(task, f)

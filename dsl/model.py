@@ -384,7 +384,23 @@ _POSITION_GAIN = Q(u.RATE, "gain", "a position gain", above=0, upto=1000.0)
 _EFFORT_GAIN = Q(None, "gain", "a gain", above=0)
 
 
-class PositionMode(Node):
+class _Varying(Node):
+    """A constraint whose setpoint may be an expression of signals, read every tick.
+
+    ``expr``: the setpoint as written when it reads a signal (``1 mm/s * time_in_state``,
+    ``wall_y - 2 mm``; see docs/language.md, "Setpoints that change"); the runtime
+    evaluates it each tick and the fixed setpoint field holds 0. None: the fixed value.
+    """
+
+    expr: Expr | None = None
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "expr")
+
+    @field_serializer("expr")
+    def _expr_text(self, expr: Expr | None) -> str | None:
+        return None if expr is None else expr.to_text()
+
+
+class PositionMode(_Varying):
     """``ydot_d = gain * (setpoint - y)``. ``relative``: setpoint is added to the entry value."""
 
     mode: Literal["position"] = "position"
@@ -400,14 +416,14 @@ class HoldMode(Node):
     gain_per_s: Annotated[float | None, _POSITION_GAIN] = None
 
 
-class VelocityMode(Node):
+class VelocityMode(_Varying):
     """``ydot_d = velocity``: the search direction of a guarded motion."""
 
     mode: Literal["velocity"] = "velocity"
     velocity_si: Annotated[float, Q(None, "velocity", "a velocity setpoint")]
 
 
-class ForceMode(Node):
+class ForceMode(_Varying):
     """``ydot_d = gain * (F_y - setpoint)``: F_y is the contact force felt along the output.
 
     F_y > 0 when the environment pushes the tool towards +y, so a positive setpoint presses
@@ -427,8 +443,39 @@ class CompliantMode(Node):
     gain_si: Annotated[float | None, _EFFORT_GAIN] = None
 
 
+class SpiralMode(Node):
+    """A spiral search in the plane of this output and ``partner`` (two length outputs),
+    around their entry values: an Archimedean spiral ``r = pitch * angle / 2 pi`` run at
+    ``speed`` along the path, out to ``radius``, then round that circle. Both outputs are
+    under position control to the moving point, with its velocity fed forward
+    (docs/language.md, "Search patterns"). Force is held along the normal by another
+    constraint of the state."""
+
+    mode: Literal["spiral"] = "spiral"
+    partner: str
+    pitch_m: Annotated[float, Q(u.LENGTH, "pitch", "a spiral pitch", above=0, upto=0.1,
+                                doc="the distance between two turns of the spiral")]
+    speed_m_s: Annotated[float, Q(u.VELOCITY, "speed", "a spiral speed", above=0, upto=0.5,
+                                  doc="the speed along the spiral's path")]
+    radius_m: Annotated[float, Q(u.LENGTH, "radius", "a spiral radius", above=0, upto=0.5,
+                                 doc="the largest radius; the spiral then circles at it")]
+    gain_per_s: Annotated[float | None, _POSITION_GAIN] = None
+
+
+class WiggleMode(Node):
+    """A sinusoidal oscillation around the entry value: ``y_ref = y0 + amplitude *
+    sin(2 pi frequency t)``, position control with the rate fed forward."""
+
+    mode: Literal["wiggle"] = "wiggle"
+    amplitude_si: Annotated[float, Q(None, "wiggle", "a wiggle amplitude", above=0)]
+    frequency_hz: Annotated[float, Q(u.RATE, "frequency", "a wiggle frequency", above=0,
+                                     upto=100.0, doc="how many oscillations per second")]
+    gain_per_s: Annotated[float | None, _POSITION_GAIN] = None
+
+
 Constraint = Annotated[
-    Union[PositionMode, HoldMode, VelocityMode, ForceMode, CompliantMode],  # noqa: UP007
+    Union[PositionMode, HoldMode, VelocityMode, ForceMode, CompliantMode,  # noqa: UP007
+          SpiralMode, WiggleMode],
     Field(discriminator="mode"),
 ]
 

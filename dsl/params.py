@@ -31,7 +31,13 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_parser import parse_expression
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
 from dsl.fields import Sourced, q_of
-from dsl.signal_typing import TypeProblem, arith_dims, did_you_mean, signal_dims
+from dsl.signal_typing import (
+    TIME_SIGNALS,
+    TypeProblem,
+    arith_dims,
+    did_you_mean,
+    signal_dims,
+)
 from dsl.units import Dims, Quantity, UnitError, dims_words, format_quantity, parse_quantity
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -56,6 +62,8 @@ class ParamTable:
     overrides: Mapping[str, str] = field(default_factory=dict)
     # Parameters whose declaration was wrong: their uses are not reported again.
     failed: set[str] = field(default_factory=set)
+    # Names a setpoint may read besides the time signals (stored values, dsl.stored).
+    signals: set[str] = field(default_factory=set)
 
     def declare(self, name: str, text: str, pos: SourcePos,
                 name_pos: SourcePos | None = None) -> m.Param:
@@ -126,6 +134,47 @@ class ParamTable:
         value, dims = self.fold(expr, path)
         source = expr.to_text()
         return Quantity(Sourced(value, source), dims, source, value)
+
+    def setpoint(self, text: str, pos: SourcePos, path: str) -> Quantity | Expr:
+        """A setpoint as written: a quantity (as :meth:`value`), or, when it reads a
+        signal (``time_in_state``, a function such as ``rate(y)``, a stored value), the
+        expression the runtime evaluates every tick, its parameters folded."""
+        try:
+            return self.value(text, pos, path)
+        except (UnitError, TaskFileError) as e:
+            try:
+                expr = parse_expression(text, pos)
+            except TaskFileError:
+                expr = None
+            if expr is None:
+                raise
+            if not self._reads_signal(expr):
+                if isinstance(e, UnitError):  # not read as parameters: say which name
+                    self._unknown_name(expr, path)
+                raise
+        return self.condition(expr, path)
+
+    def output_signals(self, output: str) -> None:
+        """``output`` is declared: a setpoint may read it, and its force or moment."""
+        self.signals.update((output, f"F{output}", f"M{output}"))
+
+    def _unknown_name(self, e: Expr, path: str) -> None:
+        """Raise for the first name of ``e`` that is neither a parameter nor a signal
+        (``1 mm/s * tiem_in_state``), which would else read as a bad unit."""
+        if isinstance(e, Name) and e.id not in self.params and e.id not in self.failed:
+            known = [*TIME_SIGNALS, *sorted(self.signals), *self.params]
+            raise TaskFileError([Diagnostic(
+                f"unknown parameter or signal '{e.id}'{did_you_mean(e.id, known)}", e.pos,
+                key_path=path)])
+        for c in _children(e):
+            self._unknown_name(c, path)
+
+    def _reads_signal(self, e: Expr) -> bool:
+        if isinstance(e, Call):
+            return True
+        if isinstance(e, Name):
+            return e.id in TIME_SIGNALS or e.id in self.signals
+        return any(self._reads_signal(c) for c in _children(e))
 
     def is_expression(self, text: str) -> bool:
         """True when ``text`` is meant as a parameter expression: it names a parameter, or
@@ -216,6 +265,18 @@ class ParamTable:
         if isinstance(e, Call) and e.fn not in OUTPUT_FUNCTIONS:
             return e.model_copy(update={"args": tuple(self._cond(a) for a in e.args)})
         return e
+
+
+def _children(e: Expr) -> tuple[Expr, ...]:
+    if isinstance(e, Neg | Not):
+        return (e.operand,)
+    if isinstance(e, BinOp | Compare):
+        return (e.left, e.right)
+    if isinstance(e, BoolOp):
+        return e.operands
+    if isinstance(e, Call):
+        return e.args
+    return ()
 
 
 def check_params(task: m.Task) -> list[Diagnostic]:

@@ -334,10 +334,13 @@ class _Builder:
         for cls in _union_members(m.Constraint):
             mode = _tag(cls, "mode")
             fields = {_key(cls, f): (f, i) for f, i in cls.model_fields.items()
-                      if f not in ("mode", "pos", "param_exprs")}
+                      if f not in ("mode", "pos", "param_exprs", "expr", "partner")}
             props: dict[str, Any] = {}
             for key in _MODE_KEYS[mode]:
-                if key in fields:
+                if key == "spiral":  # {spiral: y, ...}: the spiral's second output
+                    props[key] = {"type": "string", "description": "the second output of "
+                                  "the spiral's plane"}
+                elif key in fields:
                     f, info = fields[key]
                     props[key] = self.of_type(_strip_optional(info.annotation), f,
                                               field_q(cls, f))

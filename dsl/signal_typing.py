@@ -57,6 +57,8 @@ FUNCTIONS: dict[str, str] = {
     "travel": "travel(out): how far output out has moved since the state was entered",
     "error": "error(out): setpoint minus value of a position or hold output",
     "snap": "snap(F, drop, window): F fell by more than drop within window [s]",
+    "rate": "rate(out): how fast output out changes (its velocity, over the last 10 ms)",
+    "stalled": "stalled(out, bound, time): abs(rate(out)) stayed below bound for time [s]",
 }
 
 
@@ -181,7 +183,7 @@ def constraint_dims(mode: str, field: str, out: Dims) -> Dims | None:
     is the mode's own key (``position``, ``velocity``, ``force``), ``gain`` or ``stiffness``.
     None where the mode does not apply to such an output. The one rule, for the readers'
     unit checks (``dsl.checks``), both writers and the builder."""
-    if mode in ("position", "hold"):
+    if mode in ("position", "hold", "wiggle"):
         return RATE if field == "gain" else out
     if mode == "velocity":
         return div(out, TIME)
@@ -326,6 +328,8 @@ def _call(call: Call, ctx: Context) -> ExprType:
                          _numeric(call.args[1], ctx, f"{call.fn}()"))
     if call.fn in ("travel", "error"):
         return ctx.outputs[_output_arg(call, ctx)]
+    if call.fn in ("rate", "stalled"):
+        return _motion(call, ctx)
     _arity(call, 3, "snap(F, drop, window)")
     snap_dims(call, *(_numeric(a, ctx, "snap()") for a in call.args))
     # The detector is set up once, before the run: its drop and window are numbers, not
@@ -334,6 +338,25 @@ def _call(call: Call, ctx: Context) -> ExprType:
         if not isinstance(arg, Num) or not 0 < arg.value_si < math.inf:
             raise TypeProblem(f"the {what} of snap() must be a positive number with a unit, "
                               f"like 8 N or 20 ms; got '{arg.to_text()}'", arg.pos)
+    return BOOL
+
+
+def _motion(call: Call, ctx: Context) -> ExprType:
+    """``rate(out)``: the output's dimension per second; ``stalled(out, bound, time)``: a
+    condition whose bound is such a rate and whose time is a positive number of seconds."""
+    if call.fn == "rate":
+        return div(ctx.outputs[_output_arg(call, ctx)], TIME)
+    _arity(call, 3, "stalled(out, bound, time)")
+    first = Call(fn="rate", args=call.args[:1], pos=call.pos)
+    want = div(ctx.outputs[_output_arg(first, ctx)], TIME)
+    bound = _numeric(call.args[1], ctx, "stalled()")
+    if bound != want:
+        raise TypeProblem(f"the bound of stalled() is a rate of '{call.args[0].to_text()}', "
+                          f"{dims_words(want)}; got {dims_words(bound)}", call.args[1].pos)
+    window = call.args[2]
+    if not isinstance(window, Num) or window.dims != TIME or not 0 < window.value_si < math.inf:
+        raise TypeProblem(f"the time of stalled() must be a positive time such as 0.2 s; got "
+                          f"'{window.to_text()}'", window.pos)
     return BOOL
 
 

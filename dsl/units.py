@@ -282,6 +282,11 @@ def _shortest(value_si: float, scale: float) -> str | None:
     return None
 
 
+def format_frequency(value_hz: float) -> str:
+    """A frequency as a task file writes it: ``2 Hz`` (``format_quantity`` says ``2 /s``)."""
+    return f"{value_hz:.12g} Hz"
+
+
 def format_quantity(value_si: float, dims: Dims) -> str:
     """Readable text for an SI value, exact enough that parse_quantity reads it back.
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
 from runtime.errors import ConditionError
+from runtime.motion import StallDetector, stall_ticks
 from runtime.signal_buffer import SignalBuffer
 
 Value = Callable[[], float]
@@ -85,6 +86,11 @@ def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float) -> Com
     return CompiledCondition(expr, fn, detectors)
 
 
+def compile_value(expr: Expr, signals: SignalBuffer, period_s: float) -> Value:
+    """Compile a quantity expression (a setpoint that reads signals) into a closure."""
+    return _value(expr, signals, period_s, [])
+
+
 def _signal(name: str, signals: SignalBuffer) -> Value:
     if name not in signals.index:
         raise ConditionError(
@@ -126,6 +132,10 @@ def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> V
             i = _output_index(e.args[0], s, "travel")
             y, y0 = s.y, s.y_entry
             return lambda: y.item(i) - y0.item(i)
+        if e.fn == "rate" and len(e.args) == 1:
+            i = _output_index(e.args[0], s, "rate")
+            rate = s.y_rate
+            return lambda: rate.item(i)
         if e.fn == "error" and len(e.args) == 1:
             i = _output_index(e.args[0], s, "error")
             y, ref = s.y, s.y_ref
@@ -168,4 +178,13 @@ def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Co
         det = Detector(source, drop.value_si, int(np.ceil(window.value_si / period_s)))
         dets.append(det)
         return det.fired
+    if isinstance(e, Call) and e.fn == "stalled" and len(e.args) == 3:
+        rate = _value(Call(fn="rate", args=e.args[:1]), s, period_s, dets)
+        bound = _value(e.args[1], s, period_s, dets)
+        window = e.args[2]
+        if not isinstance(window, Num):
+            raise ConditionError("stalled(out, bound, time) takes a time with a unit")
+        stall = StallDetector(rate, bound, stall_ticks(window.value_si, period_s))
+        dets.append(stall)  # type: ignore[arg-type]
+        return stall.fired
     raise ConditionError(f"'{e.to_text()}' is not a condition (true or false)")

@@ -29,7 +29,9 @@ import numpy as np
 from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
+from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
+from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
@@ -192,6 +194,12 @@ class Executor:
                      for e, tgt in st.transitions]
             guards = [compile_condition(e, self.signals, period) for e in st.fail_if]
             self.conds.append((trans, guards))
+        self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
+                                       self.in_ff, self.in_fd) for st in c.states]
+        exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
+                                                 *(v.expr for v in st.varying if v.expr))]
+        self.rates = (RateTracker(self.out_y, self.signals.y_rate, period)
+                      if reads_rate(exprs) else None)
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
                              tuple(e.name for e in self.estimators))
         self.trace = Trace(layout, tuple(s.name for s in c.states))
@@ -219,6 +227,8 @@ class Executor:
         for _ in range(INITIAL_NEWTON_CALLS):
             self._eval()
             self.in_chi[:] = self.out_chi
+        if self.rates is not None:
+            self.rates.start()
         res = self.options.resume
         self.visits: list[StateVisit] = list(res.visits) if res else []
         self.peak_force = res.peak_force_n if res else 0.0
@@ -253,6 +263,9 @@ class Executor:
         self.in_yref[:] = np.where(law.ref_kind == REF_ENTRY, self.out_y + law.ref_value,
                                    law.ref_value)
         self.signals.clock[1] = 0.0
+        self.driver = self.drivers[st.index]
+        if self.driver:
+            self.driver.update(0.0)
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
             for d in cc.detectors:
@@ -312,11 +325,15 @@ class Executor:
         self._read()
         if self.estimators:
             self._estimate()
-        self._eval()
-        np.copyto(self.in_chi, self.out_chi)
         clock = self.signals.clock
         clock[0] = t_s
         clock[1] = t_s - self.t_entry
+        if self.driver:  # setpoints that change (runtime.setpoints), before the tick
+            self.driver.update(clock.item(1))
+        self._eval()
+        np.copyto(self.in_chi, self.out_chi)
+        if self.rates is not None:
+            self.rates.update()
         self._safety(t_s)
         if self.status is Status.RUNNING:
             self._transitions(t_s)

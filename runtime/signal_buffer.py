@@ -34,6 +34,7 @@ class SignalBuffer:
     f_y: np.ndarray = field(default_factory=lambda: np.zeros(0))
     y_ref: np.ndarray = field(default_factory=lambda: np.zeros(0))
     y_entry: np.ndarray = field(init=False)
+    y_rate: np.ndarray = field(init=False)
     clock: np.ndarray = field(init=False)
     index: dict[str, tuple[str, int]] = field(init=False)
 
@@ -46,6 +47,7 @@ class SignalBuffer:
             elif arr.shape != (n,):
                 raise ValueError(f"{name} has shape {arr.shape}, outputs are {n}")
         object.__setattr__(self, "y_entry", np.zeros(n))
+        object.__setattr__(self, "y_rate", np.zeros(n))  # rate(out): runtime.motion
         object.__setattr__(self, "clock", np.zeros(2))
         index: dict[str, tuple[str, int]] = {}
         for i, (name, angle) in enumerate(zip(self.output_names, self.output_is_angle,

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 
 from dsl import model as m
 from dsl.errors import Diagnostic
+from dsl.fields import q_of
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
 from dsl.yaml.writer import field_dims
@@ -81,7 +82,7 @@ def _distribution(d: m.Distribution) -> str:
 def _default_gain(task: m.Task, mode: str, out: Dims | None) -> str:
     """The gain a constraint without its own takes from ``defaults``, marked as such."""
     d = task.defaults
-    if mode in ("position", "hold"):
+    if mode in ("position", "hold", "spiral", "wiggle"):
         value, field = d.position_gain_per_s, "position_gain_per_s"
     elif mode in ("force", "compliant") and out in (LENGTH, ANGLE):
         value, field = ((d.force_gain_m_per_s_n, "force_gain_m_per_s_n") if out == LENGTH
@@ -120,11 +121,31 @@ def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) 
         setpoint = shown(c.setpoint_si, sd("force"), "setpoint_si")
         if c.gain_si is not None:
             gain = shown(c.gain_si, sd("gain"), "gain_si")
+    elif isinstance(c, m.SpiralMode | m.WiggleMode):
+        setpoint = pattern_text(c, dims)
+        if c.gain_per_s is not None:
+            gain = shown(c.gain_per_s, RATE, "gain_per_s")
     else:
         setpoint = f"stiffness {shown(c.stiffness_si, sd('stiffness'), 'stiffness_si')}"
         if c.gain_si is not None:
             gain = shown(c.gain_si, sd("gain"), "gain_si")
+    expr = getattr(c, "expr", None)
+    if expr is not None:  # read every tick
+        setpoint = f"{expr.to_text()} (every tick)" + (" (relative)" if getattr(
+            c, "relative", False) else "")
     return [out, c.mode, setpoint, gain]
+
+
+def pattern_text(c: m.SpiralMode | m.WiggleMode, dims: Dims | None) -> str:
+    """``with y: pitch 1 mm, speed 10 mm/s, radius 5 mm`` / ``1 deg at 2 Hz``."""
+    if isinstance(c, m.SpiralMode):
+        parts = [f"{q_of(m.SpiralMode, f).key} "
+                 f"{_named(_quantity(getattr(c, f), q_of(m.SpiralMode, f).dims), c, f)}"
+                 for f in ("pitch_m", "speed_m_s", "radius_m")]
+        return f"with {c.partner}: {', '.join(parts)} (around the entry value)"
+    return (f"{_named(_quantity(c.amplitude_si, dims), c, 'amplitude_si')} at "
+            f"{_named(_quantity(c.frequency_hz, RATE), c, 'frequency_hz')} "
+            "(around the entry value)")
 
 
 def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
@@ -134,7 +155,8 @@ def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
     rows = [["output", "mode", "setpoint", "gain"]]
     rows += [_constraint_row(task, o, c, dims.get(o)) for o, c in state.constraints.items()]
     lines += _table(rows)
-    free = [o for o in task.outputs if o not in state.constraints]
+    spiralled = {c.partner for c in state.constraints.values() if isinstance(c, m.SpiralMode)}
+    free = [o for o in task.outputs if o not in state.constraints and o not in spiralled]
     if free:
         lines.append(f"  free: {', '.join(free)}")
     return lines

@@ -23,8 +23,10 @@ from dsl.model import (
     ForceMode,
     HoldMode,
     PositionMode,
+    SpiralMode,
     Task,
     VelocityMode,
+    WiggleMode,
     coord_is_angle,
 )
 from solver.chain import build_chain
@@ -32,6 +34,7 @@ from solver.controller import TickProblem, build_tick
 from solver.errors import SolverError
 from solver.native import native_tick
 from solver.outputs import output_expr
+from solver.varying import VaryingSetpoint, varying_setpoints
 
 FramePose = tuple[np.ndarray, np.ndarray]
 
@@ -66,6 +69,8 @@ class CompiledState:
     fail_if: tuple[Expr, ...]
     on_failure: int | None
     final: str | None  # "success" / "failure" for final states
+    varying: tuple[VaryingSetpoint, ...] = ()
+    """Setpoints the runtime recomputes every tick (solver.varying)."""
 
 
 @dataclass(frozen=True)
@@ -135,6 +140,13 @@ def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, 
             arr["kf"][i] = gain
             arr["kp"][i] = gain * c.stiffness_si
             arr["ref_kind"][i] = REF_ENTRY
+        elif isinstance(c, SpiralMode | WiggleMode):
+            # Position control around the entry value; the runtime moves y_ref and ff.
+            rows = [i, outputs.index(c.partner)] if isinstance(c, SpiralMode) else [i]
+            for r in rows:
+                arr["weight"][r] = 1.0
+                arr["kp"][r] = _given(c.gain_per_s, d.position_gain_per_s)
+                arr["ref_kind"][r] = REF_ENTRY
     return StateLaw(**arr)
 
 
@@ -212,6 +224,7 @@ def compile_task(task: Task, scene_frames: Mapping[str, FramePose],
             fail_if=st.fail_if,
             on_failure=index[st.on_failure] if st.on_failure else None,
             final=task.final.get(name),
+            varying=varying_setpoints(st.constraints, output_names),
         ))
     for fname in names[len(task.states):]:
         states.append(CompiledState(

@@ -19,7 +19,7 @@ from dsl.builder.quantities import DimensionError, Quantity, Unit, as_quantity, 
 from dsl.errors import SourcePos
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
 from dsl.signal_typing import TypeProblem, arith_dims, compare_dims, same_dims, snap_dims
-from dsl.units import FORCE, TIME, TORQUE, Dims
+from dsl.units import FORCE, TIME, TORQUE, Dims, div
 
 T = TypeVar("T")
 
@@ -277,6 +277,24 @@ def travel(out: Signal | str) -> Signal:
     return _output_call("travel", out)
 
 
+def rate(out: Signal | str) -> Signal:
+    """How fast ``out`` changes, per second (over the last 10 ms: runtime.motion)."""
+    pos = caller_pos()
+    name = Name(id=_output_name(out, "rate"), pos=pos)
+    dims = _out_dims(out)
+    return Signal(Call(fn="rate", args=(name,), pos=pos),
+                  None if dims is None else div(dims, TIME))
+
+
+def stalled(out: Signal | str, bound: Quantity, time: Quantity) -> Condition:
+    """True when ``abs(rate(out)) < bound`` has held for ``time`` in this state."""
+    pos = caller_pos()
+    b, t = as_quantity(bound, "the bound of stalled()"), as_quantity(time, "the time of "
+                                                                          "stalled()")
+    name = Name(id=_output_name(out, "stalled"), pos=pos)
+    return Condition(Call(fn="stalled", args=(name, _num(b, pos), _num(t, pos)), pos=pos))
+
+
 def _min_max(fn: str, a: object, b: object) -> Signal:
     pos = caller_pos()
     left, right = _operand(a, pos), _operand(b, pos)
@@ -329,5 +347,6 @@ Mphi, Mtheta, Mpsi = (Signal(Name(id=f"M{a}"), TORQUE) for a in ("phi", "theta",
 
 __all__ = [
     "Condition", "F", "Fx", "Fy", "Fz", "M", "Mphi", "Mpsi", "Mtheta", "Signal", "Unit",
-    "as_condition", "error", "maximum", "minimum", "signal", "snap", "time_in_state", "travel",
+    "as_condition", "error", "maximum", "minimum", "rate", "signal", "snap", "stalled",
+    "time_in_state", "travel",
 ]

@@ -85,6 +85,7 @@ class StateBuilder:
         self._record = record
         self._base = f"states.{name}"
         self._constraints: dict[str, tuple[m.Constraint, SourcePos | None]] = {}
+        self._claimed: dict[str, tuple[m.Constraint, SourcePos | None]] = {}  # by a spiral
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
         self._timeout: m.Timeout | None = None
@@ -99,8 +100,8 @@ class StateBuilder:
                    quantities: dict[str, Quantity]) -> None:
         name = output_name(out)
         path = f"{self._base}.constraints.{name}"
-        if name in self._constraints:
-            first, where = self._constraints[name]
+        if name in self._constraints or name in self._claimed:
+            first, where = self._constraints.get(name) or self._claimed[name]
             at = f" (at line {where.line})" if where is not None else ""
             self._record.problem(f"output '{name}' already has a {first.mode} constraint in "
                                  f"state '{self.name}'{at}; give each output one constraint",
@@ -128,11 +129,16 @@ class StateBuilder:
         g = kept.get("gain")
         return kept[key].value_si, None if g is None else g.value_si, kept
 
-    def position(self, out: Output, setpoint: Quantity, *, relative: bool = False,
+    def position(self, out: Output, setpoint: Quantity | Signal, *, relative: bool = False,
                  gain: Quantity | None = None) -> None:
         """Position control of ``out`` to ``setpoint`` (added to the entry value if
         ``relative``); ``gain`` [1/s] overrides the default position gain."""
         pos = caller_pos()
+        if isinstance(setpoint, Signal):  # read every tick: ``1 * mm_s * time_in_state``
+            mode = m.PositionMode(setpoint_si=0.0, expr=setpoint.node, relative=relative,
+                                  gain_per_s=self._rate(gain), pos=pos)
+            self._constrain(out, mode, pos, {})
+            return
         q = _checked(setpoint, m.PositionMode, "setpoint_si")
         mode = m.PositionMode(setpoint_si=q.value_si, relative=relative,
                               gain_per_s=self._rate(gain), pos=pos)
@@ -145,19 +151,61 @@ class StateBuilder:
         for out in outs:
             self._constrain(out, m.HoldMode(gain_per_s=rate, pos=pos), pos, {})
 
-    def move(self, out: Output, velocity: Quantity) -> None:
+    def move(self, out: Output, velocity: Quantity | Signal) -> None:
         """Velocity control: move ``out`` at ``velocity`` (the search of a guarded motion)."""
         pos = caller_pos()
+        if isinstance(velocity, Signal):  # read every tick
+            self._constrain(out, m.VelocityMode(velocity_si=0.0, expr=velocity.node, pos=pos),
+                            pos, {})
+            return
         q = _checked(velocity, m.VelocityMode, "velocity_si")
         self._constrain(out, m.VelocityMode(velocity_si=q.value_si, pos=pos), pos,
                         {"velocity": q})
 
-    def force(self, out: Output, setpoint: Quantity, *, gain: Quantity | None = None) -> None:
+    def force(self, out: Output, setpoint: Quantity | Signal, *,
+              gain: Quantity | None = None) -> None:
         """Force control of ``out`` to ``setpoint`` (a force on a length output, a torque on
         an angle output); ``gain`` overrides the default force or torque gain."""
         pos = caller_pos()
+        if isinstance(setpoint, Signal):  # read every tick
+            kept = {} if gain is None else {"gain": _checked(gain, m.ForceMode, "gain_si")}
+            mode = m.ForceMode(setpoint_si=0.0, expr=setpoint.node,
+                               gain_si=kept["gain"].value_si if kept else None, pos=pos)
+            self._constrain(out, mode, pos, kept)
+            return
         value, g, kept = self._effort(m.ForceMode, "setpoint_si", setpoint, gain)
         self._constrain(out, m.ForceMode(setpoint_si=value, gain_si=g, pos=pos), pos, kept)
+
+    def spiral(self, out: Output, partner: Output, *, pitch: Quantity, speed: Quantity,
+               radius: Quantity, gain: Quantity | None = None) -> None:
+        """A spiral search in the plane of ``out`` and ``partner`` (two length outputs)
+        around their entry values (docs/language.md, "Search patterns")."""
+        pos = caller_pos()
+        fields = {f: si_of(v, q_of(m.SpiralMode, f)) for f, v in
+                  (("pitch_m", pitch), ("speed_m_s", speed), ("radius_m", radius))}
+        mode = make(m.SpiralMode, "spiral()", partner=output_name(partner),
+                    gain_per_s=self._rate(gain), **fields)
+        self._constrain(out, mode, pos, {})
+        self._claim(partner, mode, pos)
+
+    def wiggle(self, out: Output, amplitude: Quantity, frequency: Quantity, *,
+               gain: Quantity | None = None) -> None:
+        """A sine of ``amplitude`` at ``frequency`` around the entry value of ``out``."""
+        pos = caller_pos()
+        q = _checked(amplitude, m.WiggleMode, "amplitude_si")
+        mode = make(m.WiggleMode, "wiggle()", amplitude_si=q.value_si,
+                    frequency_hz=si_of(frequency, q_of(m.WiggleMode, "frequency_hz")),
+                    gain_per_s=self._rate(gain))
+        self._constrain(out, mode, pos, {"wiggle": q})
+
+    def _claim(self, out: Output, mode: m.Constraint, pos: SourcePos | None) -> None:
+        """The spiral's second output: taken, so that another constraint on it is refused."""
+        name = output_name(out)
+        if name in self._constraints or name in self._claimed:
+            self._record.problem(f"output '{name}' already has a constraint in state "
+                                 f"'{self.name}'; the spiral takes it", pos,
+                                 f"{self._base}.constraints.{name}")
+        self._claimed[name] = (mode, pos)
 
     def compliant(self, out: Output, stiffness: Quantity, *,
                   gain: Quantity | None = None) -> None:

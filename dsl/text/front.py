@@ -254,6 +254,7 @@ def _output(b: Builder, tree: Tree[Token], outputs: dict[str, m.Output]) -> None
             raise b.fail(tok, f"output '{tok}' is declared twice", path)
         b.mark(path, tok)
         outputs[str(tok)] = b.build(m.Output, {"expr": expr_node}, tok, path)
+        b.table.output_signals(str(tok))  # a setpoint may read it (dsl.params.setpoint)
 
 
 # --- gains, start and end ---------------------------------------------------------------------

@@ -165,6 +165,22 @@ class Builder:
         self.out.quantities[path] = (self.quantity(tree, path), self.pos(tree))
         return value
 
+    def setpoint(self, tree: Item, path: str, field: Q) -> tuple[float, Expr | None]:
+        """A setpoint: a quantity (as :meth:`keep`: ``(value, None)``), or an expression
+        that reads signals, evaluated every tick (``(0.0, expr)``; typed by dsl.checks)."""
+        assert isinstance(tree, Tree)
+        written = self.text[tree.meta.start_pos:tree.meta.end_pos]
+        try:
+            found = self.table.setpoint(written, self.pos(tree), path)
+        except UnitError:
+            return self.keep(tree, path, field), None  # reports it as a quantity would
+        except TaskFileError as e:
+            raise self.absorb(e, path) from e
+        if isinstance(found, Quantity):
+            return self.keep(tree, path, field), None
+        self.out.spelled[path] = found.to_text()
+        return 0.0, found
+
     def expr(self, tree: Item, path: str) -> Expr:
         """An expression, read by the expression front end from its text (one grammar)."""
         try:

@@ -15,9 +15,10 @@ from lark import Token, Tree
 
 from dsl import model as m
 from dsl.fields import q_of
+from dsl.text.patterns import PATTERNS, read_pattern
 from dsl.text.reader import Builder, Skip, subtrees, tokens
 
-_CONSTRAINTS = ("move_to", "move_by", "move_at", "hold", "force", "compliant")
+_CONSTRAINTS = ("move_to", "move_by", "move_at", "hold", "force", "compliant", *PATTERNS)
 
 
 def _gain(b: Builder, tree: Any, path: str, position: bool) -> dict[str, float]:
@@ -34,20 +35,23 @@ def _gain(b: Builder, tree: Any, path: str, position: bool) -> dict[str, float]:
 def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
     kind = str(tree.data)
     args = tree.children
+    if kind in PATTERNS:
+        return read_pattern(b, tree, path)
     if kind in ("move_to", "move_by"):
-        fields = {"setpoint_si": b.keep(args[1], f"{path}.position",
-                                        q_of(m.PositionMode, "setpoint_si")),
+        value, expr = b.setpoint(args[1], f"{path}.position",
+                                 q_of(m.PositionMode, "setpoint_si"))
+        fields = {"setpoint_si": value, "expr": expr,
                   "relative": kind == "move_by", **_gain(b, args[2], path, True)}
         return b.build(m.PositionMode, fields, tree, path)
     if kind == "move_at":
-        velocity = b.keep(args[1], f"{path}.velocity", q_of(m.VelocityMode, "velocity_si"))
-        return b.build(m.VelocityMode, {"velocity_si": velocity}, tree, path)
+        velocity, expr = b.setpoint(args[1], f"{path}.velocity",
+                                    q_of(m.VelocityMode, "velocity_si"))
+        return b.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr}, tree, path)
     if kind == "hold":
         return b.build(m.HoldMode, _gain(b, args[-1], path, True), tree, path)
     if kind == "force":
-        fields = {"setpoint_si": b.keep(args[1], f"{path}.force",
-                                        q_of(m.ForceMode, "setpoint_si")),
-                  **_gain(b, args[2], path, False)}
+        value, expr = b.setpoint(args[1], f"{path}.force", q_of(m.ForceMode, "setpoint_si"))
+        fields = {"setpoint_si": value, "expr": expr, **_gain(b, args[2], path, False)}
         return b.build(m.ForceMode, fields, tree, path)
     fields = {"stiffness_si": b.keep(args[1], f"{path}.compliant.stiffness",
                                      q_of(m.CompliantMode, "stiffness_si")),
@@ -70,6 +74,9 @@ class _State:
     def constraint(self, tree: Tree[Token]) -> None:
         outs = [t for t in tokens(tree) if t.type == "NAME"]
         outs = outs if tree.data == "hold" else outs[:1]
+        if tree.data == "spiral":  # the partner output is the spiral's too
+            partner = [t for t in tokens(tree) if t.type == "NAME"][1]
+            self._claim(partner, f"{self.path}.constraints.{outs[0]}.spiral")
         for tok in outs:
             out = str(tok)
             path = f"{self.path}.constraints.{out}"
@@ -81,6 +88,14 @@ class _State:
             self.first[out] = tok
             self.b.mark(path, tok)
             self.constraints[out] = _constraint(self.b, tree, out, path)
+
+    def _claim(self, tok: Token, path: str) -> None:
+        out = str(tok)
+        if out in self.first:
+            line = self.b.pos(self.first[out]).line
+            raise self.b.fail(tok, f"'{out}' is constrained twice in state '{self.name}' "
+                              f"(first at line {line}); give each output one constraint", path)
+        self.first[out] = tok
 
     def exit(self, tree: Tree[Token]) -> None:
         kind = str(tree.data)

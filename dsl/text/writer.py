@@ -25,7 +25,14 @@ from dsl.fields import default, keyed, q_of, required
 from dsl.presets import preset_values
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.text.estimators import estimator_lines
-from dsl.units import DIMENSIONLESS, Dims, UnitError, format_quantity, parse_quantity
+from dsl.units import (
+    DIMENSIONLESS,
+    Dims,
+    UnitError,
+    format_frequency,
+    format_quantity,
+    parse_quantity,
+)
 
 INDENT = "    "
 
@@ -219,23 +226,49 @@ class _Writer:
         def dims(field: str) -> Dims:
             return constraint_dims(c.mode, field, out_dims) or DIMENSIONLESS
 
+        def varying(field: str, value: float, d: Dims, src: str) -> str:
+            expr = getattr(c, "expr", None)
+            return expr.to_text() if expr is not None else self.q(f"{path}.{field}", value,
+                                                                   d, c.src(src))
+
         if isinstance(c, m.PositionMode):
             how = "by" if c.relative else "to"
-            setpoint = self.q(f"{path}.position", c.setpoint_si, out_dims, c.src("setpoint_si"))
+            setpoint = varying("position", c.setpoint_si, out_dims, "setpoint_si")
             return f"move {out} {how} {setpoint}" + self.gain(path, c, "gain_per_s",
                                                                dims("gain"))
         if isinstance(c, m.VelocityMode):
-            speed = self.q(f"{path}.velocity", c.velocity_si, dims("velocity"),
-                           c.src("velocity_si"))
+            speed = varying("velocity", c.velocity_si, dims("velocity"), "velocity_si")
             return f"move {out} at {speed}"
         if isinstance(c, m.ForceMode):
-            force = self.q(f"{path}.force", c.setpoint_si, dims("force"), c.src("setpoint_si"))
+            force = varying("force", c.setpoint_si, dims("force"), "setpoint_si")
             return f"force {out} {force}" + self.gain(path, c, "gain_si", dims("gain"))
+        if isinstance(c, m.SpiralMode | m.WiggleMode):
+            return self.pattern(out, c, path)
         assert isinstance(c, m.CompliantMode)
         stiffness = self.q(f"{path}.compliant.stiffness", c.stiffness_si, dims("stiffness"),
                            c.src("stiffness_si"))
         return f"compliant {out} stiffness {stiffness}" + self.gain(path, c, "gain_si",
                                                                      dims("gain"))
+
+    def pattern(self, out: str, c: m.SpiralMode | m.WiggleMode, path: str) -> str:
+        """``spiral x y pitch ... speed ... radius ...`` or ``wiggle psi amplitude ...``."""
+        def word(field: str) -> str:
+            q = q_of(type(c), field)
+            assert q.dims is not None
+            text = self.q(f'{path}.{q.key}', getattr(c, field), q.dims, c.src(field))
+            if field == "frequency_hz" and c.src(field) is None and text.endswith(" /s"):
+                text = format_frequency(getattr(c, field))
+            return f"{q.key} {text}"
+
+        rate = q_of(m.SpiralMode, "gain_per_s").dims
+        assert rate is not None
+        gain = self.gain(path, c, "gain_per_s", rate)
+        if isinstance(c, m.SpiralMode):
+            fields = " ".join(word(f) for f in ("pitch_m", "speed_m_s", "radius_m"))
+            return f"spiral {out} {c.partner} {fields}{gain}"
+        amplitude = self.q(f"{path}.wiggle", c.amplitude_si, self.dims.get(out, DIMENSIONLESS),
+                           c.src("amplitude_si"))
+        return f"wiggle {out} amplitude {amplitude} {word('frequency_hz')}{gain}"
 
     def gain(self, path: str, c: m.Node, field: str, dims: Dims) -> str:
         value = getattr(c, field)

@@ -232,6 +232,7 @@ def _outputs(r: Reader, node: Node, path: str) -> dict[str, m.Output]:
                 raise r.fail(item, f"output '{name}' is declared twice", sub)
             r.source.values[join("outputs", name)] = r.pos(item)
             out[name] = r.build(m.Output, {"expr": expr}, at, sub)
+            r.table.output_signals(name)  # a setpoint may read it (dsl.params.setpoint)
         except Skip:
             failed = True
     if failed:

@@ -16,17 +16,21 @@ from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_timeout, parse_transition
 from dsl.expression_tree import Expr, Num
 from dsl.fields import Sourced, q_of
-from dsl.units import Quantity
+from dsl.units import Quantity, UnitError
 from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
 from dsl.yaml.values import expr_value, mapping_of, quantity_value, text_value
 
-_MODES = ["position", "hold", "velocity", "force", "compliant"]
+# YAML scalars that are no text: never a setpoint expression.
+_PLAIN_TAGS = ("tag:yaml.org,2002:null", "tag:yaml.org,2002:bool")
+_MODES = ["position", "hold", "velocity", "force", "compliant", "spiral", "wiggle"]
 _MODE_KEYS = {
     "position": ["position", "gain", "relative"],
     "hold": ["hold", "gain"],
     "velocity": ["velocity"],
     "force": ["force", "gain"],
     "compliant": ["compliant"],
+    "spiral": ["spiral", "pitch", "speed", "radius", "gain"],
+    "wiggle": ["wiggle", "frequency", "gain"],
 }
 
 
@@ -37,6 +41,44 @@ def _keep(model: type[m.Node], field: str) -> Any:
         r.quantities[path] = (q, r.pos(node))
         return q.value_si
     return read
+
+
+def _varying(model: type[m.Node], field: str) -> Any:
+    """A setpoint: a quantity (as :func:`_keep`: ``(value, None)``) or an expression that
+    reads signals, evaluated every tick (``(0.0, expr)``; typed by dsl.checks)."""
+    def read(r: Reader, node: Node, path: str) -> tuple[float, Expr | None]:
+        if isinstance(node, ScalarNode) and node.tag not in _PLAIN_TAGS:
+            try:
+                found = r.table.setpoint(str(node.value), r.pos(node), path)
+            except UnitError:
+                found = None  # reported as a quantity below
+            except TaskFileError as e:
+                raise r.absorb(e, path) from e
+            if found is not None and not isinstance(found, Quantity):
+                return 0.0, found
+        return _keep(model, field)(r, node, path), None
+    return read
+
+
+def _pattern(r: Reader, mode: str, pairs: dict[str, tuple[Node, str]], fields: dict[str, Any],
+             node: Node, path: str) -> Any:
+    """``{spiral: y, pitch: 1 mm, speed: 10 mm/s, radius: 5 mm}`` or ``{wiggle: 1 deg,
+    frequency: 2 Hz}``: the search patterns."""
+    model = m.SpiralMode if mode == "spiral" else m.WiggleMode
+    v, sub = pairs[mode]
+    if mode == "spiral":
+        fields["partner"] = r.text(v, sub, "the spiral's second output")
+        names = {"pitch": "pitch_m", "speed": "speed_m_s", "radius": "radius_m"}
+    else:
+        fields["amplitude_si"] = _keep(m.WiggleMode, "amplitude_si")(r, v, sub)
+        names = {"frequency": "frequency_hz"}
+    for key, field in names.items():
+        if key not in pairs:
+            raise r.fail(node, f"missing key '{key}' in the {mode} of '{path.rsplit('.', 1)[-1]}'",
+                         join(path, key))
+        fnode, fsub = pairs[key]
+        fields[field] = r.field_value(fnode, fsub, q_of(model, field)).value_si
+    return r.build(model, fields, node, path)
 
 
 def _compliant(r: Reader, node: Node, path: str) -> dict[str, Any]:
@@ -80,13 +122,15 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     fields: dict[str, Any] = {}
     if "gain" in pairs:
         gnode, gsub = pairs["gain"]
-        if mode in ("position", "hold"):
+        if mode in ("position", "hold", "spiral", "wiggle"):
             gain = q_of(m.PositionMode, "gain_per_s")
             fields["gain_per_s"] = r.field_value(gnode, gsub, gain).value_si
         else:
             fields["gain_si"] = _keep(m.ForceMode, "gain_si")(r, gnode, gsub)
+    if mode in ("spiral", "wiggle"):
+        return _pattern(r, mode, pairs, fields, node, path)
     if mode == "position":
-        fields["setpoint_si"] = _keep(m.PositionMode, "setpoint_si")(r, v, sub)
+        fields["setpoint_si"], fields["expr"] = _varying(m.PositionMode, "setpoint_si")(r, v, sub)
         if "relative" in pairs:
             fields["relative"] = r.boolean(*pairs["relative"], "relative")
         return r.build(m.PositionMode, fields, node, path)
@@ -96,10 +140,10 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
             raise r.fail(v, "write 'hold' alone, or 'hold: true' with a gain", sub)
         return r.build(m.HoldMode, fields, node, path)
     if mode == "velocity":
-        velocity = _keep(m.VelocityMode, "velocity_si")(r, v, sub)
-        return r.build(m.VelocityMode, {"velocity_si": velocity}, node, path)
+        velocity, expr = _varying(m.VelocityMode, "velocity_si")(r, v, sub)
+        return r.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr}, node, path)
     if mode == "force":
-        fields["setpoint_si"] = _keep(m.ForceMode, "setpoint_si")(r, v, sub)
+        fields["setpoint_si"], fields["expr"] = _varying(m.ForceMode, "setpoint_si")(r, v, sub)
         return r.build(m.ForceMode, fields, node, path)
     return r.build(m.CompliantMode, {**fields, **_compliant(r, v, sub)}, node, path)
 

@@ -23,7 +23,7 @@ from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.fields import q_of
 from dsl.signal_typing import constraint_dims, output_dims
-from dsl.units import DIMENSIONLESS, Dims, format_quantity
+from dsl.units import DIMENSIONLESS, Dims, format_frequency, format_quantity
 from dsl.yaml.estimators import ESTIMATOR_KEYS
 from dsl.yaml.front import (
     _CHAIN,
@@ -162,8 +162,12 @@ def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
         if want is None:
             raise NotWritableError(f"constraints.{output}", f"{c.mode} control on an output "
                                    "that is neither a length nor an angle")
+        if getattr(c, "expr", None) is not None:  # a setpoint read every tick
+            return c.expr.to_text()
         return _quantity(value_si, want, c.src(model_field))
 
+    if isinstance(c, m.SpiralMode | m.WiggleMode):
+        return _pattern(c, out_dims)
     if isinstance(c, m.HoldMode):
         if c.gain_per_s is None:
             return "hold"
@@ -190,6 +194,27 @@ def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
         return _Flow({"compliant": inner})
     if c.gain_si is not None:
         out["gain"] = q(c.gain_si, "gain", "gain_si")
+    return out
+
+
+def _pattern(c: m.SpiralMode | m.WiggleMode, out_dims: Dims | None) -> Any:
+    """``{spiral: y, pitch: 1 mm, ...}`` / ``{wiggle: 1 deg, frequency: 2 Hz}``."""
+    model = type(c)
+    if isinstance(c, m.SpiralMode):
+        out = _Flow({"spiral": c.partner})
+        fields: tuple[str, ...] = ("pitch_m", "speed_m_s", "radius_m")
+    else:
+        out = _Flow({"wiggle": _quantity(c.amplitude_si, out_dims or (0, 0, 0, 0),
+                                         c.src("amplitude_si"))})
+        fields = ("frequency_hz",)
+    for field in fields:
+        value = getattr(c, field)
+        out[q_of(model, field).key] = (
+            c.src(field) or format_frequency(value) if field == "frequency_hz"
+            else _quantity(value, field_dims(model, field), c.src(field)))
+    if c.gain_per_s is not None:
+        out["gain"] = _quantity(c.gain_per_s, field_dims(model, "gain_per_s"),
+                                c.src("gain_per_s"))
     return out
 
 

@@ -101,7 +101,7 @@ def test_constraint_modes_come_from_the_model() -> None:
     constraint = _state_schema(dsl.task_schema())["properties"]["constraints"]
     alternatives = constraint["additionalProperties"]["oneOf"]
     modes = {a["required"][0] for a in alternatives if "required" in a}
-    assert modes == {"position", "hold", "velocity", "force", "compliant"}
+    assert modes == {"position", "hold", "velocity", "force", "compliant", "spiral", "wiggle"}
     assert {"const": "hold", "description": m.HoldMode.__doc__} in alternatives
 
 

@@ -1,0 +1,86 @@
+"""Setpoints that change and search patterns, as both syntaxes write them.
+
+``move z by 1 mm/s * time_in_state`` keeps its expression (the runtime reads it every
+tick); ``spiral x y pitch ...`` and ``wiggle psi amplitude ...`` build their modes; the
+YAML spelling builds the same model; each syntax writes them back to the same model.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl import model as m
+from dsl.errors import TaskFileError
+from dsl.text.writer import write_task
+from dsl.yaml.writer import write_yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+BASE = (ROOT / "tests" / "bad_tasks" / "spiral_on_angle_task.task").read_text(encoding="utf-8")
+HEAD = BASE.split("state approach:")[0]
+
+STATES = """state approach:
+    spiral x y pitch 1.5 mm speed 10 mm/s radius 5 mm gain 12 /s
+    move z by -2 mm/s * time_in_state
+    wiggle psi amplitude 2 deg frequency 3 Hz
+    force theta 0.1 N m + 0.01 N m/s * time_in_state
+    until time_in_state > 1 s -> done
+    timeout 4 s -> failed
+"""
+
+
+def _task() -> m.Task:
+    return dsl.load_text(HEAD + STATES, "t.task", "task")
+
+
+def test_the_task_syntax_builds_the_patterns_and_keeps_the_expressions() -> None:
+    """The spiral on x (with y), the wiggle on psi, and two setpoints read every tick."""
+    c = _task().states["approach"].constraints
+    assert isinstance(c["x"], m.SpiralMode)
+    assert (c["x"].partner, c["x"].pitch_m, c["x"].speed_m_s, c["x"].radius_m,
+            c["x"].gain_per_s) == ("y", 0.0015, 0.01, 0.005, 12.0)
+    assert "y" not in c  # the spiral's, not free and not constrained twice
+    assert isinstance(c["psi"], m.WiggleMode) and c["psi"].frequency_hz == 3.0
+    assert c["psi"].amplitude_si == pytest.approx(0.0349065850398866)
+    assert isinstance(c["z"], m.PositionMode) and c["z"].relative
+    assert c["z"].expr is not None and c["z"].expr.to_text() == "-2 mm/s * time_in_state"
+    assert isinstance(c["theta"], m.ForceMode) and c["theta"].expr is not None
+
+
+def test_yaml_and_task_write_and_read_back_the_same_model() -> None:
+    """task -> YAML -> model and task -> .task -> model: equal JSON."""
+    task = _task()
+    back_yaml = dsl.load_text(write_yaml(task), "t.yaml", "yaml")
+    back_task = dsl.load_text(write_task(task), "t.task", "task")
+    assert dsl.to_json(back_yaml) == dsl.to_json(task) == dsl.to_json(back_task)
+    assert "x: {spiral: y, pitch: 1.5 mm, speed: 10 mm/s, radius: 5 mm, gain: 12 /s}" in \
+        write_yaml(task)
+    assert "wiggle psi amplitude 2 deg frequency 3 Hz" in write_task(task)
+
+
+def test_the_json_of_a_constant_setpoint_has_no_expression_key() -> None:
+    """A fixed setpoint's JSON is what it was before setpoints could change (goldens)."""
+    state = json.loads(dsl.to_json(_task()))["states"]["approach"]["constraints"]
+    assert state["z"]["expr"] == "-2 mm/s * time_in_state"
+    shipped = json.loads(dsl.to_json(dsl.load(ROOT / "tasks" / "estop_button.task")))
+    assert all("expr" not in c for s in shipped["states"].values()
+               for c in s["constraints"].values() if isinstance(c, dict))
+
+
+@pytest.mark.parametrize(("line", "message"), [
+    ("move z to 1 mm/s * time_in_state * time_in_state",
+     "the position setpoint of 'z' must be a length"),
+    ("move z at Fz", "the velocity setpoint of 'z' must be a velocity"),
+    ("move z at 1 mm/s * tiem_in_state",
+     "unknown parameter or signal 'tiem_in_state' (did you mean 'time_in_state'?)"),
+])
+def test_a_setpoint_expression_is_typed_against_its_output(line: str, message: str) -> None:
+    """Each wrong setpoint expression gives one positioned error naming what is wrong."""
+    text = HEAD + STATES.replace("    move z by -2 mm/s * time_in_state\n", f"    {line}\n")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "t.task", "task")
+    assert message in str(e.value)
+    assert e.value.diagnostics[0].pos is not None
