@@ -18,6 +18,7 @@ from collections import Counter
 from collections.abc import Mapping
 
 from dsl import model as m
+from dsl.cycle_checks import cycle_diagnostics
 from dsl.errors import Diagnostic, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.expression_tree import Call, Expr, Name
@@ -34,6 +35,7 @@ from dsl.signal_typing import (
     signal_dims,
     unknown,
 )
+from dsl.stored import store_diagnostics
 from dsl.units import ANGLE, ANGULAR_VELOCITY, LENGTH, TIME, Quantity, format_quantity
 from dsl.yaml.reader import dims_problem
 
@@ -360,6 +362,8 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_targets(task, f)
     _check_state_signals(task, f)
     f.diags.extend(setpoint_diagnostics(task))
+    f.diags.extend(cycle_diagnostics(task))
+    f.diags.extend(store_diagnostics(task))
     _check_reachable(task, f)
     _check_theta(task, f)
     _check_force_limits(task, f)

@@ -17,6 +17,7 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.limits import MAX_FILE_BYTES, exceeded
 from dsl.model import Task
 from dsl.params import ParamTable, check_params
+from dsl.pending import with_pending
 from dsl.text.front import parse_task
 from dsl.yaml.front import parse_yaml
 from dsl.yaml.reader import SourceMap
@@ -52,9 +53,12 @@ def _split(diags: list[Diagnostic]) -> tuple[list[Diagnostic], list[Diagnostic]]
 
 
 def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
-                       params: Mapping[str, str] | None = None
+                       params: Mapping[str, str] | None = None, pending: str | None = None
                        ) -> tuple[Task, list[Diagnostic]]:
     """Parse and check task text; return the task and its warnings.
+
+    ``pending``: a state the run will pause at (``run --until``) that may be a transition
+    target not written yet; it gets a placeholder (``dsl.pending``).
 
     ``params`` overrides parameters for this run (name -> value text, ``"30 N"``); an
     override of an undeclared parameter, or with another dimension, is a
@@ -78,6 +82,8 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
     except TaskFileError as e:
         raise type(e)(_locate(e.diagnostics, text, None)) from None
     table.check_overrides()
+    if pending is not None:
+        task = with_pending(task, pending)
     found = setpoint_units(task, quantities) + check_task(task) + check_params(task)
     errors, warnings = _split(_locate(found, text, source))
     if errors:
@@ -154,10 +160,11 @@ def load(path: str | Path, params: Mapping[str, str] | None = None) -> Task:
     return load_with_warnings(_read(path), str(path), syntax_of(path), params)[0]
 
 
-def load_file_with_warnings(path: str | Path, params: Mapping[str, str] | None = None
-                            ) -> tuple[Task, list[Diagnostic]]:
-    """Load and check a task file; return it with its warnings, each with its source line."""
-    return load_with_warnings(_read(path), str(path), syntax_of(path), params)
+def load_file_with_warnings(path: str | Path, params: Mapping[str, str] | None = None,
+                            pending: str | None = None) -> tuple[Task, list[Diagnostic]]:
+    """Load and check a task file; return it with its warnings, each with its source line.
+    ``pending``: as :func:`load_with_warnings`."""
+    return load_with_warnings(_read(path), str(path), syntax_of(path), params, pending)
 
 
 def check(task: Task) -> list[Diagnostic]:

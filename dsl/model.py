@@ -498,11 +498,27 @@ class Timeout(Node):
     target: str
 
 
+class Store(Node):
+    """``store NAME = EXPR``: keep the value of ``expr`` when the state is entered
+    (``when="entry"``) or when a transition leaves it (``"exit"``); ``NAME`` is then a
+    signal of the task, read by later setpoints and conditions (docs/language.md,
+    "Stored values"). Before its first capture it is NaN (every comparison false)."""
+
+    name: str
+    expr: Expr
+    when: Literal["entry", "exit"] = "entry"
+
+    @field_serializer("expr")
+    def _expr_text(self, expr: Expr) -> str:
+        return expr.to_text()
+
+
 class State(Node):
     """One state of the machine: a constraint per output, its exits, its failure handling.
 
     ``fail_if`` conditions are guards: when one holds, the state leaves for ``on_failure``.
-    Outputs without a constraint are free (left to the damped least squares).
+    Outputs without a constraint are free (left to the damped least squares). ``stores``:
+    the values kept on entry or exit (:class:`Store`).
     """
 
     description: str = ""
@@ -511,6 +527,8 @@ class State(Node):
     timeout: Timeout | None = None
     fail_if: tuple[Expr, ...] = ()
     on_failure: str | None = None
+    stores: tuple[Store, ...] = ()
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "stores")
 
     @field_serializer("fail_if")
     def _fail_text(self, conds: tuple[Expr, ...]) -> list[str]:

@@ -238,6 +238,9 @@ class _Builder:
             return self.transition()
         if ann is m.Timeout:
             return self.timeout()
+        if ann is m.Store:  # dsl.stored reads the text
+            return {"type": "string", "description": _doc(m.Store),
+                    "pattern": rf"^\s*{_NAME}\s*=.+$"}
         if ann is m.Param:
             return {"description": _doc(m.Param),
                     "anyOf": [{"type": "number"},

@@ -59,6 +59,7 @@ FUNCTIONS: dict[str, str] = {
     "snap": "snap(F, drop, window): F fell by more than drop within window [s]",
     "rate": "rate(out): how fast output out changes (its velocity, over the last 10 ms)",
     "stalled": "stalled(out, bound, time): abs(rate(out)) stayed below bound for time [s]",
+    "entries": "entries(state): how many times the state has been entered in this run",
 }
 
 
@@ -208,6 +209,18 @@ def signal_dims(task: Task) -> dict[str, Dims]:
             sig[f"M{name}"] = TORQUE
     for name in TIME_SIGNALS:
         sig[name] = TIME
+    # Stored values (dsl.model.Store), typed in the order the states keep them.
+    ctx = Context(sig, outs)
+    for state in task.states.values():
+        for st in state.stores:
+            if st.name in sig:
+                continue  # a name taken, or kept twice: dsl.stored_checks says so
+            try:
+                t = infer(st.expr, ctx)
+            except TypeProblem:
+                continue
+            if t != BOOL:
+                sig[st.name] = t
     return sig
 
 
@@ -330,6 +343,10 @@ def _call(call: Call, ctx: Context) -> ExprType:
         return ctx.outputs[_output_arg(call, ctx)]
     if call.fn in ("rate", "stalled"):
         return _motion(call, ctx)
+    if call.fn == "entries":  # the state's name is checked by dsl.cycle_checks
+        if len(call.args) != 1 or not isinstance(call.args[0], Name):
+            raise TypeProblem("entries() takes one state name, e.g. entries(push)", call.pos)
+        return DIMENSIONLESS
     _arity(call, 3, "snap(F, drop, window)")
     snap_dims(call, *(_numeric(a, ctx, "snap()") for a in call.args))
     # The detector is set up once, before the run: its drop and window are numbers, not

@@ -132,6 +132,13 @@ def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> V
             i = _output_index(e.args[0], s, "travel")
             y, y0 = s.y, s.y_entry
             return lambda: y.item(i) - y0.item(i)
+        if e.fn == "entries" and len(e.args) == 1:
+            arg = e.args[0]
+            if not isinstance(arg, Name) or arg.id not in s.state_names:
+                raise ConditionError(f"entries() takes a state name; states are "
+                                     f"{', '.join(s.state_names)}")
+            k, counts = s.state_names.index(arg.id), s.entries
+            return lambda: counts.item(k)
         if e.fn == "rate" and len(e.args) == 1:
             i = _output_index(e.args[0], s, "rate")
             rate = s.y_rate

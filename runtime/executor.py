@@ -33,6 +33,7 @@ from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
 from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
+from runtime.stores import StateStores, stored_names
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
@@ -113,6 +114,8 @@ class RunResult:
     peak_raw_force_n: float = 0.0
     """The largest unfiltered (per-tick) contact force [N]; ``peak_force_n`` is filtered."""
     peak_raw_torque_nm: float = 0.0
+    stored: dict[str, float] = field(default_factory=dict)
+    """Each stored value's last value (SI; NaN: never kept)."""
 
     @property
     def success(self) -> bool:
@@ -134,6 +137,9 @@ class RunResult:
         }
         if self.abort is not None:
             out["abort"] = self.abort.to_json()
+        if self.stored:  # NaN (never kept) is null in JSON
+            out["stored"] = {k: None if math.isnan(v) else round(v, 9)
+                             for k, v in self.stored.items()}
         return out
 
 
@@ -186,7 +192,9 @@ class Executor:
         self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
         # The signals ARE the tick's result buffers: no copy between controller and guards.
         self.signals = SignalBuffer(c.output_names, c.output_is_angle, y=self.out_y,
-                                    f_y=self.out_fy, y_ref=self.in_yref)
+                                    f_y=self.out_fy, y_ref=self.in_yref,
+                                    state_names=tuple(s.name for s in c.states),
+                                    stored_names=stored_names(c.task))
         period = self.robot.control_period_s
         self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
         for st in c.states:
@@ -196,17 +204,22 @@ class Executor:
             self.conds.append((trans, guards))
         self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
                                        self.in_ff, self.in_fd) for st in c.states]
+        self.stores = [StateStores(c.task.states.get(st.name), self.signals, period)
+                       for st in c.states]
         exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
                                                  *(v.expr for v in st.varying if v.expr))]
+        exprs += [k.expr for s in c.task.states.values() for k in s.stores]
         self.rates = (RateTracker(self.out_y, self.signals.y_rate, period)
                       if reads_rate(exprs) else None)
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
-                             tuple(e.name for e in self.estimators))
+                             tuple(e.name for e in self.estimators),
+                             self.signals.stored_names)
         self.trace = Trace(layout, tuple(s.name for s in c.states))
         sl = self.trace.slices
         self._sl = (sl["time"].start, sl["state"].start, sl["q"], sl["p"], sl["r"],
                     sl["wrench"], sl["wrench_raw"], sl["y"], sl["f_y"], sl["qdot"])
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
+        self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
         self._max_force = lim.max_force_n
         self._max_torque = lim.max_torque_nm
@@ -231,6 +244,10 @@ class Executor:
             self.rates.start()
         res = self.options.resume
         self.visits: list[StateVisit] = list(res.visits) if res else []
+        names = self.signals.state_names
+        for v in self.visits:  # a resumed run counts the entries before its pause
+            if v.name in names:
+                self.signals.entries[names.index(v.name)] += 1
         self.peak_force = res.peak_force_n if res else 0.0
         self.peak_torque = res.peak_torque_nm if res else 0.0
         self.peak_raw_force = res.peak_raw_force_n if res else 0.0
@@ -253,6 +270,9 @@ class Executor:
     def _enter(self, st: CompiledState, t_s: float) -> None:
         self.state = st
         self.t_entry = t_s
+        self.signals.entries[st.index] += 1
+        for keep in self.stores[st.index].entry:
+            keep()
         law = st.law
         self.in_ff[:] = law.ff
         self.in_kp[:] = law.kp
@@ -279,6 +299,8 @@ class Executor:
             self.status = Status.PAUSED
 
     def _leave(self, target: int, exit_text: str, t_s: float) -> None:
+        for keep in self.stores[self.state.index].exit:  # as the transition fired
+            keep()
         visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text)
         self.visits.append(visit)
         nxt = self.compiled.states[target]
@@ -429,6 +451,8 @@ class Executor:
         row[sy] = self.out_y
         row[sfy] = self.out_fy
         row[sqd] = self.out_qdot if self.status is Status.RUNNING else 0.0
+        if self._sl_stored is not None:
+            row[self._sl_stored] = self.signals.stored
         if self.estimators:
             col = self._sl_est
             for est in self.estimators:
@@ -472,6 +496,8 @@ class Executor:
             estimates={e.name: (e.kf.s, e.kf.std) for e in self.estimators},
             peak_raw_force_n=self.peak_raw_force,
             peak_raw_torque_nm=self.peak_raw_torque,
+            stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
+                            strict=True)),
         )
 
 

@@ -33,8 +33,14 @@ class SignalBuffer:
     y: np.ndarray = field(default_factory=lambda: np.zeros(0))
     f_y: np.ndarray = field(default_factory=lambda: np.zeros(0))
     y_ref: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    state_names: tuple[str, ...] = ()
+    """The machine's states, in index order: ``entries(name)`` reads ``entries``."""
+    stored_names: tuple[str, ...] = ()
+    """The task's stored values (``store NAME = ...``), read from ``stored``."""
     y_entry: np.ndarray = field(init=False)
     y_rate: np.ndarray = field(init=False)
+    entries: np.ndarray = field(init=False)
+    stored: np.ndarray = field(init=False)
     clock: np.ndarray = field(init=False)
     index: dict[str, tuple[str, int]] = field(init=False)
 
@@ -48,6 +54,10 @@ class SignalBuffer:
                 raise ValueError(f"{name} has shape {arr.shape}, outputs are {n}")
         object.__setattr__(self, "y_entry", np.zeros(n))
         object.__setattr__(self, "y_rate", np.zeros(n))  # rate(out): runtime.motion
+        # entries(state): how many times each state has been entered (the executor counts)
+        object.__setattr__(self, "entries", np.zeros(len(self.state_names)))
+        # Stored values: NaN until first kept (every comparison with NaN is false).
+        object.__setattr__(self, "stored", np.full(len(self.stored_names), np.nan))
         object.__setattr__(self, "clock", np.zeros(2))
         index: dict[str, tuple[str, int]] = {}
         for i, (name, angle) in enumerate(zip(self.output_names, self.output_is_angle,
@@ -56,6 +66,8 @@ class SignalBuffer:
             index[("M" if angle else "F") + name] = ("f_y", i)
         index["time"] = ("clock", 0)
         index["time_in_state"] = ("clock", 1)
+        for i, name in enumerate(self.stored_names):
+            index[name] = ("stored", i)
         object.__setattr__(self, "index", index)
 
     def array(self, kind: str) -> np.ndarray:

@@ -27,6 +27,7 @@ class TraceLayout:
     output_names: tuple[str, ...]
     output_is_angle: tuple[bool, ...]
     estimator_names: tuple[str, ...] = ()
+    stored_names: tuple[str, ...] = ()
 
     def groups(self) -> list[tuple[str, list[str], str]]:
         """(group, column names, unit) in column order."""
@@ -50,6 +51,9 @@ class TraceLayout:
             # Each estimator's estimate and its std (runtime.estimator), after the tick.
             groups.append(("estimates", [f"est_{n}{c}" for n in self.estimator_names
                                          for c in ("_m", "_std_m")], "m"))
+        if self.stored_names:
+            # Stored values (runtime.stores), SI, NaN until first kept.
+            groups.append(("stored", [f"stored_{n}" for n in self.stored_names], "SI"))
         return groups
 
 
@@ -119,6 +123,8 @@ class Trace:
                 "estimates": "est_NAME_m: estimator NAME's estimate of its uncertainty "
                              "coordinate [m], est_NAME_std_m: its standard deviation [m]; the "
                              "value the chain used in that tick",
+                "stored": "stored_NAME: the stored value NAME (store NAME = ...), SI; NaN "
+                          "until the task first keeps it",
             },
             **self.meta,
         }

@@ -15,6 +15,7 @@ from dsl import model as m
 from dsl.errors import Diagnostic
 from dsl.fields import q_of
 from dsl.signal_typing import constraint_dims, output_dims
+from dsl.stored import store_text
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
 from dsl.yaml.writer import field_dims
 from snapfit.graph import state_graph
@@ -159,6 +160,8 @@ def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
     free = [o for o in task.outputs if o not in state.constraints and o not in spiralled]
     if free:
         lines.append(f"  free: {', '.join(free)}")
+    for st in state.stores:  # stored values (docs/language.md, "Stored values")
+        lines.append(f"  store {store_text(st)}")
     return lines
 
 

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 from dsl.model import Task
+from dsl.signal_typing import signal_dims
+from dsl.units import format_quantity
 
 if TYPE_CHECKING:  # the report formats a run; it needs no solver or simulator to load
     from snapfit.runner import RunReport
@@ -28,8 +31,19 @@ def timeline_text(report: RunReport) -> str:
     for name, (value, std) in r.estimates.items():
         coord = report.task.estimators[name].coordinate
         lines.append(f"estimate {name}: {coord} {1000 * value:+.2f} mm, std {1000 * std:.2f} mm")
+    if r.stored:  # stored values (store NAME = ...), in the unit of their signal
+        sig = signal_dims(report.task)
+        lines.append("stored: " + ", ".join(f"{name} {_stored(v, sig.get(name))}"
+                                            for name, v in r.stored.items()))
     lines.append(f"sim truth: {truth_words(report.sim_truth)}")
     return "\n".join(lines)
+
+
+def _stored(value: float, dims: tuple[int, int, int, int] | None) -> str:
+    """A stored value to 4 significant digits in its readable unit."""
+    if math.isnan(value):
+        return "never kept"
+    return format_quantity(float(f"{value:.4g}"), dims) if dims is not None else f"{value:g}"
 
 
 def truth_words(t: dict[str, object]) -> str:

@@ -15,6 +15,7 @@ from typing import TextIO
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
+from dsl.pending import is_pending
 from runtime.executor import RunOptions, Status
 from runtime.trace import StateVisit
 from snapfit import snapshot as snap
@@ -45,9 +46,12 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text."""
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
-    task, warnings = dsl.load_file_with_warnings(path, params)
+    task, warnings = dsl.load_file_with_warnings(path, params, pending=until)
     for w in warnings:
         print(w.render(), file=sys.stderr)
+    if until is not None and is_pending(task, until):
+        print(f"note: '{until}' is not written yet; the run pauses when the machine would "
+              f"enter it", file=sys.stderr)
     compiled = compile_for_scene(task)
     names = [st.name for st in compiled.states]
     if until is not None and until not in names:

@@ -19,7 +19,7 @@ from dsl.builder.quantities import DimensionError, Quantity, Unit, as_quantity, 
 from dsl.errors import SourcePos
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
 from dsl.signal_typing import TypeProblem, arith_dims, compare_dims, same_dims, snap_dims
-from dsl.units import FORCE, TIME, TORQUE, Dims, div
+from dsl.units import DIMENSIONLESS, FORCE, TIME, TORQUE, Dims, div
 
 T = TypeVar("T")
 
@@ -295,6 +295,15 @@ def stalled(out: Signal | str, bound: Quantity, time: Quantity) -> Condition:
     return Condition(Call(fn="stalled", args=(name, _num(b, pos), _num(t, pos)), pos=pos))
 
 
+def entries(state: object) -> Signal:
+    """How many times ``state`` (its name or handle) has been entered in this run."""
+    pos = caller_pos()
+    name = state if isinstance(state, str) else getattr(state, "name", None)
+    if not isinstance(name, str):
+        raise TypeError(f"entries() takes a state or its name; got {_describe(state)}")
+    return Signal(Call(fn="entries", args=(Name(id=name, pos=pos),), pos=pos), DIMENSIONLESS)
+
+
 def _min_max(fn: str, a: object, b: object) -> Signal:
     pos = caller_pos()
     left, right = _operand(a, pos), _operand(b, pos)
@@ -347,6 +356,6 @@ Mphi, Mtheta, Mpsi = (Signal(Name(id=f"M{a}"), TORQUE) for a in ("phi", "theta",
 
 __all__ = [
     "Condition", "F", "Fx", "Fy", "Fz", "M", "Mphi", "Mpsi", "Mtheta", "Signal", "Unit",
-    "as_condition", "error", "maximum", "minimum", "rate", "signal", "snap", "stalled",
+    "as_condition", "entries", "error", "maximum", "minimum", "rate", "signal", "snap", "stalled",
     "time_in_state", "travel",
 ]

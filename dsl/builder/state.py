@@ -86,6 +86,7 @@ class StateBuilder:
         self._base = f"states.{name}"
         self._constraints: dict[str, tuple[m.Constraint, SourcePos | None]] = {}
         self._claimed: dict[str, tuple[m.Constraint, SourcePos | None]] = {}  # by a spiral
+        self._stores: list[m.Store] = []
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
         self._timeout: m.Timeout | None = None
@@ -215,6 +216,17 @@ class StateBuilder:
         mode = make(m.CompliantMode, "compliant()", stiffness_si=value, gain_si=g)
         self._constrain(out, mode, pos, kept)
 
+    def store(self, name: str, value: Signal, *, on_exit: bool = False) -> Signal:
+        """Keep ``value`` as ``name`` when the state is entered (``on_exit``: when a
+        transition leaves it); returns the stored value as a signal for later states."""
+        pos = caller_pos()
+        if not isinstance(value, Signal):
+            raise TypeError(f"store() keeps a signal such as y or Fz; got {value!r}")
+        self._record.at(f"{self._base}.store[{len(self._stores)}]", pos)
+        self._stores.append(m.Store(name=name, expr=value.node,
+                                    when="exit" if on_exit else "entry", pos=pos))
+        return Signal(Name(id=name, pos=pos), value.dims)
+
     # --- exits ---------------------------------------------------------------------------
 
     def until(self, condition: object, target: Target) -> None:
@@ -265,5 +277,6 @@ class StateBuilder:
             timeout=self._timeout,
             fail_if=tuple(t.condition for t in self._fail_if),
             on_failure=self._fail_if[0].target if self._fail_if else None,
+            stores=tuple(self._stores),
             pos=self.pos,
         )

@@ -68,6 +68,7 @@ class _State:
         self.first: dict[str, Any] = {}
         self.transitions: list[m.Transition] = []
         self.fail_if: list[Any] = []
+        self.stores: list[m.Store] = []
         self.fields: dict[str, Any] = {}
         self.seen: dict[str, Any] = {}
 
@@ -123,6 +124,16 @@ class _State:
             after = b.field_value(qty, path, q_of(m.Timeout, "after_s"))
             self.fields["timeout"] = b.build(m.Timeout, {"after_s": after, "target": str(target)},
                                              target, path)
+        elif kind == "store":
+            path = f"{self.path}.store[{len(self.stores)}]"
+            b.mark(path, tree)
+            name, expr_tree, when = tree.children
+            assert isinstance(name, Token)
+            expr = b.expr(expr_tree, path)
+            b.table.signals.add(str(name))  # later setpoints may read it
+            self.stores.append(m.Store(name=str(name), expr=expr,
+                                       when="exit" if when is not None else "entry",
+                                       pos=b.pos(name)))
         else:
             path = f"{self.path}.on_failure"
             b.once(self.seen, kind, tree, f"the on_failure of state '{self.name}'", path)
@@ -149,7 +160,7 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     if failed:
         raise Skip(path)
     fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
-              "fail_if": tuple(s.fail_if)}
+              "fail_if": tuple(s.fail_if), "stores": tuple(s.stores)}
     return b.build(m.State, fields, tree, path, {"transitions": "until"})
 
 

@@ -24,6 +24,7 @@ from dsl.expression_tree import Name
 from dsl.fields import default, keyed, q_of, required
 from dsl.presets import preset_values
 from dsl.signal_typing import constraint_dims, output_dims
+from dsl.stored import store_text
 from dsl.text.estimators import estimator_lines
 from dsl.units import (
     DIMENSIONLESS,
@@ -302,6 +303,8 @@ class _Writer:
             self.add(f"fail_if {cond.to_text()}", 1, (f"{base}.fail_if[{i}]",))
         if s.on_failure is not None:
             self.add(f"on_failure {s.on_failure}", 1, (f"{base}.on_failure",))
+        for i, st in enumerate(s.stores):
+            self.add(f"store {store_text(st)}", 1, (f"{base}.store[{i}]",))
         if s.timeout is not None:
             time = q_of(m.Timeout, "after_s").dims
             assert time is not None

@@ -16,6 +16,7 @@ from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_timeout, parse_transition
 from dsl.expression_tree import Expr, Num
 from dsl.fields import Sourced, q_of
+from dsl.stored import read_store
 from dsl.units import Quantity, UnitError
 from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
 from dsl.yaml.values import expr_value, mapping_of, quantity_value, text_value
@@ -215,6 +216,18 @@ def _fail_if(r: Reader, node: Node, path: str) -> tuple[Expr, ...]:
     return r.each(node, path, "fail_if", _condition)
 
 
+def _store(r: Reader, node: Node, path: str) -> m.Store:
+    text = r.text(node, path, "a store")
+    try:
+        return read_store(text, r.pos(node), path, r.table)
+    except TaskFileError as e:
+        raise r.absorb(e, path) from e
+
+
+def _stores(r: Reader, node: Node, path: str) -> tuple[m.Store, ...]:
+    return r.each(node, path, "store", _store)
+
+
 _STATE = {
     "description": Key("description", text_value, required=False),
     "constraints": Key("constraints", _constraints),
@@ -222,6 +235,7 @@ _STATE = {
     "timeout": Key("timeout", _timeout, required=False),
     "fail_if": Key("fail_if", _fail_if, required=False),
     "on_failure": Key("on_failure", text_value, required=False),
+    "store": Key("stores", _stores, required=False),
 }
 
 

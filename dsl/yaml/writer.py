@@ -23,6 +23,7 @@ from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.fields import q_of
 from dsl.signal_typing import constraint_dims, output_dims
+from dsl.stored import store_text
 from dsl.units import DIMENSIONLESS, Dims, format_frequency, format_quantity
 from dsl.yaml.estimators import ESTIMATOR_KEYS
 from dsl.yaml.front import (
@@ -280,6 +281,8 @@ class _Writer:
             return f"{after} -> {value.target}"
         if field == "fail_if":
             return [_Quoted(c.to_text()) for c in value]
+        if field == "stores":
+            return [_Quoted(store_text(st)) for st in value]
         return value
 
 

@@ -9,7 +9,7 @@ import pytest
 import dsl
 from dsl import model as m
 from dsl.text.writer import write_task
-from snapfit.api import N, deg, mm, mm_s, rate, s, stalled, time_in_state
+from snapfit.api import N, deg, entries, mm, mm_s, rate, s, stalled, time_in_state
 from tests.api.helpers import small_task
 
 
@@ -62,3 +62,38 @@ def test_rate_and_stalled_build_the_conditions_the_text_writes() -> None:
     task = t.build()
     texts = [tr.condition.to_text() for tr in task.states["press"].transitions]
     assert texts == ["stalled(z, 1 mm/s, 0.2 s)", "rate(z) < -5 mm/s"]
+
+
+def test_entries_counts_a_state_given_by_handle_or_name() -> None:
+    """``entries(st) >= 3`` is the language's ``entries(push) >= 3``; the retry loop it
+    bounds gives no cycle warning."""
+    t, (x, y, z, phi, theta, psi) = small_task()
+    push = t.state("push")
+    push.force(z, 3 * N)
+    push.hold(x, y, phi, theta, psi)
+    push.until((time_in_state > 1 * s) & (entries(push) >= 3), "failed")
+    push.until(time_in_state > 1 * s, "push")
+    t.initial(push)
+    task = t.build()
+    assert task.states["push"].transitions[0].condition.to_text() == \
+        "time_in_state > 1 s and entries(push) >= 3"
+    assert not [d for d in dsl.check(task) if "cycle" in d.message]
+
+
+def test_store_returns_a_signal_later_states_read() -> None:
+    """``wall = st.store("wall_y", y, on_exit=True)`` is ``store wall_y = y on exit``, and
+    ``y < wall - 2 * mm`` a condition of a later state."""
+    t, (x, y, z, phi, theta, psi) = small_task()
+    search = t.state("search")
+    search.move(y, -5 * mm_s)
+    search.hold(x, z, phi, theta, psi)
+    wall = search.store("wall_y", y, on_exit=True)
+    search.until(time_in_state > 1 * s, "back")
+    back = t.state("back")
+    back.move(y, 5 * mm_s)
+    back.hold(x, z, phi, theta, psi)
+    back.until(y > wall + 2 * mm, "done")
+    t.initial(search)
+    task = t.build()
+    assert write_task(task).count("store wall_y = y on exit") == 1
+    assert task.states["back"].transitions[0].condition.to_text() == "y > wall_y + 2 mm"

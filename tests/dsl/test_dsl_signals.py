@@ -79,7 +79,7 @@ def test_expr_dims_types_well_formed_expressions(task: Task, text: str,
                                    "torque [N m]"),
         ("snap(Fz, 1 N, 20 mm)", "the window of snap() is a time [s]; got a length [mm]"),
         ("sqrt(z) > 1 mm", "unknown function 'sqrt'; functions are abs, min, max, travel, "
-                           "error, snap, rate, stalled"),
+                           "error, snap, rate, stalled, entries"),
         ("min(z, Fz) > 1 mm", "'min(z, Fz)' mixes a length [mm] and a force [N]"),
         ("(z < 1 mm) < (y < 1 mm)", "'<' compares quantities; '(z < 1 mm) < (y < 1 mm)' "
                                     "compares a condition with a condition"),

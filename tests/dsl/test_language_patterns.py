@@ -45,3 +45,16 @@ def test_the_table_rows_are_what_the_writers_write() -> None:
     for yaml_cell, task_cell in rows:
         assert yaml_cell in yaml_text
         assert task_cell in task_text
+
+
+def test_the_stored_values_blocks_are_one_state() -> None:
+    """docs/language.md, "Stored values": the YAML and .task blocks load into one model."""
+    section = DOC.split("\n### Stored values\n", 1)[1].split("\n### ", 1)[0]
+    blocks = dict(re.findall(r"^```(yaml|task)\n(.*?)^```", section, re.M | re.S))
+    yaml_text = BASE.replace("initial: approach", "initial: y_search") + "\n" + blocks["yaml"]
+    yaml_text = yaml_text.replace("y_contact", "done")
+    task_text = TASK_BASE.replace("start approach", "start y_search") + blocks["task"]
+    task_text = task_text.replace("y_contact", "done")
+    from_yaml = dsl.load_text(yaml_text, "doc.yaml", "yaml")
+    assert dsl.to_json(from_yaml) == dsl.to_json(dsl.load_text(task_text, "doc.task", "task"))
+    assert from_yaml.states["y_search"].stores[0].when == "exit"

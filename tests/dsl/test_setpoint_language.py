@@ -84,3 +84,52 @@ def test_a_setpoint_expression_is_typed_against_its_output(line: str, message: s
         dsl.load_text(text, "t.task", "task")
     assert message in str(e.value)
     assert e.value.diagnostics[0].pos is not None
+
+
+STORES = """state approach:
+    force z 3 N
+    hold x y phi theta psi
+    store start_z = z
+    store touch_fz = Fz on exit
+    until Fz > 2 N -> press
+    timeout 4 s -> failed
+state press:
+    force z touch_fz + 2 N
+    move x by 1 mm/s * time_in_state
+    hold y phi theta psi
+    until z < start_z - 1 mm -> done
+    timeout 4 s -> failed
+"""
+
+
+def test_stores_read_in_both_syntaxes_and_are_signals_of_the_task() -> None:
+    """``store NAME = EXPR [on exit]`` in .task and ``store: ["NAME = EXPR on exit"]`` in
+    YAML give one model; the names are signals with their expression's dimension, read by
+    a later setpoint (read every tick) and a condition."""
+    task = dsl.load_text(HEAD + STORES, "t.task", "task")
+    stores = task.states["approach"].stores
+    assert [(s.name, s.expr.to_text(), s.when) for s in stores] == [
+        ("start_z", "z", "entry"), ("touch_fz", "Fz", "exit")]
+    force = task.states["press"].constraints["z"]
+    assert isinstance(force, m.ForceMode) and force.expr is not None
+    yaml_text = write_yaml(task)
+    assert '      - "touch_fz = Fz on exit"' in yaml_text
+    back = dsl.load_text(yaml_text, "t.yaml", "yaml")
+    assert dsl.to_json(back) == dsl.to_json(task) == dsl.to_json(
+        dsl.load_text(write_task(task), "t.task", "task"))
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (("store start_z = z", "store Fz = z"),
+     "'Fz' is a signal of this task; a stored value needs a name of its own"),
+    (("store start_z = z", "store start_z = z > 1 mm"),
+     "a stored value is a quantity; 'z > 1 mm' is a condition"),
+    (("until z < start_z - 1 mm", "until z < start_z - 1 N"),
+     "'start_z - 1 N' subtracts a force [N] from a length [mm]"),
+])
+def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
+                                                       message: str) -> None:
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(HEAD + STORES.replace(*edit), "t.task", "task")
+    assert message in str(e.value)
+    assert e.value.diagnostics[0].pos is not None
