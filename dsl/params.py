@@ -149,9 +149,13 @@ class ParamTable:
             if expr is None:
                 raise
             if not self._reads_signal(expr):
-                if isinstance(e, UnitError):  # not read as parameters: say which name
-                    self._unknown_name(expr, path)
-                raise
+                if not isinstance(e, UnitError):
+                    raise
+                self._unknown_name(expr, path)  # not read as parameters: say which name
+                # A constant expression of quantities (``3 mm + 0.5 mm``), folded.
+                value, dims = self.fold(expr, path)
+                source = expr.to_text()
+                return Quantity(Sourced(value, source), dims, source, value)
         return self.condition(expr, path)
 
     def output_signals(self, output: str) -> None:

@@ -177,7 +177,15 @@ class Builder:
         except TaskFileError as e:
             raise self.absorb(e, path) from e
         if isinstance(found, Quantity):
-            return self.keep(tree, path, field), None
+            if not isinstance(found.value_si, Sourced):
+                return self.keep(tree, path, field), None
+            # A constant expression (``3 mm + 0.5 mm``): as keep(), from the folded value.
+            why = field_problem(field, found, written)
+            if why is not None:
+                raise self.fail(tree, why, path)
+            self.out.spelled[path] = found.value_si.source
+            self.out.quantities[path] = (found, self.pos(tree))
+            return found.value_si, None
         self.out.spelled[path] = found.to_text()
         return 0.0, found
 

@@ -57,6 +57,13 @@ def _varying(model: type[m.Node], field: str) -> Any:
                 raise r.absorb(e, path) from e
             if found is not None and not isinstance(found, Quantity):
                 return 0.0, found
+            if isinstance(found, Quantity) and isinstance(found.value_si, Sourced):
+                # A constant expression (``3 mm + 0.5 mm``): as _keep, from the folded value.
+                why = field_problem(q_of(model, field), found, str(node.value))
+                if why is not None:
+                    raise r.fail(node, why, path)
+                r.quantities[path] = (found, r.pos(node))
+                return found.value_si, None
         return _keep(model, field)(r, node, path), None
     return read
 

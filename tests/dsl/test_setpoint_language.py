@@ -133,3 +133,18 @@ def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
         dsl.load_text(HEAD + STORES.replace(*edit), "t.task", "task")
     assert message in str(e.value)
     assert e.value.diagnostics[0].pos is not None
+
+
+def test_a_constant_setpoint_may_be_arithmetic_on_quantities() -> None:
+    """``move z to 3 mm + 0.5 mm`` folds to 3.5 mm (a constant: nothing per tick) and is
+    written back as written, in both syntaxes."""
+    text = HEAD + STATES.replace("    move z by -2 mm/s * time_in_state\n",
+                                 "    move z to 3 mm + 0.5 mm\n")
+    task = dsl.load_text(text, "t.task", "task")
+    z = task.states["approach"].constraints["z"]
+    assert isinstance(z, m.PositionMode) and z.expr is None
+    assert z.setpoint_si == pytest.approx(0.0035)
+    assert "move z to 3 mm + 0.5 mm" in write_task(task)
+    assert "z: {position: 3 mm + 0.5 mm}" in write_yaml(task)
+    back = dsl.load_text(write_yaml(task), "t.yaml", "yaml")
+    assert dsl.to_json(back) == dsl.to_json(task)
