@@ -31,8 +31,11 @@ from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.joint_shaping import JointShaping
+from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
+from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
+from runtime.stores import StateStores, stored_names
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
@@ -113,6 +116,8 @@ class RunResult:
     peak_raw_force_n: float = 0.0
     """The largest unfiltered (per-tick) contact force [N]; ``peak_force_n`` is filtered."""
     peak_raw_torque_nm: float = 0.0
+    stored: dict[str, float] = field(default_factory=dict)
+    """Each stored value's last value (SI; NaN: never kept)."""
 
     @property
     def success(self) -> bool:
@@ -134,6 +139,9 @@ class RunResult:
         }
         if self.abort is not None:
             out["abort"] = self.abort.to_json()
+        if self.stored:  # NaN (never kept) is null in JSON
+            out["stored"] = {k: None if math.isnan(v) else round(v, 9)
+                             for k, v in self.stored.items()}
         return out
 
 
@@ -195,7 +203,9 @@ class Executor:
         self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
         # The signals ARE the tick's result buffers: no copy between controller and guards.
         self.signals = SignalBuffer(c.output_names, c.output_is_angle, y=self.out_y,
-                                    f_y=self.out_fy, y_ref=self.in_yref)
+                                    f_y=self.out_fy, y_ref=self.in_yref,
+                                    state_names=tuple(s.name for s in c.states),
+                                    stored_names=stored_names(c.task))
         period = self.robot.control_period_s
         self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
         for st in c.states:
@@ -203,8 +213,18 @@ class Executor:
                      for e, tgt in st.transitions]
             guards = [compile_condition(e, self.signals, period) for e in st.fail_if]
             self.conds.append((trans, guards))
+        self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
+                                       self.in_ff, self.in_fd) for st in c.states]
+        self.stores = [StateStores(c.task.states.get(st.name), self.signals, period)
+                       for st in c.states]
+        exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
+                                                 *(v.expr for v in st.varying if v.expr))]
+        exprs += [k.expr for s in c.task.states.values() for k in s.stores]
+        self.rates = (RateTracker(self.out_y, self.signals.y_rate, period)
+                      if reads_rate(exprs) else None)
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
-                             tuple(e.name for e in self.estimators))
+                             tuple(e.name for e in self.estimators),
+                             self.signals.stored_names)
         self.trace = Trace(layout, tuple(s.name for s in c.states))
         sl = self.trace.slices
         self._col_time, self._col_state = sl["time"].start, sl["state"].start
@@ -214,6 +234,7 @@ class Executor:
         self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
         self._qdot_zero = np.zeros(tp.n_joints)
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
+        self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
         self._max_force = lim.max_force_n
         self._max_torque = lim.max_torque_nm
@@ -234,8 +255,14 @@ class Executor:
         for _ in range(INITIAL_NEWTON_CALLS):
             self._eval()
             self.in_chi[:] = self.out_chi
+        if self.rates is not None:
+            self.rates.start()
         res = self.options.resume
         self.visits: list[StateVisit] = list(res.visits) if res else []
+        names = self.signals.state_names
+        for v in self.visits:  # a resumed run counts the entries before its pause
+            if v.name in names:
+                self.signals.entries[names.index(v.name)] += 1
         self.peak_force = res.peak_force_n if res else 0.0
         self.peak_torque = res.peak_torque_nm if res else 0.0
         self.peak_raw_force = res.peak_raw_force_n if res else 0.0
@@ -258,6 +285,9 @@ class Executor:
     def _enter(self, st: CompiledState, t_s: float) -> None:
         self.state = st
         self.t_entry = t_s
+        self.signals.entries[st.index] += 1
+        for keep in self.stores[st.index].entry:
+            keep()
         law = st.law
         self.in_ff[:] = law.ff
         self.in_kp[:] = law.kp
@@ -268,6 +298,9 @@ class Executor:
         self.in_yref[:] = np.where(law.ref_kind == REF_ENTRY, self.out_y + law.ref_value,
                                    law.ref_value)
         self.signals.clock[1] = 0.0
+        self.driver = self.drivers[st.index]
+        if self.driver:
+            self.driver.update(0.0)
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
             for d in cc.detectors:
@@ -282,6 +315,8 @@ class Executor:
 
     def _leave(self, target: int, exit_text: str, t_s: float,
                readings: tuple[tuple[Any, float], ...] = ()) -> None:
+        for keep in self.stores[self.state.index].exit:  # as the transition fired
+            keep()
         visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text, readings)
         self.visits.append(visit)
         nxt = self.compiled.states[target]
@@ -328,11 +363,15 @@ class Executor:
         self._read()
         if self.estimators:
             self._estimate()
-        self._eval()
-        np.copyto(self.in_chi, self.out_chi)
         clock = self.signals.clock
         clock[0] = t_s
         clock[1] = t_s - self.t_entry
+        if self.driver:  # setpoints that change (runtime.setpoints), before the tick
+            self.driver.update(clock.item(1))
+        self._eval()
+        np.copyto(self.in_chi, self.out_chi)
+        if self.rates is not None:
+            self.rates.update()
         self._safety(t_s)
         if self.status is Status.RUNNING:
             self._transitions(t_s)
@@ -426,6 +465,8 @@ class Executor:
         qdot = self.out_qdot if self.status is Status.RUNNING else self._qdot_zero
         np.concatenate((r.joint_positions(), self.in_p, self.in_r, self.in_w, r.wrench_raw(),
                         self.out_y, self.out_fy, qdot), out=row[self._cols_body])
+        if self._sl_stored is not None:
+            row[self._sl_stored] = self.signals.stored
         if self.estimators:
             col = self._sl_est
             for est in self.estimators:
@@ -469,6 +510,8 @@ class Executor:
             estimates={e.name: (e.kf.s, e.kf.std) for e in self.estimators},
             peak_raw_force_n=self.peak_raw_force,
             peak_raw_torque_nm=self.peak_raw_torque,
+            stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
+                            strict=True)),
         )
 
 

@@ -17,6 +17,7 @@ from typing import TextIO
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.pending import is_pending
 from dsl.signal_typing import expr_dims
 from dsl.units import ANGLE, LENGTH, format_quantity
 from runtime.executor import RunOptions, Status
@@ -76,9 +77,12 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     ``seed``: None for the default (0, or the snapshot's with ``from_snapshot``)."""
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
-    task, warnings = dsl.load_file_with_warnings(path, params)
+    task, warnings = dsl.load_file_with_warnings(path, params, pending=until)
     for w in warnings:
         print(w.render(), file=sys.stderr)
+    if until is not None and is_pending(task, until):
+        print(f"note: '{until}' is not written yet; the run pauses when the machine would "
+              f"enter it", file=sys.stderr)
     compiled = compile_for_scene(task)
     names = [st.name for st in compiled.states]
     if until is not None and until not in names:
