@@ -18,6 +18,7 @@ from collections import Counter
 from collections.abc import Mapping
 
 from dsl import model as m
+from dsl.element_checks import element_diagnostics
 from dsl.errors import Diagnostic, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.expression_tree import Call, Expr, Name
@@ -33,6 +34,7 @@ from dsl.signal_typing import (
     signal_dims,
     unknown,
 )
+from dsl.trees import TREE_STATE
 from dsl.units import ANGLE, ANGULAR_VELOCITY, LENGTH, TIME, Quantity, format_quantity
 from dsl.yaml.reader import dims_problem
 
@@ -142,12 +144,20 @@ def setpoint_units(task: m.Task, quantities: Mapping[str, tuple[Quantity, Source
     dims = output_dims(task)
     for path, (q, pos) in quantities.items():
         parts = path.split(".")
-        # states.<state>.constraints.<output>.<mode>[.<field>]
-        if len(parts) < 5 or parts[0] != "states" or parts[2] != "constraints":
+        # An element's step (elements.<element>.step) is a travel along its output.
+        if len(parts) == 3 and parts[0] == "elements" and parts[2] == "step":
+            el = task.elements.get(parts[1])
+            if el is not None and el.step.output in dims and q.dims != dims[el.step.output]:
+                f.error(dims_problem(f"the step along '{el.step.output}'", q,
+                                     dims[el.step.output]), path, pos)
+            continue
+        # states.<state>.constraints.<output>.<mode>[.<field>], or elements.<element>...
+        if len(parts) < 5 or parts[0] not in ("states", "elements") or parts[2] != "constraints":
             continue
         state, out, mode = parts[1], parts[3], parts[4]
         field = parts[5] if len(parts) > 5 else mode
-        constraint = task.states[state].constraints.get(out)
+        owner = task.states if parts[0] == "states" else task.elements
+        constraint = owner[state].constraints.get(out)
         if out not in dims or constraint is None:
             continue  # an unknown output is reported on its own
         mode_name = constraint.mode
@@ -175,6 +185,7 @@ def _names(task: m.Task) -> list[tuple[str, str]]:
     named += [(k, f"outputs.{k}") for k in task.outputs]
     named += [(k, f"final.{k}") for k in task.final]
     named += [(k, f"states.{k}") for k in task.states]
+    named += [(k, f"elements.{k}") for k in task.elements]
     return named
 
 
@@ -192,13 +203,16 @@ def _check_sizes(task: m.Task, f: _Found) -> None:
 
 def _check_targets(task: m.Task, f: _Found) -> None:
     names = [*task.states, *task.final]
+    if task.tree is not None:
+        names.append(TREE_STATE)  # the tree is entered like a state (dsl.trees)
+    known = set(names)
     plural = "states"
     # Finding the closest of n names costs O(n): suggest for the first few unknown ones only.
     suggested = 0
 
     def target(name: str, key_path: str, pos: SourcePos | None = None) -> None:
         nonlocal suggested
-        if name not in task.states and name not in task.final:
+        if name not in known:
             suggested += 1
             f.error(unknown("state", name, names, plural, suggest=suggested <= MAX_SUGGESTIONS),
                     key_path, pos)
@@ -262,7 +276,15 @@ def _check_reachable(task: m.Task, f: _Found) -> None:
     seen = {task.initial}
     todo = [task.initial]
     while todo:
-        state = task.states.get(todo.pop())
+        here = todo.pop()
+        if here == TREE_STATE and task.tree is not None:
+            # The tree's leaves end the run in the first final state of their kind.
+            leaves = {n.result for _, n in task.tree.root.walk() if n.result is not None}
+            for kind in leaves:
+                first = next((k for k, v in task.final.items() if v == kind), None)
+                if first is not None and first not in seen:
+                    seen.add(first)
+        state = task.states.get(here)
         if state is None:
             continue
         nxt = [t.target for t in state.transitions]
@@ -362,6 +384,7 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_theta(task, f)
     _check_force_limits(task, f)
     f.diags.extend(estimator_diagnostics(task))
+    f.diags.extend(element_diagnostics(task))
     _check_limits_within_range(task, f)
     return f.diags
 

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from dsl.checks import check_task, setpoint_units
+from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.limits import MAX_FILE_BYTES, exceeded
 from dsl.model import Task
@@ -78,6 +79,7 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
     except TaskFileError as e:
         raise type(e)(_locate(e.diagnostics, text, None)) from None
     table.check_overrides()
+    task = expand(task)  # states that run a task element, written out (dsl.elements)
     found = setpoint_units(task, quantities) + check_task(task) + check_params(task)
     errors, warnings = _split(_locate(found, text, source))
     if errors:

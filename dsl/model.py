@@ -451,6 +451,14 @@ class Timeout(Node):
     target: str
 
 
+class ElementRun(Node):
+    """``run ELEMENT -> TARGET``: the state runs a task element (``dsl.elements``) and
+    leaves for ``target`` when the element ends (its step, or a stop threshold)."""
+
+    element: str
+    target: str
+
+
 class State(Node):
     """One state of the machine: a constraint per output, its exits, its failure handling.
 
@@ -459,11 +467,14 @@ class State(Node):
     """
 
     description: str = ""
-    constraints: dict[str, Constraint]
+    constraints: dict[str, Constraint] = Field(default_factory=dict)
     transitions: tuple[Transition, ...] = ()
     timeout: Timeout | None = None
     fail_if: tuple[Expr, ...] = ()
     on_failure: str | None = None
+    # Omitted from JSON when None, so a state without an element keeps its golden form.
+    run: ElementRun | None = None
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "run")
 
     @field_serializer("fail_if")
     def _fail_text(self, conds: tuple[Expr, ...]) -> list[str]:
@@ -521,16 +532,22 @@ class Task(Node):
     final: dict[str, Literal["success", "failure"]]
     states: dict[str, State]
     estimators: dict[str, Estimator] = Field(default_factory=dict)
+    elements: dict[str, Element] = Field(default_factory=dict)
+    tree: TaskTree | None = None
 
     def to_json_dict(self) -> dict[str, Any]:
         """The model as plain JSON data, without source positions (the golden format).
 
         Optional sections left empty are left out, as a file that does not write them."""
-        return self.model_dump(mode="json", exclude={"estimators"} if not self.estimators
-                               else None)
+        empty = {k for k in ("estimators", "elements") if not getattr(self, k)}
+        if self.tree is None:
+            empty.add("tree")
+        return self.model_dump(mode="json", exclude=empty or None)
 
 
-# Imported last: dsl.estimators builds on Node above.
+# Imported last: dsl.estimators, dsl.elements and dsl.trees build on Node above.
+from dsl.elements import Element  # noqa: E402
 from dsl.estimators import Estimator  # noqa: E402
+from dsl.trees import TaskTree  # noqa: E402
 
 Task.model_rebuild()

@@ -28,8 +28,10 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 from pydantic.fields import FieldInfo
 
 from dsl import model as m
+from dsl.elements import ElementStep
 from dsl.expression_tree import Expr
 from dsl.fields import Q, field_q, q_of
+from dsl.trees import TreeNode
 from dsl.units import DIMENSIONLESS, UNITS, Dims, dims_words, div, mul
 from dsl.yaml.states import _MODE_KEYS
 from dsl.yaml.writer import SECTIONS
@@ -238,6 +240,22 @@ class _Builder:
             return self.transition()
         if ann is m.Timeout:
             return self.timeout()
+        if ann is m.ElementRun:
+            return {"description": _doc(m.ElementRun), "anyOf": [
+                {"type": "string", "pattern": rf"^\s*{_NAME}\s*->\s*{_NAME}\s*$",
+                 "description": "'ELEMENT -> STATE'"},
+                {"type": "object", "properties": {"element": {"type": "string"},
+                                                  "goto": {"type": "string"}},
+                 "required": ["element", "goto"], "additionalProperties": False}]}
+        if ann is ElementStep:
+            return {"type": "object", "description": _doc(ElementStep), "minProperties": 1,
+                    "maxProperties": 1, "additionalProperties": quantity_schema(None)}
+        if ann is TreeNode:
+            return {"$ref": "#/$defs/tree_node"}
+        if _is_belief(ann, field):
+            return {"type": "object", "additionalProperties": {"type": "number", "minimum": 0,
+                                                               "maximum": 1},
+                    "description": "contact state -> probability, summing to 1"}
         if ann is m.Param:
             return {"description": _doc(m.Param),
                     "anyOf": [{"type": "number"},
@@ -379,11 +397,25 @@ class _Builder:
         return {"description": _doc(m.Timeout), "anyOf": [short, long]}
 
 
+def _is_belief(ann: Any, field: str) -> bool:
+    """The tree's initial belief: plain probabilities, no units."""
+    return field == "initial_belief" and get_origin(ann) is dict
+
+
+_TREE_NODE = {
+    "type": "object", "description": _doc(TreeNode),
+    "properties": {"element": {"type": "string"}, "result": {"enum": ["success", "failure"]},
+                   "branches": {"type": "object",
+                                "additionalProperties": {"$ref": "#/$defs/tree_node"}}},
+    "additionalProperties": False,
+}
+
+
 def task_schema() -> dict[str, Any]:
     """The JSON Schema of a YAML task file, as a JSON-ready dict."""
     body = _Builder().section(m.Task)
     return {"$schema": SCHEMA_DIALECT, "title": "snapfit YAML task file", **body,
-            "$defs": _unit_defs(body)}
+            "$defs": {**_unit_defs(body), "tree_node": _TREE_NODE}}
 
 
 __all__ = ["SCHEMA_DIALECT", "quantity_schema", "task_schema"]

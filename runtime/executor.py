@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.elements import element_end
 from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
@@ -195,6 +196,10 @@ class Executor:
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
                              tuple(e.name for e in self.estimators))
         self.trace = Trace(layout, tuple(s.name for s in c.states))
+        # trace.json says which states run a task element (their visits say what ended it).
+        elements = {n: s.run.element for n, s in c.task.states.items() if s.run is not None}
+        if elements:
+            self.trace.meta["elements"] = elements
         sl = self.trace.slices
         self._sl = (sl["time"].start, sl["state"].start, sl["q"], sl["p"], sl["r"],
                     sl["wrench"], sl["wrench_raw"], sl["y"], sl["f_y"], sl["qdot"])
@@ -265,8 +270,14 @@ class Executor:
         elif self.options.stop_at == st.name:
             self.status = Status.PAUSED
 
-    def _leave(self, target: int, exit_text: str, t_s: float) -> None:
-        visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text)
+    def _leave(self, target: int, exit_text: str, t_s: float,
+               transition: int | None = None) -> None:
+        # A state that runs a task element says what ended it (dsl.elements.element_end).
+        name = self.state.name
+        run = self.compiled.task.states[name].run if name in self.compiled.task.states else None
+        visit = StateVisit(name, self.t_entry, t_s, exit_text,
+                           run.element if run is not None else None,
+                           element_end(self.compiled.task, name, transition))
         self.visits.append(visit)
         nxt = self.compiled.states[target]
         go_on = True
@@ -390,9 +401,9 @@ class Executor:
                 assert st.on_failure is not None
                 self._leave(st.on_failure, f"fail_if {cc.text}", t_s)
                 return
-        for cc, target in self.trans:
+        for i, (cc, target) in enumerate(self.trans):
             if cc.fn():
-                self._leave(target, cc.text, t_s)
+                self._leave(target, cc.text, t_s, i)
                 return
         if st.timeout_s is not None and self.signals.clock[1] >= st.timeout_s:
             assert st.timeout_target is not None

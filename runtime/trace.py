@@ -128,16 +128,27 @@ class Trace:
 
 @dataclass(frozen=True)
 class StateVisit:
-    """One stay in a state: when it began and ended [s], and what ended it."""
+    """One stay in a state: when it began and ended [s], and what ended it.
+
+    ``element``: the task element the state ran (``dsl.elements``), and ``element_end``
+    what ended it: ``step`` (its step size passed), ``threshold`` (a stop threshold
+    passed) or ``other`` (the state's own exit: a timeout, a guard, its own transition);
+    both None for a state that runs no element (and then absent from the JSON)."""
 
     name: str
     t_start_s: float
     t_end_s: float
     exit: str
+    element: str | None = None
+    element_end: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"name": self.name, "t_start_s": round(self.t_start_s, 6),
-                "t_end_s": round(self.t_end_s, 6), "exit": self.exit}
+        out: dict[str, Any] = {"name": self.name, "t_start_s": round(self.t_start_s, 6),
+                               "t_end_s": round(self.t_end_s, 6), "exit": self.exit}
+        if self.element is not None:
+            out["element"] = self.element
+            out["element_end"] = self.element_end
+        return out
 
 
 @dataclass(frozen=True)

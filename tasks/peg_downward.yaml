@@ -4,12 +4,19 @@ task: peg_downward
 version: 1
 description: 'From above the hole, one Downward step: 5 mm down, compliant, then rest.'
 
+params:
+  drive_force: 12 N
+  stop_force: 10 N
+  stop_moment: 1 N m
+  down_step: 5 mm
+
 robot:
   model: ur5e
   joints: [shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3]
   flange: flange
   ft_sensor: ft_sensor
   period: 1 ms
+  latency: 0 s
   limits:
     force: 40 N
     torque: 5 N m
@@ -30,6 +37,10 @@ scene:
     filter: 10 ms
     force_noise: 0.05 N
     torque_noise: 0.002 N m
+    force_drift: 0 N/s
+    torque_drift: 0 N m/s
+    sample_period: 1 ms
+    latency: 0 s
 
 frames:
   hole: {scene: hole}
@@ -63,6 +74,22 @@ final:
   done: success
   failed: failure
 
+elements:
+  Downward:
+    description: 'Downward: 5 mm down, y and theta compliant, until the step or a threshold.'
+    constraints:
+      x: hold
+      y: {compliant: {stiffness: 0.01 N/m, gain: 0.5 mm/s/N}}
+      z: {force: drive_force, gain: 1 mm/s/N}
+      phi: hold
+      psi: hold
+      theta: {compliant: {stiffness: 5729.5779513082325 N m/rad, gain: 0.02 deg/s/(N m)}}
+    step: {z: -down_step}
+    stop:
+      - "Fz > stop_force"
+      - "abs(Fy) > stop_force"
+      - "abs(Mtheta) > stop_moment"
+
 states:
   approach:
     description: 'Go to S0: above the nominal hole centre, the peg upright.'
@@ -91,19 +118,8 @@ states:
     timeout: 1 s -> failed
 
   downward:
-    description: 'Downward: 5 mm down, y and theta compliant, until the step or a threshold.'
-    constraints:
-      x: hold
-      y: {compliant: {stiffness: 0.01 N/m, gain: 0.5 mm/s/N}}
-      z: {force: 12 N, gain: 1 mm/s/N}
-      phi: hold
-      psi: hold
-      theta: {compliant: {stiffness: 5729.5779513082325 N m/rad, gain: 0.02 deg/s/(N m)}}
-    until:
-      - "travel(z) < -5 mm -> rest"
-      - "Fz > 10 N -> rest"
-      - "abs(Fy) > 10 N -> rest"
-      - "abs(Mtheta) > 1 N m -> rest"
+    description: Downward from S0.
+    run: Downward -> rest
     timeout: 3 s -> failed
 
   rest:

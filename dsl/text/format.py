@@ -15,6 +15,7 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass
 
+from dsl.elements import expand
 from dsl.text.front import parse_task
 from dsl.text.writer import INDENT, Line, task_lines
 
@@ -112,6 +113,7 @@ def format_task(text: str, filename: str = "<text>") -> str:
     text does not parse (syntax or structure; the static checks are not run)."""
     text = text.removeprefix("\ufeff")  # a byte-order mark, as dsl.load skips it
     task, source = parse_task(text, filename)
+    task = expand(task)  # as the loaders do: the writer writes a running state's own part
     lines = task_lines(task, source.spelled.get)
     written = {a for line in lines for a in line.anchors}
     placement = _Placement(source.anchors, written)

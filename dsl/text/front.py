@@ -23,10 +23,12 @@ from dsl.expression_tree import Expr, Name
 from dsl.fields import keyed, q_of, required
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_fillable, preset_problem
+from dsl.text.elements import order_element_constraints, read_element
 from dsl.text.estimators import read_estimator
 from dsl.text.parser import parse_tree
 from dsl.text.reader import Builder, Skip, TaskSource, keyed_line, require, subtrees, tokens
 from dsl.text.states import order_constraints, read_state
+from dsl.text.trees import read_tree
 from dsl.units import UnitError, dims_words
 
 Fields = dict[str, Any]
@@ -365,6 +367,11 @@ class _Task:
         elif kind == "estimator":
             self.fields.setdefault("estimators", {})
             self.named("estimators", tree, "estimator", read_estimator)
+        elif kind == "element":
+            self.fields.setdefault("elements", {})
+            self.named("elements", tree, "element", read_element)
+        elif kind == "tree":
+            self.one("tree", tree, "the tree block", read_tree, "tree")
         else:
             self.named("states", tree, "state", read_state)
 
@@ -407,6 +414,9 @@ def parse_task(text: str, filename: str, table: ParamTable | None = None
     if b.diags or failed:
         raise TaskFileError(b.diags)
     t.fields["states"] = order_constraints(t.fields["states"], list(t.fields["outputs"]))
+    if "elements" in t.fields:
+        t.fields["elements"] = order_element_constraints(t.fields["elements"],
+                                                         list(t.fields["outputs"]))
     try:
         task: m.Task = b.build(m.Task, t.fields, first, "")
     except Skip:

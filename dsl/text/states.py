@@ -17,7 +17,9 @@ from dsl import model as m
 from dsl.fields import q_of
 from dsl.text.reader import Builder, Skip, subtrees, tokens
 
-_CONSTRAINTS = ("move_to", "move_by", "move_at", "hold", "force", "compliant")
+# The constraint statements of a state block (and of an element block, dsl.text.elements).
+
+CONSTRAINTS = ("move_to", "move_by", "move_at", "hold", "force", "compliant")
 
 
 def _gain(b: Builder, tree: Any, path: str, position: bool) -> dict[str, float]:
@@ -55,7 +57,7 @@ def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
     return b.build(m.CompliantMode, fields, tree, path, {"stiffness_si": "compliant.stiffness"})
 
 
-class _State:
+class StateFields:
     """The fields of one State, filled statement by statement."""
 
     def __init__(self, b: Builder, name: str, path: str) -> None:
@@ -118,15 +120,18 @@ class _State:
 def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     """One ``state NAME "description":`` block."""
     name = str(tree.children[0])
-    s = _State(b, name, path)
+    s = StateFields(b, name, path)
     description = tree.children[1]
     if description is not None:
         s.fields["description"] = b.text_of(description)
     failed = False
     for item in subtrees(tree):
         try:
-            if item.data in _CONSTRAINTS:
+            if item.data in CONSTRAINTS:
                 s.constraint(item)
+            elif item.data == "run":
+                b.once(s.seen, "run", item, f"the run of state '{name}'", f"{path}.run")
+                s.fields["run"] = run_of(b, item, path)
             else:
                 s.exit(item)
         except Skip:
@@ -136,6 +141,17 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
               "fail_if": tuple(s.fail_if)}
     return b.build(m.State, fields, tree, path, {"transitions": "until"})
+
+
+def run_of(b: Builder, tree: Tree[Token], path: str) -> m.ElementRun:
+    """``run ELEMENT -> TARGET`` in a state (a task element, ``dsl.elements``)."""
+    element, target = tree.children
+    assert isinstance(element, Token) and isinstance(target, Token)
+    b.mark(f"{path}.run", tree)
+    b.mark(f"{path}.run.element", element, anchor=False)
+    run: m.ElementRun = b.build(m.ElementRun, {"element": str(element), "target": str(target)},
+                                target, f"{path}.run")
+    return run
 
 
 def order_constraints(states: dict[str, m.State], outputs: list[str]) -> dict[str, m.State]:

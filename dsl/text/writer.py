@@ -20,11 +20,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from dsl import model as m
+from dsl.elements import Element, own_parts
 from dsl.expression_tree import Name
 from dsl.fields import default, keyed, q_of, required
 from dsl.presets import preset_values
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.text.estimators import estimator_lines
+from dsl.text.trees import tree_lines
 from dsl.units import DIMENSIONLESS, Dims, UnitError, format_quantity, parse_quantity
 
 INDENT = "    "
@@ -48,6 +50,11 @@ def text(value: str) -> str:
     """A name as it is, anything else as a JSON string (which the grammar reads back)."""
     if _NAME.match(value):
         return value
+    return quoted(value)
+
+
+def quoted(value: str) -> str:
+    """A JSON string, always (a description is a STRING even when it is one word)."""
     quoted = json.dumps(value, ensure_ascii=False)
     # Characters that some readers take for line ends stay escaped.
     for ch in ("\x85", "\u2028", "\u2029"):
@@ -243,13 +250,11 @@ class _Writer:
             return ""
         return f" gain {self.q(f'{path}.gain', value, dims, c.src(field))}"
 
-    def state(self, name: str, s: m.State) -> None:
-        base = f"states.{name}"
-        desc = f" {text(s.description)}" if s.description else ""
-        self.add(f"state {name}{desc}:", anchors=(base,), blank=True)
+    def constraints(self, base: str, constraints: dict[str, m.Constraint]) -> None:
+        """A block's constraints: acting ones in output order, then the holds."""
         holds: dict[tuple[float | None, str | None], list[str]] = {}
         hold_of: dict[str, m.HoldMode] = {}
-        for out, c in s.constraints.items():
+        for out, c in constraints.items():
             if isinstance(c, m.HoldMode):
                 holds.setdefault((c.gain_per_s, c.src("gain_per_s")), []).append(out)
                 hold_of[out] = c
@@ -263,7 +268,27 @@ class _Writer:
             line = "hold " + " ".join(group) + self.gain(f"{base}.constraints.{group[0]}",
                                                           hold_of[group[0]], "gain_per_s", rate)
             self.add(line, 1, tuple(f"{base}.constraints.{o}" for o in group))
-        for i, tr in enumerate(s.transitions):
+
+    def element(self, name: str, el: Element) -> None:
+        base = f"elements.{name}"
+        desc = f" {quoted(el.description)}" if el.description else ""
+        self.add(f"element {name}{desc}:", anchors=(base,), blank=True)
+        self.constraints(base, el.constraints)
+        step = self.q(f"{base}.step", el.step.distance_si,
+                      self.dims.get(el.step.output, DIMENSIONLESS), el.step.src("distance_si"))
+        self.add(f"step {el.step.output} {step}", 1, (f"{base}.step",))
+        for i, cond in enumerate(el.stops):
+            self.add(f"stop {cond.to_text()}", 1, (f"{base}.stop[{i}]",))
+
+    def state(self, name: str, s: m.State) -> None:
+        base = f"states.{name}"
+        desc = f" {quoted(s.description)}" if s.description else ""
+        self.add(f"state {name}{desc}:", anchors=(base,), blank=True)
+        constraints, transitions = own_parts(self.task, s)
+        if s.run is not None:
+            self.add(f"run {s.run.element} -> {s.run.target}", 1, (f"{base}.run",))
+        self.constraints(base, constraints)
+        for i, tr in enumerate(transitions):
             self.add(f"until {tr.condition.to_text()} -> {tr.target}", 1, (f"{base}.until[{i}]",))
         for i, cond in enumerate(s.fail_if):
             self.add(f"fail_if {cond.to_text()}", 1, (f"{base}.fail_if[{i}]",))
@@ -290,9 +315,12 @@ class _Writer:
         self.outputs()
         self.defaults()
         self.ends()
+        for name, el in self.task.elements.items():
+            self.element(name, el)
         for name, s in self.task.states.items():
             self.state(name, s)
         estimator_lines(self.task.estimators, self.q, self.add)
+        tree_lines(self.task.tree, self.add, text)
         return self.lines
 
 

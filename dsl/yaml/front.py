@@ -27,6 +27,7 @@ from dsl.limits import MAX_YAML_DEPTH
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_problem
 from dsl.units import UnitError, dims_words
+from dsl.yaml.elements import read_element, read_tree
 from dsl.yaml.estimators import read_estimator
 from dsl.yaml.reader import Key, Reader, Skip, SourceMap, join, kind_of
 from dsl.yaml.states import read_state
@@ -300,8 +301,10 @@ _TASK = {
     "defaults": Key("defaults", section_value(m.Defaults, _DEFAULTS, "defaults")),
     "initial": Key("initial", text_value),
     "final": Key("final", mapping_of(_final_kind, "final")),
+    "elements": Key("elements", mapping_of(read_element, "elements"), required=False),
     "states": Key("states", mapping_of(read_state, "states")),
     "estimators": Key("estimators", mapping_of(read_estimator, "estimators"), required=False),
+    "tree": Key("tree", read_tree, required=False),
 }
 
 

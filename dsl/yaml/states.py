@@ -173,12 +173,20 @@ def _fail_if(r: Reader, node: Node, path: str) -> tuple[Expr, ...]:
 
 _STATE = {
     "description": Key("description", text_value, required=False),
-    "constraints": Key("constraints", _constraints),
+    "run": Key("run", lambda r, n, p: _read_run(r, n, p), required=False),
+    # A state that runs an element may leave its constraints to the element.
+    "constraints": Key("constraints", _constraints, required=False),
     "until": Key("transitions", _until, required=False),
     "timeout": Key("timeout", _timeout, required=False),
     "fail_if": Key("fail_if", _fail_if, required=False),
     "on_failure": Key("on_failure", text_value, required=False),
 }
+
+
+def _read_run(r: Reader, node: Node, path: str) -> m.ElementRun:
+    from dsl.yaml.elements import read_run  # dsl.yaml.elements builds on this module
+
+    return read_run(r, node, path)
 
 
 def read_state(r: Reader, node: Node, path: str, name: str) -> m.State:

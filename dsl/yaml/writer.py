@@ -18,12 +18,15 @@ from typing import Any
 import yaml
 
 from dsl import model as m
+from dsl.elements import Element, ElementStep, own_parts
 from dsl.errors import SnapfitError
 from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.fields import q_of
 from dsl.signal_typing import constraint_dims, output_dims
+from dsl.trees import TaskTree, TreeNode
 from dsl.units import DIMENSIONLESS, Dims, format_quantity
+from dsl.yaml.elements import ELEMENT_KEYS, TREE_KEYS, node_data
 from dsl.yaml.estimators import ESTIMATOR_KEYS
 from dsl.yaml.front import (
     _CHAIN,
@@ -48,6 +51,8 @@ SECTIONS: dict[type[m.Node], Mapping[str, Key]] = {
     m.Defaults: _DEFAULTS,
     m.State: _STATE,
     Estimator: ESTIMATOR_KEYS,
+    Element: ELEMENT_KEYS,
+    TaskTree: TREE_KEYS,
 }
 
 class NotWritableError(SnapfitError):
@@ -197,6 +202,7 @@ class _Writer:
     """Turns model nodes into plain YAML data, section by section, through the key tables."""
 
     def __init__(self, task: m.Task) -> None:
+        self.task = task
         self.out_dims = output_dims(task)
 
     def section(self, node: m.Node, table: Mapping[str, Key]) -> dict[str, Any]:
@@ -209,14 +215,19 @@ class _Writer:
                                        "an absent key means the default model")
             if value is None or (not spec.required and value in ("", (), {})):
                 continue  # absent optional keys stay absent
-            out[key] = self.value(node, spec.field, value)
+            written = self.value(node, spec.field, value)
+            if not spec.required and isinstance(written, list | dict) and not written:
+                continue  # all of it was the element's (a state that runs one)
+            out[key] = written
         return out
 
     def value(self, owner: m.Node, field: str, value: Any) -> Any:
         if isinstance(value, m.Node) and type(value) in SECTIONS:
             return self.section(value, SECTIONS[type(value)])
-        if isinstance(owner, m.State):
+        if isinstance(owner, m.State | Element):
             return self.state_value(owner, field, value)
+        if isinstance(value, TreeNode):
+            return node_data(value)
         if isinstance(owner, m.Chain) and isinstance(value, tuple):
             return [_transform(t) for t in value]
         if field == "outputs":
@@ -244,7 +255,19 @@ class _Writer:
             return self.section(v, SECTIONS[type(v)])
         return v
 
-    def state_value(self, state: m.State, field: str, value: Any) -> Any:
+    def state_value(self, state: m.State | Element, field: str, value: Any) -> Any:
+        if isinstance(state, m.State) and state.run is not None:
+            own_constraints, own_transitions = own_parts(self.task, state)
+            value = {"constraints": own_constraints,
+                     "transitions": own_transitions}.get(field, value)
+        if field == "run":
+            return f"{value.element} -> {value.target}"
+        if isinstance(value, ElementStep):
+            dims = self.out_dims.get(value.output, DIMENSIONLESS)
+            return _Flow({value.output: _quantity(value.distance_si, dims,
+                                                  value.src("distance_si"))})
+        if field == "stops":
+            return [_Quoted(c.to_text()) for c in value]
         if field == "constraints":
             return {o: _constraint(c, self.out_dims.get(o), o) for o, c in value.items()}
         if field == "transitions":

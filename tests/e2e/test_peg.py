@@ -27,14 +27,18 @@ def compiled():  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 5])
 def test_downward_from_s0_completes_without_safety_stops(compiled, seed: int) -> None:  # type: ignore[no-untyped-def]
-    """approach -> settle -> downward -> done; Downward ends on its step or a threshold;
-    the peak force stays under the limit; the end state is one of the table's."""
+    """approach -> settle -> downward -> done; Downward (the task element the state runs)
+    ends on its step or a threshold, and the visit says which; the peak force stays under
+    the limit; the end state is one of the table's."""
     report = run_episode(compiled, seed, RunOptions())
     r = report.result
     assert r.status is Status.SUCCEEDED, r.reason
     assert [v.name for v in r.states] == ["approach", "settle", "downward", "rest", "done"]
-    assert r.states[2].exit in ("travel(z) < -5 mm", "Fz > 10 N", "abs(Fy) > 10 N",
-                                "abs(Mtheta) > 1 N m")
+    down = r.states[2]
+    assert down.exit in ("travel(z) < -down_step", "Fz > stop_force", "abs(Fy) > stop_force",
+                         "abs(Mtheta) > stop_moment")
+    assert down.element == "Downward"
+    assert down.element_end == ("step" if down.exit.startswith("travel") else "threshold")
     assert r.peak_force_n < compiled.task.robot.limits.max_force_n
     t = report.sim_truth
     assert t["contact_state"] in LISTED
