@@ -16,6 +16,7 @@ from dsl.errors import Diagnostic
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
 from dsl.yaml.writer import field_dims
+from snapfit.explain_elements import element_lines, state_run_note
 from snapfit.graph import state_graph
 
 
@@ -128,7 +129,8 @@ def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) 
 
 
 def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
-    head = f"state {name}" + (" (initial)" if name == task.initial else "")
+    head = (f"state {name}" + (" (initial)" if name == task.initial else "")
+            + state_run_note(state))
     lines = [head + (f": {state.description}" if state.description else "")]
     dims = output_dims(task)
     rows = [["output", "mode", "setpoint", "gain"]]
@@ -174,6 +176,7 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> s
     lines += _table([[o, out.expr.to_text(), dims_words(dims[o]) if o in dims else "?"]
                      for o, out in task.outputs.items()])
     lines.append("")
+    lines += element_lines(task, _table, lambda t, o, c: _constraint_row(t, o, c, dims.get(o)))
     for name, state in task.states.items():
         lines += [*_state_lines(task, name, state), ""]
     lines += [*_graph_lines(task), ""]

@@ -78,12 +78,13 @@ class StateBuilder:
     """The builder of one state; ``TaskBuilder.state()`` makes it, ``build()`` reads it."""
 
     def __init__(self, name: str, description: str, record: Record,
-                 pos: SourcePos | None) -> None:
+                 pos: SourcePos | None, section: str = "states") -> None:
         self.name = name
         self.description = description
         self.pos = pos
         self._record = record
-        self._base = f"states.{name}"
+        self._base = f"{section}.{name}"
+        self._run: m.ElementRun | None = None
         self._constraints: dict[str, tuple[m.Constraint, SourcePos | None]] = {}
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
@@ -204,18 +205,36 @@ class StateBuilder:
         self._timeout = timeout
         self._record.at(f"{self._base}.timeout", pos)
 
+    def run(self, element: Named | str, target: Target) -> None:
+        """Run the task element ``element`` (``TaskBuilder.element``); leave for ``target``
+        when it ends (its step or a stop threshold). Constraints given here replace the
+        element's on their outputs."""
+        pos = caller_pos()
+        name = element if isinstance(element, str) else element.name
+        if self._run is not None:
+            self._record.problem(f"state '{self.name}' already runs '{self._run.element}'; "
+                                 "a state runs one element", pos, f"{self._base}.run")
+            return
+        self._run = m.ElementRun(element=name, target=target_name(target), pos=pos)
+        self._record.at(f"{self._base}.run", pos)
+
     # --- the model -----------------------------------------------------------------------
+
+    def constraints_in(self, output_order: list[str]) -> dict[str, m.Constraint]:
+        """The constraints given, in the task's output order (then any others)."""
+        rank = {name: i for i, name in enumerate(output_order)}
+        names = sorted(self._constraints, key=lambda n: rank.get(n, len(rank)))
+        return {n: self._constraints[n][0] for n in names}
 
     def build(self, output_order: list[str]) -> m.State:
         """The frozen state; constraints in the task's output order (then any others)."""
-        rank = {name: i for i, name in enumerate(output_order)}
-        names = sorted(self._constraints, key=lambda n: rank.get(n, len(rank)))
         return m.State(
             description=self.description,
-            constraints={n: self._constraints[n][0] for n in names},
+            constraints=self.constraints_in(output_order),
             transitions=tuple(self._transitions),
             timeout=self._timeout,
             fail_if=tuple(t.condition for t in self._fail_if),
             on_failure=self._fail_if[0].target if self._fail_if else None,
+            run=self._run,
             pos=self.pos,
         )

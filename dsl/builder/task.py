@@ -22,16 +22,19 @@ from typing import Any, Literal
 
 from dsl import model as m
 from dsl.builder.caller import caller_pos, source_line
+from dsl.builder.element import ElementBuilder
 from dsl.builder.parts import make
 from dsl.builder.quantities import Quantity, as_quantity, parameter
 from dsl.builder.record import Record
 from dsl.builder.signal_objects import Signal
 from dsl.builder.state import FinalState, StateBuilder, Target, target_name
 from dsl.checks import check_task, setpoint_units
+from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.params import check_params
+from dsl.trees import TaskTree
 from dsl.units import ANGLE, LENGTH, Dims
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -122,6 +125,8 @@ class TaskBuilder:
         self._states: dict[str, StateBuilder] = {}
         self._initial: str | None = None
         self._estimators: dict[str, Estimator] = {}
+        self._elements: dict[str, ElementBuilder] = {}
+        self._tree: TaskTree | None = None
 
     def __repr__(self) -> str:
         return f"TaskBuilder({self.name!r})"
@@ -233,6 +238,25 @@ class TaskBuilder:
         self._initial = target_name(state)
         self._record.at("initial", pos)
 
+    def element(self, name: str, description: str = "") -> ElementBuilder:
+        """A task element (``dsl.elements``): give its constraints, ``step()`` and
+        ``stop()`` on the returned builder; states run it with ``run(element, target)``."""
+        pos = caller_pos()
+        builder = ElementBuilder(name, description, self._record, pos)
+        if self._unique("element", name, self._elements, pos, f"elements.{name}"):
+            self._elements[name] = builder
+        return builder
+
+    def tree(self, tree: TaskTree) -> None:
+        """The task sequence tree (``dsl.trees``; ``TaskTree.model_validate(json)`` reads
+        the designer's JSON), entered by a transition to ``"tree"``."""
+        pos = caller_pos()
+        if self._tree is not None:
+            self._record.problem("the tree is given twice", pos, "tree")
+            return
+        self._tree = tree
+        self._record.at("tree", pos)
+
     def estimator(self, name: str, estimator: Estimator) -> None:
         """An estimator of an uncertainty coordinate (``kalman(...)``), named ``name``."""
         if self._unique("estimator", name, self._estimators, caller_pos(), f"estimators.{name}"):
@@ -255,6 +279,8 @@ class TaskBuilder:
             final=dict(self._kinds),
             states={n: s.build(order) for n, s in self._states.items()},
             estimators=dict(self._estimators),
+            elements={n: e.element(order) for n, e in self._elements.items()},
+            tree=self._tree,
             pos=self.pos,
         )
 
@@ -266,7 +292,9 @@ class TaskBuilder:
         the line of the call that made the part at fault.
         """
         at_calls = len(self._record.problems)
-        task = self._model()  # may add problems found only now (a missing link)
+        # May add problems found only now (a missing link); states that run an element are
+        # written out as the loaders write them (dsl.elements.expand).
+        task = expand(self._model())
         found = (list(self._record.problems) + setpoint_units(task, self._record.quantities)
                  + check_task(task) + check_params(task))
         del self._record.problems[at_calls:]  # so that build() may be called again
