@@ -33,6 +33,7 @@ from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.robot import Robot
 from runtime.signal_buffer import SignalBuffer
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
+from runtime.tree import TreeRouter
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
 # A run that reaches no final state in this long is cut short (its states' own timeouts
@@ -91,6 +92,8 @@ class RunOptions:
     max_episode_s: float = MAX_EPISODE_S
     resume: Resume | None = None
     """Start in this state instead of the task's initial one (``run --from SNAPSHOT``)."""
+    router: TreeRouter | None = None
+    """Chooses the branches of a task sequence tree (``runtime.tree``); reset per run."""
 
 
 @dataclass(frozen=True)
@@ -112,6 +115,9 @@ class RunResult:
     peak_raw_force_n: float = 0.0
     """The largest unfiltered (per-tick) contact force [N]; ``peak_force_n`` is filtered."""
     peak_raw_torque_nm: float = 0.0
+    tree: dict[str, Any] | None = None
+    """A tree's run (``runtime.tree.TreeRouter.summary``): each element, its features, the
+    label and the belief; None for a plain state machine."""
 
     @property
     def success(self) -> bool:
@@ -133,6 +139,8 @@ class RunResult:
         }
         if self.abort is not None:
             out["abort"] = self.abort.to_json()
+        if self.tree is not None:
+            out["tree"] = self.tree
         return out
 
 
@@ -234,6 +242,8 @@ class Executor:
         self.abort: SafetyStop | None = None
         self.reason = ""
         first = self.compiled.state_index(res.state) if res else self.compiled.initial
+        if self.options.router is not None:
+            self.options.router.reset()
         self._enter(self.compiled.states[first], self.robot.time_s)
         if res is not None and self.status is Status.PAUSED:
             self.status = Status.RUNNING  # resuming at the state we paused on goes on
@@ -248,6 +258,7 @@ class Executor:
     def _enter(self, st: CompiledState, t_s: float) -> None:
         self.state = st
         self.t_entry = t_s
+        self._row_entry = self.trace.n_rows
         law = st.law
         self.in_ff[:] = law.ff
         self.in_kp[:] = law.kp
@@ -279,6 +290,14 @@ class Executor:
                            run.element if run is not None else None,
                            element_end(self.compiled.task, name, transition))
         self.visits.append(visit)
+        router = self.options.router
+        if router is not None:  # a tree chooses its branches (runtime.tree)
+            chosen = router.route(visit, self.compiled.states[target].name, self.trace,
+                                  (self._row_entry, self.trace.n_rows))
+            if chosen is not None:
+                target = self.compiled.state_index(chosen)
+            if router.failure is not None and not self.reason:
+                self.reason = router.failure
         nxt = self.compiled.states[target]
         go_on = True
         if self.options.on_transition is not None:
@@ -466,6 +485,7 @@ class Executor:
             estimates={e.name: (e.kf.s, e.kf.std) for e in self.estimators},
             peak_raw_force_n=self.peak_raw_force,
             peak_raw_torque_nm=self.peak_raw_torque,
+            tree=self.options.router.summary() if self.options.router is not None else None,
         )
 
 

@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.tree_lowering import lower_tree
 from runtime.executor import RunOptions, RunResult, Status, run
 from sim import SimError
 from snapfit.episode import Episode, build_episode, check_scene, scene_frames
@@ -31,7 +32,8 @@ def compile_for_scene(task: Task, tick_backend: Literal["native", "vm"] = "nativ
     """
     check_scene(task)
     try:
-        return compile_task(task, scene_frames(task), tick_backend)
+        # A tree runs as states (dsl.tree_lowering); its router chooses the branches.
+        return compile_task(lower_tree(task), scene_frames(task), tick_backend)
     except SolverError as e:
         raise TaskFileError([_located(task, e)]) from e
 

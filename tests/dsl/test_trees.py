@@ -1,0 +1,62 @@
+"""The tree section (dsl.trees) in both syntaxes and as the designer's JSON, and its
+positioned errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl.errors import TaskFileError
+from dsl.tree_lowering import element_state, lower_tree, settle_state
+from dsl.trees import TaskTree
+from dsl.yaml.elements import node_data
+
+TREE = Path(__file__).resolve().parents[1] / "e2e" / "data" / "peg_tree.task"
+
+
+def test_the_tree_reads_the_same_from_task_yaml_and_the_designers_json() -> None:
+    """.task -> model -> YAML -> model and -> .task -> model are equal; the root is the
+    designer's node shape {"element", "branches"} / {"result"}, and that JSON reads back."""
+    task = dsl.load(TREE)
+    assert dsl.load_text(dsl.write_yaml(task), "t.yaml", "yaml") == task
+    assert dsl.load_text(dsl.write_task(task), "t.task", "task") == task
+    assert task.tree is not None
+    data = node_data(task.tree.root)
+    assert data["element"] == "Downward" and data["branches"]["blocked"] == {"result": "failure"}
+    again = TaskTree.model_validate({"root": json.loads(json.dumps(data)),
+                                     "initial_belief": task.tree.initial_belief})
+    assert again.root == task.tree.root and again.root.depth() == 3
+
+
+def test_lowering_writes_two_states_per_element_and_enters_the_root() -> None:
+    """Every element gets a running state and a settle state; '-> tree' goes to the
+    root's element; the task is otherwise unchanged."""
+    task = dsl.load(TREE)
+    low = lower_tree(task)
+    for el in task.elements:
+        assert element_state(el) in low.states and settle_state(el) in low.states
+    assert low.states["settle"].transitions[0].target == element_state("Downward")
+    assert low.states[element_state("Left")].run is not None
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("    Downward:\n        free -> Downward:", "    Downwards:\n        free -> Downward:",
+     "unknown element 'Downwards'"),
+    ("belief S9 0.25,", "belief S9 0.5,", "the initial belief sums to 1.25, not 1"),
+    ("                free -> failure", "                free -> maybe",
+     "unknown tree result 'maybe'"),
+    ("until time_in_state > 0.2 s -> tree", "until time_in_state > 0.2 s -> trees",
+     "unknown state 'trees'"),
+])
+def test_bad_trees_are_positioned_errors(old: str, new: str, message: str) -> None:
+    text = TREE.read_text(encoding="utf-8")
+    assert old in text
+    bad = text.replace(old, new)
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(bad, "bad.task", "task")
+    rendered = "\n".join(d.render() for d in e.value.diagnostics)
+    assert message in rendered
+    assert all(d.pos is not None for d in e.value.diagnostics), rendered

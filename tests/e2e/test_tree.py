@@ -1,0 +1,103 @@
+"""Task sequence trees run by the state machine's executor (runtime.tree) against the peg
+scene's real contacts: a hand-made tiny observation model classifies each element's
+sensed outcome, the branch of its label is taken, and the summary records each element,
+its features, the label and the belief."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dsl
+from dsl.trees import TreeNode
+from runtime.executor import RunOptions, Status
+from runtime.tree import TreeRouter, features
+from snapfit.runner import compile_for_scene, run_episode
+
+TREE = Path(__file__).parent / "data" / "peg_tree.task"
+
+# A tiny observation model, made by hand from three runs: the centroid of (Fz mean, Fz std)
+# [N] over a Downward that ends free (its step) and one that is blocked (10 N reached).
+MODEL = {"Downward": {"free": (0.0, 0.02), "blocked": (0.15, 1.0)}}
+
+
+def nearest(element: str, series: Mapping[str, np.ndarray]) -> str:
+    f = features(series)
+    x = (f["Fz_mean"], f["Fz_std"])
+    return min(MODEL[element], key=lambda lab: math.dist(x, MODEL[element][lab]))
+
+
+@pytest.fixture(scope="module")
+def compiled():  # type: ignore[no-untyped-def]
+    return compile_for_scene(dsl.load(TREE))
+
+
+@pytest.mark.parametrize(("seed", "labels", "inserted"), [
+    (5, ["free", "free", "blocked"], True),  # the part 0.03 mm off: in the capture range
+    (1, ["blocked"], False),  # 1.4 mm off: Downward lands beside the opening
+])
+def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: list[str],  # type: ignore[no-untyped-def]
+                                                 inserted: bool) -> None:
+    """Seed 5 runs Downward three times (free, free, then blocked on the floor: the
+    success leaf) and the truth says inserted; seed 1 is blocked at once (the failure
+    leaf), not inserted: the verdict agrees with the truth both times. Each element's
+    record has its features (mean and std of Fy, Fz, Mtheta), label, end and belief."""
+    router = TreeRouter(compiled.task, nearest)
+    report = run_episode(compiled, seed, RunOptions(router=router))
+    r = report.result
+    assert r.success == inserted == report.sim_truth["inserted"], r.reason
+    tree = r.summary()["tree"]
+    assert [e["label"] for e in tree["elements"]] == labels
+    assert tree["n_elements"] == len(labels)
+    for e in tree["elements"]:
+        assert e["element"] == "Downward" and e["planned"]
+        assert set(e["features"]) == {f"{c}_{k}" for c in ("Fy", "Fz", "Mtheta")
+                                      for k in ("mean", "std")}
+        assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
+        assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no confusion given
+    visits = [v for v in r.states if v.name == "tree:Downward"]
+    assert len(visits) == len(labels) and all(v.element == "Downward" for v in visits)
+
+
+def test_a_label_not_planned_for_fails_or_goes_to_the_replanner(compiled) -> None:  # type: ignore[no-untyped-def]
+    """A label without a branch ends the run in failure, saying so; with a re-plan hook,
+    the run goes on with the subtree the hook returns (given the belief and the records)."""
+    def odd(element: str, series: Mapping[str, np.ndarray]) -> str:
+        return "sideways"
+
+    report = run_episode(compiled, 5, RunOptions(router=TreeRouter(compiled.task, odd)))
+    assert report.result.status is Status.FAILED
+    assert "no branch for label 'sideways' after Downward" in report.result.reason
+    assert report.result.summary()["tree"]["failure"] == report.result.reason
+
+    asked = []
+
+    def replan(belief: Mapping[str, float], records: list[dict[str, object]]) -> TreeNode:
+        asked.append((dict(belief), len(records)))
+        return TreeNode(result="success") if len(records) > 1 else TreeNode(
+            element="Downward", branches={"free": TreeNode(result="failure")})
+
+    router = TreeRouter(compiled.task, odd, replan=replan)
+    report = run_episode(compiled, 5, RunOptions(router=router))
+    assert report.result.success
+    assert [n for _, n in asked] == [1, 2]
+    assert [e.get("replanned") for e in report.result.summary()["tree"]["elements"]] == [
+        True, True]
+
+
+def test_the_confusion_matrix_updates_the_belief(compiled) -> None:  # type: ignore[no-untyped-def]
+    """With P(label | state) per element the belief is Bayes' posterior after each label:
+    'blocked' from Downward is likely from S5 or S6, unlikely from S9."""
+    conf = {"Downward": {"S9": {"free": 0.9, "blocked": 0.1},
+                         "S5": {"free": 0.05, "blocked": 0.95},
+                         "S6": {"free": 0.05, "blocked": 0.95}}}
+    router = TreeRouter(compiled.task, nearest, confusion=conf)
+    report = run_episode(compiled, 1, RunOptions(router=router))
+    belief = report.result.summary()["tree"]["elements"][0]["belief"]
+    z = 0.25 * 0.1 + 2 * 0.375 * 0.95
+    assert belief == pytest.approx({"S9": 0.25 * 0.1 / z, "S5": 0.375 * 0.95 / z,
+                                    "S6": 0.375 * 0.95 / z}, abs=1e-6)
