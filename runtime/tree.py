@@ -78,6 +78,10 @@ class TreeRouter:
     classify: Classifier
     replan: Replanner | None = None
     confusion: Confusion | None = None
+    misclassify: float = 0.0
+    """For testing: the probability of swapping each label for another of the node's
+    branch labels (``--misclassify P``), drawn from ``seed``."""
+    seed: int = 0
     records: list[dict[str, Any]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -91,6 +95,9 @@ class TreeRouter:
         self.label: str | None = None
         self.records = []
         self.failure: str | None = None
+        # Its own stream (the episode's seed, spawned apart), so swaps do not move the
+        # physics' or the sensor's random draws.
+        self.rng = np.random.default_rng([self.seed, 0x7EE])
 
     def _series(self, trace: Trace, rows: tuple[int, int]) -> dict[str, np.ndarray]:
         table = trace.table()[rows[0]:rows[1]]
@@ -109,7 +116,8 @@ class TreeRouter:
             if visit.element_end == "other":
                 return None  # its timeout: the lowering's failure, not an observation
             series = self._series(trace, rows)
-            self.label = self.classify(element, series)
+            said = self.classify(element, series)
+            self.label = self._maybe_swapped(said)
             if self.confusion is not None and element in self.confusion:
                 like = {s: float(self.confusion[element].get(s, {}).get(self.label, 0.0))
                         for s in self.belief}
@@ -120,8 +128,16 @@ class TreeRouter:
                 "features": {k: round(v, 6) for k, v in features(series).items()},
                 "label": self.label, "planned": self.label in self.node.branches,
                 "belief": {s: round(p, 6) for s, p in self.belief.items()}})
+            if self.label != said:
+                self.records[-1]["swapped_from"] = said
             return None
         return self._branch()
+
+    def _maybe_swapped(self, label: str) -> str:
+        if self.misclassify <= 0.0 or self.rng.random() >= self.misclassify:
+            return label
+        others = sorted(k for k in self.node.branches if k != label)
+        return others[int(self.rng.integers(len(others)))] if others else label
 
     def _branch(self) -> str:
         label = self.label or ""

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -66,7 +67,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from snapfit.run_command import run_command
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
-                       args.from_snapshot, args.step, params=parse_overrides(args.param))
+                       args.from_snapshot, args.step, params=parse_overrides(args.param),
+                       misclassify=args.misclassify)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -195,6 +197,22 @@ def _param_option(p: argparse.ArgumentParser) -> None:
                         "repeat for several)")
 
 
+def _probability(text: str) -> float:
+    try:
+        p = float(text)
+    except ValueError:
+        p = math.nan
+    if not 0.0 <= p <= 1.0:  # also refuses nan
+        raise argparse.ArgumentTypeError(f"a probability from 0 to 1, got '{text}'")
+    return p
+
+
+def _misclassify_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
+                   help="for testing a tree: swap each observation's label for another of "
+                        "its node's with probability P (seeded by --seed; default 0)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="assembly-run",
@@ -226,6 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
                    help="resume from a snapshot saved by --until (same seed, same truth)")
     _param_option(r)
+    _misclassify_option(r)
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
     r.set_defaults(fn=cmd_run)

@@ -10,7 +10,8 @@ so the messages and positions are ``run``'s own:
 - the simulated robot: joint, flange and sensor names in the model, the control period
   and the sensor filter window against the physics timestep (``sim.MujocoRobot``),
   the home pose (the episode of seed 0 is built and reset; no control tick is taken);
-- the runtime: every condition compiled for the executor (``runtime.executor.Executor``).
+- the runtime: every condition compiled for the executor (``runtime.executor.Executor``);
+- a tree: its observation model and the classifier that reads it (``snapfit.tree_wiring``).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from dsl.model import Task
 from runtime.executor import Executor, RunOptions
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene
+from snapfit.tree_wiring import tree_router
 
 
 def preflight(task: Task) -> None:
@@ -28,6 +30,7 @@ def preflight(task: Task) -> None:
     episode = build_episode(task, seed=0)
     # The executor's setup: buffers and every condition compiled (no tick, no motion).
     Executor(compiled, episode.robot, RunOptions()).setup()
+    tree_router(compiled.task, seed=0)
 
 
 __all__ = ["preflight"]

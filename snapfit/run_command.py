@@ -22,6 +22,7 @@ from snapfit.errors import InternalError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
+from snapfit.tree_wiring import tree_router
 
 
 def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
@@ -39,7 +40,7 @@ def step_prompt(inp: TextIO, out: TextIO) -> Callable[[StateVisit, str], bool]:
 
 def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
-                params: Mapping[str, str] | None = None) -> int:
+                params: Mapping[str, str] | None = None, misclassify: float = 0.0) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text."""
@@ -49,6 +50,8 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
     for w in warnings:
         print(w.render(), file=sys.stderr)
     compiled = compile_for_scene(task)
+    if task.tree is not None:
+        tree_router(compiled.task, seed)  # a missing observation model: refused before the run
     names = [st.name for st in compiled.states]
     if until is not None and until not in names:
         close = difflib.get_close_matches(until, names, n=1)
@@ -69,7 +72,8 @@ def run_command(file: str, seed: int, out: str, as_json: bool, until: str | None
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:
-        report = run_episode(compiled, seed, options, robot_state=robot_state)
+        report = run_episode(compiled, seed, options, robot_state=robot_state,
+                             misclassify=misclassify)
     except TaskFileError:
         folder.rmdir()  # the snapshot did not fit: nothing ran, leave no empty folder
         raise

@@ -6,6 +6,7 @@ simulator's ground truth, added here and only here, after the run.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from runtime.executor import RunOptions, RunResult, Status, run
 from sim import SimError
 from snapfit.episode import Episode, build_episode, check_scene, scene_frames
 from snapfit.outdir import new_run_dir
+from snapfit.tree_wiring import tree_router
 from solver.compile import CompiledTask, compile_task
 from solver.errors import SolverError
 
@@ -84,12 +86,19 @@ class RunReport:
 
 def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
                 episode: Episode | None = None,
-                robot_state: dict[str, Any] | None = None) -> RunReport:
+                robot_state: dict[str, Any] | None = None,
+                misclassify: float = 0.0) -> RunReport:
     """Run one seeded episode of a compiled task.
 
     robot_state: a snapshot's robot state to restore before running (``run --from``); the
     episode is rebuilt from ``seed`` first, so the scene's sampled truth is the same.
+    A task with a tree gets a fresh router (``snapfit.tree_wiring``) unless ``options``
+    has one; ``misclassify``: its label-swap probability (``--misclassify``).
     """
+    options = options or RunOptions()
+    if compiled.task.tree is not None and options.router is None:
+        options = dataclasses.replace(options, router=tree_router(
+            compiled.task, seed, misclassify))
     ep = episode or build_episode(compiled.task, seed)
     if robot_state is not None:
         try:

@@ -101,3 +101,28 @@ def test_the_confusion_matrix_updates_the_belief(compiled) -> None:  # type: ign
     z = 0.25 * 0.1 + 2 * 0.375 * 0.95
     assert belief == pytest.approx({"S9": 0.25 * 0.1 / z, "S5": 0.375 * 0.95 / z,
                                     "S6": 0.375 * 0.95 / z}, abs=1e-6)
+
+
+def test_misclassify_swaps_labels_seeded_and_says_so(compiled) -> None:  # type: ignore[no-untyped-def]
+    """--misclassify 1 swaps every label for another of its node's branches: seed 5's
+    first Downward ends free but is taken for 'blocked' (the failure leaf), and the record
+    keeps what the classifier said; the same seed swaps the same way twice."""
+    outs = []
+    for _ in range(2):
+        router = TreeRouter(compiled.task, nearest, misclassify=1.0, seed=5)
+        report = run_episode(compiled, 5, RunOptions(router=router))
+        outs.append(report.result.summary()["tree"])
+    assert outs[0] == outs[1]
+    first = outs[0]["elements"][0]
+    assert (first["label"], first["swapped_from"]) == ("blocked", "free")
+    assert not report.result.success
+
+
+def test_running_a_tree_without_an_observation_model_is_bad_input(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """run and check refuse a tree that names no observation model: exit 2, with where."""
+    from snapfit.cli import main
+
+    for cmd in ("run", "check"):
+        assert main([cmd, str(TREE), "--out", "/tmp"] if cmd == "run" else [cmd, str(TREE)]) == 2
+        assert "the tree names no observation model" in capsys.readouterr().err
