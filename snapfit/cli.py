@@ -291,6 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also keep each run's trace (runs/<seed>/trace.csv, trace.json)")
     w.add_argument("--json", action="store_true", help="print the report as JSON")
     _param_option(w)
+    _misclassify_option(w)
     w.set_defaults(fn=cmd_sweep)
 
     f = sub.add_parser("fmt", help="convert a task file between .task and YAML, or reformat it",

@@ -48,12 +48,15 @@ class Manifest:
     traces: bool
     params: tuple[tuple[str, str], ...] = ()
     """``--param NAME=VALUE`` overrides, as (name, value text) pairs."""
+    misclassify: float = 0.0
+    """``--misclassify P``: a tree's label-swap probability (absent in older manifests)."""
 
     def to_json(self) -> dict[str, Any]:
         return {"format": MANIFEST_FORMAT, "version": MANIFEST_VERSION, "task": self.task,
                 "file": self.file, "seeds": list(self.seeds),
                 "vary": {k: v for k, v in self.vary}, "traces": self.traces,
                 "params": {k: v for k, v in self.params},
+                "misclassify": self.misclassify,
                 "source": self.source}
 
     @classmethod
@@ -68,7 +71,8 @@ class Manifest:
                        vary=tuple((str(k), str(v)) for k, v in dict(data["vary"]).items()),
                        traces=bool(data["traces"]),
                        params=tuple((str(k), str(v))
-                                    for k, v in dict(data.get("params", {})).items()))
+                                    for k, v in dict(data.get("params", {})).items()),
+                       misclassify=float(data.get("misclassify", 0.0)))
         except (KeyError, TypeError, ValueError) as e:
             raise SweepFolderError(f"{where}: damaged manifest ({type(e).__name__}: {e})") from e
 

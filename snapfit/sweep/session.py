@@ -26,6 +26,7 @@ from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
 from snapfit.sweep.report_md import report_markdown
 from snapfit.sweep.vary import describe, parse_range, parse_vary
+from snapfit.tree_wiring import tree_router
 
 
 class ResumeMismatchError(UsageError):
@@ -49,20 +50,22 @@ class SweepSession:
         m = folder.manifest
         trace_dir = str(folder.runs_dir.resolve()) if m.traces else None
         self.job = SweepJob(source=m.source, file=m.file, vary=m.vary, trace_dir=trace_dir,
-                            params=m.params)
+                            params=m.params, misclassify=m.misclassify)
 
     @staticmethod
     def check(file: str, seeds: list[int], vary: list[str], traces: bool,
-              out: Path, params: tuple[tuple[str, str], ...] = ()) -> Manifest:
+              out: Path, params: tuple[tuple[str, str], ...] = (),
+              misclassify: float = 0.0) -> Manifest:
         """Everything that can be wrong with a new sweep's request, found before anything
         is made: the task file, ``--vary``, ``--out``, the scene. Returns the manifest."""
         path = Path(file)
         task = dsl.load(path, dict(params))  # a bad file or --param fails here, once
         parse_vary(vary, task)  # so does a bad --vary, listing the declared names
+        tree_router(task, seed=0)  # and a tree without its observation model
         check_out_parent(out)
         manifest = Manifest(task=task.task, file=file, source=path.read_text(encoding="utf-8"),
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
-                            params=params)
+                            params=params, misclassify=misclassify)
         # Compile here, once: scene errors show before the folder is made, and the native
         # tick is in the cache (and, forked, in the local workers) before they start.
         compiled_task(SweepJob(source=manifest.source, file=file, vary=manifest.vary,
@@ -121,6 +124,7 @@ class SweepSession:
             "varied_uncertainties": {k: describe(parse_range(v, f"--vary {k}"))
                                      for k, v in m.vary},
             "params": dict(m.params),
+            **({"misclassify": m.misclassify} if m.misclassify else {}),
             "backend": backend, "workers": workers,
             "runs_this_invocation": ran, "wall_s": round(wall_s, 3),
             "episodes_per_min": round(60.0 * ran / wall_s, 2) if ran and wall_s > 0 else None,
