@@ -42,7 +42,7 @@ def element_lines(task: m.Task, table: Callable[[list[list[str]]], list[str]],
 
         tree_lines(tree, add, text)
         lines.append(f"tree (depth {tree.root.depth()} elements, entered by '-> tree')")
-        lines += ["  " + g for g in got[1:]]
+        lines += ["  " + g.removeprefix(INDENT) for g in got[1:]]
         lines.append("")
     return lines
 

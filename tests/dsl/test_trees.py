@@ -60,3 +60,18 @@ def test_bad_trees_are_positioned_errors(old: str, new: str, message: str) -> No
     rendered = "\n".join(d.render() for d in e.value.diagnostics)
     assert message in rendered
     assert all(d.pos is not None for d in e.value.diagnostics), rendered
+
+
+def test_the_json_schema_takes_the_tree_and_refuses_a_bad_leaf() -> None:
+    """The YAML form of the tree validates against `assembly-run schema`; a leaf that is
+    neither success nor failure does not."""
+    import jsonschema
+    import yaml
+
+    from dsl.schema import task_schema
+
+    data = yaml.safe_load(dsl.write_yaml(dsl.load(TREE)))
+    jsonschema.validate(data, task_schema())
+    data["tree"]["root"]["branches"]["blocked"] = {"result": "maybe"}
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(data, task_schema())
