@@ -107,6 +107,10 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     failures = Counter(failure_reason(s) for s in runs if not s["success"])
     disagree = [int(s["seed"]) for s in runs if not verdict_agrees(s)]
     lo, hi = wilson_ci95(len(ok), n) if n else (0.0, 1.0)
+    # A task sequence tree (runtime.tree): how many elements each run took.
+    trees = [s["tree"] for s in runs if isinstance(s.get("tree"), dict)]
+    tree_figures = {"tree_elements_mean": round(statistics.fmean(
+        int(t["n_elements"]) for t in trees), 3)} if trees else {}
     return {
         "runs": n,
         "success": len(ok),
@@ -130,5 +134,6 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         # Mean over the runs that entered the state [s].
         "state_time_s_mean": {k: round(statistics.fmean(v), 4) for k, v in per_state.items()},
         "failure_reasons": dict(failures.most_common()),
+        **tree_figures,
         "rows": [row_of(s) for s in runs],
     }

@@ -93,3 +93,12 @@ def test_vary_builds_a_new_task_and_leaves_the_loaded_one_alone() -> None:
     assert task.scene.uncertainties == before
     assert describe(varied.scene.uncertainties["z_u"]) == "uniform(-10 mm, 10 mm)"
     assert varied.states == task.states
+
+
+def test_figures_of_a_tree_give_the_mean_number_of_elements() -> None:
+    """Runs of a task sequence tree (a `tree` in their summaries) report how many
+    elements they took on average; a plain state machine's figures have no such key."""
+    runs = [dict(_summary(s, True, True, True, 5.0), tree={"n_elements": n, "elements": []})
+            for s, n in ((0, 3), (1, 1), (2, 2))]
+    assert figures(runs)["tree_elements_mean"] == 2.0
+    assert "tree_elements_mean" not in figures(SUMMARIES)
