@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.elements import element_end
 from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
@@ -37,6 +38,7 @@ from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
 from runtime.stores import StateStores, stored_names
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
+from runtime.tree import TreeRouter
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
 # A run that reaches no final state in this long is cut short (its states' own timeouts
@@ -95,6 +97,8 @@ class RunOptions:
     max_episode_s: float = MAX_EPISODE_S
     resume: Resume | None = None
     """Start in this state instead of the task's initial one (``run --from SNAPSHOT``)."""
+    router: TreeRouter | None = None
+    """Chooses the branches of a task sequence tree (``runtime.tree``); reset per run."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +122,9 @@ class RunResult:
     peak_raw_torque_nm: float = 0.0
     stored: dict[str, float] = field(default_factory=dict)
     """Each stored value's last value (SI; NaN: never kept)."""
+    tree: dict[str, Any] | None = None
+    """A tree's run (``runtime.tree.TreeRouter.summary``): each element, its features, the
+    label and the belief; None for a plain state machine."""
 
     @property
     def success(self) -> bool:
@@ -142,6 +149,8 @@ class RunResult:
         if self.stored:  # NaN (never kept) is null in JSON
             out["stored"] = {k: None if math.isnan(v) else round(v, 9)
                              for k, v in self.stored.items()}
+        if self.tree is not None:
+            out["tree"] = self.tree
         return out
 
 
@@ -226,6 +235,10 @@ class Executor:
                              tuple(e.name for e in self.estimators),
                              self.signals.stored_names)
         self.trace = Trace(layout, tuple(s.name for s in c.states))
+        # trace.json says which states run a task element (their visits say what ended it).
+        elements = {n: s.run.element for n, s in c.task.states.items() if s.run is not None}
+        if elements:
+            self.trace.meta["elements"] = elements
         sl = self.trace.slices
         self._col_time, self._col_state = sl["time"].start, sl["state"].start
         body = ("q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot")
@@ -271,6 +284,8 @@ class Executor:
         self.abort: SafetyStop | None = None
         self.reason = ""
         first = self.compiled.state_index(res.state) if res else self.compiled.initial
+        if self.options.router is not None:
+            self.options.router.reset()
         self._enter(self.compiled.states[first], self.robot.time_s)
         if res is not None and self.status is Status.PAUSED:
             self.status = Status.RUNNING  # resuming at the state we paused on goes on
@@ -288,6 +303,7 @@ class Executor:
         self.signals.entries[st.index] += 1
         for keep in self.stores[st.index].entry:
             keep()
+        self._row_entry = self.trace.n_rows
         law = st.law
         self.in_ff[:] = law.ff
         self.in_kp[:] = law.kp
@@ -314,11 +330,25 @@ class Executor:
             self.status = Status.PAUSED
 
     def _leave(self, target: int, exit_text: str, t_s: float,
-               readings: tuple[tuple[Any, float], ...] = ()) -> None:
+               readings: tuple[tuple[Any, float], ...] = (),
+               transition: int | None = None) -> None:
         for keep in self.stores[self.state.index].exit:  # as the transition fired
             keep()
-        visit = StateVisit(self.state.name, self.t_entry, t_s, exit_text, readings)
+        # A state that runs a task element says what ended it (dsl.elements.element_end).
+        name = self.state.name
+        run = self.compiled.task.states[name].run if name in self.compiled.task.states else None
+        visit = StateVisit(name, self.t_entry, t_s, exit_text, readings,
+                           run.element if run is not None else None,
+                           element_end(self.compiled.task, name, transition))
         self.visits.append(visit)
+        router = self.options.router
+        if router is not None:  # a tree chooses its branches (runtime.tree)
+            chosen = router.route(visit, self.compiled.states[target].name, self.trace,
+                                  (self._row_entry, self.trace.n_rows))
+            if chosen is not None:
+                target = self.compiled.state_index(chosen)
+            if router.failure is not None and not self.reason:
+                self.reason = router.failure
         nxt = self.compiled.states[target]
         go_on = True
         if self.options.on_transition is not None:
@@ -447,9 +477,9 @@ class Executor:
                 assert st.on_failure is not None
                 self._leave(st.on_failure, f"fail_if {cc.text}", t_s, cc.read())
                 return
-        for cc, target in self.trans:
+        for i, (cc, target) in enumerate(self.trans):
             if cc.fn():
-                self._leave(target, cc.text, t_s, cc.read())
+                self._leave(target, cc.text, t_s, cc.read(), i)
                 return
         if st.timeout_s is not None and self.signals.clock[1] >= st.timeout_s:
             assert st.timeout_target is not None
@@ -512,6 +542,7 @@ class Executor:
             peak_raw_torque_nm=self.peak_raw_torque,
             stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
                             strict=True)),
+            tree=self.options.router.summary() if self.options.router is not None else None,
         )
 
 

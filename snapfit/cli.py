@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -68,7 +69,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
                        args.from_snapshot, args.step, params=parse_overrides(args.param),
-                       watch=watch_of(args))
+                       watch=watch_of(args), misclassify=args.misclassify)
 
 
 def _watch_options(r: argparse.ArgumentParser) -> None:
@@ -229,6 +230,22 @@ def _param_option(p: argparse.ArgumentParser) -> None:
                         "repeat for several)")
 
 
+def _probability(text: str) -> float:
+    try:
+        p = float(text)
+    except ValueError:
+        p = math.nan
+    if not 0.0 <= p <= 1.0:  # also refuses nan
+        raise argparse.ArgumentTypeError(f"a probability from 0 to 1, got '{text}'")
+    return p
+
+
+def _misclassify_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
+                   help="for testing a tree: swap each observation's label for another of "
+                        "its node's with probability P (seeded by --seed; default 0)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="assembly-run",
@@ -260,6 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
                    help="resume from a snapshot saved by --until (same seed, same truth)")
     _param_option(r)
+    _misclassify_option(r)
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
     _watch_options(r)
@@ -307,6 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also keep each run's trace (runs/<seed>/trace.csv, trace.json)")
     w.add_argument("--json", action="store_true", help="print the report as JSON")
     _param_option(w)
+    _misclassify_option(w)
     w.set_defaults(fn=cmd_sweep)
 
     f = sub.add_parser("fmt", help="convert a task file between .task and YAML, or reformat it",

@@ -27,6 +27,7 @@ from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
+from snapfit.tree_wiring import tree_router
 from snapfit.video import VideoRecorder
 from snapfit.watched_robot import Watcher
 
@@ -70,7 +71,8 @@ def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
 
 def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
-                params: Mapping[str, str] | None = None, watch: Watcher | None = None) -> int:
+                params: Mapping[str, str] | None = None, watch: Watcher | None = None,
+                misclassify: float = 0.0) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
@@ -84,6 +86,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         print(f"note: '{until}' is not written yet; the run pauses when the machine would "
               f"enter it", file=sys.stderr)
     compiled = compile_for_scene(task)
+    if task.tree is not None:
+        tree_router(compiled.task, seed or 0)  # a missing observation model: refused first
     names = [st.name for st in compiled.states]
     if until is not None and until not in names:
         close = difflib.get_close_matches(until, names, n=1)
@@ -111,7 +115,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:
-        report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch)
+        report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch,
+                             misclassify=misclassify)
     except (TaskFileError, UsageError):
         # The snapshot did not fit, or the video cannot be made (no camera of that name, no
         # offscreen OpenGL): nothing ran, leave no empty folder.

@@ -6,6 +6,7 @@ simulator's ground truth, added here and only here, after the run.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass, field
@@ -14,10 +15,12 @@ from typing import Any, Literal
 
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.tree_lowering import lower_tree
 from runtime.executor import RunOptions, RunResult, Status, run
 from sim import SimError
 from snapfit.episode import Episode, build_episode, resolved, scene_frames
 from snapfit.outdir import new_run_dir
+from snapfit.tree_wiring import tree_router
 from snapfit.watched_robot import Watcher
 from solver.compile import CompiledTask, compile_task
 from solver.errors import SolverError
@@ -32,7 +35,8 @@ def compile_for_scene(task: Task, tick_backend: Literal["native", "vm"] = "nativ
     """
     task = resolved(task)
     try:
-        return compile_task(task, scene_frames(task), tick_backend)
+        # A tree runs as states (dsl.tree_lowering); its router chooses the branches.
+        return compile_task(lower_tree(task), scene_frames(task), tick_backend)
     except SolverError as e:
         raise TaskFileError([_located(task, e)]) from e
 
@@ -84,13 +88,19 @@ class RunReport:
 def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
                 episode: Episode | None = None,
                 robot_state: dict[str, Any] | None = None,
-                watch: Watcher | None = None) -> RunReport:
+                watch: Watcher | None = None, misclassify: float = 0.0) -> RunReport:
     """Run one seeded episode of a compiled task.
 
     robot_state: a snapshot's robot state to restore before running (``run --from``); the
     episode is rebuilt from ``seed`` first, so the scene's sampled truth is the same.
     watch: a video recorder or a viewer (``run --video``, ``run --view``), closed after.
+    A task with a tree gets a fresh router (``snapfit.tree_wiring``) unless ``options``
+    has one; ``misclassify``: its label-swap probability (``--misclassify``).
     """
+    options = options or RunOptions()
+    if compiled.task.tree is not None and options.router is None:
+        options = dataclasses.replace(options, router=tree_router(
+            compiled.task, seed, misclassify))
     ep = episode or build_episode(compiled.task, seed)
     if robot_state is not None:
         try:
