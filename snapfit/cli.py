@@ -307,10 +307,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from snapfit.compare import add_parser as add_compare
     from snapfit.learn_approach_command import add_parser as add_learn_approach
+    from snapfit.prepare.command import add_parser as add_prepare
 
     learners = add_learn_parser(sub)  # `learn snap`; the other learners add themselves
     add_learn_approach(learners)
     add_compare(sub)
+    add_prepare(sub)
     return p
 
 

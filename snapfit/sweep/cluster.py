@@ -9,11 +9,11 @@ that dies on another worker; the client stores each summary as it arrives.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from snapfit.errors import UsageError
-from snapfit.sweep.job import SweepJob, run_seed
+from snapfit.sweep.job import run_seed
 
 
 class SchedulerError(UsageError):
@@ -51,12 +51,15 @@ class DaskCluster:
         """Worker threads of the cluster (each runs one episode at a time)."""
         return int(sum(self._client.nthreads().values()))
 
-    def results(self, job: SweepJob, seeds: list[int]) -> Iterator[dict[str, Any]]:
-        """Run ``seeds`` on the cluster; yield summaries as they finish."""
+    def results(self, job: Any, seeds: list[int],
+                work: Callable[[Any, int], dict[str, Any]] = run_seed
+                ) -> Iterator[dict[str, Any]]:
+        """Run ``work(job, seed)`` for ``seeds`` on the cluster (a sweep's episodes by
+        default); yield the results as they finish."""
         from distributed import as_completed
 
         shared = self._client.scatter(job, broadcast=True)
-        futures = self._client.map(run_seed, [shared] * len(seeds), seeds, pure=False)
+        futures = self._client.map(work, [shared] * len(seeds), seeds, pure=False)
         try:
             for _, result in as_completed(futures, with_results=True):
                 yield result

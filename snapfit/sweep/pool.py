@@ -7,13 +7,13 @@ so the caller can store it at once: a sweep that is stopped keeps every finished
 from __future__ import annotations
 
 import signal
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from dsl.errors import SnapfitError
-from snapfit.sweep.job import SweepJob, run_seed
+from snapfit.sweep.job import run_seed
 
 
 class SweepPoolError(SnapfitError):
@@ -33,15 +33,18 @@ class LocalPool:
         self.workers = workers
         self.name = "local processes"
 
-    def results(self, job: SweepJob, seeds: list[int]) -> Iterator[dict[str, Any]]:
-        """Run ``seeds``; yield summaries as they finish."""
+    def results(self, job: Any, seeds: list[int],
+                work: Callable[[Any, int], dict[str, Any]] = run_seed
+                ) -> Iterator[dict[str, Any]]:
+        """Run ``work(job, seed)`` for each of ``seeds`` (a sweep's episodes by default;
+        ``assembly-run prepare`` passes its trials); yield the results as they finish."""
         if self.workers <= 1:
             for seed in seeds:
-                yield run_seed(job, seed)
+                yield work(job, seed)
             return
         pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_ignore_interrupt)
         try:
-            futures: list[Future[dict[str, Any]]] = [pool.submit(run_seed, job, s)
+            futures: list[Future[dict[str, Any]]] = [pool.submit(work, job, s)
                                                      for s in seeds]
             for fut in as_completed(futures):
                 try:
