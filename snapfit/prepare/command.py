@@ -47,6 +47,9 @@ def add_parser(sub: Any) -> None:
                    help="trials of Downward from S0: the measured initial concept "
                    "(default 100)")
     p.add_argument("--first-seed", type=int, default=0, help="added to every trial's seed")
+    p.add_argument("--rounds", type=int, default=8, metavar="R",
+                   help="at most R rounds of new states (round 1: S0; default 8, more than "
+                   "the shipped recipes need)")
     p.add_argument("--sample-period", type=float, default=5.0, metavar="MS",
                    help="period of the recorded series [ms], a whole number of control "
                    "periods (default 5)")
@@ -65,7 +68,8 @@ def _check(args: argparse.Namespace) -> None:
         raise PrepareOptionsError("--workers sizes the local pool; with --scheduler the "
                                   "cluster's own workers run the trials (drop --workers)")
     for flag, value, lo in (("--per-pair", args.per_pair, 1), ("--concept", args.concept, 1),
-                            ("--first-seed", args.first_seed, 0)):
+                            ("--first-seed", args.first_seed, 0),
+                            ("--rounds", args.rounds, 1)):
         if value < lo:
             raise PrepareOptionsError(f"{flag} is a whole number >= {lo}, not {value}")
     if max(args.per_pair, args.concept) > MAX_PER_PAIR:
@@ -86,7 +90,8 @@ def prepare_command(args: argparse.Namespace) -> int:
                                   f"number of control periods ({period_s * 1e3:g} ms)")
     out = Path(args.out)
     check_out_parent(out)
-    prep = Preparation(Path(args.file), args.per_pair, args.concept, args.first_seed, decimate)
+    prep = Preparation(Path(args.file), args.per_pair, args.concept, args.first_seed, decimate,
+                       args.rounds)
     backend: LocalPool | DaskCluster = (DaskCluster(args.scheduler) if args.scheduler
                                         else LocalPool(args.workers or 2))
     with backend:

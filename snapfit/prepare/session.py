@@ -17,10 +17,12 @@ trials.
 from __future__ import annotations
 
 import collections
+import contextlib
 import time
+from collections.abc import Generator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
@@ -97,12 +99,17 @@ class Preparation:
                 job = TrialJob(header, str(self.file), tuple(trials), self.decimate)
                 bar.total += len(trials)
                 bar.refresh()
-                for row in backend.results(job, list(range(len(trials))), run_trial):
-                    self.rows.append(row)
-                    hits += row["initial_state"] == row["intended_state"]
-                    bar.set_postfix_str(f"round {len(self.rounds)}, on the intended state "
-                                        f"{hits}/{len(self.rows)}", refresh=False)
-                    bar.update(1)
+                # closing(): on an interruption the pool's queued trials are dropped now,
+                # not when the generator happens to be collected.
+                results = backend.results(job, list(range(len(trials))), run_trial)
+                with contextlib.closing(cast(Generator[dict[str, Any], None, None],
+                                             results)):
+                    for row in results:
+                        self.rows.append(row)
+                        hits += row["initial_state"] == row["intended_state"]
+                        bar.set_postfix_str(f"round {len(self.rounds)}, on the intended "
+                                            f"state {hits}/{len(self.rows)}", refresh=False)
+                        bar.update(1)
                 frontier = sorted((self.reached() & set(RECIPES)) - done - {GOAL},
                                   key=lambda s: int(s[1:]))
         finally:

@@ -7,7 +7,8 @@ The ground truth is read twice, apart from the robot: when the element's state i
 one) and at the end, after the rest that follows the element (the ``next_state``). The
 series are what the robot senses over the element: the filtered wrist wrench mapped onto
 the outputs (``Fy``, ``Fz``, ``Mtheta``, the signals the conditions read), every
-``decimate``-th control tick.
+``decimate``-th control tick counted back from the tick that ended the element (the last
+sample is the one a stop fired on).
 """
 
 from __future__ import annotations
@@ -107,10 +108,15 @@ def run_trial(job: TrialJob, index: int) -> dict[str, Any]:
         reason = f"abort:{result.abort.limit}"
     else:
         reason = end_reason(ELEMENTS[trial.element], visit.exit)
+    # The ticks from the element's entry to the one whose signals ended it (recorded under
+    # the next state: the executor enters it within that tick), every decimate-th counted
+    # back from the end, so the last sample is the one that ended the element.
     trace = result.trace
-    in_state = trace.column("state") == trace.state_names.index(TRIAL_STATE)
+    time_s = trace.column("time_s")
+    eps = 1e-9
+    ticks = (time_s >= visit.t_start_s - eps) & (time_s <= visit.t_end_s + eps)
     series = {c: [round(float(v), SERIES_DIGITS)
-                  for v in trace.column(f"f_{c}")[in_state][::job.decimate]]
+                  for v in trace.column(f"f_{c}")[ticks][::-job.decimate][::-1]]
               for c in CHANNELS}
     row.update(end_reason=reason, series=series,
                duration_s=round(visit.t_end_s - visit.t_start_s, 6))

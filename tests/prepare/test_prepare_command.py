@@ -1,0 +1,141 @@
+"""assembly-run prepare end to end: a small run (two rounds, one trial per pair), the file
+format, the recorded initial states against the truth, and bad input.
+
+The initial states are checked by an independent path: each sampled row's trial is run
+again from its seed, paused on entering the element (``RunOptions.stop_at``), and the
+runner's own truth summary read there.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from runtime.executor import RunOptions
+from snapfit.cli import main
+from snapfit.prepare.dataset import (
+    FORMAT,
+    HEADER_KEYS,
+    ROW_KEYS,
+    VERSION,
+    DatasetError,
+    read_dataset,
+    write_dataset,
+)
+from snapfit.prepare.recipes import TRIAL_STATE
+from snapfit.prepare.session import header_text
+from snapfit.prepare.trial import TrialJob
+from snapfit.runner import compile_for_scene, run_episode
+from tests.prepare.test_elements import PEG_TASK, ROOT
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, Path, str]:
+    out = tmp_path_factory.mktemp("prepare")
+    code = main(["prepare", str(PEG_TASK), "--per-pair", "1", "--concept", "3", "--rounds",
+                 "2", "--workers", "1", "--out", str(out)])
+    folders = list(out.iterdir())
+    assert len(folders) == 1
+    return code, folders[0], (folders[0] / "report.md").read_text(encoding="utf-8")
+
+
+def test_writes_the_dataset_and_the_report(small_run: tuple[int, Path, str]) -> None:
+    code, folder, report = small_run
+    assert code == 0
+    assert {p.name for p in folder.iterdir()} == {"dataset.jsonl", "report.md", "report.json"}
+    assert "## Transitions (initial state x element -> next states, trials)" in report
+    figures = json.loads((folder / "report.json").read_text(encoding="utf-8"))
+    assert figures["rounds"][0] == ["S0"] and len(figures["rounds"]) == 2
+    assert figures["wall_s"] > 0
+
+
+def test_the_file_format(small_run: tuple[int, Path, str]) -> None:
+    _, folder, _ = small_run
+    lines = (folder / "dataset.jsonl").read_text(encoding="utf-8").splitlines()
+    head = json.loads(lines[0])
+    assert (head["format"], head["version"]) == ("snapfit.peg_dataset", 1)
+    assert set(HEADER_KEYS) <= set(head)
+    assert head["elements"] == ["Left", "Right", "Downward", "CW", "CCW"]
+    assert head["channels"] == ["Fy", "Fz", "Mtheta"]
+    assert head["sample_period_s"] == pytest.approx(0.005)
+    concept = head["initial_concept"]
+    assert concept["trials"] == 3 and sum(concept["next_states"].values()) == 3
+    rows = [json.loads(line) for line in lines[1:]]
+    # round 1: S0 x 5 elements (Downward 3 times); round 2: the states those reached
+    s0 = [r for r in rows if r["intended_state"] == "S0"]
+    assert len(s0) == 7
+    assert len(rows) == 7 + 5 * len(head["prepared_states"][1:])
+    for r in rows:
+        assert set(ROW_KEYS) <= set(r)
+        assert r["element"] in head["elements"]
+        assert r["end_reason"] in ("step", "Fz", "Fy", "Mtheta", "timeout") \
+            or r["end_reason"].startswith("abort:")
+        n = len(r["series"]["Fz"])
+        # (Downward from a surface ends within a few samples: it is pressed at once)
+        assert n >= 1 and all(len(r["series"][c]) == n for c in head["channels"])
+        # one sample per 5 ms over the element's visit
+        assert n == pytest.approx(r["duration_s"] / 0.005, abs=2)
+        assert all(isinstance(v, float | int) for v in r["series"]["Fy"])
+    # Downward from S0 ends on a surface (Fz) or in the slot (its step); the peg felt it
+    downs = [r for r in s0 if r["element"] == "Downward"]
+    assert all(r["end_reason"] in ("Fz", "step") for r in downs)
+    assert any(max(r["series"]["Fz"]) > 10.0 for r in downs if r["end_reason"] == "Fz")
+    assert read_dataset(folder / "dataset.jsonl")[1] == rows
+
+
+def _truth_on_entering(row: dict[str, Any]) -> str:
+    _, header = header_text(PEG_TASK)
+    task = TrialJob(header, str(PEG_TASK), ()).task(row["intended_state"], row["element"])
+    report = run_episode(compile_for_scene(task), row["seed"], RunOptions(stop_at=TRIAL_STATE))
+    return str(report.sim_truth["contact_state"])
+
+
+def test_initial_states_are_the_truths(small_run: tuple[int, Path, str]) -> None:
+    _, folder, _ = small_run
+    _, rows = read_dataset(folder / "dataset.jsonl")
+    picked = [rows[0], *rows[7::9]]  # one of S0, then every ninth of round 2
+    for row in picked:
+        assert _truth_on_entering(row) == row["initial_state"], row["seed"]
+
+
+def test_read_dataset_refuses_other_files(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"format": "other"}\n', encoding="utf-8")
+    with pytest.raises(DatasetError, match=r"not a snapfit\.peg_dataset header"):
+        read_dataset(bad)
+    header = {"task": "t", "elements": ["Left"], "channels": ["Fy"], "sample_period_s": 0.005}
+    row = {"element": "Left", "seed": 1, "intended_state": "S1", "initial_state": "S1",
+           "next_state": "S1", "end_reason": "step", "duration_s": 1.0,
+           "series": {"Fz": [0.0]}}
+    path = write_dataset(tmp_path / "d.jsonl", header, [row])
+    with pytest.raises(DatasetError, match=r"d.jsonl:2: the series are \['Fz'\]"):
+        read_dataset(path)
+    row["series"] = {"Fy": [0.0]}
+    write_dataset(path, {**header, "version": VERSION + 1}, [row])
+    with pytest.raises(DatasetError, match=re.escape(f"{FORMAT} version 2")):
+        read_dataset(path)
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--per-pair", "0"], "--per-pair is a whole number >= 1"),
+    (["--per-pair", "2", "--sample-period", "2.5"], "not a whole number of control periods"),
+    (["--per-pair", "2", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
+     "drop --workers"),
+])
+def test_bad_options_exit_2(args: list[str], message: str, tmp_path: Path,
+                            capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["prepare", str(PEG_TASK), *args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_task_of_another_scene_exits_2(tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    estop = ROOT / "tasks" / "estop_button.task"
+    assert main(["prepare", str(estop), "--per-pair", "1", "--out", str(tmp_path)]) == 2
+    assert "this task's scene is 'estop_box'" in capsys.readouterr().err
