@@ -1,0 +1,266 @@
+"""The learned observation model of task elements, as data: versioned JSON, no pickle.
+
+For each task element the model holds the two features the label is computed from (a
+statistic, ``mean`` or ``std``, of one force/moment channel over the element's series), the
+standardisation of those two features, one Gaussian per cluster (label) in the standardised
+space, the ground-truth transition model ``P(next_state | initial_state)`` and the label model
+``P(label | initial_state, next_state)`` (counted from the leave-one-out predictions, so a
+label the classifier gets wrong is in it), with the leave-one-out confusion matrix.
+
+:func:`classify` labels a recorded series (the smallest Mahalanobis distance), and
+:func:`predict` / :func:`update_belief` are the belief arithmetic the designer and the
+runtime share. Pure numpy; the fitting is in :mod:`learn.observation` and the document is
+docs/observation.md.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from dsl.errors import SnapfitError
+
+OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
+OBSERVATION_MODEL_VERSION: Literal[1] = 1
+STATISTICS = ("mean", "std")
+
+FloatArray = NDArray[np.float64]
+Belief = dict[str, float]
+
+
+class ObservationModelError(SnapfitError):
+    """``path``: the model file (or ``<model>``); ``reason``: what is wrong, in words."""
+
+    def __init__(self, path: str, reason: str) -> None:
+        super().__init__(f"{path}: {reason}")
+        self.path = path
+        self.reason = reason
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Feature(_Frozen):
+    """One candidate feature: ``stat`` (mean or std, in the channel's SI unit) of ``channel``."""
+
+    channel: str
+    stat: Literal["mean", "std"]
+
+    @property
+    def name(self) -> str:
+        return f"{self.stat}({self.channel})"
+
+
+class Cluster(_Frozen):
+    """One label's Gaussian in the standardised feature space (dimensionless)."""
+
+    label: str
+    mean: tuple[float, float]
+    cov: tuple[tuple[float, float], tuple[float, float]]
+    members: int = Field(ge=0)
+    majority_next_state: str
+
+
+class TransitionRow(_Frozen):
+    """One ground-truth transition of an element with its trial count and the leave-one-out
+    predicted labels of those trials (``label_counts``, label -> count)."""
+
+    initial_state: str
+    next_state: str
+    trials: int = Field(ge=1)
+    label_counts: dict[str, int]
+    majority_label: str
+
+
+class ElementObservation(_Frozen):
+    """Everything learned about one element; see the module docstring."""
+
+    features: tuple[Feature, Feature]
+    feature_scores: dict[str, float]
+    """The selection criterion of every candidate pair, ``"f1 + f2"`` -> score (see docs)."""
+    criterion: str
+    center: tuple[float, float]
+    """Standardisation: the features' means over the element's trials (SI)."""
+    scale: tuple[float, float]
+    """Standardisation: the features' standard deviations (SI; 1 where a feature is constant)."""
+    clusters: tuple[Cluster, ...] = Field(min_length=1)
+    distinction_rate: float = Field(ge=0.0, le=1.0)
+    distinction_by_k: dict[str, float]
+    transitions: tuple[TransitionRow, ...] = Field(min_length=1)
+    confusion_labels: tuple[str, ...]
+    confusion: tuple[tuple[int, ...], ...]
+    """Leave-one-out confusion: row = the trial's cluster, column = the predicted label."""
+    loocv_accuracy: float = Field(ge=0.0, le=1.0)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ElementObservation:
+        labels = [c.label for c in self.clusters]
+        if len(set(labels)) != len(labels):
+            raise ValueError(f"duplicate cluster labels {labels}")
+        if tuple(labels) != self.confusion_labels:
+            raise ValueError("confusion_labels must be the clusters' labels in order")
+        if len(self.confusion) != len(labels) or any(len(r) != len(labels)
+                                                      for r in self.confusion):
+            raise ValueError(f"confusion must be {len(labels)} x {len(labels)}")
+        for row in self.transitions:
+            unknown = set(row.label_counts) - set(labels)
+            if unknown:
+                raise ValueError(f"transition {row.initial_state}->{row.next_state} counts "
+                                 f"unknown labels {sorted(unknown)}")
+        if any(s <= 0 or not math.isfinite(s) for s in self.scale):
+            raise ValueError("scale must be positive and finite")
+        return self
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return self.confusion_labels
+
+    @property
+    def initial_states(self) -> frozenset[str]:
+        return frozenset(r.initial_state for r in self.transitions)
+
+
+class ObservationModel(_Frozen):
+    """The versioned document (``format``, ``version``) written by ``learn observation``."""
+
+    format: Literal["snapfit.observation_model"] = OBSERVATION_MODEL_FORMAT
+    version: Literal[1] = OBSERVATION_MODEL_VERSION
+    task: str
+    channels: tuple[str, ...]
+    sample_period_s: float = Field(gt=0)
+    goal: str
+    initial_belief: dict[str, float]
+    """The measured initial concept (state -> probability; empty when the dataset had none)."""
+    elements: dict[str, ElementObservation] = Field(min_length=1)
+    provenance: dict[str, str | int | float]
+
+    def element(self, name: str) -> ElementObservation:
+        try:
+            return self.elements[name]
+        except KeyError:
+            raise ObservationModelError(
+                "<model>", f"no element {name!r} (it has {sorted(self.elements)})") from None
+
+    def save(self, path: Path) -> None:
+        """Write the model as JSON; ``path`` must not exist (nothing is overwritten)."""
+        with path.open("x", encoding="utf-8") as f:
+            f.write(self.model_dump_json(indent=1) + "\n")
+
+
+def load(path: Path) -> ObservationModel:
+    """Read a model written by :meth:`ObservationModel.save`; every defect is an
+    :class:`ObservationModelError` naming the file and, for a bad value, its key path."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise ObservationModelError(str(path), f"cannot be read ({e.strerror})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise ObservationModelError(str(path), f"not JSON ({e})") from None
+    if not isinstance(data, dict) or data.get("format") != OBSERVATION_MODEL_FORMAT:
+        raise ObservationModelError(str(path), f"not a {OBSERVATION_MODEL_FORMAT} document")
+    if data.get("version") != OBSERVATION_MODEL_VERSION:
+        raise ObservationModelError(str(path), f"version {data.get('version')!r}; this "
+                                    f"snapfit reads version {OBSERVATION_MODEL_VERSION}")
+    try:
+        return ObservationModel.model_validate(data)
+    except ValidationError as e:
+        err = e.errors()[0]
+        where = ".".join(str(p) for p in err["loc"])
+        raise ObservationModelError(str(path), f"{where}: {err['msg']}") from None
+
+
+def feature_values(element: ElementObservation, series: dict[str, FloatArray]) -> FloatArray:
+    """The element's two features of one recorded outcome (SI), from its channels' series."""
+    return np.array([statistic(f, series) for f in element.features])
+
+
+def statistic(feature: Feature, series: dict[str, FloatArray]) -> float:
+    """``feature.stat`` of ``series[feature.channel]`` (the population std, ddof 0)."""
+    try:
+        x = np.asarray(series[feature.channel], dtype=float)
+    except KeyError:
+        raise ObservationModelError("<series>", f"no channel {feature.channel!r}") from None
+    if x.size == 0 or not np.all(np.isfinite(x)):
+        raise ObservationModelError("<series>", f"channel {feature.channel!r} is empty or "
+                                    "not finite")
+    return float(np.mean(x)) if feature.stat == "mean" else float(np.std(x))
+
+
+def standardised(element: ElementObservation, values: FloatArray) -> FloatArray:
+    return (values - np.asarray(element.center)) / np.asarray(element.scale)
+
+
+def mahalanobis_distances(element: ElementObservation, z: FloatArray) -> FloatArray:
+    """sqrt((z - mu)' Sigma^-1 (z - mu)) to each cluster, ``z`` standardised."""
+    out = np.empty(len(element.clusters))
+    for j, c in enumerate(element.clusters):
+        d = z - np.asarray(c.mean)
+        out[j] = math.sqrt(max(float(d @ np.linalg.solve(np.asarray(c.cov), d)), 0.0))
+    return out
+
+
+def classify(model: ObservationModel, element_name: str,
+             series: dict[str, FloatArray]) -> str:
+    """The label of one outcome of ``element_name``: the cluster nearest in Mahalanobis
+    distance to its standardised features."""
+    element = model.element(element_name)
+    z = standardised(element, feature_values(element, series))
+    return element.clusters[int(np.argmin(mahalanobis_distances(element, z)))].label
+
+
+def label_probabilities(row: TransitionRow, labels: tuple[str, ...],
+                        smoothing: float = 0.0) -> dict[str, float]:
+    """P(label | this transition) from the leave-one-out counts; ``smoothing`` adds that
+    pseudo-count to every label (so that no label is impossible, for belief tracking)."""
+    total = row.trials + smoothing * len(labels)
+    return {lab: (row.label_counts.get(lab, 0) + smoothing) / total for lab in labels}
+
+
+def next_state_probabilities(element: ElementObservation, initial: str) -> dict[str, float]:
+    """P(next_state | initial) of the element, counted over its trials."""
+    rows = [r for r in element.transitions if r.initial_state == initial]
+    n = sum(r.trials for r in rows)
+    return {r.next_state: r.trials / n for r in rows}
+
+
+def predict(element: ElementObservation, belief: Belief,
+            smoothing: float = 0.0) -> dict[str, tuple[float, Belief]]:
+    """For each label: its probability after applying the element from ``belief``, and the
+    posterior belief over the next state given it. Labels of probability 0 are left out.
+    Every state with mass must be one the element was tried from (else ObservationModelError)."""
+    unknown = sorted(s for s, p in belief.items() if p > 0 and s not in element.initial_states)
+    if unknown:
+        raise ObservationModelError("<model>", f"no trials from {unknown}")
+    joint: dict[str, dict[str, float]] = {lab: {} for lab in element.labels}
+    for row in element.transitions:
+        b = belief.get(row.initial_state, 0.0)
+        if b <= 0:
+            continue
+        n_from = sum(r.trials for r in element.transitions
+                     if r.initial_state == row.initial_state)
+        p_next = row.trials / n_from
+        for lab, p_lab in label_probabilities(row, element.labels, smoothing).items():
+            if p_lab > 0:
+                cell = joint[lab]
+                cell[row.next_state] = cell.get(row.next_state, 0.0) + b * p_next * p_lab
+    out: dict[str, tuple[float, Belief]] = {}
+    for lab, cell in joint.items():
+        p = sum(cell.values())
+        if p > 0:
+            out[lab] = (p, {s: v / p for s, v in sorted(cell.items())})
+    return out
+
+
+def update_belief(element: ElementObservation, belief: Belief, label: str,
+                  smoothing: float = 0.0) -> Belief:
+    """The belief over the next state after the element ran from ``belief`` and its outcome
+    was classified as ``label``; empty if the label cannot happen (with ``smoothing`` 0)."""
+    got = predict(element, belief, smoothing).get(label)
+    return got[1] if got is not None else {}

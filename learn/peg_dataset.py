@@ -1,0 +1,136 @@
+"""Read the preparatory trials' dataset (``snapfit.peg_dataset`` version 1, JSON lines).
+
+Line 1 is the header: ``{"format": "snapfit.peg_dataset", "version": 1, "task": ...,
+"elements": [...], "channels": ["Fy", "Fz", "Mtheta"], "sample_period_s": ...}`` with, where
+the preparation measured it, ``"initial_concept"``: state -> probability or count. Every
+further line is one trial: ``{"element", "seed", "intended_state", "initial_state",
+"next_state", "end_reason", "series": {channel: [values, SI]}, "duration_s"}``. Every defect
+is a :class:`learn.errors.ModelError` whose path is ``FILE:LINE``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dsl.observation_model import FloatArray
+from learn.errors import ModelError
+
+DATASET_FORMAT = "snapfit.peg_dataset"
+DATASET_VERSION = 1
+
+
+@dataclass(frozen=True)
+class Trial:
+    element: str
+    seed: int
+    initial_state: str
+    next_state: str
+    end_reason: str
+    series: dict[str, FloatArray]
+
+
+@dataclass(frozen=True)
+class Dataset:
+    path: str
+    task: str
+    elements: tuple[str, ...]
+    channels: tuple[str, ...]
+    sample_period_s: float
+    initial_concept: dict[str, float]
+    trials: tuple[Trial, ...]
+
+
+def _field(row: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
+    if key not in row:
+        raise ModelError(where, f"missing key {key!r}")
+    value = row[key]
+    if not isinstance(value, kind) or isinstance(value, bool):
+        names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
+        raise ModelError(where, f"{key!r} must be {names}, got {value!r}"[:200])
+    return value
+
+
+def _concept(raw: Any, where: str) -> dict[str, float]:
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict) or not raw:
+        raise ModelError(where, "'initial_concept' must be a non-empty object state -> weight")
+    out: dict[str, float] = {}
+    for state, w in raw.items():
+        if isinstance(w, bool) or not isinstance(w, int | float) or not w >= 0:
+            raise ModelError(where, f"initial_concept[{state!r}] must be a number >= 0")
+        out[str(state)] = float(w)
+    total = sum(out.values())
+    if total <= 0:
+        raise ModelError(where, "initial_concept sums to 0")
+    return {s: w / total for s, w in out.items() if w > 0}
+
+
+def read_dataset(path: Path) -> Dataset:
+    """The dataset at ``path``, checked line by line."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError as e:
+        raise ModelError(str(path), f"cannot be read ({e.strerror})") from None
+    except UnicodeDecodeError:
+        raise ModelError(str(path), "not UTF-8 text") from None
+    rows: list[tuple[int, dict[str, Any]]] = []
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as e:
+            raise ModelError(f"{path}:{number}", f"not JSON ({e.msg}, column {e.colno})") from None
+        if not isinstance(row, dict):
+            raise ModelError(f"{path}:{number}", "a line must be a JSON object")
+        rows.append((number, row))
+    if not rows:
+        raise ModelError(str(path), "empty: no header line")
+    number, head = rows[0]
+    where = f"{path}:{number}"
+    if head.get("format") != DATASET_FORMAT:
+        raise ModelError(where, f"the header's format must be {DATASET_FORMAT!r}")
+    if head.get("version") != DATASET_VERSION:
+        raise ModelError(where, f"version {head.get('version')!r}; this snapfit reads "
+                         f"version {DATASET_VERSION}")
+    channels = tuple(_field(head, "channels", list, where))
+    elements = tuple(_field(head, "elements", list, where))
+    period = float(_field(head, "sample_period_s", (int, float), where))
+    if not channels or not all(isinstance(c, str) for c in channels):
+        raise ModelError(where, "'channels' must be a non-empty list of names")
+    if period <= 0:
+        raise ModelError(where, "'sample_period_s' must be > 0")
+    trials = [_trial(row, f"{path}:{n}", channels, elements) for n, row in rows[1:]]
+    if not trials:
+        raise ModelError(str(path), "no trials after the header")
+    return Dataset(str(path), str(head.get("task", "")), tuple(map(str, elements)), channels,
+                   period, _concept(head.get("initial_concept"), where), tuple(trials))
+
+
+def _trial(row: dict[str, Any], where: str, channels: tuple[str, ...],
+           elements: tuple[Any, ...]) -> Trial:
+    element = _field(row, "element", str, where)
+    if element not in elements:
+        raise ModelError(where, f"element {element!r} is not in the header's {list(elements)}")
+    raw = _field(row, "series", dict, where)
+    series: dict[str, FloatArray] = {}
+    for c in channels:
+        values = raw.get(c)
+        if not isinstance(values, list) or not values:
+            raise ModelError(where, f"series[{c!r}] must be a non-empty list of numbers")
+        try:
+            arr = np.asarray(values, dtype=float)
+        except (TypeError, ValueError):
+            raise ModelError(where, f"series[{c!r}] holds a value that is not a number") from None
+        if arr.ndim != 1 or not np.all(np.isfinite(arr)):
+            raise ModelError(where, f"series[{c!r}] must be finite numbers")
+        series[c] = arr
+    return Trial(element, int(_field(row, "seed", int, where)),
+                 _field(row, "initial_state", str, where), _field(row, "next_state", str, where),
+                 str(row.get("end_reason", "")), series)

@@ -1,0 +1,143 @@
+"""The observation learner on SYNTHETIC trials (tests/learn/synthetic_peg.py): it keeps the
+features that tell the outcomes apart, finds the clusters the made-up world has, classifies
+left-out trials right, and its pieces agree with scipy's own Ward linkage and Mahalanobis
+distance."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.cluster.hierarchy import fcluster, linkage
+from scipy.spatial.distance import mahalanobis
+
+from dsl import observation_model as om
+from learn.errors import ModelError
+from learn.observation import (
+    distinction_rate,
+    fisher_score,
+    fit_observation_model,
+    ward_clusters,
+)
+from learn.peg_dataset import read_dataset
+from tests.learn.synthetic_peg import CONCEPT, next_state, trial, write_dataset
+
+
+@pytest.fixture(scope="module")
+def fitted(tmp_path_factory: pytest.TempPathFactory) -> om.ObservationModel:
+    path = write_dataset(tmp_path_factory.mktemp("syn") / "trials.jsonl", per_pair=8)
+    model, _ = fit_observation_model(read_dataset(path))
+    return model
+
+
+def test_every_element_is_classified_right_when_left_out(fitted: om.ObservationModel) -> None:
+    for name, e in fitted.elements.items():
+        assert e.loocv_accuracy >= 0.95, name
+        assert sum(map(sum, e.confusion)) == sum(r.trials for r in e.transitions)
+
+
+def test_the_clusters_are_the_worlds_outcomes(fitted: om.ObservationModel) -> None:
+    # Downward either inserts or stays put: two clusters, the insertions all in one.
+    down = fitted.element("Downward")
+    assert len(down.clusters) == 2 and down.distinction_rate == 1.0
+    ins = {r.majority_label for r in down.transitions if r.next_state == "S18"}
+    stay = {r.majority_label for r in down.transitions if r.next_state != "S18"}
+    assert len(ins) == 1 and len(stay) == 1 and ins != stay
+    # Downward's outcomes differ in mean Fz (-1 N against -10 N): that feature is kept.
+    assert "mean(Fz)" in [f.name for f in down.features]
+    # Right moves S1 off (a side force): its own cluster, apart from all the stayed-puts.
+    right = fitted.element("Right")
+    moved = [r for r in right.transitions if r.initial_state != r.next_state]
+    assert [(r.initial_state, r.next_state) for r in moved] == [("S1", "S7")]
+    assert all(r.majority_label != moved[0].majority_label
+               for r in right.transitions if r is not moved[0])
+
+
+def test_the_transition_model_is_the_worlds(fitted: om.ObservationModel) -> None:
+    for name, e in fitted.elements.items():
+        for s in ("S1", "S2", "S4", "S12", "S7", "S8"):
+            assert om.next_state_probabilities(e, s) == {next_state(name, s): 1.0}
+    assert fitted.initial_belief == CONCEPT
+
+
+def test_classify_labels_a_fresh_outcome_like_its_transition(
+        fitted: om.ObservationModel) -> None:
+    for seed in range(20):
+        t = trial("Downward", "S4", 10_000 + seed)
+        series = {c: np.asarray(v) for c, v in t["series"].items()}
+        row = next(r for r in fitted.element("Downward").transitions
+                   if r.initial_state == "S4")
+        assert om.classify(fitted, "Downward", series) == row.majority_label
+
+
+def test_the_model_survives_save_and_load(fitted: om.ObservationModel, tmp_path: Path) -> None:
+    fitted.save(tmp_path / "m.json")
+    assert om.load(tmp_path / "m.json") == fitted
+    with pytest.raises(FileExistsError):
+        fitted.save(tmp_path / "m.json")
+
+
+def test_a_bad_model_file_is_named_with_the_key(fitted: om.ObservationModel,
+                                                tmp_path: Path) -> None:
+    data = json.loads(fitted.model_dump_json())
+    data["elements"]["Downward"]["scale"] = [0.0, 1.0]
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError, match=r"elements\.Downward"):
+        om.load(tmp_path / "bad.json")
+    data["version"] = 7
+    (tmp_path / "v7.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError, match="version 7"):
+        om.load(tmp_path / "v7.json")
+
+
+def test_ward_agrees_with_scipy() -> None:
+    rng = np.random.default_rng(3)
+    z = np.concatenate([rng.normal(m, 0.3, (15, 2)) for m in ((0, 0), (4, 0), (0, 5))])
+    ours = ward_clusters(z, 3)
+    theirs = fcluster(linkage(z, method="ward"), t=3, criterion="maxclust")
+    # The same partition, whatever the numbering: the pairs together are the same pairs.
+    same_ours = np.equal.outer(ours, ours)
+    same_theirs = np.equal.outer(theirs, theirs)
+    assert (same_ours == same_theirs).all()
+
+
+def test_mahalanobis_agrees_with_scipy(fitted: om.ObservationModel) -> None:
+    e = fitted.element("Right")
+    z = np.array([0.3, -1.2])
+    ours = om.mahalanobis_distances(e, z)
+    for d, c in zip(ours, e.clusters, strict=True):
+        vi = np.linalg.inv(np.asarray(c.cov))
+        assert d == pytest.approx(mahalanobis(z, np.asarray(c.mean), vi), rel=1e-9)
+
+
+def test_the_distinction_rate_punishes_splitting_and_merging() -> None:
+    t = [("S1", "S1")] * 4 + [("S4", "S18")] * 4
+    apart = {frozenset(((("S1", "S1")), ("S4", "S18")))}
+    assert distinction_rate([0, 0, 0, 0, 1, 1, 1, 1], t, apart) == 1.0
+    assert distinction_rate([0] * 8, t, apart) == 0.0           # merged
+    assert distinction_rate([0, 0, 2, 2, 1, 1, 1, 3], t, apart) == pytest.approx(5 / 8)
+    # Transitions that look alike may share a cluster: nothing lost.
+    assert distinction_rate([0] * 8, t, set()) == 1.0
+
+
+def test_the_fisher_score_prefers_the_separating_feature() -> None:
+    rng = np.random.default_rng(0)
+    classes = ["a"] * 20 + ["b"] * 20
+    good = np.r_[rng.normal(0, 1, 20), rng.normal(5, 1, 20)]
+    noise = rng.normal(0, 1, 40)
+    assert fisher_score(np.c_[good, noise], classes) > 5 * fisher_score(
+        np.c_[noise, rng.normal(0, 1, 40)], classes)
+
+
+def test_an_element_with_one_trial_is_refused(tmp_path: Path) -> None:
+    path = write_dataset(tmp_path / "d.jsonl", per_pair=1)
+    lines = path.read_text().splitlines()
+    first_left = next(ln for ln in lines[1:] if '"Left"' in ln)
+    keep = [lines[0], first_left] + [ln for ln in lines[1:] if '"Left"' not in ln]
+    path.write_text("\n".join(keep) + "\n")
+    data = read_dataset(path)
+    assert sum(1 for t in data.trials if t.element == "Left") == 1
+    with pytest.raises(ModelError, match="'Left' has 1 trial"):
+        fit_observation_model(data)
