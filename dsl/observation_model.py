@@ -34,6 +34,12 @@ FloatArray = NDArray[np.float64]
 Belief = dict[str, float]
 
 
+def state_key(state: str) -> tuple[int, str]:
+    """Order of contact states by number (S2 before S12); other names after them."""
+    digits = state[1:]
+    return (int(digits), state) if state[:1] == "S" and digits.isdigit() else (10**6, state)
+
+
 class ObservationModelError(SnapfitError):
     """``path``: the model file (or ``<model>``); ``reason``: what is wrong, in words."""
 
@@ -230,12 +236,15 @@ def next_state_probabilities(element: ElementObservation, initial: str) -> dict[
     return {r.next_state: r.trials / n for r in rows}
 
 
-def predict(element: ElementObservation, belief: Belief,
-            smoothing: float = 0.0) -> dict[str, tuple[float, Belief]]:
+def predict(element: ElementObservation, belief: Belief, smoothing: float = 0.0,
+            absorbing: str | None = None) -> dict[str, tuple[float, Belief]]:
     """For each label: its probability after applying the element from ``belief``, and the
     posterior belief over the next state given it. Labels of probability 0 are left out.
-    Every state with mass must be one the element was tried from (else ObservationModelError)."""
-    unknown = sorted(s for s, p in belief.items() if p > 0 and s not in element.initial_states)
+    Every state with mass must be one the element was tried from (else ObservationModelError),
+    but for ``absorbing`` (the goal: a peg in the hole stays in): where no trials started
+    there it stays put, and shows each label alike (nothing says what it would look like)."""
+    unknown = sorted(s for s, p in belief.items()
+                     if p > 0 and s not in element.initial_states and s != absorbing)
     if unknown:
         raise ObservationModelError("<model>", f"no trials from {unknown}")
     joint: dict[str, dict[str, float]] = {lab: {} for lab in element.labels}
@@ -250,6 +259,10 @@ def predict(element: ElementObservation, belief: Belief,
             if p_lab > 0:
                 cell = joint[lab]
                 cell[row.next_state] = cell.get(row.next_state, 0.0) + b * p_next * p_lab
+    if absorbing is not None and absorbing not in element.initial_states:
+        stay = belief.get(absorbing, 0.0) / len(element.labels)
+        for lab in element.labels if stay > 0 else ():
+            joint[lab][absorbing] = joint[lab].get(absorbing, 0.0) + stay
     out: dict[str, tuple[float, Belief]] = {}
     for lab, cell in joint.items():
         p = sum(cell.values())
@@ -259,8 +272,8 @@ def predict(element: ElementObservation, belief: Belief,
 
 
 def update_belief(element: ElementObservation, belief: Belief, label: str,
-                  smoothing: float = 0.0) -> Belief:
+                  smoothing: float = 0.0, absorbing: str | None = None) -> Belief:
     """The belief over the next state after the element ran from ``belief`` and its outcome
     was classified as ``label``; empty if the label cannot happen (with ``smoothing`` 0)."""
-    got = predict(element, belief, smoothing).get(label)
+    got = predict(element, belief, smoothing, absorbing).get(label)
     return got[1] if got is not None else {}

@@ -26,6 +26,7 @@ from dsl.observation_model import (
     FloatArray,
     ObservationModel,
     TransitionRow,
+    state_key,
 )
 from learn.errors import ModelError
 from learn.peg_dataset import Dataset, Trial
@@ -238,7 +239,7 @@ def fit_element(name: str, trials: list[Trial], channels: tuple[str, ...]) -> El
                                 members=labels.count(lab),
                                 majority_next_state=min(ends, key=lambda s: (-ends[s], s))))
     rows = []
-    for t in sorted(set(transitions)):
+    for t in sorted(set(transitions), key=lambda t: (state_key(t[0]), state_key(t[1]))):
         mine = [k for k, tt in enumerate(transitions) if tt == t]
         own = Counter(labels[k] for k in mine)
         rows.append(TransitionRow(

@@ -139,9 +139,9 @@ def choose(model: ObservationModel, belief: Belief, weights: Weights,
     support = {s for s, p in belief.items() if p > 0}
     for name in sorted(model.elements):
         e: ElementObservation = model.elements[name]
-        if not support <= e.initial_states:
+        if not support <= e.initial_states | {model.goal}:
             continue
-        outcomes = predict(e, belief)
+        outcomes = predict(e, belief, absorbing=model.goal)
         if all(_same(post, belief) for _, post in outcomes.values()):
             continue
         c = _cost(outcomes, h, weights)

@@ -306,10 +306,14 @@ def build_parser() -> argparse.ArgumentParser:
     e.set_defaults(fn=cmd_explain)
 
     from snapfit.compare import add_parser as add_compare
+    from snapfit.design_command import add_parser as add_design
     from snapfit.learn_approach_command import add_parser as add_learn_approach
+    from snapfit.learn_observation_command import add_parser as add_learn_observation
 
     learners = add_learn_parser(sub)  # `learn snap`; the other learners add themselves
     add_learn_approach(learners)
+    add_learn_observation(learners)
+    add_design(sub)
     add_compare(sub)
     return p
 

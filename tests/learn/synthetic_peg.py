@@ -66,13 +66,17 @@ def header(concept: dict[str, float] | None = CONCEPT) -> dict[str, Any]:
 
 
 def write_dataset(path: Path, per_pair: int = 8, seed: int = 0,
-                  concept: dict[str, float] | None = CONCEPT) -> Path:
+                  concept: dict[str, float] | None = CONCEPT, noise: float = 0.3,
+                  samples: int = 50, digits: int = 6) -> Path:
     lines = [json.dumps(header(concept))]
     n = 0
     for element in ELEMENTS:
         for state in STATES:
             for _ in range(per_pair):
-                lines.append(json.dumps(trial(element, state, seed * 100_000 + n)))
+                t = trial(element, state, seed * 100_000 + n, noise, samples)
+                t["series"] = {c: [round(v, digits) for v in vs]
+                               for c, vs in t["series"].items()}
+                lines.append(json.dumps(t))
                 n += 1
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

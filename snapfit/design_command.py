@@ -1,0 +1,120 @@
+"""``assembly-run design FILE --observations MODEL [--weights a,b] -o OUT``: design the task
+sequence tree from the model's initial concept (docs/observation.md).
+
+OUT ``.json`` gets the tree (:func:`learn.tree_design.tree_document`) and its ``.txt``
+sibling the indented print, which is also printed. Writing the tree as a ``tree`` section of a
+task file (``.task`` / ``.yaml``) is :func:`write_tree_section`'s, which needs the task
+elements' syntax.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import dsl
+from dsl.observation_model import ObservationModelError, load
+from learn.errors import ModelError
+from learn.tree_design import Weights, design, report_figures, tree_document, tree_text
+from snapfit.errors import EXIT_OK, UsageError
+from snapfit.learn_observation_command import parse_belief
+
+DEFAULT_DEPTH = 8
+
+
+def _weights(text: str) -> Weights:
+    parts = text.split(",")
+    try:
+        a, b = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"two numbers a,b (entropy, steps), not {text!r}"
+                                         ) from None
+    if not (a >= 0 and b >= 0 and a + b > 0):
+        raise argparse.ArgumentTypeError(f"weights must be >= 0, not both 0: {text!r}")
+    return Weights(a, b)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    d = sub.add_parser(
+        "design", help="design a task sequence tree from an observation model",
+        description="From the initial concept (a belief over contact states), choose at each "
+        "decision node the element of least expected a*entropy + b*steps to the goal over "
+        "its labels; expand until every leaf is the goal alone or the depth bound.")
+    d.add_argument("file", help="the task file the tree is for (.task or .yaml)")
+    d.add_argument("--observations", required=True, metavar="MODEL",
+                   help="the model written by learn observation")
+    d.add_argument("--weights", type=_weights, default=Weights(), metavar="a,b",
+                   help="entropy and expected-steps weights (default 1,1)")
+    d.add_argument("--depth", type=int, default=DEFAULT_DEPTH,
+                   help=f"depth bound in elements (default {DEFAULT_DEPTH})")
+    d.add_argument("--initial-belief", default=None, metavar="S=W,...",
+                   help="start from this belief instead of the model's initial concept")
+    d.add_argument("-o", "--out", required=True, metavar="OUT.json", help="must not exist")
+    d.add_argument("--json", action="store_true", help="print the figures as JSON")
+    d.set_defaults(fn=cmd_design)
+
+
+def declared_elements(task: Any) -> set[str] | None:
+    """The element names ``task`` declares, or ``None`` if its language has no elements
+    yet (then the model's are taken as they are). FOR THE LEAD: point this at the task
+    model's elements section once the elements syntax is merged."""
+    elements = getattr(task, "elements", None)
+    return set(elements) if elements is not None else None
+
+
+def write_tree_section(task_path: Path, document: dict[str, Any], out: Path) -> None:
+    """Write a NEW task file ``out``: ``task_path`` with ``document`` as its ``tree`` section.
+    FOR THE LEAD: needs the elements helper's ``tree`` syntax (both syntaxes)."""
+    raise UsageError(f"{out}: writing the tree into a task file is not available yet; "
+                     "give -o OUT.json")
+
+
+def cmd_design(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    text_out = out.with_suffix(".txt")
+    if args.depth < 1:
+        raise UsageError(f"--depth must be >= 1, got {args.depth}")
+    for path in (out, text_out):
+        if path.exists():
+            raise UsageError(f"{path}: exists; nothing is ever overwritten")
+    task = dsl.load(Path(args.file))
+    try:
+        model = load(Path(args.observations))
+    except ObservationModelError as e:
+        raise UsageError(str(e)) from None
+    declared = declared_elements(task)
+    if declared is not None and not set(model.elements) <= declared:
+        missing = sorted(set(model.elements) - declared)
+        raise UsageError(f"{args.file}: declares no element {missing} of {args.observations}")
+    belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief
+    if not belief:
+        raise UsageError(f"{args.observations}: holds no initial concept; give "
+                         "--initial-belief S1=1,S2=1,...")
+    try:
+        root, report = design(model, belief, args.depth, args.weights)
+    except (ModelError, ObservationModelError) as e:
+        raise UsageError(str(e)) from None
+    document = tree_document(root, report, args.weights, args.depth, args.observations)
+    if out.suffix in (".task", ".yaml", ".yml"):
+        write_tree_section(Path(args.file), document, out)
+    text = tree_text(root)
+    try:
+        with out.open("x", encoding="utf-8") as f:
+            f.write(json.dumps(document, indent=1) + "\n")
+        with text_out.open("x", encoding="utf-8") as f:
+            f.write(text + "\n")
+    except OSError as e:
+        raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
+    figures = report_figures(report)
+    if args.json:
+        print(json.dumps({**figures, "tree": str(out), "text": str(text_out)}, indent=1))
+    else:
+        print(text)
+        print(f"depth {figures['depth']} (bound {args.depth}), expected elements "
+              f"{figures['expected_elements']}, success {figures['success_probability']}, "
+              f"at the depth bound {figures['depth_bound_probability']}, no element "
+              f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}")
+        print(f"wrote {out}, {text_out}")
+    return EXIT_OK

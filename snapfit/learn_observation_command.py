@@ -1,0 +1,91 @@
+"""``assembly-run learn observation --from DATASET --out MODEL.json [--json]``: fit the
+observation model of the task elements to the preparatory trials (docs/observation.md).
+
+Besides the model it writes the transition table as a picture and the clusters' scatter
+plots (``PREFIX_transitions.png``, ``PREFIX_clusters.png``; PREFIX defaults to the model's
+path without ``.json``), and prints the transition table (or, with ``--json``, the figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from dsl.observation_model import ObservationModelError
+from learn.errors import ModelError
+from learn.observation import fit_observation_model
+from learn.peg_dataset import read_dataset
+from snapfit.errors import EXIT_OK, UsageError
+from snapfit.observation_report import (
+    plot_clusters,
+    plot_transition_table,
+    summary,
+    transition_table_text,
+)
+
+
+def parse_belief(text: str) -> dict[str, float]:
+    """``S1=1,S2=1`` (weights, normalised) -> state -> probability."""
+    out: dict[str, float] = {}
+    for part in text.split(","):
+        state, eq, weight = part.partition("=")
+        try:
+            w = float(weight) if eq else float("nan")
+        except ValueError:
+            w = float("nan")
+        if not state.strip() or not w >= 0:
+            raise UsageError(f"--initial-belief: {part!r} is not STATE=WEIGHT (weight >= 0)")
+        out[state.strip()] = out.get(state.strip(), 0.0) + w
+    total = sum(out.values())
+    if total <= 0:
+        raise UsageError("--initial-belief: the weights sum to 0")
+    return {s: w / total for s, w in out.items() if w > 0}
+
+
+def add_parser(learn_sub: argparse._SubParsersAction) -> None:
+    o = learn_sub.add_parser(
+        "observation", help="learn the observation branches of task elements",
+        description="From the preparatory trials' dataset: per element, the two features "
+        "(mean or std of a channel) that separate the next states best, Ward clusters "
+        "chosen by the distinction rate, a Gaussian per cluster, leave-one-out accuracy "
+        "and confusion matrix, and the transition model; a versioned JSON model.")
+    o.add_argument("--from", dest="dataset", required=True, metavar="DATASET",
+                   help="the dataset (snapfit.peg_dataset JSON lines)")
+    o.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
+    o.add_argument("--json", action="store_true", help="print the figures as JSON")
+    o.add_argument("--goal", default="S18", help="the goal state (default S18, inserted)")
+    o.add_argument("--initial-belief", default=None, metavar="S=W,...",
+                   help="the initial concept, overriding the dataset header's")
+    o.add_argument("--figures", default=None, metavar="PREFIX",
+                   help="write PREFIX_transitions.png and PREFIX_clusters.png (default: "
+                   "the model's path without .json)")
+    o.set_defaults(fn=cmd_learn_observation)
+
+
+def cmd_learn_observation(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    prefix = args.figures if args.figures else str(out.with_suffix(""))
+    table_png, clusters_png = Path(f"{prefix}_transitions.png"), Path(f"{prefix}_clusters.png")
+    for path in (out, table_png, clusters_png):
+        if path.exists():
+            raise UsageError(f"{path}: exists; nothing is ever overwritten")
+    belief = parse_belief(args.initial_belief) if args.initial_belief else None
+    try:
+        model, fits = fit_observation_model(read_dataset(Path(args.dataset)), args.goal,
+                                            belief)
+    except (ModelError, ObservationModelError) as e:
+        raise UsageError(str(e)) from None
+    try:
+        model.save(out)
+    except OSError as e:
+        raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
+    plot_transition_table(model, table_png)
+    plot_clusters(fits, clusters_png)
+    if args.json:
+        print(json.dumps({**summary(model), "model": str(out),
+                          "figures": [str(table_png), str(clusters_png)]}, indent=1))
+    else:
+        print(transition_table_text(model))
+        print(f"wrote {out}, {table_png}, {clusters_png}")
+    return EXIT_OK

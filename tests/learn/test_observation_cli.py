@@ -1,0 +1,146 @@
+"""``assembly-run learn observation`` and ``assembly-run design`` end to end on SYNTHETIC
+trials (tests/learn/data/synthetic_peg_dataset.jsonl, made by tests/learn/synthetic_peg.py
+with per_pair=3, seed=1, samples=10, digits=3): the files they write, what they print, and
+exit 2 with the file and line for bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from dsl.observation_model import load
+from snapfit.cli import main
+
+DATA = Path(__file__).parent / "data" / "synthetic_peg_dataset.jsonl"
+TASK = Path(__file__).parents[2] / "tasks" / "peg_downward.task"
+
+
+@pytest.fixture(scope="module")
+def model_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("model") / "peg.json"
+    assert main(["learn", "observation", "--from", str(DATA), "--out", str(out)]) == 0
+    return out
+
+
+def test_learning_writes_the_model_and_its_pictures(model_path: Path) -> None:
+    model = load(model_path)
+    assert set(model.elements) == {"Downward", "Left", "Right"}
+    assert all(e.loocv_accuracy >= 0.95 for e in model.elements.values())
+    for name in ("peg_transitions.png", "peg_clusters.png"):
+        assert (model_path.parent / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_learning_prints_json_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]
+                                      ) -> None:
+    assert main(["learn", "observation", "--from", str(DATA), "--out",
+                 str(tmp_path / "m.json"), "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    down = figures["elements"]["Downward"]
+    assert down["clusters"] == 2 and down["distinction_rate"] == 1.0
+    assert sum(map(sum, down["confusion"]["matrix"])) == 18
+    assert figures["initial_belief"] == {"S1": 0.25, "S2": 0.25, "S4": 0.25, "S12": 0.25}
+
+
+def _broken(tmp_path: Path, line: int, edit: str) -> Path:
+    lines = DATA.read_text().splitlines()
+    if edit == "drop-series":
+        row = json.loads(lines[line - 1])
+        del row["series"]
+        lines[line - 1] = json.dumps(row)
+    elif edit == "garbage":
+        lines[line - 1] = "{not json"
+    elif edit == "format":
+        lines[0] = json.dumps({**json.loads(lines[0]), "format": "other"})
+    elif edit == "nan":
+        row = json.loads(lines[line - 1])
+        row["series"]["Fz"][0] = "x"
+        lines[line - 1] = json.dumps(row)
+    path = tmp_path / "bad.jsonl"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize(("line", "edit", "says"), [
+    (3, "drop-series", ":3: missing key 'series'"),
+    (5, "garbage", ":5: not JSON"),
+    (1, "format", ":1: the header's format must be 'snapfit.peg_dataset'"),
+    (4, "nan", ":4: series['Fz'] holds a value that is not a number"),
+])
+def test_a_bad_dataset_exits_2_naming_the_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                               line: int, edit: str, says: str) -> None:
+    bad = _broken(tmp_path, line, edit)
+    code = main(["learn", "observation", "--from", str(bad), "--out", str(tmp_path / "m.json")])
+    err = capsys.readouterr().err
+    assert code == 2 and f"{bad}{says}" in err and "Traceback" not in err
+    assert not (tmp_path / "m.json").exists()
+
+
+def test_learning_never_overwrites(model_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["learn", "observation", "--from", str(DATA), "--out", str(model_path)])
+    assert code == 2 and "exists" in capsys.readouterr().err
+
+
+def test_design_writes_the_tree_and_reports_it(model_path: Path, tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "tree.json"
+    assert main(["design", str(TASK), "--observations", str(model_path), "-o", str(out)]) == 0
+    printed = capsys.readouterr().out
+    tree = json.loads(out.read_text())
+    assert tree["format"] == "snapfit.task_tree" and tree["element"] == "Downward"
+    assert tree["initial_belief"] == {"S1": 0.25, "S12": 0.25, "S2": 0.25, "S4": 0.25}
+    assert tree["design"]["depth"] == 4 and tree["design"]["expected_elements"] == 2.25
+    assert "depth 4 (bound 8), expected elements 2.25" in printed
+    assert out.with_suffix(".txt").read_text().splitlines()[1] == "Downward"
+
+
+def test_design_weights_and_belief_from_the_command_line(
+        model_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "t.json"
+    assert main(["design", str(TASK), "--observations", str(model_path), "--weights", "0,1",
+                 "--initial-belief", "S1=1", "-o", str(out), "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert figures["depth"] == 2 and figures["expected_elements"] == 2.0
+    assert json.loads(out.read_text())["element"] == "Right"
+
+
+@pytest.mark.parametrize(("extra", "says"), [
+    (["--depth", "0"], "--depth must be >= 1"),
+    (["--initial-belief", "S1"], "is not STATE=WEIGHT"),
+    (["--weights=-1,1"], "weights must be >= 0"),
+])
+def test_design_refuses_bad_options(model_path: Path, tmp_path: Path,
+                                    capsys: pytest.CaptureFixture[str], extra: list[str],
+                                    says: str) -> None:
+    argv = ["design", str(TASK), "--observations", str(model_path), "-o",
+            str(tmp_path / "t.json"), *extra]
+    try:
+        code = main(argv)
+    except SystemExit as e:  # argparse's own check of --weights
+        code = int(str(e.code))
+    assert code == 2 and says in capsys.readouterr().err
+
+
+def test_design_refuses_a_bad_model_and_a_bad_task(
+        tmp_path: Path, model_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "m.json"
+    bad.write_text('{"format": "snapfit.observation_model", "version": 1, "task": 3}')
+    code = main(["design", str(TASK), "--observations", str(bad), "-o", str(tmp_path / "t.json")])
+    assert code == 2 and f"{bad}: " in capsys.readouterr().err
+    task = tmp_path / "bad.task"
+    task.write_text("task x\nnonsense here\n")
+    code = main(["design", str(task), "--observations", str(model_path), "-o",
+                 str(tmp_path / "t.json")])
+    assert code == 2 and "bad.task:" in capsys.readouterr().err
+
+
+def test_a_model_without_initial_concept_needs_one(
+        tmp_path: Path, model_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    data = json.loads(model_path.read_text())
+    data["initial_belief"] = {}
+    empty = tmp_path / "empty.json"
+    empty.write_text(json.dumps(data))
+    code = main(["design", str(TASK), "--observations", str(empty), "-o",
+                 str(tmp_path / "t.json")])
+    assert code == 2 and "give --initial-belief" in capsys.readouterr().err
