@@ -256,6 +256,20 @@ def fit_element(name: str, trials: list[Trial], channels: tuple[str, ...]) -> El
     return ElementFit(name, observation, z, tuple(labels), tuple(transitions))
 
 
+def initial_concept(data: Dataset, given: dict[str, float] | None
+                    ) -> tuple[dict[str, float], str]:
+    """The belief the tree starts from, and where it came from: the one given, else the
+    dataset header's measured concept, else S0 itself if trials started there (the tree
+    then begins with the element that leaves S0), else none (``design`` then asks for one)."""
+    if given is not None:
+        return given, "given"
+    if data.initial_concept:
+        return data.initial_concept, "dataset header"
+    if any(t.initial_state == "S0" for t in data.trials):
+        return {"S0": 1.0}, "S0 (no initial_concept in the dataset header)"
+    return {}, "none"
+
+
 def fit_observation_model(data: Dataset, goal: str = "S18",
                           initial_belief: dict[str, float] | None = None
                           ) -> tuple[ObservationModel, list[ElementFit]]:
@@ -270,10 +284,10 @@ def fit_observation_model(data: Dataset, goal: str = "S18",
         fits.append(fit_element(name, trials, data.channels))
     if not fits:
         raise ModelError(data.path, "no element has trials")
-    belief = initial_belief if initial_belief is not None else data.initial_concept
+    belief, source = initial_concept(data, initial_belief)
     model = ObservationModel(
         task=data.task, channels=data.channels, sample_period_s=data.sample_period_s,
         goal=goal, initial_belief=belief, elements={f.name: f.observation for f in fits},
         provenance={"dataset": data.path, "trials": len(data.trials),
-                    "covariance_floor": COVARIANCE_FLOOR})
+                    "covariance_floor": COVARIANCE_FLOOR, "initial_belief": source})
     return model, fits

@@ -20,6 +20,7 @@ from learn.errors import ModelError
 from learn.tree_design import Weights, design, report_figures, tree_document, tree_text
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.learn_observation_command import parse_belief
+from snapfit.observation_report import plot_tree
 
 DEFAULT_DEPTH = 8
 
@@ -52,6 +53,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     d.add_argument("--initial-belief", default=None, metavar="S=W,...",
                    help="start from this belief instead of the model's initial concept")
     d.add_argument("-o", "--out", required=True, metavar="OUT.json", help="must not exist")
+    d.add_argument("--graph", default=None, metavar="PNG",
+                   help="also draw the tree into PNG (must not exist)")
     d.add_argument("--json", action="store_true", help="print the figures as JSON")
     d.set_defaults(fn=cmd_design)
 
@@ -76,8 +79,9 @@ def cmd_design(args: argparse.Namespace) -> int:
     text_out = out.with_suffix(".txt")
     if args.depth < 1:
         raise UsageError(f"--depth must be >= 1, got {args.depth}")
-    for path in (out, text_out):
-        if path.exists():
+    graph = Path(args.graph) if args.graph else None
+    for path in (out, text_out, graph):
+        if path is not None and path.exists():
             raise UsageError(f"{path}: exists; nothing is ever overwritten")
     task = dsl.load(Path(args.file))
     try:
@@ -107,6 +111,8 @@ def cmd_design(args: argparse.Namespace) -> int:
             f.write(text + "\n")
     except OSError as e:
         raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
+    if graph is not None:
+        plot_tree(root, graph)
     figures = report_figures(report)
     if args.json:
         print(json.dumps({**figures, "tree": str(out), "text": str(text_out)}, indent=1))

@@ -10,6 +10,7 @@ import numpy as np
 
 from dsl.observation_model import ObservationModel, state_key
 from learn.observation import ElementFit
+from learn.tree_design import Node
 
 
 def transition_table_text(model: ObservationModel) -> str:
@@ -111,6 +112,45 @@ def plot_clusters(fits: list[ElementFit], path: Path) -> None:
         ax.set_ylabel(f"{e.features[1].name} (standardised)")
         ax.set_title(f.name, fontsize=10)
         ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_tree(root: Node, path: Path) -> None:
+    """The designed tree, root left: elements in boxes, leaves green (success) or red
+    (failure), each edge with its label and its probability given the node was reached."""
+    plt = _pyplot()
+    placed: list[tuple[float, float, Node]] = []
+    edges: list[tuple[float, float, float, float, str]] = []
+    next_leaf = [0.0]
+
+    def place(node: Node, depth: int) -> float:
+        if node.element is None or not node.branches:
+            y = next_leaf[0]
+            next_leaf[0] += 1.0
+        else:
+            kids = [(lab, p, place(child, depth + 1))
+                    for lab, (p, child) in node.branches.items()]
+            y = sum(yc for _, _, yc in kids) / len(kids)
+            edges.extend((depth, -y, depth + 1, -yc, f"{lab} {p:.2f}") for lab, p, yc in kids)
+        placed.append((depth, -y, node))
+        return y
+
+    place(root, 0)
+    depth = max(x for x, _, _ in placed)
+    fig, ax = plt.subplots(figsize=(2.2 + 2.0 * depth, 1.0 + 0.45 * next_leaf[0]))
+    for x0, y0, x1, y1, text in edges:
+        ax.plot([x0, x1], [y0, y1], "-", color="0.6", lw=0.8)
+        ax.text(x0 + 0.55 * (x1 - x0), y0 + 0.55 * (y1 - y0), text, fontsize=7,
+                ha="center", va="bottom", color="0.3")
+    for x, y, node in placed:
+        colour = {"success": "#c8f0c8", "failure": "#f5c6c6"}.get(str(node.result), "white")
+        ax.text(x, y, node.element or str(node.result), ha="center", va="center", fontsize=8,
+                bbox={"boxstyle": "round", "fc": colour, "ec": "0.4"})
+    ax.set_xlim(-0.5, depth + 0.5)
+    ax.set_ylim(-next_leaf[0], 1.0)
+    ax.axis("off")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -141,3 +141,17 @@ def test_an_element_with_one_trial_is_refused(tmp_path: Path) -> None:
     assert sum(1 for t in data.trials if t.element == "Left") == 1
     with pytest.raises(ModelError, match="'Left' has 1 trial"):
         fit_observation_model(data)
+
+
+def test_the_initial_concept_comes_from_the_header_else_from_s0(tmp_path: Path) -> None:
+    path = write_dataset(tmp_path / "none.jsonl", per_pair=2, concept=None)
+    model, _ = fit_observation_model(read_dataset(path))
+    assert model.initial_belief == {} and model.provenance["initial_belief"] == "none"
+    lines = path.read_text().splitlines()
+    row = json.loads(lines[1])
+    row["initial_state"] = "S0"
+    (tmp_path / "s0.jsonl").write_text("\n".join([lines[0], json.dumps(row), *lines[2:]]))
+    model, _ = fit_observation_model(read_dataset(tmp_path / "s0.jsonl"))
+    assert model.initial_belief == {"S0": 1.0}
+    model, _ = fit_observation_model(read_dataset(path), initial_belief={"S4": 1.0})
+    assert model.initial_belief == {"S4": 1.0} and model.provenance["initial_belief"] == "given"

@@ -85,7 +85,9 @@ def test_learning_never_overwrites(model_path: Path, capsys: pytest.CaptureFixtu
 def test_design_writes_the_tree_and_reports_it(model_path: Path, tmp_path: Path,
                                                capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "tree.json"
-    assert main(["design", str(TASK), "--observations", str(model_path), "-o", str(out)]) == 0
+    assert main(["design", str(TASK), "--observations", str(model_path), "-o", str(out),
+                 "--graph", str(tmp_path / "tree.png")]) == 0
+    assert (tmp_path / "tree.png").read_bytes()[:4] == b"\x89PNG"
     printed = capsys.readouterr().out
     tree = json.loads(out.read_text())
     assert tree["format"] == "snapfit.task_tree" and tree["element"] == "Downward"
