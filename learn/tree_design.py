@@ -76,6 +76,9 @@ class DesignReport:
     depth_bound_probability: float = 0.0
     stuck_probability: float = 0.0
     pruned_probability: float = 0.0
+    goal_probability: float = 0.0
+    """The chance the peg ends in the goal, leaves of every kind counted by their belief
+    (an element run at the depth bound may well have inserted, unseen)."""
     nodes: int = 0
 
 
@@ -171,10 +174,12 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
         report.depth = max(report.depth, depth)
         if b.get(model.goal, 0.0) >= 1.0 - GOAL_TOLERANCE:
             report.success_probability += reach
+            report.goal_probability += reach * b.get(model.goal, 0.0)
             report.expected_elements += reach * depth
             return Node(b, result="success")
         chosen = choose(model, b, w, h) if depth < depth_bound else None
         if chosen is None:
+            report.goal_probability += reach * b.get(model.goal, 0.0)
             if depth >= depth_bound:
                 report.depth_bound_probability += reach
             else:
@@ -186,6 +191,7 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
         for lab, (p, post) in sorted(outcomes.items()):
             if reach * p < PRUNE_PROBABILITY:
                 report.pruned_probability += reach * p
+                report.goal_probability += reach * p * post.get(model.goal, 0.0)
                 report.expected_elements += reach * p * (depth + 1)
                 continue
             node.branches[lab] = (p, expand(post, depth + 1, reach * p))
@@ -216,7 +222,8 @@ def report_figures(report: DesignReport) -> dict[str, float | int]:
             "success_probability": round(report.success_probability, 6),
             "depth_bound_probability": round(report.depth_bound_probability, 6),
             "stuck_probability": round(report.stuck_probability, 6),
-            "pruned_probability": round(report.pruned_probability, 6), "nodes": report.nodes}
+            "pruned_probability": round(report.pruned_probability, 6),
+            "goal_probability": round(report.goal_probability, 6), "nodes": report.nodes}
 
 
 def _belief_text(b: Belief) -> str:

@@ -18,15 +18,20 @@ def transition_table_text(model: ObservationModel) -> str:
     most of them fell in and the left-out predictions."""
     lines = []
     for name, e in model.elements.items():
-        lines.append(f"{name}: features {e.features[0].name}, {e.features[1].name}; "
-                     f"{len(e.clusters)} clusters, distinction rate {e.distinction_rate:.3f}, "
-                     f"LOOCV accuracy {e.loocv_accuracy:.3f}")
+        lines.append(f"{name}: features {e.features[0].name}, {e.features[1].name} "
+                     f"(Fisher J {max(e.feature_scores.values()):.3g}); {len(e.clusters)} "
+                     f"clusters, distinction rate {e.distinction_rate:.3f}, LOOCV accuracy "
+                     f"{e.loocv_accuracy:.3f}")
         width = max(len(r.initial_state) for r in e.transitions)
         for r in e.transitions:
             predicted = ", ".join(f"{lab} {n}" for lab, n in r.label_counts.items())
             lines.append(f"  {r.initial_state:<{width}} -> {r.next_state:<5} "
                          f"{r.trials:>4} trials  cluster {r.majority_label:<4} "
                          f"(left out: {predicted})")
+        lines.append("  LOOCV confusion (row: cluster, column: predicted): "
+                     + "   ".join(f"{lab} [{' '.join(str(n) for n in row)}]"
+                                  for lab, row in zip(e.confusion_labels, e.confusion,
+                                                      strict=True)))
     return "\n".join(lines)
 
 

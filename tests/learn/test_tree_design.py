@@ -4,6 +4,7 @@ right rim), Right then moves S1 onto the left rim, and Downward inserts."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -148,3 +149,24 @@ def test_the_goal_stays_put_and_tells_nothing(model: om.ObservationModel) -> Non
         assert "S18" in post
     with pytest.raises(om.ObservationModelError, match="no trials from"):
         om.predict(left, {"S18": 1.0})
+
+
+def test_a_blind_coin_flip_ends_at_the_bound_and_says_how_likely_the_goal_is(
+        tmp_path: Path) -> None:
+    # One element, every outcome the same constant series, half of the trials inserting:
+    # no belief is ever the goal alone, so the chain runs to the bound, where the goal holds
+    # 1 - 2^-depth of the mass.
+    head = {"format": "snapfit.peg_dataset", "version": 1, "task": "x", "elements": ["A"],
+            "channels": ["Fy", "Fz", "Mtheta"], "sample_period_s": 0.002,
+            "initial_concept": {"S1": 1}}
+    rows = [json.dumps(head)] + [json.dumps(
+        {"element": "A", "seed": i, "initial_state": "S1",
+         "next_state": "S18" if i % 2 else "S1",
+         "series": {"Fy": [1.0] * 5, "Fz": [2.0] * 5, "Mtheta": [0.0] * 5}}) for i in range(6)]
+    (tmp_path / "coin.jsonl").write_text("\n".join(rows))
+    coin = fit_observation_model(read_dataset(tmp_path / "coin.jsonl"))[0]
+    assert len(coin.element("A").clusters) == 1
+    _, report = design(coin, coin.initial_belief, depth_bound=5)
+    assert report.depth == 5 and report.depth_bound_probability == pytest.approx(1.0)
+    assert report.success_probability == 0.0
+    assert report.goal_probability == pytest.approx(1 - 2 ** -5)
