@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
@@ -212,13 +213,34 @@ def mahalanobis_distances(element: ElementObservation, z: FloatArray) -> FloatAr
     return out
 
 
+@dataclass(frozen=True)
+class Observation:
+    """One classified outcome: its ``label``, its two ``features`` (name -> SI value) and its
+    Mahalanobis ``distances`` to every cluster (label -> standardised units): what a trace
+    records, and how unlike every cluster the outcome was (a large least distance says the
+    outcome is none the model knows)."""
+
+    label: str
+    features: dict[str, float]
+    distances: dict[str, float]
+
+
+def observe(model: ObservationModel, element_name: str,
+            series: dict[str, FloatArray]) -> Observation:
+    """Classify one outcome of ``element_name`` (see :func:`classify`), with its features."""
+    element = model.element(element_name)
+    values = feature_values(element, series)
+    d = mahalanobis_distances(element, standardised(element, values))
+    return Observation(element.clusters[int(np.argmin(d))].label,
+                       {f.name: float(v) for f, v in zip(element.features, values, strict=True)},
+                       {c.label: float(x) for c, x in zip(element.clusters, d, strict=True)})
+
+
 def classify(model: ObservationModel, element_name: str,
              series: dict[str, FloatArray]) -> str:
     """The label of one outcome of ``element_name``: the cluster nearest in Mahalanobis
     distance to its standardised features."""
-    element = model.element(element_name)
-    z = standardised(element, feature_values(element, series))
-    return element.clusters[int(np.argmin(mahalanobis_distances(element, z)))].label
+    return observe(model, element_name, series).label
 
 
 def label_probabilities(row: TransitionRow, labels: tuple[str, ...],

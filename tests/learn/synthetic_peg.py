@@ -58,6 +58,8 @@ def trial(element: str, state: str, seed: int, noise: float = 0.3,
 
 def header(concept: dict[str, float] | None = CONCEPT) -> dict[str, Any]:
     h: dict[str, Any] = {"format": "snapfit.peg_dataset", "version": 1, "task": "synthetic",
+                         "note": "SYNTHETIC: made-up levels, not simulated "
+                         "(tests/learn/synthetic_peg.py)",
                          "elements": list(ELEMENTS), "channels": list(CHANNELS),
                          "sample_period_s": 0.002}
     if concept is not None:

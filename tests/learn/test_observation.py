@@ -70,6 +70,9 @@ def test_classify_labels_a_fresh_outcome_like_its_transition(
         row = next(r for r in fitted.element("Downward").transitions
                    if r.initial_state == "S4")
         assert om.classify(fitted, "Downward", series) == row.majority_label
+        seen = om.observe(fitted, "Downward", series)
+        assert seen.features["mean(Fz)"] == pytest.approx(np.mean(series["Fz"]))
+        assert min(seen.distances, key=seen.distances.__getitem__) == seen.label
 
 
 def test_the_model_survives_save_and_load(fitted: om.ObservationModel, tmp_path: Path) -> None:
