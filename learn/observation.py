@@ -289,5 +289,6 @@ def fit_observation_model(data: Dataset, goal: str = "S18",
         task=data.task, channels=data.channels, sample_period_s=data.sample_period_s,
         goal=goal, initial_belief=belief, elements={f.name: f.observation for f in fits},
         provenance={"dataset": data.path, "trials": len(data.trials),
+                    "rows_left_out": data.left_out,
                     "covariance_floor": COVARIANCE_FLOOR, "initial_belief": source})
     return model, fits

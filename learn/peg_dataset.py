@@ -4,8 +4,11 @@ Line 1 is the header: ``{"format": "snapfit.peg_dataset", "version": 1, "task": 
 "elements": [...], "channels": ["Fy", "Fz", "Mtheta"], "sample_period_s": ...}`` with, where
 the preparation measured it, ``"initial_concept"``: state -> probability or count. Every
 further line is one trial: ``{"element", "seed", "intended_state", "initial_state",
-"next_state", "end_reason", "series": {channel: [values, SI]}, "duration_s"}``. Every defect
-is a :class:`learn.errors.ModelError` whose path is ``FILE:LINE``.
+"next_state", "end_reason", "series": {channel: [values, SI]}, "duration_s"}``; other keys
+are ignored. A row whose element never ran (``end_reason`` ``not_run``) or whose start the
+ground truth could not name (``initial_state`` null) is left out; a trial the safety limits
+stopped (``end_reason`` ``abort:...``) ends in :data:`ABORTED`. Every defect is a
+:class:`learn.errors.ModelError` whose path is ``FILE:LINE``.
 """
 
 from __future__ import annotations
@@ -22,6 +25,10 @@ from learn.errors import ModelError
 
 DATASET_FORMAT = "snapfit.peg_dataset"
 DATASET_VERSION = 1
+NOT_RUN = "not_run"
+ABORTED = "aborted"
+"""The next state of a trial the safety limits stopped (``end_reason`` ``abort:...``): a
+dead end, whatever contact the peg was left in, since a real run stops there."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +50,8 @@ class Dataset:
     sample_period_s: float
     initial_concept: dict[str, float]
     trials: tuple[Trial, ...]
+    left_out: int = 0
+    """Rows that teach nothing (:func:`_left_out`)."""
 
 
 def _field(row: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
@@ -56,10 +65,15 @@ def _field(row: dict[str, Any], key: str, kind: type | tuple[type, ...], where: 
 
 
 def _concept(raw: Any, where: str) -> dict[str, float]:
+    """The header's ``initial_concept``: state -> weight, or the preparation's record of it,
+    ``{"from": "S0", "element": "Downward", "trials": N, "next_states": {state: count}}``."""
     if raw is None:
         return {}
+    if isinstance(raw, dict) and "next_states" in raw:
+        raw = raw["next_states"]
     if not isinstance(raw, dict) or not raw:
-        raise ModelError(where, "'initial_concept' must be a non-empty object state -> weight")
+        raise ModelError(where, "'initial_concept' must be a non-empty object state -> weight "
+                         "(or hold one as 'next_states')")
     out: dict[str, float] = {}
     for state, w in raw.items():
         if isinstance(w, bool) or not isinstance(w, int | float) or not w >= 0:
@@ -106,11 +120,20 @@ def read_dataset(path: Path) -> Dataset:
         raise ModelError(where, "'channels' must be a non-empty list of names")
     if period <= 0:
         raise ModelError(where, "'sample_period_s' must be > 0")
-    trials = [_trial(row, f"{path}:{n}", channels, elements) for n, row in rows[1:]]
+    trials = [_trial(row, f"{path}:{n}", channels, elements) for n, row in rows[1:]
+              if not _left_out(row)]
     if not trials:
         raise ModelError(str(path), "no trials after the header")
     return Dataset(str(path), str(head.get("task", "")), tuple(map(str, elements)), channels,
-                   period, _concept(head.get("initial_concept"), where), tuple(trials))
+                   period, _concept(head.get("initial_concept"), where), tuple(trials),
+                   len(rows) - 1 - len(trials))
+
+
+def _left_out(row: dict[str, Any]) -> bool:
+    """A row that teaches nothing: its element never ran, or the ground truth could not say
+    where it started."""
+    return row.get("end_reason") == NOT_RUN or ("initial_state" in row
+                                                and row["initial_state"] is None)
 
 
 def _trial(row: dict[str, Any], where: str, channels: tuple[str, ...],
@@ -131,6 +154,8 @@ def _trial(row: dict[str, Any], where: str, channels: tuple[str, ...],
         if arr.ndim != 1 or not np.all(np.isfinite(arr)):
             raise ModelError(where, f"series[{c!r}] must be finite numbers")
         series[c] = arr
+    reason = str(row.get("end_reason", ""))
+    nxt = _field(row, "next_state", str, where)
     return Trial(element, int(_field(row, "seed", int, where)),
-                 _field(row, "initial_state", str, where), _field(row, "next_state", str, where),
-                 str(row.get("end_reason", "")), series)
+                 _field(row, "initial_state", str, where),
+                 ABORTED if reason.startswith("abort:") else nxt, reason, series)

@@ -10,10 +10,12 @@ every state the belief holds, and keeps the one of least expected cost over its 
 number of elements from ``b_l`` to the goal, ``sum_s b_l(s) h(s)``, with ``h`` the least
 expected number of elements from each state if the state were seen (value iteration over the
 learned transitions; a state from which the goal cannot be reached counts :func:`dead_end`
-elements). Each label becomes a branch, expanded until its belief is the goal alone
-(``success``), the declared depth bound is reached (``failure``, reported), no element applies
-(``failure``) or the branch's probability falls below :data:`PRUNE_PROBABILITY` (left out:
-an outcome the tree has no branch for makes the runtime re-plan).
+elements). Mass on a state no trial started from (a safety stop, an unlisted contact) is
+counted lost and the rest planned for. Each label becomes a branch, expanded until its
+belief is the goal alone (``success``), the declared depth bound is reached (``failure``,
+reported), no element applies (``failure``) or the branch's probability falls below
+:data:`PRUNE_PROBABILITY` (left out: an outcome the tree has no branch for makes the
+runtime re-plan).
 
 Nodes are plain JSON: ``{"element": NAME, "branches": {LABEL: node}}`` or
 ``{"result": "success" | "failure"}``; the tree's root adds ``"initial_belief"``.
@@ -76,6 +78,8 @@ class DesignReport:
     depth_bound_probability: float = 0.0
     stuck_probability: float = 0.0
     pruned_probability: float = 0.0
+    dead_probability: float = 0.0
+    """Mass that reached a state no trial started from (``aborted``, ``unlisted``, ...)."""
     goal_probability: float = 0.0
     """The chance the peg ends in the goal, leaves of every kind counted by their belief
     (an element run at the depth bound may well have inserted, unseen)."""
@@ -169,9 +173,22 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
         h.setdefault(s, dead_end(model))
     report = DesignReport()
 
+    tried = {s for e in model.elements.values() for s in e.initial_states} | {model.goal}
+
     def expand(b: Belief, depth: int, reach: float) -> Node:
         report.nodes += 1
         report.depth = max(report.depth, depth)
+        dead = sum(p for s, p in b.items() if s not in tried)
+        if dead > 0:
+            # No trial started there (a safety stop, an unlisted contact): nothing to plan
+            # from; that mass is lost, the tree goes on for the rest.
+            report.dead_probability += reach * dead
+            report.expected_elements += reach * dead * depth
+            rest = {s: p for s, p in b.items() if s in tried}
+            if not rest:
+                return Node(b, result="failure")
+            reach *= 1.0 - dead
+            b = {s: p / (1.0 - dead) for s, p in rest.items()}
         if b.get(model.goal, 0.0) >= 1.0 - GOAL_TOLERANCE:
             report.success_probability += reach
             report.goal_probability += reach * b.get(model.goal, 0.0)
@@ -223,6 +240,7 @@ def report_figures(report: DesignReport) -> dict[str, float | int]:
             "depth_bound_probability": round(report.depth_bound_probability, 6),
             "stuck_probability": round(report.stuck_probability, 6),
             "pruned_probability": round(report.pruned_probability, 6),
+            "dead_probability": round(report.dead_probability, 6),
             "goal_probability": round(report.goal_probability, 6), "nodes": report.nodes}
 
 

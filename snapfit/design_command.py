@@ -121,7 +121,8 @@ def cmd_design(args: argparse.Namespace) -> int:
         print(f"depth {figures['depth']} (bound {args.depth}), expected elements "
               f"{figures['expected_elements']}, success {figures['success_probability']}, "
               f"at the depth bound {figures['depth_bound_probability']}, no element "
-              f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}; "
+              f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}, "
+              f"dead end {figures['dead_probability']}; "
               f"in the goal at the leaves {figures['goal_probability']}")
         print(f"wrote {out}, {text_out}")
     return EXIT_OK

@@ -158,3 +158,24 @@ def test_the_initial_concept_comes_from_the_header_else_from_s0(tmp_path: Path) 
     assert model.initial_belief == {"S0": 1.0}
     model, _ = fit_observation_model(read_dataset(path), initial_belief={"S4": 1.0})
     assert model.initial_belief == {"S4": 1.0} and model.provenance["initial_belief"] == "given"
+
+
+def test_the_preparations_own_rows_and_concept_are_read(tmp_path: Path) -> None:
+    # The shapes `assembly-run prepare` writes: the concept as its record of the Downward
+    # trials from S0, rows whose element never ran or whose start is unknown (left out),
+    # a safety stop (a dead end, whatever contact the truth saw).
+    path = write_dataset(tmp_path / "d.jsonl", per_pair=2)
+    lines = path.read_text().splitlines()
+    head = json.loads(lines[0])
+    head["initial_concept"] = {"from": "S0", "element": "Downward", "trials": 4,
+                               "next_states": {"S5": 3, "S9": 1}}
+    rows = [json.loads(ln) for ln in lines[1:]]
+    rows[0]["end_reason"] = "not_run"
+    rows[0]["series"] = {"Fy": [], "Fz": [], "Mtheta": []}
+    rows[1]["initial_state"] = None
+    rows[2]["end_reason"] = "abort:force"
+    path.write_text("\n".join(json.dumps(r) for r in [head, *rows]) + "\n")
+    data = read_dataset(path)
+    assert data.initial_concept == {"S5": 0.75, "S9": 0.25}
+    assert data.left_out == 2 and len(data.trials) == len(rows) - 2
+    assert data.trials[0].next_state == "aborted"

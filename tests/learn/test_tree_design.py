@@ -79,7 +79,11 @@ def test_replanning_starts_from_the_belief_it_is_given(model: om.ObservationMode
 
 def test_a_belief_no_element_was_tried_from_is_a_failure(model: om.ObservationModel) -> None:
     root, report = design(model, {"S9": 1.0})
-    assert root.result == "failure" and report.stuck_probability == pytest.approx(1.0)
+    assert root.result == "failure" and report.dead_probability == pytest.approx(1.0)
+    # Part of the mass on such a state: lost, and the tree plans for the rest.
+    root, report = design(model, {"S9": 0.2, "S7": 0.8})
+    assert report.dead_probability == pytest.approx(0.2)
+    assert root.element == "Downward" and report.success_probability == pytest.approx(0.8)
 
 
 def test_steps_to_goal_are_the_worlds(model: om.ObservationModel) -> None:
@@ -103,7 +107,8 @@ def test_misclassifications_branch_the_tree(tmp_path: Path) -> None:
 
     check(root)
     assert report.success_probability + report.depth_bound_probability \
-        + report.stuck_probability + report.pruned_probability == pytest.approx(1.0)
+        + report.stuck_probability + report.pruned_probability \
+        + report.dead_probability == pytest.approx(1.0)
 
 
 def test_the_document_is_the_node_plus_its_belief(model: om.ObservationModel) -> None:
