@@ -36,7 +36,7 @@ COVARIANCE_FLOOR = 1e-3
 simulated outcomes would otherwise have a singular covariance."""
 OWN_COVARIANCE_MIN = 3
 """A cluster with fewer members than this uses the pooled within-cluster covariance."""
-MAX_CLUSTERS = 12
+MAX_CLUSTERS = 30
 DISTINCT_SIGMA = 4.0
 """Transitions whose means lie this many (pooled) standard deviations apart are "distinct":
 two equal Gaussians this far apart are told apart 97.7 % of the time, above the 95 % aimed at."""

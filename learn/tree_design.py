@@ -13,7 +13,8 @@ learned transitions; a state from which the goal cannot be reached counts :func:
 elements). Mass on a state no trial started from (a safety stop, an unlisted contact) is
 counted lost and the rest planned for. Each label becomes a branch, expanded until its
 belief is the goal alone (``success``), the declared depth bound is reached (``failure``,
-reported), no element applies (``failure``) or the branch's probability falls below
+reported), no element applies or the trials lead from none of its states to the goal
+(``failure``, reported as stuck) or the branch's probability falls below
 :data:`PRUNE_PROBABILITY` (left out: an outcome the tree has no branch for makes the
 runtime re-plan).
 
@@ -194,7 +195,9 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
             report.goal_probability += reach * b.get(model.goal, 0.0)
             report.expected_elements += reach * depth
             return Node(b, result="success")
-        chosen = choose(model, b, w, h) if depth < depth_bound else None
+        # From none of the belief's states did any trial lead on to the goal: do not wander.
+        hopeless = all(h.get(s, dead_end(model)) >= dead_end(model) for s in b)
+        chosen = choose(model, b, w, h) if depth < depth_bound and not hopeless else None
         if chosen is None:
             report.goal_probability += reach * b.get(model.goal, 0.0)
             if depth >= depth_bound:

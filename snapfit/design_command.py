@@ -1,20 +1,23 @@
 """``assembly-run design FILE --observations MODEL [--weights a,b] -o OUT``: design the task
 sequence tree from the model's initial concept (docs/observation.md).
 
-OUT ``.json`` gets the tree (:func:`learn.tree_design.tree_document`) and its ``.txt``
-sibling the indented print, which is also printed. Writing the tree as a ``tree`` section of a
-task file (``.task`` / ``.yaml``) is :func:`write_tree_section`'s, which needs the task
-elements' syntax.
+OUT ``.json`` gets the tree (:func:`learn.tree_design.tree_document`); OUT ``.task`` or
+``.yaml`` a NEW task file, FILE with the tree appended as its ``tree`` section
+(:func:`write_tree_section`). The ``.txt`` sibling of OUT gets the indented print, which is
+also printed.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import re
 from pathlib import Path
 from typing import Any
 
 import dsl
+from dsl.load import syntax_of
 from dsl.observation_model import ObservationModelError, load
 from learn.errors import ModelError
 from learn.tree_design import Weights, design, report_figures, tree_document, tree_text
@@ -52,7 +55,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help=f"depth bound in elements (default {DEFAULT_DEPTH})")
     d.add_argument("--initial-belief", default=None, metavar="S=W,...",
                    help="start from this belief instead of the model's initial concept")
-    d.add_argument("-o", "--out", required=True, metavar="OUT.json", help="must not exist")
+    d.add_argument("-o", "--out", required=True, metavar="OUT",
+                   help="OUT.json: the tree; OUT.task / OUT.yaml: FILE with the tree as its "
+                   "tree section (same syntax as FILE); must not exist")
     d.add_argument("--graph", default=None, metavar="PNG",
                    help="also draw the tree into PNG (must not exist)")
     d.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -67,11 +72,92 @@ def declared_elements(task: Any) -> set[str] | None:
     return set(elements) if elements is not None else None
 
 
-def write_tree_section(task_path: Path, document: dict[str, Any], out: Path) -> None:
-    """Write a NEW task file ``out``: ``task_path`` with ``document`` as its ``tree`` section.
-    FOR THE LEAD: needs the elements helper's ``tree`` syntax (both syntaxes)."""
-    raise UsageError(f"{out}: writing the tree into a task file is not available yet; "
-                     "give -o OUT.json")
+def _made_by(document: dict[str, Any]) -> str:
+    d = document["design"]
+    return (f"# Designed by assembly-run design --observations {d['observations']} --weights "
+            f"{d['weights'][0]:g},{d['weights'][1]:g} --depth {d['depth_bound']}: depth "
+            f"{d['depth']}, expected elements {d['expected_elements']}, success "
+            f"{d['success_probability']}")
+
+
+def tree_block(document: dict[str, Any], observations: str) -> str:
+    """The ``.task`` syntax's ``tree`` block of a designed tree (docs/elements.md, "Trees")."""
+    lines = [_made_by(document), f"tree observations {json.dumps(observations)}:"]
+    belief = document["initial_belief"]
+    lines.append("    belief " + ", ".join(f"{s} {p:.12g}" for s, p in belief.items()))
+
+    def node(n: dict[str, Any], depth: int, prefix: str) -> None:
+        lines.append("    " * depth + f"{prefix}{n['element']}:")
+        for label, child in n["branches"].items():
+            if "result" in child:
+                lines.append("    " * (depth + 1) + f"{label} -> {child['result']}")
+            else:
+                node(child, depth + 1, f"{label} -> ")
+
+    if "result" in document:
+        raise UsageError("the designed tree is a single leaf: there is no tree to write")
+    node(document, 1, "")
+    return "\n".join(lines) + "\n"
+
+
+def tree_yaml(document: dict[str, Any], observations: str) -> str:
+    """The YAML syntax's ``tree`` section of a designed tree."""
+    import yaml
+
+    def strip(n: dict[str, Any]) -> dict[str, Any]:
+        if "result" in n:
+            return {"result": n["result"]}
+        return {"element": n["element"],
+                "branches": {lab: strip(c) for lab, c in n["branches"].items()}}
+
+    if "result" in document:
+        raise UsageError("the designed tree is a single leaf: there is no tree to write")
+    section = {"tree": {"observations": observations,
+                        "initial_belief": dict(document["initial_belief"]),
+                        "root": strip(document)}}
+    text: str = yaml.safe_dump(section, sort_keys=False, default_flow_style=False)
+    return _made_by(document) + "\n" + text
+
+
+def tree_span(text: str) -> tuple[int, int] | None:
+    """Where the top-level ``tree`` section of a task file's text is (either syntax: its
+    first line starts with ``tree`` at column 1, it goes on over the indented and blank
+    lines after it), or None."""
+    head = re.search(r"^tree\b.*$", text, flags=re.MULTILINE)
+    if head is None:
+        return None
+    end = head.end() + 1
+    for line in re.finditer(r"^.*(?:\n|$)", text[end:], flags=re.MULTILINE):
+        if line.group() and (line.group()[0] in " \t\n"):
+            continue
+        return head.start(), end + line.start()
+    return head.start(), len(text)
+
+
+def write_tree_section(task_path: Path, document: dict[str, Any], model_path: Path,
+                       out: Path) -> None:
+    """Write a NEW task file ``out``: the text of ``task_path`` (same syntax) with its
+    ``tree`` section replaced by the designed tree (or, without one, the tree appended; the
+    file must then be given a transition ``-> tree`` to enter it), naming the observation
+    model relative to ``out``'s folder (as the runtime resolves it). Comments and the rest
+    of the file are kept as written."""
+    syntax = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}[out.suffix]
+    if syntax_of(task_path) != syntax:
+        raise UsageError(f"{out}: give the tree the syntax of {task_path} (convert with "
+                         "assembly-run fmt first)")
+    text = task_path.read_text(encoding="utf-8")
+    model = os.path.relpath(model_path.absolute(), out.absolute().parent)
+    section = tree_block(document, model) if syntax == "task" else tree_yaml(document, model)
+    span = tree_span(text)
+    if span is None:
+        written = text.rstrip("\n") + "\n\n" + section
+    else:
+        written = text[:span[0]] + section + text[span[1]:]
+    try:
+        with out.open("x", encoding="utf-8") as f:
+            f.write(written)
+    except OSError as e:
+        raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
 
 
 def cmd_design(args: argparse.Namespace) -> int:
@@ -101,12 +187,13 @@ def cmd_design(args: argparse.Namespace) -> int:
     except (ModelError, ObservationModelError) as e:
         raise UsageError(str(e)) from None
     document = tree_document(root, report, args.weights, args.depth, args.observations)
-    if out.suffix in (".task", ".yaml", ".yml"):
-        write_tree_section(Path(args.file), document, out)
     text = tree_text(root)
+    if out.suffix in (".task", ".yaml", ".yml"):
+        write_tree_section(Path(args.file), document, Path(args.observations), out)
     try:
-        with out.open("x", encoding="utf-8") as f:
-            f.write(json.dumps(document, indent=1) + "\n")
+        if out.suffix not in (".task", ".yaml", ".yml"):
+            with out.open("x", encoding="utf-8") as f:
+                f.write(json.dumps(document, indent=1) + "\n")
         with text_out.open("x", encoding="utf-8") as f:
             f.write(text + "\n")
     except OSError as e:

@@ -6,12 +6,15 @@ exit 2 with the file and line for bad input."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
+import yaml
 
 from dsl.observation_model import load
 from snapfit.cli import main
+from snapfit.design_command import tree_span
 
 DATA = Path(__file__).parent / "data" / "synthetic_peg_dataset.jsonl"
 TASK = Path(__file__).parents[2] / "tasks" / "peg_downward.task"
@@ -146,3 +149,37 @@ def test_a_model_without_initial_concept_needs_one(
     code = main(["design", str(TASK), "--observations", str(empty), "-o",
                  str(tmp_path / "t.json")])
     assert code == 2 and "give --initial-belief" in capsys.readouterr().err
+
+
+def test_design_writes_the_tree_into_a_new_task_file(
+        model_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # peg_downward has no tree yet: the tree is appended, the rest kept as written. (That
+    # the block parses is the elements syntax's to check, where it exists.)
+    out = tmp_path / "with_tree.task"
+    assert main(["design", str(TASK), "--observations", str(model_path), "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith(TASK.read_text().rstrip("\n"))
+    block = text[len(TASK.read_text().rstrip("\n")):].strip().splitlines()
+    assert block[0].startswith("# Designed by assembly-run design")
+    rel = Path(os.path.relpath(model_path, tmp_path)).as_posix()
+    assert block[1:4] == [f'tree observations "{rel}":',
+                          "    belief S1 0.25, S12 0.25, S2 0.25, S4 0.25", "    Downward:"]
+    assert sum(1 for line in block if line.endswith("-> success")) == 3
+    # YAML from a YAML file; a syntax other than FILE's is refused.
+    yout = tmp_path / "yaml_tree.yaml"
+    assert main(["design", str(TASK.with_suffix(".yaml")), "--observations", str(model_path),
+                 "-o", str(yout)]) == 0
+    tree = yaml.safe_load(yout.read_text())["tree"]
+    assert tree["root"]["element"] == "Downward" and tree["initial_belief"]["S4"] == 0.25
+    code = main(["design", str(TASK), "--observations", str(model_path), "-o",
+                 str(tmp_path / "x.yaml")])
+    assert code == 2 and "assembly-run fmt" in capsys.readouterr().err
+
+
+def test_an_existing_tree_section_is_replaced_in_place() -> None:
+    text = "task t v1\n\nstate a:\n    hold x\n\ntree:\n    Downward:\n\n        c1 -> success\n" \
+           "# after\nfinal done success\n"
+    start, end = tree_span(text) or (0, 0)
+    assert text[start:end] == "tree:\n    Downward:\n\n        c1 -> success\n"
+    assert text[end:] == "# after\nfinal done success\n"
+    assert tree_span("task t v1\nstate tree_like:\n") is None

@@ -175,3 +175,14 @@ def test_a_blind_coin_flip_ends_at_the_bound_and_says_how_likely_the_goal_is(
     assert report.depth == 5 and report.depth_bound_probability == pytest.approx(1.0)
     assert report.success_probability == 0.0
     assert report.goal_probability == pytest.approx(1 - 2 ** -5)
+
+
+def test_a_belief_the_trials_never_led_to_the_goal_from_ends_at_once(
+        model: om.ObservationModel) -> None:
+    # Left and Right from S12 stay put and Downward would insert: take Downward's trials
+    # away and nothing leads S12 on; the designer says so instead of wandering to the bound.
+    elements = {n: e for n, e in model.elements.items() if n != "Downward"}
+    no_down = model.model_copy(update={"elements": elements})
+    root, report = design(no_down, {"S12": 1.0})
+    assert root.result == "failure" and report.stuck_probability == pytest.approx(1.0)
+    assert report.depth == 0
