@@ -258,6 +258,22 @@ def next_state_probabilities(element: ElementObservation, initial: str) -> dict[
     return {r.next_state: r.trials / n for r in rows}
 
 
+def label_given_state(element: ElementObservation,
+                      smoothing: float = 0.0) -> dict[str, dict[str, float]]:
+    """``P(label | initial state)`` of the element, ``sum_n P(n | s) P(label | s, n)``: the
+    confusion table of a belief update that does not follow the peg to its next state
+    (:func:`update_belief` does)."""
+    out: dict[str, dict[str, float]] = {}
+    for s in sorted(element.initial_states, key=state_key):
+        p_next = next_state_probabilities(element, s)
+        cell = out.setdefault(s, dict.fromkeys(element.labels, 0.0))
+        for row in element.transitions:
+            if row.initial_state == s:
+                for lab, p in label_probabilities(row, element.labels, smoothing).items():
+                    cell[lab] += p_next[row.next_state] * p
+    return out
+
+
 def predict(element: ElementObservation, belief: Belief, smoothing: float = 0.0,
             absorbing: str | None = None) -> dict[str, tuple[float, Belief]]:
     """For each label: its probability after applying the element from ``belief``, and the

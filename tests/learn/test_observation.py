@@ -179,3 +179,13 @@ def test_the_preparations_own_rows_and_concept_are_read(tmp_path: Path) -> None:
     assert data.initial_concept == {"S5": 0.75, "S9": 0.25}
     assert data.left_out == 2 and len(data.trials) == len(rows) - 2
     assert data.trials[0].next_state == "aborted"
+
+
+def test_label_given_state_sums_the_transitions(fitted: om.ObservationModel) -> None:
+    down = fitted.element("Downward")
+    table = om.label_given_state(down)
+    ins = next(r.majority_label for r in down.transitions if r.next_state == "S18")
+    assert table["S4"][ins] == pytest.approx(1.0)
+    assert all(sum(row.values()) == pytest.approx(1.0) for row in table.values())
+    smooth = om.label_given_state(down, smoothing=1.0)
+    assert min(min(row.values()) for row in smooth.values()) > 0.0
