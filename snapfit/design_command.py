@@ -174,6 +174,11 @@ def cmd_design(args: argparse.Namespace) -> int:
         model = load(Path(args.observations))
     except ObservationModelError as e:
         raise UsageError(str(e)) from None
+    if not any(r.next_state == model.goal for e in model.elements.values()
+               for r in e.transitions):
+        raise UsageError(f"{args.observations}: no trial reached the goal {model.goal}; a tree "
+                         "needs trials that end in it (prepare from states nearer the goal, "
+                         "or with a longer step)")
     declared = declared_elements(task)
     if declared is not None and not set(model.elements) <= declared:
         missing = sorted(set(model.elements) - declared)
@@ -207,7 +212,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         print(text)
         print(f"depth {figures['depth']} (bound {args.depth}), expected elements "
               f"{figures['expected_elements']}, success {figures['success_probability']}, "
-              f"at the depth bound {figures['depth_bound_probability']}, no element "
+              f"at the depth bound {figures['depth_bound_probability']}, stuck "
               f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}, "
               f"dead end {figures['dead_probability']}; "
               f"in the goal at the leaves {figures['goal_probability']}")

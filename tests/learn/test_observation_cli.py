@@ -96,7 +96,7 @@ def test_design_writes_the_tree_and_reports_it(model_path: Path, tmp_path: Path,
     assert tree["format"] == "snapfit.task_tree" and tree["element"] == "Downward"
     assert tree["initial_belief"] == {"S1": 0.25, "S12": 0.25, "S2": 0.25, "S4": 0.25}
     assert tree["design"]["depth"] == 4 and tree["design"]["expected_elements"] == 2.25
-    assert "depth 4 (bound 8), expected elements 2.25" in printed
+    assert "depth 4 (bound 8), expected elements 2.25" in printed and "stuck 0.0" in printed
     assert out.with_suffix(".txt").read_text().splitlines()[1] == "Downward"
 
 
@@ -183,3 +183,14 @@ def test_an_existing_tree_section_is_replaced_in_place() -> None:
     assert text[start:end] == "tree:\n    Downward:\n\n        c1 -> success\n"
     assert text[end:] == "# after\nfinal done success\n"
     assert tree_span("task t v1\nstate tree_like:\n") is None
+
+
+def test_a_model_in_which_no_trial_reached_the_goal_is_refused(
+        tmp_path: Path, model_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    data = json.loads(model_path.read_text())
+    data["goal"] = "S99"
+    other = tmp_path / "other_goal.json"
+    other.write_text(json.dumps(data))
+    code = main(["design", str(TASK), "--observations", str(other), "-o",
+                 str(tmp_path / "t.json")])
+    assert code == 2 and "no trial reached the goal S99" in capsys.readouterr().err
