@@ -65,7 +65,10 @@ def plot_transition_table(model: ObservationModel, path: Path) -> None:
     (right), a line per transition, its width the trial count."""
     plt = _pyplot()
     names = list(model.elements)
-    fig, axes = plt.subplots(1, len(names), figsize=(3.6 * len(names), 4.2), squeeze=False)
+    tallest = max(max(len(e.clusters), len({r.initial_state for r in e.transitions}))
+                  for e in model.elements.values())
+    fig, axes = plt.subplots(1, len(names), figsize=(3.6 * len(names), max(4.2, 0.3 * tallest)),
+                             squeeze=False)
     for ax, name in zip(axes[0], names, strict=True):
         e = model.elements[name]
         cols = [sorted({r.initial_state for r in e.transitions}, key=state_key),
