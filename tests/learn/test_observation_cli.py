@@ -194,3 +194,11 @@ def test_a_model_in_which_no_trial_reached_the_goal_is_refused(
     code = main(["design", str(TASK), "--observations", str(other), "-o",
                  str(tmp_path / "t.json")])
     assert code == 2 and "no trial reached the goal S99" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["design", "--help"], ["learn", "observation", "--help"]])
+def test_the_commands_answer_help(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    assert e.value.code == 0
+    assert capsys.readouterr().out.startswith(f"usage: assembly-run {' '.join(argv[:-1])}")
