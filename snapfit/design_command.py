@@ -1,0 +1,220 @@
+"""``assembly-run design FILE --observations MODEL [--weights a,b] -o OUT``: design the task
+sequence tree from the model's initial concept (docs/observation.md).
+
+OUT ``.json`` gets the tree (:func:`learn.tree_design.tree_document`); OUT ``.task`` or
+``.yaml`` a NEW task file, FILE with the tree appended as its ``tree`` section
+(:func:`write_tree_section`). The ``.txt`` sibling of OUT gets the indented print, which is
+also printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import dsl
+from dsl.load import syntax_of
+from dsl.observation_model import ObservationModelError, load
+from learn.errors import ModelError
+from learn.tree_design import Weights, design, report_figures, tree_document, tree_text
+from snapfit.errors import EXIT_OK, UsageError
+from snapfit.learn_observation_command import parse_belief
+from snapfit.observation_report import plot_tree
+
+DEFAULT_DEPTH = 8
+
+
+def _weights(text: str) -> Weights:
+    parts = text.split(",")
+    try:
+        a, b = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"two numbers a,b (entropy, steps), not {text!r}"
+                                         ) from None
+    if not (a >= 0 and b >= 0 and a + b > 0):
+        raise argparse.ArgumentTypeError(f"weights must be >= 0, not both 0: {text!r}")
+    return Weights(a, b)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    d = sub.add_parser(
+        "design", help="design a task sequence tree from an observation model",
+        description="From the initial concept (a belief over contact states), choose at each "
+        "decision node the element of least expected a*entropy + b*steps to the goal over "
+        "its labels; expand until every leaf is the goal alone or the depth bound.")
+    d.add_argument("file", help="the task file the tree is for (.task or .yaml)")
+    d.add_argument("--observations", required=True, metavar="MODEL",
+                   help="the model written by learn observation")
+    d.add_argument("--weights", type=_weights, default=Weights(), metavar="a,b",
+                   help="entropy and expected-steps weights (default 1,1)")
+    d.add_argument("--depth", type=int, default=DEFAULT_DEPTH,
+                   help=f"depth bound in elements (default {DEFAULT_DEPTH})")
+    d.add_argument("--initial-belief", default=None, metavar="S=W,...",
+                   help="start from this belief instead of the model's initial concept")
+    d.add_argument("-o", "--out", required=True, metavar="OUT",
+                   help="OUT.json: the tree; OUT.task / OUT.yaml: FILE with the tree as its "
+                   "tree section (same syntax as FILE); must not exist")
+    d.add_argument("--graph", default=None, metavar="PNG",
+                   help="also draw the tree into PNG (must not exist)")
+    d.add_argument("--json", action="store_true", help="print the figures as JSON")
+    d.set_defaults(fn=cmd_design)
+
+
+def declared_elements(task: Any) -> set[str] | None:
+    """The element names ``task`` declares, or ``None`` if its language has no elements
+    yet (then the model's are taken as they are). FOR THE LEAD: point this at the task
+    model's elements section once the elements syntax is merged."""
+    elements = getattr(task, "elements", None)
+    return set(elements) if elements is not None else None
+
+
+def _made_by(document: dict[str, Any]) -> str:
+    d = document["design"]
+    return (f"# Designed by assembly-run design --observations {d['observations']} --weights "
+            f"{d['weights'][0]:g},{d['weights'][1]:g} --depth {d['depth_bound']}: depth "
+            f"{d['depth']}, expected elements {d['expected_elements']}, success "
+            f"{d['success_probability']}")
+
+
+def tree_block(document: dict[str, Any], observations: str) -> str:
+    """The ``.task`` syntax's ``tree`` block of a designed tree (docs/elements.md, "Trees")."""
+    lines = [_made_by(document), f"tree observations {json.dumps(observations)}:"]
+    belief = document["initial_belief"]
+    lines.append("    belief " + ", ".join(f"{s} {p:.12g}" for s, p in belief.items()))
+
+    def node(n: dict[str, Any], depth: int, prefix: str) -> None:
+        lines.append("    " * depth + f"{prefix}{n['element']}:")
+        for label, child in n["branches"].items():
+            if "result" in child:
+                lines.append("    " * (depth + 1) + f"{label} -> {child['result']}")
+            else:
+                node(child, depth + 1, f"{label} -> ")
+
+    if "result" in document:
+        raise UsageError("the designed tree is a single leaf: there is no tree to write")
+    node(document, 1, "")
+    return "\n".join(lines) + "\n"
+
+
+def tree_yaml(document: dict[str, Any], observations: str) -> str:
+    """The YAML syntax's ``tree`` section of a designed tree."""
+    import yaml
+
+    def strip(n: dict[str, Any]) -> dict[str, Any]:
+        if "result" in n:
+            return {"result": n["result"]}
+        return {"element": n["element"],
+                "branches": {lab: strip(c) for lab, c in n["branches"].items()}}
+
+    if "result" in document:
+        raise UsageError("the designed tree is a single leaf: there is no tree to write")
+    section = {"tree": {"observations": observations,
+                        "initial_belief": dict(document["initial_belief"]),
+                        "root": strip(document)}}
+    text: str = yaml.safe_dump(section, sort_keys=False, default_flow_style=False)
+    return _made_by(document) + "\n" + text
+
+
+def tree_span(text: str) -> tuple[int, int] | None:
+    """Where the top-level ``tree`` section of a task file's text is (either syntax: its
+    first line starts with ``tree`` at column 1, it goes on over the indented and blank
+    lines after it), or None."""
+    head = re.search(r"^tree\b.*$", text, flags=re.MULTILINE)
+    if head is None:
+        return None
+    end = head.end() + 1
+    for line in re.finditer(r"^.*(?:\n|$)", text[end:], flags=re.MULTILINE):
+        if line.group() and (line.group()[0] in " \t\n"):
+            continue
+        return head.start(), end + line.start()
+    return head.start(), len(text)
+
+
+def write_tree_section(task_path: Path, document: dict[str, Any], model_path: Path,
+                       out: Path) -> None:
+    """Write a NEW task file ``out``: the text of ``task_path`` (same syntax) with its
+    ``tree`` section replaced by the designed tree (or, without one, the tree appended; the
+    file must then be given a transition ``-> tree`` to enter it), naming the observation
+    model relative to ``out``'s folder (as the runtime resolves it). Comments and the rest
+    of the file are kept as written."""
+    syntax = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}[out.suffix]
+    if syntax_of(task_path) != syntax:
+        raise UsageError(f"{out}: give the tree the syntax of {task_path} (convert with "
+                         "assembly-run fmt first)")
+    text = task_path.read_text(encoding="utf-8")
+    model = os.path.relpath(model_path.absolute(), out.absolute().parent)
+    section = tree_block(document, model) if syntax == "task" else tree_yaml(document, model)
+    span = tree_span(text)
+    if span is None:
+        written = text.rstrip("\n") + "\n\n" + section
+    else:
+        written = text[:span[0]] + section + text[span[1]:]
+    try:
+        with out.open("x", encoding="utf-8") as f:
+            f.write(written)
+    except OSError as e:
+        raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
+
+
+def cmd_design(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    text_out = out.with_suffix(".txt")
+    if args.depth < 1:
+        raise UsageError(f"--depth must be >= 1, got {args.depth}")
+    graph = Path(args.graph) if args.graph else None
+    for path in (out, text_out, graph):
+        if path is not None and path.exists():
+            raise UsageError(f"{path}: exists; nothing is ever overwritten")
+    task = dsl.load(Path(args.file))
+    try:
+        model = load(Path(args.observations))
+    except ObservationModelError as e:
+        raise UsageError(str(e)) from None
+    if not any(r.next_state == model.goal for e in model.elements.values()
+               for r in e.transitions):
+        raise UsageError(f"{args.observations}: no trial reached the goal {model.goal}; a tree "
+                         "needs trials that end in it (prepare from states nearer the goal, "
+                         "or with a longer step)")
+    declared = declared_elements(task)
+    if declared is not None and not set(model.elements) <= declared:
+        missing = sorted(set(model.elements) - declared)
+        raise UsageError(f"{args.file}: declares no element {missing} of {args.observations}")
+    belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief
+    if not belief:
+        raise UsageError(f"{args.observations}: holds no initial concept; give "
+                         "--initial-belief S1=1,S2=1,...")
+    try:
+        root, report = design(model, belief, args.depth, args.weights)
+    except (ModelError, ObservationModelError) as e:
+        raise UsageError(str(e)) from None
+    document = tree_document(root, report, args.weights, args.depth, args.observations)
+    text = tree_text(root)
+    if out.suffix in (".task", ".yaml", ".yml"):
+        write_tree_section(Path(args.file), document, Path(args.observations), out)
+    try:
+        if out.suffix not in (".task", ".yaml", ".yml"):
+            with out.open("x", encoding="utf-8") as f:
+                f.write(json.dumps(document, indent=1) + "\n")
+        with text_out.open("x", encoding="utf-8") as f:
+            f.write(text + "\n")
+    except OSError as e:
+        raise UsageError(f"{out}: cannot be written ({e.strerror})") from None
+    if graph is not None:
+        plot_tree(root, graph)
+    figures = report_figures(report)
+    if args.json:
+        print(json.dumps({**figures, "tree": str(out), "text": str(text_out)}, indent=1))
+    else:
+        print(text)
+        print(f"depth {figures['depth']} (bound {args.depth}), expected elements "
+              f"{figures['expected_elements']}, success {figures['success_probability']}, "
+              f"at the depth bound {figures['depth_bound_probability']}, stuck "
+              f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}, "
+              f"dead end {figures['dead_probability']}; "
+              f"in the goal at the leaves {figures['goal_probability']}")
+        print(f"wrote {out}, {text_out}")
+    return EXIT_OK
