@@ -11,6 +11,7 @@ quoted scalar one column after its opening quote.
 from __future__ import annotations
 
 import functools
+import json
 import math
 import re
 from dataclasses import dataclass
@@ -22,7 +23,18 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 from lark.tree import Meta
 
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.expression_tree import (
+    BinOp,
+    BoolOp,
+    Call,
+    Compare,
+    Expr,
+    Keyword,
+    Name,
+    Neg,
+    Not,
+    Num,
+)
 from dsl.limits import MAX_EXPRESSION_DEPTH
 from dsl.units import UnitError, normalize_unit_text, parse_unit
 
@@ -120,6 +132,18 @@ class _ToAst(Transformer[Token, Any]):
         args = tuple(a for a in children[1:] if a is not None)
         return Call(fn=str(fn), args=args, pos=self.loc.tok(fn))
 
+    def keyword(self, children: list[Token]) -> Keyword:
+        name, quoted = children
+        at = self.loc.tok(quoted)
+        try:
+            value = json.loads(str(quoted))
+        except json.JSONDecodeError as e:
+            raise _Fail(f"invalid text: {e.msg.lower()}",
+                        SourcePos(at.file, at.line, at.col + e.pos),
+                        hint='inside "...", write \\" for a quote and \\\\ for a backslash'
+                        ) from e
+        return Keyword(name=str(name), value=str(value), pos=at)
+
     def quantity(self, children: list[Token | None]) -> Num:
         number, unit = children
         assert number is not None
@@ -164,6 +188,8 @@ _READABLE = {
     "_LPAR": "'('",
     "_RPAR": "')'",
     "_COMMA": "','",
+    "_KW_EQ": "'='",
+    "STRING": "a text in double quotes",
     "_ARROW": "'->'",
     "_AND": "'and'",
     "_OR": "'or'",
@@ -195,8 +221,15 @@ def _expected(names: set[str]) -> str:
 
 def _check_parens(text: str, loc: _Locator) -> None:
     opened: list[int] = []
+    quoted, escaped = False, False
     for i, ch in enumerate(text):
-        if ch == "(":
+        if quoted:  # a bracket inside a model path's "..." is no bracket
+            quoted = escaped or ch != '"'
+            escaped = not escaped and ch == "\\"
+            continue
+        if ch == '"':
+            quoted = True
+        elif ch == "(":
             opened.append(i)
         elif ch == ")":
             if not opened:
@@ -222,6 +255,11 @@ def _explain(e: UnexpectedInput, text: str, form: str, loc: _Locator) -> _Fail:
             return _Fail(_FOREIGN[ch], pos)
         return _Fail(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}", pos)
     if isinstance(e, UnexpectedToken):
+        if e.token.type.endswith("_KW_EQ"):  # '=' outside a keyword argument
+            return _Fail(_FOREIGN["="], pos)
+        if e.token.type.endswith("STRING"):
+            return _Fail(f"unexpected text {e.token!s}: a text in double quotes only "
+                         "names a model file, as in snap(model=\"models/snap.json\")", pos)
         if e.token.type == "$END":
             end = _offset_pos(text, len(text.rstrip()), loc)
             trailing = _TRAILING_OP.search(text)
@@ -330,7 +368,7 @@ class _FromTaskTree(_ToAst):
 
 
 for _rule in ("expression", "or_expr", "and_expr", "not_", "comparison", "sum", "product",
-              "neg", "name", "call", "quantity"):
+              "neg", "name", "call", "quantity", "keyword"):
     setattr(_FromTaskTree, f"expressions__{_rule}", getattr(_ToAst, _rule))
 
 

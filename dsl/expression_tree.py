@@ -11,6 +11,7 @@ shows and what the golden files pin).
 
 from __future__ import annotations
 
+import json
 from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -71,8 +72,30 @@ class Name(ExprNode):
         return self.id
 
 
+class Keyword(ExprNode):
+    """A keyword argument whose value is a text: ``model="models/snap.json"``.
+
+    The only literal text of the language, and only inside a call: the learned snap test
+    names its model file with it (``snap(model="models/snap.json")``, dsl.signal_typing).
+    ``pos`` is the position of the quoted text, where a missing file is reported.
+    """
+
+    kind: Literal["keyword"] = "keyword"
+    name: str
+    value: str
+
+    def to_text(self) -> str:
+        # JSON's quoting is the grammar's (dsl/expressions.lark, STRING): it reads back.
+        # Characters that some readers take for line ends stay escaped.
+        quoted = json.dumps(self.value, ensure_ascii=False)
+        for ch in ("\x85", "\u2028", "\u2029"):
+            quoted = quoted.replace(ch, f"\\u{ord(ch):04x}")
+        return f"{self.name}={quoted}"
+
+
 class Call(ExprNode):
-    """A function call: ``abs(Mpsi)``, ``travel(z)``, ``snap(Fz, 8 N, 20 ms)``."""
+    """A function call: ``abs(Mpsi)``, ``travel(z)``, ``snap(Fz, 8 N, 20 ms)``,
+    ``snap(model="models/snap.json")`` (a :class:`Keyword` argument)."""
 
     kind: Literal["call"] = "call"
     fn: str
@@ -171,7 +194,7 @@ class Not(ExprNode):
 
 
 Expr = Annotated[
-    Union[Num, Name, Call, Neg, BinOp, Compare, BoolOp, Not],  # noqa: UP007
+    Union[Num, Name, Call, Keyword, Neg, BinOp, Compare, BoolOp, Not],  # noqa: UP007
     Field(discriminator="kind"),
 ]
 

@@ -22,7 +22,18 @@ from dataclasses import dataclass
 from typing import Literal, Union
 
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.expression_tree import (
+    BinOp,
+    BoolOp,
+    Call,
+    Compare,
+    Expr,
+    Keyword,
+    Name,
+    Neg,
+    Not,
+    Num,
+)
 from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
 from dsl.model import Chain, Task, coord_is_angle
 from dsl.units import (
@@ -56,8 +67,18 @@ FUNCTIONS: dict[str, str] = {
     "max": "max(a, b): the larger of two quantities of one dimension",
     "travel": "travel(out): how far output out has moved since the state was entered",
     "error": "error(out): setpoint minus value of a position or hold output",
-    "snap": "snap(F, drop, window): F fell by more than drop within window [s]",
+    "snap": "snap(F, drop, window): F fell by more than drop within window [s]; "
+            "snap(model=\"FILE\"): the learned snap test of a model file",
 }
+# The keyword argument that names a learned model file, and the function that takes it.
+MODEL_KEYWORD = "model"
+
+
+def snap_model_path(call: Call) -> Keyword | None:
+    """The ``model="..."`` of ``snap(model="...")`` (the learned snap test), else None."""
+    if call.fn == "snap" and len(call.args) == 1 and isinstance(call.args[0], Keyword):
+        return call.args[0]
+    return None
 
 
 class TypeProblem(Exception):
@@ -317,6 +338,10 @@ def _arity(call: Call, n: int, shape: str) -> None:
 def _call(call: Call, ctx: Context) -> ExprType:
     if call.fn not in FUNCTIONS:
         raise TypeProblem(unknown("function", call.fn, list(FUNCTIONS), "functions"), call.pos)
+    keywords = [a for a in call.args if isinstance(a, Keyword)]
+    if keywords and call.fn != "snap":
+        raise TypeProblem(f"{call.fn}() takes no keyword argument; only "
+                          f"snap({MODEL_KEYWORD}=\"FILE\") names a file", keywords[0].pos)
     if call.fn == "abs":
         _arity(call, 1, "abs(e)")
         return _numeric(call.args[0], ctx, "abs()")
@@ -326,6 +351,8 @@ def _call(call: Call, ctx: Context) -> ExprType:
                          _numeric(call.args[1], ctx, f"{call.fn}()"))
     if call.fn in ("travel", "error"):
         return ctx.outputs[_output_arg(call, ctx)]
+    if keywords:
+        return _snap_model(call, keywords)
     _arity(call, 3, "snap(F, drop, window)")
     snap_dims(call, *(_numeric(a, ctx, "snap()") for a in call.args))
     # The detector is set up once, before the run: its drop and window are numbers, not
@@ -334,6 +361,22 @@ def _call(call: Call, ctx: Context) -> ExprType:
         if not isinstance(arg, Num) or not 0 < arg.value_si < math.inf:
             raise TypeProblem(f"the {what} of snap() must be a positive number with a unit, "
                               f"like 8 N or 20 ms; got '{arg.to_text()}'", arg.pos)
+    return BOOL
+
+
+def _snap_model(call: Call, keywords: list[Keyword]) -> ExprType:
+    """``snap(model="FILE")``: the learned test of a model file and nothing else. The file
+    itself is read before the run, by the runtime (the model format is learn's)."""
+    kw = keywords[0]
+    if kw.name != MODEL_KEYWORD:
+        raise TypeProblem(f"snap() has no keyword '{kw.name}'; the learned snap test is "
+                          f"snap({MODEL_KEYWORD}=\"FILE\")", kw.pos)
+    if len(call.args) != 1:
+        raise TypeProblem(f"snap({MODEL_KEYWORD}=\"FILE\") takes the model file alone; the "
+                          "threshold test is snap(F, drop, window)", call.pos)
+    if not kw.value.strip():
+        raise TypeProblem("the model file of snap() is empty; name a file, e.g. "
+                          "snap(model=\"models/snap.json\")", kw.pos)
     return BOOL
 
 
@@ -367,7 +410,9 @@ def infer(e: Expr, ctx: Context) -> ExprType:
                 raise TypeProblem(f"'{word}' joins conditions; '{o.to_text()}' is "
                                   f"{_type_words(t)}", o.pos)
         return BOOL
-    assert isinstance(e, Call)
+    if isinstance(e, Keyword):
+        raise TypeProblem(f"'{e.to_text()}' stands only as an argument of a call",
+                          e.pos)  # pragma: no cover - the grammar puts it in a call
     return _call(e, ctx)
 
 

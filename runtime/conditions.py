@@ -6,21 +6,26 @@ is ever ``eval``-ed. Every tick evaluates the active state's conditions, so the 
 are lean: signals are read as Python floats (``ndarray.item``; arithmetic on numpy scalars
 costs several times more per operation, for the same IEEE results), a comparison with a
 number holds the number, and ``and``/``or`` nest short-circuit closures instead of running
-a generator. Stateful detectors (the threshold snap detector) keep their history in a
-:class:`Detector` that the executor resets at every state entry.
+a generator. Stateful detectors (the threshold snap detector, the learned snap test of
+``snap(model="...")``) keep their history in a :class:`StatefulDetector` that the executor
+updates every tick and resets at every state entry.
 """
 
 from __future__ import annotations
 
 import operator
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from typing import Protocol
 
 import numpy as np
 
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.signal_typing import snap_model_path
+from learn.snap_model import SnapModel
 from runtime.errors import ConditionError
 from runtime.signal_buffer import SignalBuffer
+from runtime.snap_models import model_detector
 
 Value = Callable[[], float]
 Cond = Callable[[], bool]
@@ -33,6 +38,16 @@ _ARITH: dict[str, Callable[[float, float], float]] = {
     # np.divide: x / 0 gives inf or nan (and a warning), as numpy scalars did, not an error.
     "+": operator.add, "-": operator.sub, "*": operator.mul, "/": np.divide,
 }
+
+
+class StatefulDetector(Protocol):
+    """A detector with history: updated once a tick, reset at state entry, then asked."""
+
+    def reset(self) -> None: ...
+
+    def update(self) -> None: ...
+
+    def fired(self) -> bool: ...
 
 
 class Detector:
@@ -71,17 +86,21 @@ class Detector:
 class CompiledCondition:
     """A condition closure plus the detectors it owns (updated every tick)."""
 
-    def __init__(self, expr: Expr, fn: Cond, detectors: list[Detector]) -> None:
+    def __init__(self, expr: Expr, fn: Cond, detectors: list[StatefulDetector]) -> None:
         self.expr = expr
         self.text = expr.to_text()
         self.fn = fn
         self.detectors = detectors
 
 
-def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float) -> CompiledCondition:
-    """Compile a boolean expression into a closure over ``signals``."""
-    detectors: list[Detector] = []
-    fn = _bool(expr, signals, period_s, detectors)
+def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float,
+                      snap_models: Mapping[str, SnapModel] | None = None) -> CompiledCondition:
+    """Compile a boolean expression into a closure over ``signals``.
+
+    ``snap_models``: the models of ``snap(model="...")`` by the path as written, read and
+    checked before (:func:`runtime.snap_models.load_snap_models`)."""
+    detectors: list[StatefulDetector] = []
+    fn = _bool(expr, signals, period_s, detectors, snap_models or {})
     return CompiledCondition(expr, fn, detectors)
 
 
@@ -101,7 +120,7 @@ def _output_index(e: Expr, signals: SignalBuffer, fn: str) -> int:
     return signals.output_names.index(e.id)
 
 
-def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Value:
+def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[StatefulDetector]) -> Value:
     if isinstance(e, Num):
         v = e.value_si
         return lambda: v
@@ -141,7 +160,8 @@ def _or(p: Cond, q: Cond) -> Cond:
     return lambda: p() or q()
 
 
-def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Cond:
+def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[StatefulDetector],
+          models: Mapping[str, SnapModel]) -> Cond:
     if isinstance(e, Compare):
         a = _value(e.left, s, period_s, dets)
         op = _CMP[e.op]
@@ -151,15 +171,22 @@ def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Co
         b = _value(e.right, s, period_s, dets)
         return lambda: bool(op(a(), b()))
     if isinstance(e, BoolOp):
-        parts = [_bool(x, s, period_s, dets) for x in e.operands]
+        parts = [_bool(x, s, period_s, dets, models) for x in e.operands]
         both = _and if e.op == "and" else _or
         cond = parts[-1]
         for p in reversed(parts[:-1]):
             cond = both(p, cond)
         return cond
     if isinstance(e, Not):
-        f = _bool(e.operand, s, period_s, dets)
+        f = _bool(e.operand, s, period_s, dets, models)
         return lambda: not f()
+    kw = snap_model_path(e) if isinstance(e, Call) else None
+    if kw is not None:
+        if kw.value not in models:
+            raise ConditionError(f"snap model '{kw.value}' was not loaded before the run")
+        learned = model_detector(models[kw.value], s, period_s)
+        dets.append(learned)
+        return learned.fired
     if isinstance(e, Call) and e.fn == "snap" and len(e.args) == 3:
         source = _value(e.args[0], s, period_s, dets)
         drop, window = e.args[1], e.args[2]

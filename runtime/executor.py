@@ -31,6 +31,7 @@ from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.robot import Robot
 from runtime.signal_buffer import SignalBuffer
+from runtime.snap_models import load_snap_models
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
@@ -186,11 +187,13 @@ class Executor:
         self.signals = SignalBuffer(c.output_names, c.output_is_angle, y=self.out_y,
                                     f_y=self.out_fy, y_ref=self.in_yref)
         period = self.robot.control_period_s
+        # The model files of snap(model="..."), read and checked (a positioned error if not).
+        models = load_snap_models(c.task, period)
         self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
         for st in c.states:
-            trans = [(compile_condition(e, self.signals, period), tgt)
+            trans = [(compile_condition(e, self.signals, period, models), tgt)
                      for e, tgt in st.transitions]
-            guards = [compile_condition(e, self.signals, period) for e in st.fail_if]
+            guards = [compile_condition(e, self.signals, period, models) for e in st.fail_if]
             self.conds.append((trans, guards))
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
                              tuple(e.name for e in self.estimators))

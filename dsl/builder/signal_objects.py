@@ -17,7 +17,18 @@ from typing import Literal, TypeVar
 from dsl.builder.caller import caller_pos
 from dsl.builder.quantities import DimensionError, Quantity, Unit, as_quantity, example
 from dsl.errors import SourcePos
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.expression_tree import (
+    BinOp,
+    BoolOp,
+    Call,
+    Compare,
+    Expr,
+    Keyword,
+    Name,
+    Neg,
+    Not,
+    Num,
+)
 from dsl.signal_typing import TypeProblem, arith_dims, compare_dims, same_dims, snap_dims
 from dsl.units import FORCE, TIME, TORQUE, Dims
 
@@ -296,15 +307,31 @@ def maximum(a: Signal | Quantity, b: Signal | Quantity) -> Signal:
     return _min_max("max", a, b)
 
 
-def snap(watched: Signal, drop: Quantity, window: Quantity) -> Condition:
+def snap(watched: Signal | None = None, drop: Quantity | None = None,
+         window: Quantity | None = None, *, model: str | None = None) -> Condition:
     """True when ``watched`` (a force or torque) fell by more than ``drop`` within ``window``.
 
     ``snap(Fz, 8 * N, 20 * ms)``: the force drop of a latch snapping home.
+    ``snap(model="models/snap.json")``: the learned snap test of a model file (made by
+    ``assembly-run learn snap``, docs/learning.md); a relative path is taken from the
+    folder of the script that builds the task (of the task file, once saved and loaded).
     """
     pos = caller_pos()
+    if model is not None:
+        if watched is not None or drop is not None or window is not None:
+            raise TypeError("snap(model=...) takes the model file alone; the threshold test "
+                            "is snap(signal, drop, window)")
+        if not isinstance(model, str) or not model.strip():
+            raise TypeError(f"the model of snap() is the path of a model file, e.g. "
+                            f"snap(model=\"models/snap.json\"); got {_describe(model)}")
+        return Condition(Call(fn="snap", args=(Keyword(name="model", value=model, pos=pos),),
+                              pos=pos))
     if not isinstance(watched, Signal):
         raise TypeError(f"snap() watches a force or torque signal, e.g. Fz; got "
                         f"{_describe(watched)}")
+    if drop is None or window is None:
+        raise TypeError("snap(signal, drop, window) needs the drop and the window, e.g. "
+                        "snap(Fz, 8 * N, 20 * ms), or a model file: snap(model=\"...\")")
     d, w = as_quantity(drop, "the drop of snap()"), as_quantity(window, "the window of snap()")
     args = (_stamped(watched.node, pos), _num(d, pos), _num(w, pos))
     call = Call(fn="snap", args=args, pos=pos)
