@@ -17,3 +17,16 @@ def unwritable_folder(tmp_path: Path) -> Path:
         return folder
     (folder / "probe").rmdir()
     return Path("/proc")
+
+
+TASK_MODELS = Path(__file__).resolve().parents[1] / "tasks" / "models"
+
+
+def beside_task_models(folder: Path) -> Path:
+    """``folder``, with ``models`` linked to ``tasks/models``: the shipped e-stop task names
+    its snap model ``models/snap.json`` relative to its own file (docs/learning.md), so an
+    edited copy written into ``folder`` finds the same model there."""
+    link = folder / "models"
+    if not link.exists():
+        link.symlink_to(TASK_MODELS, target_is_directory=True)
+    return folder

@@ -40,11 +40,21 @@ def test_doc_has_the_example_blocks() -> None:
     assert len(python_blocks(DOC.read_text(encoding="utf-8"))) >= 5
 
 
+# The one difference: a relative model path is taken from the folder of the file that names
+# it, docs/ for the page and tasks/ for the shipped file; both name tasks/models/snap.json.
+PAGE_MODEL, TASK_MODEL = "../tasks/models/snap.json", "models/snap.json"
+
+
+def _as_shipped(json_text: str) -> str:
+    assert json_text.count(PAGE_MODEL) == 1
+    return json_text.replace(PAGE_MODEL, TASK_MODEL)
+
+
 def test_doc_example_equals_the_shipped_task(doc: dict[str, Any]) -> None:
-    """The task built in the docs is the YAML task: same JSON, same model."""
+    """The task built in the docs is the YAML task: same JSON, same model (the model file
+    named from the page's folder)."""
     task = doc["task"]
-    assert dsl.to_json(task) == dsl.to_json(shipped())
-    assert task == shipped()
+    assert _as_shipped(dsl.to_json(task)) == dsl.to_json(shipped())
     assert dsl.check(task) == []
 
 
@@ -72,5 +82,5 @@ def test_doc_error_example_prints_what_the_page_shows(doc: dict[str, Any]) -> No
 
 def test_doc_save_block(doc: dict[str, Any]) -> None:
     """The save block writes both syntaxes, each loading back to the shipped task."""
-    assert dsl.to_json(dsl.load(doc["saved_yaml"])) == dsl.to_json(shipped())
-    assert dsl.to_json(dsl.load(doc["saved_task"])) == dsl.to_json(shipped())
+    assert _as_shipped(dsl.to_json(dsl.load(doc["saved_yaml"]))) == dsl.to_json(shipped())
+    assert _as_shipped(dsl.to_json(dsl.load(doc["saved_task"]))) == dsl.to_json(shipped())

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from snapfit.cli import main
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 TASK = (ROOT / "tasks" / "estop_button.task").read_text(encoding="utf-8")
@@ -26,6 +27,8 @@ CASES = {
     "negative_friction": ("slot=3", "slot=3 friction=-1", "friction is a positive number"),
     "filter_below_a_timestep": ("filter 10 ms", "filter 0.1 ms", "below one timestep"),
     "unknown_flange_site": ("flange flange  #", "flange flang  #", "flang"),
+    "snap_model_missing": ('snap(model="models/snap.json")', 'snap(model="models/none.json")',
+                           "cannot read the snap model"),
 }
 
 
@@ -35,7 +38,7 @@ def test_check_refuses_what_run_refuses_with_the_same_text(
     """check and run: exit 2, one identical positioned message."""
     old, new, words = CASES[case]
     assert old in TASK
-    path = tmp_path / f"{case}.task"
+    path = beside_task_models(tmp_path) / f"{case}.task"
     path.write_text(TASK.replace(old, new, 1), encoding="utf-8")
     assert main(["check", str(path)]) == 2
     checked = capsys.readouterr().err

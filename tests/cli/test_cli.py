@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from snapfit.cli import build_parser, main
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = str(ROOT / "tasks" / "estop_button.yaml")
@@ -73,7 +74,7 @@ def test_run_json_and_new_folder_each_time(tmp_path: Path,
 def test_failed_task_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A task that runs but cannot succeed (timeout into a failure state) exits 1."""
     text = Path(ESTOP).read_text().replace("timeout: 4 s -> failed", "timeout: 0.05 s -> failed", 1)
-    bad = tmp_path / "short.yaml"
+    bad = beside_task_models(tmp_path) / "short.yaml"
     bad.write_text(text)
     assert main(["run", str(bad), "--out", str(tmp_path / "runs")]) == 1
     out = capsys.readouterr().out

@@ -28,6 +28,11 @@ def _shape(node: Node | None) -> object:
     if node is None:
         return None
     head = (type(node).__name__, node.tag, node.start_mark.line, node.start_mark.column)
+    if node.value == "" and not getattr(node, "style", None):
+        # An empty plain scalar (`{x: , y: y}`) has no text to start at: libyaml marks it
+        # one column before PyYAML does. Found by a mutant of the shipped file; its line
+        # still agrees, and an error at an empty value names its key path.
+        head = head[:3]
     if isinstance(node, MappingNode):
         return head, [(_shape(k), _shape(v)) for k, v in node.value]
     if isinstance(node, SequenceNode):

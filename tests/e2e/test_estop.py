@@ -16,6 +16,7 @@ from runtime.executor import RunOptions, Status
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode
 from tests.golden import assert_golden
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = ROOT / "tasks" / "estop_button.yaml"
@@ -70,7 +71,7 @@ def test_every_shipped_task_runs(path: Path) -> None:
 def test_force_limit_stops_the_simulated_arm(tmp_path: Path) -> None:
     """With max_force below the 20 N push, the run stops the arm and names max_force."""
     text = ESTOP.read_text().replace("force: 60 N", "force: 15 N")
-    path = tmp_path / "low_limit.yaml"
+    path = beside_task_models(tmp_path) / "low_limit.yaml"
     path.write_text(text)
     report = run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions())
     r = report.result

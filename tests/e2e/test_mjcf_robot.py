@@ -18,6 +18,7 @@ from runtime.executor import Status
 from sim import ESTOP_HOME_Q_BY_SLOT
 from sim.ur5e import ur5e_mjcf
 from snapfit.runner import compile_for_scene, run_episode
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = ROOT / "tasks" / "estop_button.yaml"
@@ -38,7 +39,7 @@ def _task_with_mjcf_robot(folder: Path, home: bool = True) -> Path:
     if home:
         text = text.replace(PERIOD_LINE, f"{PERIOD_LINE}\n{_home_line()}", 1)
     (folder / "arm.xml").write_text(ur5e_mjcf())
-    path = folder / "estop_button.yaml"
+    path = beside_task_models(folder) / "estop_button.yaml"
     path.write_text(text)
     return path
 

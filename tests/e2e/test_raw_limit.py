@@ -8,6 +8,7 @@ from pathlib import Path
 import dsl
 from runtime.executor import RunOptions, Status
 from snapfit.runner import compile_for_scene, run_episode
+from tests.paths import beside_task_models
 
 ESTOP = Path(__file__).resolve().parents[2] / "tasks" / "estop_button.yaml"
 
@@ -15,7 +16,7 @@ ESTOP = Path(__file__).resolve().parents[2] / "tasks" / "estop_button.yaml"
 def _run(tmp_path: Path, old: str, new: str):  # type: ignore[no-untyped-def]
     text = ESTOP.read_text()
     assert old in text
-    path = tmp_path / "limits.yaml"
+    path = beside_task_models(tmp_path) / "limits.yaml"
     path.write_text(text.replace(old, new))
     return run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions()).result
 
@@ -34,7 +35,7 @@ def test_the_snap_impact_trips_a_raw_limit_the_filtered_signal_stays_under(
 def test_without_a_raw_limit_the_filtered_limit_holds_the_raw_signal(tmp_path: Path) -> None:
     """No raw_force: the raw wrench is held to force (50 N here), not left unwatched."""
     no_raw = ESTOP.read_text().replace("    raw_force: 120 N\n    raw_torque: 10 N m\n", "")
-    path = tmp_path / "no_raw.yaml"
+    path = beside_task_models(tmp_path) / "no_raw.yaml"
     path.write_text(no_raw.replace("    force: 60 N\n", "    force: 50 N\n"))
     r = run_episode(compile_for_scene(dsl.load(path)), 0, RunOptions()).result
     assert r.status is Status.ABORTED

@@ -37,6 +37,7 @@ from hypothesis import strategies as st
 import dsl
 from dsl.errors import SnapfitError, TaskFileError
 from runtime.executor import RunOptions, Status
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 BASES = {syntax: (ROOT / "tasks" / f"estop_button.{syntax}").read_text(encoding="utf-8")
@@ -204,7 +205,7 @@ def check_and_run(syntax: str, edits: list[Edit], run: bool, max_episode_s: floa
                   folder: Path | None = None) -> Outcome:
     """Hold one hostile file to the property; ``failure`` says how it broke it, if it did."""
     with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        path = Path(tmp) / f"hostile.{syntax}"
+        path = beside_task_models(Path(tmp)) / f"hostile.{syntax}"
         path.write_text(hostile_text(syntax, edits), encoding="utf-8")
         out = Outcome(check_code=-1)
         start = time.perf_counter()

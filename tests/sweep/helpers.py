@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from snapfit.sweep.job import TIMING_FIELDS
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP_TASK = ROOT / "tasks" / "estop_button.task"
@@ -19,7 +20,7 @@ def lying_task(folder: Path) -> Path:
     stays a lie whatever the snap detector becomes, unlike a wedging push.)"""
     text = ESTOP_TASK.read_text(encoding="utf-8")
     assert text.count(APPROACH_EXIT) == 1
-    path = folder / "lying.task"
+    path = beside_task_models(folder) / "lying.task"
     path.write_text(text.replace(APPROACH_EXIT, "-> done"), encoding="utf-8")
     return path
 

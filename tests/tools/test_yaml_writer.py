@@ -67,7 +67,7 @@ def test_written_yaml_uses_the_short_forms_of_the_shipped_file() -> None:
     texts kept."""
     text = dsl.write_yaml(dsl.load(ROOT / "tasks" / "estop_button.yaml"))
     for piece in ("period: 1 ms", "torque: 5 N m", "x: hold",
-                  "x: {position: 3.5 mm}", "z: {force: contact_force, gain: contact_gain}",
+                  "x: {position: 5.5 mm}", "z: {force: contact_force, gain: contact_gain}",
                   '- "Fz > 5 N -> level_on_top"', "theta: {velocity: -level_speed}",
                   "z: {velocity: -40 mm/s}", "contact_gain: 1 mm/s/N",
                   "timeout: 4 s -> failed", "box_x: {uniform: [-3 mm, 3 mm]}",

@@ -86,11 +86,12 @@ states:
   # 1 start: above the box, beside the slot on its +y side, the switch tilted so that one
   # corner (towards -y and -x) hangs lowest. That corner goes into the slot first. It
   # searches towards the -y wall: the +y edge has the keyway for the switch's ridge, whose
-  # notch would catch the corner.
+  # notch would catch the corner. x = 5.5 mm puts that corner 4.5 mm inside the opening's -x
+  # edge, so it still drops in with the box 5 mm further in +x than declared.
   approach:
     description: Go above the box, beside the slot, the switch tilted corner-first.
     constraints:
-      x: {position: 3.5 mm}
+      x: {position: 5.5 mm}
       y: {position: 18.5 mm}
       z: {position: 16 mm}
       phi: {position: 0 deg}
@@ -100,10 +101,11 @@ states:
       - "abs(error(y)) < 0.3 mm and abs(error(z)) < 0.3 mm and abs(error(theta)) < 0.2 deg and abs(error(psi)) < 0.2 deg -> fast_z_search"
     timeout: 4 s -> failed
 
-  # 2 fast z search: down quickly while contact cannot happen yet (the grasp error z_u is
-  # at most 5 mm, so the switch is still clear of the box at z = 9 mm). A grasp further off
-  # than that touches here; the grasp is estimated next either way, and the slow search's
-  # travel allows for a guess 10 mm too long.
+  # 2 fast z search: down quickly while contact cannot happen yet. The lowest corner meets
+  # the box top at z = 4 mm + z_u: the declared grasp error is at most 5 mm, and stopping at
+  # z = 13 mm keeps an 8 mm error clear too (at -40 mm/s, a contact here can pass the raw
+  # force limit). A grasp further off than that touches here; the grasp is estimated next
+  # either way, and the slow search's travel allows for a guess 10 mm too long.
   fast_z_search:
     description: Down fast to just above where the box top may be.
     constraints:
@@ -114,7 +116,7 @@ states:
       theta: hold
       psi: hold
     until:
-      - "z < 9 mm -> slow_z_search"
+      - "z < 13 mm -> slow_z_search"
       - "Fz > 5 N -> level_on_top"
     timeout: 2 s -> failed
 
@@ -196,7 +198,8 @@ states:
     timeout: 2 s -> failed
 
   # 3 y search: slide towards the slot keeping 3 N on the box top. The corner drops into
-  # the opening and stops at its far (-y) wall.
+  # the opening and stops at its far (-y) wall: about 15 mm on, 25 mm with the box 5 mm
+  # further in -y than declared and turned.
   y_search:
     description: Slide in -y with the contact force held until the far slot wall.
     constraints:
@@ -209,7 +212,7 @@ states:
     until:
       - "Fy > 3 N -> y_contact"
     fail_if:
-      - "travel(y) < -25 mm"
+      - "travel(y) < -32 mm"
     on_failure: failed
     timeout: 4 s -> failed
 
@@ -228,7 +231,8 @@ states:
       - "time_in_state > 0.15 s -> x_search"
     timeout: 1 s -> failed
 
-  # 4 x search: keep pressing on the far wall and the floor, move in -x to the side wall.
+  # 4 x search: keep pressing on the far wall and the floor, move in -x to the side wall
+  # (about 9 mm on; 14 mm with the box 5 mm off in -x).
   x_search:
     description: Slide in -x, pressed into the far wall, until the side wall.
     constraints:
@@ -241,33 +245,35 @@ states:
     until:
       - "Fx > 3 N -> rotate_theta"
     fail_if:
-      - "travel(x) < -12 mm"
+      - "travel(x) < -16 mm"
     on_failure: failed
     timeout: 3 s -> failed
 
   # 5 rotate to make contact on the opposite side: level the switch about y while the
-  # forces keep it in the corner of the opening.
+  # forces keep it in the corner of the opening. phi (the yaw about the slot's z) is free,
+  # held at zero torque: as the switch's faces meet the opening's walls, they turn it to the
+  # box's true yaw, which the task does not know (held at 0, a yaw beyond 3 deg jammed it).
   rotate_theta:
     description: Level the switch about y, pressed into the slot corner.
     constraints:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {velocity: -level_speed}
       psi: hold
     until:
       - "theta < 0.2 deg -> rotate_psi"
     timeout: 3 s -> failed
 
-  # 6 rotate until the switch falls into the slot: level it about x too.
+  # 6 rotate until the switch falls into the slot: level it about x too, phi still free.
   rotate_psi:
     description: Level the switch about x until it drops into the opening.
     constraints:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {position: 0 deg}
       psi: {velocity: -level_speed}
     until:
@@ -278,6 +284,9 @@ states:
   # leans the switch towards the hook side (+y). The paper used 1 N m on its switch; on this
   # 14 mm wide one 1 N m wedges it in the guide (measured: 0 of 20 seeds really seated,
   # while the wedge's stick-slip mimics a snap), so 0.1 N m.
+  # The snap is the learned test (docs/learning.md): the last 16 ms of Fz and Mpsi against
+  # the Gaussian of 20 true snaps, remade by `assembly-run learn snap`; the path is taken
+  # from this file's folder. The lift's pull test below is the second piece of evidence.
   push:
     description: Push down with 20 N until the snap.
     constraints:
@@ -288,7 +297,7 @@ states:
       theta: {position: 0 deg}
       psi: {force: lean_torque}
     until:
-      - "snap(Fz, 8 N, 20 ms) -> seat"
+      - 'snap(model="models/snap.json") -> seat'
     timeout: 3 s -> failed
 
   # 7.5 keep pushing a moment: past the snap the switch still has to reach its seat.

@@ -79,7 +79,7 @@ states:
   approach:
     description: Go above the box, beside the slot, the switch tilted corner-first.
     constraints:
-      x: {position: 3.5 mm}
+      x: {position: 5.5 mm}
       y: {position: 18.5 mm}
       z: {position: 16 mm}
       phi: {position: 0 deg}
@@ -99,7 +99,7 @@ states:
       theta: hold
       psi: hold
     until:
-      - "z < 9 mm -> slow_z_search"
+      - "z < 13 mm -> slow_z_search"
       - "Fz > 5 N -> level_on_top"
     timeout: 2 s -> failed
 
@@ -184,7 +184,7 @@ states:
       - "Fy > 3 N -> y_contact"
     timeout: 4 s -> failed
     fail_if:
-      - "travel(y) < -25 mm"
+      - "travel(y) < -32 mm"
     on_failure: failed
 
   y_contact:
@@ -213,7 +213,7 @@ states:
       - "Fx > 3 N -> rotate_theta"
     timeout: 3 s -> failed
     fail_if:
-      - "travel(x) < -12 mm"
+      - "travel(x) < -16 mm"
     on_failure: failed
 
   rotate_theta:
@@ -222,7 +222,7 @@ states:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {velocity: -level_speed}
       psi: hold
     until:
@@ -235,7 +235,7 @@ states:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {position: 0 deg}
       psi: {velocity: -level_speed}
     until:
@@ -252,7 +252,7 @@ states:
       theta: {position: 0 deg}
       psi: {force: lean_torque}
     until:
-      - "snap(Fz, 8 N, 20 ms) -> seat"
+      - "snap(model=\"models/snap.json\") -> seat"
     timeout: 3 s -> failed
 
   seat:
