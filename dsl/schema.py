@@ -229,7 +229,8 @@ class _Builder:
         if ann == m.Constraint:
             return self.constraint()
         if ann == Expr:
-            return {"type": "string", "description": "a condition, e.g. 'Fz > 5 N'"}
+            return {"type": "string", "description": "a condition, e.g. 'Fz > 5 N', or the "
+                    "learned snap test of a model file: 'snap(model=\"models/snap.json\")'"}
         if ann is m.Distribution:
             return self.distribution()
         if ann is m.FrameSpec:
@@ -364,7 +365,9 @@ class _Builder:
                                                  "goto": {"type": "string"}},
                 "required": ["when", "goto"], "additionalProperties": False}
         short = {"type": "string", "pattern": rf"->\s*{_NAME}\s*$",
-                 "description": "'CONDITION -> STATE'"}
+                 "description": "'CONDITION -> STATE', e.g. 'Fz > 3 N -> done' or "
+                                "'snap(model=\"models/snap.json\") -> seat' (a model file "
+                                "relative to the task file)"}
         return {"description": _doc(m.Transition), "anyOf": [short, long]}
 
     def timeout(self) -> dict[str, Any]:

@@ -154,6 +154,32 @@ def _graph_lines(task: m.Task) -> list[str]:
     return lines
 
 
+def _snap_model_lines(task: m.Task) -> list[str]:
+    """Each model file of ``snap(model="...")``: where it is, its window and threshold."""
+    from learn.errors import ModelError
+    from learn.snap_model import SnapModel
+    from runtime.snap_models import model_path, model_refs
+
+    refs = model_refs(task)
+    if not refs:
+        return []
+    lines = ["snap models (snap(model=...), docs/learning.md)"]
+    for written in dict.fromkeys(r.keyword.value for r in refs):
+        path = model_path(task, written)
+        try:
+            sm = SnapModel.load(path)
+        except ModelError as e:
+            lines.append(f"  {written}: cannot be used: {e.reason}")
+            continue
+        lay = sm.layout
+        snaps = sm.provenance.get("snaps", "?")
+        lines.append(f"  {written}: {' '.join(lay.channels)}, {lay.samples} samples "
+                     f"{lay.spacing_s * 1e3:g} ms apart (snap at sample {lay.snap_index}), "
+                     f"cov {sm.cov}, p {sm.p:g}, c^2 {sm.c * sm.c:.1f}; fitted on {snaps} "
+                     "snaps")
+    return [*lines, ""]
+
+
 def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> str:
     """The operator's reading of ``task`` (loaded from ``source``) and its warnings."""
     lines = [f"task {task.task} (version {task.version}), from {source}"]
@@ -177,6 +203,7 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> s
     for name, state in task.states.items():
         lines += [*_state_lines(task, name, state), ""]
     lines += [*_graph_lines(task), ""]
+    lines += _snap_model_lines(task)
     lines.append(f"warnings: {len(warnings) or 'none'}")
     lines += ["  " + line for w in warnings for line in w.render().splitlines()]
     return "\n".join(lines) + "\n"
