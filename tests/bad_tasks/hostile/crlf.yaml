@@ -287,6 +287,10 @@ states:
   # The snap is the learned test (docs/learning.md): the last 16 ms of Fz and Mpsi against
   # the Gaussian of 20 true snaps, remade by `assembly-run learn snap`; the path is taken
   # from this file's folder. The lift's pull test below is the second piece of evidence.
+  # A snap the model does not know (a box turned by more than 3 deg: README.md's robustness
+  # figure) still leaves the switch on its seat: after 2 s of pushing (the snap comes at about
+  # 1.1 s) the seat depth by position goes on to the same lift and reseat checks. A wedged
+  # switch never gets there (README.md: 40/40 wedges fail), so it times out.
   push:
     description: Push down with 20 N until the snap.
     constraints:
@@ -298,6 +302,7 @@ states:
       psi: {force: lean_torque}
     until:
       - 'snap(model="models/snap.json") -> seat'
+      - "time_in_state > 2 s and abs(z + 26 mm) < 1 mm -> seat"  # seated by position
     timeout: 3 s -> failed
 
   # 7.5 keep pushing a moment: past the snap the switch still has to reach its seat.
