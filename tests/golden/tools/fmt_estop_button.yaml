@@ -253,6 +253,7 @@ states:
       psi: {force: lean_torque}
     until:
       - "snap(model=\"models/snap.json\") -> seat"
+      - "time_in_state > 2 s and abs(z + 26 mm) < 1 mm -> seat"
     timeout: 3 s -> failed
 
   seat:
