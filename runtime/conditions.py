@@ -6,22 +6,27 @@ is ever ``eval``-ed. Every tick evaluates the active state's conditions, so the 
 are lean: signals are read as Python floats (``ndarray.item``; arithmetic on numpy scalars
 costs several times more per operation, for the same IEEE results), a comparison with a
 number holds the number, and ``and``/``or`` nest short-circuit closures instead of running
-a generator. Stateful detectors (the threshold snap detector) keep their history in a
-:class:`Detector` that the executor resets at every state entry.
+a generator. Stateful detectors (the threshold snap detector, the learned snap test of
+``snap(model="...")``) keep their history in a :class:`StatefulDetector` that the executor
+updates every tick and resets at every state entry.
 """
 
 from __future__ import annotations
 
 import operator
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from typing import Protocol
 
 import numpy as np
 
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.signal_typing import snap_model_path
+from learn.snap_model import SnapModel
 from runtime.errors import ConditionError
 from runtime.motion import StallDetector, stall_ticks
 from runtime.signal_buffer import SignalBuffer
+from runtime.snap_models import model_detector
 
 Value = Callable[[], float]
 Cond = Callable[[], bool]
@@ -34,6 +39,16 @@ _ARITH: dict[str, Callable[[float, float], float]] = {
     # np.divide: x / 0 gives inf or nan (and a warning), as numpy scalars did, not an error.
     "+": operator.add, "-": operator.sub, "*": operator.mul, "/": np.divide,
 }
+
+
+class StatefulDetector(Protocol):
+    """A detector with history: updated once a tick, reset at state entry, then asked."""
+
+    def reset(self) -> None: ...
+
+    def update(self) -> None: ...
+
+    def fired(self) -> bool: ...
 
 
 class Detector:
@@ -76,7 +91,7 @@ class CompiledCondition:
     reading its value, so that a transition can say what tripped it (``run --step``);
     read only when the condition fires, never per tick."""
 
-    def __init__(self, expr: Expr, fn: Cond, detectors: list[Detector],
+    def __init__(self, expr: Expr, fn: Cond, detectors: list[StatefulDetector],
                  readings: list[tuple[Expr, Value]] | None = None) -> None:
         self.expr = expr
         self.text = expr.to_text()
@@ -100,10 +115,14 @@ def _compared(e: Expr) -> list[Expr]:
     return []
 
 
-def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float) -> CompiledCondition:
-    """Compile a boolean expression into a closure over ``signals``."""
-    detectors: list[Detector] = []
-    fn = _bool(expr, signals, period_s, detectors)
+def compile_condition(expr: Expr, signals: SignalBuffer, period_s: float,
+                      snap_models: Mapping[str, SnapModel] | None = None) -> CompiledCondition:
+    """Compile a boolean expression into a closure over ``signals``.
+
+    ``snap_models``: the models of ``snap(model="...")`` by the path as written, read and
+    checked before (:func:`runtime.snap_models.load_snap_models`)."""
+    detectors: list[StatefulDetector] = []
+    fn = _bool(expr, signals, period_s, detectors, snap_models or {})
     readings = [(side, _value(side, signals, period_s, [])) for side in _compared(expr)]
     return CompiledCondition(expr, fn, detectors, readings)
 
@@ -129,7 +148,7 @@ def _output_index(e: Expr, signals: SignalBuffer, fn: str) -> int:
     return signals.output_names.index(e.id)
 
 
-def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Value:
+def _value(e: Expr, s: SignalBuffer, period_s: float, dets: list[StatefulDetector]) -> Value:
     if isinstance(e, Num):
         v = e.value_si
         return lambda: v
@@ -180,7 +199,8 @@ def _or(p: Cond, q: Cond) -> Cond:
     return lambda: p() or q()
 
 
-def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Cond:
+def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[StatefulDetector],
+          models: Mapping[str, SnapModel]) -> Cond:
     if isinstance(e, Compare):
         a = _value(e.left, s, period_s, dets)
         op = _CMP[e.op]
@@ -190,15 +210,22 @@ def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Co
         b = _value(e.right, s, period_s, dets)
         return lambda: bool(op(a(), b()))
     if isinstance(e, BoolOp):
-        parts = [_bool(x, s, period_s, dets) for x in e.operands]
+        parts = [_bool(x, s, period_s, dets, models) for x in e.operands]
         both = _and if e.op == "and" else _or
         cond = parts[-1]
         for p in reversed(parts[:-1]):
             cond = both(p, cond)
         return cond
     if isinstance(e, Not):
-        f = _bool(e.operand, s, period_s, dets)
+        f = _bool(e.operand, s, period_s, dets, models)
         return lambda: not f()
+    kw = snap_model_path(e) if isinstance(e, Call) else None
+    if kw is not None:
+        if kw.value not in models:
+            raise ConditionError(f"snap model '{kw.value}' was not loaded before the run")
+        learned = model_detector(models[kw.value], s, period_s)
+        dets.append(learned)
+        return learned.fired
     if isinstance(e, Call) and e.fn == "snap" and len(e.args) == 3:
         source = _value(e.args[0], s, period_s, dets)
         drop, window = e.args[1], e.args[2]
@@ -214,6 +241,6 @@ def _bool(e: Expr, s: SignalBuffer, period_s: float, dets: list[Detector]) -> Co
         if not isinstance(window, Num):
             raise ConditionError("stalled(out, bound, time) takes a time with a unit")
         stall = StallDetector(rate, bound, stall_ticks(window.value_si, period_s))
-        dets.append(stall)  # type: ignore[arg-type]
+        dets.append(stall)
         return stall.fired
     raise ConditionError(f"'{e.to_text()}' is not a condition (true or false)")

@@ -36,6 +36,7 @@ from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
 from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
+from runtime.snap_models import load_snap_models
 from runtime.stores import StateStores, stored_names
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from runtime.tree import TreeRouter
@@ -216,11 +217,13 @@ class Executor:
                                     state_names=tuple(s.name for s in c.states),
                                     stored_names=stored_names(c.task))
         period = self.robot.control_period_s
+        # The model files of snap(model="..."), read and checked (a positioned error if not).
+        models = load_snap_models(c.task, period)
         self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
         for st in c.states:
-            trans = [(compile_condition(e, self.signals, period), tgt)
+            trans = [(compile_condition(e, self.signals, period, models), tgt)
                      for e, tgt in st.transitions]
-            guards = [compile_condition(e, self.signals, period) for e in st.fail_if]
+            guards = [compile_condition(e, self.signals, period, models) for e in st.fail_if]
             self.conds.append((trans, guards))
         self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
                                        self.in_ff, self.in_fd) for st in c.states]
