@@ -73,6 +73,7 @@ class Trace:
         self.width = col
         self._blocks: list[np.ndarray] = [np.zeros((_BLOCK_ROWS, col))]
         self._row = 0
+        self._before = np.zeros((0, col))  # rows of the run this one resumed (prepend_rows)
         self.meta: dict[str, Any] = {}
 
     def next_row(self) -> np.ndarray:
@@ -86,11 +87,23 @@ class Trace:
 
     @property
     def n_rows(self) -> int:
+        """Rows this run recorded (the rows of a run it resumed not counted)."""
         return (len(self._blocks) - 1) * _BLOCK_ROWS + self._row
 
+    def prepend_rows(self, rows: np.ndarray) -> None:
+        """Put the rows of the run this one resumed (``run --from``) before its own, so the
+        saved trace and the plot show the whole run. ``rows``: (n, width), this layout."""
+        if rows.ndim != 2 or rows.shape[1] != self.width:
+            raise ValueError(f"rows of width {rows.shape[-1]}, this trace has {self.width}")
+        t = self.slices["time"].start
+        if self.n_rows:  # the paused run's last tick is the resumed run's first: keep one
+            rows = rows[rows[:, t] < self._blocks[0][0, t] - 1e-6]  # 1 us: float noise
+        self._before = np.array(rows, dtype=float)
+        self.meta["rows_before_resume"] = int(rows.shape[0])
+
     def table(self) -> np.ndarray:
-        """All rows as one (n_rows, width) array."""
-        full = [*self._blocks[:-1], self._blocks[-1][: self._row]]
+        """All rows as one (rows before a resume + n_rows, width) array."""
+        full = [self._before, *self._blocks[:-1], self._blocks[-1][: self._row]]
         return np.concatenate(full, axis=0)
 
     def column(self, name: str) -> np.ndarray:
@@ -186,3 +199,22 @@ class SafetyStop:
     def to_json(self) -> dict[str, Any]:
         return {"limit": self.limit, "measured": self.measured, "threshold": self.threshold,
                 "unit": self.unit, "state": self.state, "time_s": self.time_s}
+
+
+def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:
+    """The numeric rows of the ``trace.csv`` in ``folder`` if it was written with exactly
+    ``columns`` and ``state_names`` (the same task); None otherwise (no trace, another
+    layout: a resumed run is then shown from where it resumed)."""
+    meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+        if meta.get("columns") != [*columns, "state_name"] or \
+                meta.get("states") != list(state_names):
+            return None
+        with csv_path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.reader(fh)
+            next(reader)
+            rows = [[float(v) for v in row[:-1]] for row in reader]
+    except (OSError, ValueError, StopIteration):
+        return None
+    return np.array(rows, dtype=float).reshape(len(rows), len(columns))

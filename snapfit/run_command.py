@@ -21,7 +21,7 @@ from dsl.pending import is_pending
 from dsl.signal_typing import expr_dims
 from dsl.units import ANGLE, LENGTH, format_quantity
 from runtime.executor import RunOptions, Status
-from runtime.trace import StateVisit
+from runtime.trace import StateVisit, read_rows
 from snapfit import snapshot as snap
 from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
@@ -124,6 +124,11 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         raise
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
+    if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole
+        before = read_rows(Path(from_snapshot).parent, report.result.trace.columns,
+                           report.result.trace.state_names)
+        if before is not None:
+            report.result.trace.prepend_rows(before)
     write_outputs(report, folder, file)
     shot_path = None
     if report.robot_state is not None:

@@ -35,6 +35,15 @@ def test_until_then_from_finishes_the_task(tmp_path: Path,
     assert names[: len(s["states"]) - 1] == [v["name"] for v in s["states"][:-1]]
     assert names[len(s["states"]) - 1] == "x_search"
     assert r["sim_truth"]["seated"] and r["sim_truth"]["snapped"]
+    # The resumed run's trace (and so its plot) is the whole run: the paused run's rows,
+    # then its own, one row per tick from t = 0 (the tick both recorded kept once).
+    before = json.loads((snapshot.parent / "trace.json").read_text())["rows"]
+    meta = json.loads((Path(r["out_dir"]) / "trace.json").read_text())
+    assert meta["rows_before_resume"] == before - 1
+    with (Path(r["out_dir"]) / "trace.csv").open() as fh:
+        times = [float(row.split(",", 1)[0]) for row in list(fh)[1:]]
+    assert times[0] == 0.0 and len(times) == meta["rows"]
+    assert all(0.0005 < b - a < 0.0015 for a, b in zip(times, times[1:], strict=False))
 
 
 def test_until_unknown_state_is_bad_input(tmp_path: Path,
