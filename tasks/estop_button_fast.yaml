@@ -1,5 +1,5 @@
 # The YAML twin of estop_button_fast.task, GENERATED with it by
-#   assembly-run learn approach --from /tmp/sw_train/estop_button-sweep-20261215-154205 --out tasks/models/approach.json --k-sigma 2 --speed-factor 2 --effective-mass 4 --search slow_z_search --search y_search --search x_search --task tasks/estop_button.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
+#   assembly-run learn approach --from /work/fastgen/estop_button-sweep-20261215-173328 --out tasks/models/approach.json --k-sigma 2 --speed-factor 2 --effective-mass 4 --search slow_z_search --search y_search --search x_search --task tasks/estop_button.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
 # do not edit; remake both together.
 task: estop_button_fast
 version: 1
@@ -82,7 +82,7 @@ states:
   approach:
     description: Go above the box, beside the slot, the switch tilted corner-first.
     constraints:
-      x: {position: 3.5 mm}
+      x: {position: 5.5 mm}
       y: {position: 18.5 mm}
       z: {position: 16 mm}
       phi: {position: 0 deg}
@@ -102,9 +102,26 @@ states:
       theta: hold
       psi: hold
     until:
-      - "z < 9 mm -> slow_z_search"
+      - "z < 13 mm -> slow_z_search_fast"
       - "Fz > 5 N -> level_on_top"
     timeout: 2 s -> failed
+
+  slow_z_search_fast:
+    description: Fast (20.26 mm/s) to the learned contact region's edge, then slow_z_search.
+    constraints:
+      x: hold
+      y: hold
+      z: {velocity: -20.26005655979344 mm/s}
+      phi: hold
+      theta: hold
+      psi: hold
+    until:
+      - "z < 8.62 mm -> slow_z_search"
+      - "Fz > 3 N -> level_on_top"
+    timeout: 3 s -> failed
+    fail_if:
+      - "travel(z) < -25 mm"
+    on_failure: failed
 
   slow_z_search:
     description: Down slowly until the lowest corner touches the box top.
@@ -184,11 +201,11 @@ states:
       theta: hold
       psi: hold
     until:
-      - "y < 3.13 mm -> y_search"
+      - "y < 3.1 mm -> y_search"
       - "Fy > 3 N -> y_contact"
     timeout: 4 s -> failed
     fail_if:
-      - "travel(y) < -25 mm"
+      - "travel(y) < -32 mm"
     on_failure: failed
 
   y_search:
@@ -204,7 +221,7 @@ states:
       - "Fy > 3 N -> y_contact"
     timeout: 4 s -> failed
     fail_if:
-      - "travel(y) < -25 mm"
+      - "travel(y) < -32 mm"
     on_failure: failed
 
   y_contact:
@@ -230,11 +247,11 @@ states:
       theta: hold
       psi: hold
     until:
-      - "x < 2.55 mm -> x_search"
+      - "x < 2.67 mm -> x_search"
       - "Fx > 3 N -> rotate_theta"
     timeout: 3 s -> failed
     fail_if:
-      - "travel(x) < -12 mm"
+      - "travel(x) < -16 mm"
     on_failure: failed
 
   x_search:
@@ -250,7 +267,7 @@ states:
       - "Fx > 3 N -> rotate_theta"
     timeout: 3 s -> failed
     fail_if:
-      - "travel(x) < -12 mm"
+      - "travel(x) < -16 mm"
     on_failure: failed
 
   rotate_theta:
@@ -259,7 +276,7 @@ states:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {velocity: -level_speed}
       psi: hold
     until:
@@ -272,7 +289,7 @@ states:
       x: {force: contact_force, gain: contact_gain}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
-      phi: hold
+      phi: {force: 0 N m}
       theta: {position: 0 deg}
       psi: {velocity: -level_speed}
     until:
@@ -289,7 +306,8 @@ states:
       theta: {position: 0 deg}
       psi: {force: lean_torque}
     until:
-      - "snap(Fz, 8 N, 20 ms) -> seat"
+      - "snap(model=\"models/snap.json\") -> seat"
+      - "time_in_state > 2 s and abs(z + 26 mm) < 1 mm -> seat"
     timeout: 3 s -> failed
 
   seat:
