@@ -19,6 +19,6 @@ def test_the_thresholds_of_the_shipped_task() -> None:
     task = dsl.load(ROOT / "tasks" / "estop_button.task")
     found = thresholds(task)
     assert ("Fy", pytest.approx(3.0), False) in found["y_search"]
-    assert ("travel(y)", pytest.approx(-0.025), True) in found["y_search"]
-    assert ("z", pytest.approx(0.009), False) in found["fast_z_search"]
+    assert ("travel(y)", pytest.approx(-0.032), True) in found["y_search"]
+    assert ("z", pytest.approx(0.013), False) in found["fast_z_search"]
     assert found["approach"] == []
