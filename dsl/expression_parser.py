@@ -23,18 +23,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 from lark.tree import Meta
 
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
-from dsl.expression_tree import (
-    BinOp,
-    BoolOp,
-    Call,
-    Compare,
-    Expr,
-    Keyword,
-    Name,
-    Neg,
-    Not,
-    Num,
-)
+from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
 from dsl.limits import MAX_EXPRESSION_DEPTH
 from dsl.units import UnitError, normalize_unit_text, parse_unit
 

@@ -22,18 +22,7 @@ from dataclasses import dataclass
 from typing import Literal, Union
 
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
-from dsl.expression_tree import (
-    BinOp,
-    BoolOp,
-    Call,
-    Compare,
-    Expr,
-    Keyword,
-    Name,
-    Neg,
-    Not,
-    Num,
-)
+from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
 from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
 from dsl.model import Chain, Task, coord_is_angle
 from dsl.units import (

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import itertools
 import json
 from pathlib import Path
 
@@ -43,7 +44,7 @@ def test_until_then_from_finishes_the_task(tmp_path: Path,
     with (Path(r["out_dir"]) / "trace.csv").open() as fh:
         times = [float(row.split(",", 1)[0]) for row in list(fh)[1:]]
     assert times[0] == 0.0 and len(times) == meta["rows"]
-    assert all(0.0005 < b - a < 0.0015 for a, b in zip(times, times[1:], strict=False))
+    assert all(0.0005 < b - a < 0.0015 for a, b in itertools.pairwise(times))
 
 
 def test_until_unknown_state_is_bad_input(tmp_path: Path,
