@@ -29,7 +29,7 @@ from sim.estop_dimensions import (
     guide_inner_y_m,
 )
 
-START_X_M, START_Y_M, START_TILT_DEG = 0.0035, 0.0185, 12.0
+START_X_M, START_Y_M, START_TILT_DEG = 0.0055, 0.0185, 12.0
 """The tutorial's approach pose: switch bottom centre at x, y [m]; theta = psi [deg]."""
 BOX_UNCERTAINTY_M = 0.003
 """The shipped task's box_x and box_y: uniform +-3 mm."""

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from snapfit.cli import main
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = (ROOT / "tasks" / "estop_button.task").read_text(encoding="utf-8")
@@ -18,7 +19,7 @@ X_SEARCH = SHIPPED[SHIPPED.index("# 4 x search"):SHIPPED.index("# 5 rotate")]
 
 def _unwritten(tmp_path: Path) -> Path:
     """The shipped task as it is before x_search is written (y_contact goes to it)."""
-    path = tmp_path / "step.task"
+    path = beside_task_models(tmp_path) / "step.task"  # its snap model beside it
     path.write_text(SHIPPED.replace(X_SEARCH, ""), encoding="utf-8")
     return path
 

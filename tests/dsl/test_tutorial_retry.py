@@ -32,7 +32,9 @@ def _with_retry(syntax: str) -> str:
 
 
 def _load(syntax: str, params: dict[str, str] | None = None) -> dsl.Task:
-    task, warnings = dsl.load_with_warnings(_with_retry(syntax), f"retry.{syntax}", syntax,
+    # Named as a file beside the shipped task, so its snap model path reads the same.
+    name = str(ROOT / "tasks" / f"retry.{syntax}")
+    task, warnings = dsl.load_with_warnings(_with_retry(syntax), name, syntax,
                                             params=params)
     assert [w.render() for w in warnings] == []
     return task

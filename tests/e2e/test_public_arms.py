@@ -28,6 +28,7 @@ from sim.estop_scene import ESTOP_HOME_Q_BY_SLOT
 from snapfit.cli import main
 from snapfit.robot_file import builtin_flange_pose
 from snapfit.runner import compile_for_scene, run_episode
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = ROOT / "tasks" / "estop_button.task"
@@ -58,7 +59,7 @@ def task_for(key: str, folder: Path) -> Path:
                      f'robot:\n    mjcf "{arm_path(key)}"\n    flange {flange}\n\\1', text,
                      count=1, flags=re.S)
     assert n == 1
-    path = folder / f"{key}.task"
+    path = beside_task_models(folder) / f"{key}.task"  # its snap model beside it
     path.write_text(new)
     return path
 

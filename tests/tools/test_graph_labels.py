@@ -18,7 +18,7 @@ def test_labels_are_whole_and_fail_if_edges_show_their_condition() -> None:
     labels = {pair: _label(edges).replace("\n", " ") for pair, edges in merged.items()}
     assert labels[("approach", "fast_z_search")] == \
         task.states["approach"].transitions[0].condition.to_text()
-    assert "fail_if travel(y) < -25 mm" in labels[("y_search", "failed")]
+    assert "fail_if travel(y) < -32 mm" in labels[("y_search", "failed")]
     assert "after 4 s" in labels[("y_search", "failed")]
     assert not any("…" in text for text in labels.values())
     assert all(len(line) <= 34 for e in merged.values() for line in _label(e).split("\n")
