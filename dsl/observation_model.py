@@ -200,6 +200,21 @@ def statistic(feature: Feature, series: dict[str, FloatArray]) -> float:
     return float(np.mean(x)) if feature.stat == "mean" else float(np.std(x))
 
 
+SAMPLE_EPS_S = 1e-9
+"""Slack on the element's entry and end times when picking its ticks [s]."""
+
+
+def element_samples(time_s: FloatArray, values: FloatArray, t_start_s: float,
+                    t_end_s: float, decimate: int) -> FloatArray:
+    """One channel of an element's sensed series, the one rule the preparatory trials
+    record it by and the runtime classifies it by: the control ticks from the element's
+    entry (``t_start_s``) to the tick whose signals ended it (``t_end_s``, recorded under
+    the next state: the executor enters it within that tick), every ``decimate``-th one
+    counted back from the end, so the last sample is the one a stop fired on."""
+    ticks = (time_s >= t_start_s - SAMPLE_EPS_S) & (time_s <= t_end_s + SAMPLE_EPS_S)
+    return np.asarray(values[ticks][::-decimate][::-1], dtype=float)
+
+
 def standardised(element: ElementObservation, values: FloatArray) -> FloatArray:
     return (values - np.asarray(element.center)) / np.asarray(element.scale)
 

@@ -20,8 +20,11 @@ from dsl.elements import expand_state
 from dsl.expression_parser import parse_expression
 from dsl.trees import TREE_STATE
 
-SETTLE_S = 0.3
-"""How long the peg is held still after each element of a tree [s]."""
+SETTLE_S = 0.5
+"""How long the peg is held still after each element of a tree [s]: the rest the
+preparatory trials hold before they read the next state (``snapfit.prepare.recipes``
+takes it from here), so the tree's next element starts from the settled state the
+observation model's transitions were measured at."""
 NODE_TIMEOUT_S = 5.0
 """An element of a tree that has not ended after this long fails the run [s]."""
 

@@ -208,8 +208,11 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
             return Node(b, result="failure")
         name, outcomes, cost = chosen
         node = Node(b, element=name, cost=cost)
+        # The likeliest label is never pruned: an element node needs a branch (the text
+        # syntax has no element without one), and its outcome is the likeliest there.
+        keep = max(outcomes, key=lambda lab: (outcomes[lab][0], lab))
         for lab, (p, post) in sorted(outcomes.items()):
-            if reach * p < PRUNE_PROBABILITY:
+            if reach * p < PRUNE_PROBABILITY and lab != keep:
                 report.pruned_probability += reach * p
                 report.goal_probability += reach * p * post.get(model.goal, 0.0)
                 report.expected_elements += reach * p * (depth + 1)

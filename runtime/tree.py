@@ -2,19 +2,32 @@
 
 The tree's states are written out by ``dsl.tree_lowering`` (``tree:ELEMENT``, then
 ``tree:ELEMENT:settle``); the executor asks a :class:`TreeRouter` at every transition
-where to go. When an element's state ends, the router takes the element's sensed outcome
-(the series of ``Fy``, ``Fz`` and ``Mtheta``, the forces along those outputs, over the
-element's ticks), has it classified (a :class:`Classifier`: the observation model's
-cluster label) and records the element, how it ended, its features (mean and standard
-deviation per channel), the label and the belief. When the settle state ends, it takes
-the branch of that label: the next element's state, or a leaf's final state. A label the
-tree did not plan for goes to the re-plan hook (:data:`Replanner`, the designer, online)
-when one is given, else the run fails there, saying so.
+where to go. When an element's settle ends, the router takes the element's sensed outcome
+(the series of ``Fy``, ``Fz`` and ``Mtheta``, the forces along those outputs, sampled by
+``dsl.observation_model.element_samples``: the rule the preparatory trials record by, so
+the features are the ones the model learned from), has it classified (a
+:class:`Classifier`: the observation model's cluster label), records the element, how it
+ended, its features, the label and the belief, and takes the branch of that label: the
+next element's state, or a leaf's final state. (The classification waits for the settle's
+end because the tick that ended the element is recorded under the next state.)
 
-Belief: over the tree's contact states, starting from its initial belief. Without a
-confusion matrix it is the initial belief restricted, after each label, to the states
-the classifier's ``states_for(element, label)`` names (when it has one); with
-``confusion`` (``P(label | state)`` per element) it is Bayes' rule (``update_belief``).
+Belief (with an observation model, ``observations``): over contact states, starting from
+the tree's initial belief; after each label it moves to the element's next states,
+``dsl.observation_model.update_belief`` with the model's transitions and its left-out
+label counts (its confusion): exactly the designer's arithmetic, so on a planned,
+believable label the router's belief is the one the tree's branch was designed for. A
+label whose probability from the belief is below ``likely_wrong`` (:data:`LIKELY_WRONG_P`)
+says the belief (or the label) is wrong: the belief is then updated from a prior widened
+by :data:`DOUBT_SPREAD` (that share of it spread evenly over every state the element was
+tried from), so the label's own evidence names where the peg may be even when the old
+belief could not explain it. Mass on a state no trial started from (a dead end of the
+model) cannot be tracked and is dropped.
+
+Re-planning (the hook :data:`Replanner`, the designer, wired by ``snapfit.tree_wiring``):
+when a label is one the node has no branch for, or when the belief says the label was
+likely wrong: its probability from the belief before it, ``P(label | belief, element)``,
+is below ``likely_wrong`` (:data:`LIKELY_WRONG_P`). The run goes on with the subtree the
+hook designs from the current belief; without a hook an unplanned label fails the run.
 """
 
 from __future__ import annotations
@@ -26,12 +39,31 @@ from typing import Any, Protocol
 import numpy as np
 
 from dsl.model import Task
+from dsl.observation_model import (
+    STATISTICS,
+    ObservationModel,
+    element_samples,
+    predict,
+    update_belief,
+)
 from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
 from runtime.trace import StateVisit, Trace
 
 CHANNELS = ("Fy", "Fz", "Mtheta")
 """The sensed series an observation is made of (forces along the outputs y, z, theta)."""
+DOUBT_SPREAD = 0.3
+"""When a label is likely wrong, the share of the prior spread evenly over every state
+the element was tried from before the update (the rest keeps the old belief): enough that
+the label's own evidence wins over a belief that could not explain it."""
+LIKELY_WRONG_P = 0.05
+"""A label whose probability from the belief before it is below this is taken as likely
+wrong: the router re-plans from the belief after it (the planned branch was designed for
+a belief that this label makes improbable). 5 %: rare enough that a correct label is
+seldom doubted (a doubted correct label only re-plans from a belief that still holds the
+truth), common enough to catch a label the classifier or --misclassify got wrong."""
+MAX_TREE_ELEMENTS = 30
+"""A run of a tree fails after this many elements (a re-planning that never converges)."""
 
 
 class Classifier(Protocol):
@@ -43,31 +75,20 @@ class Classifier(Protocol):
 
 Replanner = Callable[[Mapping[str, float], list[dict[str, Any]]], TreeNode | None]
 """The re-plan hook: (belief, the records so far) -> a new subtree to go on with, or None
-(the run fails). Wired by the caller to the tree designer."""
-
-Confusion = Mapping[str, Mapping[str, Mapping[str, float]]]
-"""``confusion[element][state][label]``: P(the classifier says label | the element was run
-from contact state ``state``)."""
+(the run fails, or goes on with its planned branch if it had one). Wired by the caller to
+the tree designer."""
 
 
 def features(series: Mapping[str, np.ndarray]) -> dict[str, float]:
-    """Mean and standard deviation per channel: ``Fy_mean``, ``Fy_std``, ... [N, N m]."""
+    """Every candidate feature, named as the observation model names them: ``mean(Fy)``,
+    ``std(Fy)``, ... (the population std) [N, N m]."""
     out: dict[str, float] = {}
     for ch, x in series.items():
         x = np.asarray(x, dtype=float)
-        out[f"{ch}_mean"] = float(x.mean()) if x.size else 0.0
-        out[f"{ch}_std"] = float(x.std()) if x.size else 0.0
+        for stat in STATISTICS:
+            value = (x.mean() if stat == "mean" else x.std()) if x.size else 0.0
+            out[f"{stat}({ch})"] = float(value)
     return out
-
-
-def update_belief(belief: Mapping[str, float], likelihood: Mapping[str, float]
-                  ) -> dict[str, float]:
-    """Bayes: ``b'(s) ~ b(s) * P(label | s)``; unchanged when no state explains the label."""
-    post = {s: p * likelihood.get(s, 0.0) for s, p in belief.items()}
-    total = sum(post.values())
-    if total <= 0.0:
-        return dict(belief)
-    return {s: p / total for s, p in post.items() if p > 0.0}
 
 
 @dataclass
@@ -77,14 +98,20 @@ class TreeRouter:
     task: Task
     classify: Classifier
     replan: Replanner | None = None
-    confusion: Confusion | None = None
+    observations: ObservationModel | None = None
+    """The observation model: the belief is tracked with it, and the series are sampled at
+    its ``sample_period_s`` (without it, every control tick)."""
     misclassify: float = 0.0
     """For testing: the probability of swapping each label for another of the node's
     branch labels (``--misclassify P``), drawn from ``seed``."""
     seed: int = 0
+    likely_wrong: float = LIKELY_WRONG_P
     records: list[dict[str, Any]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
+        period = self.task.robot.control_period_s
+        om = self.observations
+        self.decimate = max(1, round(om.sample_period_s / period)) if om is not None else 1
         self.reset()
 
     def reset(self) -> None:
@@ -93,16 +120,19 @@ class TreeRouter:
         self.node: TreeNode = self.task.tree.root
         self.belief: dict[str, float] = dict(self.task.tree.initial_belief)
         self.label: str | None = None
+        self.p_label = 1.0
+        self.pending: StateVisit | None = None
         self.records = []
         self.failure: str | None = None
         # Its own stream (the episode's seed, spawned apart), so swaps do not move the
         # physics' or the sensor's random draws.
         self.rng = np.random.default_rng([self.seed, 0x7EE])
 
-    def _series(self, trace: Trace, rows: tuple[int, int]) -> dict[str, np.ndarray]:
-        table = trace.table()[rows[0]:rows[1]]
-        return {ch: table[:, trace.columns.index(f"f_{ch}")] for ch in CHANNELS
-                if f"f_{ch}" in trace.columns}
+    def _series(self, trace: Trace, visit: StateVisit) -> dict[str, np.ndarray]:
+        time_s = trace.column("time_s")
+        return {ch: element_samples(time_s, trace.column(f"f_{ch}"), visit.t_start_s,
+                                    visit.t_end_s, self.decimate)
+                for ch in CHANNELS if f"f_{ch}" in trace.columns}
 
     def route(self, visit: StateVisit, target: str, trace: Trace,
               rows: tuple[int, int]) -> str | None:
@@ -113,25 +143,50 @@ class TreeRouter:
             return None
         element, settled = which
         if not settled:
-            if visit.element_end == "other":
-                return None  # its timeout: the lowering's failure, not an observation
-            series = self._series(trace, rows)
-            said = self.classify(element, series)
-            self.label = self._maybe_swapped(said)
-            if self.confusion is not None and element in self.confusion:
-                like = {s: float(self.confusion[element].get(s, {}).get(self.label, 0.0))
-                        for s in self.belief}
-                self.belief = update_belief(self.belief, like)
-            self.records.append({
-                "element": element, "t_start_s": round(visit.t_start_s, 6),
-                "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
-                "features": {k: round(v, 6) for k, v in features(series).items()},
-                "label": self.label, "planned": self.label in self.node.branches,
-                "belief": {s: round(p, 6) for s, p in self.belief.items()}})
-            if self.label != said:
-                self.records[-1]["swapped_from"] = said
+            # Its timeout is the lowering's failure, not an observation.
+            self.pending = visit if visit.element_end != "other" else None
             return None
+        if self.pending is not None:
+            self._observe(element, self.pending, trace)
+            self.pending = None
         return self._branch()
+
+    def _observe(self, element: str, visit: StateVisit, trace: Trace) -> None:
+        series = self._series(trace, visit)
+        said = self.classify(element, series)
+        self.label = self._maybe_swapped(said)
+        self.p_label = self._track(element, self.label)
+        self.records.append({
+            "element": element, "t_start_s": round(visit.t_start_s, 6),
+            "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
+            "features": {k: round(v, 6) for k, v in features(series).items()},
+            "label": self.label, "planned": self.label in self.node.branches,
+            "label_probability": round(self.p_label, 6),
+            "belief": {s: round(p, 6) for s, p in self.belief.items()}})
+        if self.label != said:
+            self.records[-1]["swapped_from"] = said
+
+    def _track(self, element: str, label: str) -> float:
+        """Move the belief on by ``label``; return P(label | the belief before it)."""
+        om = self.observations
+        if om is None or element not in om.elements:
+            return 1.0
+        el = om.elements[element]
+        known = {s: p for s, p in self.belief.items()
+                 if p > 0 and (s in el.initial_states or s == om.goal)}
+        total = sum(known.values())
+        known = {s: p / total for s, p in known.items()} if total > 0 else {}
+        p_label = predict(el, known, 0.0, om.goal).get(label, (0.0, {}))[0] if known else 0.0
+        if p_label < self.likely_wrong:
+            even = DOUBT_SPREAD / len(el.initial_states)
+            widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
+            for s in el.initial_states:
+                widened[s] = widened.get(s, 0.0) + even
+            known = widened
+        after = update_belief(el, known, label, 0.0, om.goal)
+        if after:
+            self.belief = after
+        return p_label
 
     def _maybe_swapped(self, label: str) -> str:
         if self.misclassify <= 0.0 or self.rng.random() >= self.misclassify:
@@ -142,10 +197,16 @@ class TreeRouter:
     def _branch(self) -> str:
         label = self.label or ""
         nxt = self.node.branches.get(label)
-        if nxt is None and self.replan is not None:
-            nxt = self.replan(dict(self.belief), list(self.records))
-            if nxt is not None:
+        doubt = self.p_label < self.likely_wrong
+        if len(self.records) >= MAX_TREE_ELEMENTS:
+            self.failure = f"the tree ran {len(self.records)} elements without an end"
+            return final_of(self.task, "failure")
+        if (nxt is None or doubt) and self.replan is not None:
+            new = self.replan(dict(self.belief), list(self.records))
+            if new is not None:
                 self.records[-1]["replanned"] = True
+                self.records[-1]["replan_reason"] = "unplanned" if nxt is None else "doubt"
+                nxt = new
         if nxt is None:
             self.failure = (f"the tree has no branch for label '{label}' after "
                             f"{self.node.element}")
@@ -164,5 +225,13 @@ class TreeRouter:
         return out
 
 
-__all__ = ["CHANNELS", "Classifier", "Confusion", "Replanner", "TreeRouter", "features",
-           "update_belief"]
+__all__ = [
+    "CHANNELS",
+    "DOUBT_SPREAD",
+    "LIKELY_WRONG_P",
+    "MAX_TREE_ELEMENTS",
+    "Classifier",
+    "Replanner",
+    "TreeRouter",
+    "features",
+]

@@ -69,7 +69,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
                        args.from_snapshot, args.step, params=parse_overrides(args.param),
-                       watch=watch_of(args), misclassify=args.misclassify)
+                       watch=watch_of(args), misclassify=args.misclassify,
+                       replan=args.replan)
 
 
 def _watch_options(r: argparse.ArgumentParser) -> None:
@@ -244,6 +245,9 @@ def _misclassify_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
                    help="for testing a tree: swap each observation's label for another of "
                         "its node's with probability P (seeded by --seed; default 0)")
+    p.add_argument("--no-replan", dest="replan", action="store_false",
+                   help="for comparison: a tree does not re-plan on an unplanned or likely "
+                        "wrong label (an unplanned one fails the run)")
 
 
 def build_parser() -> argparse.ArgumentParser:

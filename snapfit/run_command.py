@@ -72,7 +72,7 @@ def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
 def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str | None,
                 from_snapshot: str | None, step: bool,
                 params: Mapping[str, str] | None = None, watch: Watcher | None = None,
-                misclassify: float = 0.0) -> int:
+                misclassify: float = 0.0, replan: bool = True) -> int:
     """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
 
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
@@ -116,7 +116,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     folder = run_folder(Path(out), task, seed)
     try:
         report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch,
-                             misclassify=misclassify)
+                             misclassify=misclassify, replan=replan)
     except (TaskFileError, UsageError):
         # The snapshot did not fit, or the video cannot be made (no camera of that name, no
         # offscreen OpenGL): nothing ran, leave no empty folder.

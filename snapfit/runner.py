@@ -88,19 +88,21 @@ class RunReport:
 def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = None,
                 episode: Episode | None = None,
                 robot_state: dict[str, Any] | None = None,
-                watch: Watcher | None = None, misclassify: float = 0.0) -> RunReport:
+                watch: Watcher | None = None, misclassify: float = 0.0,
+                replan: bool = True) -> RunReport:
     """Run one seeded episode of a compiled task.
 
     robot_state: a snapshot's robot state to restore before running (``run --from``); the
     episode is rebuilt from ``seed`` first, so the scene's sampled truth is the same.
     watch: a video recorder or a viewer (``run --video``, ``run --view``), closed after.
     A task with a tree gets a fresh router (``snapfit.tree_wiring``) unless ``options``
-    has one; ``misclassify``: its label-swap probability (``--misclassify``).
+    has one; ``misclassify``: its label-swap probability (``--misclassify``); ``replan``:
+    whether it re-plans online (``--no-replan``).
     """
     options = options or RunOptions()
     if compiled.task.tree is not None and options.router is None:
         options = dataclasses.replace(options, router=tree_router(
-            compiled.task, seed, misclassify))
+            compiled.task, seed, misclassify, replan=replan))
     ep = episode or build_episode(compiled.task, seed)
     if robot_state is not None:
         try:

@@ -1,25 +1,33 @@
-"""The wiring of a tree's run: its observation model, classifier and router.
+"""The wiring of a tree's run: its observation model, classifier, belief and re-planner.
 
 A task with a ``tree`` names its observation model (``tree observations "FILE"``, a
-versioned JSON file, relative to the task file's folder). The classifier is the
-observation model's ``dsl.observation_model.classify(model, element, series)``, where
-``model`` is what ``dsl.observation_model.load(path)`` returns; until that module is
-there, running a tree needs a classifier given in code (``TreeRouter(task, classify)``,
-``runtime.tree``). Missing pieces are bad input (exit 2), said once, before the run.
+versioned JSON file, relative to the task file's folder), read by
+``dsl.observation_model.load``. The classifier is ``dsl.observation_model.classify`` on
+it, the router tracks its belief with the same model, and the re-plan hook is the tree
+designer run online (``learn.tree_design.replan(model, belief, depth)``; the runtime does
+not import learn, so the hook is wired here). A missing or unreadable model is bad input
+(exit 2), said once, before the run, at the tree's position.
 """
 
 from __future__ import annotations
 
-import importlib
+import functools
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dsl import observation_model as om
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
-from runtime.tree import Classifier, TreeRouter
+from dsl.trees import TreeNode
+from learn.tree_design import replan as design_replan
+from runtime.tree import Classifier, Replanner, TreeRouter
+
+REPLAN_DEPTH = 6
+"""The depth bound of a tree re-planned online [elements] (the designer's default is 8;
+fewer keeps the online design quick, and a re-planned branch may re-plan again)."""
 
 
 def observations_path(task: Task) -> Path | None:
@@ -37,8 +45,13 @@ def _refuse(task: Task, why: str) -> TaskFileError:
     return TaskFileError([Diagnostic(why, pos, "tree.observations")])
 
 
-def model_classifier(task: Task) -> Classifier:
-    """The classifier of the task's observation model (module docstring)."""
+@functools.lru_cache(maxsize=8)
+def _load(path: Path, mtime_ns: int) -> om.ObservationModel:
+    return om.load(path)  # once per process and file version: a sweep runs many seeds
+
+
+def observation_model(task: Task) -> om.ObservationModel:
+    """The task's observation model, checked against its tree (module docstring)."""
     path = observations_path(task)
     if path is None:
         raise _refuse(task, "the tree names no observation model: write "
@@ -47,25 +60,49 @@ def model_classifier(task: Task) -> Classifier:
         raise _refuse(task, f"no observation model at {path} (a relative path is taken from "
                       "the task file's folder)")
     try:
-        om: Any = importlib.import_module("dsl.observation_model")
-    except ImportError:
-        raise _refuse(task, "this snapfit cannot read observation models yet "
-                      "(dsl.observation_model is missing)") from None
-    model = om.load(path)
+        model = _load(path, path.stat().st_mtime_ns)
+    except om.ObservationModelError as e:
+        raise _refuse(task, f"the observation model is unusable: {e}") from None
+    assert task.tree is not None
+    missing = sorted(set(task.elements) - set(model.elements))
+    if missing:
+        raise _refuse(task, f"the observation model {path.name} has no trials of the "
+                      f"task's elements {', '.join(missing)}")
+    return model
 
+
+def model_classifier(model: om.ObservationModel) -> Classifier:
+    """``dsl.observation_model.classify`` on ``model``."""
     def classify(element: str, series: Mapping[str, np.ndarray]) -> str:
-        return str(om.classify(model, element, series))
-
+        return om.classify(model, element, {k: np.asarray(v, dtype=float)
+                                            for k, v in series.items()})
     return classify
 
 
+def model_replanner(model: om.ObservationModel, depth: int = REPLAN_DEPTH) -> Replanner:
+    """The designer, online: a subtree from the router's belief (None when it cannot)."""
+    def replan(belief: Mapping[str, float], _records: list[dict[str, Any]]) -> TreeNode | None:
+        try:
+            return TreeNode.model_validate(design_replan(model, dict(belief), depth))
+        except om.ObservationModelError:
+            return None  # nothing to plan from (every state a dead end): the run fails
+    return replan
+
+
 def tree_router(task: Task, seed: int, misclassify: float = 0.0,
-                classifier: Classifier | None = None) -> TreeRouter | None:
-    """A fresh router for one run of ``task`` (None for a task without a tree)."""
+                classifier: Classifier | None = None, replan: bool = True) -> TreeRouter | None:
+    """A fresh router for one run of ``task`` (None for a task without a tree).
+    ``replan``: re-plan online on an unplanned or likely wrong label (``--no-replan``
+    turns it off, for comparison)."""
     if task.tree is None:
         return None
-    return TreeRouter(task, classifier or model_classifier(task), misclassify=misclassify,
-                      seed=seed)
+    if classifier is not None:
+        return TreeRouter(task, classifier, misclassify=misclassify, seed=seed)
+    model = observation_model(task)
+    return TreeRouter(task, model_classifier(model),
+                      replan=model_replanner(model) if replan else None,
+                      observations=model, misclassify=misclassify, seed=seed)
 
 
-__all__ = ["model_classifier", "observations_path", "tree_router"]
+__all__ = ["REPLAN_DEPTH", "model_classifier", "model_replanner", "observation_model",
+           "observations_path", "tree_router"]

@@ -21,11 +21,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from dsl.tree_lowering import SETTLE_S
 from snapfit.prepare.elements import ELEMENTS, element_state
 
-REST_S = 0.5
+REST_S = SETTLE_S
 """How long the peg is held still after each element: the settled state is the one the
-next element starts from (docs/peg_in_hole.md, "Why the rest")."""
+next element starts from (docs/peg_in_hole.md, "Why the rest"). The tree's settle after
+each element (``dsl.tree_lowering.SETTLE_S``), one constant: the runtime's next element
+starts from the state the trials measured."""
 APPROACH_Z_MM = 2.0
 """The approach height of the peg's bottom over the nominal top surface [mm] (S0)."""
 

@@ -19,6 +19,7 @@ from typing import Any
 
 import dsl
 from dsl.model import Task
+from dsl.observation_model import element_samples
 from runtime.executor import RunOptions, Status
 from sim import PegTruth
 from snapfit.episode import build_episode
@@ -108,15 +109,12 @@ def run_trial(job: TrialJob, index: int) -> dict[str, Any]:
         reason = f"abort:{result.abort.limit}"
     else:
         reason = end_reason(ELEMENTS[trial.element], visit.exit)
-    # The ticks from the element's entry to the one whose signals ended it (recorded under
-    # the next state: the executor enters it within that tick), every decimate-th counted
-    # back from the end, so the last sample is the one that ended the element.
+    # The one sampling rule the runtime's tree router classifies by (element_samples).
     trace = result.trace
     time_s = trace.column("time_s")
-    eps = 1e-9
-    ticks = (time_s >= visit.t_start_s - eps) & (time_s <= visit.t_end_s + eps)
     series = {c: [round(float(v), SERIES_DIGITS)
-                  for v in trace.column(f"f_{c}")[ticks][::-job.decimate][::-1]]
+                  for v in element_samples(time_s, trace.column(f"f_{c}"), visit.t_start_s,
+                                           visit.t_end_s, job.decimate)]
               for c in CHANNELS}
     row.update(end_reason=reason, series=series,
                duration_s=round(visit.t_end_s - visit.t_start_s, 6))

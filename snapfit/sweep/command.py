@@ -40,7 +40,8 @@ def _manifest(args: argparse.Namespace) -> Manifest:
     seeds = list(range(first, first + (args.seeds or DEFAULT_SEEDS)))
     params = tuple(sorted(parse_overrides(args.param).items()))
     return SweepSession.check(args.file, seeds, args.vary or [], args.traces,
-                              Path(args.out or DEFAULT_OUT), params, args.misclassify)
+                              Path(args.out or DEFAULT_OUT), params, args.misclassify,
+                              args.replan)
 
 
 def _check_options(args: argparse.Namespace) -> None:
@@ -58,6 +59,8 @@ def _check_options(args: argparse.Namespace) -> None:
             given.append("--param")
         if args.misclassify:
             given.append("--misclassify")
+        if not args.replan:
+            given.append("--no-replan")
         if given:
             raise SweepOptionsError(f"--resume takes the seeds, overrides and folder of the "
                                     f"sweep it resumes (from its sweep.json); drop "

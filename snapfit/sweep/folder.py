@@ -50,13 +50,15 @@ class Manifest:
     """``--param NAME=VALUE`` overrides, as (name, value text) pairs."""
     misclassify: float = 0.0
     """``--misclassify P``: a tree's label-swap probability (absent in older manifests)."""
+    replan: bool = True
+    """False with ``--no-replan`` (absent in older manifests: True)."""
 
     def to_json(self) -> dict[str, Any]:
         return {"format": MANIFEST_FORMAT, "version": MANIFEST_VERSION, "task": self.task,
                 "file": self.file, "seeds": list(self.seeds),
                 "vary": {k: v for k, v in self.vary}, "traces": self.traces,
                 "params": {k: v for k, v in self.params},
-                "misclassify": self.misclassify,
+                "misclassify": self.misclassify, "replan": self.replan,
                 "source": self.source}
 
     @classmethod
@@ -72,7 +74,8 @@ class Manifest:
                        traces=bool(data["traces"]),
                        params=tuple((str(k), str(v))
                                     for k, v in dict(data.get("params", {})).items()),
-                       misclassify=float(data.get("misclassify", 0.0)))
+                       misclassify=float(data.get("misclassify", 0.0)),
+                       replan=bool(data.get("replan", True)))
         except (KeyError, TypeError, ValueError) as e:
             raise SweepFolderError(f"{where}: damaged manifest ({type(e).__name__}: {e})") from e
 

@@ -45,6 +45,8 @@ class SweepJob:
     params: tuple[tuple[str, str], ...] = ()
     misclassify: float = 0.0
     """A tree's label-swap probability (``--misclassify``, ``runtime.tree``)."""
+    replan: bool = True
+    """Whether a tree re-plans online (``--no-replan`` turns it off)."""
 
     def task(self) -> dsl.Task:
         """The task as the sweep runs it: parsed, with the overrides applied."""
@@ -63,7 +65,8 @@ def compiled_task(job: SweepJob) -> CompiledTask:
 def run_seed(job: SweepJob, seed: int) -> dict[str, Any]:
     """Run one seeded episode; return its summary (``summary.json``'s content)."""
     t0 = time.perf_counter()
-    report = run_episode(compiled_task(job), seed, RunOptions(), misclassify=job.misclassify)
+    report = run_episode(compiled_task(job), seed, RunOptions(), misclassify=job.misclassify,
+                         replan=job.replan)
     summary = report.summary()
     if job.trace_dir is not None:
         folder = Path(job.trace_dir) / str(seed)

@@ -50,12 +50,13 @@ class SweepSession:
         m = folder.manifest
         trace_dir = str(folder.runs_dir.resolve()) if m.traces else None
         self.job = SweepJob(source=m.source, file=m.file, vary=m.vary, trace_dir=trace_dir,
-                            params=m.params, misclassify=m.misclassify)
+                            params=m.params, misclassify=m.misclassify,
+                            replan=m.replan)
 
     @staticmethod
     def check(file: str, seeds: list[int], vary: list[str], traces: bool,
               out: Path, params: tuple[tuple[str, str], ...] = (),
-              misclassify: float = 0.0) -> Manifest:
+              misclassify: float = 0.0, replan: bool = True) -> Manifest:
         """Everything that can be wrong with a new sweep's request, found before anything
         is made: the task file, ``--vary``, ``--out``, the scene. Returns the manifest."""
         path = Path(file)
@@ -65,7 +66,7 @@ class SweepSession:
         check_out_parent(out)
         manifest = Manifest(task=task.task, file=file, source=path.read_text(encoding="utf-8"),
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
-                            params=params, misclassify=misclassify)
+                            params=params, misclassify=misclassify, replan=replan)
         # Compile here, once: scene errors show before the folder is made, and the native
         # tick is in the cache (and, forked, in the local workers) before they start.
         compiled_task(SweepJob(source=manifest.source, file=file, vary=manifest.vary,
@@ -125,6 +126,7 @@ class SweepSession:
                                      for k, v in m.vary},
             "params": dict(m.params),
             **({"misclassify": m.misclassify} if m.misclassify else {}),
+            **({} if m.replan else {"replan": False}),
             "backend": backend, "workers": workers,
             "runs_this_invocation": ran, "wall_s": round(wall_s, 3),
             "episodes_per_min": round(60.0 * ran / wall_s, 2) if ran and wall_s > 0 else None,

@@ -27,7 +27,7 @@ MODEL = {"Downward": {"free": (0.0, 0.02), "blocked": (0.15, 1.0)}}
 
 def nearest(element: str, series: Mapping[str, np.ndarray]) -> str:
     f = features(series)
-    x = (f["Fz_mean"], f["Fz_std"])
+    x = (f["mean(Fz)"], f["std(Fz)"])
     return min(MODEL[element], key=lambda lab: math.dist(x, MODEL[element][lab]))
 
 
@@ -55,10 +55,10 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     assert tree["n_elements"] == len(labels)
     for e in tree["elements"]:
         assert e["element"] == "Downward" and e["planned"]
-        assert set(e["features"]) == {f"{c}_{k}" for c in ("Fy", "Fz", "Mtheta")
-                                      for k in ("mean", "std")}
+        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta")
+                                      for k in ("mean", "std")}  # the model's names
         assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
-        assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no confusion given
+        assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no model given
     visits = [v for v in r.states if v.name == "tree:Downward"]
     assert len(visits) == len(labels) and all(v.element == "Downward" for v in visits)
 
@@ -87,20 +87,6 @@ def test_a_label_not_planned_for_fails_or_goes_to_the_replanner(compiled) -> Non
     assert [n for _, n in asked] == [1, 2]
     assert [e.get("replanned") for e in report.result.summary()["tree"]["elements"]] == [
         True, True]
-
-
-def test_the_confusion_matrix_updates_the_belief(compiled) -> None:  # type: ignore[no-untyped-def]
-    """With P(label | state) per element the belief is Bayes' posterior after each label:
-    'blocked' from Downward is likely from S5 or S6, unlikely from S9."""
-    conf = {"Downward": {"S9": {"free": 0.9, "blocked": 0.1},
-                         "S5": {"free": 0.05, "blocked": 0.95},
-                         "S6": {"free": 0.05, "blocked": 0.95}}}
-    router = TreeRouter(compiled.task, nearest, confusion=conf)
-    report = run_episode(compiled, 1, RunOptions(router=router))
-    belief = report.result.summary()["tree"]["elements"][0]["belief"]
-    z = 0.25 * 0.1 + 2 * 0.375 * 0.95
-    assert belief == pytest.approx({"S9": 0.25 * 0.1 / z, "S5": 0.375 * 0.95 / z,
-                                    "S6": 0.375 * 0.95 / z}, abs=1e-6)
 
 
 def test_misclassify_swaps_labels_seeded_and_says_so(compiled) -> None:  # type: ignore[no-untyped-def]
