@@ -1,0 +1,108 @@
+"""End to end: tasks/peg_in_hole.task, the designed task sequence tree, run against the
+peg scene's real contacts with its shipped observation model (tasks/models/), and the
+pieces it is joined from agreeing with each other: the task's elements are the ones the
+preparatory trials ran, and the runtime's belief is the model's own arithmetic."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dsl
+from dsl import observation_model as om
+from dsl.tree_lowering import element_state, lower_tree
+from runtime.executor import RunOptions
+from runtime.tree import LIKELY_WRONG_P
+from snapfit.cli import main
+from snapfit.prepare.elements import ELEMENTS
+from snapfit.prepare.elements import element_state as trial_state
+from snapfit.prepare.trial import CHANNELS
+from snapfit.runner import compile_for_scene, run_episode
+from snapfit.tree_wiring import observation_model
+
+ROOT = Path(__file__).resolve().parents[2]
+PEG_TREE = ROOT / "tasks" / "peg_in_hole.task"
+
+
+@pytest.fixture(scope="module")
+def task() -> dsl.Task:
+    return dsl.load(PEG_TREE)
+
+
+def _header(path: Path) -> str:
+    text = path.read_text(encoding="utf-8")
+    return text[:text.index("# --- The five task elements")]
+
+
+def test_the_tasks_elements_are_the_ones_the_trials_ran(task: dsl.Task) -> None:
+    """Each of the task's five elements, written out as the tree runs it, has the same
+    constraints and the same exit conditions as the plain state the preparatory trials
+    ran (snapfit/prepare/elements.py): the observation model describes these elements."""
+    lowered = lower_tree(task)
+    for name, el in ELEMENTS.items():
+        text = _header(PEG_TREE) + trial_state(el, "trial", "done") + (
+            "state approach:\n    hold x y z phi psi theta\n"
+            "    until time_in_state > 0.1 s -> trial\n")
+        trial = dsl.load_text(text, "t.task",
+                              "task").states["trial"]
+        ours = lowered.states[element_state(name)]
+        assert ours.constraints == trial.constraints, name
+        conditions = [t.condition.to_text() for t in ours.transitions]
+        theirs = [t.condition.to_text() for t in trial.transitions]
+        theirs.append(f"time_in_state > {el.timeout_s:g} s")  # its time bound, as a stop
+        assert sorted(conditions) == sorted(theirs), name
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
+        task: dsl.Task, seed: int) -> None:
+    """Two seeds of the shipped tree: the run ends, its verdict agrees with the ground
+    truth (inserted), every element's record has the model's feature names and one of the
+    model's labels for that element, and every believed (not doubted) label moved the
+    belief exactly as dsl.observation_model.update_belief does from the belief before."""
+    model = observation_model(task)
+    report = run_episode(compile_for_scene(task), seed, RunOptions())
+    assert report.success == report.sim_truth["inserted"], report.result.reason
+    records = report.result.summary()["tree"]["elements"]
+    assert records
+    belief = dict(task.tree.initial_belief) if task.tree else {}
+    for r in records:
+        el = model.element(r["element"])
+        assert r["label"] in el.labels
+        assert set(r["features"]) == {f"{s}({c})" for c in CHANNELS for s in om.STATISTICS}
+        if r["label_probability"] >= LIKELY_WRONG_P:
+            known = {s: p for s, p in belief.items() if s in el.initial_states or s == model.goal}
+            total = sum(known.values())
+            want = om.update_belief(el, {s: p / total for s, p in known.items()}, r["label"],
+                                    0.0, model.goal)
+            assert r["belief"] == pytest.approx({s: round(p, 6) for s, p in want.items()},
+                                                abs=2e-6)
+        belief = r["belief"]
+
+
+def test_the_runtimes_features_are_the_trials_features(task: dsl.Task) -> None:
+    """The classifier sees what the trials recorded: the same sampling rule (every
+    sample-period-th tick counted back from the tick that stopped the element)."""
+    time_s = np.arange(0.0, 0.1005, 0.001)
+    x = np.arange(time_s.size, dtype=float)
+    got = om.element_samples(time_s, x, 0.0105, 0.05, 5)
+    assert got[-1] == 50 and np.all(np.diff(got) == 5) and got[0] == 15
+
+
+def test_an_unreadable_observation_model_is_bad_input(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """A damaged model the tree names: check and run exit 2, naming the tree's line and
+    the model's defect, no traceback."""
+    (tmp_path / "models").mkdir()
+    model = json.loads((ROOT / "tasks" / "models" / "peg_observation.json").read_text())
+    model["version"] = 99
+    (tmp_path / "models" / "peg_observation.json").write_text(json.dumps(model))
+    copy = tmp_path / "peg_in_hole.task"
+    copy.write_text(PEG_TREE.read_text())
+    assert main(["check", str(copy)]) == 2
+    err = capsys.readouterr().err
+    assert "the observation model is unusable" in err and "version 99" in err
+    assert f"{copy}:" in err and "Traceback" not in err
