@@ -106,3 +106,52 @@ def test_an_unreadable_observation_model_is_bad_input(tmp_path: Path,
     err = capsys.readouterr().err
     assert "the observation model is unusable" in err and "version 99" in err
     assert f"{copy}:" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("weights", [(1.0, 1.0), (0.0, 1.0)])
+def test_every_designed_element_node_has_a_branch(weights: tuple[float, float]) -> None:
+    """On the shipped model (many small labels) the designer may find every label of a
+    node below the pruning probability; it keeps the likeliest one, so every element
+    node has a branch (a node without one cannot be written as a tree section) and the
+    tree's text parses."""
+    from learn.tree_design import Weights, design
+
+    model = om.load(ROOT / "tasks" / "models" / "peg_observation.json")
+    root, _ = design(model, {"S0": 1.0}, 8, Weights(*weights))
+    todo = [root]
+    while todo:
+        node = todo.pop()
+        if node.element is not None:
+            assert node.branches, node.belief
+            todo.extend(child for _, child in node.branches.values())
+
+
+def test_a_likely_wrong_label_widens_the_belief_and_re_plans(task: dsl.Task) -> None:
+    """From S9 (free in the slot) Downward reaches the floor; a label the trials from S9
+    never showed has probability 0 there: the router takes it as likely wrong, updates
+    from the prior widened by DOUBT_SPREAD (so the label's own evidence places the peg),
+    and asks the re-plan hook, marking the record 'doubt' when the label had a branch."""
+    from runtime.tree import DOUBT_SPREAD, TreeRouter
+
+    model = observation_model(task)
+    el = model.element("Downward")
+    from_s9 = om.predict(el, {"S9": 1.0})
+    wrong = next(lab for lab in el.labels if lab not in from_s9)
+    asked: list[dict[str, float]] = []
+
+    def hook(belief, _records):  # type: ignore[no-untyped-def]
+        asked.append(dict(belief))
+        return task.tree.root if task.tree else None
+
+    router = TreeRouter(task, lambda e, s: wrong, replan=hook, observations=model)
+    router.belief = {"S9": 1.0}
+    assert router._track("Downward", wrong) == 0.0
+    widened = {s: DOUBT_SPREAD / len(el.initial_states) for s in el.initial_states}
+    widened["S9"] += 1.0 - DOUBT_SPREAD
+    assert router.belief == pytest.approx(om.update_belief(el, widened, wrong, 0.0, model.goal))
+    router.label, router.p_label = wrong, 0.0
+    router.records = [{"element": "Downward"}]
+    router.node = task.tree.root.model_copy(update={"branches": {wrong: task.tree.root}}) \
+        if task.tree else router.node
+    router._branch()
+    assert asked == [router.belief] and router.records[-1]["replan_reason"] == "doubt"
