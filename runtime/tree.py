@@ -16,18 +16,18 @@ the tree's initial belief; after each label it moves to the element's next state
 ``dsl.observation_model.update_belief`` with the model's transitions and its left-out
 label counts (its confusion): exactly the designer's arithmetic, so on a planned,
 believable label the router's belief is the one the tree's branch was designed for. A
-label whose probability from the belief is below ``likely_wrong`` (:data:`LIKELY_WRONG_P`)
-says the belief (or the label) is wrong: the belief is then updated from a prior widened
-by :data:`DOUBT_SPREAD` (that share of it spread evenly over every state the element was
-tried from), so the label's own evidence names where the peg may be even when the old
-belief could not explain it. Mass on a state no trial started from (a dead end of the
-model) cannot be tracked and is dropped.
+label that is likely wrong (:meth:`TreeRouter.trust` below ``likely_wrong``,
+:data:`LIKELY_WRONG_P`) says the belief (or the label) is wrong: the belief is then
+updated from a prior widened by :data:`DOUBT_SPREAD` (that share of it spread evenly over
+every state the element was tried from), so the label's own evidence names where the peg
+may be even when the old belief could not explain it. Mass on a state no trial started
+from (a dead end of the model) cannot be tracked and is dropped.
 
 Re-planning (the hook :data:`Replanner`, the designer, wired by ``snapfit.tree_wiring``):
 when a label is one the node has no branch for, or when the belief says the label was
-likely wrong: its probability from the belief before it, ``P(label | belief, element)``,
-is below ``likely_wrong`` (:data:`LIKELY_WRONG_P`). The run goes on with the subtree the
-hook designs from the current belief; without a hook an unplanned label fails the run.
+likely wrong (its trust, the probability that it is right, below ``likely_wrong``). The
+run goes on with the subtree the hook designs from the current belief; without a hook an
+unplanned label fails the run (and a doubted one follows its planned branch).
 """
 
 from __future__ import annotations
@@ -56,12 +56,19 @@ DOUBT_SPREAD = 0.3
 """When a label is likely wrong, the share of the prior spread evenly over every state
 the element was tried from before the update (the rest keeps the old belief): enough that
 the label's own evidence wins over a belief that could not explain it."""
-LIKELY_WRONG_P = 0.05
-"""A label whose probability from the belief before it is below this is taken as likely
-wrong: the router re-plans from the belief after it (the planned branch was designed for
-a belief that this label makes improbable). 5 %: rare enough that a correct label is
-seldom doubted (a doubted correct label only re-plans from a belief that still holds the
-truth), common enough to catch a label the classifier or --misclassify got wrong."""
+LIKELY_WRONG_P = 0.5
+"""A label is taken as likely wrong when the probability that it is right is below this:
+``trust = p (1 - e) / (p (1 - e) + e / (L - 1))``, with ``p`` the label's probability from
+the belief before it (``P(label | belief, element)``), ``e`` the element's classification
+error rate (1 - its leave-one-out accuracy in the model, at least :data:`MIN_ERROR_RATE`)
+and ``L`` its number of labels (a wrong label is one of the other L - 1). Then the router
+re-plans from the belief after it: the planned branch was designed for a belief that
+this label makes improbable. A rare but believable outcome (p = 2 % among 12 labels at a
+5 % error rate: trust 0.8) is followed as planned; one the belief cannot explain (p = 0)
+never is."""
+MIN_ERROR_RATE = 0.01
+"""The least classification error rate assumed (a model whose LOOCV was perfect still
+errs on outcomes unlike its trials)."""
 MAX_TREE_ELEMENTS = 30
 """A run of a tree fails after this many elements (a re-planning that never converges)."""
 
@@ -155,16 +162,29 @@ class TreeRouter:
         series = self._series(trace, visit)
         said = self.classify(element, series)
         self.label = self._maybe_swapped(said)
-        self.p_label = self._track(element, self.label)
+        p = self._track(element, self.label)
+        self.p_label = self.trust(element, p)
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
             "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
             "features": {k: round(v, 6) for k, v in features(series).items()},
             "label": self.label, "planned": self.label in self.node.branches,
-            "label_probability": round(self.p_label, 6),
+            "label_probability": round(p, 6), "label_trust": round(self.p_label, 6),
             "belief": {s: round(p, 6) for s, p in self.belief.items()}})
         if self.label != said:
             self.records[-1]["swapped_from"] = said
+
+    def trust(self, element: str, p_label: float) -> float:
+        """The probability that a label of probability ``p_label`` (from the belief) is
+        right (:data:`LIKELY_WRONG_P`); 1 without a model."""
+        om = self.observations
+        if om is None or element not in om.elements:
+            return 1.0
+        el = om.elements[element]
+        err = max(1.0 - el.loocv_accuracy, MIN_ERROR_RATE)
+        right = p_label * (1.0 - err)
+        wrong = err / max(len(el.labels) - 1, 1)
+        return right / (right + wrong)
 
     def _track(self, element: str, label: str) -> float:
         """Move the belief on by ``label``; return P(label | the belief before it)."""
@@ -177,7 +197,7 @@ class TreeRouter:
         total = sum(known.values())
         known = {s: p / total for s, p in known.items()} if total > 0 else {}
         p_label = predict(el, known, 0.0, om.goal).get(label, (0.0, {}))[0] if known else 0.0
-        if p_label < self.likely_wrong:
+        if self.trust(element, p_label) < self.likely_wrong:
             even = DOUBT_SPREAD / len(el.initial_states)
             widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
             for s in el.initial_states:
@@ -229,7 +249,7 @@ __all__ = [
     "CHANNELS",
     "DOUBT_SPREAD",
     "LIKELY_WRONG_P",
-    "MAX_TREE_ELEMENTS",
+    "MAX_TREE_ELEMENTS", "MIN_ERROR_RATE",
     "Classifier",
     "Replanner",
     "TreeRouter",

@@ -73,7 +73,7 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
         el = model.element(r["element"])
         assert r["label"] in el.labels
         assert set(r["features"]) == {f"{s}({c})" for c in CHANNELS for s in om.STATISTICS}
-        if r["label_probability"] >= LIKELY_WRONG_P:
+        if r["label_trust"] >= LIKELY_WRONG_P:
             known = {s: p for s, p in belief.items() if s in el.initial_states or s == model.goal}
             total = sum(known.values())
             want = om.update_belief(el, {s: p / total for s, p in known.items()}, r["label"],
