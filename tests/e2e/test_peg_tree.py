@@ -155,3 +155,13 @@ def test_a_likely_wrong_label_widens_the_belief_and_re_plans(task: dsl.Task) -> 
         if task.tree else router.node
     router._branch()
     assert asked == [router.belief] and router.records[-1]["replan_reason"] == "doubt"
+
+
+def test_the_fixed_sequence_baseline_is_the_same_task_without_branches(task: dsl.Task) -> None:
+    """docs/peg_fixed_sequence.task (the baseline of docs/peg_tree.md) has the tree task's
+    scene and elements, and runs the sequence chosen there with the tree's rest."""
+    fixed = dsl.load(ROOT / "docs" / "peg_fixed_sequence.task")
+    assert fixed.elements == task.elements and fixed.scene == task.scene
+    runs = [fixed.states[f"e{k}"].run for k in range(1, 7)]
+    assert [r.element for r in runs if r is not None] == [
+        "Downward", "Right", "Left", "CW", "Right", "Downward"]
