@@ -188,7 +188,9 @@ def cmd_explain(args: argparse.Namespace) -> int:
         if not picture.parent.is_dir():
             raise GraphError(f"--graph: cannot write {picture}: No such file or directory (no "
                              f"folder {picture.parent})")
-        for p in (picture, picture.with_suffix(".mmd")):
+        from snapfit.tree_graph import tree_path
+
+        for p in (picture, picture.with_suffix(".mmd"), tree_path(picture)):
             if p.exists():
                 raise OutputExistsError(f"{p} exists; --graph never overwrites a file")
     task, warnings = _load(args.file)

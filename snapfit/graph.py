@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
 from dsl.model import Task
+from dsl.trees import TREE_STATE
 from dsl.units import TIME, format_quantity
 from snapfit.errors import UsageError
 
@@ -65,6 +66,8 @@ class StateGraph:
 def state_graph(task: Task) -> StateGraph:
     """The graph of ``task``'s state machine, edges in the order the runtime checks them."""
     nodes = [GraphNode(n, "initial" if n == task.initial else "state") for n in task.states]
+    if task.tree is not None:  # '-> tree' enters the tree section (drawn on its own)
+        nodes.append(GraphNode(TREE_STATE, "state"))
     nodes += [GraphNode(n, kind) for n, kind in task.final.items()]
     edges: list[GraphEdge] = []
     for name, st in task.states.items():
@@ -214,18 +217,25 @@ def _draw_edge(ax: Axes, a: tuple[float, float], b: tuple[float, float], step: i
             bbox={"fc": "white", "ec": "none", "pad": 0.5, "alpha": 0.85})
 
 
-def write_graph(task: Task, path: Path) -> tuple[Path, Path]:
-    """Write the picture (``.png`` or ``.svg``) and the Mermaid text (``.mmd``) beside it."""
+def write_graph(task: Task, path: Path) -> tuple[Path, ...]:
+    """Write the picture (``.png`` or ``.svg``) and the Mermaid text (``.mmd``) beside it;
+    for a task with a tree also the tree's picture (:func:`snapfit.tree_graph.tree_path`)."""
     if path.suffix.lower() not in PICTURE_SUFFIXES:
         raise GraphError(f"graph picture must end in .png or .svg, got '{path.name}'")
     graph = state_graph(task)
     mmd = path.with_suffix(".mmd")
+    written = [path, mmd]
     try:
         draw_graph(graph, path, f"task '{task.task}': states")
         mmd.write_text(mermaid_text(graph), encoding="utf-8")
+        if task.tree is not None:  # the tree beside the states it is lowered onto
+            from snapfit.tree_graph import draw_tree, tree_path
+
+            written.append(draw_tree(task.tree, tree_path(path),
+                                     f"task '{task.task}': its task sequence tree"))
     except OSError as e:
         raise GraphError(f"cannot write {e.filename or path}: {e.strerror or e}") from e
-    return path, mmd
+    return tuple(written)
 
 
 __all__ = ["PICTURE_SUFFIXES", "GraphEdge", "GraphError", "GraphNode", "StateGraph",

@@ -1,0 +1,47 @@
+"""explain --graph on a task with a tree: the state graph has the 'tree' state its states
+enter (it crashed with KeyError 'tree', exit 3), and the tree is drawn beside it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+import dsl
+from dsl.trees import TaskTree, TreeNode
+from snapfit.cli import main
+from snapfit.graph import state_graph
+from snapfit.tree_graph import _count, tree_path
+
+ROOT = Path(__file__).resolve().parents[2]
+PEG_TREE = ROOT / "tasks" / "peg_in_hole.task"
+
+
+def test_the_state_graph_has_the_tree_state() -> None:
+    graph = state_graph(dsl.load(PEG_TREE))
+    names = {n.name for n in graph.nodes}
+    assert "tree" in names and all(e.target in names for e in graph.edges)
+
+
+def test_explain_graph_draws_the_tree_and_never_overwrites(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    picture = tmp_path / "g.png"
+    assert main(["explain", str(PEG_TREE), "--graph", str(picture)]) == 0
+    drawn = tree_path(picture)
+    assert drawn == tmp_path / "g_tree.png"
+    with Image.open(drawn) as im:
+        assert im.format == "PNG" and im.size[1] > im.size[0]  # a tall tree, root left
+    assert str(drawn) in capsys.readouterr().err
+    picture.unlink()
+    picture.with_suffix(".mmd").unlink()
+    assert main(["explain", str(PEG_TREE), "--graph", str(picture)]) == 2  # g_tree.png exists
+    assert "g_tree.png exists" in capsys.readouterr().err
+
+
+def test_a_subtree_below_the_bound_is_counted_not_drawn() -> None:
+    leaf = TreeNode(result="success")
+    node = TreeNode(element="Down", branches={"a": leaf, "b": TreeNode(
+        element="Left", branches={"c": leaf, "d": TreeNode(result="failure")})})
+    assert _count(node) == (2, 3)
+    TaskTree(root=node)  # a valid tree section
