@@ -15,23 +15,8 @@ from collections.abc import Iterator
 
 from dsl import model as m
 from dsl.errors import Diagnostic
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not
+from dsl.expression_tree import Call, Expr, Name, walk
 from dsl.signal_typing import unknown
-
-
-def _calls(e: Expr) -> Iterator[Expr]:
-    yield e
-    if isinstance(e, Call):
-        for a in e.args:
-            yield from _calls(a)
-    elif isinstance(e, Neg | Not):
-        yield from _calls(e.operand)
-    elif isinstance(e, BinOp | Compare):
-        yield from _calls(e.left)
-        yield from _calls(e.right)
-    elif isinstance(e, BoolOp):
-        for o in e.operands:
-            yield from _calls(o)
 
 
 def _conditions(state: m.State) -> Iterator[tuple[Expr, str]]:
@@ -101,7 +86,7 @@ def cycle_diagnostics(task: m.Task) -> list[Diagnostic]:
     for sname, state in task.states.items():
         seen = reads.setdefault(sname, set())
         for cond, where in _conditions(state):
-            for node in _calls(cond):
+            for node in walk(cond):
                 if isinstance(node, Name) and node.id == "time":
                     seen.add("time")
                 if isinstance(node, Call) and node.fn == "entries" and node.args and \

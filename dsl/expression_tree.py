@@ -12,6 +12,7 @@ shows and what the golden files pin).
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -200,3 +201,23 @@ Expr = Annotated[
 
 for _cls in (Call, Neg, BinOp, Compare, BoolOp, Not):
     _cls.model_rebuild()
+
+
+def children(e: Expr) -> tuple[Expr, ...]:
+    """The direct sub-expressions of ``e``, left to right (none for a leaf)."""
+    if isinstance(e, Neg | Not):
+        return (e.operand,)
+    if isinstance(e, BinOp | Compare):
+        return (e.left, e.right)
+    if isinstance(e, BoolOp):
+        return e.operands
+    if isinstance(e, Call):
+        return e.args
+    return ()
+
+
+def walk(e: Expr) -> Iterator[Expr]:
+    """``e`` and every sub-expression of it, depth first, parents before children."""
+    yield e
+    for c in children(e):
+        yield from walk(c)

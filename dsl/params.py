@@ -29,7 +29,7 @@ from pydantic import BaseModel
 from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_parser import parse_expression
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num
+from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num, children
 from dsl.fields import Sourced, q_of
 from dsl.signal_typing import (
     TIME_SIGNALS,
@@ -170,7 +170,7 @@ class ParamTable:
             raise TaskFileError([Diagnostic(
                 f"unknown parameter or signal '{e.id}'{did_you_mean(e.id, known)}", e.pos,
                 key_path=path)])
-        for c in _children(e):
+        for c in children(e):
             self._unknown_name(c, path)
 
     def _reads_signal(self, e: Expr) -> bool:
@@ -178,7 +178,7 @@ class ParamTable:
             return True
         if isinstance(e, Name):
             return e.id in TIME_SIGNALS or e.id in self.signals
-        return any(self._reads_signal(c) for c in _children(e))
+        return any(self._reads_signal(c) for c in children(e))
 
     def is_expression(self, text: str) -> bool:
         """True when ``text`` is meant as a parameter expression: it names a parameter, or
@@ -269,18 +269,6 @@ class ParamTable:
         if isinstance(e, Call) and e.fn not in OUTPUT_FUNCTIONS:
             return e.model_copy(update={"args": tuple(self._cond(a) for a in e.args)})
         return e
-
-
-def _children(e: Expr) -> tuple[Expr, ...]:
-    if isinstance(e, Neg | Not):
-        return (e.operand,)
-    if isinstance(e, BinOp | Compare):
-        return (e.left, e.right)
-    if isinstance(e, BoolOp):
-        return e.operands
-    if isinstance(e, Call):
-        return e.args
-    return ()
 
 
 def check_params(task: m.Task) -> list[Diagnostic]:

@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Neg, Not
+from dsl.expression_tree import Call, Expr, walk
 
 RATE_WINDOW_S = 0.010
 """The window of ``rate(out)`` [s]: 10 ticks at 1 kHz."""
@@ -30,15 +30,7 @@ def reads_rate(exprs: Iterable[Expr]) -> bool:
 
 
 def _reads(e: Expr) -> bool:
-    if isinstance(e, Call):
-        return e.fn in ("rate", "stalled") or any(_reads(a) for a in e.args)
-    if isinstance(e, Neg | Not):
-        return _reads(e.operand)
-    if isinstance(e, BinOp | Compare):
-        return _reads(e.left) or _reads(e.right)
-    if isinstance(e, BoolOp):
-        return any(_reads(o) for o in e.operands)
-    return False
+    return any(isinstance(n, Call) and n.fn in ("rate", "stalled") for n in walk(e))
 
 
 class RateTracker:

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from dsl.builder.caller import source_line
 from dsl.errors import Diagnostic, TaskFileError
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Neg, Not
+from dsl.expression_tree import Call, Expr, Keyword, walk
 from dsl.model import Task
 from dsl.signal_typing import signal_dims, snap_model_path
 from dsl.units import FORCE, TORQUE
@@ -52,20 +52,10 @@ class ModelRef:
 
 
 def _keywords(e: Expr) -> Iterator[Keyword]:
-    if isinstance(e, Call):
-        kw = snap_model_path(e)
+    for node in walk(e):
+        kw = snap_model_path(node) if isinstance(node, Call) else None
         if kw is not None:
             yield kw
-        for a in e.args:
-            yield from _keywords(a)
-    elif isinstance(e, BoolOp):
-        for o in e.operands:
-            yield from _keywords(o)
-    elif isinstance(e, Not | Neg):
-        yield from _keywords(e.operand)
-    elif isinstance(e, Compare | BinOp):
-        yield from _keywords(e.left)
-        yield from _keywords(e.right)
 
 
 def model_refs(task: Task) -> list[ModelRef]:
