@@ -9,17 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim import (
-    ESTOP_HOME_Q_BY_SLOT,
-    UR5E_FLANGE_SITE,
-    UR5E_FT_SITE,
-    UR5E_JOINT_NAMES,
-    EstopSceneParams,
-    FtSensorParams,
-    MujocoRobot,
-    MujocoSim,
-    build_estop_model,
-)
+from sim import ESTOP_HOME_Q_BY_SLOT, UR5E_JOINT_NAMES, EstopSceneParams, build_estop_model
+from tests.sim.arm_in_scene import arm_in_scene
 
 
 def test_a_reference_driven_into_a_limit_stops_there_and_comes_back_at_once() -> None:
@@ -28,9 +19,7 @@ def test_a_reference_driven_into_a_limit_stops_there_and_comes_back_at_once() ->
     wrist = model.joint(UR5E_JOINT_NAMES[5]).id
     hi = home[5] + 0.05
     model.jnt_range[wrist] = (home[5] - 0.05, hi)
-    robot = MujocoRobot(MujocoSim.from_model(model), UR5E_JOINT_NAMES, UR5E_FLANGE_SITE,
-                        UR5E_FT_SITE, 0.001, FtSensorParams())
-    robot.reset(home)
+    robot = arm_in_scene(model)[0]  # reset at slot 3's home
     push = np.zeros(6)
     push[5] = 0.5  # rad/s: 0.25 rad over the 0.5 s, five times the room to the limit
     robot.command_joint_velocities(push)
