@@ -341,15 +341,20 @@ def _parse(text: str, form: str, start: SourcePos | None) -> Any:
             tree = _parser().parse(text, start=form)
         except UnexpectedInput as e:
             raise _missing_arrow(text, form, loc) or _explain(e, text, form, loc) from e
-        _check_depth(tree, loc)
-        try:
-            return _ToAst(loc).transform(tree)
-        except VisitError as e:
-            if isinstance(e.orig_exc, _Fail):
-                raise e.orig_exc from e
-            raise
+        return _transform(_ToAst(loc), tree, loc)
     except _Fail as f:
         raise TaskFileError([Diagnostic(f.message, f.pos, hint=f.hint)]) from f
+
+
+def _transform(transformer: _ToAst, tree: Tree[Token], loc: _Locator) -> Any:
+    """Check the depth, then transform; a refusal inside the transformer is its _Fail."""
+    _check_depth(tree, loc)
+    try:
+        return transformer.transform(tree)
+    except VisitError as e:
+        if isinstance(e.orig_exc, _Fail):
+            raise e.orig_exc from e
+        raise
 
 
 class _FromTaskTree(_ToAst):
@@ -366,13 +371,7 @@ def expression_from_tree(tree: Tree[Token], filename: str) -> Expr:
     file's already): the text is not parsed a second time."""
     loc = _Locator(SourcePos(filename, 1, 1))
     try:
-        _check_depth(tree, loc)
-        try:
-            result: Expr = _FromTaskTree(loc).transform(tree)
-        except VisitError as e:
-            if isinstance(e.orig_exc, _Fail):
-                raise e.orig_exc from e
-            raise
+        result: Expr = _transform(_FromTaskTree(loc), tree, loc)
     except _Fail as f:
         raise TaskFileError([Diagnostic(f.message, f.pos, hint=f.hint)]) from f
     return result
