@@ -31,6 +31,7 @@ from snapfit.errors import (
 )
 from snapfit.learn_command import add_learn_parser
 from snapfit.report import check_text
+from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
 from snapfit.watched_robot import Watcher
 from solver.errors import SolverError
 
@@ -48,6 +49,8 @@ def _print_diagnostics(diags: Sequence[dsl.Diagnostic]) -> None:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
+    """Validate a task file: syntax, names, units, 6-DOF accounting, modes, reachability.
+    Exit 0 if valid, 2 if not."""
     task, warnings = _load(args.file)
     from snapfit.preflight import preflight
 
@@ -65,6 +68,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    """Run a task in the MuJoCo simulation; print the state timeline and the result; write
+    trace, summary.json and a plot into a new folder under --out. Exit 0 success, 1 failed
+    or aborted."""
     from snapfit.run_command import run_command
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
@@ -102,6 +108,9 @@ def watch_of(args: argparse.Namespace) -> Watcher | None:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    """Benchmark: tick latency (median, p99), real-time factor with the 1 kHz controller
+    in the loop, compile time, and the tick as a ratio to an interleaved mj_step
+    reference."""
     from snapfit.bench import bench
 
     figures = bench(Path(args.file), seed=args.seed)
@@ -114,6 +123,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    """Run seeds FIRST..FIRST+N-1 of a task in simulation on local processes (or an
+    existing Dask cluster with --scheduler), with a progress bar on stderr. Each run's
+    summary.json is stored in a NEW folder under --out as soon as the run ends; then
+    report.json and report.md with plots (success rate and its 95 % Wilson interval,
+    verdict versus truth, cycle times, peak forces, time per state, failure reasons).
+    --resume DIR runs only the seeds missing there. Exit 0 only if every run succeeded and
+    every verdict agrees with the simulator's truth (seated and snapped); 1 otherwise; 2 bad
+    input; 130 interrupted."""
     from snapfit.sweep.command import sweep_command
 
     return sweep_command(args)
@@ -153,6 +170,10 @@ def _write_new(path: str | None, text: str) -> None:
 
 
 def cmd_fmt(args: argparse.Namespace) -> int:
+    """Convert a task file to the other syntax, or rewrite it in canonical layout. '--to
+    task' on a .task file keeps its comments; '--to yaml' writes canonical YAML from the
+    parsed task, so YAML comments are NOT kept. The result goes to stdout, or to -o PATH,
+    which must not exist yet (an existing file is never overwritten; exit 2)."""
     source = Path(args.file)
     task = dsl.load(source)  # every direction starts from a valid, readable file
     if args.to == "task" and source.suffix in SYNTAX_SUFFIXES["task"]:
@@ -170,6 +191,9 @@ def cmd_fmt(args: argparse.Namespace) -> int:
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
+    """Print the JSON Schema (draft 2020-12) of YAML task files, generated from the task
+    model and the YAML reader's key tables, with the model's docstrings as descriptions
+    (editor help and completion)."""
     from dsl.schema import task_schema
 
     _write_new(args.output, json.dumps(task_schema(), indent=2) + "\n")
@@ -177,6 +201,9 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 
 def cmd_explain(args: argparse.Namespace) -> int:
+    """Print a task in words: each chain's frames, links and coordinates (feature or
+    uncertain), each state's constraint table (output, mode, setpoint, gain, with units),
+    every transition, timeout and failure edge, and the warnings with their positions."""
     from snapfit.explain import explain_text
     from snapfit.graph import PICTURE_SUFFIXES, GraphError, write_graph
 
@@ -258,26 +285,19 @@ def build_parser() -> argparse.ArgumentParser:
         description="Check, run and benchmark snapfit task files (force-controlled assembly).")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    c = sub.add_parser("check", help="validate a task file and print a short summary",
-                       description="Validate a task file: syntax, names, units, 6-DOF "
-                       "accounting, modes, reachability. Exit 0 if valid, 2 if not.")
-    c.add_argument("file", help="task file (.yaml or .task)")
-    c.add_argument("--json", action="store_true",
-                   help="print the parsed model as JSON (the golden-file format)")
+    c = add_command(sub, "check", cmd_check, "validate a task file and print a short summary")
+    c.add_argument("file", help=TASK_FILE_HELP)
+    json_option(c, "the parsed model (the golden-file format)")
     c.add_argument("--strict", action="store_true",
                    help="treat warnings as errors: exit 2 if there is any warning")
-    c.set_defaults(fn=cmd_check)
 
-    r = sub.add_parser("run", help="run a task in simulation",
-                       description="Run a task in the MuJoCo simulation; print the state "
-                       "timeline and the result; write trace, summary.json and a plot into "
-                       "a new folder under --out. Exit 0 success, 1 failed or aborted.")
-    r.add_argument("file", help="task file (.yaml or .task)")
+    r = add_command(sub, "run", cmd_run, "run a task in simulation")
+    r.add_argument("file", help=TASK_FILE_HELP)
     r.add_argument("--seed", type=_seed, default=None, help="seed of the sampled uncertainties "
                    "and the sensor noise (default 0; with --from, the snapshot's)")
     r.add_argument("--out", default=str(DEFAULT_OUT),
                    help="parent folder of the new run folder (default ./runs)")
-    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    json_option(r, "the summary")
     r.add_argument("--until", metavar="STATE",
                    help="stop when STATE is entered and save snapshot.json in the run folder")
     r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
@@ -287,28 +307,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
     _watch_options(r)
-    r.set_defaults(fn=cmd_run)
 
-    b = sub.add_parser("bench", help="measure the control tick, real-time factor, compile time",
-                       description="Benchmark: tick latency (median, p99), real-time factor "
-                       "with the 1 kHz controller in the loop, compile time, and the tick as "
-                       "a ratio to an interleaved mj_step reference.")
+    b = add_command(sub, "bench", cmd_bench,
+                    "measure the control tick, real-time factor, compile time")
     b.add_argument("file", nargs="?", default="tasks/estop_button.yaml",
                    help="task file (default tasks/estop_button.yaml)")
     b.add_argument("--seed", type=_seed, default=0, help="seed of the benchmarked run")
-    b.add_argument("--json", action="store_true", help="print the figures as JSON")
-    b.set_defaults(fn=cmd_bench)
+    json_option(b, "the figures")
 
-    w = sub.add_parser(
-        "sweep", help="run many seeds of a task, locally or on a Dask cluster; write a report",
-        description="Run seeds FIRST..FIRST+N-1 of a task in simulation on local processes "
-        "(or an existing Dask cluster with --scheduler), with a progress bar on stderr. Each "
-        "run's summary.json is stored in a NEW folder under --out as soon as the run ends; "
-        "then report.json and report.md with plots (success rate and its 95 % Wilson "
-        "interval, verdict versus truth, cycle times, peak forces, time per state, failure "
-        "reasons). --resume DIR runs only the seeds missing there. Exit 0 only if every run "
-        "succeeded and every verdict agrees with the simulator's truth (seated and snapped); "
-        "1 otherwise; 2 bad input; 130 interrupted.")
+    w = add_command(sub, "sweep", cmd_sweep,
+                    "run many seeds of a task, locally or on a Dask cluster; write a report")
     w.add_argument("file", nargs="?", default=None,
                    help="task file (.yaml or .task); optional with --resume")
     w.add_argument("--seeds", type=_count, default=None, help="number of seeds (default 20)")
@@ -329,41 +337,25 @@ def build_parser() -> argparse.ArgumentParser:
                    "repeatable")
     w.add_argument("--traces", action="store_true",
                    help="also keep each run's trace (runs/<seed>/trace.csv, trace.json)")
-    w.add_argument("--json", action="store_true", help="print the report as JSON")
+    json_option(w, "the report")
     _param_option(w)
     _misclassify_option(w)
-    w.set_defaults(fn=cmd_sweep)
 
-    f = sub.add_parser("fmt", help="convert a task file between .task and YAML, or reformat it",
-                       description="Convert a task file to the other syntax, or rewrite it in "
-                       "canonical layout. '--to task' on a .task file keeps its comments; "
-                       "'--to yaml' writes canonical YAML from the parsed task, so YAML "
-                       "comments are NOT kept. The result goes to stdout, or to -o PATH, which "
-                       "must not exist yet (an existing file is never overwritten; exit 2).")
-    f.add_argument("file", help="task file (.yaml or .task)")
+    f = add_command(sub, "fmt", cmd_fmt,
+                    "convert a task file between .task and YAML, or reformat it")
+    f.add_argument("file", help=TASK_FILE_HELP)
     f.add_argument("--to", required=True, choices=("task", "yaml"), help="syntax to write")
-    f.add_argument("-o", "--output", metavar="PATH", default=None,
-                   help="write here instead of stdout; refused if PATH exists")
-    f.set_defaults(fn=cmd_fmt)
+    output_option(f)
 
-    s = sub.add_parser("schema", help="print the JSON Schema of the YAML task format",
-                       description="Print the JSON Schema (draft 2020-12) of YAML task files, "
-                       "generated from the task model and the YAML reader's key tables, with "
-                       "the model's docstrings as descriptions (editor help and completion).")
-    s.add_argument("-o", "--output", metavar="PATH", default=None,
-                   help="write here instead of stdout; refused if PATH exists")
-    s.set_defaults(fn=cmd_schema)
+    output_option(add_command(sub, "schema", cmd_schema,
+                              "print the JSON Schema of the YAML task format"))
 
-    e = sub.add_parser("explain", help="describe a task: chains, constraints, transitions",
-                       description="Print a task in words: each chain's frames, links and "
-                       "coordinates (feature or uncertain), each state's constraint table "
-                       "(output, mode, setpoint, gain, with units), every transition, "
-                       "timeout and failure edge, and the warnings with their positions.")
-    e.add_argument("file", help="task file (.yaml or .task)")
+    e = add_command(sub, "explain", cmd_explain,
+                    "describe a task: chains, constraints, transitions")
+    e.add_argument("file", help=TASK_FILE_HELP)
     e.add_argument("--graph", metavar="PATH", default=None,
                    help="also draw the state graph into PATH (.png or .svg) and write its "
                    "Mermaid text to PATH with the suffix .mmd; neither may exist yet")
-    e.set_defaults(fn=cmd_explain)
 
     from snapfit.compare import add_parser as add_compare
     from snapfit.design_command import add_parser as add_design

@@ -10,20 +10,16 @@ from typing import Any
 import numpy as np
 
 from snapfit.errors import EXIT_OK, UsageError
+from snapfit.subcommand import add_command, json_option
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    c = sub.add_parser(
-        "compare", help="two sweeps side by side, with their mean state timelines",
-        description="Print success, verdict agreement, cycle time median and p95, peak "
-        "filtered and true contact force of two sweeps side by side (and the ratios), and "
-        "draw the mean state timelines of both (a bar per state: mean start, mean "
-        "duration) into a PNG.")
+    c = add_command(sub, "compare", cmd_compare,
+                    "two sweeps side by side, with their mean state timelines")
     c.add_argument("sweep_a")
     c.add_argument("sweep_b")
     c.add_argument("--png", default=None, help="timeline figure (default: none)")
-    c.add_argument("--json", action="store_true", help="print the comparison as JSON")
-    c.set_defaults(fn=cmd_compare)
+    json_option(c, "the comparison")
 
 
 def _summaries(folder: Path) -> list[dict[str, Any]]:
@@ -95,6 +91,9 @@ def _plot(a: list[tuple[str, float, float]], b: list[tuple[str, float, float]],
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    """Print success, verdict agreement, cycle time median and p95, peak filtered and
+    true contact force of two sweeps side by side (and the ratios), and draw the mean
+    state timelines of both (a bar per state: mean start, mean duration) into a PNG."""
     a, b = Path(args.sweep_a), Path(args.sweep_b)
     sa, sb = _summaries(a), _summaries(b)
     fa, fb = figures(sa), figures(sb)

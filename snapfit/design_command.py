@@ -24,6 +24,7 @@ from learn.tree_design import Weights, design, report_figures, tree_document, tr
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.learn_observation_command import parse_belief
 from snapfit.observation_report import plot_tree
+from snapfit.subcommand import add_command, json_option
 
 DEFAULT_DEPTH = 8
 
@@ -41,11 +42,8 @@ def _weights(text: str) -> Weights:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    d = sub.add_parser(
-        "design", help="design a task sequence tree from an observation model",
-        description="From the initial concept (a belief over contact states), choose at each "
-        "decision node the element of least expected a*entropy + b*steps to the goal over "
-        "its labels; expand until every leaf is the goal alone or the depth bound.")
+    d = add_command(sub, "design", cmd_design,
+                    "design a task sequence tree from an observation model")
     d.add_argument("file", help="the task file the tree is for (.task or .yaml)")
     d.add_argument("--observations", required=True, metavar="MODEL",
                    help="the model written by learn observation")
@@ -60,8 +58,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    "tree section (same syntax as FILE); must not exist")
     d.add_argument("--graph", default=None, metavar="PNG",
                    help="also draw the tree into PNG (must not exist)")
-    d.add_argument("--json", action="store_true", help="print the figures as JSON")
-    d.set_defaults(fn=cmd_design)
+    json_option(d, "the figures")
 
 
 def declared_elements(task: Any) -> set[str] | None:
@@ -161,6 +158,9 @@ def write_tree_section(task_path: Path, document: dict[str, Any], model_path: Pa
 
 
 def cmd_design(args: argparse.Namespace) -> int:
+    """From the initial concept (a belief over contact states), choose at each decision
+    node the element of least expected a*entropy + b*steps to the goal over its labels;
+    expand until every leaf is the goal alone or the depth bound."""
     out = Path(args.out)
     text_out = out.with_suffix(".txt")
     if args.depth < 1:

@@ -17,6 +17,7 @@ from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
 from snapfit.errors import EXIT_OK, UsageError
+from snapfit.subcommand import add_command, new_model_option
 
 EFFECTIVE_MASS_KG = 4.0
 
@@ -29,15 +30,10 @@ def yaml_twin(task: dsl.Task, task_path: str, command: str) -> str:
 
 
 def add_parser(learn_sub: argparse._SubParsersAction) -> None:
-    a = learn_sub.add_parser(
-        "approach", help="learn where guarded searches make contact; a fast speed profile",
-        description="Read a sweep made with --traces, record where each guarded search "
-        "(a velocity move ending on a force condition) made contact, fit mean, std, "
-        "min/max, and write a versioned JSON model with a speed profile per search: fast "
-        "outside the expected contact region, the search's own slow speed inside it. "
-        "With --task and --write-task, also write a NEW .task file whose searches use it.")
+    a = add_command(learn_sub, "approach", cmd_learn_approach,
+                    "learn where guarded searches make contact; a fast speed profile")
     a.add_argument("--from", dest="sweep", required=True, metavar="SWEEP_DIR")
-    a.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
+    new_model_option(a)
     a.add_argument("--k-sigma", type=float, default=2.0,
                    help="region margin in standard deviations (default 2)")
     a.add_argument("--speed-factor", type=float, default=2.0,
@@ -55,10 +51,14 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
     a.add_argument("--write-yaml", default=None, metavar="PATH",
                    help="also write the profiled task's YAML twin here (.yaml; must not "
                    "exist; needs --write-task)")
-    a.set_defaults(fn=cmd_learn_approach)
 
 
 def cmd_learn_approach(args: argparse.Namespace) -> int:
+    """Read a sweep made with --traces, record where each guarded search (a velocity
+    move ending on a force condition) made contact, fit mean, std, min/max, and write a
+    versioned JSON model with a speed profile per search: fast outside the expected
+    contact region, the search's own slow speed inside it. With --task and --write-task,
+    also write a NEW .task file whose searches use it."""
     out = Path(args.out)
     if (args.task is None) != (args.write_task is None):
         raise UsageError("--task and --write-task go together")

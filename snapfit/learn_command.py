@@ -15,6 +15,7 @@ from typing import Any
 from learn import ModelError, SnapModel
 from learn.snap import RunEvaluation, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
+from snapfit.subcommand import add_command, json_option
 
 
 class LearnInputError(UsageError):
@@ -22,6 +23,7 @@ class LearnInputError(UsageError):
 
 
 def cmd_learn_snap(args: argparse.Namespace) -> int:
+    """Fit (or, with --evaluate, measure) the snap detector."""
     sweep = Path(args.sweep)
     try:
         if args.evaluate:
@@ -103,8 +105,7 @@ def add_learn_parser(sub: Any) -> Any:
 
 def add_snap_parser(learners: Any) -> None:
     """``learn snap``: fit or evaluate the snap detector."""
-    s = learners.add_parser("snap", help="the snap detector: windows of Fz and Mpsi",
-                            description="Fit (or, with --evaluate, measure) the snap detector.")
+    s = add_command(learners, "snap", cmd_learn_snap, "the snap detector: windows of Fz and Mpsi")
     s.add_argument("--from", dest="sweep", required=True, help="a sweep folder made with --traces")
     s.add_argument("--out", help="the model JSON to write (must not exist)")
     s.add_argument("--cov", choices=("diag", "band", "full"), default="diag",
@@ -115,5 +116,4 @@ def add_snap_parser(learners: Any) -> None:
     s.add_argument("--states", default="push,seat,lift",
                    help="states whose ticks are watched when evaluating (comma separated)")
     s.add_argument("--plot", metavar="PNG", help="with --evaluate: the test value around snaps")
-    s.add_argument("--json", action="store_true", help="with --evaluate: print JSON")
-    s.set_defaults(fn=cmd_learn_snap)
+    json_option(s, "the evaluation (with --evaluate)")

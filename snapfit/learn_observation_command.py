@@ -23,6 +23,7 @@ from snapfit.observation_report import (
     summary,
     transition_table_text,
 )
+from snapfit.subcommand import add_command, json_option, new_model_option
 
 
 def parse_belief(text: str) -> dict[str, float]:
@@ -44,26 +45,25 @@ def parse_belief(text: str) -> dict[str, float]:
 
 
 def add_parser(learn_sub: argparse._SubParsersAction) -> None:
-    o = learn_sub.add_parser(
-        "observation", help="learn the observation branches of task elements",
-        description="From the preparatory trials' dataset: per element, the two features "
-        "(mean or std of a channel) that separate the next states best, Ward clusters "
-        "chosen by the distinction rate, a Gaussian per cluster, leave-one-out accuracy "
-        "and confusion matrix, and the transition model; a versioned JSON model.")
+    o = add_command(learn_sub, "observation", cmd_learn_observation,
+                    "learn the observation branches of task elements")
     o.add_argument("--from", dest="dataset", required=True, metavar="DATASET",
                    help="the dataset (snapfit.peg_dataset JSON lines)")
-    o.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
-    o.add_argument("--json", action="store_true", help="print the figures as JSON")
+    new_model_option(o)
+    json_option(o, "the figures")
     o.add_argument("--goal", default="S18", help="the goal state (default S18, inserted)")
     o.add_argument("--initial-belief", default=None, metavar="S=W,...",
                    help="the initial concept, overriding the dataset header's")
     o.add_argument("--figures", default=None, metavar="PREFIX",
                    help="write PREFIX_transitions.png and PREFIX_clusters.png (default: "
                    "the model's path without .json)")
-    o.set_defaults(fn=cmd_learn_observation)
 
 
 def cmd_learn_observation(args: argparse.Namespace) -> int:
+    """From the preparatory trials' dataset: per element, the two features (mean or std
+    of a channel) that separate the next states best, Ward clusters chosen by the
+    distinction rate, a Gaussian per cluster, leave-one-out accuracy and confusion
+    matrix, and the transition model; a versioned JSON model."""
     out = Path(args.out)
     prefix = args.figures if args.figures else str(out.with_suffix(""))
     table_png, clusters_png = Path(f"{prefix}_transitions.png"), Path(f"{prefix}_clusters.png")

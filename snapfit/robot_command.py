@@ -35,24 +35,19 @@ from sim.estop_scene import ESTOP_HOME_Q_BY_SLOT
 from sim.physics import TIMESTEP_S
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.robot_file import builtin_flange_pose
+from snapfit.subcommand import add_command
 
 _JNT = mujoco.mjtObj.mjOBJ_JOINT
 _BODY = mujoco.mjtObj.mjOBJ_BODY
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    r = sub.add_parser(
-        "robot", help="inspect an arm file (MJCF or URDF) as snapfit will drive it",
-        description="Print an arm file's joints and limits, its actuators and what snapfit "
-        "does with them (position servos as they are; torque motors or bare joints by its "
-        "joint-space impedance), each joint's gain against the 1 ms physics step, "
-        "candidate flange bodies, the effective mass at the flange along its z axis, and "
-        "the home pose a task without robot.home gets in the e-stop scene (by IK).")
+    r = add_command(sub, "robot", cmd_robot,
+                    "inspect an arm file (MJCF or URDF) as snapfit will drive it")
     r.add_argument("file", help="the arm file (.xml MJCF or .urdf)")
     r.add_argument("--flange", default=None,
                    help="the flange site or body (default: the first candidate body)")
     r.add_argument("--slot", type=int, default=3, help="the e-stop slot of the home (1-5)")
-    r.set_defaults(fn=cmd_robot)
 
 
 def _candidates(model: mujoco.MjModel) -> list[str]:
@@ -78,6 +73,11 @@ def _chain(model: mujoco.MjModel, body: int) -> list[int]:
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
+    """Print an arm file's joints and limits, its actuators and what snapfit does with
+    them (position servos as they are; torque motors or bare joints by its joint-space
+    impedance), each joint's gain against the 1 ms physics step, candidate flange
+    bodies, the effective mass at the flange along its z axis, and the home pose a task
+    without robot.home gets in the e-stop scene (by IK)."""
     path = Path(args.file).absolute()
     if not path.is_file():
         raise UsageError(f"{args.file}: no such file")
