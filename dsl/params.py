@@ -29,7 +29,19 @@ from pydantic import BaseModel
 from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_parser import parse_expression
-from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Name, Neg, Not, Num, children
+from dsl.expression_tree import (
+    BinOp,
+    BoolOp,
+    Call,
+    Compare,
+    Expr,
+    Name,
+    Neg,
+    Not,
+    Num,
+    children,
+    walk,
+)
 from dsl.fields import Sourced, q_of
 from dsl.signal_typing import (
     TIME_SIGNALS,
@@ -230,27 +242,14 @@ class ParamTable:
             raise TaskFileError([p.diagnostic(path)]) from p
 
     def _constant(self, e: Expr) -> bool:
-        if isinstance(e, Num):
-            return True
-        if isinstance(e, Name):
-            return e.id in self.params or e.id in self.failed
-        if isinstance(e, Neg):
-            return self._constant(e.operand)
-        if isinstance(e, BinOp):
-            return self._constant(e.left) and self._constant(e.right)
-        return False
-
-    def _names_param(self, e: Expr) -> bool:
-        if isinstance(e, Name):
-            return True  # a constant's names are parameters
-        if isinstance(e, Neg):
-            return self._names_param(e.operand)
-        if isinstance(e, BinOp):
-            return self._names_param(e.left) or self._names_param(e.right)
-        return False
+        """``e`` is arithmetic on numbers and parameters only (no signal, no call)."""
+        return all(isinstance(n, Num | Neg | BinOp)
+                   or (isinstance(n, Name) and (n.id in self.params or n.id in self.failed))
+                   for n in walk(e))
 
     def _cond(self, e: Expr) -> Expr:
-        if self._constant(e) and self._names_param(e):
+        # a constant's names are parameters: fold it if it has any
+        if self._constant(e) and any(isinstance(n, Name) for n in walk(e)):
             value, dims = self._fold(e)
             return Num(value_si=value, dims=dims, source=e.to_text(), pos=e.pos)
         if isinstance(e, Neg):

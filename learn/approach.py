@@ -51,9 +51,6 @@ VERSION = 1
 class ApproachModelError(ModelError):
     """An approach model file cannot be used (unreadable, other format or version)."""
 
-    def __init__(self, path: Path | str, reason: str) -> None:
-        super().__init__(str(path), reason)
-
 
 @dataclass(frozen=True)
 class GuardTiming:

@@ -38,9 +38,6 @@ _RAW_AXIS = {"x": "wrench_raw_fx", "y": "wrench_raw_fy", "z": "wrench_raw_fz"}
 class ApproachDataError(ModelError):
     """A sweep folder cannot be read as training data for the approach model."""
 
-    def __init__(self, path: Path | str, reason: str) -> None:
-        super().__init__(str(path), reason)
-
 
 @dataclass(frozen=True)
 class Search:

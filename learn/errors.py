@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from dsl.errors import SnapfitError
 
 
 class ModelError(SnapfitError):
     """``path``: the file or folder at fault; ``reason``: what is wrong with it, in words."""
 
-    def __init__(self, path: str, reason: str) -> None:
+    def __init__(self, path: Path | str, reason: str) -> None:
         super().__init__(f"{path}: {reason}")
-        self.path = path
+        self.path = str(path)
         self.reason = reason

@@ -51,6 +51,29 @@ def _num(q: Quantity, pos: SourcePos | None) -> Num:
                pos=pos)
 
 
+# The operator methods, one line each in the classes: ``a + b`` calls ``a._arith("+", b,
+# False)``, ``2 + a`` calls ``a._arith("+", 2, True)``. Each is called straight from the
+# user's expression, so ``caller_pos`` inside finds the user's line as before.
+def _arith_method(op: Literal["+", "-", "*", "/"], swap: bool) -> Callable[[Signal, object],
+                                                                           Signal]:
+    def method(self: Signal, other: object) -> Signal:
+        return self._arith(op, other, swap)
+    return method
+
+
+def _compare_method(op: CompareOp) -> Callable[[Signal, object], Condition]:
+    def method(self: Signal, other: object) -> Condition:
+        return self._compare(op, other)
+    return method
+
+
+def _join_method(op: Literal["and", "or"], swap: bool) -> Callable[[Condition, object],
+                                                                   Condition]:
+    def method(self: Condition, other: object) -> Condition:
+        return self._join(op, other, swap)
+    return method
+
+
 class Signal:
     """A quantity-valued expression: an output, a force, a time, or arithmetic of them.
 
@@ -83,29 +106,14 @@ class Signal:
     def _part(self, pos: SourcePos | None) -> Signal:
         return Signal(_stamped(self.node, pos), self.dims)
 
-    def __add__(self, other: object) -> Signal:
-        return self._arith("+", other, False)
-
-    def __radd__(self, other: object) -> Signal:
-        return self._arith("+", other, True)
-
-    def __sub__(self, other: object) -> Signal:
-        return self._arith("-", other, False)
-
-    def __rsub__(self, other: object) -> Signal:
-        return self._arith("-", other, True)
-
-    def __mul__(self, other: object) -> Signal:
-        return self._arith("*", other, False)
-
-    def __rmul__(self, other: object) -> Signal:
-        return self._arith("*", other, True)
-
-    def __truediv__(self, other: object) -> Signal:
-        return self._arith("/", other, False)
-
-    def __rtruediv__(self, other: object) -> Signal:
-        return self._arith("/", other, True)
+    __add__ = _arith_method("+", swap=False)
+    __radd__ = _arith_method("+", swap=True)
+    __sub__ = _arith_method("-", swap=False)
+    __rsub__ = _arith_method("-", swap=True)
+    __mul__ = _arith_method("*", swap=False)
+    __rmul__ = _arith_method("*", swap=True)
+    __truediv__ = _arith_method("/", swap=False)
+    __rtruediv__ = _arith_method("/", swap=True)
 
     def __neg__(self) -> Signal:
         pos = caller_pos()
@@ -124,23 +132,12 @@ class Signal:
         _check_compare(self, rhs, node)
         return Condition(node)
 
-    def __lt__(self, other: object) -> Condition:
-        return self._compare("<", other)
-
-    def __le__(self, other: object) -> Condition:
-        return self._compare("<=", other)
-
-    def __gt__(self, other: object) -> Condition:
-        return self._compare(">", other)
-
-    def __ge__(self, other: object) -> Condition:
-        return self._compare(">=", other)
-
-    def __eq__(self, other: object) -> Condition:  # type: ignore[override]
-        return self._compare("==", other)
-
-    def __ne__(self, other: object) -> Condition:  # type: ignore[override]
-        return self._compare("!=", other)
+    __lt__ = _compare_method("<")
+    __le__ = _compare_method("<=")
+    __gt__ = _compare_method(">")
+    __ge__ = _compare_method(">=")
+    __eq__ = _compare_method("==")  # type: ignore[assignment]
+    __ne__ = _compare_method("!=")  # type: ignore[assignment]
 
     # ``3 * N & z`` is what ``Fz > 3 * N & z < 1 * mm`` parses to: say how to write it.
     def __and__(self, other: object) -> Condition:
@@ -183,17 +180,10 @@ class Condition:
                 operands.append(c.node)
         return Condition(BoolOp(op=op, operands=tuple(operands), pos=caller_pos()))
 
-    def __and__(self, other: object) -> Condition:
-        return self._join("and", other, False)
-
-    def __rand__(self, other: object) -> Condition:
-        return self._join("and", other, True)
-
-    def __or__(self, other: object) -> Condition:
-        return self._join("or", other, False)
-
-    def __ror__(self, other: object) -> Condition:
-        return self._join("or", other, True)
+    __and__ = _join_method("and", swap=False)
+    __rand__ = _join_method("and", swap=True)
+    __or__ = _join_method("or", swap=False)
+    __ror__ = _join_method("or", swap=True)
 
     def __invert__(self) -> Condition:
         return Condition(Not(operand=self.node, pos=caller_pos()))

@@ -19,7 +19,7 @@ import dataclasses
 import re
 import warnings
 from collections.abc import Collection
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 from dsl import model as m
 from dsl.builder.caller import caller_pos, source_line
@@ -38,6 +38,7 @@ from dsl.params import check_params
 from dsl.trees import TaskTree
 from dsl.units import ANGLE, LENGTH, Dims
 
+V = TypeVar("V")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 LINKS = ("o1_f1", "f1_f2", "f2_o2")
@@ -140,6 +141,14 @@ class TaskBuilder:
         self._record.at(path, pos)
         return True
 
+    def _add(self, kind: str, table: dict[str, V], name: str, value: V,
+             pos: SourcePos | None, section: str) -> V:
+        """``value`` entered in ``table`` as ``name`` (a "defined twice" problem if the name
+        is taken there); returned either way, so the caller's builder still works."""
+        if self._unique(kind, name, table, pos, f"{section}.{name}"):
+            table[name] = value
+        return value
+
     # --- parameters ----------------------------------------------------------------------
 
     def param(self, name: str, value: Quantity) -> Quantity:
@@ -179,9 +188,7 @@ class TaskBuilder:
         feature frames f1 and f2; give its links on the returned builder."""
         pos = caller_pos()
         chain = ChainBuilder(name, (o1, f1, f2, o2), self._record, pos)
-        if self._unique("chain", name, self._chains, pos, f"chains.{name}"):
-            self._chains[name] = chain
-        return chain
+        return self._add("chain", self._chains, name, chain, pos, "chains")
 
     def _coord_dims(self) -> dict[str, Dims]:
         dims: dict[str, Dims] = {}
@@ -227,9 +234,7 @@ class TaskBuilder:
         """A new state; give its constraints and exits on the returned builder."""
         pos = caller_pos()
         builder = StateBuilder(name, description, self._record, pos)
-        if self._unique("state", name, self._states, pos, f"states.{name}"):
-            self._states[name] = builder
-        return builder
+        return self._add("state", self._states, name, builder, pos, "states")
 
     def initial(self, state: Target) -> None:
         """The state the run starts in."""
@@ -244,9 +249,7 @@ class TaskBuilder:
         ``stop()`` on the returned builder; states run it with ``run(element, target)``."""
         pos = caller_pos()
         builder = ElementBuilder(name, description, self._record, pos)
-        if self._unique("element", name, self._elements, pos, f"elements.{name}"):
-            self._elements[name] = builder
-        return builder
+        return self._add("element", self._elements, name, builder, pos, "elements")
 
     def tree(self, tree: TaskTree) -> None:
         """The task sequence tree (``dsl.trees``; ``TaskTree.model_validate(json)`` reads
