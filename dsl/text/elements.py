@@ -23,63 +23,45 @@ from lark import Token, Tree
 from dsl.elements import Element, ElementStep
 from dsl.expression_tree import Expr
 from dsl.fields import q_of
-from dsl.text.reader import Builder, Skip, subtrees
-from dsl.text.states import CONSTRAINTS, StateFields
+from dsl.text.reader import Builder, Skip
+from dsl.text.states import StateFields
 
 
 def read_element(b: Builder, tree: Tree[Token], path: str) -> Element:
     """One ``element NAME "description":`` block."""
     name = str(tree.children[0])
     s = StateFields(b, name, path)
-    fields: dict[str, object] = {}
-    description = tree.children[1]
-    if description is not None:
-        fields["description"] = b.text_of(description)
     stops: list[Expr] = []
     step = None
     seen: dict[str, Tree[Token] | Token] = {}
-    failed = False
-    for item in subtrees(tree):
-        try:
-            if item.data in CONSTRAINTS:
-                s.constraint(item)
-            elif item.data == "step":
-                sub = f"{path}.step"
-                b.once(seen, "step", item, f"the step of element '{name}'", sub)
-                b.mark(sub, item)
-                out, qty = item.children
-                assert isinstance(out, Token)
-                b.mark(f"{sub}.output", out, anchor=False)
-                value = b.keep(qty, sub, q_of(ElementStep, "distance_si"))
-                step = b.build(ElementStep, {"output": str(out), "distance_si": value}, item,
-                               sub)
-            else:
-                sub = f"{path}.stop[{len(stops)}]"
-                b.mark(sub, item)
-                b.out.source.values.setdefault(f"{path}.stop", b.pos(item))
-                stops.append(b.expr(item.children[0], sub))
-        except Skip:
-            failed = True
+
+    def statement(item: Tree[Token]) -> None:
+        nonlocal step
+        if item.data == "step":
+            sub = f"{path}.step"
+            b.once(seen, "step", item, f"the step of element '{name}'", sub)
+            b.mark(sub, item)
+            out, qty = item.children
+            assert isinstance(out, Token)
+            b.mark(f"{sub}.output", out, anchor=False)
+            value = b.keep(qty, sub, q_of(ElementStep, "distance_si"))
+            step = b.build(ElementStep, {"output": str(out), "distance_si": value}, item, sub)
+        else:
+            sub = f"{path}.stop[{len(stops)}]"
+            b.mark(sub, item)
+            b.out.source.values.setdefault(f"{path}.stop", b.pos(item))
+            stops.append(b.expr(item.children[0], sub))
+
+    failed = s.read_body(tree, statement)
     if step is None and not failed:
         b.fail(tree, f"element '{name}' has no step: write 'step OUTPUT DISTANCE' (e.g. "
                "'step z -5 mm'), the travel that ends it", f"{path}.step")
         failed = True
     if failed:
         raise Skip(path)
-    fields.update({"constraints": s.constraints, "step": step, "stops": tuple(stops)})
+    fields = {**s.fields, "constraints": s.constraints, "step": step, "stops": tuple(stops)}
     out_el: Element = b.build(Element, fields, tree, path, {"stops": "stop"})
     return out_el
 
 
-def order_element_constraints(elements: dict[str, Element], outputs: list[str]
-                              ) -> dict[str, Element]:
-    """Constraints in output order, as a state's (``dsl.text.states.order_constraints``)."""
-    rank = {name: i for i, name in enumerate(outputs)}
-    out = {}
-    for name, el in elements.items():
-        keys = sorted(el.constraints, key=lambda k: rank.get(k, len(rank)))
-        out[name] = el.model_copy(update={"constraints": {k: el.constraints[k] for k in keys}})
-    return out
-
-
-__all__ = ["order_element_constraints", "read_element"]
+__all__ = ["read_element"]

@@ -23,7 +23,7 @@ from dsl.expression_tree import Expr, Name
 from dsl.fields import keyed, q_of, required
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_fillable, preset_problem
-from dsl.text.elements import order_element_constraints, read_element
+from dsl.text.elements import read_element
 from dsl.text.estimators import read_estimator
 from dsl.text.parser import parse_tree
 from dsl.text.reader import Builder, Skip, TaskSource, keyed_line, require, subtrees, tokens
@@ -416,8 +416,8 @@ def parse_task(text: str, filename: str, table: ParamTable | None = None
         raise TaskFileError(b.diags)
     t.fields["states"] = order_constraints(t.fields["states"], list(t.fields["outputs"]))
     if "elements" in t.fields:
-        t.fields["elements"] = order_element_constraints(t.fields["elements"],
-                                                         list(t.fields["outputs"]))
+        t.fields["elements"] = order_constraints(t.fields["elements"],
+                                                 list(t.fields["outputs"]))
     try:
         task: m.Task = b.build(m.Task, t.fields, first, "")
     except Skip:

@@ -9,14 +9,18 @@ units against the output. Constraints are stored in the order of the task's outp
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from lark import Token, Tree
 
 from dsl import model as m
+from dsl.elements import Element
 from dsl.fields import q_of
 from dsl.text.patterns import PATTERNS, read_pattern
 from dsl.text.reader import Builder, Skip, subtrees, tokens
+
+Block = TypeVar("Block", m.State, Element)  # what order_constraints sorts
 
 # The constraint statements of a state block (and of an element block, dsl.text.elements).
 
@@ -73,6 +77,24 @@ class StateFields:
         self.stores: list[m.Store] = []
         self.fields: dict[str, Any] = {}
         self.seen: dict[str, Any] = {}
+
+    def read_body(self, tree: Tree[Token], other: Callable[[Tree[Token]], None]) -> bool:
+        """A block's description and statements (a state's or an element's): constraints
+        are read here, every other statement by ``other``. True if any statement failed
+        (its error is recorded; the others are still read, so one pass reports them all)."""
+        description = tree.children[1]
+        if description is not None:
+            self.fields["description"] = self.b.text_of(description)
+        failed = False
+        for item in subtrees(tree):
+            try:
+                if item.data in CONSTRAINTS:
+                    self.constraint(item)
+                else:
+                    other(item)
+            except Skip:
+                failed = True
+        return failed
 
     def constraint(self, tree: Tree[Token]) -> None:
         outs = [t for t in tokens(tree) if t.type == "NAME"]
@@ -147,21 +169,15 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     """One ``state NAME "description":`` block."""
     name = str(tree.children[0])
     s = StateFields(b, name, path)
-    description = tree.children[1]
-    if description is not None:
-        s.fields["description"] = b.text_of(description)
-    failed = False
-    for item in subtrees(tree):
-        try:
-            if item.data in CONSTRAINTS:
-                s.constraint(item)
-            elif item.data == "run":
-                b.once(s.seen, "run", item, f"the run of state '{name}'", f"{path}.run")
-                s.fields["run"] = run_of(b, item, path)
-            else:
-                s.exit(item)
-        except Skip:
-            failed = True
+
+    def statement(item: Tree[Token]) -> None:
+        if item.data == "run":
+            b.once(s.seen, "run", item, f"the run of state '{name}'", f"{path}.run")
+            s.fields["run"] = run_of(b, item, path)
+        else:
+            s.exit(item)
+
+    failed = s.read_body(tree, statement)
     if failed:
         raise Skip(path)
     fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
@@ -180,8 +196,9 @@ def run_of(b: Builder, tree: Tree[Token], path: str) -> m.ElementRun:
     return run
 
 
-def order_constraints(states: dict[str, m.State], outputs: list[str]) -> dict[str, m.State]:
-    """The states with their constraints in output order (unknown outputs last, as written).
+def order_constraints(blocks: dict[str, Block], outputs: list[str]) -> dict[str, Block]:
+    """The states (or elements) with their constraints in output order (unknown outputs
+    last, as written).
 
     The order of a mapping is not part of its meaning, but it is part of ``to_json``: this
     makes the JSON of a ``.task`` file equal to that of a YAML file that lists constraints
@@ -189,8 +206,8 @@ def order_constraints(states: dict[str, m.State], outputs: list[str]) -> dict[st
     """
     rank = {name: i for i, name in enumerate(outputs)}
     out = {}
-    for name, state in states.items():
-        keys = sorted(state.constraints, key=lambda k: rank.get(k, len(rank)))
-        constraints = {k: state.constraints[k] for k in keys}
-        out[name] = state.model_copy(update={"constraints": constraints})
+    for name, block in blocks.items():
+        keys = sorted(block.constraints, key=lambda k: rank.get(k, len(rank)))
+        constraints = {k: block.constraints[k] for k in keys}
+        out[name] = block.model_copy(update={"constraints": constraints})
     return out
