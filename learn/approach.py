@@ -58,8 +58,11 @@ class GuardTiming:
 
     control_period_s: float
     filter_window_s: float
+    """The sensor's moving-average window: it delays a force step by half of it."""
     detection_s: float
+    """From the filtered force's first rise to the threshold crossed."""
     max_decel_m_s2: float
+    """The least deceleration the arm's velocity servos manage once the guard fired."""
 
     @property
     def delay_s(self) -> float:

@@ -68,9 +68,12 @@ class TickProblem:
     function: ca.Function
     n_joints: int
     n_features: int
+    """Feature coordinates ``chi_f`` of all chains together (6 a chain)."""
     n_uncertain: int
+    """Uncertainty coordinates ``chi_u`` (the estimator's states among them)."""
     n_outputs: int
     input_sizes: tuple[int, ...]
+    """The length of each of ``function``'s inputs, in its argument order."""
     output_sizes: tuple[int, ...]
     native: ca.Function | None = None
     """The same function compiled to machine code (``solver.native``), when built."""

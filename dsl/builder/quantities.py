@@ -46,6 +46,7 @@ class Unit:
     """A unit: ``scale`` to SI, dimension ``dims``, and ``text`` as a task file writes it."""
 
     scale: float
+    """What one of the unit is in SI (``mm``: 0.001)."""
     dims: Dims
     text: str
 
