@@ -134,6 +134,11 @@ class CoordinateEstimator:
     shipped task: 7 of seeds 0-7 stopped at the 60 N limit in ``estimate_grasp``)."""
     _w: np.ndarray = field(default_factory=lambda: np.zeros(3))
     _v: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    _lever_floats: tuple[float, tuple[float, ...], tuple[float, ...]] = field(init=False)
+
+    def __post_init__(self) -> None:
+        lev = self.lever
+        self._lever_floats = (float(lev.sign), tuple(lev.axis.tolist()), tuple(lev.d0.tolist()))
 
     def tick(self, state: int, twist_w: np.ndarray, r_w_o2: np.ndarray) -> None:
         """One control period: predict, and in an active state fold in the measurement.
@@ -146,13 +151,19 @@ class CoordinateEstimator:
             kf.predict()
             np.matmul(twist_w[3:6], r_w_o2, out=self._w)  # R^T w: flange axes
             np.matmul(twist_w[0:3], r_w_o2, out=self._v)
-            lev = self.lever
-            c_vec = lev.sign * np.cross(self._w, lev.axis)
-            resid = self._v - np.cross(self._w, lev.d0)
-            for i in range(3):
-                c = float(c_vec[i])
+            # The two cross products in Python floats, as np.cross computes each component
+            # (a1 b2 - a2 b1, ...; the same IEEE operations, so the same bits): np.cross's
+            # Python wrapper costs ~8 us a call, this whole update about 3 us.
+            w0, w1, w2 = self._w.tolist()
+            v0, v1, v2 = self._v.tolist()
+            sign, (a0, a1, a2), (d0, d1, d2) = self._lever_floats
+            c_vec = (sign * (w1 * a2 - w2 * a1), sign * (w2 * a0 - w0 * a2),
+                     sign * (w0 * a1 - w1 * a0))
+            resid = (v0 - (w1 * d2 - w2 * d1), v1 - (w2 * d0 - w0 * d2),
+                     v2 - (w0 * d1 - w1 * d0))
+            for c, m in zip(c_vec, resid, strict=True):
                 if abs(c) >= MIN_RATE_RAD_S:
-                    kf.update(float(resid[i]), c, GATE_SIGMAS)
+                    kf.update(m, c, GATE_SIGMAS)
 
 
 def build_estimators(task: Task, uncertainty_names: tuple[str, ...],

@@ -114,6 +114,14 @@ class FtSensorParams:
     latency_s: float = 0.0
 
 
+def _run_of(idx: NDArray[np.intp]) -> slice | None:
+    """``idx`` as a slice when it is a run of consecutive indices (a view then gathers it for
+    a third of ``take``'s cost), else None."""
+    if idx.size and bool(np.all(np.diff(idx) == 1)):
+        return slice(int(idx[0]), int(idx[-1]) + 1)
+    return None
+
+
 def _steps_of(duration_s: float, dt: float, what: str) -> int:
     """``duration_s`` as a whole number of timesteps ``dt``; SimError if it is none."""
     steps = round(duration_s / dt)
@@ -254,9 +262,7 @@ class MujocoRobot:
         self._tare = np.zeros(6)
         self._t0 = 0.0
         self._diverged = False
-        self._q = np.zeros(n)
         self._qd = np.zeros(n)
-        self._pos = np.zeros(3)
         self._rot = np.zeros((3, 3))
         self._jac = np.zeros((6, n))
         self._jac_all = np.zeros((6, m.nv))  # every dof: [linear; angular]
@@ -271,14 +277,34 @@ class MujocoRobot:
         self._force_view = d.sensordata[self._force_adr : self._force_adr + 3]
         self._torque_view = d.sensordata[self._torque_adr : self._torque_adr + 3]
         self._rot_ft_view = d.site_xmat[self._ft].reshape(3, 3)
-        self._pos_view = d.site_xpos[self._flange]
         self._rot_view = d.site_xmat[self._flange].reshape(3, 3)
         self._qpos, self._qvel, self._qacc, self._ctrl = d.qpos, d.qvel, d.qacc, d.ctrl
-        self._warnings = d.warning.number  # a live view of MuJoCo's warning counters
+        # The joint positions and the flange position are live views into MjData where they
+        # can be (qpos and site_xpos hold them from one refresh to the next step): no copy.
+        # The rotation, the joint rates and the Jacobian stay arrays of their own: numpy's
+        # BLAS calls on them (the estimator's products) must see the same memory as always.
+        self._pos = d.site_xpos[self._flange]
+        q_run, v_run = _run_of(self._qadr), _run_of(self._vadr)
+        self._q_live = q_run is not None
+        self._q = d.qpos[q_run] if q_run is not None else np.zeros(n)
+        self._qd_view = d.qvel[v_run] if v_run is not None else None
+        self._jac_view = self._jac_all[:, v_run] if v_run is not None else None
+        # mjWARN_BADQPOS, BADQVEL, BADQACC are three consecutive counters: one live view.
+        assert _BAD_QVEL == _BAD_QPOS + 1 and _BAD_QACC == _BAD_QPOS + 2
+        self._bad_warnings = d.warning.number[_BAD_QPOS:_BAD_QACC + 1]
+        # Per-element bounds and factors as arrays: a ufunc with a Python float converts it
+        # every call (~0.3 us); with an array of the same values it computes the same.
+        self._speed_hi = np.full(n, self._max_speed)
+        self._speed_lo = -self._speed_hi
+        self._dt_n = np.full(n, dt)
+        self._q_bounded = bool(np.isfinite(self._q_lo).any() or np.isfinite(self._q_hi).any())
+        self._noise_rows = list(self._noise)  # row views, refilled in place
+        self._inv_window_6 = np.full(6, 1.0 / window)
         self._reading_f = self._reading[:3]
         self._reading_t = self._reading[3:]
         self._slots = list(self._ring)  # row views: the ring's slot i is self._slots[i]
         self._inv_window = 1.0 / window
+        self._delayed_cmd = bool(len(self._cmd_line))
         self._on_physics_step = on_physics_step
         # The default sensor: sampled every step, no reading delay, no bias drift.
         self._plain = (self._sample_steps == 1 and not len(self._reading_line)
@@ -340,8 +366,8 @@ class MujocoRobot:
     def command_joint_velocities(self, qdot_rad_s: FloatArray) -> None:
         """Set the joint velocity command [rad/s], clamped to the joint speed limit."""
         # np.clip's Python wrapper costs ~2 us; the two ufuncs give the same values.
-        np.maximum(qdot_rad_s, -self._max_speed, out=self._qdot_cmd)
-        np.minimum(self._qdot_cmd, self._max_speed, out=self._qdot_cmd)
+        np.maximum(qdot_rad_s, self._speed_lo, out=self._qdot_cmd)
+        np.minimum(self._qdot_cmd, self._speed_hi, out=self._qdot_cmd)
 
     def step(self) -> None:
         """Integrate the command into the servo references and advance one control period."""
@@ -350,17 +376,18 @@ class MujocoRobot:
         m, d = self._m, self._d
         q_ref, dq, ctrl, act = self._q_ref, self._dq, self._ctrl, self._act
         line = self._cmd_line
-        np.multiply(self._qdot_cmd, self._dt, out=dq)  # the command holds for the period
+        np.multiply(self._qdot_cmd, self._dt_n, out=dq)  # the command holds for the period
         on_step = self._on_physics_step
         for _ in range(self._substeps):
-            if len(line):  # the command of latency_s ago takes effect now
+            if self._delayed_cmd:  # the command of latency_s ago takes effect now
                 row = line[self._cmd_idx]
-                np.multiply(row, self._dt, out=dq)
-                np.copyto(row, self._qdot_cmd)
+                np.multiply(row, self._dt_n, out=dq)
+                row[:] = self._qdot_cmd
                 self._cmd_idx = (self._cmd_idx + 1) % len(line)
             q_ref += dq
-            np.maximum(q_ref, self._q_lo, out=q_ref)
-            np.minimum(q_ref, self._q_hi, out=q_ref)
+            if self._q_bounded:  # max(x, -inf) and min(x, inf) are x (NaN stays NaN)
+                np.maximum(q_ref, self._q_lo, out=q_ref)
+                np.minimum(q_ref, self._q_hi, out=q_ref)
             if self._impedance:
                 self._impedance_torque(dq)
             else:
@@ -369,7 +396,7 @@ class MujocoRobot:
             self._sample_wrench()
             if on_step is not None:
                 on_step()
-        np.multiply(self._ring_sum, self._inv_window, out=self._filtered)
+        np.multiply(self._ring_sum, self._inv_window_6, out=self._filtered)
         self._check_divergence()
         self._refresh_kinematics()
 
@@ -538,8 +565,8 @@ class MujocoRobot:
             np.clip(force, -f_max, f_max, out=c[:3])
             np.clip(torque, -t_max, t_max, out=c[3:])
             force, torque = c[:3], c[3:]
-        np.dot(rot, force, out=self._reading_f)
-        np.dot(rot, torque, out=self._reading_t)
+        rot.dot(force, out=self._reading_f)  # the method: np.dot without its dispatch
+        rot.dot(torque, out=self._reading_t)
 
     def _new_sample(self) -> None:
         """The sensor's next output into ``self._sample``: the (delayed) reading tared, with
@@ -560,7 +587,7 @@ class MujocoRobot:
         np.subtract(self._tare, reading, out=sample)  # environment on tool
         if self._noise_idx >= _NOISE_BLOCK:
             self._refill_noise()
-        sample += self._noise[self._noise_idx]
+        sample += self._noise_rows[self._noise_idx]
         self._noise_idx += 1
         if self._drifting:
             self._bias += self._drift_rng.standard_normal(6) * self._drift_step
@@ -585,13 +612,13 @@ class MujocoRobot:
             np.subtract(self._tare, self._reading, out=slot)
             if self._noise_idx >= _NOISE_BLOCK:
                 self._refill_noise()
-            slot += self._noise[self._noise_idx]
+            slot += self._noise_rows[self._noise_idx]
             self._noise_idx += 1
         else:
             self._new_sample()
-            np.copyto(slot, self._sample)
+            slot[:] = self._sample
         ring_sum += slot
-        np.copyto(self._raw, slot)
+        self._raw[:] = slot
         self._ring_idx += 1
         if self._ring_idx == self._window:
             self._ring_idx = 0
@@ -621,13 +648,12 @@ class MujocoRobot:
         d.qfrc_applied[self._vadr] = tau
 
     def _check_divergence(self) -> None:
-        w = self._warnings
-        bad = w[_BAD_QPOS] > 0 or w[_BAD_QVEL] > 0 or w[_BAD_QACC] > 0
+        bad = any(self._bad_warnings.tolist())  # one of the counters above zero
         # A sum of squares is finite iff every entry is (an entry near 1e154 would overflow
         # it, far beyond the 1e10 at which MuJoCo itself calls a value bad), and unlike a
         # plain dot product it never makes 0 * inf, so it raises no numpy warning.
         qpos, qacc = self._qpos, self._qacc
-        if bad or not math.isfinite(float(np.dot(qacc, qacc) + np.dot(qpos, qpos))):
+        if bad or not math.isfinite(float(qacc.dot(qacc) + qpos.dot(qpos))):
             self._diverged = True
             raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
 
@@ -638,9 +664,16 @@ class MujocoRobot:
         m, d = self._m, self._d
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
-        self._qpos.take(self._qadr, out=self._q)
-        self._qvel.take(self._vadr, out=self._qd)
-        np.copyto(self._pos, self._pos_view)
-        np.copyto(self._rot, self._rot_view)
+        # Slice assignment: the same copy as np.copyto or take, at a third of the cost.
+        if not self._q_live:
+            self._qpos.take(self._qadr, out=self._q)
+        if self._qd_view is not None:
+            self._qd[:] = self._qd_view
+        else:
+            self._qvel.take(self._vadr, out=self._qd)
+        self._rot[:] = self._rot_view
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._flange)
-        self._jac_all.take(self._vadr, axis=1, out=self._jac)
+        if self._jac_view is not None:
+            self._jac[:] = self._jac_view
+        else:
+            self._jac_all.take(self._vadr, axis=1, out=self._jac)

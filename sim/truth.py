@@ -181,7 +181,10 @@ class ContactPeak:
         for c, (g1, g2) in enumerate(d.contact.geom.tolist()):
             if g1 in tool or g2 in tool:
                 mujoco.mj_contactForce(m, d, c, f)
-                squared = f[0] * f[0] + f[1] * f[1] + f[2] * f[2]
+                # Python floats: the same products and sums as on numpy scalars, at a
+                # fraction of the cost (indexing and arithmetic on np.float64 ~0.1 us each).
+                f0, f1, f2 = f[:3].tolist()
+                squared = f0 * f0 + f1 * f1 + f2 * f2
                 if squared > best:
                     best = squared
                     self.peak_n = math.sqrt(squared)
