@@ -66,6 +66,11 @@ class Status(enum.Enum):
     """Entered the state named by ``stop_at`` (develop-one-step-at-a-time runs)."""
 
 
+# Status.RUNNING as a plain name: an Enum member through its class costs ~0.25 us a lookup
+# (Python 3.11), and the loop asks several times a tick.
+_RUNNING = Status.RUNNING
+
+
 @dataclass(frozen=True)
 class Resume:
     """Where a resumed run starts: the state to enter and what came before it.
@@ -176,6 +181,17 @@ class Executor:
         tp = c.tick
         self.inputs = [np.zeros(n) for n in tp.input_sizes]
         self.results = [np.zeros(n) for n in tp.output_sizes]
+        # The trace's groups q .. qdot as one frame whose parts ARE the tick's buffers p, r,
+        # wrench (inputs 0, 1, 6) and y, f_y, qdot (results 1, 2, 3): a row's body is then
+        # one copy of the frame (a fifth of the cost of a concatenate of the eight).
+        nj = tp.n_joints
+        sizes = [nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj]
+        assert sizes[1:4] == [tp.input_sizes[i] for i in (0, 1, 6)]
+        assert tp.output_sizes[3] == nj
+        self._frame = np.zeros(sum(sizes))
+        (self._frame_q, self.inputs[0], self.inputs[1], self.inputs[6], self._frame_raw,
+         self.results[1], self.results[2], self.results[3]) = np.split(
+            self._frame, np.cumsum(sizes)[:-1].tolist())
         (self.in_p, self.in_r, self.in_jq, self.in_chi, self.in_chi_u, self.in_chi_u_dot,
          self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
          self.in_weight, self.in_qmax) = self.inputs
@@ -248,7 +264,8 @@ class Executor:
         assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
             "the trace's groups q .. qdot are adjacent"
         self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
-        self._qdot_zero = np.zeros(tp.n_joints)
+        assert self._cols_body.stop - self._cols_body.start == self._frame.size
+        self._cols_qdot = sl["qdot"]
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
@@ -319,7 +336,8 @@ class Executor:
                                    law.ref_value)
         self.signals.clock[1] = 0.0
         self.driver = self.drivers[st.index]
-        if self.driver:
+        self._driving = bool(self.driver)  # once per state, not a __bool__ call per tick
+        if self._driving:
             self.driver.update(0.0)
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
@@ -328,6 +346,8 @@ class Executor:
         for cc in self.guards:
             for d in cc.detectors:
                 d.reset()
+        self._detectors = [d for cc in (*self.guards, *(t for t, _ in self.trans))
+                           for d in cc.detectors]
         if st.final is not None:
             self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
         elif self.options.stop_at == st.name:
@@ -373,7 +393,7 @@ class Executor:
         if self._tick_s is not None:
             self._tick_s[self._n_ticks] = time.perf_counter() - t0
         self._n_ticks += 1
-        if self.status is Status.RUNNING:
+        if self.status is _RUNNING:
             try:
                 self.robot.step()
             except SnapfitError as e:
@@ -400,16 +420,16 @@ class Executor:
         clock = self.signals.clock
         clock[0] = t_s
         clock[1] = t_s - self.t_entry
-        if self.driver:  # setpoints that change (runtime.setpoints), before the tick
+        if self._driving:  # setpoints that change (runtime.setpoints), before the tick
             self.driver.update(clock.item(1))
         self._eval()
         self.in_chi[:] = self.out_chi
         if self.rates is not None:
             self.rates.update()
         self._safety(t_s)
-        if self.status is Status.RUNNING:
+        if self.status is _RUNNING:
             self._transitions(t_s)
-        if self.status is Status.RUNNING:
+        if self.status is _RUNNING:
             if self._shaping is not None:  # joint limits, posture (runtime.joint_shaping)
                 self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6)
             r.command_joint_velocities(self.out_qdot)
@@ -469,12 +489,8 @@ class Executor:
             self._stop_for(*check, t_s)
 
     def _transitions(self, t_s: float) -> None:
-        for cc in self.guards:
-            for d in cc.detectors:
-                d.update()
-        for cc, _ in self.trans:
-            for d in cc.detectors:
-                d.update()
+        for d in self._detectors:  # the guards' first, then the transitions' (as written)
+            d.update()
         st = self.state
         for cc in self.guards:
             if cc.fn():
@@ -494,11 +510,13 @@ class Executor:
         r = self.robot
         row[self._col_time] = t_s
         row[self._col_state] = self.state.index
-        # The groups q .. qdot are adjacent in the row (TraceLayout's order): one
-        # concatenate into them costs a fifth of eight slice assignments.
-        qdot = self.out_qdot if self.status is Status.RUNNING else self._qdot_zero
-        np.concatenate((r.joint_positions(), self.in_p, self.in_r, self.in_w, r.wrench_raw(),
-                        self.out_y, self.out_fy, qdot), out=row[self._cols_body])
+        # The groups q .. qdot are adjacent in the row (TraceLayout's order) and in the
+        # frame (setup), which holds all but q and wrench_raw already.
+        self._frame_q[:] = r.joint_positions()
+        self._frame_raw[:] = r.wrench_raw()
+        row[self._cols_body] = self._frame
+        if self.status is not _RUNNING:
+            row[self._cols_qdot] = 0.0  # stopped: nothing is commanded
         if self._sl_stored is not None:
             row[self._sl_stored] = self.signals.stored
         if self.estimators:
@@ -556,6 +574,6 @@ def run(compiled: CompiledTask, robot: Robot, options: RunOptions | None = None,
     ex = Executor(compiled, robot, options or RunOptions(), chi_u_initial)
     ex.setup()
     ex.initialise()
-    while ex.status is Status.RUNNING:
+    while ex.status is _RUNNING:
         ex.update()
     return ex.terminate()

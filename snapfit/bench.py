@@ -82,7 +82,8 @@ def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
     ex.initialise()
     t0 = time.perf_counter()
     c0 = time.thread_time()
-    while ex.update() is Status.RUNNING:
+    running = Status.RUNNING  # an Enum member through its class costs ~0.25 us a lookup
+    while ex.update() is running:
         pass
     wall = time.perf_counter() - t0
     cpu = time.thread_time() - c0
