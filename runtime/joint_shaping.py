@@ -13,10 +13,15 @@ The tick's least squares knows the task (the feature coordinates), not the arm's
 - **Limits**: each joint's velocity is clamped so that over one period it ends no closer
   than :data:`LIMIT_MARGIN_RAD` to its limits (a joint already inside the margin may only
   move away). A clamped joint's share of the task is then missing: the task's feedback
-  makes it up with the other joints where it can.
+  makes it up with the other joints where it can. Most ticks no joint is near a limit (the
+  UR5e's +-2 pi never are): a test on four numbers finds that the clamp would leave every
+  joint as it is and skips it (:meth:`JointShaping.clamp_is_identity`), so the command is
+  the same to the bit at a third of the cost.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,6 +34,9 @@ LIMIT_MARGIN_RAD = np.radians(2.0)
 """The distance kept from every joint limit [rad]."""
 NULL_REFRESH_TICKS = 10
 """Ticks between two computations of the null vector."""
+SKIP_SLACK = 1e-6
+"""Relative room the clamp skip keeps beyond one period's travel: far more than the
+rounding of the clamp's own arithmetic (~1e-16), so a skipped clamp is an identity."""
 
 
 class JointShaping:
@@ -46,6 +54,9 @@ class JointShaping:
         self._count = 0
         self._room = np.zeros(n)
         self._limited = bool(np.any(np.isfinite(self._lo)) or np.any(np.isfinite(self._hi)))
+        self._period = period_s
+        self._hi_min = float(np.min(self._hi)) if n else math.inf  # the nearest upper limit
+        self._lo_max = float(np.max(self._lo)) if n else -math.inf
 
     def apply(self, qdot: FloatArray, q: FloatArray, jac: FloatArray) -> None:
         """Shape ``qdot`` [rad/s] in place at joint positions ``q``, flange Jacobian ``jac``."""
@@ -55,7 +66,7 @@ class JointShaping:
             self._count = (self._count + 1) % NULL_REFRESH_TICKS
             null = self._null
             qdot += null * (POSTURE_GAIN_PER_S * float(np.dot(null, self._home - q)))
-        if self._limited:
+        if self._limited and not self.clamp_is_identity(qdot, q):
             room = self._room
             np.subtract(self._hi, q, out=room)
             room *= self._inv_period
@@ -63,6 +74,16 @@ class JointShaping:
             np.subtract(self._lo, q, out=room)
             room *= self._inv_period
             np.maximum(qdot, np.minimum(room, 0.0), out=qdot)
+
+    def clamp_is_identity(self, qdot: FloatArray, q: FloatArray) -> bool:
+        """True when every joint, at its speed in ``qdot`` [rad/s] for one period, stays
+        clear of every margin from ``q`` [rad]: then each clamp bound is beyond ``qdot`` and
+        the clamp would change nothing (False on a non-finite value: the clamp decides)."""
+        ql, vl = q.tolist(), qdot.tolist()
+        if not math.isfinite(sum(ql) + sum(vl)):
+            return False
+        travel = max(max(vl), -min(vl)) * self._period * (1.0 + SKIP_SLACK) + 1e-12
+        return self._hi_min - max(ql) > travel and min(ql) - self._lo_max > travel
 
     def _refresh_null(self, jac: FloatArray) -> None:
         try:

@@ -49,3 +49,29 @@ def test_a_joint_never_ends_a_period_inside_the_margin_of_its_limit() -> None:
     away = np.array([0.0, 0.0, -0.5, 0.5, 0.0, 0.0])
     shaping.apply(away, q, np.zeros((6, 6)))
     assert away[2] == -0.5 and away[3] == 0.5  # moving away from the limit is free
+
+
+def test_the_clamp_skip_gives_the_same_bits_as_the_clamp() -> None:
+    """Far from every limit the clamp is skipped (the UR5e's +-2 pi never bind); near a
+    limit it runs. Either way the command is bitwise the one the full clamp gives."""
+    rng = np.random.default_rng(7)
+    lo, hi = np.full(6, -2 * np.pi), np.full(6, 2 * np.pi)
+    skipped = 0
+    for _ in range(2000):
+        q = rng.uniform(-2 * np.pi, 2 * np.pi, 6) * rng.choice([0.3, 1.0])
+        qdot = rng.uniform(-3.2, 3.2, 6) * rng.choice([1.0, 100.0])
+        fast, full = qdot.copy(), qdot.copy()
+        shaping = JointShaping(lo, hi, np.zeros(6), PERIOD)
+        shaping.apply(fast, q, np.zeros((6, 6)))
+        skipped += shaping.clamp_is_identity(qdot, q)
+        shaping.clamp_is_identity = lambda qdot, q: False  # type: ignore[method-assign]
+        shaping.apply(full, q, np.zeros((6, 6)))
+        assert fast.tobytes() == full.tobytes()
+    assert 500 < skipped < 2000  # both branches were taken
+
+
+def test_the_clamp_skip_leaves_a_non_finite_joint_to_the_clamp() -> None:
+    shaping = JointShaping(np.full(6, -1.0), np.full(6, 1.0), np.zeros(6), PERIOD)
+    assert not shaping.clamp_is_identity(np.zeros(6), np.array([np.nan, 0, 0, 0, 0, 0]))
+    assert not shaping.clamp_is_identity(np.array([np.inf, 0, 0, 0, 0, 0]), np.zeros(6))
+    assert shaping.clamp_is_identity(np.zeros(6), np.zeros(6))
