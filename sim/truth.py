@@ -214,6 +214,11 @@ class SnapClock:
         ])
         self._armed = [False] * N_SLOTS
         self._qpos = sim.data.qpos  # MjData's arrays never move
+        # The hooks' angles as one live view when their qpos addresses are consecutive (a
+        # view's tolist costs half a gather's).
+        adr = self._qadr
+        run = bool(np.all(np.diff(adr) == 1))
+        self._hooks = sim.data.qpos[int(adr[0]):int(adr[-1]) + 1] if run else None
         self.snap_time_s: float | None = None
 
     def sample(self) -> None:
@@ -224,7 +229,8 @@ class SnapClock:
         # Plain floats, not numpy: five comparisons in Python cost ~1 us, the same in
         # numpy (a gather, two compares, an or, np.any) ~5 us, every control period.
         armed = self._armed
-        for i, q in enumerate(self._qpos.take(self._qadr).tolist()):
+        hooks = self._qpos.take(self._qadr) if self._hooks is None else self._hooks
+        for i, q in enumerate(hooks.tolist()):
             if q > HOOK_DEFLECTED_RAD:
                 armed[i] = True
             elif armed[i] and q < HOOK_REST_TOLERANCE_RAD:
