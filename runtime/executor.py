@@ -388,10 +388,12 @@ class Executor:
     # --- update --------------------------------------------------------------------------
     def update(self) -> Status:
         """One control tick, then one control period of the robot. Returns the status."""
-        t0 = time.perf_counter()
-        t_s = self.controller_tick()
         if self._tick_s is not None:
+            t0 = time.perf_counter()
+            t_s = self.controller_tick()
             self._tick_s[self._n_ticks] = time.perf_counter() - t0
+        else:
+            t_s = self.controller_tick()
         self._n_ticks += 1
         if self.status is _RUNNING:
             try:

@@ -21,6 +21,7 @@ from dsl.estimators import Estimator
 from runtime.estimator import (
     MIN_RATE_RAD_S,
     CoordinateEstimator,
+    Lever,
     ScalarKalman,
     lever_of,
 )
@@ -135,3 +136,35 @@ def test_lever_of_the_estop_chain() -> None:
     assert lev.sign == -1.0
     assert list(lev.axis) == [0.0, 0.0, 1.0]
     assert list(lev.d0) == pytest.approx([0.0, 0.0, -0.1])
+
+
+def _reference_tick(est: CoordinateEstimator, twist_w: np.ndarray, r_w_o2: np.ndarray) -> None:
+    """The measurement update written with numpy's cross products (as it was before the
+    per-tick cost was cut): the filter must end bitwise where this one does."""
+    kf, lev = est.kf, est.lever
+    kf.predict()
+    w, v = twist_w[3:6] @ r_w_o2, twist_w[0:3] @ r_w_o2
+    c_vec = lev.sign * np.cross(w, lev.axis)
+    resid = v - np.cross(w, lev.d0)
+    for i in range(3):
+        if abs(float(c_vec[i])) >= MIN_RATE_RAD_S:
+            kf.update(float(resid[i]), float(c_vec[i]), 3.0)
+
+
+def test_the_update_is_bitwise_that_of_numpys_cross_products() -> None:
+    """Random twists and rotations, a lever on each axis and both signs: the estimate and
+    the variance of every tick are the same floats as with np.cross."""
+    rng = np.random.default_rng(11)
+    for trial in range(60):
+        axis = np.zeros(3)
+        axis[trial % 3] = 1.0
+        lev = Lever(rng.normal(0.0, 0.1, 3), axis, float(rng.choice([-1.0, 1.0])))
+        fast, slow = (CoordinateEstimator("g", 0, frozenset({0}), lev,
+                                          ScalarKalman(s=0.004, p=1e-4, q=1e-10, r=1e-6))
+                      for _ in range(2))
+        for _ in range(30):
+            twist = rng.normal(0.0, 1.0, 6) * rng.choice([0.01, 0.3])
+            rot = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+            fast.tick(0, twist, rot)
+            _reference_tick(slow, twist, rot)
+            assert (fast.kf.s, fast.kf.p) == (slow.kf.s, slow.kf.p)
