@@ -35,7 +35,9 @@ for the moment at the home orientation; tilting the tool by angle a away from ho
 a moment error of about m g |c| a (0.2 kg, 50 mm, 0.03 rad: 3e-3 N m).
 
 Nothing here allocates per tick: readings live in preallocated arrays that each ``step``
-overwrites; noise is drawn in blocks. ``step`` is the inner loop of every sweep, so it calls
+overwrites (the joint positions and the flange position are live views of ``qpos`` and
+``site_xpos``, which hold them from the end of one step to the next); noise is drawn in
+blocks. ``step`` is the inner loop of every sweep, so it calls
 as few numpy functions as it can (about 20; each costs ~0.3 us, as much as the arithmetic):
 views into ``MjData`` and the ring buffer's rows are made once, gathers use the array
 methods (``ndarray.take``: a third of the cost of ``np.take``), and the divergence check
