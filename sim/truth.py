@@ -181,7 +181,10 @@ class ContactPeak:
         for c, (g1, g2) in enumerate(d.contact.geom.tolist()):
             if g1 in tool or g2 in tool:
                 mujoco.mj_contactForce(m, d, c, f)
-                squared = f[0] * f[0] + f[1] * f[1] + f[2] * f[2]
+                # Python floats: the same products and sums as on numpy scalars, at a
+                # fraction of the cost (indexing and arithmetic on np.float64 ~0.1 us each).
+                f0, f1, f2 = f[:3].tolist()
+                squared = f0 * f0 + f1 * f1 + f2 * f2
                 if squared > best:
                     best = squared
                     self.peak_n = math.sqrt(squared)
@@ -211,6 +214,11 @@ class SnapClock:
         ])
         self._armed = [False] * N_SLOTS
         self._qpos = sim.data.qpos  # MjData's arrays never move
+        # The hooks' angles as one live view when their qpos addresses are consecutive (a
+        # view's tolist costs half a gather's).
+        adr = self._qadr
+        run = bool(np.all(np.diff(adr) == 1))
+        self._hooks = sim.data.qpos[int(adr[0]):int(adr[-1]) + 1] if run else None
         self.snap_time_s: float | None = None
 
     def sample(self) -> None:
@@ -221,7 +229,8 @@ class SnapClock:
         # Plain floats, not numpy: five comparisons in Python cost ~1 us, the same in
         # numpy (a gather, two compares, an or, np.any) ~5 us, every control period.
         armed = self._armed
-        for i, q in enumerate(self._qpos.take(self._qadr).tolist()):
+        hooks = self._qpos.take(self._qadr) if self._hooks is None else self._hooks
+        for i, q in enumerate(hooks.tolist()):
             if q > HOOK_DEFLECTED_RAD:
                 armed[i] = True
             elif armed[i] and q < HOOK_REST_TOLERANCE_RAD:
