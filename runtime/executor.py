@@ -105,6 +105,9 @@ class RunOptions:
     """Start in this state instead of the task's initial one (``run --from SNAPSHOT``)."""
     router: TreeRouter | None = None
     """Chooses the branches of a task sequence tree (``runtime.tree``); reset per run."""
+    before_stop: Callable[[], None] | None = None
+    """Called as the run ends, before the robot is stopped: ``run --until`` saves the robot's
+    state here, so ``--from`` goes on with the motion the pause cut, not a stopped arm."""
 
 
 @dataclass(frozen=True)
@@ -431,7 +434,9 @@ class Executor:
         self._safety(t_s)
         if self.status is _RUNNING:
             self._transitions(t_s)
-        if self.status is _RUNNING:
+        # A pause commands what a running tick would: the state ``run --until`` saves (in
+        # ``before_stop``, before the stop) is then the one the unpaused run goes on from.
+        if self.status is _RUNNING or self.status is Status.PAUSED:
             if self._shaping is not None:  # joint limits, posture (runtime.joint_shaping)
                 self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6)
             r.command_joint_velocities(self.out_qdot)
@@ -540,6 +545,8 @@ class Executor:
 
     def terminate(self) -> RunResult:
         """Stop the robot and return the result."""
+        if self.options.before_stop is not None:
+            self.options.before_stop()
         self.robot.stop()
         t_end = self.robot.time_s
         visits = list(self.visits)

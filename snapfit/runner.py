@@ -111,6 +111,10 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
             raise TaskFileError([Diagnostic(
                 f"the snapshot's robot state does not fit this scene ({type(e).__name__}: "
                 f"{e}); take a new snapshot with --until")]) from e
+    saved: list[dict[str, Any]] = []
+    if options.stop_at is not None:  # the state a pause saves is the one before the stop
+        options = dataclasses.replace(
+            options, before_stop=lambda: saved.append(ep.robot.save_state()))
     t0 = time.perf_counter()
     if watch is None:
         result = run(compiled, ep.robot, options)
@@ -123,7 +127,7 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
     wall = time.perf_counter() - t0
     report = RunReport(task=compiled.task, seed=seed, result=result,
                        sim_truth=ep.truth_summary(), sampled=ep.sampled, wall_s=wall)
-    report.robot_state = ep.robot.save_state() if result.status is Status.PAUSED else None
+    report.robot_state = saved[-1] if result.status is Status.PAUSED and saved else None
     return report
 
 

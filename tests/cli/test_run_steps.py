@@ -47,6 +47,21 @@ def test_until_then_from_finishes_the_task(tmp_path: Path,
     assert all(0.0005 < b - a < 0.0015 for a, b in itertools.pairwise(times))
 
 
+def test_a_resumed_run_goes_on_as_the_run_that_was_not_paused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--until y_search, then --from: every visit starts and ends at the tick it does in one
+    run without the pause. The pause commands the motion its tick computed before the
+    snapshot is taken (a snapshot of the stopped arm made y_search 54 ms slower)."""
+    code, whole = _run_json(capsys, "--out", str(tmp_path))
+    assert code == 0
+    code, s = _run_json(capsys, "--until", "y_search", "--out", str(tmp_path))
+    code, r = _run_json(capsys, "--from", s["snapshot"], "--out", str(tmp_path))
+    assert code == 0
+    assert [(v["name"], v["t_start_s"], v["t_end_s"]) for v in r["states"]] == [
+        (v["name"], v["t_start_s"], v["t_end_s"]) for v in whole["states"]]
+    assert r["cycle_time_s"] == whole["cycle_time_s"]
+
+
 def test_until_unknown_state_is_bad_input(tmp_path: Path,
                                           capsys: pytest.CaptureFixture[str]) -> None:
     """An --until state the task lacks: exit 2 with a did-you-mean, nothing run."""
