@@ -31,6 +31,7 @@ from dsl.elements import element_end
 from dsl.errors import SnapfitError
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
+from runtime.impact import ImpactCaps, SpeedCap
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
@@ -49,6 +50,9 @@ MAX_EPISODE_S = 120.0
 SINGULARITY_COS = math.cos(math.radians(85.0))
 # Newton iterations that converge the feature coordinates before the first tick.
 INITIAL_NEWTON_CALLS = 30
+# The output speed [m/s] of the probe that finds where an output moves the flange
+# (runtime.impact): small, so that no joint meets its speed limit.
+_PROBE_SPEED_M_S = 1e-3
 
 
 class Status(enum.Enum):
@@ -126,6 +130,8 @@ class RunResult:
     tree: dict[str, Any] | None = None
     """A tree's run (``runtime.tree.TreeRouter.summary``): each element, its features, the
     label and the belief; None for a plain state machine."""
+    speed_caps: tuple[SpeedCap, ...] = ()
+    """The speeds the impact-speed cap lowered (runtime.impact), first of each."""
 
     @property
     def success(self) -> bool:
@@ -152,6 +158,8 @@ class RunResult:
                              for k, v in self.stored.items()}
         if self.tree is not None:
             out["tree"] = self.tree
+        if self.speed_caps:
+            out["speed_caps"] = [c.to_json() for c in self.speed_caps]
         return out
 
 
@@ -259,6 +267,7 @@ class Executor:
                                else lim.max_raw_force_n)
         self._max_raw_torque = (lim.max_torque_nm if lim.max_raw_torque_nm is None
                                 else lim.max_raw_torque_nm)
+        self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
         self._n_ticks = 0
@@ -320,6 +329,8 @@ class Executor:
         self.driver = self.drivers[st.index]
         if self.driver:
             self.driver.update(0.0)
+        if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
+            self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
             for d in cc.detectors:
@@ -331,6 +342,19 @@ class Executor:
             self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
         elif self.options.stop_at == st.name:
             self.status = Status.PAUSED
+
+    def _flange_velocity_of(self, i: int) -> np.ndarray:
+        """The flange's linear velocity [m/s] per 1 m/s of output ``i`` alone, now: one
+        evaluation of the tick with only that output's feed-forward (the next tick's
+        evaluation overwrites what it leaves in the results)."""
+        saved = self.in_ff.copy(), self.in_kp.copy(), self.in_kf.copy()
+        self.in_ff[:] = 0.0
+        self.in_kp[:] = 0.0
+        self.in_kf[:] = 0.0
+        self.in_ff[i] = _PROBE_SPEED_M_S
+        self._eval()
+        self.in_ff[:], self.in_kp[:], self.in_kf[:] = saved
+        return np.asarray(self._in_jq6[:3] @ self.out_qdot / _PROBE_SPEED_M_S)
 
     def _leave(self, target: int, exit_text: str, t_s: float,
                readings: tuple[tuple[Any, float], ...] = (),
@@ -546,6 +570,7 @@ class Executor:
             stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
                             strict=True)),
             tree=self.options.router.summary() if self.options.router is not None else None,
+            speed_caps=tuple(self.impact.applied.values()),
         )
 
 

@@ -90,6 +90,18 @@ class Robot(Protocol):
         """
         ...
 
+    def effective_mass_kg(self, direction: FloatArray) -> float:
+        """The arm's effective mass [kg] at the flange along the world unit ``direction``,
+        at the current pose: ``(u^T J M^-1 J^T u)^-1`` (inf if it cannot move along it).
+        The runtime asks it once per state entry, never per tick (runtime.impact)."""
+        ...
+
+    @property
+    def contact_stiffness_n_m(self) -> float:
+        """The stiffness [N/m] of the stiffest contact the tool meets in its cell, as
+        measured for the scene (docs/impact.md); NaN if unknown: no impact-speed cap."""
+        ...
+
     def stop(self) -> None:
         """Stop the robot now: zero the velocity command and hold the current position."""
         ...

@@ -4,6 +4,7 @@ truth and uncertainty sampling."""
 
 from sim.arm import ArmFile
 from sim.errors import RobotModelError, SimDivergedError, SimError
+from sim.estop_scene import CONTACT_STIFFNESS_N_M as ESTOP_CONTACT_STIFFNESS_N_M
 from sim.estop_scene import (
     ESTOP_HOME_Q,
     ESTOP_HOME_Q_BY_SLOT,
@@ -42,6 +43,7 @@ from sim.ur5e import (
 )
 
 __all__ = [
+    "ESTOP_CONTACT_STIFFNESS_N_M",
     "ESTOP_HOME_Q",
     "ESTOP_HOME_Q_BY_SLOT",
     "ESTOP_TOOL_BODY",

@@ -53,6 +53,16 @@ MAX_BANDWIDTH_HZ = 80.0
 IMPEDANCE_DAMPING_RATIO = 1.0
 """The impedance's damping ratio zeta: critically damped, no overshoot into a contact."""
 
+IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 = 20.0
+"""How fast [rad/s^2] a joint's velocity command may grow under snapfit's impedance drive
+(slowing down is never limited), as a torque-controlled arm's interface bounds the commanded
+acceleration. Without it a position move entered in contact (the e-stop task's
+``tilt_back``: the wrist's command steps from 0 to the 60 deg/s joint speed limit in one
+tick) drove the switch corner into the box top at once: robosuite's iiwa (7 kg at the
+flange) peaked at 52-69 N of true contact force there (20 seeds, one raw-force stop); with
+20 rad/s^2 up to 69 N (the push's); with 5 rad/s^2 the largest was 67 N, in the push,
+and every seed succeeded (docs/impact.md)."""
+
 MAX_OMEGA_DT = 1.0
 """The largest ``sqrt(kp / I) * dt`` a joint gain may reach (explicit integration is stable
 below 2)."""

@@ -56,6 +56,11 @@ from sim.errors import SimError
 FloatArray = NDArray[np.float64]
 
 N_SLOTS = 5
+CONTACT_STIFFNESS_N_M = 2.2e6
+"""The stiffest contact of the scene [N/m]: the switch's corner pressed onto the box top,
+measured from the raw force's step at the slow z search's first contact (docs/approach.md,
+"The contact stiffness": up to 44 N at 15 mm/s on the built-in arm, 3.2 kg). The runtime's
+impact-speed cap takes it for every contact of the tool (docs/impact.md)."""
 SLOT_PITCH_M = 0.040
 """Distance between neighbouring slot centres along the box x axis [m]."""
 

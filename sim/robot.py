@@ -54,6 +54,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from sim.arm_drive import (
+    IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2,
     GainReport,
     actuation_of,
     bandwidth_hz,
@@ -133,6 +134,8 @@ class MujocoRobot:
     ``latency_s`` [s]: the command's delay, a whole number of timesteps.
     ``on_physics_step``: called after every physics step (the ground truth's probe samples
     the contacts there, at the physics rate; not part of the protocol).
+    ``contact_stiffness_n_m`` [N/m]: the stiffest contact of the scene, as measured
+    (docs/impact.md); NaN: not measured (the runtime then caps no speed).
     """
 
     def __init__(
@@ -146,8 +149,10 @@ class MujocoRobot:
         max_joint_speed_rad_s: float = UR5E_MAX_JOINT_SPEED_RAD_S,
         latency_s: float = 0.0,
         on_physics_step: Callable[[], None] | None = None,
+        contact_stiffness_n_m: float = math.nan,
     ) -> None:
         self._sim = sim
+        self._contact_stiffness = float(contact_stiffness_n_m)
         m = sim.model
         self._m, self._d = m, sim.data
         dt = float(m.opt.timestep)
@@ -250,6 +255,7 @@ class MujocoRobot:
 
         self._q_ref = np.zeros(n)
         self._qdot_cmd = np.zeros(n)
+        self._qdot_grow = np.zeros(n)  # the impedance's bound on the next command [rad/s]
         self._dq = np.zeros(n)
         self._tare = np.zeros(6)
         self._t0 = 0.0
@@ -338,10 +344,26 @@ class MujocoRobot:
         return self._raw
 
     def command_joint_velocities(self, qdot_rad_s: FloatArray) -> None:
-        """Set the joint velocity command [rad/s], clamped to the joint speed limit."""
+        """Set the joint velocity command [rad/s], clamped to the joint speed limit. Under
+        snapfit's impedance drive the whole command is scaled instead (its direction kept,
+        or the tool would leave its path) so that no joint's speed passes the last
+        command's plus what ``IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2`` allows in one period, nor
+        the limit."""
+        lim = self._max_speed
+        if self._impedance:  # the whole command scaled, its direction kept
+            grow = self._qdot_grow
+            np.abs(self._qdot_cmd, out=grow)
+            grow += IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 * self._period
+            np.minimum(grow, lim, out=grow)
+            asked = self._qdot_cmd
+            np.abs(qdot_rad_s, out=asked)
+            np.maximum(asked, 1e-12, out=asked)
+            np.divide(grow, asked, out=grow)  # how much of the command each joint allows
+            np.multiply(qdot_rad_s, min(1.0, float(grow.min())), out=self._qdot_cmd)
+            return
         # np.clip's Python wrapper costs ~2 us; the two ufuncs give the same values.
-        np.maximum(qdot_rad_s, -self._max_speed, out=self._qdot_cmd)
-        np.minimum(self._qdot_cmd, self._max_speed, out=self._qdot_cmd)
+        np.maximum(qdot_rad_s, -lim, out=self._qdot_cmd)
+        np.minimum(self._qdot_cmd, lim, out=self._qdot_cmd)
 
     def step(self) -> None:
         """Integrate the command into the servo references and advance one control period."""
@@ -372,6 +394,16 @@ class MujocoRobot:
         np.multiply(self._ring_sum, self._inv_window, out=self._filtered)
         self._check_divergence()
         self._refresh_kinematics()
+
+    def effective_mass_kg(self, direction: FloatArray) -> float:
+        """The arm's effective mass [kg] at the flange along the world unit ``direction``,
+        now: ``(u^T J M^-1 J^T u)^-1`` (sim.effective_mass), tool included."""
+        return effective_mass_kg(self._m, self._d, self._flange, direction)
+
+    @property
+    def contact_stiffness_n_m(self) -> float:
+        """The stiffest contact of the scene [N/m] as measured (docs/impact.md); NaN if none."""
+        return self._contact_stiffness
 
     def stop(self) -> None:
         """Zero the command and hold the measured position."""

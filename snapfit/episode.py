@@ -20,6 +20,7 @@ from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from dsl.units import ANGLE, ANGULAR_STIFFNESS, DIMENSIONLESS, LENGTH, dims_noun
 from sim import (
+    ESTOP_CONTACT_STIFFNESS_N_M,
     ESTOP_HOME_Q_BY_SLOT,
     ESTOP_TOOL_BODY,
     N_SLOTS,
@@ -265,13 +266,16 @@ def build_episode(task: Task, seed: int) -> Episode:
                             torque_drift_nm_per_s=ss.torque_drift_nm_per_s,
                             sample_period_s=ss.sample_period_s, latency_s=ss.latency_s)
     tool = PEG_TOOL_BODY if isinstance(params, PegSceneParams) else ESTOP_TOOL_BODY
+    # The peg scene's contacts are not measured: no impact-speed cap there (docs/impact.md).
+    stiffness = math.nan if isinstance(params, PegSceneParams) else ESTOP_CONTACT_STIFFNESS_N_M
     try:
         names = arm_names(task)
         robot = TruthRecordingRobot(sim, names.joints, names.flange_site, names.ft_site,
                                     rb.control_period_s,
                                     sensor, tool_body=tool,
                                     max_joint_speed_rad_s=rb.limits.max_joint_speed_rad_s,
-                                    latency_s=rb.latency_s)
+                                    latency_s=rb.latency_s,
+                                    contact_stiffness_n_m=stiffness)
     except SimError as e:
         # A joint, site or period the model does not have is a mistake in the task file.
         if "filter_window" in str(e):

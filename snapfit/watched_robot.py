@@ -61,6 +61,13 @@ class WatchedRobot:
     def command_joint_velocities(self, qdot_rad_s: FloatArray) -> None:
         self._inner.command_joint_velocities(qdot_rad_s)
 
+    def effective_mass_kg(self, direction: FloatArray) -> float:
+        return self._inner.effective_mass_kg(direction)
+
+    @property
+    def contact_stiffness_n_m(self) -> float:
+        return self._inner.contact_stiffness_n_m
+
     def step(self) -> None:
         self._inner.step()
         self._after_step(self._inner.time_s)

@@ -3,7 +3,9 @@
 The six joints ARE the flange pose: q = (x, y, z, yaw, pitch, roll) in world, rotation
 ``Rz Ry Rx``. A floor at ``floor_z_m`` pushes back on the tool tip (``tool_m`` below the
 flange along the flange z axis) with a linear spring: the wrench is what a rigid probe on a
-compliant floor would feel. It implements the ``Robot`` protocol structurally.
+compliant floor would feel. Its effective mass at the flange is ``mass_kg`` along every
+direction (a point mass), and its contact stiffness the floor's. It implements the ``Robot``
+protocol structurally.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ def _rot(yaw: float, pitch: float, roll: float) -> np.ndarray:
 
 class FakeRobot:
     def __init__(self, q0: np.ndarray, floor_z_m: float = 0.0, stiffness_n_m: float = 2e4,
-                 tool_m: float = 0.15, period_s: float = 0.001) -> None:
+                 tool_m: float = 0.15, period_s: float = 0.001, mass_kg: float = 4.0) -> None:
+        self.mass_kg = mass_kg
         self.q = np.array(q0, dtype=float)
         self.qdot = np.zeros(6)
         self.floor_z_m = floor_z_m
@@ -92,6 +95,13 @@ class FakeRobot:
 
     def command_joint_velocities(self, qdot_rad_s: np.ndarray) -> None:
         self.qdot[:] = qdot_rad_s
+
+    def effective_mass_kg(self, direction: np.ndarray) -> float:
+        return self.mass_kg
+
+    @property
+    def contact_stiffness_n_m(self) -> float:
+        return self.k
 
     def step(self) -> None:
         self.q += self.qdot * self.period
