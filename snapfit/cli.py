@@ -49,9 +49,10 @@ def _print_diagnostics(diags: Sequence[dsl.Diagnostic]) -> None:
 
 def cmd_check(args: argparse.Namespace) -> int:
     task, warnings = _load(args.file)
-    from snapfit.preflight import preflight
+    from snapfit.preflight import cap_warnings, preflight
 
-    preflight(task)  # what run would refuse, refused here (no physics is run)
+    # What run would refuse, refused here (no physics is run); the speeds it would cap.
+    warnings = [*warnings, *cap_warnings(task, preflight(task))]
     _print_diagnostics(warnings)
     if args.strict and warnings:
         print(f"{args.file}: error: {len(warnings)} warning(s), treated as errors (--strict)",
@@ -194,6 +195,9 @@ def cmd_explain(args: argparse.Namespace) -> int:
             if p.exists():
                 raise OutputExistsError(f"{p} exists; --graph never overwrites a file")
     task, warnings = _load(args.file)
+    from snapfit.preflight import cap_warnings, preflight
+
+    warnings = [*warnings, *cap_warnings(task, preflight(task))]
     print(explain_text(task, warnings, args.file), end="")
     if task.robot.mjcf is not None:
         from snapfit.robot_file import drive_lines

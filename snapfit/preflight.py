@@ -12,25 +12,46 @@ so the messages and positions are ``run``'s own:
   the home pose (the episode of seed 0 is built and reset; no control tick is taken);
 - the runtime: every condition compiled for the executor (``runtime.executor.Executor``);
 - a tree: its observation model and the classifier that reads it (``snapfit.tree_wiring``).
+
+It returns the speeds the impact-speed cap would lower (``runtime.impact``), predicted at
+the home pose of seed 0's episode: ``check`` and ``explain`` warn of them.
 """
 
 from __future__ import annotations
 
+from dsl.errors import Diagnostic
 from dsl.model import Task
 from runtime.executor import Executor, RunOptions
+from runtime.impact import SpeedCap
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene
 from snapfit.tree_wiring import tree_router
 
 
-def preflight(task: Task) -> None:
+def preflight(task: Task) -> list[SpeedCap]:
     """Raise the TaskFileError (or SnapfitError) that ``run`` of ``task`` would raise
-    before its first control tick; return None when ``run`` would start."""
+    before its first control tick; when ``run`` would start, return the speeds its
+    impact-speed cap would lower, at home."""
     compiled = compile_for_scene(task, tick_backend="vm")
     episode = build_episode(task, seed=0)
     # The executor's setup: buffers and every condition compiled (no tick, no motion).
-    Executor(compiled, episode.robot, RunOptions()).setup()
+    ex = Executor(compiled, episode.robot, RunOptions())
+    ex.setup()
     tree_router(compiled.task, seed=0)
+    ex.initialise()  # the robot read and the coordinates converged, still no tick
+    return [cap for st in compiled.states
+            for _, cap in ex.impact.caps_for(st, st.law.ff, st.law.kf, st.law.f_d)]
 
 
-__all__ = ["preflight"]
+def cap_warnings(task: Task, caps: list[SpeedCap]) -> list[Diagnostic]:
+    """Each cap as a warning at its state's constraint on the capped output."""
+    out = []
+    for cap in caps:
+        c = task.states[cap.state].constraints.get(cap.output)
+        out.append(Diagnostic(f"{cap.text()}; at home, it is recomputed at the state's "
+                              "entry", c.pos if c is not None else task.states[cap.state].pos,
+                              key_path=f"states.{cap.state}.{cap.output}", severity="warning"))
+    return out
+
+
+__all__ = ["cap_warnings", "preflight"]

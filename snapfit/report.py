@@ -26,8 +26,12 @@ def timeline_text(report: RunReport) -> str:
     verdict = "SUCCESS" if r.success else r.status.value.upper()
     lines.append("")
     lines.append(f"result: {verdict} in {r.cycle_time_s:.3f} s: {r.reason}")
-    lines.append(f"peak force {r.peak_force_n:.2f} N (unfiltered {r.peak_raw_force_n:.2f} N), "
-                 f"peak torque {r.peak_torque_nm:.3f} N m")
+    true_peak = report.sim_truth.get("peak_contact_force_n")
+    true_text = "" if true_peak is None else f"; the simulator's true contact {true_peak:.2f} N"
+    lines.append(f"peak force {r.peak_force_n:.2f} N (unfiltered {r.peak_raw_force_n:.2f} N"
+                 f"{true_text}), peak torque {r.peak_torque_nm:.3f} N m")
+    for cap in r.speed_caps:  # the impact-speed caps (runtime.impact)
+        lines.append(f"capped: {cap.text()}")
     for name, (value, std) in r.estimates.items():
         coord = report.task.estimators[name].coordinate
         lines.append(f"estimate {name}: {coord} {1000 * value:+.2f} mm, std {1000 * std:.2f} mm")

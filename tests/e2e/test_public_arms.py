@@ -137,3 +137,27 @@ def test_robot_command_describes_the_file(capsys: pytest.CaptureFixture[str]) ->
     assert "torque motor (limit 150 N m): snapfit's impedance" in out
     assert "home (e-stop slot 3, by IK):" in out
     assert "effective mass at the flange along its z axis" in out
+
+
+def test_the_impedance_drive_scales_a_command_step_to_its_acceleration_bound(
+        tmp_path: Path) -> None:
+    """A step from rest to 1 rad/s at the wrist (and 0.1 at the base) is taken as the same
+    direction scaled to IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 * T at first, then grows by that
+    much per period; a stop (command zero) is taken at once."""
+    from sim.arm_drive import IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 as A
+    from snapfit.episode import build_episode
+
+    robot = build_episode(dsl.load(task_for("pybullet_iiwa_urdf", tmp_path)), 0).robot
+    period = robot.control_period_s
+    asked = np.zeros(robot.n_joints)
+    asked[-1], asked[0] = 1.0, 0.1
+    for k in (1, 2):
+        before = robot.servo_references.copy()
+        robot.command_joint_velocities(asked)
+        robot.step()
+        taken = (robot.servo_references - before) / period
+        np.testing.assert_allclose(taken, asked * k * A * period, rtol=1e-6, atol=1e-9)
+    before = robot.servo_references.copy()
+    robot.command_joint_velocities(np.zeros(robot.n_joints))
+    robot.step()
+    np.testing.assert_allclose(robot.servo_references, before, atol=1e-12)
