@@ -64,7 +64,7 @@ def test_a_light_arm_keeps_its_declared_speed() -> None:
 def test_a_heavy_arm_meets_the_floor_at_the_capped_speed() -> None:
     """1000 kg: 20 mm/s would hit with 89 N; the cap is 60 / sqrt(1000 * 2e4) = 13.4 mm/s,
     and the trace shows z moving at that speed in 'down'. The press's 5 mm/s stays."""
-    compiled, result, robot = _run(1000.0)
+    compiled, result, _ = _run(1000.0)
     assert result.status is Status.SUCCEEDED
     (cap,) = result.speed_caps
     want = 60.0 / math.sqrt(1000.0 * 2e4)
