@@ -29,6 +29,7 @@ import numpy as np
 
 from dsl.elements import element_end
 from dsl.errors import SnapfitError
+from runtime.chatter import MIN_RMS_SPEED_RAD_S, ChatterWatch, chatter_text
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.impact import ImpactCaps, SpeedCap
@@ -268,6 +269,7 @@ class Executor:
         self._max_raw_torque = (lim.max_torque_nm if lim.max_raw_torque_nm is None
                                 else lim.max_raw_torque_nm)
         self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
+        self._chatter = ChatterWatch(tp.n_joints, period)  # runtime.chatter
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
         self._n_ticks = 0
@@ -452,8 +454,8 @@ class Executor:
             self.in_chi_u_dot[est.index] = est.rate_m_s
 
     def _stop_for(self, limit: str, measured: float, threshold: float, unit: str,
-                  t_s: float) -> None:
-        self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s)
+                  t_s: float, detail: str = "") -> None:
+        self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s, detail)
         self.status = Status.ABORTED
         self.reason = str(self.abort)
         self.visits.append(StateVisit(self.state.name, self.t_entry, t_s, f"safety stop: {limit}"))
@@ -490,6 +492,11 @@ class Executor:
             check = ("euler_singularity", theta, 85.0, "deg")
         if check is not None:
             self._stop_for(*check, t_s)
+        elif (seen := self._chatter.update(self.robot.joint_positions())) is not None:
+            joints = self.compiled.task.robot.joints
+            name = joints[seen.joint] if seen.joint < len(joints) else f"joint {seen.joint}"
+            self._stop_for("chatter", seen.rms_speed_rad_s, MIN_RMS_SPEED_RAD_S, "rad/s", t_s,
+                           chatter_text(seen, name, self.robot.control_period_s))
 
     def _transitions(self, t_s: float) -> None:
         for cc in self.guards:

@@ -181,7 +181,8 @@ class SafetyStop:
     ``max_torque``: the filtered wrench; ``max_raw_force`` and ``max_raw_torque``: the
     unfiltered, per-tick wrench; ``euler_singularity``, ``diverged``), ``measured`` and
     ``threshold`` are the values in ``unit``; ``state`` is the state the run was in and
-    ``time_s`` [s] the robot time of the stop.
+    ``time_s`` [s] the robot time of the stop. ``detail``: what was seen, where the limit's
+    name does not say it all (``chatter``: which joint, how).
     """
 
     limit: str
@@ -190,15 +191,19 @@ class SafetyStop:
     unit: str
     state: str
     time_s: float
+    detail: str = ""
 
     def __str__(self) -> str:
         return (f"safety stop in state '{self.state}' at t = {self.time_s:.3f} s: {self.limit} "
                 f"(measured {self.measured:.4g} {self.unit}, limit {self.threshold:.4g} "
-                f"{self.unit})")
+                f"{self.unit})" + (f": {self.detail}" if self.detail else ""))
 
     def to_json(self) -> dict[str, Any]:
-        return {"limit": self.limit, "measured": self.measured, "threshold": self.threshold,
-                "unit": self.unit, "state": self.state, "time_s": self.time_s}
+        out = {"limit": self.limit, "measured": self.measured, "threshold": self.threshold,
+               "unit": self.unit, "state": self.state, "time_s": self.time_s}
+        if self.detail:
+            out["detail"] = self.detail
+        return out
 
 
 def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:

@@ -1,0 +1,81 @@
+"""Chatter: a joint that oscillates at the physics rate, seen in the measured joint angles.
+
+A servo or impedance gain too stiff for the integration step (a light wrist without
+armature) rings at close to the step rate: its angle's tick-to-tick change flips sign every
+tick or two, at a speed far above anything commanded. The stability check before the run
+(docs/robots.md) catches the gains it can see at home; this watch catches what gets past
+it, so that the run stops with the joint named instead of running on (until a force limit,
+or for ever).
+
+Per tick it only copies the joint angles into a ring of ``WINDOW_TICKS + 1`` rows; every
+``WINDOW_TICKS`` ticks it looks at the window: a joint whose change flipped sign at least
+``MIN_SIGN_FLIPS`` times (a period of about 5 ticks or less: 200 Hz and up at 1 kHz, above
+any bandwidth the drives are given, at most 80 Hz) with an RMS speed above
+``MIN_RMS_SPEED_RAD_S`` is chattering.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+WINDOW_TICKS = 16
+"""Ticks per look [-]: 16 ms at 1 kHz."""
+MIN_SIGN_FLIPS = 6
+"""Sign flips of a joint's tick-to-tick change within the window (of 15 possible) [-]."""
+MIN_RMS_SPEED_RAD_S = 0.5
+"""The RMS joint speed [rad/s] over the window below which an oscillation is not chatter
+(half the built-in arm's 60 deg/s joint speed limit; chatter seen: ~100 rad/s)."""
+
+
+@dataclass(frozen=True)
+class Chatter:
+    """What the watch saw: the joint (its index), its sign flips and its RMS speed."""
+
+    joint: int
+    flips: int
+    rms_speed_rad_s: float
+
+
+class ChatterWatch:
+    """Watches ``n`` joint angles sampled every ``period_s`` [s]."""
+
+    def __init__(self, n: int, period_s: float) -> None:
+        self._ring = np.zeros((WINDOW_TICKS + 1, n))
+        self._i = 0
+        self._period_s = period_s
+
+    def update(self, q_rad: FloatArray) -> Chatter | None:
+        """Take this tick's joint angles; the chatter found, every ``WINDOW_TICKS`` ticks."""
+        ring = self._ring
+        ring[self._i] = q_rad
+        self._i += 1
+        if self._i <= WINDOW_TICKS:
+            return None
+        ring[0] = ring[WINDOW_TICKS]  # the next window starts where this one ends
+        self._i = 1
+        d = np.diff(ring, axis=0)
+        flips = np.count_nonzero(d[1:] * d[:-1] < 0.0, axis=0)
+        rms = np.sqrt(np.mean(d * d, axis=0)) / self._period_s
+        hit = np.flatnonzero((flips >= MIN_SIGN_FLIPS) & (rms > MIN_RMS_SPEED_RAD_S))
+        if not len(hit):
+            return None
+        j = int(hit[np.argmax(rms[hit])])
+        return Chatter(j, int(flips[j]), float(rms[j]))
+
+
+def chatter_text(c: Chatter, joint_name: str, period_s: float) -> str:
+    """The stop's words: which joint, what was seen."""
+    window_ms = WINDOW_TICKS * period_s * 1e3
+    freq = c.flips / (2 * WINDOW_TICKS * period_s) if c.flips else math.nan
+    return (f"joint '{joint_name}' chatters: its angle's change flipped sign {c.flips} "
+            f"times in {window_ms:g} ms (about {freq:.0f} Hz) at {c.rms_speed_rad_s:.3g} "
+            "rad/s RMS; lower its gain or add armature (docs/robots.md, the stability check)")
+
+
+__all__ = ["MIN_RMS_SPEED_RAD_S", "WINDOW_TICKS", "Chatter", "ChatterWatch", "chatter_text"]
