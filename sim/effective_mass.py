@@ -2,8 +2,9 @@
 
 What a contact along ``u`` feels of the whole arm at once (ISO/TS 15066's transient-contact
 model takes it with the contact's stiffness ``k``: an impact at speed ``v`` peaks at
-``F = v sqrt(m k)``). ``J`` is the flange site's translational Jacobian, ``M`` the joint-space
-inertia (armature included), both from MuJoCo at the data's pose.
+``F = v sqrt(m k)``; the runtime's impact-speed cap, ``runtime.impact``, asks for it through
+``MujocoRobot.effective_mass_kg``). ``J`` is the flange site's translational Jacobian,
+``M`` the joint-space inertia (armature included), both from MuJoCo at the data's pose.
 """
 
 from __future__ import annotations
@@ -29,13 +30,3 @@ def effective_mass_kg(model: mujoco.MjModel, data: mujoco.MjData, site: int,
     mujoco.mj_solveM(model, data, minv_row, row)
     inv = float((row @ minv_row.T).item())
     return math.inf if inv <= 0.0 else 1.0 / inv
-
-
-def impact_force_n(speed_m_s: float, mass_kg: float, stiffness_n_m: float) -> float:
-    """The peak force [N] of a transient contact: ``v sqrt(m k)``."""
-    return speed_m_s * math.sqrt(mass_kg * stiffness_n_m)
-
-
-def capped_speed_m_s(force_limit_n: float, mass_kg: float, stiffness_n_m: float) -> float:
-    """The fastest approach [m/s] whose impact stays at ``force_limit_n``: F / sqrt(m k)."""
-    return force_limit_n / math.sqrt(mass_kg * stiffness_n_m)
