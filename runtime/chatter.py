@@ -7,11 +7,11 @@ tick or two, at a speed far above anything commanded. The stability check before
 it, so that the run stops with the joint named instead of running on (until a force limit,
 or for ever).
 
-Per tick it only copies the joint angles into a ring of ``WINDOW_TICKS + 1`` rows; every
-``WINDOW_TICKS`` ticks it looks at the window: a joint whose change flipped sign at least
-``MIN_SIGN_FLIPS`` times (a period of about 5 ticks or less: 200 Hz and up at 1 kHz, above
-any bandwidth the drives are given, at most 80 Hz) with an RMS speed above
-``MIN_RMS_SPEED_RAD_S`` is chattering.
+Nothing runs per tick: every ``WINDOW_TICKS`` ticks the executor hands over the joint
+angles of the last ``WINDOW_TICKS`` rows of its trace, and a joint whose change flipped
+sign at least ``MIN_SIGN_FLIPS`` times (a period of about 5 ticks or less: 200 Hz and up
+at 1 kHz, above any bandwidth the drives are given, at most 80 Hz) with an RMS speed
+above ``MIN_RMS_SPEED_RAD_S`` is chattering.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ FloatArray = NDArray[np.float64]
 WINDOW_TICKS = 16
 """Ticks per look [-]: 16 ms at 1 kHz."""
 MIN_SIGN_FLIPS = 6
-"""Sign flips of a joint's tick-to-tick change within the window (of 15 possible) [-]."""
+"""Sign flips of a joint's tick-to-tick change within the window (of 14 possible) [-]."""
 MIN_RMS_SPEED_RAD_S = 0.5
 """The RMS joint speed [rad/s] over the window below which an oscillation is not chatter
 (half the built-in arm's 60 deg/s joint speed limit; chatter seen: ~100 rad/s)."""
@@ -42,31 +42,17 @@ class Chatter:
     rms_speed_rad_s: float
 
 
-class ChatterWatch:
-    """Watches ``n`` joint angles sampled every ``period_s`` [s]."""
-
-    def __init__(self, n: int, period_s: float) -> None:
-        self._ring = np.zeros((WINDOW_TICKS + 1, n))
-        self._i = 0
-        self._period_s = period_s
-
-    def update(self, q_rad: FloatArray) -> Chatter | None:
-        """Take this tick's joint angles; the chatter found, every ``WINDOW_TICKS`` ticks."""
-        ring = self._ring
-        ring[self._i] = q_rad
-        self._i += 1
-        if self._i <= WINDOW_TICKS:
-            return None
-        ring[0] = ring[WINDOW_TICKS]  # the next window starts where this one ends
-        self._i = 1
-        d = np.diff(ring, axis=0)
-        flips = np.count_nonzero(d[1:] * d[:-1] < 0.0, axis=0)
-        rms = np.sqrt(np.mean(d * d, axis=0)) / self._period_s
-        hit = np.flatnonzero((flips >= MIN_SIGN_FLIPS) & (rms > MIN_RMS_SPEED_RAD_S))
-        if not len(hit):
-            return None
-        j = int(hit[np.argmax(rms[hit])])
-        return Chatter(j, int(flips[j]), float(rms[j]))
+def find_chatter(q_rad: FloatArray, period_s: float) -> Chatter | None:
+    """The chattering joint in ``q_rad`` (rows: consecutive ticks ``period_s`` [s] apart,
+    columns: joints), the fastest if several; None if none chatters."""
+    d = np.diff(q_rad, axis=0)
+    flips = np.count_nonzero(d[1:] * d[:-1] < 0.0, axis=0)
+    rms = np.sqrt(np.mean(d * d, axis=0)) / period_s
+    hit = np.flatnonzero((flips >= MIN_SIGN_FLIPS) & (rms > MIN_RMS_SPEED_RAD_S))
+    if not len(hit):
+        return None
+    j = int(hit[np.argmax(rms[hit])])
+    return Chatter(j, int(flips[j]), float(rms[j]))
 
 
 def chatter_text(c: Chatter, joint_name: str, period_s: float) -> str:
@@ -78,4 +64,4 @@ def chatter_text(c: Chatter, joint_name: str, period_s: float) -> str:
             "rad/s RMS; lower its gain or add armature (docs/robots.md, the stability check)")
 
 
-__all__ = ["MIN_RMS_SPEED_RAD_S", "WINDOW_TICKS", "Chatter", "ChatterWatch", "chatter_text"]
+__all__ = ["MIN_RMS_SPEED_RAD_S", "WINDOW_TICKS", "Chatter", "chatter_text", "find_chatter"]

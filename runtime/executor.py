@@ -29,7 +29,13 @@ import numpy as np
 
 from dsl.elements import element_end
 from dsl.errors import SnapfitError
-from runtime.chatter import MIN_RMS_SPEED_RAD_S, ChatterWatch, chatter_text
+from runtime.chatter import (
+    MIN_RMS_SPEED_RAD_S,
+    WINDOW_TICKS,
+    Chatter,
+    chatter_text,
+    find_chatter,
+)
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.impact import ImpactCaps, SpeedCap
@@ -257,6 +263,8 @@ class Executor:
         assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
             "the trace's groups q .. qdot are adjacent"
         self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
+        self._cols_q = sl["q"]
+        self._chatter_in = WINDOW_TICKS  # ticks to the next look for chatter
         self._qdot_zero = np.zeros(tp.n_joints)
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         self._sl_stored = sl.get("stored")
@@ -269,7 +277,6 @@ class Executor:
         self._max_raw_torque = (lim.max_torque_nm if lim.max_raw_torque_nm is None
                                 else lim.max_raw_torque_nm)
         self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
-        self._chatter = ChatterWatch(tp.n_joints, period)  # runtime.chatter
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
         self._n_ticks = 0
@@ -492,11 +499,23 @@ class Executor:
             check = ("euler_singularity", theta, 85.0, "deg")
         if check is not None:
             self._stop_for(*check, t_s)
-        elif (seen := self._chatter.update(self.robot.joint_positions())) is not None:
+        elif (seen := self._chatter()) is not None:
             joints = self.compiled.task.robot.joints
             name = joints[seen.joint] if seen.joint < len(joints) else f"joint {seen.joint}"
             self._stop_for("chatter", seen.rms_speed_rad_s, MIN_RMS_SPEED_RAD_S, "rad/s", t_s,
                            chatter_text(seen, name, self.robot.control_period_s))
+
+    def _chatter(self) -> Chatter | None:
+        """A joint ringing at about the physics rate in the trace's last rows
+        (runtime.chatter): every WINDOW_TICKS ticks, a countdown in between."""
+        self._chatter_in -= 1
+        if self._chatter_in:
+            return None
+        self._chatter_in = WINDOW_TICKS
+        rows = self.trace.recent(WINDOW_TICKS)
+        if rows is None:
+            return None
+        return find_chatter(rows[:, self._cols_q], self.robot.control_period_s)
 
     def _transitions(self, t_s: float) -> None:
         for cc in self.guards:

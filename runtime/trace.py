@@ -90,6 +90,13 @@ class Trace:
         """Rows this run recorded (the rows of a run it resumed not counted)."""
         return (len(self._blocks) - 1) * _BLOCK_ROWS + self._row
 
+    def recent(self, k: int) -> np.ndarray | None:
+        """The last ``k`` rows (a view), or None where they span two blocks (never when
+        ``k`` divides the block's rows and ``n_rows`` is a multiple of ``k``)."""
+        if k > self._row:
+            return None
+        return self._blocks[-1][self._row - k: self._row]
+
     def prepend_rows(self, rows: np.ndarray) -> None:
         """Put the rows of the run this one resumed (``run --from``) before its own, so the
         saved trace and the plot show the whole run. ``rows``: (n, width), this layout."""
