@@ -161,3 +161,17 @@ def test_the_impedance_drive_scales_a_command_step_to_its_acceleration_bound(
     robot.command_joint_velocities(np.zeros(robot.n_joints))
     robot.step()
     np.testing.assert_allclose(robot.servo_references, before, atol=1e-12)
+
+
+def test_check_warns_where_the_impact_cap_lowers_a_speed(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The iiwa (7.5 kg at the flange): the fast z search's 40 mm/s would hit the box top
+    with ~160 N (over the 120 N raw_force) and the push's 20 mm/s free-space speed with
+    ~80 N (over the 60 N force): check names both, positioned, with mass and stiffness."""
+    path = task_for("robosuite_iiwa", tmp_path)
+    assert main(["check", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert "warning: state 'fast_z_search': its approach speed on z, 40 mm/s, is capped" in err
+    assert "warning: state 'push': its force loop's free-space speed on z, 20 mm/s" in err
+    assert "contact stiffness 2.2e+06 N/m" in err and "kg along the motion" in err
+    assert main(["check", "--strict", str(path)]) == 2
