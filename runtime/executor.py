@@ -29,8 +29,16 @@ import numpy as np
 
 from dsl.elements import element_end
 from dsl.errors import SnapfitError
+from runtime.chatter import (
+    MIN_RMS_SPEED_RAD_S,
+    WINDOW_TICKS,
+    Chatter,
+    chatter_text,
+    find_chatter,
+)
 from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
+from runtime.impact import ImpactCaps, SpeedCap
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
 from runtime.robot import Robot
@@ -49,6 +57,9 @@ MAX_EPISODE_S = 120.0
 SINGULARITY_COS = math.cos(math.radians(85.0))
 # Newton iterations that converge the feature coordinates before the first tick.
 INITIAL_NEWTON_CALLS = 30
+# The output speed [m/s] of the probe that finds where an output moves the flange
+# (runtime.impact): small, so that no joint meets its speed limit.
+_PROBE_SPEED_M_S = 1e-3
 
 
 class Status(enum.Enum):
@@ -134,6 +145,8 @@ class RunResult:
     tree: dict[str, Any] | None = None
     """A tree's run (``runtime.tree.TreeRouter.summary``): each element, its features, the
     label and the belief; None for a plain state machine."""
+    speed_caps: tuple[SpeedCap, ...] = ()
+    """The speeds the impact-speed cap lowered (runtime.impact), first of each."""
 
     @property
     def success(self) -> bool:
@@ -160,6 +173,8 @@ class RunResult:
                              for k, v in self.stored.items()}
         if self.tree is not None:
             out["tree"] = self.tree
+        if self.speed_caps:
+            out["speed_caps"] = [c.to_json() for c in self.speed_caps]
         return out
 
 
@@ -269,6 +284,9 @@ class Executor:
         self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
         assert self._cols_body.stop - self._cols_body.start == self._frame.size
         self._cols_qdot = sl["qdot"]
+        self._cols_q = sl["q"]
+        self._chatter_in = WINDOW_TICKS  # ticks to the next look for chatter
+        self._qdot_zero = np.zeros(tp.n_joints)
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
@@ -279,6 +297,7 @@ class Executor:
                                else lim.max_raw_force_n)
         self._max_raw_torque = (lim.max_torque_nm if lim.max_raw_torque_nm is None
                                 else lim.max_raw_torque_nm)
+        self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
         self._n_ticks = 0
@@ -342,6 +361,8 @@ class Executor:
         self._driving = bool(self.driver)  # once per state, not a __bool__ call per tick
         if self._driving:
             self.driver.update(0.0)
+        if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
+            self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
             for d in cc.detectors:
@@ -355,6 +376,19 @@ class Executor:
             self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
         elif self.options.stop_at == st.name:
             self.status = Status.PAUSED
+
+    def _flange_velocity_of(self, i: int) -> np.ndarray:
+        """The flange's linear velocity [m/s] per 1 m/s of output ``i`` alone, now: one
+        evaluation of the tick with only that output's feed-forward (the next tick's
+        evaluation overwrites what it leaves in the results)."""
+        saved = self.in_ff.copy(), self.in_kp.copy(), self.in_kf.copy()
+        self.in_ff[:] = 0.0
+        self.in_kp[:] = 0.0
+        self.in_kf[:] = 0.0
+        self.in_ff[i] = _PROBE_SPEED_M_S
+        self._eval()
+        self.in_ff[:], self.in_kp[:], self.in_kf[:] = saved
+        return np.asarray(self._in_jq6[:3] @ self.out_qdot / _PROBE_SPEED_M_S)
 
     def _leave(self, target: int, exit_text: str, t_s: float,
                readings: tuple[tuple[Any, float], ...] = (),
@@ -456,8 +490,8 @@ class Executor:
             self.in_chi_u_dot[est.index] = est.rate_m_s
 
     def _stop_for(self, limit: str, measured: float, threshold: float, unit: str,
-                  t_s: float) -> None:
-        self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s)
+                  t_s: float, detail: str = "") -> None:
+        self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s, detail)
         self.status = Status.ABORTED
         self.reason = str(self.abort)
         self.visits.append(StateVisit(self.state.name, self.t_entry, t_s, f"safety stop: {limit}"))
@@ -494,6 +528,23 @@ class Executor:
             check = ("euler_singularity", theta, 85.0, "deg")
         if check is not None:
             self._stop_for(*check, t_s)
+        elif (seen := self._chatter()) is not None:
+            joints = self.compiled.task.robot.joints
+            name = joints[seen.joint] if seen.joint < len(joints) else f"joint {seen.joint}"
+            self._stop_for("chatter", seen.rms_speed_rad_s, MIN_RMS_SPEED_RAD_S, "rad/s", t_s,
+                           chatter_text(seen, name, self.robot.control_period_s))
+
+    def _chatter(self) -> Chatter | None:
+        """A joint ringing at about the physics rate in the trace's last rows
+        (runtime.chatter): every WINDOW_TICKS ticks, a countdown in between."""
+        self._chatter_in -= 1
+        if self._chatter_in:
+            return None
+        self._chatter_in = WINDOW_TICKS
+        rows = self.trace.recent(WINDOW_TICKS)
+        if rows is None:
+            return None
+        return find_chatter(rows[:, self._cols_q], self.robot.control_period_s)
 
     def _transitions(self, t_s: float) -> None:
         for d in self._detectors:  # the guards' first, then the transitions' (as written)
@@ -574,6 +625,7 @@ class Executor:
             stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
                             strict=True)),
             tree=self.options.router.summary() if self.options.router is not None else None,
+            speed_caps=tuple(self.impact.applied.values()),
         )
 
 

@@ -90,6 +90,13 @@ class Trace:
         """Rows this run recorded (the rows of a run it resumed not counted)."""
         return (len(self._blocks) - 1) * _BLOCK_ROWS + self._row
 
+    def recent(self, k: int) -> np.ndarray | None:
+        """The last ``k`` rows (a view), or None where they span two blocks (never when
+        ``k`` divides the block's rows and ``n_rows`` is a multiple of ``k``)."""
+        if k > self._row:
+            return None
+        return self._blocks[-1][self._row - k: self._row]
+
     def prepend_rows(self, rows: np.ndarray) -> None:
         """Put the rows of the run this one resumed (``run --from``) before its own, so the
         saved trace and the plot show the whole run. ``rows``: (n, width), this layout."""
@@ -181,7 +188,8 @@ class SafetyStop:
     ``max_torque``: the filtered wrench; ``max_raw_force`` and ``max_raw_torque``: the
     unfiltered, per-tick wrench; ``euler_singularity``, ``diverged``), ``measured`` and
     ``threshold`` are the values in ``unit``; ``state`` is the state the run was in and
-    ``time_s`` [s] the robot time of the stop.
+    ``time_s`` [s] the robot time of the stop. ``detail``: what was seen, where the limit's
+    name does not say it all (``chatter``: which joint, how).
     """
 
     limit: str
@@ -190,15 +198,19 @@ class SafetyStop:
     unit: str
     state: str
     time_s: float
+    detail: str = ""
 
     def __str__(self) -> str:
         return (f"safety stop in state '{self.state}' at t = {self.time_s:.3f} s: {self.limit} "
                 f"(measured {self.measured:.4g} {self.unit}, limit {self.threshold:.4g} "
-                f"{self.unit})")
+                f"{self.unit})" + (f": {self.detail}" if self.detail else ""))
 
     def to_json(self) -> dict[str, Any]:
-        return {"limit": self.limit, "measured": self.measured, "threshold": self.threshold,
-                "unit": self.unit, "state": self.state, "time_s": self.time_s}
+        out = {"limit": self.limit, "measured": self.measured, "threshold": self.threshold,
+               "unit": self.unit, "state": self.state, "time_s": self.time_s}
+        if self.detail:
+            out["detail"] = self.detail
+        return out
 
 
 def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:

@@ -137,3 +137,41 @@ def test_robot_command_describes_the_file(capsys: pytest.CaptureFixture[str]) ->
     assert "torque motor (limit 150 N m): snapfit's impedance" in out
     assert "home (e-stop slot 3, by IK):" in out
     assert "effective mass at the flange along its z axis" in out
+
+
+def test_the_impedance_drive_scales_a_command_step_to_its_acceleration_bound(
+        tmp_path: Path) -> None:
+    """A step from rest to 1 rad/s at the wrist (and 0.1 at the base) is taken as the same
+    direction scaled to IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 * T at first, then grows by that
+    much per period; a stop (command zero) is taken at once."""
+    from sim.arm_drive import IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2 as A
+    from snapfit.episode import build_episode
+
+    robot = build_episode(dsl.load(task_for("pybullet_iiwa_urdf", tmp_path)), 0).robot
+    period = robot.control_period_s
+    asked = np.zeros(robot.n_joints)
+    asked[-1], asked[0] = 1.0, 0.1
+    for k in (1, 2):
+        before = robot.servo_references.copy()
+        robot.command_joint_velocities(asked)
+        robot.step()
+        taken = (robot.servo_references - before) / period
+        np.testing.assert_allclose(taken, asked * k * A * period, rtol=1e-6, atol=1e-9)
+    before = robot.servo_references.copy()
+    robot.command_joint_velocities(np.zeros(robot.n_joints))
+    robot.step()
+    np.testing.assert_allclose(robot.servo_references, before, atol=1e-12)
+
+
+def test_check_warns_where_the_impact_cap_lowers_a_speed(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The iiwa (7.5 kg at the flange): the fast z search's 40 mm/s would hit the box top
+    with ~160 N (over the 120 N raw_force) and the push's 20 mm/s free-space speed with
+    ~80 N (over the 60 N force): check names both, positioned, with mass and stiffness."""
+    path = task_for("robosuite_iiwa", tmp_path)
+    assert main(["check", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert "warning: state 'fast_z_search': its approach speed on z, 40 mm/s, is capped" in err
+    assert "warning: state 'push': its force loop's free-space speed on z, 20 mm/s" in err
+    assert "contact stiffness 2.2e+06 N/m" in err and "kg along the motion" in err
+    assert main(["check", "--strict", str(path)]) == 2
