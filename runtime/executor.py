@@ -216,15 +216,14 @@ class Executor:
         self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_monitor = self.results
         self._in_r33 = self.in_r.reshape(3, 3)
         self._in_jq6 = self.in_jq.reshape(6, tp.n_joints)
-        # A robot that states its joint limits (sim.MujocoRobot does) gets them kept and,
-        # if redundant, a posture towards where it starts (runtime.joint_shaping).
+        # The robot's joint limits are kept and, if it is redundant, a posture towards
+        # where it starts (runtime.joint_shaping); an arm without either needs no shaping.
         robot = self.robot
-        limits = getattr(robot, "joint_limits", None)
-        self._shaping: JointShaping | None = None
-        if limits is not None:
-            lo, hi = limits()
-            self._shaping = JointShaping(lo, hi, robot.joint_positions().copy(),
-                                         robot.control_period_s)
+        lo, hi = robot.joint_limits()
+        self._shaping: JointShaping | None = JointShaping(
+            lo, hi, robot.joint_positions().copy(), robot.control_period_s)
+        if not self._shaping.needed:
+            self._shaping = None
         buf: Any
         buf, self._eval = tp.callable.buffer()
         for i, a in enumerate(self.inputs):

@@ -30,8 +30,10 @@ FloatArray = NDArray[np.float64]
 
 POSTURE_GAIN_PER_S = 1.0
 """How fast the redundant joints return to the home posture [1/s]."""
-LIMIT_MARGIN_RAD = np.radians(2.0)
-"""The distance kept from every joint limit [rad]."""
+LIMIT_MARGIN_RAD = np.radians(0.5)
+"""The distance kept from every joint limit [rad]: small, because an arm's task may need
+nearly all of a joint's range (the e-stop approach takes robosuite's iiwa elbow to 119.0
+deg of its 120: with a 2 deg margin it stalled there)."""
 NULL_REFRESH_TICKS = 10
 """Ticks between two computations of the null vector."""
 SKIP_SLACK = 1e-6
@@ -54,6 +56,8 @@ class JointShaping:
         self._count = 0
         self._room = np.zeros(n)
         self._limited = bool(np.any(np.isfinite(self._lo)) or np.any(np.isfinite(self._hi)))
+        self.needed = self._redundant or self._limited
+        """Whether there is anything to shape: a posture, or a finite limit."""
         self._period = period_s
         self._hi_min = float(np.min(self._hi)) if n else math.inf  # the nearest upper limit
         self._lo_max = float(np.max(self._lo)) if n else -math.inf

@@ -90,6 +90,12 @@ class Robot(Protocol):
         """
         ...
 
+    def joint_limits(self) -> tuple[FloatArray, FloatArray]:
+        """The lowest and highest position each joint may reach [rad], shapes (n,), -inf /
+        inf where there is none. The runtime keeps the joints inside them, with a margin
+        (runtime.joint_shaping)."""
+        ...
+
     def effective_mass_kg(self, direction: FloatArray) -> float:
         """The arm's effective mass [kg] at the flange along the world unit ``direction``,
         at the current pose: ``(u^T J M^-1 J^T u)^-1`` (inf if it cannot move along it).

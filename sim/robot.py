@@ -424,6 +424,11 @@ class MujocoRobot:
         self._check_divergence()
         self._refresh_kinematics()
 
+    def joint_limits(self) -> tuple[FloatArray, FloatArray]:
+        """The joints' ranges [rad] (a position servo's ctrlrange, where narrower), -inf /
+        inf for an unlimited joint: the same bounds the servo references are kept in."""
+        return self._q_lo.copy(), self._q_hi.copy()
+
     def effective_mass_kg(self, direction: FloatArray) -> float:
         """The arm's effective mass [kg] at the flange along the world unit ``direction``,
         now: ``(u^T J M^-1 J^T u)^-1`` (sim.effective_mass), tool included."""

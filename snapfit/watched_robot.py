@@ -61,6 +61,9 @@ class WatchedRobot:
     def command_joint_velocities(self, qdot_rad_s: FloatArray) -> None:
         self._inner.command_joint_velocities(qdot_rad_s)
 
+    def joint_limits(self) -> tuple[FloatArray, FloatArray]:
+        return self._inner.joint_limits()
+
     def effective_mass_kg(self, direction: FloatArray) -> float:
         return self._inner.effective_mass_kg(direction)
 

@@ -20,6 +20,7 @@ import pytest
 import dsl
 from dsl.errors import TaskFileError
 from runtime.executor import Status
+from runtime.joint_shaping import LIMIT_MARGIN_RAD
 from sim import ArmFile
 from sim.arm import ADDED_FT_SITE, prepare_arm
 from sim.arm_drive import gain_reports, stability_problems
@@ -119,6 +120,19 @@ def test_the_estop_task_succeeds_on_the_file_as_downloaded(key: str, tmp_path: P
     report = run_episode(compile_for_scene(dsl.load(task_for(key, tmp_path))), seed=0)
     assert report.result.status is Status.SUCCEEDED, report.result.reason
     assert report.sim_truth["seated"] and report.sim_truth["snapped"]
+
+
+def test_robosuite_iiwa_keeps_its_elbow_inside_its_range_and_succeeds(tmp_path: Path) -> None:
+    """The e-stop approach takes robosuite's iiwa elbow (joint 4, range +-120 deg) to about
+    119 deg: the run keeps every joint inside its range less the shaping margin and still
+    succeeds (with a 2 deg margin it stalled against it)."""
+    task = dsl.load(task_for("robosuite_iiwa", tmp_path))
+    report = run_episode(compile_for_scene(task), seed=0)
+    assert report.result.status is Status.SUCCEEDED, report.result.reason
+    q = np.column_stack([report.result.trace.column(f"q{j}_rad") for j in range(7)])
+    elbow_hi = np.radians(120.0) - LIMIT_MARGIN_RAD
+    assert q[:, 3].max() > np.radians(118.0)  # the elbow does go near its limit here
+    assert q[:, 3].max() <= elbow_hi + 1e-3  # and the clamp keeps it out of the margin
 
 
 def test_a_flange_the_file_lacks_lists_its_sites_and_bodies(tmp_path: Path) -> None:

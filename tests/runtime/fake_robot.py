@@ -96,6 +96,9 @@ class FakeRobot:
     def command_joint_velocities(self, qdot_rad_s: np.ndarray) -> None:
         self.qdot[:] = qdot_rad_s
 
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.full(6, -np.inf), np.full(6, np.inf)  # the pose coordinates have none
+
     def effective_mass_kg(self, direction: np.ndarray) -> float:
         return self.mass_kg
 

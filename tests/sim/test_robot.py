@@ -35,6 +35,19 @@ def test_robot_satisfies_the_runtime_protocol() -> None:
     assert isinstance(_robot(), Robot)
 
 
+def test_the_robot_states_the_joint_ranges_its_references_are_kept_in() -> None:
+    """joint_limits() is each joint's range from the model (the runtime keeps the joints
+    inside it: runtime.joint_shaping); a run on MuJoCo therefore shapes its commands."""
+    robot = _robot()
+    lo, hi = robot.joint_limits()
+    m = robot._m
+    joints = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in robot._joint_names]
+    assert np.array_equal(lo, [m.jnt_range[j][0] for j in joints])
+    assert np.array_equal(hi, [m.jnt_range[j][1] for j in joints])
+    lo[:] = 0.0  # a copy: the caller cannot move the robot's own bounds
+    assert not np.array_equal(robot.joint_limits()[0], lo)
+
+
 def test_tared_wrench_at_rest_is_zero() -> None:
     robot = _robot()
     for _ in range(200):
