@@ -32,6 +32,7 @@ from pydantic import (
     Field,
     SerializerFunctionWrapHandler,
     field_serializer,
+    field_validator,
     model_serializer,
     model_validator,
 )
@@ -438,10 +439,27 @@ class HoldMode(Node):
 
 
 class VelocityMode(_Varying):
-    """``ydot_d = velocity``: the search direction of a guarded motion."""
+    """``ydot_d = velocity``: the search direction of a guarded motion.
+
+    ``profile``: a learned approach model file (``profile "models/approach.json"``; relative
+    to the task file's folder) whose profile for this state moves the output fast until it
+    passes the model's edge, then at ``velocity`` (runtime/profiles.py, docs/approach.md).
+    ``profile_pos``: where the path is written, for the errors about the file.
+    """
 
     mode: Literal["velocity"] = "velocity"
     velocity_si: Annotated[float, Q(None, "velocity", "a velocity setpoint")]
+    profile: str | None = None
+    profile_pos: SourcePos | None = Field(default=None, exclude=True, repr=False)
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "expr", "profile")
+
+    @field_validator("profile")
+    @classmethod
+    def _names_a_file(cls, profile: str | None) -> str | None:
+        if profile is not None and not profile.strip():
+            raise ValueError("the profile names no model file: write the path of an "
+                             "approach model, e.g. \"models/approach.json\"")
+        return profile
 
 
 class ForceMode(_Varying):

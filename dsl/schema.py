@@ -356,7 +356,8 @@ class _Builder:
         for cls in _union_members(m.Constraint):
             mode = _tag(cls, "mode")
             fields = {_key(cls, f): (f, i) for f, i in cls.model_fields.items()
-                      if f not in ("mode", "pos", "param_exprs", "expr", "partner")}
+                      if f not in ("mode", "pos", "param_exprs", "expr", "partner",
+                                   "profile_pos")}
             props: dict[str, Any] = {}
             for key in _MODE_KEYS[mode]:
                 if key == "spiral":  # {spiral: y, ...}: the spiral's second output

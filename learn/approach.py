@@ -31,6 +31,7 @@ format or version.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -214,6 +215,46 @@ def profiles_of(model: dict[str, Any]) -> list[Profile]:
     return [Profile(**p) for p in model["profiles"].values()]
 
 
+# The field types of a Profile (annotations are strings here) and what a JSON value of one is.
+_IS_A = {
+    "str": lambda v: isinstance(v, str),
+    "bool": lambda v: isinstance(v, bool),
+    "int": lambda v: isinstance(v, int) and not isinstance(v, bool),
+    "float": lambda v: isinstance(v, int | float) and not isinstance(v, bool),
+}
+
+
+def _profile(state: str, data: Any) -> Profile:
+    """One stored profile, its fields checked by type (a bad one is an error, not a crash)."""
+    fields = {f.name: str(f.type) for f in dataclasses.fields(Profile)}
+    if not isinstance(data, dict) or set(data) != set(fields):
+        have = sorted(data) if isinstance(data, dict) else type(data).__name__
+        raise ValueError(f"the profile of '{state}' is not one of this format (its fields "
+                         f"{have}, wanted {sorted(fields)})")
+    for name, kind in fields.items():
+        if not _IS_A[kind](data[name]):
+            raise ValueError(f"the profile of '{state}' has {name} = {data[name]!r}, "
+                             f"not a {kind}")
+    p = Profile(**data)
+    if p.state != state:
+        raise ValueError(f"the profile stored under '{state}' is that of '{p.state}'")
+    if not all(math.isfinite(v) for v in (p.slow_speed, p.fast_speed, p.edge)):
+        raise ValueError(f"the profile of '{state}' has a speed or edge that is not finite")
+    return p
+
+
+def load_profiles(path: Path | str) -> dict[str, Profile]:
+    """The profiles of a model file by state, checked (:class:`ApproachModelError` if not)."""
+    model = load_model(path)
+    stored = model.get("profiles")
+    if not isinstance(stored, dict):
+        raise ApproachModelError(path, "not an approach model: it has no 'profiles' table")
+    try:
+        return {state: _profile(state, data) for state, data in stored.items()}
+    except ValueError as e:
+        raise ApproachModelError(path, str(e)) from None
+
+
 __all__ = [
     "FORMAT",
     "VERSION",
@@ -225,6 +266,7 @@ __all__ = [
     "impact_force_n",
     "learn_approach",
     "load_model",
+    "load_profiles",
     "profiles_of",
     "save_model",
     "stiffness_from_impact",

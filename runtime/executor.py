@@ -33,6 +33,7 @@ from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
+from runtime.profiles import ProfileDriver, load_speed_profiles
 from runtime.robot import Robot
 from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
@@ -227,6 +228,11 @@ class Executor:
             self.conds.append((trans, guards))
         self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
                                        self.in_ff, self.in_fd) for st in c.states]
+        # Learned approach profiles (runtime.profiles): fast to the model's edge, then slow.
+        speeds = load_speed_profiles(c.task)
+        index = {n: i for i, n in enumerate(c.output_names)}
+        self.profiles = [ProfileDriver(speeds.get(st.name, ()), index, self.out_y, self.in_ff)
+                         for st in c.states]
         self.stores = [StateStores(c.task.states.get(st.name), self.signals, period)
                        for st in c.states]
         exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
@@ -320,6 +326,9 @@ class Executor:
         self.driver = self.drivers[st.index]
         if self.driver:
             self.driver.update(0.0)
+        self.profile = self.profiles[st.index]
+        if self.profile:
+            self.profile.enter()
         self.trans, self.guards = self.conds[st.index]
         for cc, _ in self.trans:
             for d in cc.detectors:
@@ -401,6 +410,8 @@ class Executor:
         clock[1] = t_s - self.t_entry
         if self.driver:  # setpoints that change (runtime.setpoints), before the tick
             self.driver.update(clock.item(1))
+        if self.profile:  # a learned approach profile: fast, then slow past its edge
+            self.profile.update()
         self._eval()
         np.copyto(self.in_chi, self.out_chi)
         if self.rates is not None:

@@ -119,7 +119,8 @@ def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) 
         if c.gain_per_s is not None:
             gain = shown(c.gain_per_s, RATE, "gain_per_s")
     elif isinstance(c, m.VelocityMode):
-        setpoint = shown(c.velocity_si, sd("velocity"), "velocity_si")
+        setpoint = shown(c.velocity_si, sd("velocity"), "velocity_si") + (
+            f" (profile {c.profile})" if c.profile is not None else "")
     elif isinstance(c, m.ForceMode):
         setpoint = shown(c.setpoint_si, sd("force"), "setpoint_si")
         if c.gain_si is not None:
@@ -234,6 +235,8 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> s
         lines += [*_state_lines(task, name, state), ""]
     lines += [*_graph_lines(task), ""]
     lines += _snap_model_lines(task)
+    from snapfit.explain_profiles import profile_lines  # as the snap models: lazily
+    lines += profile_lines(task)
     lines.append(f"warnings: {len(warnings) or 'none'}")
     lines += ["  " + line for w in warnings for line in w.render().splitlines()]
     return "\n".join(lines) + "\n"

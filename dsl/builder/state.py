@@ -153,16 +153,22 @@ class StateBuilder:
         for out in outs:
             self._constrain(out, m.HoldMode(gain_per_s=rate, pos=pos), pos, {})
 
-    def move(self, out: Output, velocity: Quantity | Signal) -> None:
-        """Velocity control: move ``out`` at ``velocity`` (the search of a guarded motion)."""
+    def move(self, out: Output, velocity: Quantity | Signal, *,
+             profile: str | None = None) -> None:
+        """Velocity control: move ``out`` at ``velocity`` (the search of a guarded motion).
+
+        ``profile``: a learned approach model file (relative to the task file's folder):
+        fast until the output passes the model's edge, then ``velocity`` (docs/approach.md).
+        """
         pos = caller_pos()
+        where = pos if profile is not None else None
         if isinstance(velocity, Signal):  # read every tick
-            self._constrain(out, m.VelocityMode(velocity_si=0.0, expr=velocity.node, pos=pos),
-                            pos, {})
+            self._constrain(out, m.VelocityMode(velocity_si=0.0, expr=velocity.node, pos=pos,
+                                                profile=profile, profile_pos=where), pos, {})
             return
         q = _checked(velocity, m.VelocityMode, "velocity_si")
-        self._constrain(out, m.VelocityMode(velocity_si=q.value_si, pos=pos), pos,
-                        {"velocity": q})
+        self._constrain(out, m.VelocityMode(velocity_si=q.value_si, pos=pos, profile=profile,
+                                            profile_pos=where), pos, {"velocity": q})
 
     def force(self, out: Output, setpoint: Quantity | Signal, *,
               gain: Quantity | None = None) -> None:

@@ -48,7 +48,13 @@ def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
     if kind == "move_at":
         velocity, expr = b.setpoint(args[1], f"{path}.velocity",
                                     q_of(m.VelocityMode, "velocity_si"))
-        return b.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr}, tree, path)
+        named: dict[str, Any] = {}
+        if isinstance(args[2], Tree):  # profile "FILE": a learned approach model
+            where = args[2].children[0]
+            b.mark(f"{path}.profile", where, anchor=False)
+            named = {"profile": b.text_of(where), "profile_pos": b.pos(where)}
+        return b.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr, **named},
+                       tree, path)
     if kind == "hold":
         return b.build(m.HoldMode, _gain(b, args[-1], path, True), tree, path)
     if kind == "force":

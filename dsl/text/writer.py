@@ -248,7 +248,8 @@ class _Writer:
                                                                dims("gain"))
         if isinstance(c, m.VelocityMode):
             speed = varying("velocity", c.velocity_si, dims("velocity"), "velocity_si")
-            return f"move {out} at {speed}"
+            profile = f" profile {quoted(c.profile)}" if c.profile is not None else ""
+            return f"move {out} at {speed}{profile}"
         if isinstance(c, m.ForceMode):
             force = varying("force", c.setpoint_si, dims("force"), "setpoint_si")
             return f"force {out} {force}" + self.gain(path, c, "gain_si", dims("gain"))

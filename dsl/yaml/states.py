@@ -27,7 +27,7 @@ _MODES = ["position", "hold", "velocity", "force", "compliant", "spiral", "wiggl
 _MODE_KEYS = {
     "position": ["position", "gain", "relative"],
     "hold": ["hold", "gain"],
-    "velocity": ["velocity"],
+    "velocity": ["velocity", "profile"],
     "force": ["force", "gain"],
     "compliant": ["compliant"],
     "spiral": ["spiral", "pitch", "speed", "radius", "gain"],
@@ -149,7 +149,11 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
         return r.build(m.HoldMode, fields, node, path)
     if mode == "velocity":
         velocity, expr = _varying(m.VelocityMode, "velocity_si")(r, v, sub)
-        return r.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr}, node, path)
+        fields = {"velocity_si": velocity, "expr": expr}
+        if "profile" in pairs:  # a learned approach model file (runtime/profiles.py)
+            pnode, psub = pairs["profile"]
+            fields.update(profile=text_value(r, pnode, psub), profile_pos=r.pos(pnode))
+        return r.build(m.VelocityMode, fields, node, path)
     if mode == "force":
         fields["setpoint_si"], fields["expr"] = _varying(m.ForceMode, "setpoint_si")(r, v, sub)
         return r.build(m.ForceMode, fields, node, path)

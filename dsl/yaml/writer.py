@@ -190,7 +190,10 @@ def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
                                     c.src("gain_per_s"))
         return out
     if isinstance(c, m.VelocityMode):
-        return _Flow({"velocity": q(c.velocity_si, "velocity", "velocity_si")})
+        out["velocity"] = q(c.velocity_si, "velocity", "velocity_si")
+        if c.profile is not None:
+            out["profile"] = c.profile
+        return out
     if isinstance(c, m.ForceMode):
         out["force"] = q(c.setpoint_si, "force", "setpoint_si")
     else:

@@ -29,6 +29,9 @@ CASES = {
     "unknown_flange_site": ("flange flange  #", "flange flang  #", "flang"),
     "snap_model_missing": ('snap(model="models/snap.json")', 'snap(model="models/none.json")',
                            "cannot read the snap model"),
+    "approach_profile_missing": ("move y at -12 mm/s\n",
+                                 'move y at -12 mm/s profile "models/none.json"\n',
+                                 "cannot read approach model"),
 }
 
 
