@@ -1,11 +1,10 @@
-"""Write a task whose guarded searches use the learned speed profiles.
+"""Write a task whose guarded searches name the learned speed profiles.
 
-For each profile with a fast phase, a new state ``<search>_fast`` is put in front of the
-search: the same constraints, the searched output at the fast speed, and first
-``until <output> < <edge> -> <search>`` (``>`` for a search towards higher values), then the
-search's own guards, so an early contact is still caught (at a speed whose impact the
-model bounds). Every transition into the search now enters the fast state. The search
-itself is unchanged: inside the region it is the original slow guarded move.
+For each profile with a fast phase, the search's velocity constraint on the searched
+output names the model file (``move y at -12 mm/s profile "models/approach.json"``); the
+runtime (``runtime/profiles.py``) then moves it at the profile's fast speed until the output
+passes the profile's edge, and at the state's own slow speed after, with the state's own
+guards watching all along. Nothing else of the task changes: no state is added.
 """
 
 from __future__ import annotations
@@ -13,64 +12,31 @@ from __future__ import annotations
 from typing import Any
 
 from dsl import model as m
-from dsl.expression_parser import parse_expression
 from dsl.text.writer import write_task
-from learn.approach import ApproachModelError, Profile, profiles_of
-
-FAST_SUFFIX = "_fast"
+from learn.approach import ApproachModelError, profiles_of
 
 
 def _mm(value_m: float) -> str:
     return f"{value_m * 1000.0:.2f} mm"
 
 
-def _retarget(s: m.State, old: str, new: str) -> m.State:
-    transitions = tuple(t.model_copy(update={"target": new}) if t.target == old else t
-                        for t in s.transitions)
-    timeout = s.timeout
-    if timeout is not None and timeout.target == old:
-        timeout = timeout.model_copy(update={"target": new})
-    on_failure = new if s.on_failure == old else s.on_failure
-    return s.model_copy(update={"transitions": transitions, "timeout": timeout,
-                                "on_failure": on_failure})
-
-
-def _fast_state(search: m.State, p: Profile) -> m.State:
-    op = "<" if p.fast_speed < 0 else ">"
-    handover = m.Transition(condition=parse_expression(f"{p.output} {op} {_mm(p.edge)}"),
-                            target=p.state)
-    constraints = dict(search.constraints)
-    constraints[p.output] = m.VelocityMode(velocity_si=p.fast_speed)
-    return search.model_copy(update={
-        "description": f"Fast ({_mm(abs(p.fast_speed))}/s) to the learned contact "
-                       f"region's edge, then {p.state}.",
-        "constraints": constraints,
-        "transitions": (handover, *search.transitions),
-    })
-
-
-def apply_profiles(task: m.Task, model: dict[str, Any]) -> m.Task:
-    """``task`` with a fast state in front of each search the model gives a fast phase."""
+def apply_profiles(task: m.Task, model: dict[str, Any], profile_path: str) -> m.Task:
+    """``task`` with each search the model gives a fast phase naming ``profile_path``
+    (the model file as the new task will name it: relative to its folder)."""
     states = dict(task.states)
-    initial = task.initial
     for p in profiles_of(model):
         if not p.fast:
             continue
-        if p.state not in states:
+        search = states.get(p.state)
+        c = search.constraints.get(p.output) if search is not None else None
+        if search is None or not isinstance(c, m.VelocityMode):
             raise ApproachModelError(model.get("sweep", "<model>"),
-                                     f"the task has no state {p.state!r} of the model")
-        fast = p.state + FAST_SUFFIX
-        states = {n: (_retarget(s, p.state, fast) if n != fast else s)
-                  for n, s in states.items()}
-        if initial == p.state:
-            initial = fast
-        ordered: dict[str, m.State] = {}
-        for n, s in states.items():
-            if n == p.state:
-                ordered[fast] = _fast_state(task.states[p.state], p)
-            ordered[n] = s
-        states = ordered
-    return task.model_copy(update={"states": states, "initial": initial})
+                                     f"the task has no state {p.state!r} moving "
+                                     f"{p.output!r} at a velocity, as the model has")
+        named = c.model_copy(update={"profile": profile_path, "profile_pos": None})
+        states[p.state] = search.model_copy(
+            update={"constraints": {**search.constraints, p.output: named}})
+    return task.model_copy(update={"states": states})
 
 
 def header(model_path: str, command: str, model: dict[str, Any]) -> str:
@@ -90,19 +56,20 @@ def header(model_path: str, command: str, model: dict[str, Any]) -> str:
 
 
 def profiled_task_text(task: m.Task, model: dict[str, Any], model_path: str,
-                       command: str, name: str | None = None) -> str:
+                       command: str, profile_path: str, name: str | None = None) -> str:
     """The ``.task`` text of :func:`apply_profiles` with a header naming model and command.
 
-    ``name``: the new task's name (its sweeps and runs are named after it); None keeps it.
+    ``profile_path``: the model file as the task names it (relative to the new task's
+    folder); ``name``: the new task's name (its sweeps and runs are named after it); None
+    keeps it.
     """
-    profiled = apply_profiles(task, model)
+    profiled = apply_profiles(task, model, profile_path)
     if name is not None:
         profiled = profiled.model_copy(update={"task": name})
     return header(model_path, command, model) + write_task(profiled)
 
 
 __all__ = [
-    "FAST_SUFFIX",
     "apply_profiles",
     "profiled_task_text",
 ]

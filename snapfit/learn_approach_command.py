@@ -9,6 +9,7 @@ UR5e-class arm: 4.0 kg along x, 2.3 kg along y, 3.2 kg along z; docs/approach.md
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
 from pathlib import Path
 
@@ -35,7 +36,8 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
         "(a velocity move ending on a force condition) made contact, fit mean, std, "
         "min/max, and write a versioned JSON model with a speed profile per search: fast "
         "outside the expected contact region, the search's own slow speed inside it. "
-        "With --task and --write-task, also write a NEW .task file whose searches use it.")
+        "With --task and --write-task, also write a NEW .task file whose searches name it "
+        "(move ... profile \"MODEL.json\").")
     a.add_argument("--from", dest="sweep", required=True, metavar="SWEEP_DIR")
     a.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
     a.add_argument("--k-sigma", type=float, default=2.0,
@@ -96,7 +98,9 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
                                      *(["--write-yaml", args.write_yaml]
                                        if args.write_yaml else [])])
         stem = Path(args.write_task).stem
-        text = profiled_task_text(task, model, str(out), command,
+        # The task names the model relative to its own folder (as it reads it back).
+        named = Path(os.path.relpath(out.absolute(), Path(args.write_task).absolute().parent))
+        text = profiled_task_text(task, model, str(out), command, named.as_posix(),
                                   name=stem if stem.isidentifier() else None)
         profiled = dsl.load_text(text, args.write_task, syntax="task")  # it must read back
         yaml_text = None

@@ -1,0 +1,66 @@
+"""End to end: the shipped fast task's searches run their learned profiles on the MuJoCo arm.
+
+Same seed, same scene: the profiled searches of tasks/estop_button_fast.task are shorter
+than those of tasks/estop_button.task, the searched output moves at the fast speed before
+the profile's edge and at the state's own speed after it, the search still ends on its own
+force guard, and the verdict still agrees with the simulator's truth.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dsl
+from runtime.executor import RunOptions, Status
+from runtime.profiles import load_speed_profiles
+from snapfit.runner import compile_for_scene, run_episode
+
+ROOT = Path(__file__).resolve().parents[2]
+FAST = ROOT / "tasks" / "estop_button_fast.task"
+BASE = ROOT / "tasks" / "estop_button.task"
+SEED = 4
+
+
+def _durations(states: tuple) -> dict[str, float]:  # type: ignore[type-arg]
+    return {v.name: v.t_end_s - v.t_start_s for v in states}
+
+
+@pytest.fixture(scope="module")
+def pair():  # type: ignore[no-untyped-def]
+    fast = run_episode(compile_for_scene(dsl.load(FAST)), SEED, RunOptions())
+    base = run_episode(compile_for_scene(dsl.load(BASE)), SEED, RunOptions())
+    return fast, base
+
+
+def test_profiled_searches_are_shorter_and_still_end_on_their_guards(pair) -> None:  # type: ignore[no-untyped-def]
+    fast, base = pair
+    assert fast.result.status is Status.SUCCEEDED, fast.result.reason
+    assert fast.sim_truth["seated"] and fast.sim_truth["snapped"]
+    assert fast.result.cycle_time_s < base.result.cycle_time_s
+    t_fast, t_base = _durations(fast.result.states), _durations(base.result.states)
+    for name in ("y_search", "x_search"):
+        assert t_fast[name] < t_base[name] - 0.1, name
+    exits = {v.name: v.exit for v in fast.result.states}
+    assert exits["y_search"] == "Fy > 3 N" and exits["x_search"] == "Fx > 3 N"
+
+
+def test_the_output_moves_fast_before_the_edge_and_slow_after(pair) -> None:  # type: ignore[no-untyped-def]
+    """y's rate in y_search, from the trace: the fast speed well before the edge, the slow
+    one between the edge and the contact."""
+    fast, _ = pair
+    [p] = load_speed_profiles(dsl.load(FAST))["y_search"]
+    trace = fast.result.trace
+    table = trace.table()
+    names = list(trace.state_names)
+    rows = table[:, trace.slices["state"].start] == names.index("y_search")
+    t = table[rows, trace.slices["time"].start]
+    y = table[rows, trace.slices["y"].start + 1]  # outputs x y z ...: y is the second
+    rate = np.gradient(y, t)
+    before = (y > p.edge + 0.002) & (t > t[0] + 0.05)  # past the arm's take-up
+    after = (y < p.edge - 0.0005) & (t < t[-1] - 0.02)  # before the contact slows it
+    assert before.sum() > 50 and after.sum() > 20
+    assert np.median(rate[before]) == pytest.approx(p.fast, rel=0.1)
+    assert np.median(rate[after]) == pytest.approx(p.slow, rel=0.15)
