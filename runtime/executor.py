@@ -41,6 +41,7 @@ from runtime.estimator import CoordinateEstimator, build_estimators
 from runtime.impact import ImpactCaps, SpeedCap
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
+from runtime.profiles import ProfileDriver, load_speed_profiles
 from runtime.robot import Robot
 from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
@@ -260,6 +261,11 @@ class Executor:
             self.conds.append((trans, guards))
         self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
                                        self.in_ff, self.in_fd) for st in c.states]
+        # Learned approach profiles (runtime.profiles): fast to the model's edge, then slow.
+        speeds = load_speed_profiles(c.task)
+        index = {n: i for i, n in enumerate(c.output_names)}
+        self.profiles = [ProfileDriver(speeds.get(st.name, ()), index, self.out_y, self.in_ff)
+                         for st in c.states]
         self.stores = [StateStores(c.task.states.get(st.name), self.signals, period)
                        for st in c.states]
         exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
@@ -360,6 +366,9 @@ class Executor:
         self._driving = bool(self.driver)  # once per state, not a __bool__ call per tick
         if self._driving:
             self.driver.update(0.0)
+        self.profile = self.profiles[st.index]
+        if self.profile:
+            self.profile.enter()
         if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
             self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
         self.trans, self.guards = self.conds[st.index]
@@ -460,6 +469,8 @@ class Executor:
         clock[1] = t_s - self.t_entry
         if self._driving:  # setpoints that change (runtime.setpoints), before the tick
             self.driver.update(clock.item(1))
+        if self.profile:  # a learned approach profile: fast, then slow past its edge
+            self.profile.update()
         self._eval()
         self.in_chi[:] = self.out_chi
         if self.rates is not None:

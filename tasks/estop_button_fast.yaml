@@ -102,33 +102,16 @@ states:
       theta: hold
       psi: hold
     until:
-      - "z < 13 mm -> slow_z_search_fast"
+      - "z < 13 mm -> slow_z_search"
       - "Fz > 5 N -> level_on_top"
     timeout: 2 s -> failed
-
-  slow_z_search_fast:
-    description: Fast (20.26 mm/s) to the learned contact region's edge, then slow_z_search.
-    constraints:
-      x: hold
-      y: hold
-      z: {velocity: -20.26005655979344 mm/s}
-      phi: hold
-      theta: hold
-      psi: hold
-    until:
-      - "z < 8.62 mm -> slow_z_search"
-      - "Fz > 3 N -> level_on_top"
-    timeout: 3 s -> failed
-    fail_if:
-      - "travel(z) < -25 mm"
-    on_failure: failed
 
   slow_z_search:
     description: Down slowly until the lowest corner touches the box top.
     constraints:
       x: hold
       y: hold
-      z: {velocity: -15 mm/s}
+      z: {velocity: -15 mm/s, profile: models/approach.json}
       phi: hold
       theta: hold
       psi: hold
@@ -188,31 +171,14 @@ states:
       theta: {position: 12 deg}
       psi: {position: 12 deg}
     until:
-      - "abs(error(theta)) < 0.3 deg and abs(error(psi)) < 0.3 deg and abs(Fy) < 1 N -> y_search_fast"
+      - "abs(error(theta)) < 0.3 deg and abs(error(psi)) < 0.3 deg and abs(Fy) < 1 N -> y_search"
     timeout: 2 s -> failed
-
-  y_search_fast:
-    description: Fast (24.00 mm/s) to the learned contact region's edge, then y_search.
-    constraints:
-      x: hold
-      y: {velocity: -24 mm/s}
-      z: {force: contact_force, gain: contact_gain}
-      phi: hold
-      theta: hold
-      psi: hold
-    until:
-      - "y < 3.1 mm -> y_search"
-      - "Fy > 3 N -> y_contact"
-    timeout: 4 s -> failed
-    fail_if:
-      - "travel(y) < -32 mm"
-    on_failure: failed
 
   y_search:
     description: Slide in -y with the contact force held until the far slot wall.
     constraints:
       x: hold
-      y: {velocity: -12 mm/s}
+      y: {velocity: -12 mm/s, profile: models/approach.json}
       z: {force: contact_force, gain: contact_gain}
       phi: hold
       theta: hold
@@ -234,30 +200,13 @@ states:
       theta: hold
       psi: hold
     until:
-      - "time_in_state > 0.15 s -> x_search_fast"
+      - "time_in_state > 0.15 s -> x_search"
     timeout: 1 s -> failed
-
-  x_search_fast:
-    description: Fast (16.00 mm/s) to the learned contact region's edge, then x_search.
-    constraints:
-      x: {velocity: -16 mm/s}
-      y: {force: contact_force, gain: contact_gain}
-      z: {force: contact_force, gain: contact_gain}
-      phi: hold
-      theta: hold
-      psi: hold
-    until:
-      - "x < 2.67 mm -> x_search"
-      - "Fx > 3 N -> rotate_theta"
-    timeout: 3 s -> failed
-    fail_if:
-      - "travel(x) < -16 mm"
-    on_failure: failed
 
   x_search:
     description: Slide in -x, pressed into the far wall, until the side wall.
     constraints:
-      x: {velocity: -8 mm/s}
+      x: {velocity: -8 mm/s, profile: models/approach.json}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
       phi: hold
