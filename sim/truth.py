@@ -204,8 +204,15 @@ class SnapClock:
     ``time_s``): control periods sampled times the period, so the first tick whose sensor
     reading can show the snap. Not MuJoCo's ``data.time``, which also counts the settling
     steps of ``reset`` (about 0.3 s). After ``run --from SNAPSHOT`` it counts from the
-    resumed tick, not from the snapshot's start. None while it has not happened. Sampled after every
-    control period; reads five joint angles, so it costs well under a microsecond.
+    resumed tick, not from the snapshot's start, unless the snapshot carries the clock
+    (:meth:`state`, saved with the robot's state): then it goes on as if never paused. None
+    while it has not happened. Sampled after every control period; reads five joint angles,
+    so it costs well under a microsecond.
+
+    It is also the history that ``snapped`` needs: the end pose alone (the ridge below the
+    hook tip, the hook at rest) is met too by a switch pushed in beside its hook, which never
+    deflected it (a weak, repeated push on a box 3 mm off did that), and such a switch is
+    not latched. The episode's truth is ``snapped`` only with a snap time.
     """
 
     def __init__(self, sim: MujocoSim, control_period_s: float) -> None:
@@ -224,6 +231,18 @@ class SnapClock:
         run = bool(np.all(np.diff(adr) == 1))
         self._hooks = sim.data.qpos[int(adr[0]):int(adr[-1]) + 1] if run else None
         self.snap_time_s: float | None = None
+
+    def state(self) -> dict[str, Any]:
+        """The clock's state, JSON data: saved with a snapshot, so a resumed run keeps it."""
+        return {"periods": self._periods, "armed": list(self._armed),
+                "snap_time_s": self.snap_time_s}
+
+    def restore(self, state: dict[str, Any]) -> None:
+        """Go on from :meth:`state`."""
+        self._periods = int(state["periods"])
+        self._armed = [bool(a) for a in state["armed"]]
+        t = state["snap_time_s"]
+        self.snap_time_s = None if t is None else float(t)
 
     def sample(self) -> None:
         """Look at the hooks now (``MjData`` as left by the last step)."""
@@ -264,3 +283,15 @@ class TruthRecordingRobot(MujocoRobot):
         super().step()
         if self.snap_clock is not None:  # counts control periods: the trace's time_s
             self.snap_clock.sample()
+
+    def save_state(self) -> dict[str, Any]:
+        """The robot's state and, in the e-stop scene, the snap clock's (its history)."""
+        state = super().save_state()
+        if self.snap_clock is not None:
+            state["snap_clock"] = self.snap_clock.state()
+        return state
+
+    def restore_state(self, state: dict[str, Any]) -> None:
+        super().restore_state(state)
+        if self.snap_clock is not None and "snap_clock" in state:  # older snapshots: none
+            self.snap_clock.restore(state["snap_clock"])

@@ -212,10 +212,13 @@ class Episode:
             return {**self.truth.summary(), **peak}
         assert isinstance(self.params, EstopSceneParams)
         snap = self.truth.snapshot()
+        clock = self.robot.snap_clock
+        # Latched: the end pose, and a hook that did go over the ridge (sim.truth.SnapClock).
+        snapped = snap.snapped and (clock is None or clock.snap_time_s is not None)
         return {**peak,
             "seated": bool(snap.seated),
-            "snapped": bool(snap.snapped),
-            "goal_reached": bool(snap.seated and snap.snapped),
+            "snapped": bool(snapped),
+            "goal_reached": bool(snap.seated and snapped),
             "z_u_true_m": round(float(snap.z_u_true_m), 6),
             "box_dx_m": round(self.params.box_dx_m, 6),
             "box_dy_m": round(self.params.box_dy_m, 6),

@@ -60,6 +60,12 @@ def test_a_resumed_run_goes_on_as_the_run_that_was_not_paused(
     assert [(v["name"], v["t_start_s"], v["t_end_s"]) for v in r["states"]] == [
         (v["name"], v["t_start_s"], v["t_end_s"]) for v in whole["states"]]
     assert r["cycle_time_s"] == whole["cycle_time_s"]
+    # Paused after the snap, the snap clock's history goes with the snapshot: the resumed
+    # run's truth is snapped, at the same time as the run that was not paused.
+    code, s = _run_json(capsys, "--until", "lift", "--out", str(tmp_path))
+    code, r = _run_json(capsys, "--from", s["snapshot"], "--out", str(tmp_path))
+    assert r["sim_truth"]["snapped"] and r["success"]
+    assert r["sim_truth"]["snap_time_s"] == whole["sim_truth"]["snap_time_s"] is not None
 
 
 def test_until_unknown_state_is_bad_input(tmp_path: Path,

@@ -59,12 +59,17 @@ def test_without_the_bound_check_warns_of_the_cycle() -> None:
 
 @pytest.mark.parametrize("syntax", ["task", "yaml"])
 def test_a_weak_push_retries_three_times_then_fails(syntax: str) -> None:
-    """push_force 8 N does not pass the latch: three pushes, two back-offs, failed."""
+    """push_force 8 N does not pass the latch: three pushes, two back-offs, failed, and the
+    truth agrees. The switch does sink to its seat depth, beside the hook, which it never
+    deflects: the end pose alone looks latched, so the truth also asks for the snap clock's
+    hook pass (sim.truth.SnapClock); without it this run was "snapped" and disagreed."""
     report = run(_load(syntax, {"push_force": "8 N"}), seed=0)
     names = [v.name for v in report.result.states]
     assert names[names.index("push"):] == ["push", "back_off", "push", "back_off", "push",
                                            "failed"]
     assert not report.success
+    assert report.sim_truth["seated"] and report.sim_truth["snap_time_s"] is None
+    assert not report.sim_truth["snapped"] and not report.sim_truth["goal_reached"]
 
 
 def test_the_retry_task_succeeds_as_written() -> None:
