@@ -225,6 +225,7 @@ class Executor:
             lo, hi, robot.joint_positions().copy(), robot.control_period_s)
         if not self._shaping.needed:
             self._shaping = None
+        self._qdot_sq = 0.0
         buf: Any
         buf, self._eval = tp.callable.buffer()
         for i, a in enumerate(self.inputs):
@@ -482,7 +483,8 @@ class Executor:
         # ``before_stop``, before the stop) is then the one the unpaused run goes on from.
         if self.status is _RUNNING or self.status is Status.PAUSED:
             if self._shaping is not None:  # joint limits, posture (runtime.joint_shaping)
-                self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6)
+                self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6,
+                                    math.sqrt(self._qdot_sq))
             r.command_joint_velocities(self.out_qdot)
         else:
             r.stop()
@@ -509,6 +511,7 @@ class Executor:
     def _safety(self, t_s: float) -> None:
         # The tick computes the magnitudes (solver.controller's ``monitor``): C is cheaper.
         min_cos, force, torque, qdot_sq = self.out_monitor.tolist()
+        self._qdot_sq = qdot_sq  # |qdot_j| <= its root: the joint shaping's skip test
         if force > self.peak_force:
             self.peak_force = force
         if torque > self.peak_torque:

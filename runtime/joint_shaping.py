@@ -9,7 +9,8 @@ The tick's least squares knows the task (the feature coordinates), not the arm's
   extra joint: ``J N = 0``). Without it the least squares' minimum-norm solution lets the
   extra freedom drift (issue 10: 8-11 deg over one cycle). ``N`` is recomputed every
   :data:`NULL_REFRESH_TICKS` ticks: it turns slowly, and the task's own feedback takes up
-  what a stale one leaks into the flange.
+  what a stale one leaks into the flange. The pull along it is computed with it and held in
+  between (it changes as slowly: ``k`` times 20 ms of travel).
 - **Limits**: each joint's velocity is clamped so that over one period it ends no closer
   than :data:`LIMIT_MARGIN_RAD` to its limits (a joint already inside the margin may only
   move away). A clamped joint's share of the task is then missing: the task's feedback
@@ -34,7 +35,7 @@ LIMIT_MARGIN_RAD = np.radians(0.5)
 """The distance kept from every joint limit [rad]: small, because an arm's task may need
 nearly all of a joint's range (the e-stop approach takes robosuite's iiwa elbow to 119.0
 deg of its 120: with a 2 deg margin it stalled there)."""
-NULL_REFRESH_TICKS = 10
+NULL_REFRESH_TICKS = 20
 """Ticks between two computations of the null vector."""
 SKIP_SLACK = 1e-6
 """Relative room the clamp skip keeps beyond one period's travel: far more than the
@@ -53,6 +54,8 @@ class JointShaping:
         self._inv_period = 1.0 / period_s
         self._redundant = n == 7  # one extra joint: a null vector by one 6x6 solve
         self._null = np.zeros(n)
+        self._posture = np.zeros(n)  # the posture's joint rates [rad/s], held between refreshes
+        self._posture_max = 0.0  # their largest magnitude [rad/s]
         self._count = 0
         self._room = np.zeros(n)
         self._limited = bool(np.any(np.isfinite(self._lo)) or np.any(np.isfinite(self._hi)))
@@ -61,16 +64,39 @@ class JointShaping:
         self._period = period_s
         self._hi_min = float(np.min(self._hi)) if n else math.inf  # the nearest upper limit
         self._lo_max = float(np.max(self._lo)) if n else -math.inf
+        # For the joint-by-joint test: each range's centre and 1 / half-width (0 for an
+        # unlimited joint, which then sits at 0); none if a joint has one bound only.
+        finite = np.isfinite(self._lo) & np.isfinite(self._hi)
+        unlimited = ~np.isfinite(self._lo) & ~np.isfinite(self._hi)
+        self._centre: FloatArray | None = None
+        self._u = np.zeros(n)
+        same = bool(np.all(self._lo == self._lo[0]) and np.all(self._hi == self._hi[0])) \
+            if n else True
+        if not same and np.all(finite | unlimited) and np.any(finite):
+            half = np.where(finite, (self._hi - self._lo) / 2.0, np.inf)
+            self._centre = np.where(finite, (self._hi + self._lo) / 2.0, 0.0)
+            self._inv_half = np.where(finite, 1.0 / half, 0.0)
+            self._inv_half_min = float(1.0 / np.min(half))
 
-    def apply(self, qdot: FloatArray, q: FloatArray, jac: FloatArray) -> None:
-        """Shape ``qdot`` [rad/s] in place at joint positions ``q``, flange Jacobian ``jac``."""
+    def apply(self, qdot: FloatArray, q: FloatArray, jac: FloatArray,
+              speed_bound: float | None = None) -> None:
+        """Shape ``qdot`` [rad/s] in place at joint positions ``q``, flange Jacobian ``jac``.
+
+        ``speed_bound``: a bound on every ``|qdot|`` [rad/s] as given (the tick's
+        ``sqrt(qdot . qdot)``, which it computes anyway), so the clamp's skip test need not
+        read ``qdot``; None: read it."""
         if self._redundant:
-            if self._count == 0:
+            if self._count == 0:  # the null vector and the pull along it, every few ticks
                 self._refresh_null(jac)
+                null = self._null
+                pull = POSTURE_GAIN_PER_S * float(null.dot(self._home - q))
+                np.multiply(null, pull, out=self._posture)
+                self._posture_max = float(np.max(np.abs(self._posture)))
             self._count = (self._count + 1) % NULL_REFRESH_TICKS
-            null = self._null
-            qdot += null * (POSTURE_GAIN_PER_S * float(np.dot(null, self._home - q)))
-        if self._limited and not self.clamp_is_identity(qdot, q):
+            qdot += self._posture
+            if speed_bound is not None:
+                speed_bound += self._posture_max
+        if self._limited and not self.clamp_is_identity(qdot, q, speed_bound):
             room = self._room
             np.subtract(self._hi, q, out=room)
             room *= self._inv_period
@@ -79,15 +105,31 @@ class JointShaping:
             room *= self._inv_period
             np.maximum(qdot, np.minimum(room, 0.0), out=qdot)
 
-    def clamp_is_identity(self, qdot: FloatArray, q: FloatArray) -> bool:
-        """True when every joint, at its speed in ``qdot`` [rad/s] for one period, stays
-        clear of every margin from ``q`` [rad]: then each clamp bound is beyond ``qdot`` and
-        the clamp would change nothing (False on a non-finite value: the clamp decides)."""
-        ql, vl = q.tolist(), qdot.tolist()
-        if not math.isfinite(sum(ql) + sum(vl)):
+    def clamp_is_identity(self, qdot: FloatArray, q: FloatArray,
+                          speed_bound: float | None = None) -> bool:
+        """True when every joint, at its speed in ``qdot`` [rad/s] (or at ``speed_bound``,
+        a bound on all of them) for one period, stays clear of every margin from ``q``
+        [rad]: then each clamp bound is beyond ``qdot`` and the clamp would change nothing
+        (False on a non-finite value: the clamp decides)."""
+        ql = q.tolist()
+        if speed_bound is None:
+            vl = qdot.tolist()
+            speed_bound = max(max(vl), -min(vl))
+        if not math.isfinite(sum(ql) + speed_bound):
             return False
-        travel = max(max(vl), -min(vl)) * self._period * (1.0 + SKIP_SLACK) + 1e-12
-        return self._hi_min - max(ql) > travel and min(ql) - self._lo_max > travel
+        travel = speed_bound * self._period * (1.0 + SKIP_SLACK) + 1e-12
+        if self._centre is None:  # one range for every joint (or none): four numbers
+            return self._hi_min - max(ql) > travel and min(ql) - self._lo_max > travel
+        # Ranges that differ from joint to joint (an iiwa's +-120 and +-170 deg) fail the
+        # four numbers far from every limit. Each joint's place in its own range, -1..1:
+        # inside 1 - travel / (the narrowest half range) it is more than ``travel`` from
+        # both of its bounds, so the same test holds joint by joint.
+        u = self._u
+        np.subtract(q, self._centre, out=u)
+        u *= self._inv_half
+        ul = u.tolist()
+        inside = 1.0 - travel * self._inv_half_min
+        return max(ul) < inside and -min(ul) < inside
 
     def _refresh_null(self, jac: FloatArray) -> None:
         try:

@@ -62,9 +62,10 @@ def test_the_clamp_skip_gives_the_same_bits_as_the_clamp() -> None:
         qdot = rng.uniform(-3.2, 3.2, 6) * rng.choice([1.0, 100.0])
         fast, full = qdot.copy(), qdot.copy()
         shaping = JointShaping(lo, hi, np.zeros(6), PERIOD)
-        shaping.apply(fast, q, np.zeros((6, 6)))
+        # the executor's bound: the root of qdot . qdot, as the tick computes it
+        shaping.apply(fast, q, np.zeros((6, 6)), float(np.sqrt(qdot @ qdot)))
         skipped += shaping.clamp_is_identity(qdot, q)
-        shaping.clamp_is_identity = lambda qdot, q: False  # type: ignore[method-assign]
+        shaping.clamp_is_identity = lambda *_: False  # type: ignore[method-assign]
         shaping.apply(full, q, np.zeros((6, 6)))
         assert fast.tobytes() == full.tobytes()
     assert 500 < skipped < 2000  # both branches were taken
@@ -75,3 +76,28 @@ def test_the_clamp_skip_leaves_a_non_finite_joint_to_the_clamp() -> None:
     assert not shaping.clamp_is_identity(np.zeros(6), np.array([np.nan, 0, 0, 0, 0, 0]))
     assert not shaping.clamp_is_identity(np.array([np.inf, 0, 0, 0, 0, 0]), np.zeros(6))
     assert shaping.clamp_is_identity(np.zeros(6), np.zeros(6))
+
+
+def test_the_clamp_skip_is_exact_for_ranges_that_differ_between_joints() -> None:
+    """An iiwa's ranges (+-170, +-120, ..., +-175 deg) are tested joint by joint, each in its
+    own range: far from every limit skipped, near one run, bitwise the full clamp either way;
+    and the skip is taken at a pose the single-range test would refuse (joint 7 at -133 deg,
+    past the narrowest joint's -120)."""
+    lo = np.radians([-170.0, -120.0, -170.0, -120.0, -170.0, -120.0, -175.0])
+    hi = -lo
+    rng = np.random.default_rng(11)
+    skipped = 0
+    for _ in range(2000):
+        q = rng.uniform(lo, hi)
+        qdot = rng.uniform(-1.0, 1.0, 7) * rng.choice([1.0, 100.0])
+        fast, full = qdot.copy(), qdot.copy()
+        shaping = JointShaping(lo, hi, q.copy(), PERIOD)
+        shaping._redundant = False  # the clamp alone
+        shaping.apply(fast, q, np.zeros((6, 7)))
+        skipped += shaping.clamp_is_identity(qdot, q)
+        shaping.clamp_is_identity = lambda *_: False  # type: ignore[method-assign]
+        shaping.apply(full, q, np.zeros((6, 7)))
+        assert fast.tobytes() == full.tobytes()
+    assert 500 < skipped < 2000
+    q = np.radians([-49.9, 55.9, -112.3, 111.4, -62.1, -60.2, -133.0])
+    assert JointShaping(lo, hi, q, PERIOD).clamp_is_identity(np.full(7, 0.1), q)
