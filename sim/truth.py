@@ -41,13 +41,16 @@ SEATED_TOLERANCE_M = 0.001
 HOOK_REST_TOLERANCE_RAD = 0.01
 """``snapped``: hook within this of its rest stop [rad] (the ridge deflects it ~0.03-0.045 rad)."""
 
-HOOK_DEFLECTED_RAD = 0.02
+HOOK_DEFLECTED_RAD = 0.015
 """:class:`SnapClock`: a hook past this [rad] is being pushed aside by the ridge; sensor-free,
-so no noise can cross it. The ridge's pass deflects it 0.038-0.043 rad in most runs but only
-0.030 with the box 5 mm off in x and turned 3.4 deg (seed 1021 of the wide robustness ranges):
-0.03 missed that snap (no label, though ``snapped``), so half the usual deflection. The only
-excursions past the rest tolerance seen over 11 runs were the ridge's pass; arming earlier on
-the same pass does not move the time of the return, so the other labels do not change."""
+so no noise can cross it. The ridge's pass deflects it 0.038-0.043 rad in most runs, 0.030
+with the box 5 mm off in x and turned 3.4 deg (seed 1021 of the wide robustness ranges), and
+only 0.017 on robosuite's UR5e, whose softer drive brings the switch down slightly turned so
+the ridge meets the hook's edge (its pull test then holds: latched). A switch pushed in
+beside its hook leaves it at rest (-0.0005 rad). So the threshold sits above the rest
+tolerance (0.01, or a return would count before any pass) and below every pass seen. The
+only excursions past the rest tolerance seen were the ridge's passes; arming earlier on the
+same pass does not move the time of the return, so the other labels do not change."""
 
 
 @dataclass(frozen=True)
