@@ -1,8 +1,8 @@
 """Read the preparatory trials' dataset (``snapfit.peg_dataset`` version 1, JSON lines).
 
 Line 1 is the header: ``{"format": "snapfit.peg_dataset", "version": 1, "task": ...,
-"elements": [...], "channels": ["Fy", "Fz", "Mtheta"], "sample_period_s": ...}`` with, where
-the preparation measured it, ``"initial_concept"``: state -> probability or count. Every
+"elements": [...], "channels": ["Fy", "Fz", "Mtheta", "z"], "sample_period_s": ...}`` with,
+where the preparation measured it, ``"initial_concept"``: state -> probability or count. Every
 further line is one trial: ``{"element", "seed", "intended_state", "initial_state",
 "next_state", "end_reason", "series": {channel: [values, SI]}, "duration_s"}``; other keys
 are ignored. A row whose element never ran (``end_reason`` ``not_run``) or whose start the
@@ -159,3 +159,24 @@ def _trial(row: dict[str, Any], where: str, channels: tuple[str, ...],
     return Trial(element, int(_field(row, "seed", int, where)),
                  _field(row, "initial_state", str, where),
                  ABORTED if reason.startswith("abort:") else nxt, reason, series)
+
+
+def merge_datasets(parts: list[Dataset]) -> Dataset:
+    """Several datasets of one task as one: their trials together (a preparation's
+    recipe trials and the tree runs of a second pass, docs/peg_tree.md). They must name
+    the same elements, channels and sample period; the initial concept is the first one
+    that has one."""
+    first = parts[0]
+    for d in parts[1:]:
+        for what, a, b in (("elements", first.elements, d.elements),
+                           ("channels", first.channels, d.channels),
+                           ("sample_period_s", first.sample_period_s, d.sample_period_s)):
+            if a != b:
+                raise ModelError(d.path, f"its {what} {b!r} differ from {first.path}'s {a!r}: "
+                                 "only datasets of the same preparation can be learned together")
+    if len(parts) == 1:
+        return first
+    return Dataset(" + ".join(d.path for d in parts), first.task, first.elements,
+                   first.channels, first.sample_period_s,
+                   next((d.initial_concept for d in parts if d.initial_concept), {}),
+                   tuple(t for d in parts for t in d.trials), sum(d.left_out for d in parts))

@@ -15,7 +15,7 @@ from pathlib import Path
 from dsl.observation_model import ObservationModelError
 from learn.errors import ModelError
 from learn.observation import fit_observation_model
-from learn.peg_dataset import read_dataset
+from learn.peg_dataset import merge_datasets, read_dataset
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.observation_report import (
     plot_clusters,
@@ -51,7 +51,9 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
         "chosen by the distinction rate, a Gaussian per cluster, leave-one-out accuracy "
         "and confusion matrix, and the transition model; a versioned JSON model.")
     o.add_argument("--from", dest="dataset", required=True, metavar="DATASET",
-                   help="the dataset (snapfit.peg_dataset JSON lines)")
+                   action="append",
+                   help="the dataset (snapfit.peg_dataset JSON lines); repeated, the trials "
+                   "of all (the same elements, channels and sample period) together")
     o.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
     o.add_argument("--json", action="store_true", help="print the figures as JSON")
     o.add_argument("--goal", default="S18", help="the goal state (default S18, inserted)")
@@ -72,8 +74,8 @@ def cmd_learn_observation(args: argparse.Namespace) -> int:
             raise UsageError(f"{path}: exists; nothing is ever overwritten")
     belief = parse_belief(args.initial_belief) if args.initial_belief else None
     try:
-        model, fits = fit_observation_model(read_dataset(Path(args.dataset)), args.goal,
-                                            belief)
+        data = merge_datasets([read_dataset(Path(d)) for d in args.dataset])
+        model, fits = fit_observation_model(data, args.goal, belief)
     except (ModelError, ObservationModelError) as e:
         raise UsageError(str(e)) from None
     try:

@@ -36,13 +36,14 @@ def add_parser(sub: Any) -> None:
         description="Bring the peg into each contact state reachable from S0 (by a recipe "
         "per state, checked against the ground truth), apply each task element (Left, Right, "
         "Downward, CW, CCW) N times with the part's pose and the sensor noise sampled from "
-        "the trial's seed, record the sensed Fy, Fz, Mtheta over the element and the true "
-        "initial and next contact states, and write dataset.jsonl (docs/peg_dataset.md), "
+        "the trial's seed, record the sensed Fy, Fz, Mtheta and height z over the element and "
+        "the true initial and next contact states, and write dataset.jsonl (docs/peg_dataset.md), "
         "report.md and report.json into a NEW folder under --out.")
     p.add_argument("file", help="a peg_in_hole task file (its robot, scene, chain and outputs "
                    "are used; its states are not)")
     p.add_argument("--per-pair", type=int, required=True, metavar="N",
-                   help="trials per (state, element) pair")
+                   help="trials per (state, element) pair (0 with --tree-runs: the tree runs "
+                   "alone, no recipe rounds)")
     p.add_argument("--concept", type=int, default=100, metavar="M",
                    help="trials of Downward from S0: the measured initial concept "
                    "(default 100)")
@@ -50,6 +51,13 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--rounds", type=int, default=8, metavar="R",
                    help="at most R rounds of new states (round 1: S0; default 8, more than "
                    "the shipped recipes need)")
+    p.add_argument("--tree-runs", type=int, default=0, metavar="N",
+                   help="after the rounds, run the file's own tree N times from above the "
+                   "hole and record every element it runs as a trial (the states as the tree "
+                   "reaches them; the file needs a tree and its model; default 0)")
+    p.add_argument("--tree-misclassify", type=float, default=0.0, metavar="P",
+                   help="in those runs, swap each label with probability P, so they also "
+                   "walk the recovery paths (default 0)")
     p.add_argument("--sample-period", type=float, default=5.0, metavar="MS",
                    help="period of the recorded series [ms], a whole number of control "
                    "periods (default 5)")
@@ -67,14 +75,19 @@ def _check(args: argparse.Namespace) -> None:
     if args.scheduler is not None and args.workers is not None:
         raise PrepareOptionsError("--workers sizes the local pool; with --scheduler the "
                                   "cluster's own workers run the trials (drop --workers)")
-    for flag, value, lo in (("--per-pair", args.per_pair, 1), ("--concept", args.concept, 1),
+    # --per-pair 0 skips the recipe rounds: a second pass of tree runs alone.
+    for flag, value, lo in (("--per-pair", args.per_pair, 0 if args.tree_runs else 1),
+                            ("--concept", args.concept, 1),
                             ("--first-seed", args.first_seed, 0),
-                            ("--rounds", args.rounds, 1)):
+                            ("--rounds", args.rounds, 1), ("--tree-runs", args.tree_runs, 0)):
         if value < lo:
             raise PrepareOptionsError(f"{flag} is a whole number >= {lo}, not {value}")
     if max(args.per_pair, args.concept) > MAX_PER_PAIR:
         raise PrepareOptionsError(f"--per-pair and --concept are at most {MAX_PER_PAIR} (the "
                                   "seed scheme's room per pair)")
+    if not 0.0 <= args.tree_misclassify <= 1.0:
+        raise PrepareOptionsError(f"--tree-misclassify is a probability, not "
+                                  f"{args.tree_misclassify:g}")
     if args.workers is not None and args.workers < 1:
         raise PrepareOptionsError(f"--workers is a whole number >= 1, not {args.workers}")
 
@@ -90,8 +103,13 @@ def prepare_command(args: argparse.Namespace) -> int:
                                   f"number of control periods ({period_s * 1e3:g} ms)")
     out = Path(args.out)
     check_out_parent(out)
+    if args.tree_runs and task.tree is None:
+        raise PrepareOptionsError(f"--tree-runs runs the file's tree; {args.file} has none")
+    if args.tree_runs:
+        from snapfit.tree_wiring import observation_model
+        observation_model(task)  # a missing or unusable model: exit 2 before any trial
     prep = Preparation(Path(args.file), args.per_pair, args.concept, args.first_seed, decimate,
-                       args.rounds)
+                       args.rounds, args.tree_runs, args.tree_misclassify)
     backend: LocalPool | DaskCluster = (DaskCluster(args.scheduler) if args.scheduler
                                         else LocalPool(args.workers or 2))
     with backend:

@@ -26,10 +26,12 @@ from typing import Any, cast
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
+from runtime.tree import CHANNELS
 from sim import PEG_CONTACT_STATES
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.recipes import RECIPES
-from snapfit.prepare.trial import CHANNELS, Trial, TrialJob, run_trial
+from snapfit.prepare.tree_runs import INTENDED, TREE_SEED_BASE, TreeRunJob, run_tree
+from snapfit.prepare.trial import Trial, TrialJob, run_trial
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool
 
@@ -67,6 +69,9 @@ class Preparation:
     first_seed: int = 0
     decimate: int = 5
     max_rounds: int = 8
+    tree_runs: int = 0
+    """Runs of the task's own tree after the rounds (``snapfit.prepare.tree_runs``)."""
+    tree_misclassify: float = 0.0
     rows: list[dict[str, Any]] = field(default_factory=list)
     rounds: list[list[str]] = field(default_factory=list)
     wall_s: float = 0.0
@@ -88,7 +93,7 @@ class Preparation:
         bar = tqdm(total=0, unit="trial", desc="prepare", disable=not progress,
                    mininterval=0.5, dynamic_ncols=True)
         done: set[str] = set()
-        frontier = [START]
+        frontier = [START] if self.per_pair else []  # --per-pair 0: the tree runs alone
         t0 = time.perf_counter()
         hits = 0
         try:
@@ -112,11 +117,28 @@ class Preparation:
                         bar.update(1)
                 frontier = sorted((self.reached() & set(RECIPES)) - done - {GOAL},
                                   key=lambda s: int(s[1:]))
+            if self.tree_runs:
+                self._run_trees(backend, bar)
         finally:
             bar.close()
         self.wall_s = time.perf_counter() - t0
-        self.rows.sort(key=lambda r: (int(r["intended_state"][1:]),
-                                      list(ELEMENTS).index(r["element"]), r["seed"]))
+        self.rows.sort(key=lambda r: (_state_key(r["intended_state"]), r["seed"],
+                                      r.get("tree_index", 0),
+                                      list(ELEMENTS).index(r["element"])))
+
+    def _run_trees(self, backend: LocalPool | DaskCluster, bar: Any) -> None:
+        """The second pass: every element of ``tree_runs`` runs of the file's tree."""
+        seeds = tuple(self.first_seed + TREE_SEED_BASE + k for k in range(self.tree_runs))
+        job = TreeRunJob(str(self.file), seeds, self.decimate, self.tree_misclassify)
+        self.rounds.append([INTENDED])
+        bar.total += len(seeds)
+        bar.refresh()
+        results = backend.results(job, list(range(len(seeds))), run_tree)
+        with contextlib.closing(cast(Generator[dict[str, Any], None, None], results)):
+            for run in results:
+                self.rows += run["rows"]
+                bar.set_postfix_str(f"tree runs, {len(self.rows)} rows", refresh=False)
+                bar.update(1)
 
     def reached(self) -> set[str]:
         """Every state a trial so far started in or ended in (the truth's names)."""
@@ -161,10 +183,11 @@ class Preparation:
             "first_seed": self.first_seed,
             "seed_rule": "first_seed + n * 100000 + e * 10000 + k (state Sn, element index e, "
                          "trial k)",
-            "initial_concept": {"from": START, "element": "Downward",
-                                "trials": sum(self.concept_counts().values()),
-                                "next_states": self.concept_counts()},
-            "prepared_states": [s for rnd in self.rounds for s in rnd],
+            **({"initial_concept": {"from": START, "element": "Downward",
+                                    "trials": sum(self.concept_counts().values()),
+                                    "next_states": self.concept_counts()}}
+               if self.concept_counts() else {}),
+            "prepared_states": [s for rnd in self.rounds for s in rnd if s in RECIPES],
             "reached_states": reached,
             "reached_without_recipe": [s for s in reached if s not in RECIPES and s != GOAL],
             "element_definitions": {e.name: {"description": e.description,
@@ -172,10 +195,11 @@ class Preparation:
                                              "stops": {s.reason: s.condition for s in e.stops},
                                              "timeout_s": e.timeout_s}
                                     for e in ELEMENTS.values()},
+            "tree_runs": self.tree_runs, "tree_misclassify": self.tree_misclassify,
             "recipes": {s: {"approach_y_mm": RECIPES[s].approach_y_mm,
                             "approach_theta_deg": RECIPES[s].approach_theta_deg,
                             "part": dict(RECIPES[s].part), "then": list(RECIPES[s].then)}
-                        for rnd in self.rounds for s in rnd},
+                        for rnd in self.rounds for s in rnd if s in RECIPES},
         }
 
 

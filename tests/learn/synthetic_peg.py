@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from dsl.observation_model import ObservationModel
+
 CONCEPT = {"S1": 0.25, "S2": 0.25, "S4": 0.25, "S12": 0.25}
 STATES = ("S1", "S2", "S4", "S12", "S7", "S8")
 ELEMENTS = ("Downward", "Left", "Right")
@@ -82,3 +84,13 @@ def write_dataset(path: Path, per_pair: int = 8, seed: int = 0,
                 n += 1
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+def fitted_model(folder: Path, per_pair: int = 8) -> ObservationModel:
+    """The observation model fitted to :func:`write_dataset`'s trials written into
+    ``folder`` (the fixture the learning tests share)."""
+    from learn.observation import fit_observation_model
+    from learn.peg_dataset import read_dataset
+
+    return fit_observation_model(read_dataset(write_dataset(folder / "trials.jsonl",
+                                                            per_pair=per_pair)))[0]

@@ -47,6 +47,28 @@ def test_learning_prints_json_figures(tmp_path: Path, capsys: pytest.CaptureFixt
     assert figures["initial_belief"] == {"S1": 0.25, "S2": 0.25, "S4": 0.25, "S12": 0.25}
 
 
+def test_two_datasets_are_learned_together(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """--from twice (a preparation and its tree runs): the trials of both, the concept of
+    the first that has one; datasets of other channels are refused (exit 2, both named)."""
+    lines = DATA.read_text().splitlines()
+    second = tmp_path / "tree_runs.jsonl"
+    head = {k: v for k, v in json.loads(lines[0]).items() if k != "initial_concept"}
+    second.write_text("\n".join([json.dumps(head), *lines[1:]]) + "\n")
+    assert main(["learn", "observation", "--from", str(DATA), "--from", str(second),
+                 "--out", str(tmp_path / "m.json"), "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert sum(map(sum, figures["elements"]["Downward"]["confusion"]["matrix"])) == 36
+    assert figures["initial_belief"] == {"S1": 0.25, "S2": 0.25, "S4": 0.25, "S12": 0.25}
+    other = tmp_path / "other.jsonl"
+    other.write_text("\n".join([json.dumps({**head, "channels": ["Fy"]}), *lines[1:]]) + "\n")
+    assert main(["learn", "observation", "--from", str(DATA), "--from", str(other),
+                 "--out", str(tmp_path / "m2.json")]) == 2
+    err = capsys.readouterr().err
+    assert str(other) in err and str(DATA) in err and "channels" in err
+    assert not (tmp_path / "m2.json").exists()
+
+
 def _broken(tmp_path: Path, line: int, edit: str) -> Path:
     lines = DATA.read_text().splitlines()
     if edit == "drop-series":

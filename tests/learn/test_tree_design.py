@@ -22,13 +22,12 @@ from learn.tree_design import (
     tree_document,
     tree_text,
 )
-from tests.learn.synthetic_peg import write_dataset
+from tests.learn.synthetic_peg import fitted_model, write_dataset
 
 
 @pytest.fixture(scope="module")
 def model(tmp_path_factory: pytest.TempPathFactory) -> om.ObservationModel:
-    path = write_dataset(tmp_path_factory.mktemp("syn") / "trials.jsonl", per_pair=8)
-    return fit_observation_model(read_dataset(path))[0]
+    return fitted_model(tmp_path_factory.mktemp("syn"))
 
 
 def leaves(node: Node, reach: float = 1.0) -> list[tuple[float, Node]]:
