@@ -1,7 +1,8 @@
 """The learned observation model of task elements, as data: versioned JSON, no pickle.
 
 For each task element the model holds the two features the label is computed from (a
-statistic, ``mean`` or ``std``, of one force/moment channel over the element's series), the
+statistic, ``mean`` or ``std``, of one sensed channel over the element's series: a force, a
+moment or the measured height), the
 standardisation of those two features, one Gaussian per cluster (label) in the standardised
 space, the ground-truth transition model ``P(next_state | initial_state)`` and the label model
 ``P(label | initial_state, next_state)`` (counted from the leave-one-out predictions, so a

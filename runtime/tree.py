@@ -50,8 +50,20 @@ from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
 from runtime.trace import StateVisit, Trace
 
-CHANNELS = ("Fy", "Fz", "Mtheta")
-"""The sensed series an observation is made of (forces along the outputs y, z, theta)."""
+CHANNELS = ("Fy", "Fz", "Mtheta", "z")
+"""The sensed series an observation is made of: the forces along the outputs y, z, theta
+[N, N m] and the peg's measured height ``z`` (the output, in the nominal hole frame) [m].
+The height is what tells a Downward that stopped on the floor of the slot from one that
+stopped on the top surface: their forces are alike (docs/peg_tree.md)."""
+POSITION_CHANNELS = ("z",)
+"""The channels that are a measured output's value, not the force along it."""
+
+
+def channel_column(channel: str) -> str:
+    """The trace column a channel is read from: ``y_z`` for the output z, ``f_Fy`` for
+    the force along y."""
+    return f"y_{channel}" if channel in POSITION_CHANNELS else f"f_{channel}"
+
 DOUBT_SPREAD = 0.3
 """When a label is likely wrong, the share of the prior spread evenly over every state
 the element was tried from before the update (the rest keeps the old belief): enough that
@@ -137,9 +149,9 @@ class TreeRouter:
 
     def _series(self, trace: Trace, visit: StateVisit) -> dict[str, np.ndarray]:
         time_s = trace.column("time_s")
-        return {ch: element_samples(time_s, trace.column(f"f_{ch}"), visit.t_start_s,
-                                    visit.t_end_s, self.decimate)
-                for ch in CHANNELS if f"f_{ch}" in trace.columns}
+        return {ch: element_samples(time_s, trace.column(channel_column(ch)),
+                                    visit.t_start_s, visit.t_end_s, self.decimate)
+                for ch in CHANNELS if channel_column(ch) in trace.columns}
 
     def route(self, visit: StateVisit, target: str, trace: Trace,
               rows: tuple[int, int]) -> str | None:
@@ -249,9 +261,12 @@ __all__ = [
     "CHANNELS",
     "DOUBT_SPREAD",
     "LIKELY_WRONG_P",
-    "MAX_TREE_ELEMENTS", "MIN_ERROR_RATE",
+    "MAX_TREE_ELEMENTS",
+    "MIN_ERROR_RATE",
+    "POSITION_CHANNELS",
     "Classifier",
     "Replanner",
     "TreeRouter",
+    "channel_column",
     "features",
 ]

@@ -21,6 +21,8 @@ import dsl
 from dsl.model import Task
 from dsl.observation_model import element_samples
 from runtime.executor import RunOptions, Status
+from runtime.trace import Trace
+from runtime.tree import CHANNELS, POSITION_CHANNELS, channel_column
 from sim import PegTruth
 from snapfit.episode import build_episode
 from snapfit.prepare.elements import ELEMENTS, end_reason
@@ -29,10 +31,21 @@ from snapfit.runner import compile_for_scene, run_episode
 from snapfit.sweep.vary import apply_vary, parse_vary
 from solver.compile import CompiledTask
 
-CHANNELS = ("Fy", "Fz", "Mtheta")
-"""The sensed channels a trial records, as the task's conditions name them."""
 SERIES_DIGITS = 4
-"""Decimals kept of each sample [N, N m]: 0.1 mN, under the sensor's 0.05 N noise."""
+"""Decimals kept of each force sample [N, N m]: 0.1 mN, under the sensor's 0.05 N noise."""
+POSITION_DIGITS = 7
+"""Decimals kept of each position sample [m]: 0.1 um."""
+
+
+def channel_series(trace: Trace, t_start_s: float, t_end_s: float,
+                   decimate: int) -> dict[str, list[float]]:
+    """Every channel (:data:`runtime.tree.CHANNELS`) of an element's sensed series, by the
+    one sampling rule the runtime's tree router classifies by (``element_samples``)."""
+    time_s = trace.column("time_s")
+    return {c: [round(float(v), POSITION_DIGITS if c in POSITION_CHANNELS else SERIES_DIGITS)
+                for v in element_samples(time_s, trace.column(channel_column(c)), t_start_s,
+                                         t_end_s, decimate)]
+            for c in CHANNELS}
 
 
 @dataclass(frozen=True)
@@ -109,13 +122,7 @@ def run_trial(job: TrialJob, index: int) -> dict[str, Any]:
         reason = f"abort:{result.abort.limit}"
     else:
         reason = end_reason(ELEMENTS[trial.element], visit.exit)
-    # The one sampling rule the runtime's tree router classifies by (element_samples).
-    trace = result.trace
-    time_s = trace.column("time_s")
-    series = {c: [round(float(v), SERIES_DIGITS)
-                  for v in element_samples(time_s, trace.column(f"f_{c}"), visit.t_start_s,
-                                           visit.t_end_s, job.decimate)]
-              for c in CHANNELS}
+    series = channel_series(result.trace, visit.t_start_s, visit.t_end_s, job.decimate)
     row.update(end_reason=reason, series=series,
                duration_s=round(visit.t_end_s - visit.t_start_s, 6))
     return row

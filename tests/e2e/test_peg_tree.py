@@ -15,11 +15,10 @@ import dsl
 from dsl import observation_model as om
 from dsl.tree_lowering import element_state, lower_tree
 from runtime.executor import RunOptions
-from runtime.tree import LIKELY_WRONG_P
+from runtime.tree import CHANNELS, LIKELY_WRONG_P
 from snapfit.cli import main
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.elements import element_state as trial_state
-from snapfit.prepare.trial import CHANNELS
 from snapfit.runner import compile_for_scene, run_episode
 from snapfit.tree_wiring import observation_model
 

@@ -45,7 +45,8 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     """Seed 5 runs Downward three times (free, free, then blocked on the floor: the
     success leaf) and the truth says inserted; seed 1 is blocked at once (the failure
     leaf), not inserted: the verdict agrees with the truth both times. Each element's
-    record has its features (mean and std of Fy, Fz, Mtheta), label, end and belief."""
+    record has its features (mean and std of Fy, Fz, Mtheta and the height z), label,
+    end and belief."""
     router = TreeRouter(compiled.task, nearest)
     report = run_episode(compiled, seed, RunOptions(router=router))
     r = report.result
@@ -55,7 +56,7 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     assert tree["n_elements"] == len(labels)
     for e in tree["elements"]:
         assert e["element"] == "Downward" and e["planned"]
-        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta")
+        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta", "z")
                                       for k in ("mean", "std")}  # the model's names
         assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
         assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no model given
