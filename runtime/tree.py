@@ -233,11 +233,15 @@ class TreeRouter:
         if len(self.records) >= MAX_TREE_ELEMENTS:
             self.failure = f"the tree ran {len(self.records)} elements without an end"
             return final_of(self.task, "failure")
-        if (nxt is None or doubt) and self.replan is not None:
+        # A failure leaf is the designer's depth bound (or a belief it found stuck): the
+        # belief there is not lost, so the run re-plans from it as from an unplanned label.
+        failure_leaf = nxt is not None and nxt.result == "failure"
+        if (nxt is None or doubt or failure_leaf) and self.replan is not None:
             new = self.replan(dict(self.belief), list(self.records))
             if new is not None:
                 self.records[-1]["replanned"] = True
-                self.records[-1]["replan_reason"] = "unplanned" if nxt is None else "doubt"
+                self.records[-1]["replan_reason"] = ("unplanned" if nxt is None else
+                                                     "failure_leaf" if failure_leaf else "doubt")
                 nxt = new
         if nxt is None:
             self.failure = (f"the tree has no branch for label '{label}' after "

@@ -90,6 +90,25 @@ def test_a_label_not_planned_for_fails_or_goes_to_the_replanner(compiled) -> Non
         True, True]
 
 
+def test_a_failure_leaf_asks_the_replanner(compiled) -> None:  # type: ignore[no-untyped-def]
+    """Seed 1 is blocked at once: its branch is a failure leaf (a depth bound, to the
+    designer). With a re-plan hook the run asks it from the belief there, marks the record
+    'failure_leaf' and goes on with the subtree; without one it fails as before."""
+    asked = []
+
+    def replan(belief: Mapping[str, float], records: list[dict[str, object]]) -> TreeNode:
+        asked.append(len(records))
+        return TreeNode(result="success")
+
+    report = run_episode(compiled, 1, RunOptions(router=TreeRouter(compiled.task, nearest,
+                                                                   replan=replan)))
+    record = report.result.summary()["tree"]["elements"][0]
+    assert asked == [1] and report.result.success
+    assert (record["label"], record["replan_reason"]) == ("blocked", "failure_leaf")
+    report = run_episode(compiled, 1, RunOptions(router=TreeRouter(compiled.task, nearest)))
+    assert not report.result.success
+
+
 def test_misclassify_swaps_labels_seeded_and_says_so(compiled) -> None:  # type: ignore[no-untyped-def]
     """--misclassify 1 swaps every label for another of its node's branches: seed 5's
     first Downward ends free but is taken for 'blocked' (the failure leaf), and the record
