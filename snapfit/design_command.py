@@ -28,6 +28,9 @@ from snapfit.observation_report import plot_tree
 DEFAULT_DEPTH = 8
 
 
+MADE_BY = "# Designed by assembly-run design"
+"""How the comment line on top of a designed tree section starts."""
+
 def _weights(text: str) -> Weights:
     parts = text.split(",")
     try:
@@ -74,7 +77,7 @@ def declared_elements(task: Any) -> set[str] | None:
 
 def _made_by(document: dict[str, Any]) -> str:
     d = document["design"]
-    return (f"# Designed by assembly-run design --observations {d['observations']} --weights "
+    return (f"{MADE_BY} --observations {d['observations']} --weights "
             f"{d['weights'][0]:g},{d['weights'][1]:g} --depth {d['depth_bound']}: depth "
             f"{d['depth']}, expected elements {d['expected_elements']}, success "
             f"{d['success_probability']}")
@@ -126,12 +129,20 @@ def tree_span(text: str) -> tuple[int, int] | None:
     head = re.search(r"^tree\b.*$", text, flags=re.MULTILINE)
     if head is None:
         return None
+    # The comment lines an earlier design put on top of it are the section's own (a
+    # redesign replaces them, not stacks a new one above).
+    start = head.start()
+    while start > 0:
+        above = text.rfind("\n", 0, start - 1) + 1  # where the line above starts
+        if not text[above:start].startswith(MADE_BY):
+            break
+        start = above
     end = head.end() + 1
     for line in re.finditer(r"^.*(?:\n|$)", text[end:], flags=re.MULTILINE):
         if line.group() and (line.group()[0] in " \t\n"):
             continue
-        return head.start(), end + line.start()
-    return head.start(), len(text)
+        return start, end + line.start()
+    return start, len(text)
 
 
 def write_tree_section(task_path: Path, document: dict[str, Any], model_path: Path,

@@ -207,6 +207,11 @@ def test_an_existing_tree_section_is_replaced_in_place() -> None:
     assert text[start:end] == "tree:\n    Downward:\n\n        c1 -> success\n"
     assert text[end:] == "# after\nfinal done success\n"
     assert tree_span("task t v1\nstate tree_like:\n") is None
+    # The comment an earlier design put on top is the section's own: replaced, not
+    # stacked; another comment above it stays.
+    made = "# keep\n# Designed by assembly-run design --weights 1,1: old\ntree:\n    Downward:\n"
+    start, _ = tree_span(made) or (0, 0)
+    assert made[:start] == "# keep\n"
 
 
 def test_a_model_in_which_no_trial_reached_the_goal_is_refused(
