@@ -4,6 +4,7 @@ truth around each, checked against the same run's own summary."""
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,7 @@ def test_a_tree_runs_rows_are_its_elements_with_the_truth_around_each(seed: int)
     records = report.result.summary()["tree"]["elements"]
     assert [r["element"] for r in rows] == [r["element"] for r in records]
     assert rows[0]["initial_state"] == "S0" and rows[0]["element"] == "Downward"
-    for a, b in zip(rows, rows[1:], strict=False):
+    for a, b in itertools.pairwise(rows):
         assert a["next_state"] == b["initial_state"]
     assert rows[-1]["next_state"] == report.sim_truth["contact_state"]
     for row, rec in zip(rows, records, strict=True):
