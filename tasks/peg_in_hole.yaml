@@ -104,13 +104,13 @@ elements:
     constraints:
       x: hold
       y: {compliant: {stiffness: 0.01 N/m, gain: 0.5 mm/s/N}}
-      z: {force: 12 N, gain: 0.5 mm/s/N}
+      z: {force: 12 N, gain: 1 mm/s/N}
       phi: hold
       psi: hold
       theta: {compliant: {stiffness: 5729.5779513082325 N m/rad, gain: 0.02 deg/s/(N m)}}
     step: {z: -5 mm}
     stop:
-      - "Fz > 8 N"
+      - "Fz > 10 N"
       - "abs(Fy) > 10 N"
       - "abs(Mtheta) > 1 N m"
       - "time_in_state > 3 s"
@@ -179,5943 +179,1344 @@ tree:
   root:
     element: Downward
     branches:
-      c2:
+      c1:
         element: Downward
         branches:
-          c1:
-            result: success
           c2:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-      c3:
+            result: success
+          c3:
+            result: success
+      c10:
         element: Downward
         branches:
-          c1:
+          c7:
+            result: success
+          c8:
+            result: success
+      c11:
+        element: Downward
+        branches:
+          c10:
             result: success
           c2:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
+            result: success
+          c3:
+            result: success
+          c5:
+            result: failure
+          c7:
+            result: success
+          c8:
+            result: success
+          c9:
+            result: failure
+      c12:
+        element: Downward
+        branches:
+          c10:
+            result: success
+          c2:
+            result: success
+          c3:
+            result: success
           c4:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-      c5:
-        element: Left
-        branches:
-          c2:
             element: Right
             branches:
-              c10:
-                element: Left
+              c4:
+                element: Downward
                 branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
+                  c10:
                     element: Downward
                     branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c11:
-                element: Left
-                branches:
-                  c2:
-                    element: Left
-                    branches:
-                      c1:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c11:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c12:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c8:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c3:
-                                element: Downward
-                                branches:
-                                  c4:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                      c2:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c5:
-                                        element: Downward
-                                        branches:
-                                          c2:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c6:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c7:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c4:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                              c6:
-                                element: Right
-                                branches:
-                                  c3:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c5:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c11:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c5:
-                                        element: Downward
-                                        branches:
-                                          c2:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c6:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c7:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c11:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c1:
-                                        element: Right
-                                        branches:
-                                          c9:
-                                            result: failure
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c1:
-                                            result: failure
-                                          c2:
-                                            result: failure
-                                          c3:
-                                            result: failure
-                                          c4:
-                                            result: failure
-                                          c7:
-                                            result: failure
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c1:
-                                            result: failure
-                                          c7:
-                                            result: failure
-                                      c4:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                      c6:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                      c7:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                          c2:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c1:
-                                        element: Right
-                                        branches:
-                                          c9:
-                                            result: failure
-                                      c3:
-                                        element: CW
-                                        branches:
-                                          c8:
-                                            result: failure
-                                      c6:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                      c7:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                          c2:
-                                            result: failure
-                                      c5:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c6:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                              c5:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c6:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                              c8:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c5:
-                                        element: Downward
-                                        branches:
-                                          c2:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c6:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c7:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c6:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c12:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c4:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c6:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c8:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                      c5:
-                                        element: Downward
-                                        branches:
-                                          c2:
-                                            result: failure
-                                      c9:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c6:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c7:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                              c6:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c5:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c1:
-                                    element: Right
-                                    branches:
-                                      c9:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c1:
-                                        element: Right
-                                        branches:
-                                          c9:
-                                            result: failure
-                                  c4:
-                                    element: Right
-                                    branches:
-                                      c4:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c7:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c3:
-                                element: Right
-                                branches:
-                                  c10:
-                                    element: Left
-                                    branches:
-                                      c7:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c5:
-                                    element: Left
-                                    branches:
-                                      c4:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                  c6:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                      c3:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c11:
-                                element: Right
-                                branches:
-                                  c10:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c12:
-                                element: Left
-                                branches:
-                                  c1:
-                                    element: Right
-                                    branches:
-                                      c9:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c3:
-                    element: CW
-                    branches:
-                      c10:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c2:
-                        element: Downward
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Right
-                                branches:
-                                  c11:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c3:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                                  c5:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c6:
-                        element: Left
-                        branches:
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c7:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
                       c8:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c9:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c4:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c12:
-                element: Left
-                branches:
-                  c1:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c11:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c12:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c9:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c2:
-                    element: Left
-                    branches:
-                      c2:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c3:
-                    element: Left
-                    branches:
-                      c1:
-                        element: Right
-                        branches:
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c4:
-                    element: Right
-                    branches:
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c2:
-                element: Left
-                branches:
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
                         result: success
+                  c7:
+                    element: CCW
+                    branches:
+                      c1:
+                        element: Downward
+                        branches:
+                          c8:
+                            result: success
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                      c4:
+                        result: success
+                      c5:
+                        result: success
+                      c6:
+                        result: success
+                      c7:
+                        result: success
+                  c8:
+                    result: success
               c5:
                 element: Left
                 branches:
-                  c3:
-                    element: Left
+                  c10:
+                    element: Right
                     branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
                       c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                      c4:
-                        element: Right
+                          c8:
+                            result: success
+                  c11:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
                         branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                          c8:
+                            result: success
                   c5:
                     element: Downward
                     branches:
-                      c1:
-                        result: success
                       c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
+                        result: success
+                  c7:
                     element: Right
                     branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
                       c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                  c8:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c8:
                             result: success
                   c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-              c7:
-                element: Left
-                branches:
-                  c2:
-                    element: Left
-                    branches:
-                      c2:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                      c5:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Downward
-                    branches:
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c6:
                     element: Right
                     branches:
-                      c4:
+                      c2:
                         element: Downward
                         branches:
-                          c1:
-                            result: success
-              c8:
-                element: Left
-                branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
                           c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
+                          c8:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
+          c7:
+            result: success
+          c8:
+            result: success
+          c9:
+            result: failure
+      c2:
+        element: Left
+        branches:
+          c10:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
                   c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
                     element: Downward
                     branches:
-                      c1:
+                      c8:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c9:
-                element: Left
+          c11:
+            element: Right
+            branches:
+              c2:
+                element: Downward
                 branches:
-                  c2:
-                    element: Left
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+          c5:
+            element: Downward
+            branches:
+              c2:
+                result: success
+              c3:
+                result: success
+          c7:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c8:
+                        result: success
+          c8:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+          c9:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c8:
+                        result: success
+      c3:
+        element: Left
+        branches:
+          c10:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c7:
+                        result: success
+                      c8:
+                        result: success
+              c4:
+                element: Downward
+                branches:
+                  c7:
+                    element: CCW
                     branches:
                       c1:
-                        element: Right
+                        element: Downward
                         branches:
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
+                          c8:
+                            result: success
                       c2:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c2:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c3:
-                                element: Left
-                                branches:
-                                  c1:
-                                    element: Right
-                                    branches:
-                                      c9:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c3:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
+                        result: success
                       c3:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                        result: success
                       c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
+                        result: success
+                      c5:
+                        result: success
                       c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                        result: success
                       c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c3:
-                    element: Right
+                        result: success
+                  c8:
+                    result: success
+              c5:
+                element: Downward
+                branches:
+                  c4:
+                    element: Left
                     branches:
                       c10:
-                        element: Left
+                        element: Right
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c7:
+                          c2:
                             element: Downward
                             branches:
-                              c1:
+                              c8:
+                                result: success
+                      c7:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                      c9:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c7:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+          c11:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c7:
+                        result: success
+                      c8:
+                        result: success
+          c2:
+            element: Downward
+            branches:
+              c2:
+                result: success
+              c3:
+                result: success
+              c4:
+                element: Right
+                branches:
+                  c4:
+                    element: Downward
+                    branches:
+                      c10:
+                        element: Downward
+                        branches:
+                          c8:
+                            result: success
+                      c7:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                          c2:
+                            result: success
+                          c3:
+                            result: success
+                          c4:
+                            result: success
+                          c5:
+                            result: success
+                          c6:
+                            result: success
+                          c7:
+                            result: success
+                      c8:
+                        result: success
+                  c5:
+                    element: Left
+                    branches:
+                      c10:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c8:
                                 result: success
                       c11:
                         element: Right
                         branches:
-                          c11:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Right
-                                    branches:
-                                      c11:
-                                        element: Right
-                                        branches:
-                                          c11:
-                                            result: failure
-                      c12:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
                           c2:
                             element: Downward
                             branches:
-                              c1:
+                              c8:
                                 result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
                       c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
                         element: Downward
                         branches:
-                          c1:
-                            result: success
                           c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                            result: success
                       c7:
-                        element: Left
+                        element: Right
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c8:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c9:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                  c4:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
                           c2:
                             element: Downward
                             branches:
-                              c1:
+                              c8:
                                 result: success
-                      c5:
-                        element: Left
+                      c8:
+                        element: Right
                         branches:
-                          c3:
-                            element: Left
+                          c2:
+                            element: Downward
                             branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c6:
-                        element: Downward
+                              c8:
+                                result: success
+                      c9:
+                        element: Right
                         branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
           c3:
             element: Right
             branches:
               c10:
                 element: Left
                 branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Downward
-                        branches:
-                          c4:
-                            element: Left
-                            branches:
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c8:
-                    result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-              c11:
-                element: Right
-                branches:
                   c10:
-                    element: Left
+                    element: Right
                     branches:
-                      c3:
-                        element: Left
+                      c2:
+                        element: Downward
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
                             element: Downward
                             branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
+                              c8:
                                 result: success
                       c4:
                         element: Downward
                         branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                          c7:
+                            result: success
+                          c8:
+                            result: success
                       c5:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                          c8:
+                            result: success
                       c7:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
+                          c8:
                             result: success
                   c11:
                     element: Right
                     branches:
-                      c10:
-                        element: Left
+                      c2:
+                        element: Downward
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
                           c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c11:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c11:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Right
-                                        branches:
-                                          c11:
-                                            result: failure
-                              c3:
-                                element: Left
-                                branches:
-                                  c1:
-                                    element: Right
-                                    branches:
-                                      c9:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
+                            result: success
                           c8:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c5:
-                        element: Left
+                            result: success
+                      c3:
+                        element: CCW
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
+                          c1:
                             element: Downward
                             branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                  c13:
+                    element: CW
+                    branches:
                       c8:
-                        element: Left
+                        element: Downward
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
                           c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c9:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                            result: failure
+                          c7:
+                            result: success
+                          c8:
+                            result: success
                   c5:
-                    element: Left
+                    element: Downward
                     branches:
+                      c2:
+                        result: success
                       c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c5:
+                        result: success
+                  c7:
+                    element: Right
+                    branches:
+                      c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
                         branches:
                           c1:
-                            result: success
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
                   c8:
-                    element: Left
+                    element: Right
                     branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
+                      c2:
                         element: Downward
                         branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
+                          c8:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
                   c9:
                     element: Right
                     branches:
-                      c4:
+                      c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
                             element: Downward
                             branches:
-                              c1:
+                              c8:
                                 result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c12:
-                element: Left
-                branches:
-                  c1:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c11:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c12:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c9:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c2:
-                    element: Left
-                    branches:
-                      c2:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c3:
-                    element: Left
-                    branches:
-                      c1:
-                        element: Right
-                        branches:
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c4:
-                    element: Right
-                    branches:
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c2:
-                element: Left
-                branches:
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-              c3:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-              c4:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
               c5:
                 element: Left
                 branches:
-                  c2:
-                    element: Left
+                  c10:
+                    element: Right
                     branches:
-                      c2:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c4:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
                       c4:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
+                          c8:
+                            result: success
                       c5:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
+                          c8:
+                            result: success
                       c7:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
+                          c8:
                             result: success
-                  c4:
+                  c11:
                     element: Right
                     branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
                       c3:
-                        element: Downward
+                        element: CCW
                         branches:
                           c1:
-                            result: success
-                          c2:
                             element: Downward
                             branches:
-                              c1:
+                              c7:
                                 result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c4:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c8:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Left
-                        branches:
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c8:
-                        element: Left
-                        branches:
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c6:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
+                              c8:
                                 result: success
               c7:
                 element: Left
                 branches:
-                  c2:
-                    element: Left
+                  c10:
+                    element: Right
                     branches:
                       c2:
-                        element: Left
+                        element: Downward
                         branches:
-                          c2:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c2:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
                           c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
+                          c8:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
                       c3:
-                        element: Downward
+                        element: CCW
                         branches:
                           c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
                             element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c8:
-                element: Left
-                branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c10:
-                        element: Downward
-                        branches:
-                          c4:
-                            element: Left
                             branches:
                               c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                                result: success
+                              c8:
+                                result: success
                       c4:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                          c8:
+                            result: success
                       c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c7:
-                    element: Downward
+                          c8:
+                            result: success
+                      c7:
+                        element: Downward
+                        branches:
+                          c8:
+                            result: success
+                  c11:
+                    element: Right
                     branches:
-                      c1:
-                        result: success
                       c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
                             element: Downward
                             branches:
-                              c1:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                  c5:
+                    element: Downward
+                    branches:
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                  c7:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                  c8:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c8:
                                 result: success
                   c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c9:
-                element: Left
-                branches:
-                  c2:
-                    element: Left
-                    branches:
-                      c1:
-                        element: Right
-                        branches:
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c2:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c2:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c3:
-                                element: Left
-                                branches:
-                                  c1:
-                                    element: Right
-                                    branches:
-                                      c9:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c3:
-                            element: Left
-                            branches:
-                              c1:
-                                element: Right
-                                branches:
-                                  c9:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c3:
-                        element: Left
-                        branches:
-                          c1:
-                            element: Right
-                            branches:
-                              c9:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                          c7:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c3:
-                    element: Left
-                    branches:
-                      c1:
-                        element: Right
-                        branches:
-                          c9:
-                            element: Left
-                            branches:
-                              c2:
-                                element: Left
-                                branches:
-                                  c2:
-                                    element: Left
-                                    branches:
-                                      c2:
-                                        element: Left
-                                        branches:
-                                          c2:
-                                            result: failure
-                      c2:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c11:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c8:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c3:
-                        element: Right
-                        branches:
-                          c10:
-                            element: Left
-                            branches:
-                              c7:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c11:
-                            element: Right
-                            branches:
-                              c10:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c3:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c4:
-                                element: Right
-                                branches:
-                                  c4:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c6:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c7:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                                  c5:
-                                    element: Downward
-                                    branches:
-                                      c2:
-                                        element: Downward
-                                        branches:
-                                          c1:
-                                            result: success
-                                  c9:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c5:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                          c8:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c9:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c4:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
                     element: Right
                     branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                          c5:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
                       c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
+                          c8:
+                            result: success
                       c3:
-                        element: Downward
+                        element: CCW
                         branches:
                           c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
                             element: Downward
                             branches:
-                              c1:
+                              c7:
                                 result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                  c7:
-                    element: Downward
-                    branches:
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                              c8:
+                                result: success
           c4:
             element: Right
             branches:
-              c10:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c4:
-                    element: Left
-                    branches:
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c2:
-                result: success
-              c3:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
               c4:
                 element: Downward
                 branches:
-                  c1:
+                  c7:
                     result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                  c8:
+                    result: success
               c5:
-                element: Left
+                element: Downward
                 branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                              c5:
-                                element: Downward
-                                branches:
-                                  c2:
-                                    element: Downward
-                                    branches:
-                                      c1:
-                                        result: success
-                              c9:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c4:
-                            element: Downward
-                            branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c5:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c6:
-                            element: Right
-                            branches:
-                              c4:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                      c6:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c7:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+          c5:
+            element: CW
+            branches:
+              c5:
+                element: Right
+                branches:
                   c4:
                     element: Downward
                     branches:
-                      c1:
+                      c8:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Right
-                        branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                          c5:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
                   c5:
                     element: Downward
                     branches:
-                      c1:
+                      c7:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
+                      c8:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
               c6:
                 element: Downward
                 branches:
-                  c1:
+                  c5:
+                    result: failure
+                  c7:
                     result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c8:
-                element: Left
+                  c8:
+                    result: success
+              c7:
+                element: Right
                 branches:
-                  c3:
-                    element: Left
-                    branches:
-                      c3:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
-                      c5:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
                   c4:
                     element: Downward
                     branches:
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                      c7:
+                        result: success
+                      c8:
+                        result: success
                   c5:
                     element: Downward
                     branches:
-                      c1:
+                      c7:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-          c5:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
+                      c8:
+                        result: success
+                  c7:
                     element: Downward
                     branches:
-                      c1:
+                      c7:
                         result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                      c8:
+                        result: success
           c6:
             element: Right
             branches:
-              c10:
-                element: Left
-                branches:
-                  c6:
-                    element: Right
-                    branches:
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-              c3:
+              c4:
                 element: Downward
                 branches:
-                  c1:
+                  c7:
                     result: success
-                  c2:
+                  c8:
+                    result: success
+              c5:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c7:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+          c7:
+            element: Right
+            branches:
+              c10:
+                result: failure
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
                     element: Downward
                     branches:
-                      c1:
+                      c7:
+                        result: success
+                      c8:
                         result: success
               c4:
                 element: Downward
                 branches:
-                  c1:
+                  c7:
                     result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
+                  c8:
+                    result: success
               c5:
-                element: Left
+                element: Downward
                 branches:
-                  c3:
+                  c4:
                     element: Left
                     branches:
-                      c3:
-                        element: Left
+                      c10:
+                        element: Right
                         branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
                           c5:
                             element: Downward
                             branches:
-                              c2:
-                                element: Downward
-                                branches:
-                                  c1:
-                                    result: success
-                          c9:
-                            element: Downward
-                            branches:
-                              c1:
+                              c8:
                                 result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c6:
+                      c11:
                         element: Right
                         branches:
-                          c4:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c7:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c9:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c4:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
                           c2:
                             element: Downward
                             branches:
-                              c1:
+                              c8:
                                 result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                  c5:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                  c6:
-                    element: Right
-                    branches:
-                      c3:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                      c4:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                          c2:
-                            element: Downward
-                            branches:
-                              c1:
-                                result: success
-                      c5:
-                        element: Left
-                        branches:
-                          c3:
-                            element: Left
-                            branches:
-                              c3:
-                                element: Left
-                                branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Left
-                                        branches:
-                                          c3:
-                                            result: failure
-                      c6:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
                   c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c9:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-              c6:
+                    result: success
+                  c8:
+                    result: success
+              c7:
                 element: Downward
                 branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-              c8:
-                element: Left
-                branches:
-                  c3:
+                  c4:
                     element: Left
                     branches:
-                      c3:
-                        element: Left
+                      c10:
+                        element: Right
                         branches:
-                          c3:
-                            element: Left
+                          c5:
+                            element: Downward
                             branches:
-                              c3:
-                                element: Left
+                              c8:
+                                result: success
+                      c11:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c8:
+                result: failure
+          c8:
+            element: Right
+            branches:
+              c10:
+                result: failure
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c8:
+                        result: success
+              c4:
+                element: Downward
+                branches:
+                  c10:
+                    element: Downward
+                    branches:
+                      c1:
+                        result: success
+                      c10:
+                        result: success
+                      c11:
+                        result: success
+                      c12:
+                        result: success
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                      c4:
+                        result: success
+                      c5:
+                        result: success
+                      c6:
+                        result: success
+                      c7:
+                        result: success
+                      c8:
+                        result: success
+                      c9:
+                        result: success
+                  c11:
+                    result: success
+                  c7:
+                    element: CCW
+                    branches:
+                      c1:
+                        element: Downward
+                        branches:
+                          c1:
+                            result: success
+                          c10:
+                            result: success
+                          c11:
+                            result: success
+                          c12:
+                            result: success
+                          c2:
+                            result: success
+                          c3:
+                            result: success
+                          c4:
+                            result: success
+                          c5:
+                            result: success
+                          c6:
+                            result: success
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                          c9:
+                            result: success
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                      c4:
+                        result: success
+                      c5:
+                        result: success
+                      c6:
+                        result: success
+                      c7:
+                        result: success
+                  c8:
+                    result: success
+              c5:
+                element: Downward
+                branches:
+                  c4:
+                    element: Left
+                    branches:
+                      c10:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                          c3:
+                            element: CCW
+                            branches:
+                              c1:
+                                element: Downward
                                 branches:
-                                  c3:
-                                    element: Left
-                                    branches:
-                                      c3:
-                                        element: Right
-                                        branches:
-                                          c4:
-                                            result: failure
+                                  c8:
+                                    result: success
+                      c11:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                      c5:
+                        element: Downward
+                        branches:
+                          c2:
+                            result: success
+                          c3:
+                            result: success
+                      c7:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                          c3:
+                            element: CCW
+                            branches:
+                              c1:
+                                element: Downward
+                                branches:
+                                  c8:
+                                    result: success
+                      c8:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                      c9:
+                        element: Right
+                        branches:
+                          c2:
+                            element: Downward
+                            branches:
+                              c7:
+                                result: success
+                              c8:
+                                result: success
+                          c3:
+                            element: CCW
+                            branches:
+                              c1:
+                                element: Downward
+                                branches:
+                                  c8:
+                                    result: success
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c7:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c8:
+                result: failure
+          c9:
+            element: Right
+            branches:
+              c2:
+                element: Downward
+                branches:
+                  c7:
+                    result: success
+                  c8:
+                    result: success
+              c3:
+                element: CCW
+                branches:
+                  c1:
+                    element: Downward
+                    branches:
+                      c7:
+                        result: success
+                      c8:
+                        result: success
+              c4:
+                element: Downward
+                branches:
+                  c10:
+                    element: Downward
+                    branches:
+                      c1:
+                        result: success
+                      c10:
+                        result: success
+                      c11:
+                        result: success
+                      c12:
+                        result: success
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                      c4:
+                        result: success
+                      c5:
+                        result: success
+                      c6:
+                        result: success
+                      c7:
+                        result: success
+                      c8:
+                        result: success
+                      c9:
+                        result: success
+                  c11:
+                    result: success
+                  c7:
+                    element: CCW
+                    branches:
+                      c1:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c2:
+                        result: success
+                      c3:
+                        result: success
+                      c4:
+                        result: success
+                      c5:
+                        result: success
+                      c6:
+                        result: success
+                      c7:
+                        result: success
+                  c8:
+                    result: success
+              c5:
+                element: Left
+                branches:
+                  c10:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                  c11:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: Downward
+                        branches:
+                          c7:
+                            element: CCW
+                            branches:
+                              c1:
+                                element: Downward
+                                branches:
+                                  c8:
+                                    result: success
+                              c2:
+                                result: success
+                              c3:
+                                result: success
+                              c4:
+                                result: success
+                              c5:
+                                result: success
+                              c6:
+                                result: success
+                              c7:
+                                result: success
+                          c8:
+                            result: success
+                  c13:
+                    element: CW
+                    branches:
+                      c8:
+                        element: Downward
+                        branches:
+                          c8:
+                            result: success
                   c5:
                     element: Downward
                     branches:
                       c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-                  c6:
+                        result: success
+                      c3:
+                        result: success
+                  c7:
                     element: Right
                     branches:
-                      c4:
+                      c2:
                         element: Downward
                         branches:
-                          c1:
+                          c7:
                             result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+                  c8:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                  c9:
+                    element: Right
+                    branches:
+                      c2:
+                        element: Downward
+                        branches:
+                          c7:
+                            result: success
+                          c8:
+                            result: success
+                      c3:
+                        element: CCW
+                        branches:
+                          c1:
+                            element: Downward
+                            branches:
+                              c8:
+                                result: success
+              c7:
+                element: Downward
+                branches:
                   c7:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
+                    result: success
+                  c8:
+                    result: success
+      c5:
+        element: Downward
+        branches:
           c7:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
-                      c2:
-                        element: Downward
-                        branches:
-                          c1:
-                            result: success
-          c9:
-            element: Downward
-            branches:
-              c1:
-                result: success
-              c2:
-                element: Downward
-                branches:
-                  c1:
-                    result: success
-                  c2:
-                    element: Downward
-                    branches:
-                      c1:
-                        result: success
+            result: success
+          c8:
+            result: success
+      c6:
+        element: Downward
+        branches:
+          c5:
+            result: failure
+          c7:
+            result: success
+          c8:
+            result: success
+      c7:
+        element: Downward
+        branches:
+          c2:
+            result: success
+          c3:
+            result: success
+          c5:
+            result: failure
+          c7:
+            result: success
+          c8:
+            result: success
+      c8:
+        element: Downward
+        branches:
+          c7:
+            result: success
+          c8:
+            result: success
+      c9:
+        element: Downward
+        branches:
+          c7:
+            result: success
+          c8:
+            result: success

@@ -8,15 +8,12 @@ module for an element's state text (:func:`element_state`) and for why a visit o
 The values start from the paper's table 1 (docs/peg_in_hole.md) and are retuned for the
 simulated arm where it needs it; each retune says why:
 
-- **Downward** is the element of ``tasks/peg_downward.task`` (the reasons are in that
-  file: a 12 N force setpoint drives the 5 mm step, y and theta compliant) at half its z
-  gain, 0.5 mm/s/N: 6 mm/s in free space, not 12. At 12 mm/s the impact on the slot's
-  floor peaks at 36 N unfiltered (median of 40 runs; 38 N at most), so close to the
-  robot's 40 N limit that 17 of 500 runs of the first tree ended on that safety stop;
-  at 6 mm/s the peak is 18 N (docs/peg_tree.md). Slower, it no longer bounces off what it
-  stops on, so the rest holds the peg pressed as hard as the threshold: its ``Fz`` stop is
-  8 N, not 10 N, so the next element (10 N) does not stop at its first tick (at 10 N
-  every element from a state on the top or rim did, and nothing there changed state).
+- **Downward** is the state of ``tasks/peg_downward.task``, unchanged (the reasons are in
+  that file: a 12 N force setpoint drives the 5 mm step, y and theta compliant). Tried and
+  measured, not kept: at half the z gain (6 mm/s) with an 8 N stop its impact on the floor
+  peaks at 18 N unfiltered instead of 36 N, but its first touch of the chamfer trips the
+  40 N raw-force limit in 3 of 100 trials, and the tree designed on it inserted less
+  (docs/peg_tree.md).
 - **Left, Right** slide 5 mm in -y / +y under y force control, target 5 N (the paper's):
   5 mm/s in free space at 1 mm/s/N, stopping against a wall where it feels 5 N. z presses
   with 2 N (force control), so the peg keeps the contact it slides along and drops into
@@ -86,15 +83,10 @@ def _turn(name: str, sign: int) -> Element:
         1.5)
 
 
-DOWNWARD_STOP_N = 8.0
-"""Downward's Fz threshold [N], under the 10 N of the other elements: the rest after it
-holds the pose it stopped in, pressed about as hard as the threshold; at 8 N the next
-element does not start above its own 10 N stop (module docstring)."""
 DOWNWARD = Element(
     "Downward", "Downward: 5 mm down, y and theta compliant, until the step or a threshold.",
-    (_Y_COMPLIANT, "force z 12 N gain 0.5 mm/s/N", _THETA_COMPLIANT, "hold x phi psi"),
-    (Stop("step", "travel(z) < -5 mm"), Stop("Fz", f"Fz > {DOWNWARD_STOP_N:g} N"),
-     *_THRESHOLDS[1:]), 3.0)
+    (_Y_COMPLIANT, "force z 12 N gain 1 mm/s/N", _THETA_COMPLIANT, "hold x phi psi"),
+    (Stop("step", "travel(z) < -5 mm"), *_THRESHOLDS), 3.0)
 
 ELEMENTS: dict[str, Element] = {e.name: e for e in (
     _slide("Left", -1), _slide("Right", 1), DOWNWARD, _turn("CW", -1), _turn("CCW", 1))}

@@ -163,4 +163,4 @@ def test_the_fixed_sequence_baseline_is_the_same_task_without_branches(task: dsl
     assert fixed.elements == task.elements and fixed.scene == task.scene
     runs = [fixed.states[f"e{k}"].run for k in range(1, 7)]
     assert [r.element for r in runs if r is not None] == [
-        "Downward", "Left", "CW", "Right", "Left", "Downward"]
+        "Downward", "Right", "Left", "CW", "Right", "Downward"]

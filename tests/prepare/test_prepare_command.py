@@ -26,7 +26,6 @@ from snapfit.prepare.dataset import (
     read_dataset,
     write_dataset,
 )
-from snapfit.prepare.elements import DOWNWARD_STOP_N
 from snapfit.prepare.recipes import TRIAL_STATE
 from snapfit.prepare.session import header_text
 from snapfit.prepare.trial import TrialJob
@@ -81,13 +80,10 @@ def test_the_file_format(small_run: tuple[int, Path, str]) -> None:
         # one sample per 5 ms over the element's visit
         assert n == pytest.approx(r["duration_s"] / 0.005, abs=2)
         assert all(isinstance(v, float | int) for v in r["series"]["Fy"])
-    # Downward from S0 ends on a surface (Fz) or in the slot (its step), or, at its first
-    # touch of the chamfer, on the robot's raw-force limit (3 of 100 concept trials); the
-    # peg felt it
+    # Downward from S0 ends on a surface (Fz) or in the slot (its step); the peg felt it
     downs = [r for r in s0 if r["element"] == "Downward"]
-    assert all(r["end_reason"] in ("Fz", "step", "abort:max_raw_force") for r in downs)
-    assert any(max(r["series"]["Fz"]) > DOWNWARD_STOP_N for r in downs
-               if r["end_reason"] == "Fz")
+    assert all(r["end_reason"] in ("Fz", "step") for r in downs)
+    assert any(max(r["series"]["Fz"]) > 10.0 for r in downs if r["end_reason"] == "Fz")
     assert read_dataset(folder / "dataset.jsonl")[1] == rows
 
 
