@@ -9,7 +9,11 @@ The values start from the paper's table 1 (docs/peg_in_hole.md) and are retuned 
 simulated arm where it needs it; each retune says why:
 
 - **Downward** is the state of ``tasks/peg_downward.task``, unchanged (the reasons are in
-  that file: a 12 N force setpoint drives the 5 mm step, y and theta compliant).
+  that file: a 12 N force setpoint drives the 5 mm step, y and theta compliant). Tried and
+  measured, not kept: at half the z gain (6 mm/s) with an 8 N stop its impact on the floor
+  peaks at 18 N unfiltered instead of 36 N, but its first touch of the chamfer trips the
+  40 N raw-force limit in 3 of 100 trials, and the tree designed on it inserted less
+  (docs/peg_tree.md).
 - **Left, Right** slide 5 mm in -y / +y under y force control, target 5 N (the paper's):
   5 mm/s in free space at 1 mm/s/N, stopping against a wall where it feels 5 N. z presses
   with 2 N (force control), so the peg keeps the contact it slides along and drops into

@@ -45,7 +45,8 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     """Seed 5 runs Downward three times (free, free, then blocked on the floor: the
     success leaf) and the truth says inserted; seed 1 is blocked at once (the failure
     leaf), not inserted: the verdict agrees with the truth both times. Each element's
-    record has its features (mean and std of Fy, Fz, Mtheta), label, end and belief."""
+    record has its features (mean and std of Fy, Fz, Mtheta and the height z), label,
+    end and belief."""
     router = TreeRouter(compiled.task, nearest)
     report = run_episode(compiled, seed, RunOptions(router=router))
     r = report.result
@@ -55,7 +56,7 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     assert tree["n_elements"] == len(labels)
     for e in tree["elements"]:
         assert e["element"] == "Downward" and e["planned"]
-        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta")
+        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta", "z")
                                       for k in ("mean", "std")}  # the model's names
         assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
         assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no model given
@@ -87,6 +88,25 @@ def test_a_label_not_planned_for_fails_or_goes_to_the_replanner(compiled) -> Non
     assert [n for _, n in asked] == [1, 2]
     assert [e.get("replanned") for e in report.result.summary()["tree"]["elements"]] == [
         True, True]
+
+
+def test_a_failure_leaf_asks_the_replanner(compiled) -> None:  # type: ignore[no-untyped-def]
+    """Seed 1 is blocked at once: its branch is a failure leaf (a depth bound, to the
+    designer). With a re-plan hook the run asks it from the belief there, marks the record
+    'failure_leaf' and goes on with the subtree; without one it fails as before."""
+    asked = []
+
+    def replan(belief: Mapping[str, float], records: list[dict[str, object]]) -> TreeNode:
+        asked.append(len(records))
+        return TreeNode(result="success")
+
+    report = run_episode(compiled, 1, RunOptions(router=TreeRouter(compiled.task, nearest,
+                                                                   replan=replan)))
+    record = report.result.summary()["tree"]["elements"][0]
+    assert asked == [1] and report.result.success
+    assert (record["label"], record["replan_reason"]) == ("blocked", "failure_leaf")
+    report = run_episode(compiled, 1, RunOptions(router=TreeRouter(compiled.task, nearest)))
+    assert not report.result.success
 
 
 def test_misclassify_swaps_labels_seeded_and_says_so(compiled) -> None:  # type: ignore[no-untyped-def]
