@@ -19,7 +19,11 @@ def unwritable_folder(tmp_path: Path) -> Path:
     return Path("/proc")
 
 
-TASK_MODELS = Path(__file__).resolve().parents[1] / "tasks" / "models"
+ROOT = Path(__file__).resolve().parents[1]
+"""The repository's root folder."""
+TASKS = ROOT / "tasks"
+"""The shipped task files."""
+TASK_MODELS = TASKS / "models"
 
 
 def beside_task_models(folder: Path) -> Path:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 import dsl
 from dsl.model import Task
@@ -16,9 +15,9 @@ from snapfit.api import (
     time_in_state,
     translate,
 )
+from tests.paths import TASKS
 
-ROOT = Path(__file__).resolve().parents[2]
-ESTOP = ROOT / "tasks" / "estop_button.yaml"
+ESTOP = TASKS / "estop_button.yaml"
 
 
 def shipped() -> Task:

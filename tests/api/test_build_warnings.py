@@ -9,8 +9,9 @@ import pytest
 
 from dsl.errors import TaskWarning
 from snapfit.api import s, time_in_state
-from tests.api.helpers import ROOT, holding, small_task
+from tests.api.helpers import holding, small_task
 from tests.golden import assert_golden
+from tests.paths import ROOT
 
 
 def test_build_shows_each_warning_as_a_task_warning(request: pytest.FixtureRequest) -> None:

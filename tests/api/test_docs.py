@@ -14,7 +14,8 @@ import pytest
 
 import dsl
 from snapfit.api import RunReport
-from tests.api.helpers import ROOT, shipped
+from tests.api.helpers import shipped
+from tests.paths import ROOT
 
 DOC = ROOT / "docs" / "api.md"
 _BLOCK = re.compile(r"^```python\n(.*?)^```", re.M | re.S)

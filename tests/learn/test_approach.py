@@ -32,9 +32,9 @@ from learn.approach import (
 )
 from learn.approach_data import extract_contacts, impact_force
 from learn.approach_task import apply_profiles
+from tests.paths import TASKS
 
-ROOT = Path(__file__).resolve().parents[2]
-TASK = ROOT / "tasks" / "estop_button.task"
+TASK = TASKS / "estop_button.task"
 COLUMNS = ["time_s", "state", "y_x", "y_y", "y_z", "f_Fx", "f_Fy", "f_Fz",
            "wrench_raw_fx", "wrench_raw_fy", "wrench_raw_fz", "state_name"]
 # (seed, y where the far wall is met [m], raw Fy step at the contact [N])

@@ -4,7 +4,6 @@ each stop maps back to its end reason."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -20,9 +19,9 @@ from snapfit.prepare.elements import (
 )
 from snapfit.prepare.recipes import RECIPES, TRIAL_STATE, states_text
 from snapfit.prepare.session import header_text
+from tests.paths import TASKS
 
-ROOT = Path(__file__).resolve().parents[2]
-PEG_TASK = ROOT / "tasks" / "peg_downward.task"
+PEG_TASK = TASKS / "peg_downward.task"
 
 
 def test_the_five_elements_of_the_paper() -> None:

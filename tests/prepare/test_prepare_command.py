@@ -30,7 +30,8 @@ from snapfit.prepare.recipes import TRIAL_STATE
 from snapfit.prepare.session import header_text
 from snapfit.prepare.trial import TrialJob
 from snapfit.runner import compile_for_scene, run_episode
-from tests.prepare.test_elements import PEG_TASK, ROOT
+from tests.paths import ROOT
+from tests.prepare.test_elements import PEG_TASK
 
 
 @pytest.fixture(scope="module")
