@@ -22,12 +22,7 @@ from learn.observation import (
     ward_clusters,
 )
 from learn.peg_dataset import read_dataset
-from tests.learn.synthetic_peg import CONCEPT, fitted_model, next_state, trial, write_dataset
-
-
-@pytest.fixture(scope="module")
-def fitted(tmp_path_factory: pytest.TempPathFactory) -> om.ObservationModel:
-    return fitted_model(tmp_path_factory.mktemp("syn"))
+from tests.learn.synthetic_peg import CONCEPT, next_state, trial, write_dataset
 
 
 def test_every_element_is_classified_right_when_left_out(fitted: om.ObservationModel) -> None:

@@ -22,12 +22,13 @@ from learn.tree_design import (
     tree_document,
     tree_text,
 )
-from tests.learn.synthetic_peg import fitted_model, write_dataset
+from tests.learn.synthetic_peg import write_dataset
 
 
-@pytest.fixture(scope="module")
-def model(tmp_path_factory: pytest.TempPathFactory) -> om.ObservationModel:
-    return fitted_model(tmp_path_factory.mktemp("syn"))
+@pytest.fixture
+def model(fitted: om.ObservationModel) -> om.ObservationModel:
+    """The shared synthetic model (tests/learn/conftest.py), by this module's name."""
+    return fitted
 
 
 def leaves(node: Node, reach: float = 1.0) -> list[tuple[float, Node]]:
