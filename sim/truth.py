@@ -41,16 +41,18 @@ SEATED_TOLERANCE_M = 0.001
 HOOK_REST_TOLERANCE_RAD = 0.01
 """``snapped``: hook within this of its rest stop [rad] (the ridge deflects it ~0.03-0.045 rad)."""
 
-HOOK_DEFLECTED_RAD = 0.015
+HOOK_DEFLECTED_RAD = 0.005
 """:class:`SnapClock`: a hook past this [rad] is being pushed aside by the ridge; sensor-free,
-so no noise can cross it. The ridge's pass deflects it 0.038-0.043 rad in most runs, 0.030
-with the box 5 mm off in x and turned 3.4 deg (seed 1021 of the wide robustness ranges), and
-only 0.017 on robosuite's UR5e, whose softer drive brings the switch down slightly turned so
-the ridge meets the hook's edge (its pull test then holds: latched). A switch pushed in
-beside its hook leaves it at rest (-0.0005 rad). So the threshold sits above the rest
-tolerance (0.01, or a return would count before any pass) and below every pass seen. The
-only excursions past the rest tolerance seen were the ridge's passes; arming earlier on the
-same pass does not move the time of the return, so the other labels do not change."""
+so no noise can cross it (a hook at rest reads -0.0005). The ridge's pass deflects it
+0.038-0.043 rad in most runs, 0.030 with the box 5 mm off in x and turned 3.4 deg (seed 1021
+of the wide robustness ranges), and only 0.014-0.018 on robosuite's UR5e, whose softer drive
+brings the switch down slightly turned so the ridge meets the hook's edge (its pull test then
+holds: latched). A switch pushed in beside its hook never moves it. Arming earlier on the
+same pass does not move the time of the return, so the usual labels do not change."""
+HOOK_RETURN_SHARE = 0.3
+""":class:`SnapClock`: the hook is back (the snap) once below ``HOOK_REST_TOLERANCE_RAD`` and
+below this share of its deepest deflection: a pass of 0.04 rad returns at 0.01 as before, an
+edge pass of 0.015 at 0.0045, not at once because it never went past the rest tolerance."""
 
 
 @dataclass(frozen=True)
@@ -201,7 +203,8 @@ class SnapClock:
     """When the latch snapped: the simulator's ground-truth snap time [s].
 
     A snap is a hook of any slot first deflected past ``HOOK_DEFLECTED_RAD`` by the passing
-    ridge and then back within ``HOOK_REST_TOLERANCE_RAD`` of its rest stop: the moment the
+    ridge and then back within ``HOOK_REST_TOLERANCE_RAD`` of its rest stop (and below
+    ``HOOK_RETURN_SHARE`` of its deepest deflection, for a shallow edge pass): the moment the
     ridge's flat face slips under the hook tip, as :class:`SimTruth` decides ``snapped``.
     ``snap_time_s`` is the time of the first such return on the runtime's clock (the trace's
     ``time_s``): control periods sampled times the period, so the first tick whose sensor
@@ -227,6 +230,7 @@ class SnapClock:
             for i in range(1, N_SLOTS + 1)
         ])
         self._armed = [False] * N_SLOTS
+        self._deepest = [0.0] * N_SLOTS  # each hook's largest deflection so far [rad]
         self._qpos = sim.data.qpos  # MjData's arrays never move
         # The hooks' angles as one live view when their qpos addresses are consecutive (a
         # view's tolist costs half a gather's).
@@ -238,12 +242,13 @@ class SnapClock:
     def state(self) -> dict[str, Any]:
         """The clock's state, JSON data: saved with a snapshot, so a resumed run keeps it."""
         return {"periods": self._periods, "armed": list(self._armed),
-                "snap_time_s": self.snap_time_s}
+                "deepest": list(self._deepest), "snap_time_s": self.snap_time_s}
 
     def restore(self, state: dict[str, Any]) -> None:
         """Go on from :meth:`state`."""
         self._periods = int(state["periods"])
         self._armed = [bool(a) for a in state["armed"]]
+        self._deepest = [float(a) for a in state.get("deepest", [0.0] * N_SLOTS)]
         t = state["snap_time_s"]
         self.snap_time_s = None if t is None else float(t)
 
@@ -254,12 +259,14 @@ class SnapClock:
             return
         # Plain floats, not numpy: five comparisons in Python cost ~1 us, the same in
         # numpy (a gather, two compares, an or, np.any) ~5 us, every control period.
-        armed = self._armed
+        armed, deepest = self._armed, self._deepest
         hooks = self._qpos.take(self._qadr) if self._hooks is None else self._hooks
         for i, q in enumerate(hooks.tolist()):
-            if q > HOOK_DEFLECTED_RAD:
-                armed[i] = True
-            elif armed[i] and q < HOOK_REST_TOLERANCE_RAD:
+            if q > deepest[i]:
+                deepest[i] = q
+            if not armed[i]:
+                armed[i] = q > HOOK_DEFLECTED_RAD
+            elif q < HOOK_REST_TOLERANCE_RAD and q < HOOK_RETURN_SHARE * deepest[i]:
                 self.snap_time_s = self._periods * self._period_s
                 return
 

@@ -122,6 +122,16 @@ def test_the_estop_task_succeeds_on_the_file_as_downloaded(key: str, tmp_path: P
     assert report.sim_truth["seated"] and report.sim_truth["snapped"]
 
 
+def test_an_edge_pass_of_the_ridge_is_a_snap(tmp_path: Path) -> None:
+    """Seed 13 on robosuite's UR5e: the switch comes down slightly turned and the ridge
+    passes the hook's edge, deflecting it 0.0148 rad, not the usual 0.04. The pull test
+    holds (success), and the truth calls it snapped, with a snap time: an arming threshold
+    of 0.015 rad called it unsnapped and 15 of 200 seeds disagreed."""
+    report = run_episode(compile_for_scene(dsl.load(task_for("robosuite_ur5e", tmp_path))), 13)
+    assert report.result.status is Status.SUCCEEDED, report.result.reason
+    assert report.sim_truth["snapped"] and report.sim_truth["snap_time_s"] is not None
+
+
 def test_robosuite_iiwa_keeps_its_elbow_inside_its_range_and_succeeds(tmp_path: Path) -> None:
     """The e-stop approach takes robosuite's iiwa elbow (joint 4, range +-120 deg) to about
     119 deg: the run keeps every joint inside its range less the shaping margin and still
