@@ -19,6 +19,7 @@ from pathlib import Path
 import dsl
 from dsl.errors import TaskFileError
 from dsl.params import parse_overrides
+from dsl.relocate import relocated
 from dsl.yaml.writer import NotWritableError
 from snapfit.errors import (
     EXIT_BAD_INPUT,
@@ -387,7 +388,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.showwarning = _show_warning
             code: int = args.fn(args)
     except TaskFileError as e:
-        _print_diagnostics(e.diagnostics)
+        # A refusal found past the load (the scene, the robot model) is shown at its key.
+        file = getattr(args, "file", None)
+        _print_diagnostics(relocated(e.diagnostics, file) if isinstance(file, str)
+                           else e.diagnostics)
         return EXIT_BAD_INPUT
     except SolverError as e:
         print(f"{args.file}: error: {e}", file=sys.stderr)

@@ -14,10 +14,12 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.signal_typing import did_you_mean
 from dsl.units import ANGLE, ANGULAR_STIFFNESS, DIMENSIONLESS, LENGTH, dims_noun
 from sim import (
     ESTOP_HOME_Q_BY_SLOT,
@@ -44,7 +46,14 @@ from sim import (
     sample_uncertainties,
 )
 from sim.errors import UnstableGainError
-from snapfit.robot_file import ROBOT_KEYS, arm_file_of, arm_names, resolve_robot, robot_path
+from snapfit.robot_file import (
+    ROBOT_KEYS,
+    ArmNames,
+    arm_file_of,
+    arm_names,
+    resolve_robot,
+    robot_path,
+)
 
 # Uncertainties the e-stop scene can vary: task name -> (EstopSceneParams field, dimension).
 ESTOP_UNCERTAINTIES = {
@@ -84,14 +93,15 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     out: list[Diagnostic] = []
     sc = task.scene
     if sc.name not in SCENES:
-        out.append(Diagnostic(f"unknown scene '{sc.name}'; scenes are {', '.join(SCENES)}",
-                              sc.pos, "scene.name"))
+        out.append(Diagnostic(f"unknown scene '{sc.name}'{did_you_mean(sc.name, SCENES)}; "
+                              f"scenes are {', '.join(SCENES)}", sc.pos, "scene.name"))
         return out
     known_params, known_unc = _SCENE_PARAMS[sc.name], _SCENE_UNCERTAINTIES[sc.name]
     for key, value in sc.params.items():
         if key not in known_params:
             out.append(Diagnostic(
-                f"scene '{sc.name}' has no parameter '{key}'; parameters are "
+                f"scene '{sc.name}' has no parameter '{key}'"
+                f"{did_you_mean(key, list(known_params))}; parameters are "
                 f"{', '.join(known_params)}", sc.pos, f"scene.params.{key}"))
         elif key == "slot" and not (isinstance(value, int) and 1 <= value <= N_SLOTS):
             out.append(Diagnostic(f"slot must be a whole number from 1 to {N_SLOTS}, got {value}",
@@ -112,7 +122,8 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     for key, dist in sc.uncertainties.items():
         if key not in known_unc:
             out.append(Diagnostic(
-                f"scene '{sc.name}' has no uncertainty '{key}'; it varies "
+                f"scene '{sc.name}' has no uncertainty '{key}'"
+                f"{did_you_mean(key, list(known_unc))}; it varies "
                 f"{', '.join(known_unc)}", dist.pos, f"scene.uncertainties.{key}"))
         elif dist.dims != known_unc[key][1]:
             want = dims_noun(known_unc[key][1])
@@ -135,6 +146,8 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
             out.append(Diagnostic("friction is given both as a scene parameter and as an "
                                   "uncertainty; keep one", dist.pos,
                                   "scene.uncertainties.friction"))
+    if not out:
+        out.extend(_frame_diagnostics(task))
     rb = task.robot
     if rb.mjcf is not None:
         path = robot_mjcf_path(task)
@@ -143,8 +156,35 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
                                   "the task file's folder)", rb.pos, "robot.mjcf"))
     elif rb.model not in BUILTIN_ROBOTS:
         out.append(Diagnostic(
-            f"unknown robot model '{rb.model}'; robots are {', '.join(BUILTIN_ROBOTS)} "
+            f"unknown robot model '{rb.model}'{did_you_mean(str(rb.model), BUILTIN_ROBOTS)}; "
+            f"robots are {', '.join(BUILTIN_ROBOTS)} "
             "(or name an MJCF file with robot.mjcf)", rb.pos, "robot.model"))
+    return out
+
+
+def _frame_diagnostics(task: Task) -> list[Diagnostic]:
+    """Scene frames the scene does not have, at the frame line (the solver would refuse
+    them at the chain that uses them)."""
+    known = list(scene_frames(task))
+    return [Diagnostic(f"scene has no frame '{f.ref}'{did_you_mean(f.ref, known)}; it has "
+                       f"{', '.join(known)}", f.pos, f"frames.{name}.scene")
+            for name, f in task.frames.items() if f.source == "scene" and f.ref not in known]
+
+
+def _name_diagnostics(sim: MujocoSim, task: Task, names: ArmNames) -> list[Diagnostic]:
+    """The robot's joints, flange and sensor sites the model lacks, at their keys, with
+    the nearest name the model has."""
+    joint, site = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_SITE
+    wanted = [*((f"robot.joints[{i}]", joint, n) for i, n in enumerate(names.joints)),
+              ("robot.flange", site, names.flange_site), ("robot.ft_sensor", site, names.ft_site)]
+    out = []
+    for key, kind, name in wanted:
+        count = sim.model.njnt if kind == joint else sim.model.nsite
+        known = [n for n in (mujoco.mj_id2name(sim.model, kind, i) for i in range(count)) if n]
+        if name not in known:
+            word = "joint" if kind == joint else "site"
+            out.append(Diagnostic(f"unknown {word} '{name}'{did_you_mean(name, known)}; "
+                                  f"{word}s are {', '.join(known)}", task.robot.pos, key))
     return out
 
 
@@ -265,8 +305,10 @@ def build_episode(task: Task, seed: int) -> Episode:
                             torque_drift_nm_per_s=ss.torque_drift_nm_per_s,
                             sample_period_s=ss.sample_period_s, latency_s=ss.latency_s)
     tool = PEG_TOOL_BODY if isinstance(params, PegSceneParams) else ESTOP_TOOL_BODY
+    names = arm_names(task)
+    if bad_names := _name_diagnostics(sim, task, names):
+        raise TaskFileError(bad_names)
     try:
-        names = arm_names(task)
         robot = TruthRecordingRobot(sim, names.joints, names.flange_site, names.ft_site,
                                     rb.control_period_s,
                                     sensor, tool_body=tool,

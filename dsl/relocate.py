@@ -1,0 +1,56 @@
+"""Positions for diagnostics found after loading: the key the problem is about, its line.
+
+The checks that need the simulator or the solver (``snapfit``: the scene's parameters, the
+robot model's sites, the scene's frames) see only the loaded :class:`~dsl.model.Task`,
+whose nodes keep the position of their block (``scene estop_box ...``, ``robot ur5e:``),
+not of each key. :func:`relocated` reads the file's source map again and moves each such
+diagnostic to the key path it names (``scene.params.slot`` -> the ``slot=6`` it is
+about), with the source line for the caret, as the load's own errors have.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from dsl.errors import Diagnostic, TaskFileError
+from dsl.load import syntax_of
+from dsl.params import ParamTable
+from dsl.text.front import parse_task
+from dsl.yaml.front import parse_yaml
+from dsl.yaml.reader import SourceMap
+
+
+def _source_map(text: str, filename: str, syntax: str) -> SourceMap | None:
+    try:
+        if syntax == "task":
+            return parse_task(text, filename, ParamTable())[1].source
+        return parse_yaml(text, filename, ParamTable())[1].source
+    except TaskFileError:
+        return None  # the file does not parse (edited since?): keep the positions given
+
+
+def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
+    """``diags`` of the task file at ``path``, each one without a source line placed at
+    its key path's position (when the file records it) and given its source line."""
+    if all(d.source_line for d in diags):
+        return diags  # the load's own diagnostics: already at their tokens
+    try:
+        text = Path(path).read_text(encoding="utf-8").removeprefix("\ufeff")
+    except (OSError, UnicodeError):
+        return diags
+    source = _source_map(text, str(path), syntax_of(path))
+    lines = text.splitlines()
+    out = []
+    for d in diags:
+        pos = d.pos
+        if d.pos is not None and d.pos.file != str(path):
+            out.append(d)  # about another file (a robot's MJCF file)
+            continue
+        if not d.source_line and d.key_path and source is not None:
+            pos = source.find(d.key_path) or pos
+        if d.source_line or pos is None or not 1 <= pos.line <= len(lines):
+            out.append(d)
+            continue
+        out.append(dataclasses.replace(d, pos=pos, source_line=lines[pos.line - 1]))
+    return out
