@@ -17,6 +17,7 @@ from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.limits import MAX_FILE_BYTES, exceeded
 from dsl.model import Task
+from dsl.param_misuse import collapsed
 from dsl.params import ParamTable, check_params
 from dsl.pending import with_pending
 from dsl.text.front import parse_task
@@ -81,13 +82,13 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
             task, reader = parse_yaml(text, filename, table)
             source, quantities = reader.source, reader.quantities
     except TaskFileError as e:
-        raise type(e)(_locate(e.diagnostics, text, None)) from None
+        raise type(e)(_locate(collapsed(e.diagnostics, table.params), text, None)) from None
     table.check_overrides()
     task = expand(task)  # states that run a task element, written out (dsl.elements)
     if pending is not None:
         task = with_pending(task, pending)
     found = setpoint_units(task, quantities) + check_task(task) + check_params(task)
-    errors, warnings = _split(_locate(found, text, source))
+    errors, warnings = _split(_locate(collapsed(found, table.params), text, source))
     if errors:
         raise TaskFileError(errors)
     return task, warnings
