@@ -160,14 +160,30 @@ def load(path: str | Path, params: Mapping[str, str] | None = None) -> Task:
 
     Raises TaskFileError on any error.
     """
-    return load_with_warnings(_read(path), str(path), syntax_of(path), params)[0]
+    return load_file_with_warnings(path, params)[0]
 
 
 def load_file_with_warnings(path: str | Path, params: Mapping[str, str] | None = None,
                             pending: str | None = None) -> tuple[Task, list[Diagnostic]]:
     """Load and check a task file; return it with its warnings, each with its source line.
     ``pending``: as :func:`load_with_warnings`."""
-    return load_with_warnings(_read(path), str(path), syntax_of(path), params, pending)
+    try:
+        return load_with_warnings(_read(path), str(path), syntax_of(path), params, pending)
+    except TaskFileError as e:
+        raise type(e)(_with_suffix_hint(e.diagnostics, path)) from None
+
+
+def _with_suffix_hint(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
+    """A file that is not YAML read as YAML because of its suffix (a ``.task`` text saved
+    as ``r.txt``): say that the suffix picks the syntax."""
+    suffix = Path(path).suffix
+    if suffix in (".yaml", ".yml", ".task") or not diags[0].message.startswith("invalid YAML"):
+        return diags
+    note = (f"the suffix picks the syntax: '{suffix or '(none)'}' is read as YAML; a file in "
+            "the .task syntax must end in .task")
+    first = diags[0]
+    hint = f"{first.hint}; {note}" if first.hint else note
+    return [dataclasses.replace(first, hint=hint), *diags[1:]]
 
 
 def check(task: Task) -> list[Diagnostic]:

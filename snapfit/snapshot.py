@@ -87,8 +87,12 @@ def save(snapshot: Snapshot, path: Path) -> Path:
     return path
 
 
+# What --from takes, for every refusal of the file given to it.
+_WHAT = "--from takes the snapshot.json that `run FILE --until STATE` saves in its run folder"
+
+
 def _bad(path: Path, message: str) -> TaskFileError:
-    return TaskFileError([Diagnostic(message, None, "", source_line="", hint=str(path))])
+    return TaskFileError([Diagnostic(message, None, "", source_line="", hint=_WHAT)])
 
 
 def load(path: Path, task: Task) -> Snapshot:
@@ -96,6 +100,8 @@ def load(path: Path, task: Task) -> Snapshot:
     try:
         data = read_versioned(path, FORMAT, VERSION, "a snapfit snapshot")
     except VersionedFileError as e:
+        if Path(path).suffix in (".task", ".yaml", ".yml"):  # the arguments swapped
+            raise _bad(path, f"{path} is a task file, not a snapfit snapshot") from None
         raise _bad(path, f"{path}: {e.reason}") from None
     if data.get("task") != task.task:
         raise _bad(path, f"snapshot {path} is of task '{data.get('task')}', not '{task.task}'")

@@ -21,6 +21,7 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagge
 from dsl.fields import Q, renamed_key
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable
+from dsl.unit_reading import regrouped
 from dsl.units import DIMENSIONLESS, Dims, Quantity, UnitError, dims_noun, dims_unit, dims_words
 
 T = TypeVar("T")
@@ -291,4 +292,10 @@ def dims_problem(what: str, q: Quantity, dims: Dims) -> str:
     if q.dims == DIMENSIONLESS and dims != DIMENSIONLESS:
         return (f"missing unit: {what} is {dims_noun(dims)}; give the number a unit, "
                 f"e.g. {q.written:g} {dims_unit(dims)}")
-    return f"{what} must be {dims_words(dims)}, got {dims_words(q.dims)} ('{q.unit_text}')"
+    # "a torque gain must be a torque gain" says nothing: then the unit is the rule.
+    want = f"in {dims_unit(dims)}" if what == dims_noun(dims) else dims_words(dims)
+    regroup = regrouped(q.unit_text, dims)
+    if regroup is not None:
+        return (f"{what} must be {want}; '{q.unit_text}' reads left to right as {regroup[0]}, "
+                f"{dims_words(q.dims)}: write {regroup[1]}")
+    return f"{what} must be {want}, got {dims_words(q.dims)} ('{q.unit_text}')"

@@ -16,6 +16,7 @@ from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_timeout, parse_transition
 from dsl.expression_tree import Expr, Num
 from dsl.fields import Sourced, q_of
+from dsl.signal_typing import did_you_mean
 from dsl.stored import read_store
 from dsl.units import Quantity, UnitError
 from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
@@ -110,8 +111,9 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     if isinstance(node, ScalarNode) and node.value == "hold":
         return r.build(m.HoldMode, {}, node, path)
     if not isinstance(node, MappingNode):
+        near = did_you_mean(str(node.value), ["hold"]) if isinstance(node, ScalarNode) else ""
         raise r.fail(node, f"a constraint is 'hold' or a mapping with a mode "
-                     f"({', '.join(_MODES)}); got {kind_of(node)}", path, hint)
+                     f"({', '.join(_MODES)}); got {kind_of(node)}{near}", path, hint)
     pairs = {k: (v, sub) for k, v, sub in r.items(node, path, f"the constraint on '{output}'")}
     modes = [k for k in pairs if k in _MODES]
     if len(modes) > 1:

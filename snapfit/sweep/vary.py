@@ -15,6 +15,7 @@ import re
 from pydantic import ValidationError
 
 from dsl.model import Distribution, Task
+from dsl.signal_typing import did_you_mean
 from dsl.units import UnitError, dims_words, format_quantity, parse_quantity
 from snapfit.errors import UsageError
 
@@ -71,7 +72,8 @@ def parse_vary(items: list[str], task: Task) -> dict[str, Distribution]:
             raise VaryError(f"--vary {item!r}: write NAME=RANGE, e.g. "
                             f"z_u=\"uniform(-10 mm, 10 mm)\"; declared uncertainties: {names}")
         if name not in declared:
-            raise VaryError(f"--vary {name}: the task declares no uncertainty '{name}'; "
+            raise VaryError(f"--vary {name}: the task declares no uncertainty '{name}'"
+                            f"{did_you_mean(name, list(declared))}; "
                             f"declared uncertainties: {names}")
         if name in out:
             raise VaryError(f"--vary {name}: given twice")

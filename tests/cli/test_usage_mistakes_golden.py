@@ -1,0 +1,58 @@
+"""Golden files: command-line mistakes a new user makes, each answered with what would be
+right (tests/golden/cli/usage_mistakes/).
+
+- ``sweep --vary`` of a misspelt uncertainty gets a "did you mean", as ``--param`` does;
+- ``run --from`` a task file (the arguments swapped) says what ``--from`` takes;
+- a ``.task`` text saved under another suffix is read as YAML: the error says that the
+  suffix picks the syntax.
+
+Each exits 2 without a traceback and without running physics. Rewrite with
+``pytest --update-golden``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from snapfit.cli import main
+from tests.golden import assert_golden
+
+ROOT = Path(__file__).resolve().parents[2]
+TASK = ROOT / "tasks" / "estop_button.task"
+
+
+def _err(args: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> str:
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err.replace(str(tmp_path) + "/", "").replace(str(ROOT) + "/", "")
+
+
+def test_vary_of_a_misspelt_uncertainty_suggests_the_near_one(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    """--vary box_yw: did you mean 'box_yaw'."""
+    err = _err(["sweep", str(TASK), "--seeds", "1", "--vary", "box_yw=uniform(-1 deg, 1 deg)",
+                "--out", str(tmp_path / "sweep")], tmp_path, capsys)
+    assert_golden("cli/usage_mistakes/vary_misspelt.txt", err, request)
+
+
+def test_from_a_task_file_says_what_from_takes(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    """run FILE --from FILE: a task file, not a snapshot; the hint names snapshot.json."""
+    err = _err(["run", str(TASK), "--from", str(TASK), "--out", str(tmp_path / "runs")],
+               tmp_path, capsys)
+    assert_golden("cli/usage_mistakes/from_a_task_file.txt", err, request)
+
+
+def test_task_text_under_another_suffix_names_the_suffix(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    """The shipped .task text saved as r.txt: the YAML error says the suffix picks."""
+    path = tmp_path / "r.txt"
+    path.write_text(TASK.read_text(encoding="utf-8"), encoding="utf-8")
+    err = _err(["check", str(path)], tmp_path, capsys)
+    assert_golden("cli/usage_mistakes/task_text_as_txt.txt", err, request)
