@@ -23,6 +23,7 @@ from dsl.cycle_checks import cycle_diagnostics
 from dsl.element_checks import element_diagnostics
 from dsl.errors import Diagnostic, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
+from dsl.exit_checks import dead_exit_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
@@ -400,6 +401,7 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_state_signals(task, f)
     f.diags.extend(setpoint_diagnostics(task))
     f.diags.extend(cycle_diagnostics(task))
+    f.diags.extend(dead_exit_diagnostics(task))
     f.diags.extend(store_diagnostics(task))
     _check_reachable(task, f)
     _check_theta(task, f)

@@ -177,12 +177,13 @@ def _name_diagnostics(sim: MujocoSim, task: Task, names: ArmNames) -> list[Diagn
     joint, site = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_SITE
     wanted = [*((f"robot.joints[{i}]", joint, n) for i, n in enumerate(names.joints)),
               ("robot.flange", site, names.flange_site), ("robot.ft_sensor", site, names.ft_site)]
-    out = []
+    out: list[Diagnostic] = []
     for key, kind, name in wanted:
         count = sim.model.njnt if kind == joint else sim.model.nsite
         known = [n for n in (mujoco.mj_id2name(sim.model, kind, i) for i in range(count)) if n]
-        if name not in known:
-            word = "joint" if kind == joint else "site"
+        word = "joint" if kind == joint else "site"
+        # One joint is enough: a file of made-up joint names would repeat the list six times.
+        if name not in known and not (kind == joint and any("joint" in d.message for d in out)):
             out.append(Diagnostic(f"unknown {word} '{name}'{did_you_mean(name, known)}; "
                                   f"{word}s are {', '.join(known)}", task.robot.pos, key))
     return out
