@@ -306,10 +306,10 @@ def build_episode(task: Task, seed: int) -> Episode:
                             torque_drift_nm_per_s=ss.torque_drift_nm_per_s,
                             sample_period_s=ss.sample_period_s, latency_s=ss.latency_s)
     tool = PEG_TOOL_BODY if isinstance(params, PegSceneParams) else ESTOP_TOOL_BODY
-    names = arm_names(task)
-    if bad_names := _name_diagnostics(sim, task, names):
-        raise TaskFileError(bad_names)
     try:
+        names = arm_names(task)
+        if bad_names := _name_diagnostics(sim, task, names):
+            raise TaskFileError(bad_names)  # not a SimError: it passes the except below
         robot = TruthRecordingRobot(sim, names.joints, names.flange_site, names.ft_site,
                                     rb.control_period_s,
                                     sensor, tool_body=tool,
