@@ -2,7 +2,7 @@
 task: base
 params: {contact_gain: 0.5 mm/s/N}
 robot:
-  joints: [j1, j2, j3, j4, j5, j6]
+  joints: [shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3]
   flange: flange
   ft_sensor: ft_sensor
   period: 1 ms
