@@ -88,6 +88,13 @@ BUILTIN_ROBOTS = ("ur5e",)
 _ROBOT_KEYS = ROBOT_KEYS
 
 
+def _not_in_scene(scene: str, kind: str, key: str, known: list[str], lead: str) -> str:
+    """``scene 'estop_box' has no parameter 'slott' (did you mean 'slot'?); parameters are
+    slot, friction``: an unknown key of a scene, with the near name and the valid ones."""
+    return (f"scene '{scene}' has no {kind} '{key}'{did_you_mean(key, known)}; {lead} "
+            f"{', '.join(known)}")
+
+
 def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     """What the built-in scenes reject in a task: unknown scene, parameter, uncertainty or
     robot model; an MJCF robot file that is missing or comes without ``robot.home``."""
@@ -100,10 +107,9 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     known_params, known_unc = _SCENE_PARAMS[sc.name], _SCENE_UNCERTAINTIES[sc.name]
     for key, value in sc.params.items():
         if key not in known_params:
-            out.append(Diagnostic(
-                f"scene '{sc.name}' has no parameter '{key}'"
-                f"{did_you_mean(key, list(known_params))}; parameters are "
-                f"{', '.join(known_params)}", sc.pos, f"scene.params.{key}"))
+            out.append(Diagnostic(_not_in_scene(sc.name, "parameter", key, list(known_params),
+                                                "parameters are"),
+                                  sc.pos, f"scene.params.{key}"))
         elif key == "slot" and not (isinstance(value, int) and 1 <= value <= N_SLOTS):
             out.append(Diagnostic(f"slot must be a whole number from 1 to {N_SLOTS}, got {value}",
                                   sc.pos, "scene.params.slot"))
@@ -122,10 +128,9 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
             out.append(Diagnostic(str(e), sc.pos, "scene.params"))
     for key, dist in sc.uncertainties.items():
         if key not in known_unc:
-            out.append(Diagnostic(
-                f"scene '{sc.name}' has no uncertainty '{key}'"
-                f"{did_you_mean(key, list(known_unc))}; it varies "
-                f"{', '.join(known_unc)}", dist.pos, f"scene.uncertainties.{key}"))
+            out.append(Diagnostic(_not_in_scene(sc.name, "uncertainty", key, list(known_unc),
+                                                "it varies"),
+                                  dist.pos, f"scene.uncertainties.{key}"))
         elif dist.dims != known_unc[key][1]:
             want = dims_noun(known_unc[key][1])
             out.append(Diagnostic(f"uncertainty '{key}' must be {want}", dist.pos,
