@@ -140,6 +140,16 @@ class Limits(Node):
         renamed=("max_joint_speed",), doc="the fastest joint's speed; joint rates are "
         "scaled down to it")]
 
+    @property
+    def raw_force_limit_n(self) -> float:
+        """The limit [N] on the unfiltered force: ``raw_force``, or ``force`` if not given."""
+        return self.max_force_n if self.max_raw_force_n is None else self.max_raw_force_n
+
+    @property
+    def raw_torque_limit_nm(self) -> float:
+        """The limit [N m] on the unfiltered torque: ``raw_torque``, or ``torque``."""
+        return self.max_torque_nm if self.max_raw_torque_nm is None else self.max_raw_torque_nm
+
 
 class RobotSpec(Node):
     """The robot: a built-in model or an MJCF file, and how to talk to it.

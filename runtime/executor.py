@@ -299,10 +299,8 @@ class Executor:
         self._max_force = lim.max_force_n
         self._max_torque = lim.max_torque_nm
         # Not declared, the raw signal is held to the filtered limit (never to none).
-        self._max_raw_force = (lim.max_force_n if lim.max_raw_force_n is None
-                               else lim.max_raw_force_n)
-        self._max_raw_torque = (lim.max_torque_nm if lim.max_raw_torque_nm is None
-                                else lim.max_raw_torque_nm)
+        self._max_raw_force = lim.raw_force_limit_n
+        self._max_raw_torque = lim.raw_torque_limit_nm
         self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None

@@ -124,7 +124,7 @@ class ImpactCaps:
         self._velocity = flange_velocity
         lim = compiled.task.robot.limits
         self.limit_n: dict[CapKind, float] = {
-            "move": lim.max_force_n if lim.max_raw_force_n is None else lim.max_raw_force_n,
+            "move": lim.raw_force_limit_n,
             "force": lim.max_force_n}
         """The force [N] each kind of cap keeps the predicted impact under."""
         self.stiffness_n_m = float(robot.contact_stiffness_n_m)
