@@ -292,7 +292,6 @@ class Executor:
         self._cols_qdot = sl["qdot"]
         self._cols_q = sl["q"]
         self._chatter_in = WINDOW_TICKS  # ticks to the next look for chatter
-        self._qdot_zero = np.zeros(tp.n_joints)
         self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
@@ -366,7 +365,8 @@ class Executor:
         if self._driving:
             self.driver.update(0.0)
         self.profile = self.profiles[st.index]
-        if self.profile:
+        self._profiling = bool(self.profile)  # once per state, as _driving
+        if self._profiling:
             self.profile.enter()
         if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
             self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
@@ -468,7 +468,7 @@ class Executor:
         clock[1] = t_s - self.t_entry
         if self._driving:  # setpoints that change (runtime.setpoints), before the tick
             self.driver.update(clock.item(1))
-        if self.profile:  # a learned approach profile: fast, then slow past its edge
+        if self._profiling:  # a learned approach profile: fast, then slow past its edge
             self.profile.update()
         self._eval()
         self.in_chi[:] = self.out_chi
