@@ -584,8 +584,8 @@ class Executor:
         self._frame_q[:] = r.joint_positions()
         self._frame_raw[:] = r.wrench_raw()
         row[self._cols_body] = self._frame
-        if self.status is not _RUNNING:
-            row[self._cols_qdot] = 0.0  # stopped: nothing is commanded
+        if self.status is not _RUNNING and self.status is not Status.PAUSED:
+            row[self._cols_qdot] = 0.0  # stopped: nothing is commanded (a pause commands)
         if self._sl_stored is not None:
             row[self._sl_stored] = self.signals.stored
         if self.estimators:
