@@ -65,7 +65,9 @@ class JointShaping:
         self._hi_min = float(np.min(self._hi)) if n else math.inf  # the nearest upper limit
         self._lo_max = float(np.max(self._lo)) if n else -math.inf
         # For the joint-by-joint test: each range's centre and 1 / half-width (0 for an
-        # unlimited joint, which then sits at 0); none if a joint has one bound only.
+        # unlimited joint, which then sits at 0). None where the four numbers serve: one
+        # range for every joint, or a joint with one bound only (the four numbers are
+        # exact there too, only more often refused).
         finite = np.isfinite(self._lo) & np.isfinite(self._hi)
         unlimited = ~np.isfinite(self._lo) & ~np.isfinite(self._hi)
         self._centre: FloatArray | None = None
@@ -73,8 +75,9 @@ class JointShaping:
         same = bool(np.all(self._lo == self._lo[0]) and np.all(self._hi == self._hi[0])) \
             if n else True
         if not same and np.all(finite | unlimited) and np.any(finite):
-            half = np.where(finite, (self._hi - self._lo) / 2.0, np.inf)
-            self._centre = np.where(finite, (self._hi + self._lo) / 2.0, 0.0)
+            lo_f, hi_f = np.where(finite, self._lo, 0.0), np.where(finite, self._hi, 0.0)
+            half = np.where(finite, (hi_f - lo_f) / 2.0, np.inf)  # no inf - inf computed
+            self._centre = (hi_f + lo_f) / 2.0
             self._inv_half = np.where(finite, 1.0 / half, 0.0)
             self._inv_half_min = float(1.0 / np.min(half))
 
@@ -118,7 +121,7 @@ class JointShaping:
         if not math.isfinite(sum(ql) + speed_bound):
             return False
         travel = speed_bound * self._period * (1.0 + SKIP_SLACK) + 1e-12
-        if self._centre is None:  # one range for every joint (or none): four numbers
+        if self._centre is None:  # one range for every joint, or a one-sided one
             return self._hi_min - max(ql) > travel and min(ql) - self._lo_max > travel
         # Ranges that differ from joint to joint (an iiwa's +-120 and +-170 deg) fail the
         # four numbers far from every limit. Each joint's place in its own range, -1..1:
