@@ -64,7 +64,9 @@ class TruthSnapshot:
     switch bottom centre in that slot's frame [m] (in slot 3's frame when in none).
     ``seated``: in a slot with the bottom within ``SEATED_TOLERANCE_M`` of the seat.
     ``snapped``: in a slot, the ridge's flat face below the hook tip and the hook back at
-    rest (latched). ``hook_angle_rad``: that slot's hook deflection [rad] (0 at rest).
+    rest: the pose of a latch, which a switch pushed in beside its hook has too, so the
+    episode's truth also asks :class:`SnapClock` for the hook's pass. ``hook_angle_rad``:
+    that slot's hook deflection [rad] (0 at rest).
     ``max_contact_force_n``: largest normal force of any contact on the switch now [N].
     """
 
