@@ -25,20 +25,24 @@ class MujocoSim:
         """A fresh ``MjData`` for ``model``."""
         return cls(model, mujoco.MjData(model))
 
+    def names_of(self, kind: mujoco.mjtObj) -> list[str]:
+        """The names of the model's elements of ``kind`` (joints, sites, ...), in id order;
+        unnamed ones left out."""
+        count = {
+            mujoco.mjtObj.mjOBJ_JOINT: self.model.njnt,
+            mujoco.mjtObj.mjOBJ_SITE: self.model.nsite,
+            mujoco.mjtObj.mjOBJ_BODY: self.model.nbody,
+            mujoco.mjtObj.mjOBJ_GEOM: self.model.ngeom,
+            mujoco.mjtObj.mjOBJ_SENSOR: self.model.nsensor,
+            mujoco.mjtObj.mjOBJ_ACTUATOR: self.model.nu,
+        }.get(kind, 0)
+        return [n for n in (mujoco.mj_id2name(self.model, kind, i) for i in range(count)) if n]
+
     def id_of(self, kind: mujoco.mjtObj, name: str) -> int:
         """The id of the named element; :class:`SimError` listing valid names if unknown."""
         index = int(mujoco.mj_name2id(self.model, kind, name))
         if index < 0:
-            count = {
-                mujoco.mjtObj.mjOBJ_JOINT: self.model.njnt,
-                mujoco.mjtObj.mjOBJ_SITE: self.model.nsite,
-                mujoco.mjtObj.mjOBJ_BODY: self.model.nbody,
-                mujoco.mjtObj.mjOBJ_GEOM: self.model.ngeom,
-                mujoco.mjtObj.mjOBJ_SENSOR: self.model.nsensor,
-                mujoco.mjtObj.mjOBJ_ACTUATOR: self.model.nu,
-            }.get(kind, 0)
-            names = [mujoco.mj_id2name(self.model, kind, i) for i in range(count)]
-            valid = ", ".join(n for n in names if n)
+            valid = ", ".join(self.names_of(kind))
             kind_name = str(kind).rsplit("_", 1)[-1].lower()
             raise SimError(f"unknown {kind_name} '{name}'; {kind_name}s are {valid}")
         return index

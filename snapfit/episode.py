@@ -185,8 +185,7 @@ def _name_diagnostics(sim: MujocoSim, task: Task, names: ArmNames) -> list[Diagn
               ("robot.flange", site, names.flange_site), ("robot.ft_sensor", site, names.ft_site)]
     out: list[Diagnostic] = []
     for key, kind, name in wanted:
-        count = sim.model.njnt if kind == joint else sim.model.nsite
-        known = [n for n in (mujoco.mj_id2name(sim.model, kind, i) for i in range(count)) if n]
+        known = sim.names_of(kind)
         word = "joint" if kind == joint else "site"
         # One joint is enough: a file of made-up joint names would repeat the list six times.
         if name not in known and not (kind == joint and any("joint" in d.message for d in out)):
