@@ -120,6 +120,9 @@ class RunOptions:
     before_stop: Callable[[], None] | None = None
     """Called as the run ends, before the robot is stopped: ``run --until`` saves the robot's
     state here, so ``--from`` goes on with the motion the pause cut, not a stopped arm."""
+    after_step: Callable[[float], None] | None = None
+    """Called after each control period of the robot with its time [s]: ``run --video``
+    renders a frame there, ``run --view`` paces its window. It reads; it changes nothing."""
 
 
 @dataclass(frozen=True)
@@ -448,6 +451,8 @@ class Executor:
                 self.reason = f"{self.reason} ({e})"
                 self.robot.stop()
                 return self.status
+            if self.options.after_step is not None:
+                self.options.after_step(self.robot.time_s)
             if t_s > self.options.max_episode_s:
                 self.status = Status.FAILED
                 self.reason = f"no final state within {self.options.max_episode_s:g} s"

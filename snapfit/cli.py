@@ -33,7 +33,7 @@ from snapfit.errors import (
 from snapfit.learn_command import add_learn_parser
 from snapfit.report import check_text
 from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
-from snapfit.watched_robot import Watcher
+from snapfit.watcher import Watcher
 from solver.errors import SolverError
 
 DEFAULT_OUT = Path("runs")

@@ -29,7 +29,7 @@ from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
 from snapfit.tree_wiring import tree_router
 from snapfit.video import VideoRecorder
-from snapfit.watched_robot import Watcher
+from snapfit.watcher import Watcher
 
 
 def tripping_values(visit: StateVisit, task: Task | None) -> str:

@@ -21,7 +21,7 @@ from sim import SimError
 from snapfit.episode import Episode, build_episode, resolved, scene_frames
 from snapfit.outdir import new_run_dir
 from snapfit.tree_wiring import tree_router
-from snapfit.watched_robot import Watcher
+from snapfit.watcher import Watcher
 from solver.compile import CompiledTask, compile_task
 from solver.errors import SolverError
 
@@ -119,9 +119,10 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
     if watch is None:
         result = run(compiled, ep.robot, options)
     else:
-        options = options or RunOptions()
         try:
-            result = run(compiled, watch.attach(compiled.task, ep, options), options)
+            options = dataclasses.replace(
+                options, after_step=watch.attach(compiled.task, ep, options))
+            result = run(compiled, ep.robot, options)
         finally:
             watch.close()
     wall = time.perf_counter() - t0

@@ -2,10 +2,10 @@
 every frame; ``run --view``: MuJoCo's interactive viewer, where a display exists.
 
 A watcher is attached to an episode before the run (:meth:`VideoRecorder.attach`): it
-wraps the robot (:class:`~snapfit.watched_robot.WatchedRobot`) and follows the state
-machine through ``RunOptions.on_transition``. The recorder renders a frame each
-``1 / fps`` of SIMULATED time, from the first tick to the last, so the video plays at the
-simulation's speed. Frames are encoded to H.264 by the ffmpeg that ``imageio-ffmpeg``
+hands the run a callback for after each control period (:class:`~snapfit.watcher.Watcher`)
+and follows the state machine through ``RunOptions.on_transition``. The recorder renders a
+frame each ``1 / fps`` of SIMULATED time, from the first tick to the last, so the video
+plays at the simulation's speed. Frames are encoded to H.264 by the ffmpeg that ``imageio-ffmpeg``
 ships (the optional extra ``snapfit[video]``); the text is drawn with Pillow.
 
 The force drawn is the filtered wrench the runtime reads (the sensor's, not the
@@ -29,7 +29,6 @@ from runtime.trace import StateVisit
 from snapfit.episode import Episode, scene_frames
 from snapfit.errors import UsageError
 from snapfit.offscreen import Camera, OffscreenRenderer, cameras, model_cameras
-from snapfit.watched_robot import WatchedRobot
 
 DEFAULT_FPS = 30.0
 MIN_FPS = 30.0
@@ -109,8 +108,9 @@ class VideoRecorder:
         self._ep: Episode | None = None
         self._font: Any = None
 
-    def attach(self, task: Task, ep: Episode, options: RunOptions) -> Robot:
-        """Open the renderer and the encoder; return the robot the runtime is to drive."""
+    def attach(self, task: Task, ep: Episode,
+               options: RunOptions) -> Callable[[float], None]:
+        """Open the renderer and the encoder; return what to call after each control period."""
         from PIL import ImageFont
 
         model = ep.sim.model
@@ -136,7 +136,7 @@ class VideoRecorder:
         _chain_transitions(options, self._entered)
         self._next_t = ep.robot.time_s
         self._frame(ep.robot.time_s)
-        return WatchedRobot(ep.robot, self._after_step)
+        return self._after_step
 
     def _entered(self, state: str) -> None:
         self._state = state
@@ -194,7 +194,8 @@ class Viewer:
         self._next_t = 0.0
         self._wall0 = 0.0
 
-    def attach(self, task: Task, ep: Episode, options: RunOptions) -> Robot:
+    def attach(self, task: Task, ep: Episode,
+               options: RunOptions) -> Callable[[float], None]:
         import time
 
         import mujoco.viewer
@@ -202,7 +203,7 @@ class Viewer:
         self._handle = mujoco.viewer.launch_passive(ep.sim.model, ep.sim.data)
         self._wall0 = time.perf_counter() - ep.robot.time_s
         self._next_t = ep.robot.time_s
-        return WatchedRobot(ep.robot, self._after_step)
+        return self._after_step
 
     def _after_step(self, t_s: float) -> None:
         import time
