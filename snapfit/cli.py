@@ -31,6 +31,7 @@ from snapfit.errors import (
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
+from snapfit.outdir import OutputExistsError, refuse_existing
 from snapfit.report import check_text
 from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
 from snapfit.watcher import Watcher
@@ -143,10 +144,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
 
 
-class OutputExistsError(UsageError):
-    """``-o PATH`` names a file that exists: the tools never overwrite what the user has."""
-
-
 class OutputPathError(UsageError):
     """``-o PATH`` cannot be written (a missing folder, no permission). ``path``: the path."""
 
@@ -219,9 +216,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
                              f"folder {picture.parent})")
         from snapfit.tree_graph import tree_path
 
-        for p in (picture, picture.with_suffix(".mmd"), tree_path(picture)):
-            if p.exists():
-                raise OutputExistsError(f"{p} exists; --graph never overwrites a file")
+        refuse_existing(picture, picture.with_suffix(".mmd"), tree_path(picture))
     task, warnings = _load(args.file)
     from snapfit.preflight import cap_warnings, preflight
 

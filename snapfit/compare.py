@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from snapfit.errors import EXIT_OK, UsageError
+from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 
@@ -99,8 +100,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     fa, fb = figures(sa), figures(sb)
     if args.png:
         png = Path(args.png)
-        if png.exists():
-            raise UsageError(f"{png} exists; nothing is overwritten")
+        refuse_existing(png)
         _plot(mean_timeline(sa), mean_timeline(sb), (a.name, b.name), png)
     if args.json:
         print(json.dumps({"a": str(a), "b": str(b), "figures_a": fa, "figures_b": fb,

@@ -24,6 +24,7 @@ from learn.tree_design import Weights, design, report_figures, tree_document, tr
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.learn_observation_command import parse_belief
 from snapfit.observation_report import plot_tree
+from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 DEFAULT_DEPTH = 8
@@ -177,9 +178,7 @@ def cmd_design(args: argparse.Namespace) -> int:
     if args.depth < 1:
         raise UsageError(f"--depth must be >= 1, got {args.depth}")
     graph = Path(args.graph) if args.graph else None
-    for path in (out, text_out, graph):
-        if path is not None and path.exists():
-            raise UsageError(f"{path}: exists; nothing is ever overwritten")
+    refuse_existing(out, text_out, graph)
     task = dsl.load(Path(args.file))
     try:
         model = load(Path(args.observations))

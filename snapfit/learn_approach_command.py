@@ -18,6 +18,7 @@ from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
 from snapfit.errors import EXIT_OK, UsageError
+from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, new_model_option
 
 EFFECTIVE_MASS_KG = 4.0
@@ -65,10 +66,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         raise UsageError("--task and --write-task go together")
     if args.write_yaml is not None and args.write_task is None:
         raise UsageError("--write-yaml needs --write-task (the YAML is that task's twin)")
-    for path in (out, Path(args.write_task) if args.write_task else None,
-                 Path(args.write_yaml) if args.write_yaml else None):
-        if path is not None and path.exists():
-            raise UsageError(f"{path} exists; nothing is overwritten")
+    refuse_existing(out, args.write_task, args.write_yaml)
     if not Path(args.sweep).is_dir():
         raise UsageError(f"{args.sweep}: no such sweep folder")
     if args.effective_mass <= 0 or args.speed_factor < 1 or args.k_sigma < 0:

@@ -15,6 +15,7 @@ from typing import Any
 from learn import ModelError, SnapModel
 from learn.snap import RunEvaluation, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
+from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 
@@ -27,8 +28,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
     sweep = Path(args.sweep)
     try:
         if args.evaluate:
-            if args.plot and Path(args.plot).exists():
-                raise LearnInputError(f"{args.plot}: exists; nothing is ever overwritten")
+            refuse_existing(args.plot)
             model = SnapModel.load(Path(args.evaluate))
             figures, evals = evaluate(model, sweep, tuple(args.states.split(",")))
             if args.plot:
@@ -45,8 +45,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         if not args.out:
             raise LearnInputError("learn snap: give --out MODEL.json (or --evaluate MODEL)")
         out = Path(args.out)
-        if out.exists():
-            raise LearnInputError(f"{out}: exists; nothing is ever overwritten")
+        refuse_existing(out)
         model = learn_from_sweep(sweep, cov=args.cov, p=args.p)
         model.save(out)
         print(f"wrote {out}: {model.provenance['snaps']} snaps, cov {model.cov}, "

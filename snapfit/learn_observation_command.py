@@ -23,6 +23,7 @@ from snapfit.observation_report import (
     summary,
     transition_table_text,
 )
+from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option, new_model_option
 
 
@@ -69,9 +70,7 @@ def cmd_learn_observation(args: argparse.Namespace) -> int:
     out = Path(args.out)
     prefix = args.figures if args.figures else str(out.with_suffix(""))
     table_png, clusters_png = Path(f"{prefix}_transitions.png"), Path(f"{prefix}_clusters.png")
-    for path in (out, table_png, clusters_png):
-        if path.exists():
-            raise UsageError(f"{path}: exists; nothing is ever overwritten")
+    refuse_existing(out, table_png, clusters_png)
     belief = parse_belief(args.initial_belief) if args.initial_belief else None
     try:
         data = merge_datasets([read_dataset(Path(d)) for d in args.dataset])

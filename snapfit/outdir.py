@@ -12,6 +12,19 @@ class OutDirError(UsageError):
     """``--out`` cannot hold run folders (it is a file, or cannot be created)."""
 
 
+class OutputExistsError(UsageError):
+    """A file a command is to write exists already: nothing the user had is overwritten."""
+
+
+def refuse_existing(*paths: Path | str | None) -> None:
+    """Fail, before any work, if one of the files a command will write exists (``None``:
+    an output not asked for)."""
+    for path in paths:
+        if path is not None and str(path) and Path(path).exists():
+            raise OutputExistsError(f"{path}: exists; nothing is ever overwritten (give a new "
+                                    "file name)")
+
+
 def check_out_parent(parent: Path) -> None:
     """Fail early, before a run, if ``parent`` cannot hold run folders."""
     if parent.exists() and not parent.is_dir():
