@@ -22,6 +22,13 @@ def _at(d: Diagnostic, line: int) -> None:
     assert (d.pos.file, d.pos.line) == (HERE, line), d.render()
 
 
+def _only_error_at(t: TaskBuilder, line: int) -> Diagnostic:
+    """build() refuses ``t`` with exactly one error, and it is at ``line`` of this file."""
+    (d,) = _errors(t)
+    _at(d, line)
+    return d
+
+
 def test_unknown_state_points_at_the_timeout_call() -> None:
     """An unknown timeout target is reported at the timeout() call, with a suggestion."""
     t, outs = small_task()
@@ -33,9 +40,8 @@ def test_unknown_state_points_at_the_timeout_call() -> None:
     line = next_line()
     bad.timeout(2 * s, "faild")
     st.until(Fz > 1 * N, bad)
-    (d,) = _errors(t)
+    d = _only_error_at(t, line)
     assert d.message.startswith("unknown state 'faild' (did you mean 'failed'?)")
-    _at(d, line)
     assert "bad.timeout(2 * s, \"faild\")" in d.source_line
 
 
@@ -58,10 +64,8 @@ def test_force_setpoint_on_an_angle_output_points_at_the_force_call() -> None:
     t.initial(st)
     line = next_line()
     st.force(phi, 3 * N)
-    (d,) = _errors(t)
-    assert d.message == ("the force setpoint of 'phi' must be a torque [N m], got a force [N] "
-                         "('N')")
-    _at(d, line)
+    assert _only_error_at(t, line).message == (
+        "the force setpoint of 'phi' must be a torque [N m], got a force [N] ('N')")
 
 
 def test_velocity_setpoint_of_wrong_unit_points_at_the_move_call() -> None:
@@ -71,9 +75,7 @@ def test_velocity_setpoint_of_wrong_unit_points_at_the_move_call() -> None:
     t.initial(st)
     line = next_line()
     st.move(z, -40 * N)
-    (d,) = _errors(t)
-    assert "velocity setpoint of 'z' must be a velocity" in d.message
-    _at(d, line)
+    assert "velocity setpoint of 'z' must be a velocity" in _only_error_at(t, line).message
 
 
 def test_condition_type_error_points_at_the_comparison() -> None:
@@ -85,9 +87,8 @@ def test_condition_type_error_points_at_the_comparison() -> None:
 
     line = next_line()
     st.until(abs(error("psi")) < 1 * mm, "done")
-    (d,) = _errors(t)
-    assert "error(psi) needs 'psi' under position or hold control" in d.message
-    _at(d, line)
+    assert ("error(psi) needs 'psi' under position or hold control"
+            in _only_error_at(t, line).message)
 
 
 def test_build_reports_every_error_in_line_order() -> None:
