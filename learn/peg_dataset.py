@@ -33,22 +33,33 @@ dead end, whatever contact the peg was left in, since a real run stops there."""
 
 @dataclass(frozen=True)
 class Trial:
+    """One row: an element applied once, from a contact state to the next."""
+
     element: str
     seed: int
     initial_state: str
+    """The contact state the ground truth named at the element's start."""
     next_state: str
+    """The state it named at the end (:data:`ABORTED` for a safety stop)."""
     end_reason: str
+    """How the element ended: its step done, a stop's reason, or ``abort:...``."""
     series: dict[str, FloatArray]
+    """Each channel's samples over the element, SI units (N, N m, m)."""
 
 
 @dataclass(frozen=True)
 class Dataset:
+    """A dataset file read whole: the header's fields and the trials kept."""
+
     path: str
     task: str
+    """The task file the trials ran (the header's ``task``)."""
     elements: tuple[str, ...]
     channels: tuple[str, ...]
     sample_period_s: float
+    """Time between two samples of a series [s]."""
     initial_concept: dict[str, float]
+    """Contact state -> probability of the state the first element starts in."""
     trials: tuple[Trial, ...]
     left_out: int = 0
     """Rows that teach nothing (:func:`_left_out`)."""

@@ -73,12 +73,22 @@ class Node:
 
 @dataclass
 class DesignReport:
+    """What :func:`design` made: the tree's size, and where its probability mass ends. Each
+    ``*_probability`` is a share of the initial belief's mass (the shares sum to 1)."""
+
     depth: int = 0
+    """Elements on the tree's longest path."""
     expected_elements: float = 0.0
+    """Elements a run applies, in expectation over the leaves it may end in."""
     success_probability: float = 0.0
+    """Mass that reaches a leaf whose belief is the goal alone."""
     depth_bound_probability: float = 0.0
+    """Mass cut off by the declared depth bound (a failure leaf)."""
     stuck_probability: float = 0.0
+    """Mass where no element applies, or no trial led on to the goal (a failure leaf)."""
     pruned_probability: float = 0.0
+    """Mass on outcomes below ``PRUNE_PROBABILITY``, left without a branch (the runtime
+    re-plans there)."""
     dead_probability: float = 0.0
     """Mass that reached a state no trial started from (``aborted``, ``unlisted``, ...)."""
     goal_probability: float = 0.0

@@ -155,23 +155,24 @@ HOME_HEIGHT_ABOVE_SLOT_M = 0.040
 
 @dataclass(frozen=True)
 class EstopSceneParams:
-    """Per-episode truth of the e-stop scene.
-
-    ``slot``: target slot 1..5. ``box_dx_m``, ``box_dy_m`` [m], ``box_yaw_rad`` [rad]: true
-    box pose minus nominal (yaw about the box frame's z axis). ``z_u_m`` [m]: true grasp
-    offset error along the flange z axis (positive: switch further from the flange).
-    ``friction``: sliding friction coefficient of every contact. ``hook_stiffness_nm_rad``
-    [N m/rad]: the latch spring of every hook (its preload angle stays, so the preload
-    torque scales with it).
-    """
+    """Per-episode truth of the e-stop scene."""
 
     slot: int = 3
+    """The target slot, 1..5."""
     box_dx_m: float = 0.0
+    """True box position minus nominal along the box frame's x [m]."""
     box_dy_m: float = 0.0
+    """The same along y [m]."""
     box_yaw_rad: float = 0.0
+    """True box yaw minus nominal, about the box frame's z axis [rad]."""
     z_u_m: float = 0.0
+    """True grasp offset error along the flange z axis [m] (positive: switch further from
+    the flange)."""
     friction: float = 0.3
+    """Sliding friction coefficient of every contact."""
     hook_stiffness_nm_rad: float = HOOK_STIFFNESS_NM_RAD
+    """The latch spring of every hook [N m/rad] (its preload angle stays, so the preload
+    torque scales with it)."""
 
 
 def _check_slot(slot: int) -> None:

@@ -80,24 +80,24 @@ CHAMFER_GEOMS = ("chamfer_left", "chamfer_right")
 
 @dataclass(frozen=True)
 class PegSceneParams:
-    """The peg-in-hole scene's dimensions and one episode's truth.
-
-    Dimensions [m]: ``peg_diameter_m``; ``clearance_m`` (slot width minus peg diameter);
-    ``depth_m`` (top surface to the slot's floor); ``chamfer_m`` (leg of the 45 deg
-    chamfer on both long top edges; 0 for sharp edges). Truth: ``part_dy_m``,
-    ``part_dz_m`` [m], true part position minus nominal along world y and z;
-    ``part_theta_rad`` [rad], its rotation about the hole frame's x axis. ``friction``:
-    sliding friction coefficient of the scene's contacts.
-    """
+    """The peg-in-hole scene's dimensions [m] and one episode's truth."""
 
     peg_diameter_m: float = 0.010
+    """The peg's diameter [m]."""
     clearance_m: float = 0.0004
+    """Slot width minus peg diameter [m]."""
     depth_m: float = 0.010
+    """Top surface to the slot's floor [m]."""
     chamfer_m: float = 0.0005
+    """Leg of the 45 deg chamfer on both long top edges [m]; 0 for sharp edges."""
     part_dy_m: float = 0.0
+    """Truth: the part's position minus nominal along world y [m]."""
     part_dz_m: float = 0.0
+    """Truth: the same along world z [m]."""
     part_theta_rad: float = 0.0
+    """Truth: the part's rotation about the hole frame's x axis [rad]."""
     friction: float = 0.3
+    """Sliding friction coefficient of the scene's contacts."""
 
     @property
     def slot_width_m(self) -> float:

@@ -54,8 +54,10 @@ class Element:
     name: str
     description: str
     constraints: tuple[str, ...]
+    """One `.task` constraint line per output (``move y at 5 mm/s``, ``force z ...``)."""
     stops: tuple[Stop, ...]
     timeout_s: float
+    """The element's time bound [s]: it ends there if no stop fired."""
 
 
 _THRESHOLDS = (Stop("Fz", "Fz > 10 N"), Stop("Fy", "abs(Fy) > 10 N"),
