@@ -45,9 +45,16 @@ class Chatter:
 def find_chatter(q_rad: FloatArray, period_s: float) -> Chatter | None:
     """The chattering joint in ``q_rad`` (rows: consecutive ticks ``period_s`` [s] apart,
     columns: joints), the fastest if several; None if none chatters."""
-    d = np.diff(q_rad, axis=0)
+    d = q_rad[1:] - q_rad[:-1]  # np.diff's values without its Python wrapper (~5 us)
+    # Most looks: every joint far below the speed, which one sum of squares shows (a joint's
+    # mean square is at most the sum over all joints divided by the ticks): the answer is
+    # None without the ~20 us of the full test. The 0.9 keeps that bound strict beyond any
+    # rounding; a NaN fails the comparison and goes on to the full test.
+    total = float(d.ravel().dot(d.ravel()))
+    if total < 0.9 * len(d) * (MIN_RMS_SPEED_RAD_S * period_s) ** 2:
+        return None
     flips = np.count_nonzero(d[1:] * d[:-1] < 0.0, axis=0)
-    rms = np.sqrt(np.mean(d * d, axis=0)) / period_s
+    rms = np.sqrt(np.add.reduce(d * d, axis=0) / len(d)) / period_s  # np.mean, same ops
     hit = np.flatnonzero((flips >= MIN_SIGN_FLIPS) & (rms > MIN_RMS_SPEED_RAD_S))
     if not len(hit):
         return None

@@ -36,3 +36,31 @@ def test_smooth_motion_slow_oscillation_and_jitter_are_not_chatter() -> None:
     q = np.stack([1.0 * t, 1.0 / (2 * np.pi * 20) * np.sin(2 * np.pi * 20 * t),
                   1e-5 * (-1.0) ** np.arange(n)], axis=1)
     assert _feed(q) == []
+
+
+def _full_test(q: np.ndarray, period_s: float) -> tuple[int, int, float] | None:
+    """The watch without its shortcut (the sum of squares over all joints), as written
+    before it: the shortcut must never change an answer."""
+    from runtime.chatter import MIN_RMS_SPEED_RAD_S, MIN_SIGN_FLIPS
+    d = np.diff(q, axis=0)
+    flips = np.count_nonzero(d[1:] * d[:-1] < 0.0, axis=0)
+    rms = np.sqrt(np.mean(d * d, axis=0)) / period_s
+    hit = np.flatnonzero((flips >= MIN_SIGN_FLIPS) & (rms > MIN_RMS_SPEED_RAD_S))
+    if not len(hit):
+        return None
+    j = int(hit[np.argmax(rms[hit])])
+    return j, int(flips[j]), float(rms[j])
+
+
+def test_the_shortcut_gives_the_full_tests_answer_near_its_bound() -> None:
+    """2000 windows of ringing joints whose RMS speeds straddle the threshold (and the
+    shortcut's bound): the same joint, flips and RMS speed to the bit, or None for both."""
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        joints = int(rng.integers(1, 8))
+        amp = rng.uniform(0.2, 0.8, joints) * T / 2  # about the threshold's speed
+        sign = (-1.0) ** np.arange(WINDOW_TICKS)[:, None] * (rng.random(joints) < 0.5)
+        q = np.cumsum(rng.normal(0.0, 1.0, (WINDOW_TICKS, joints)) * amp + sign * amp, axis=0)
+        got = find_chatter(q, T)
+        want = _full_test(q, T)
+        assert (None if got is None else (got.joint, got.flips, got.rms_speed_rad_s)) == want
