@@ -17,7 +17,9 @@ The tick's least squares knows the task (the feature coordinates), not the arm's
   makes it up with the other joints where it can. Most ticks no joint is near a limit (the
   UR5e's +-2 pi never are): a test on four numbers finds that the clamp would leave every
   joint as it is and skips it (:meth:`JointShaping.clamp_is_identity`), so the command is
-  the same to the bit at a third of the cost.
+  the same to the bit at a third of the cost. Where every range is symmetric about zero
+  (the UR5e's) one dot product ``q . q`` usually settles it first: each ``|q_j|`` is at
+  most ``|q|``.
 """
 
 from __future__ import annotations
@@ -40,6 +42,9 @@ NULL_REFRESH_TICKS = 20
 SKIP_SLACK = 1e-6
 """Relative room the clamp skip keeps beyond one period's travel: far more than the
 rounding of the clamp's own arithmetic (~1e-16), so a skipped clamp is an identity."""
+BALL_SLACK = 1.0 - 1e-9
+"""The share of the ball's squared radius the first skip test allows: room for the rounding
+of ``q . q`` (~1e-15 relative), so a joint inside by that test is inside."""
 
 
 class JointShaping:
@@ -64,6 +69,10 @@ class JointShaping:
         self._period = period_s
         self._hi_min = float(np.min(self._hi)) if n else math.inf  # the nearest upper limit
         self._lo_max = float(np.max(self._lo)) if n else -math.inf
+        # Every range symmetric about 0 (the UR5e's +-2 pi): |q_j| <= |q|, so one dot product
+        # shows every joint inside the narrowest range (the first, cheapest skip test).
+        symmetric = bool(n and np.all(np.isfinite(self._hi)) and np.all(self._lo == -self._hi))
+        self._ball = float(np.min(self._hi)) if symmetric else None
         # For the joint-by-joint test: each range's centre and 1 / half-width (0 for an
         # unlimited joint, which then sits at 0). None where the four numbers serve: one
         # range for every joint, or a joint with one bound only (the four numbers are
@@ -114,13 +123,20 @@ class JointShaping:
         a bound on all of them) for one period, stays clear of every margin from ``q``
         [rad]: then each clamp bound is beyond ``qdot`` and the clamp would change nothing
         (False on a non-finite value: the clamp decides)."""
-        ql = q.tolist()
         if speed_bound is None:
             vl = qdot.tolist()
             speed_bound = max(max(vl), -min(vl))
+        travel = speed_bound * self._period * (1.0 + SKIP_SLACK) + 1e-12
+        if self._ball is not None:
+            # Each |q_j| <= |q| < the narrowest range less travel: inside by more than
+            # ``travel``, the four numbers' answer at a third of their cost. Otherwise (a
+            # NaN or inf too, which fails a comparison here) they decide.
+            room = self._ball - travel
+            if room > 0.0 and float(q.dot(q)) < room * room * BALL_SLACK:
+                return True
+        ql = q.tolist()
         if not math.isfinite(sum(ql) + speed_bound):
             return False
-        travel = speed_bound * self._period * (1.0 + SKIP_SLACK) + 1e-12
         if self._centre is None:  # one range for every joint, or a one-sided one
             return self._hi_min - max(ql) > travel and min(ql) - self._lo_max > travel
         # Ranges that differ from joint to joint (an iiwa's +-120 and +-170 deg) fail the
