@@ -364,6 +364,10 @@ class Executor:
         self._driving = bool(self.driver)  # once per state, not a __bool__ call per tick
         if self._driving:
             self.driver.update(0.0)
+        # The estimators that update in this state (the others' estimates stand, and so do
+        # the chi_u and chi_u_dot their last update wrote: no work per tick for them).
+        self._estimating: list[CoordinateEstimator] = [
+            e for e in self.estimators if st.index in e.states]
         self.profile = self.profiles[st.index]
         self._profiling = bool(self.profile)  # once per state, as _driving
         if self._profiling:
@@ -461,7 +465,7 @@ class Executor:
         r = self.robot
         t_s = r.time_s
         self._read()
-        if self.estimators:
+        if self._estimating:
             self._estimate()
         clock = self.signals.clock
         clock[0] = t_s
@@ -490,12 +494,12 @@ class Executor:
         return t_s
 
     def _estimate(self) -> None:
-        """Estimators (issue 7): the flange's measured twist in, chi_u and chi_u_dot out."""
+        """Estimators (issue 7): the flange's measured twist in, chi_u and chi_u_dot out.
+        Only those of this state (``_enter``): elsewhere an estimate stands."""
         index = self.state.index
-        for est in self.estimators:
-            if index in est.states:  # elsewhere the estimate stands: no work per tick
-                np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
-                est.tick(index, self._twist, self.robot.flange_rotation())
+        for est in self._estimating:
+            np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
+            est.tick(index, self._twist, self.robot.flange_rotation())
             self.in_chi_u[est.index] = est.kf.s
             self.in_chi_u_dot[est.index] = est.rate_m_s
 
@@ -539,7 +543,9 @@ class Executor:
             check = ("euler_singularity", theta, 85.0, "deg")
         if check is not None:
             self._stop_for(*check, t_s)
-        elif (seen := self._chatter()) is not None:
+            return
+        self._chatter_in -= 1  # the countdown here: a method call a tick saved
+        if not self._chatter_in and (seen := self._chatter()) is not None:
             joints = self.compiled.task.robot.joints
             name = joints[seen.joint] if seen.joint < len(joints) else f"joint {seen.joint}"
             self._stop_for("chatter", seen.rms_speed_rad_s, MIN_RMS_SPEED_RAD_S, "rad/s", t_s,
@@ -547,10 +553,7 @@ class Executor:
 
     def _chatter(self) -> Chatter | None:
         """A joint ringing at about the physics rate in the trace's last rows
-        (runtime.chatter): every WINDOW_TICKS ticks, a countdown in between."""
-        self._chatter_in -= 1
-        if self._chatter_in:
-            return None
+        (runtime.chatter): every WINDOW_TICKS ticks (``_safety`` counts down in between)."""
         self._chatter_in = WINDOW_TICKS
         rows = self.trace.recent(WINDOW_TICKS)
         if rows is None:
