@@ -306,6 +306,9 @@ class MujocoRobot:
         self._speed_lo = -self._speed_hi
         self._dt_n = np.full(n, dt)
         self._q_bounded = bool(np.isfinite(self._q_lo).any() or np.isfinite(self._q_hi).any())
+        self._lo_list, self._hi_list = self._q_lo.tolist(), self._q_hi.tolist()
+        self._ref_step_max = self._ref_step_at(self._max_speed)
+        self._ref_room = -1.0  # the references' room to their bounds [rad]; < 0: look
         self._noise_rows = list(self._noise)  # row views, refilled in place
         self._inv_window_6 = np.full(6, 1.0 / window)
         self._reading_f = self._reading[:3]
@@ -410,8 +413,14 @@ class MujocoRobot:
                 self._cmd_idx = (self._cmd_idx + 1) % len(line)
             q_ref += dq
             if self._q_bounded:  # max(x, -inf) and min(x, inf) are x (NaN stays NaN)
-                np.maximum(q_ref, self._q_lo, out=q_ref)
-                np.minimum(q_ref, self._q_hi, out=q_ref)
+                # The clamp only where a reference may have reached a bound: far from every
+                # bound it is an identity (~0.6 us a step saved); the room is counted down
+                # by the most a step can move a reference and looked at again when spent.
+                self._ref_room -= self._ref_step_max
+                if self._ref_room < 0.0:
+                    np.maximum(q_ref, self._q_lo, out=q_ref)
+                    np.minimum(q_ref, self._q_hi, out=q_ref)
+                    self._ref_room = self._reference_room()
             if self._impedance:
                 self._impedance_torque(dq)
             else:
@@ -444,6 +453,7 @@ class MujocoRobot:
         self._qdot_cmd[:] = 0.0
         self._cmd_line[:] = 0.0
         self._q_ref[:] = self._d.qpos[self._qadr]
+        self._ref_room = -1.0  # the references were set: the next step looks at them
 
     # --- simulator-only -------------------------------------------------------------
 
@@ -470,6 +480,7 @@ class MujocoRobot:
             raise SimError(f"home_q has {home.size} values; the robot has {self._n} joints")
         d.qpos[self._qadr] = home
         self._q_ref[:] = home
+        self._ref_room = -1.0
         self._qdot_cmd[:] = 0.0
         if not self._impedance:
             d.ctrl[self._act] = home
@@ -555,6 +566,7 @@ class MujocoRobot:
         mujoco.mj_setState(self._m, self._d, self._state, _STATE_SIG)
         self._q_ref[:] = state["q_ref"]
         self._qdot_cmd[:] = state["qdot_cmd"]
+        self._ref_room = -1.0
         self._tare[:] = state["tare"]
         self._t0 = float(state["t0"])
         self._ring[:] = state["ring"]
@@ -578,12 +590,33 @@ class MujocoRobot:
             self._drift_rng.bit_generator.state = state["drift_rng"]
         else:
             self._sample[:] = self._raw
+        # A snapshot's commands faster than this robot's limit (another task's) move the
+        # references further a step: the clamp's skip counts with that.
+        fastest = float(np.max(np.abs(self._qdot_cmd), initial=0.0))
+        fastest = max(fastest, float(np.max(np.abs(self._cmd_line), initial=0.0)))
+        self._ref_step_max = self._ref_step_at(max(self._max_speed, fastest))
         if not self._impedance:
             self._d.ctrl[self._act] = self._q_ref
         mujoco.mj_forward(self._m, self._d)
         self._refresh_kinematics()
 
     # --- internals ------------------------------------------------------------------
+
+    def _ref_step_at(self, speed_rad_s: float) -> float:
+        """The most a reference moves in one physics step [rad] when no command is faster
+        than ``speed_rad_s`` (a command is clamped to the speed limit; the impedance's
+        scaling keeps it too). The slack is far above the rounding of ``q_ref += dq``, so a
+        reference with more room than this stays inside its bounds."""
+        return speed_rad_s * self._dt * (1.0 + 1e-6) + 1e-12
+
+    def _reference_room(self) -> float:
+        """The smallest distance [rad] of a servo reference from its bound, just after the
+        clamp (0 at a bound, inf with none). A NaN reference counts no distance: the clamp
+        leaves it NaN as well, so skipping it is the same."""
+        room = math.inf
+        for q, lo, hi in zip(self._q_ref.tolist(), self._lo_list, self._hi_list, strict=True):
+            room = min(room, q - lo, hi - q)
+        return room
 
     def _in_subtree(self, body: int, root: int) -> bool:
         m = self._m
