@@ -179,6 +179,13 @@ class ContactPeak:
         mask = tool_geom_mask(sim.model, tool_body)
         self._tool_geoms = frozenset(int(g) for g in np.flatnonzero(mask))
         self._force6 = np.zeros(6)
+        # The contact list once: its fields are read from MjData at each access (the
+        # current contacts), without the ~0.5 us of making the list every sample.
+        self._contacts = sim.data.contact
+        # An elliptic cone's contact force in the contact frame IS its efc_force rows
+        # (normal, then the tangential ones): mj_contactForce copies them. Read directly,
+        # the same numbers at a third of the cost; a pyramidal cone needs the decoding.
+        self._elliptic = int(sim.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
         self.peak_n = 0.0
         """Largest norm so far [N]."""
 
@@ -187,15 +194,32 @@ class ContactPeak:
         d = self._sim.data
         if d.ncon == 0:  # most ticks before contact: keep them cheap
             return
-        m, f, tool = self._sim.model, self._force6, self._tool_geoms
+        tool = self._tool_geoms
         best = self.peak_n * self.peak_n
-        for c, (g1, g2) in enumerate(d.contact.geom.tolist()):
+        contacts = self._contacts
+        where: list[int] | None = None  # the contacts' efc rows, read at the first tool one
+        for c, (g1, g2) in enumerate(contacts.geom.tolist()):
             if g1 in tool or g2 in tool:
-                mujoco.mj_contactForce(m, d, c, f)
                 # Python floats: the same products and sums as on numpy scalars, at a
                 # fraction of the cost (indexing and arithmetic on np.float64 ~0.1 us each).
-                f0, f1, f2 = f[:3].tolist()
-                squared = f0 * f0 + f1 * f1 + f2 * f2
+                if self._elliptic:
+                    if where is None:
+                        where, dims, efc = (contacts.efc_address.tolist(),
+                                            contacts.dim.tolist(), d.efc_force)
+                    a = where[c]
+                    if a < 0:  # excluded: no force (mj_contactForce's zeros)
+                        continue
+                    if dims[c] == 1:  # a frictionless contact: the normal force alone
+                        f0 = efc[a]
+                        squared = f0 * f0
+                    else:
+                        f0, f1, f2 = efc[a:a + 3].tolist()
+                        squared = f0 * f0 + f1 * f1 + f2 * f2
+                else:
+                    f = self._force6
+                    mujoco.mj_contactForce(self._sim.model, d, c, f)
+                    f0, f1, f2 = f[:3].tolist()
+                    squared = f0 * f0 + f1 * f1 + f2 * f2
                 if squared > best:
                     best = squared
                     self.peak_n = math.sqrt(squared)
