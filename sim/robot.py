@@ -317,6 +317,8 @@ class MujocoRobot:
         self._inv_window = 1.0 / window
         self._delayed_cmd = bool(len(self._cmd_line))
         self._on_physics_step = on_physics_step
+        self._on_period: Callable[[], None] | None = None
+        """Called after every control period (a subclass's truth probe; not the protocol)."""
         # The default sensor: sampled every step, no reading delay, no bias drift.
         self._plain = (self._sample_steps == 1 and not len(self._reading_line)
                        and not self._drifting)
@@ -432,6 +434,8 @@ class MujocoRobot:
         np.multiply(self._ring_sum, self._inv_window_6, out=self._filtered)
         self._check_divergence()
         self._refresh_kinematics()
+        if self._on_period is not None:
+            self._on_period()
 
     def joint_limits(self) -> tuple[FloatArray, FloatArray]:
         """The joints' ranges [rad] (a position servo's ctrlrange, where narrower), -inf /
@@ -676,7 +680,11 @@ class MujocoRobot:
         ring_sum = self._ring_sum
         slot = self._slots[self._ring_idx]
         ring_sum -= slot  # the oldest sample leaves the window
-        self._read_sensor()
+        if self._ranges is None:  # _read_sensor without saturation, inline: a call a step
+            self._rot_ft_view.dot(self._force_view, out=self._reading_f)
+            self._rot_ft_view.dot(self._torque_view, out=self._reading_t)
+        else:
+            self._read_sensor()
         if self._plain:
             # A new reading every step, no delay, no drift (the default sensor): the sample
             # is made in its ring slot, the same operations as _new_sample without a copy

@@ -312,13 +312,19 @@ class TruthRecordingRobot(MujocoRobot):
         self.contact_peak = ContactPeak(sim, tool_body)
         super().__init__(sim, joints, flange_site, ft_site, control_period_s, sensor,
                          on_physics_step=self.contact_peak.sample, **kwargs)
-        self.snap_clock: SnapClock | None = None
-        """Set by the wiring layer in the e-stop scene (the peg scene has no latch)."""
+        self._snap_clock: SnapClock | None = None
 
-    def step(self) -> None:
-        super().step()
-        if self.snap_clock is not None:  # counts control periods: the trace's time_s
-            self.snap_clock.sample()
+    @property
+    def snap_clock(self) -> SnapClock | None:
+        """Set by the wiring layer in the e-stop scene (the peg scene has no latch). It
+        samples after every control period (it counts them: the trace's ``time_s``), as
+        the robot's period hook: no ``step`` of this class wrapped around the robot's."""
+        return self._snap_clock
+
+    @snap_clock.setter
+    def snap_clock(self, clock: SnapClock | None) -> None:
+        self._snap_clock = clock
+        self._on_period = None if clock is None else clock.sample
 
     def save_state(self) -> dict[str, Any]:
         """The robot's state and, in the e-stop scene, the snap clock's (its history)."""
