@@ -202,14 +202,16 @@ class Executor:
         self.results = [np.zeros(n) for n in tp.output_sizes]
         # The trace's groups q .. qdot as one frame whose parts ARE the tick's buffers p, r,
         # wrench (inputs 0, 1, 6) and y, f_y, qdot (results 1, 2, 3): a row's body is then
-        # one copy of the frame (a fifth of the cost of a concatenate of the eight).
+        # one copy of the frame (a fifth of the cost of a concatenate of the eight). The
+        # estimates (and their std) follow, written when an estimator updates (_estimate).
         nj = tp.n_joints
-        sizes = [nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj]
+        sizes = [nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj,
+                 2 * len(c.task.estimators)]
         assert sizes[1:4] == [tp.input_sizes[i] for i in (0, 1, 6)]
         assert tp.output_sizes[3] == nj
         self._frame = np.zeros(sum(sizes))
         (self._frame_q, self.inputs[0], self.inputs[1], self.inputs[6], self._frame_raw,
-         self.results[1], self.results[2], self.results[3]) = np.split(
+         self.results[1], self.results[2], self.results[3], self._frame_est) = np.split(
             self._frame, np.cumsum(sizes)[:-1].tolist())
         (self.in_p, self.in_r, self.in_jq, self.in_chi, self.in_chi_u, self.in_chi_u_dot,
          self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
@@ -244,6 +246,7 @@ class Executor:
                 est.kf.s, std = resumed[est.name]
                 est.kf.p = std * std
             self.in_chi_u[est.index] = est.kf.s
+        self._frame_estimates(list(enumerate(self.estimators)))
         # --- end estimators ---
         self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
         # The signals ARE the tick's result buffers: no copy between controller and guards.
@@ -284,15 +287,15 @@ class Executor:
             self.trace.meta["elements"] = elements
         sl = self.trace.slices
         self._col_time, self._col_state = sl["time"].start, sl["state"].start
-        body = ("q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot")
+        body = ("q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot",
+                *(("estimates",) if self.estimators else ()))
         assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
-            "the trace's groups q .. qdot are adjacent"
-        self._cols_body = slice(sl["q"].start, sl["qdot"].stop)
+            "the trace's groups q .. qdot (.. estimates) are adjacent"
+        self._cols_body = slice(sl["q"].start, sl[body[-1]].stop)
         assert self._cols_body.stop - self._cols_body.start == self._frame.size
         self._cols_qdot = sl["qdot"]
         self._cols_q = sl["q"]
         self._chatter_in = WINDOW_TICKS  # ticks to the next look for chatter
-        self._sl_est = sl["estimates"].start if "estimates" in sl else 0
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
         self._max_force = lim.max_force_n
@@ -366,8 +369,8 @@ class Executor:
             self.driver.update(0.0)
         # The estimators that update in this state (the others' estimates stand, and so do
         # the chi_u and chi_u_dot their last update wrote: no work per tick for them).
-        self._estimating: list[CoordinateEstimator] = [
-            e for e in self.estimators if st.index in e.states]
+        self._estimating: list[tuple[int, CoordinateEstimator]] = [
+            (k, e) for k, e in enumerate(self.estimators) if st.index in e.states]
         self.profile = self.profiles[st.index]
         self._profiling = bool(self.profile)  # once per state, as _driving
         if self._profiling:
@@ -497,11 +500,20 @@ class Executor:
         """Estimators (issue 7): the flange's measured twist in, chi_u and chi_u_dot out.
         Only those of this state (``_enter``): elsewhere an estimate stands."""
         index = self.state.index
-        for est in self._estimating:
+        for _, est in self._estimating:
             np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
             est.tick(index, self._twist, self.robot.flange_rotation())
             self.in_chi_u[est.index] = est.kf.s
             self.in_chi_u_dot[est.index] = est.rate_m_s
+        self._frame_estimates(self._estimating)
+
+    def _frame_estimates(self, estimators: list[tuple[int, CoordinateEstimator]]) -> None:
+        """The trace's estimate and std columns of ``estimators`` (each with its place in
+        ``self.estimators``) after they changed: in the frame, which each row copies."""
+        frame = self._frame_est
+        for k, est in estimators:
+            frame[2 * k] = est.kf.s
+            frame[2 * k + 1] = est.kf.std
 
     def _stop_for(self, limit: str, measured: float, threshold: float, unit: str,
                   t_s: float, detail: str = "") -> None:
@@ -591,12 +603,6 @@ class Executor:
             row[self._cols_qdot] = 0.0  # stopped: nothing is commanded (a pause commands)
         if self._sl_stored is not None:
             row[self._sl_stored] = self.signals.stored
-        if self.estimators:
-            col = self._sl_est
-            for est in self.estimators:
-                row[col] = est.kf.s
-                row[col + 1] = est.kf.std
-                col += 2
 
     # --- terminate -----------------------------------------------------------------------
     def _last_exit(self) -> str:

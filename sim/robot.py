@@ -304,6 +304,8 @@ class MujocoRobot:
         # every call (~0.3 us); with an array of the same values it computes the same.
         self._speed_hi = np.full(n, self._max_speed)
         self._speed_lo = -self._speed_hi
+        # The square of the limit, less room for the rounding of a dot product (~1e-15).
+        self._speed_sq = self._max_speed * self._max_speed * (1.0 - 1e-9)
         self._dt_n = np.full(n, dt)
         self._q_bounded = bool(np.isfinite(self._q_lo).any() or np.isfinite(self._q_hi).any())
         self._lo_list, self._hi_list = self._q_lo.tolist(), self._q_hi.tolist()
@@ -393,6 +395,11 @@ class MujocoRobot:
             np.maximum(asked, 1e-12, out=asked)
             np.divide(grow, asked, out=grow)  # how much of the command each joint allows
             np.multiply(qdot_rad_s, min(1.0, float(grow.min())), out=self._qdot_cmd)
+            return
+        # Every joint below the limit, as the root of qdot . qdot shows for most commands:
+        # the clamp would be an identity, a copy gives its values (NaN fails the test).
+        if float(qdot_rad_s.dot(qdot_rad_s)) < self._speed_sq:
+            self._qdot_cmd[:] = qdot_rad_s
             return
         # np.clip's Python wrapper costs ~2 us; the two ufuncs give the same values.
         np.maximum(qdot_rad_s, self._speed_lo, out=self._qdot_cmd)
