@@ -203,16 +203,17 @@ class Executor:
         # The trace's groups q .. qdot as one frame whose parts ARE the tick's buffers p, r,
         # wrench (inputs 0, 1, 6) and y, f_y, qdot (results 1, 2, 3): a row's body is then
         # one copy of the frame (a fifth of the cost of a concatenate of the eight). The
+        # time and state columns lead it (the state written on entering one), the
         # estimates (and their std) follow, written when an estimator updates (_estimate).
         nj = tp.n_joints
-        sizes = [nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj,
+        sizes = [1, 1, nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj,
                  2 * len(c.task.estimators)]
-        assert sizes[1:4] == [tp.input_sizes[i] for i in (0, 1, 6)]
+        assert sizes[3:6] == [tp.input_sizes[i] for i in (0, 1, 6)]
         assert tp.output_sizes[3] == nj
         self._frame = np.zeros(sum(sizes))
-        (self._frame_q, self.inputs[0], self.inputs[1], self.inputs[6], self._frame_raw,
-         self.results[1], self.results[2], self.results[3], self._frame_est) = np.split(
-            self._frame, np.cumsum(sizes)[:-1].tolist())
+        (self._frame_time, self._frame_state, self._frame_q, self.inputs[0], self.inputs[1],
+         self.inputs[6], self._frame_raw, self.results[1], self.results[2], self.results[3],
+         self._frame_est) = np.split(self._frame, np.cumsum(sizes)[:-1].tolist())
         (self.in_p, self.in_r, self.in_jq, self.in_chi, self.in_chi_u, self.in_chi_u_dot,
          self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
          self.in_weight, self.in_qmax) = self.inputs
@@ -286,12 +287,11 @@ class Executor:
         if elements:
             self.trace.meta["elements"] = elements
         sl = self.trace.slices
-        self._col_time, self._col_state = sl["time"].start, sl["state"].start
-        body = ("q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot",
+        body = ("time", "state", "q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot",
                 *(("estimates",) if self.estimators else ()))
         assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
-            "the trace's groups q .. qdot (.. estimates) are adjacent"
-        self._cols_body = slice(sl["q"].start, sl[body[-1]].stop)
+            "the trace's groups time .. qdot (.. estimates) are adjacent"
+        self._cols_body = slice(sl["time"].start, sl[body[-1]].stop)
         assert self._cols_body.stop - self._cols_body.start == self._frame.size
         self._cols_qdot = sl["qdot"]
         self._cols_q = sl["q"]
@@ -353,6 +353,7 @@ class Executor:
         for keep in self.stores[st.index].entry:
             keep()
         self._row_entry = self.trace.n_rows
+        self._frame_state[0] = st.index  # the trace's state column from now on
         law = st.law
         self.in_ff[:] = law.ff
         self.in_kp[:] = law.kp
@@ -467,7 +468,11 @@ class Executor:
         """
         r = self.robot
         t_s = r.time_s
-        self._read()
+        # _read, inline: a call a tick saved
+        self.in_p[:] = r.flange_position()
+        self._in_r33[:] = r.flange_rotation()
+        self._in_jq6[:] = r.flange_jacobian()
+        self.in_w[:] = r.wrench()
         if self._estimating:
             self._estimate()
         clock = self.signals.clock
@@ -592,10 +597,9 @@ class Executor:
     def _record(self, t_s: float) -> None:
         row = self.trace.next_row()
         r = self.robot
-        row[self._col_time] = t_s
-        row[self._col_state] = self.state.index
-        # The groups q .. qdot are adjacent in the row (TraceLayout's order) and in the
-        # frame (setup), which holds all but q and wrench_raw already.
+        # The groups time .. qdot are adjacent in the row (TraceLayout's order) and in the
+        # frame (setup), which holds all but time, q and wrench_raw already.
+        self._frame_time[0] = t_s
         self._frame_q[:] = r.joint_positions()
         self._frame_raw[:] = r.wrench_raw()
         row[self._cols_body] = self._frame
