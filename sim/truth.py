@@ -196,6 +196,15 @@ class ContactPeak:
             return
         tool = self._tool_geoms
         best = self.peak_n * self.peak_n
+        if self._elliptic:
+            # Every contact's force rows are among efc_force's, so no contact's squared
+            # norm exceeds the sum of squares of them all: below the peak (less room for
+            # the rounding of either sum), no contact can raise it. After the first
+            # impact, nearly every sample ends here (seeds 0, 1: all but 2-3 of ~5000 in
+            # contact), for a dot product instead of the walk over the contacts.
+            efc = d.efc_force
+            if float(efc.dot(efc)) < best * (1.0 - 1e-9):
+                return
         contacts = self._contacts
         where: list[int] | None = None  # the contacts' efc rows, read at the first tool one
         for c, (g1, g2) in enumerate(contacts.geom.tolist()):
@@ -204,8 +213,7 @@ class ContactPeak:
                 # fraction of the cost (indexing and arithmetic on np.float64 ~0.1 us each).
                 if self._elliptic:
                     if where is None:
-                        where, dims, efc = (contacts.efc_address.tolist(),
-                                            contacts.dim.tolist(), d.efc_force)
+                        where, dims = contacts.efc_address.tolist(), contacts.dim.tolist()
                     a = where[c]
                     if a < 0:  # excluded: no force (mj_contactForce's zeros)
                         continue
