@@ -16,7 +16,6 @@ from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.cluster import AgglomerativeClustering
 
 from dsl.observation_model import (
     STATISTICS,
@@ -148,6 +147,10 @@ def distinction_rate(cluster: list[int], transitions: list[tuple[str, str]],
 def ward_clusters(z: FloatArray, k: int) -> list[int]:
     if k == 1 or len(z) < 2:
         return [0] * len(z)
+    # scikit-learn costs ~2 s to import: only learning clusters, so every other command
+    # (check's 1 s budget among them) starts without it.
+    from sklearn.cluster import AgglomerativeClustering
+
     return [int(c) for c in AgglomerativeClustering(n_clusters=k, linkage="ward").fit_predict(z)]
 
 

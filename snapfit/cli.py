@@ -31,7 +31,7 @@ from snapfit.errors import (
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
-from snapfit.outdir import OutputExistsError, refuse_existing
+from snapfit.outdir import OutputExistsError, OutputPathError, refuse_existing
 from snapfit.report import check_text
 from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
 from snapfit.watcher import Watcher
@@ -142,14 +142,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 # --- operator tools: fmt, schema, explain -----------------------------------------------------
 
 SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
-
-
-class OutputPathError(UsageError):
-    """``-o PATH`` cannot be written (a missing folder, no permission). ``path``: the path."""
-
-    def __init__(self, path: str, reason: str) -> None:
-        self.path = path
-        super().__init__(f"cannot write {path}: {reason}")
 
 
 def _write_new(path: str | None, text: str) -> None:

@@ -177,6 +177,9 @@ def cmd_design(args: argparse.Namespace) -> int:
     text_out = out.with_suffix(".txt")
     if args.depth < 1:
         raise UsageError(f"--depth must be >= 1, got {args.depth}")
+    if out.suffix not in (".task", ".yaml", ".yml", ".json"):
+        raise UsageError(f"-o {out}: the tree is written as .task or .yaml (the task with its "
+                         "tree section) or as .json (the tree alone)")
     graph = Path(args.graph) if args.graph else None
     refuse_existing(out, text_out, graph)
     task = dsl.load(Path(args.file))
@@ -192,8 +195,15 @@ def cmd_design(args: argparse.Namespace) -> int:
     declared = declared_elements(task)
     if declared is not None and not set(model.elements) <= declared:
         missing = sorted(set(model.elements) - declared)
-        raise UsageError(f"{args.file}: declares no element {missing} of {args.observations}")
+        raise UsageError(f"{args.file}: declares no element {', '.join(missing)} of "
+                         f"{args.observations}")
     belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief
+    tried = {r.initial_state for e in model.elements.values() for r in e.transitions}
+    unknown = sorted(set(belief) - tried - {model.goal})
+    if unknown and args.initial_belief:
+        raise UsageError(f"--initial-belief: no trial of {args.observations} started from "
+                         f"{', '.join(unknown)} (the trials started from "
+                         f"{', '.join(sorted(tried))})")
     if not belief:
         raise UsageError(f"{args.observations}: holds no initial concept; give "
                          "--initial-belief S1=1,S2=1,...")

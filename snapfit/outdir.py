@@ -16,13 +16,28 @@ class OutputExistsError(UsageError):
     """A file a command is to write exists already: nothing the user had is overwritten."""
 
 
+class OutputPathError(UsageError):
+    """A file a command is to write cannot be (a missing folder, no permission)."""
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        super().__init__(f"cannot write {path}: {reason}")
+
+
 def refuse_existing(*paths: Path | str | None) -> None:
-    """Fail, before any work, if one of the files a command will write exists (``None``:
-    an output not asked for)."""
+    """Fail, before any work, if one of the files a command will write exists, or has no
+    folder to go in (``None``: an output not asked for). Without this a long fit would end
+    on its write."""
     for path in paths:
-        if path is not None and str(path) and Path(path).exists():
+        if path is None or not str(path):
+            continue
+        if Path(path).exists():
             raise OutputExistsError(f"{path}: exists; nothing is ever overwritten (give a new "
                                     "file name)")
+        folder = Path(path).parent
+        if not folder.is_dir():
+            raise OutputPathError(str(path), f"no folder {folder} (make it first, or give "
+                                  "another path)")
 
 
 def check_out_parent(parent: Path) -> None:

@@ -50,6 +50,13 @@ def test_learn_evaluate_and_plot(traced_sweep: Path, tmp_path: Path,
     assert png.stat().st_size > 1000
     # nothing is overwritten
     assert main(["learn", "snap", "--from", str(traced_sweep), "--out", str(model)]) == 2
+    # an output with no folder to go in is refused before the fit, not after it (exit 2)
+    capsys.readouterr()
+    nowhere = tmp_path / "no_folder" / "snap.json"
+    assert main(["learn", "snap", "--from", str(traced_sweep), "--out", str(nowhere)]) == 2
+    assert f"no folder {nowhere.parent}" in capsys.readouterr().err
+    assert main(["learn", "snap", "--evaluate", str(model), "--from", str(traced_sweep),
+                 "--plot", str(nowhere.with_suffix(".png"))]) == 2
 
 
 def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

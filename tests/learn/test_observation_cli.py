@@ -137,6 +137,9 @@ def test_design_weights_and_belief_from_the_command_line(
     (["--depth", "0"], "--depth must be >= 1"),
     (["--initial-belief", "S1"], "is not STATE=WEIGHT"),
     (["--weights=-1,1"], "weights must be >= 0"),
+    (["--initial-belief", "S99=1"], "no trial of"),  # a state the trials never started from
+    (["-o", "tree.png"], "the tree is written as .task or .yaml"),  # the last -o counts
+    (["-o", "/no/such/folder/t.json"], "no folder /no/such/folder"),  # before any work
 ])
 def test_design_refuses_bad_options(model_path: Path, tmp_path: Path,
                                     capsys: pytest.CaptureFixture[str], extra: list[str],
