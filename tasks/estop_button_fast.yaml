@@ -1,15 +1,16 @@
 # The YAML twin of estop_button_fast.task, GENERATED with it by
-#   assembly-run learn approach --from /work/fastgen/estop_button-sweep-20261215-173328 --out tasks/models/approach.json --k-sigma 2 --speed-factor 2 --effective-mass 4 --search slow_z_search --search y_search --search x_search --task tasks/estop_button.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
+#   assembly-run learn approach --from /tmp/estop_plain/estop_button_fast_plain-sweep-20261215-223852 --out tasks/models/approach.json --k-sigma 2 --speed-factor 3 --effective-mass 4 --search slow_z_search --search y_search --search x_search --search drop --task /tmp/estop_plain/estop_button_fast_plain.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
 # do not edit; remake both together.
 task: estop_button_fast
 version: 1
-description: Insert the switch into slot 3 and snap it home.
+description: 'Insert the switch into slot 3 and snap it home: the fast design (docs/approach.md).'
 
 params:
   contact_force: 3 N
-  contact_gain: 1 mm/s/N
-  level_speed: 15 deg/s
+  contact_gain: 1.5 mm/s/N
+  level_speed: 45 deg/s
   push_force: 20 N
+  push_gain: 1 mm/s/N
   lean_torque: 0.1 N m
 
 robot:
@@ -82,36 +83,22 @@ states:
   approach:
     description: Go above the box, beside the slot, the switch tilted corner-first.
     constraints:
-      x: {position: 5.5 mm}
-      y: {position: 18.5 mm}
-      z: {position: 16 mm}
-      phi: {position: 0 deg}
-      theta: {position: 12 deg}
-      psi: {position: 12 deg}
+      x: {position: 5.5 mm, gain: 32 /s}
+      y: {position: 18.5 mm, gain: 32 /s}
+      z: {position: 13 mm, gain: 32 /s}
+      phi: {position: 0 deg, gain: 32 /s}
+      theta: {position: 12 deg, gain: 32 /s}
+      psi: {position: 12 deg, gain: 32 /s}
     until:
-      - "abs(error(y)) < 0.3 mm and abs(error(z)) < 0.3 mm and abs(error(theta)) < 0.2 deg and abs(error(psi)) < 0.2 deg -> fast_z_search"
+      - "abs(error(y)) < 0.3 mm and abs(error(z)) < 0.3 mm and abs(error(theta)) < 0.2 deg and abs(error(psi)) < 0.2 deg -> slow_z_search"
     timeout: 4 s -> failed
-
-  fast_z_search:
-    description: Down fast to just above where the box top may be.
-    constraints:
-      x: hold
-      y: hold
-      z: {velocity: -40 mm/s}
-      phi: hold
-      theta: hold
-      psi: hold
-    until:
-      - "z < 13 mm -> slow_z_search"
-      - "Fz > 5 N -> level_on_top"
-    timeout: 2 s -> failed
 
   slow_z_search:
     description: Down slowly until the lowest corner touches the box top.
     constraints:
       x: hold
       y: hold
-      z: {velocity: -15 mm/s, profile: models/approach.json}
+      z: {velocity: -18 mm/s, profile: models/approach.json}
       phi: hold
       theta: hold
       psi: hold
@@ -129,11 +116,11 @@ states:
       y: {force: 0 N, gain: 3 mm/s/N}
       z: {force: 8 N, gain: contact_gain}
       phi: hold
-      theta: {velocity: -20 deg/s}
+      theta: {velocity: -60 deg/s}
       psi: hold
     until:
       - "theta < 0.2 deg -> start_turn"
-    timeout: 3 s -> failed
+    timeout: 1 s -> failed
 
   start_turn:
     description: Start turning about x on the resting edge.
@@ -143,7 +130,7 @@ states:
       z: {force: 8 N, gain: contact_gain}
       phi: hold
       theta: hold
-      psi: {velocity: -10 deg/s}
+      psi: {velocity: -15 deg/s}
     until:
       - "time_in_state > 0.15 s -> estimate_grasp"
     timeout: 1 s -> failed
@@ -156,7 +143,7 @@ states:
       z: {force: 8 N, gain: contact_gain}
       phi: hold
       theta: hold
-      psi: {velocity: -10 deg/s}
+      psi: {velocity: -15 deg/s}
     until:
       - "psi < 5 deg -> tilt_back"
     timeout: 2 s -> failed
@@ -168,8 +155,8 @@ states:
       y: {force: 0 N, gain: 3 mm/s/N}
       z: {force: contact_force, gain: contact_gain}
       phi: hold
-      theta: {position: 12 deg}
-      psi: {position: 12 deg}
+      theta: {position: 8 deg, gain: 32 /s}
+      psi: {position: 8 deg, gain: 32 /s}
     until:
       - "abs(error(theta)) < 0.3 deg and abs(error(psi)) < 0.3 deg and abs(Fy) < 1 N -> y_search"
     timeout: 2 s -> failed
@@ -200,13 +187,13 @@ states:
       theta: hold
       psi: hold
     until:
-      - "time_in_state > 0.15 s -> x_search"
+      - "time_in_state > 0.1 s -> x_search"
     timeout: 1 s -> failed
 
   x_search:
     description: Slide in -x, pressed into the far wall, until the side wall.
     constraints:
-      x: {velocity: -8 mm/s, profile: models/approach.json}
+      x: {velocity: -16 mm/s}
       y: {force: contact_force, gain: contact_gain}
       z: {force: contact_force, gain: contact_gain}
       phi: hold
@@ -230,7 +217,7 @@ states:
       psi: hold
     until:
       - "theta < 0.2 deg -> rotate_psi"
-    timeout: 3 s -> failed
+    timeout: 1 s -> failed
 
   rotate_psi:
     description: Level the switch about x until it drops into the opening.
@@ -242,21 +229,50 @@ states:
       theta: {position: 0 deg}
       psi: {velocity: -level_speed}
     until:
-      - "psi < 0.2 deg -> push"
+      - "psi < 0.2 deg -> enter"
     timeout: 3 s -> failed
+
+  enter:
+    description: Press the switch past the opening's rim, where it rests after the rotation.
+    constraints:
+      x: {force: 0 N, gain: contact_gain}
+      y: {force: 0 N, gain: contact_gain}
+      z: {force: push_force, gain: push_gain}
+      phi: {force: 0 N m}
+      theta: {position: 0 deg}
+      psi: {force: lean_torque}
+    until:
+      - "travel(z) < -2.5 mm -> drop"
+    timeout: 1 s -> failed
+
+  drop:
+    description: Down through the opening, the switch free, until it meets the latch.
+    constraints:
+      x: {force: 0 N, gain: contact_gain}
+      y: {force: 0 N, gain: contact_gain}
+      z: {velocity: -30 mm/s, profile: models/approach.json}
+      phi: {force: 0 N m}
+      theta: {position: 0 deg}
+      psi: {force: lean_torque}
+    until:
+      - "Fz > 3 N -> push"
+    timeout: 3 s -> failed
+    fail_if:
+      - "travel(z) < -30 mm"
+    on_failure: failed
 
   push:
     description: Push down with 20 N until the snap.
     constraints:
       x: {force: 0 N, gain: contact_gain}
       y: {force: 0 N, gain: contact_gain}
-      z: {force: push_force, gain: contact_gain}
+      z: {force: push_force, gain: push_gain}
       phi: {force: 0 N m}
       theta: {position: 0 deg}
       psi: {force: lean_torque}
     until:
       - "snap(model=\"models/snap.json\") -> seat"
-      - "time_in_state > 2 s and abs(z + 26 mm) < 1 mm -> seat"
+      - "time_in_state > 0.4 s and abs(z + 26 mm) < 1 mm -> seat"
     timeout: 3 s -> failed
 
   seat:
@@ -264,12 +280,12 @@ states:
     constraints:
       x: {force: 0 N, gain: contact_gain}
       y: {force: 0 N, gain: contact_gain}
-      z: {force: push_force, gain: contact_gain}
+      z: {force: push_force, gain: push_gain}
       phi: {force: 0 N m}
       theta: {position: 0 deg}
       psi: {force: lean_torque}
     until:
-      - "time_in_state > 0.15 s -> lift"
+      - "time_in_state > 0.05 s -> lift"
     timeout: 1 s -> failed
 
   lift:
@@ -277,7 +293,7 @@ states:
     constraints:
       x: hold
       y: hold
-      z: {velocity: 5 mm/s}
+      z: {velocity: 30 mm/s}
       phi: hold
       theta: hold
       psi: hold
@@ -298,8 +314,8 @@ states:
       theta: hold
       psi: hold
     until:
-      - "time_in_state > 0.25 s and abs(z + 26 mm) < 1 mm -> done"
-      - "time_in_state > 0.25 s -> failed"
+      - "time_in_state > 0.2 s and abs(z + 26 mm) < 1 mm -> done"
+      - "time_in_state > 0.2 s -> failed"
     timeout: 1 s -> failed
 
 estimators:

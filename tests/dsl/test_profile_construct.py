@@ -124,6 +124,6 @@ def test_explain_lists_each_profile(capsys: pytest.CaptureFixture[str]) -> None:
     assert "-12 mm/s (profile models/approach.json)" in out
     section = out.split("approach profiles (move ... profile, docs/approach.md)\n")[1]
     lines = section.split("\n\n")[0].splitlines()
-    assert [ln.split()[0] for ln in lines] == ["slow_z_search", "y_search", "x_search"]
-    assert "y_search y (models/approach.json): 24.00 mm/s until y = 3.10 mm, then " \
+    assert [ln.split()[0] for ln in lines] == ["slow_z_search", "y_search", "drop"]
+    assert "y_search y (models/approach.json): 36.00 mm/s until y = 3.24 mm, then " \
            "12.00 mm/s" in lines[1]

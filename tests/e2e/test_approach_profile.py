@@ -1,9 +1,9 @@
 """End to end: the shipped fast task's searches run their learned profiles on the MuJoCo arm.
 
-Same seed, same scene: the profiled searches of tasks/estop_button_fast.task are shorter
-than those of tasks/estop_button.task, the searched output moves at the fast speed before
-the profile's edge and at the state's own speed after it, the search still ends on its own
-force guard, and the verdict still agrees with the simulator's truth.
+Same seed, same scene: the profiled slide of tasks/estop_button_fast.task is shorter
+than that of tasks/estop_button.task, the searched output moves at the fast speed before
+the profile's edge and at the state's own speed after it, the searches still end on their own
+force guards, and the verdict still agrees with the simulator's truth.
 """
 
 from __future__ import annotations
@@ -41,10 +41,9 @@ def test_profiled_searches_are_shorter_and_still_end_on_their_guards(pair) -> No
     assert fast.sim_truth["seated"] and fast.sim_truth["snapped"]
     assert fast.result.cycle_time_s < base.result.cycle_time_s
     t_fast, t_base = _durations(fast.result.states), _durations(base.result.states)
-    for name in ("y_search", "x_search"):
-        assert t_fast[name] < t_base[name] - 0.1, name
+    assert t_fast["y_search"] < t_base["y_search"] - 0.1
     exits = {v.name: v.exit for v in fast.result.states}
-    assert exits["y_search"] == "Fy > 3 N" and exits["x_search"] == "Fx > 3 N"
+    assert exits["y_search"] == "Fy > 3 N" and exits["drop"] == "Fz > 3 N"
 
 
 def test_the_output_moves_fast_before_the_edge_and_slow_after(pair) -> None:  # type: ignore[no-untyped-def]

@@ -43,10 +43,11 @@ def _task_with(tmp_path: Path, line: str, model: dict[str, Any] | str | None) ->
 
 
 def test_the_shipped_fast_task_drives_its_three_searches() -> None:
-    """Each profiled search gets the model's fast speed and edge, and its own slow speed."""
+    """Each profiled search gets the model's fast speed and edge, and its own slow speed
+    (x_search has no fast phase in the model, so the task does not name it there)."""
     profiles = load_speed_profiles(dsl.load(FAST))
     model = _model()["profiles"]
-    assert set(profiles) == {"slow_z_search", "y_search", "x_search"}
+    assert set(profiles) == {"slow_z_search", "y_search", "drop"}
     [y] = profiles["y_search"]
     assert (y.output, y.slow, y.fast, y.edge) == (
         "y", -0.012, model["y_search"]["fast_speed"], model["y_search"]["edge"])
