@@ -14,9 +14,11 @@ import shlex
 from pathlib import Path
 
 import dsl
+from dsl.model import Task
 from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
+from runtime.snap_models import model_path, model_refs
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, new_model_option
@@ -55,6 +57,21 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
                    "exist; needs --write-task)")
 
 
+def _refuse_unfound_snap_models(task: Task, write_task: Path) -> None:
+    """The profiled task keeps the source's ``snap(model="...")`` as written, so a relative
+    model path is then read from ``write_task``'s folder: refuse, before any work, a folder
+    where the source's models are not (the task would not pass ``check``)."""
+    folder = write_task.absolute().parent
+    lost = sorted({r.keyword.value for r in model_refs(task)
+                   if model_path(task, r.keyword.value).is_file()
+                   and not (folder / Path(r.keyword.value).expanduser()).is_file()})
+    if lost:
+        raise UsageError(f"--write-task {write_task}: the task names snap model "
+                         f"{', '.join(lost)} relative to its own folder, and {folder} has "
+                         "none; write the profiled task beside the source task, or copy the "
+                         "model files there first")
+
+
 def cmd_learn_approach(args: argparse.Namespace) -> int:
     """Read a sweep made with --traces, record where each guarded search (a velocity
     move ending on a force condition) made contact, fit mean, std, min/max, and write a
@@ -71,6 +88,8 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.sweep}: no such sweep folder")
     if args.effective_mass <= 0 or args.speed_factor < 1 or args.k_sigma < 0:
         raise UsageError("--effective-mass must be > 0, --speed-factor >= 1, --k-sigma >= 0")
+    if args.task is not None:
+        _refuse_unfound_snap_models(dsl.load(Path(args.task)), Path(args.write_task))
     try:
         model = learn_approach(args.sweep, args.effective_mass, args.k_sigma,
                                args.speed_factor, searches=args.search)

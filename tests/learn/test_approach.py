@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import shutil
 from pathlib import Path
 
 import pytest
@@ -194,6 +195,11 @@ def test_learn_approach_command_writes_model_and_task(sweep: Path, tmp_path: Pat
     out, task = tmp_path / "m.json", tmp_path / "fast.task"
     args = ["learn", "approach", "--from", str(sweep), "--out", str(out),
             "--search", "y_search", "--task", str(TASK), "--write-task", str(task)]
+    # The source's snap model is named relative to the task's folder: refused where the
+    # new task would not find it, before anything is written; accepted once it is there.
+    assert main(args) == 2 and not out.exists() and not task.exists()
+    (tmp_path / "models").mkdir()
+    shutil.copy(TASK.parent / "models" / "snap.json", tmp_path / "models" / "snap.json")
     assert main(args) == 0
     assert load_model(out)["settings"]["searches"] == ["y_search"]
     text = task.read_text()
@@ -230,6 +236,8 @@ def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path
     assert main([*base, "--write-yaml", str(twin)]) == 2
     assert "--write-yaml needs --write-task" in capsys.readouterr().err
     assert not out.exists() and not twin.exists()
+    (tmp_path / "models").mkdir()
+    shutil.copy(TASK.parent / "models" / "snap.json", tmp_path / "models" / "snap.json")
     assert main([*base, "--task", str(TASK), "--write-task", str(task),
                  "--write-yaml", str(twin)]) == 0
     assert dsl.load(twin) == dsl.load(task)
