@@ -8,7 +8,7 @@ Everything that reads, writes or checks the field derives from that one entry: t
 ``.task`` readers and writers (the key, the dimension, which keys are required), the JSON
 Schema (the unit pattern), the builder (the dimension of its argument), and the range check,
 which both syntaxes and the builder report with one message
-(``1e999 N is out of range; a force limit is between 0 N and 1000 N``). The model validates
+(``1e999 N is out of range; a force limit is above 0 N and at most 1000 N``). The model validates
 the range too, so a task built any other way (a snapshot, ``model_validate``) cannot hold a
 value out of it: no number can turn a safety limit off.
 
@@ -75,16 +75,18 @@ class Q:
         return format_quantity(value_si, self.dims) if self.dims is not None else repr(value_si)
 
     def range_words(self) -> str:
-        """``"between 0 N and 1000 N"``, ``"at least 0 N"``, ``"a finite number"``."""
-        low = self.above if self.above is not None else self.least
-        if low is not None and self.upto is not None:
-            return f"between {self.show(low)} and {self.show(self.upto)}"
+        """``"above 0 N and at most 1000 N"``, ``"between 0 s and 10 s"``, ``"at least 0 N"``,
+        ``"a finite number"``."""
+        if self.above is not None and self.upto is not None:  # the low end excluded
+            return f"above {self.show(self.above)} and at most {self.show(self.upto)}"
+        if self.least is not None and self.upto is not None:
+            return f"between {self.show(self.least)} and {self.show(self.upto)}"
         if self.above == 0 and self.dims is None:
             return "positive"
         if self.above is not None:
             return f"above {self.show(self.above)}"
-        if low is not None:
-            return f"at least {self.show(low)}"
+        if self.least is not None:
+            return f"at least {self.show(self.least)}"
         if self.upto is not None:
             return f"at most {self.show(self.upto)}"
         return "a finite number"

@@ -114,7 +114,7 @@ def test_limits_and_distributions_check_units() -> None:
         limits(force=60 * Nm, torque=5 * Nm, joint_speed=60 * deg_s)
     with pytest.raises(DimensionError, match="mix a length"):
         uniform(-3 * mm, 3 * deg)
-    with pytest.raises(TaskFileError, match="a force limit is between 0 N and 1000 N"):
+    with pytest.raises(TaskFileError, match="a force limit is above 0 N and at most 1000 N"):
         limits(force=-1 * N, torque=5 * Nm, joint_speed=60 * deg_s)
 
 

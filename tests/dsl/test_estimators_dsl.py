@@ -83,7 +83,7 @@ def _errors(text: str, syntax: str) -> list[str]:
     (("states: [estimate_grasp]", "states: [done]"), ("in estimate_grasp", "in done"),
      "'done' is a final state"),
     (("initial_std: 3 mm ", "initial_std: -3 mm "), ("initial_std 3 mm", "initial_std -3 mm"),
-     "is out of range; an estimator's initial std is between 0 mm and 1000 mm"),
+     "is out of range; an estimator's initial std is above 0 mm and at most 1000 mm"),
     (("measurement_noise: 2 mm/s", "measurement_noise: 2 mm"),
      ("measurement_noise 2 mm/s", "measurement_noise 2 mm"), "velocity"),
 ])

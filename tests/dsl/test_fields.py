@@ -68,7 +68,7 @@ def test_the_builder_takes_the_force_range_by_the_same_name() -> None:
 
 @pytest.mark.parametrize(("yaml_value", "task_value", "message"), [
     ("force_range: -1 N", "force_range -1 N",
-     "-1 N is out of range; a force range is between 0 N and 10000 N"),
+     "-1 N is out of range; a force range is above 0 N and at most 10000 N"),
     ("force_range: 200 kg", "force_range 200 kg",
      "a force range must be a force [N], got a mass [kg] ('kg')"),
     ("force_range: .nan N", "force_range 1e999 N", "is out of range; a force range is"),
@@ -111,7 +111,7 @@ def test_every_float_field_of_the_model_declares_a_quantity() -> None:
 
 def test_the_model_refuses_out_of_range_values_however_it_is_built() -> None:
     """A snapshot or model_validate cannot hold an infinite limit or a zero period either."""
-    with pytest.raises(ValidationError, match="a force limit is between 0 N and 1000 N"):
+    with pytest.raises(ValidationError, match="a force limit is above 0 N and at most 1000 N"):
         m.Limits(max_force_n=math.inf, max_torque_nm=5.0, max_joint_speed_rad_s=1.0)
     with pytest.raises(ValidationError, match="not a whole number of physics steps"):
         q = q_of(m.RobotSpec, "control_period_s")
@@ -131,7 +131,7 @@ def test_the_control_period_range(value: float, ok: bool) -> None:
 
 def test_range_words() -> None:
     """The range in words, as the messages give it."""
-    assert Q(FORCE, "f", "a force", above=0, upto=10).range_words() == "between 0 N and 10 N"
+    assert Q(FORCE, "f", "a force", above=0, upto=10).range_words() == "above 0 N and at most 10 N"
     assert Q(TIME, "t", "a time", least=0).range_words() == "at least 0 s"
     assert Q(None, "g", "a gain", above=0).range_words() == "positive"
     assert Q(None, "v", "a velocity").range_words() == "a finite number"

@@ -122,7 +122,7 @@ def test_a_folded_value_is_still_range_checked() -> None:
     text = PARAMS_TASK.replace("15 * press", "300 * press")
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(text, "p.task", "task")
-    assert "is out of range; a force limit is between 0 N and 1000 N" in e.value.first.message
+    assert "is out of range; a force limit is above 0 N and at most 1000 N" in e.value.first.message
 
 
 @pytest.mark.parametrize("syntax", ["task", "yaml"])

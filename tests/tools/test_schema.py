@@ -119,7 +119,7 @@ def test_the_sensor_force_range_is_in_the_schema_from_its_model_field_alone() ->
     """force_range was added as one model field: the schema has it, optional, with its unit."""
     sensor = dsl.task_schema()["properties"]["scene"]["properties"]["sensor"]
     assert "force_range" in sensor["properties"] and "force_range" not in sensor["required"]
-    assert "between 0 N and 10000 N" in sensor["properties"]["force_range"]["description"]
+    assert "above 0 N and at most 10000 N" in sensor["properties"]["force_range"]["description"]
 
 
 @pytest.mark.parametrize(("value", "valid"), [
