@@ -41,6 +41,7 @@ def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
     head = tree.children[0]
     if isinstance(head, Token):
         fields["model"] = b.text_of(head)
+        b.mark_value("robot.model", head)
     seen: dict[str, Any] = {}
     failed = False
     quantities = keyed(m.RobotSpec)
@@ -53,11 +54,14 @@ def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
             args = item.children
             if word in ("mjcf", "interface", "flange", "ft_sensor"):
                 fields[word] = b.text_of(args[0])
+                b.mark_value(path, args[0])
                 why = preset_problem("RobotSpec", fields[word]) if word == "interface" else None
                 if why is not None:
                     raise b.fail(args[0], why, path)
             elif word == "joints":
                 fields["joints"] = tuple(str(t) for t in tokens(item))
+                for i, t in enumerate(tokens(item)):
+                    b.mark_value(f"{path}[{i}]", t)
             elif word in quantities:
                 field, q = quantities[word]
                 fields[field] = b.field_value(args[0], path, q)
@@ -122,6 +126,7 @@ def _scene(b: Builder, tree: Tree[Token]) -> m.SceneSpec:
     uncertainties: dict[str, m.Distribution] = {}
     fields: Fields = {"name": b.text_of(head), "params": params,
                       "uncertainties": uncertainties}
+    b.mark_value("scene.name", head)
     seen: dict[str, Any] = {}
     failed = False
     for item in subtrees(tree):
@@ -157,6 +162,7 @@ def _frame(b: Builder, tree: Tree[Token], path: str) -> m.FrameSpec:
     _, source, ref = tree.children
     assert isinstance(source, Token)
     kind = b.choice(source, ["scene", "robot"], "frame source", path)
+    b.mark_value(f"{path}.{kind}", ref)
     return b.build(m.FrameSpec, {"source": kind, "ref": b.text_of(ref)}, tree, path)
 
 

@@ -92,6 +92,12 @@ class Builder:
             self.out.anchors.append((pos.line, pos.col, path))
         return pos
 
+    def mark_value(self, path: str, item: Item) -> None:
+        """Record that the value of ``path`` is the name at ``item`` (``ft_sensr`` of
+        ``ft_sensor ft_sensr``): a problem found with it after the load (a site the robot
+        model lacks) is shown at the name, as YAML shows it at its value, not its key."""
+        self.out.source.values[path] = self.pos(item)
+
     def choice(self, tok: Token, choices: list[str], what: str, path: str) -> str:
         """``tok`` must be one of ``choices``; else an error with a suggestion."""
         word = str(tok)

@@ -11,6 +11,7 @@ Rewrite with ``pytest --update-golden``.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -54,3 +55,24 @@ def test_a_scene_or_robot_mistake_is_shown_at_its_token(
     assert "Traceback" not in err
     assert_golden(f"cli/scene_errors/{case}_{syntax}.txt",
                   err.replace(str(tmp_path) + "/", ""), request)
+
+
+NAMES = ["sensor_site_misspelt", "joint_misspelt", "scene_frame_misspelt",
+         "robot_model_misspelt", "scene_name_misspelt"]
+
+
+@pytest.mark.parametrize("case", NAMES)
+def test_a_misspelt_name_of_a_task_file_has_its_caret_on_the_name(
+        case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """In the .task syntax, as in YAML, the column is where the misspelt name starts,
+    not the statement's keyword (``ft_sensor ft_sensr``: at ``ft_sensr``)."""
+    old, new = CASES[case]["task"]
+    name = next(w for w in re.findall(r"\w+", new) if w not in re.findall(r"\w+", old))
+    shipped = (ROOT / "tasks" / "estop_button.task").read_text(encoding="utf-8")
+    path = beside_task_models(tmp_path) / f"{case}.task"
+    path.write_text(shipped.replace(old, new), encoding="utf-8")
+    assert main(["check", str(path)]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    line, col = map(int, re.match(r".*?\.task:(\d+):(\d+):", first).groups())  # type: ignore[union-attr]
+    text = path.read_text(encoding="utf-8").splitlines()[line - 1]
+    assert re.match(rf"{name}\b", text[col - 1:]), (first, text)
