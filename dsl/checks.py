@@ -21,7 +21,7 @@ from collections.abc import Mapping
 from dsl import model as m
 from dsl.cycle_checks import cycle_diagnostics
 from dsl.element_checks import element_diagnostics
-from dsl.errors import Diagnostic, SourcePos
+from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.exit_checks import dead_exit_diagnostics
 from dsl.expression_tree import Call, Expr, Name
@@ -54,9 +54,9 @@ class _Found:
         self.incomplete_chain = False
         """A chain lacks coordinates: the names it lacks are not reported again elsewhere."""
 
-    def error(self, message: str, key_path: str, pos: SourcePos | None = None,
+    def error(self, message: str | Problem, key_path: str, pos: SourcePos | None = None,
               hint: str = "") -> None:
-        self.diags.append(Diagnostic(message, pos, key_path=key_path, hint=hint))
+        self.diags.append(Problem.of(message).at(pos, key_path, hint))
 
     def warn(self, message: str, key_path: str, pos: SourcePos | None = None,
              hint: str = "") -> None:

@@ -30,6 +30,17 @@ class SourcePos:
 
 
 @dataclass(frozen=True)
+class WrongDims:
+    """A quantity of the wrong dimension, as its diagnostic records it: ``written``, the
+    unit as written (for a bare parameter, its name: ``contact_gain``), and ``got``, the
+    dimension it has, in words. :mod:`dsl.param_misuse` groups the uses of one parameter
+    by these fields, not by the message's text."""
+
+    written: str
+    got: str
+
+
+@dataclass(frozen=True)
 class Diagnostic:
     """One problem found in a task file.
 
@@ -44,6 +55,7 @@ class Diagnostic:
     severity: str = "error"
     source_line: str = ""
     hint: str = ""
+    wrong_dims: WrongDims | None = None
 
     def render(self) -> str:
         """The human text: ``file:line:col: error: message``, excerpt with caret, hint."""
@@ -94,6 +106,25 @@ def retagged(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
     """A sub-parser's diagnostics (expressions) taken over at ``path``, where they have none."""
     return [Diagnostic(d.message, d.pos, key_path=d.key_path or path, severity=d.severity,
                        hint=d.hint) for d in diagnostics]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Why a value is wrong, before it has a place in the file: the message, and for a
+    quantity of the wrong dimension its :class:`WrongDims` (``dsl.yaml.reader.dims_problem``)."""
+
+    message: str
+    wrong_dims: WrongDims | None = None
+
+    @staticmethod
+    def of(why: str | Problem) -> Problem:
+        return why if isinstance(why, Problem) else Problem(why)
+
+    def at(self, pos: SourcePos | None, key_path: str, hint: str = "",
+           severity: str = "error") -> Diagnostic:
+        """The diagnostic of this problem at ``pos`` (key path ``key_path``)."""
+        return Diagnostic(self.message, pos, key_path=key_path, severity=severity, hint=hint,
+                          wrong_dims=self.wrong_dims)
 
 
 class TaskFileError(SnapfitError):

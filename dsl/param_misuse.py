@@ -5,21 +5,18 @@ complaints at the uses and none at the declaration. :func:`collapsed` keeps the 
 error as it is (the message says what that use needs), names the declaration's line in its
 hint, and drops the later uses of the same parameter with the same mismatch.
 
-The uses are recognised by the one message every reader and the builder give for a
-quantity of the wrong dimension (``dsl.yaml.reader.dims_problem``: ``... must be X, got Y
-('NAME')``), where ``NAME`` is a declared parameter: a bare parameter, no expression.
+The uses are recognised by the :class:`~dsl.errors.WrongDims` that every reader gives a
+quantity of the wrong dimension (``dsl.yaml.reader.dims_problem``), whose ``written`` is a
+declared parameter: a bare parameter, no expression.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import re
 from collections.abc import Mapping
 
 from dsl.errors import Diagnostic
 from dsl.model import Param
-
-_MISUSE = re.compile(r" must be .+, got (?P<got>.+) \('(?P<name>[A-Za-z_]\w*)'\)$")
 
 
 def _order(d: Diagnostic) -> tuple[int, int, int]:
@@ -31,21 +28,26 @@ def collapsed(diags: list[Diagnostic], params: Mapping[str, Param]) -> list[Diag
     first use (file order), with a hint naming the declaration's line."""
     uses: dict[tuple[str, str], list[Diagnostic]] = {}
     for d in sorted(diags, key=_order):
-        found = _MISUSE.search(d.message)
-        if found and found["name"] in params:
-            uses.setdefault((found["name"], found["got"]), []).append(d)
+        key = _misuse(d, params)
+        if key is not None:
+            uses.setdefault(key, []).append(d)
     if not uses:
         return diags
     out = []
     for d in diags:
-        found = _MISUSE.search(d.message)
-        key = (found["name"], found["got"]) if found else ("", "")
-        if key not in uses:
+        key = _misuse(d, params)
+        if key is None:
             out.append(d)
         elif uses[key][0] is d:
             out.append(dataclasses.replace(d, hint=_hint(key, params[key[0]], len(uses[key]),
                                                          d.hint)))
     return out
+
+
+def _misuse(d: Diagnostic, params: Mapping[str, Param]) -> tuple[str, str] | None:
+    """(parameter, its dimension in words) when ``d`` is a bare parameter's wrong dimension."""
+    wrong = d.wrong_dims
+    return (wrong.written, wrong.got) if wrong is not None and wrong.written in params else None
 
 
 def _hint(key: tuple[str, str], param: Param, n_uses: int, hint: str) -> str:

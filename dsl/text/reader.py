@@ -20,7 +20,7 @@ from typing import Any
 from lark import Token, Tree
 from pydantic import BaseModel, ValidationError
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagged
+from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word, retagged
 from dsl.expression_parser import expression_from_tree, parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
@@ -75,10 +75,12 @@ class Builder:
             return SourcePos(self.file, item.line or 1, item.column or 1)
         return SourcePos(self.file, getattr(item.meta, "line", 1), getattr(item.meta, "column", 1))
 
-    def fail(self, where: Item | SourcePos, message: str, path: str = "", hint: str = "") -> Skip:
+    def fail(self, where: Item | SourcePos, message: str | Problem, path: str = "",
+             hint: str = "") -> Skip:
         pos = where if isinstance(where, SourcePos) else self.pos(where)
-        self.diags.append(Diagnostic(message, pos, key_path=path, hint=hint))
-        return Skip(message)
+        why = Problem.of(message)
+        self.diags.append(why.at(pos, path, hint))
+        return Skip(why.message)
 
     def absorb(self, err: TaskFileError, path: str) -> Skip:
         self.diags.extend(retagged(err.diagnostics, path))

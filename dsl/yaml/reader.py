@@ -17,7 +17,15 @@ import yaml
 from pydantic import BaseModel, ValidationError
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagged
+from dsl.errors import (
+    Diagnostic,
+    Problem,
+    SourcePos,
+    TaskFileError,
+    WrongDims,
+    field_word,
+    retagged,
+)
 from dsl.fields import Q, renamed_key
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable
@@ -111,11 +119,12 @@ class Reader:
         quoted = isinstance(node, ScalarNode) and node.style in ("'", '"')
         return SourcePos(self.file, mark.line + 1, mark.column + 1 + (1 if quoted else 0))
 
-    def fail(self, where: Node | SourcePos | None, message: str, path: str,
+    def fail(self, where: Node | SourcePos | None, message: str | Problem, path: str,
              hint: str = "") -> Skip:
         pos = self.pos(where) if isinstance(where, Node) else where
-        self.diags.append(Diagnostic(message, pos, key_path=path, hint=hint))
-        return Skip(message)
+        why = Problem.of(message)
+        self.diags.append(why.at(pos, path, hint))
+        return Skip(why.message)
 
     def absorb(self, err: TaskFileError, path: str) -> Skip:
         """Take over the diagnostics of an error raised by a sub-parser (expressions)."""
@@ -279,7 +288,7 @@ class Reader:
         return q
 
 
-def field_problem(field: Q, q: Quantity, written: str) -> str | None:
+def field_problem(field: Q, q: Quantity, written: str) -> str | Problem | None:
     """Why ``q``, read from the text ``written``, is no value of ``field`` (dimension, then
     range). Both syntaxes and the builder report through this one function."""
     if field.dims is not None and q.dims != field.dims:
@@ -287,8 +296,9 @@ def field_problem(field: Q, q: Quantity, written: str) -> str | None:
     return field.problem(q.value_si, " ".join(written.split()))
 
 
-def dims_problem(what: str, q: Quantity, dims: Dims) -> str:
-    """The message for a quantity with the wrong dimension (or no unit at all)."""
+def dims_problem(what: str, q: Quantity, dims: Dims) -> str | Problem:
+    """The message for a quantity with the wrong dimension (or no unit at all); with its
+    :class:`~dsl.errors.WrongDims` when the unit was written and has another dimension."""
     if q.dims == DIMENSIONLESS and dims != DIMENSIONLESS:
         return (f"missing unit: {what} is {dims_noun(dims)}; give the number a unit, "
                 f"e.g. {q.written:g} {dims_unit(dims)}")
@@ -298,4 +308,6 @@ def dims_problem(what: str, q: Quantity, dims: Dims) -> str:
     if regroup is not None:
         return (f"{what} must be {want}; '{q.unit_text}' reads left to right as {regroup[0]}, "
                 f"{dims_words(q.dims)}: write {regroup[1]}")
-    return f"{what} must be {want}, got {dims_words(q.dims)} ('{q.unit_text}')"
+    got = dims_words(q.dims)
+    return Problem(f"{what} must be {want}, got {got} ('{q.unit_text}')",
+                   WrongDims(q.unit_text, got))
