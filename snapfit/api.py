@@ -74,16 +74,28 @@ from dsl.builder.signal_objects import (
     travel,
 )
 from dsl.builder.state import FinalState, StateBuilder
-from dsl.builder.task import ChainBuilder, TaskBuilder
+from dsl.builder.task import ChainBuilder
+from dsl.builder.task import TaskBuilder as _TaskBuilder
 from dsl.model import Task
 from runtime.executor import RunOptions
 from snapfit.errors import UsageError
+from snapfit.model_files import check_model_files
 from snapfit.report import timeline_text
 from snapfit.runner import RunReport, compile_for_scene, run_episode, run_folder, write_outputs
 
 # Task-file syntax by extension, and the dsl function that writes it.
 WRITERS: dict[str, Callable[[Task], str]] = {".yaml": dsl.write_yaml, ".yml": dsl.write_yaml,
                                              ".task": dsl.write_task}
+
+
+class TaskBuilder(_TaskBuilder):
+    """A task built in code (:class:`dsl.builder.task.TaskBuilder`), whose ``build()``
+    also reads the model files the task names (snap models, approach profiles, the tree's
+    observation model), as ``check`` and ``run`` of a task file do: a missing or unfit
+    one is a TaskFileError at the call that names it."""
+
+    def _check_model_files(self, task: Task) -> None:
+        check_model_files(task)
 
 
 class SaveError(UsageError):

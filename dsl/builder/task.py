@@ -308,9 +308,16 @@ class TaskBuilder:
         self.warnings = [d for d in placed if d.severity != "error"]
         if errors:
             raise TaskFileError(errors)
+        self._check_model_files(task)
         for w in self.warnings:  # shown, not only kept: nobody reads t.warnings unasked
             warnings.warn(w.render(), TaskWarning, stacklevel=2)
         return task
+
+
+    def _check_model_files(self, task: m.Task) -> None:
+        """Raise TaskFileError for a model file the task names that is missing or unfit.
+        Reading one takes the runtime, which dsl may not import: ``snapfit.api``'s
+        TaskBuilder does it (``snapfit.model_files``); this one checks the text alone."""
 
 
 def _placed(diags: list[Diagnostic], record: Record) -> list[Diagnostic]:

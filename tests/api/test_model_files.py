@@ -1,0 +1,51 @@
+"""TaskBuilder.build() refuses the model files a task names as check and run of a task
+file do (snapfit.model_files): a missing snap model or approach profile is a TaskFileError
+at the line of the call that names it, with run's message; a good one builds."""
+
+from __future__ import annotations
+
+import pytest
+
+import dsl
+from dsl.errors import TaskFileError
+from snapfit.api import mm_s, snap
+from tests.api.helpers import holding, next_line, small_task
+from tests.paths import TASK_MODELS
+
+
+def test_a_missing_snap_model_is_refused_at_its_call() -> None:
+    t, outs = small_task()
+    st = holding(t, "push", outs)
+    line = next_line()
+    st.until(snap(model="no_such_snap.json"), "done")
+    t.initial(st)
+    with pytest.raises(TaskFileError) as e:
+        t.build()
+    (d,) = e.value.diagnostics
+    assert d.message.startswith("snap model 'no_such_snap.json': ")
+    assert d.pos is not None and (d.pos.file, d.pos.line) == (__file__, line)
+    assert d.key_path == "states.push.until[1]"
+
+
+def test_a_missing_approach_profile_is_refused_at_its_call() -> None:
+    t, outs = small_task()
+    st = t.state("approach")
+    st.hold(*outs[:2], *outs[3:])
+    line = next_line()
+    st.move(outs[2], -5 * mm_s, profile="no_such_profile.json")
+    st.until(snap(model=str(TASK_MODELS / "snap.json")), "done")
+    t.initial(st)
+    with pytest.raises(TaskFileError) as e:
+        t.build()
+    (d,) = e.value.diagnostics
+    assert d.message.startswith("approach model 'no_such_profile.json': ")
+    assert d.pos is not None and (d.pos.file, d.pos.line) == (__file__, line)
+
+
+def test_the_shipped_models_build() -> None:
+    """The same task naming the shipped snap model builds: the check reads the file."""
+    t, outs = small_task()
+    st = holding(t, "push", outs)
+    st.until(snap(model=str(TASK_MODELS / "snap.json")), "done")
+    t.initial(st)
+    assert str(TASK_MODELS / "snap.json") in dsl.to_json(t.build())
