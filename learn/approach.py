@@ -12,7 +12,7 @@ mirror for higher ones): k-sigma covers the spread, the run-to-run maximum the r
 The fast speed is bounded by what the guard can stop in time and by the impact force:
 
     stopping distance d(v) = v * (T + W / 2 + t_det) + v^2 / (2 a_max)
-    impact force      F(v) = v * sqrt(m_eff * k)
+    impact force      F(v) = v * sqrt(m_eff * k)      (dsl.transient_contact)
 
 ``T`` the control period, ``W / 2`` the moving-average filter's delay, ``t_det`` the guard's
 detection time, ``a_max`` the arm's deceleration, ``m_eff`` the arm's effective mass at the
@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, extract_contacts, sweep_request
 from learn.errors import ModelError
@@ -77,20 +78,10 @@ def stopping_distance_m(v_m_s: float, timing: GuardTiming) -> float:
     return v * timing.delay_s + v * v / (2.0 * timing.max_decel_m_s2)
 
 
-def impact_force_n(v_m_s: float, m_eff_kg: float, k_n_m: float) -> float:
-    """F = v sqrt(m_eff k) [N]: the peak force of a contact hit at v [m/s]."""
-    return abs(v_m_s) * math.sqrt(m_eff_kg * k_n_m)
-
-
-def stiffness_from_impact(force_n: float, v_m_s: float, m_eff_kg: float) -> float:
-    """k = (F / v)^2 / m_eff [N/m]: the inverse of :func:`impact_force_n`."""
-    return (force_n / abs(v_m_s)) ** 2 / m_eff_kg
-
-
 def fast_speed_m_s(v_slow_m_s: float, speed_factor: float, max_force_n: float,
                    m_eff_kg: float, k_n_m: float) -> float:
     """|v_fast| [m/s]: speed_factor * |v_slow|, lowered so that F(v_fast) <= max_force_n."""
-    bound = max_force_n / math.sqrt(m_eff_kg * k_n_m) if k_n_m > 0 else math.inf
+    bound = capped_speed_m_s(max_force_n, m_eff_kg, k_n_m)
     return max(abs(v_slow_m_s), min(speed_factor * abs(v_slow_m_s), bound))
 
 
@@ -263,13 +254,11 @@ __all__ = [
     "Profile",
     "fast_speed_m_s",
     "fit_profile",
-    "impact_force_n",
     "learn_approach",
     "load_model",
     "load_profiles",
     "profiles_of",
     "save_model",
-    "stiffness_from_impact",
     "stopping_distance_m",
     "task_hash",
 ]

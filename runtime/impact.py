@@ -1,9 +1,10 @@
 """Impact-speed caps: no motion meets a contact faster than its impact allows.
 
-ISO/TS 15066's transient-contact model: an arm whose effective mass at the tool along the
-motion is ``m`` [kg] (``(u^T J M^-1 J^T u)^-1``, the robot's :meth:`effective_mass_kg`)
-hitting a contact of stiffness ``k`` [N/m] (the robot's ``contact_stiffness_n_m``, measured
-for the scene) at speed ``v`` [m/s] peaks at ``F = v sqrt(m k)``. At each state's entry,
+ISO/TS 15066's transient-contact model (:mod:`dsl.transient_contact`): an arm whose
+effective mass at the tool along the motion is ``m`` [kg] (``(u^T J M^-1 J^T u)^-1``, the
+robot's :meth:`effective_mass_kg`) hitting a contact of stiffness ``k`` [N/m] (the robot's
+``contact_stiffness_n_m``, measured for the scene) at speed ``v`` [m/s] peaks at
+``F = v sqrt(m k)``. At each state's entry,
 once (nothing here runs per tick), two speeds of a translation output are held to
 ``F_max / sqrt(m k)``, with ISO/TS 15066's two kinds of contact:
 
@@ -33,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dsl.expression_tree import Call, Name, walk
+from dsl.transient_contact import capped_speed_m_s, impact_force_n
 from runtime.robot import Robot
 from solver.compile import CompiledState, CompiledTask
 
@@ -42,16 +44,6 @@ CapKind = Literal["move", "force"]
 # Below this flange speed per unit output speed [-] an output does not move the flange
 # (an output that only turns it): no impact to bound.
 _MIN_SPEED_RATIO = 1e-6
-
-
-def impact_force_n(speed_m_s: float, mass_kg: float, stiffness_n_m: float) -> float:
-    """The peak force [N] of a transient contact hit at ``speed_m_s``: ``v sqrt(m k)``."""
-    return abs(speed_m_s) * math.sqrt(mass_kg * stiffness_n_m)
-
-
-def capped_speed_m_s(force_limit_n: float, mass_kg: float, stiffness_n_m: float) -> float:
-    """The fastest approach [m/s] whose impact stays at ``force_limit_n``: ``F / sqrt(m k)``."""
-    return force_limit_n / math.sqrt(mass_kg * stiffness_n_m)
 
 
 @dataclass(frozen=True)
@@ -169,4 +161,4 @@ class ImpactCaps:
             self.applied.setdefault((cap.state, cap.output), cap)
 
 
-__all__ = ["ImpactCaps", "SpeedCap", "cap_plan", "capped_speed_m_s", "impact_force_n"]
+__all__ = ["ImpactCaps", "SpeedCap", "cap_plan"]

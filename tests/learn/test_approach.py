@@ -17,17 +17,16 @@ import pytest
 import dsl
 from dsl import model as m
 from dsl.text.writer import write_task
+from dsl.transient_contact import stiffness_from_impact
 from learn.approach import (
     FORMAT,
     VERSION,
     ApproachModelError,
     GuardTiming,
     fast_speed_m_s,
-    impact_force_n,
     learn_approach,
     load_model,
     save_model,
-    stiffness_from_impact,
     stopping_distance_m,
 )
 from learn.approach_data import extract_contacts, impact_force
@@ -112,12 +111,11 @@ def test_impact_force_ignores_the_baseline() -> None:
 
 
 def test_stopping_distance_and_impact_arithmetic() -> None:
-    """d(v) = v (T + W/2 + t_det) + v^2/(2 a); F = v sqrt(m k) and its inverse for k."""
+    """d(v) = v (T + W/2 + t_det) + v^2/(2 a); the fast speed under F = v sqrt(m k)
+    (the formula itself: tests/dsl/test_transient_contact.py)."""
     timing = GuardTiming(0.001, 0.010, 0.002, 2.0)
     assert timing.delay_s == pytest.approx(0.008)
     assert stopping_distance_m(-0.05, timing) == pytest.approx(0.05 * 0.008 + 0.0025 / 4.0)
-    assert impact_force_n(0.02, 4.0, 1e6) == pytest.approx(0.02 * 2000.0)
-    assert stiffness_from_impact(40.0, -0.02, 4.0) == pytest.approx(1e6)
     # The bound: 60 N / sqrt(4 kg * 1e6 N/m) = 30 mm/s, under 4 x 15 mm/s.
     assert fast_speed_m_s(-0.015, 4.0, 60.0, 4.0, 1e6) == pytest.approx(0.030)
     # A soft contact leaves the factor as the bound; never slower than the slow speed.

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from runtime.executor import Status, run
-from runtime.impact import cap_plan, capped_speed_m_s, impact_force_n
+from runtime.impact import cap_plan
 from solver.compile import compile_task
 from tests.runtime.fake_robot import FakeRobot
 from tests.runtime.tasks import probe_task
@@ -34,12 +34,6 @@ def _run(mass_kg: float):  # type: ignore[no-untyped-def]
     compiled = compile_task(probe_task(), {"slot": SLOT})
     robot = _CountingRobot(Q0, floor_z_m=0.1, mass_kg=mass_kg)
     return compiled, run(compiled, robot), robot
-
-
-def test_the_formula_and_its_inverse() -> None:
-    assert impact_force_n(-0.02, 4.0, 1e6) == pytest.approx(0.02 * 2000.0)
-    v = capped_speed_m_s(60.0, 4.0, 1e6)
-    assert impact_force_n(v, 4.0, 1e6) == pytest.approx(60.0)
 
 
 def test_the_plan_caps_the_guarded_move_and_the_force_loop_only() -> None:
