@@ -23,7 +23,7 @@ from dsl.cycle_checks import cycle_diagnostics
 from dsl.element_checks import element_diagnostics
 from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
-from dsl.exit_checks import dead_exit_diagnostics
+from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
@@ -313,10 +313,7 @@ def _check_reachable(task: m.Task, f: _Found) -> None:
             if name not in seen:
                 seen.add(name)
                 todo.append(name)
-    for name in [*task.states, *task.final]:
-        if name not in seen:
-            where = f"states.{name}" if name in task.states else f"final.{name}"
-            f.warn(f"state '{name}' is unreachable from '{task.initial}'", where)
+    f.diags.extend(unreachable_diagnostics(task, seen))
 
 
 def _check_theta(task: m.Task, f: _Found) -> None:

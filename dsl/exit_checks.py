@@ -11,6 +11,9 @@ Every tick a state checks its ``until`` transitions in the order written, then i
 
 A bound equal to the timeout is not reported: which of the two fires then depends on where
 the ticks fall.
+
+A state or final state no exit leads to (``dsl.checks`` walks the exits from the start) is
+warned of the same way: what it means for the run, and what would make it count.
 """
 
 from __future__ import annotations
@@ -67,4 +70,32 @@ def dead_exit_diagnostics(task: m.Task) -> list[Diagnostic]:
                     f"'{earlier.target}'): the first exit that holds wins, so this one, to "
                     f"'{tr.target}', is never taken", at, key_path=path, severity="warning",
                     hint="remove the second exit, or give it another condition"))
+    return out
+
+
+def unreachable_diagnostics(task: m.Task, reached: set[str]) -> list[Diagnostic]:
+    """A warning at each state and final state not in ``reached`` (those a path of
+    transitions, timeouts and failures leads to from the start), saying what it costs:
+    a state that never runs, a final state the run never ends in, a task that can never
+    succeed when no success state is reached."""
+    out: list[Diagnostic] = []
+    start = task.initial
+    succeeds = any(v == "success" for k, v in task.final.items() if k in reached)
+    for name in task.states:
+        if name not in reached:
+            out.append(Diagnostic(
+                f"state '{name}' is unreachable from '{start}': no exit of a state the run "
+                "can reach leads to it, so it never runs", key_path=f"states.{name}",
+                severity="warning",
+                hint=f"give a reachable state an exit to '{name}', or remove the state"))
+    for name, kind in task.final.items():
+        if name not in reached:
+            then = ("so the task can never succeed" if kind == "success" and not succeeds
+                    else f"so no run ends in it ({kind})")
+            out.append(Diagnostic(
+                f"final state '{name}' is unreachable from '{start}': no exit of a state the "
+                f"run can reach leads to it, {then}", key_path=f"final.{name}",
+                severity="warning",
+                hint=f"give a reachable state an exit to '{name}' (a transition, a timeout "
+                     "or on_failure), or remove it"))
     return out
