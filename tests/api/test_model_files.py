@@ -7,10 +7,19 @@ from __future__ import annotations
 import pytest
 
 import dsl
-from dsl.errors import TaskFileError
-from snapfit.api import mm_s, snap
+from dsl.errors import Diagnostic, TaskFileError
+from snapfit.api import TaskBuilder, mm_s, snap
 from tests.api.helpers import holding, next_line, small_task
 from tests.paths import TASK_MODELS
+
+
+def _refusal(t: TaskBuilder, line: int) -> Diagnostic:
+    """build()'s one error, which must be at ``line`` of this file."""
+    with pytest.raises(TaskFileError) as e:
+        t.build()
+    (d,) = e.value.diagnostics
+    assert d.pos is not None and (d.pos.file, d.pos.line) == (__file__, line)
+    return d
 
 
 def test_a_missing_snap_model_is_refused_at_its_call() -> None:
@@ -19,11 +28,8 @@ def test_a_missing_snap_model_is_refused_at_its_call() -> None:
     line = next_line()
     st.until(snap(model="no_such_snap.json"), "done")
     t.initial(st)
-    with pytest.raises(TaskFileError) as e:
-        t.build()
-    (d,) = e.value.diagnostics
+    d = _refusal(t, line)
     assert d.message.startswith("snap model 'no_such_snap.json': ")
-    assert d.pos is not None and (d.pos.file, d.pos.line) == (__file__, line)
     assert d.key_path == "states.push.until[1]"
 
 
@@ -35,11 +41,7 @@ def test_a_missing_approach_profile_is_refused_at_its_call() -> None:
     st.move(outs[2], -5 * mm_s, profile="no_such_profile.json")
     st.until(snap(model=str(TASK_MODELS / "snap.json")), "done")
     t.initial(st)
-    with pytest.raises(TaskFileError) as e:
-        t.build()
-    (d,) = e.value.diagnostics
-    assert d.message.startswith("approach model 'no_such_profile.json': ")
-    assert d.pos is not None and (d.pos.file, d.pos.line) == (__file__, line)
+    assert _refusal(t, line).message.startswith("approach model 'no_such_profile.json': ")
 
 
 def test_the_shipped_models_build() -> None:
