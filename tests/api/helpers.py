@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 import dsl
+from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.model import Task
 from snapfit.api import (
     Signal,
@@ -29,10 +30,13 @@ def next_line() -> int:
     return sys._getframe(1).f_lineno + 1
 
 
-def small_task() -> tuple[TaskBuilder, tuple[Signal, ...]]:
-    """A builder with robot, scene, gains, two frames, a 6-DOF chain, outputs and finals."""
+def small_task(builder: type[TextBuilder] = TaskBuilder
+               ) -> tuple[TextBuilder, tuple[Signal, ...]]:
+    """A builder with robot, scene, gains, two frames, a 6-DOF chain, outputs and finals.
+    ``builder``: snapfit.api's (build() reads the model files named), or dsl's (the text
+    alone)."""
     y = shipped()
-    t = TaskBuilder("small", robot=y.robot, scene=y.scene, gains=y.defaults)
+    t = builder("small", robot=y.robot, scene=y.scene, gains=y.defaults)
     t.frame("slot", scene="slot")
     t.frame("flange", robot="flange")
     c = t.chain("c", o1="slot", f1="f1", f2="f2", o2="flange")

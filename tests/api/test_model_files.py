@@ -7,13 +7,14 @@ from __future__ import annotations
 import pytest
 
 import dsl
+from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.errors import Diagnostic, TaskFileError
-from snapfit.api import TaskBuilder, mm_s, snap
+from snapfit.api import mm_s, snap
 from tests.api.helpers import holding, next_line, small_task
 from tests.paths import TASK_MODELS
 
 
-def _refusal(t: TaskBuilder, line: int) -> Diagnostic:
+def _refusal(t: TextBuilder, line: int) -> Diagnostic:
     """build()'s one error, which must be at ``line`` of this file."""
     with pytest.raises(TaskFileError) as e:
         t.build()

@@ -13,6 +13,7 @@ import yaml
 
 import dsl
 from dsl import model as m
+from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.errors import SourcePos, TaskFileError
 from snapfit.api import mm_s, s, time_in_state
 from snapfit.cli import main
@@ -51,7 +52,9 @@ def test_without_a_profile_the_json_is_as_before() -> None:
 
 def test_the_builder_names_the_profile_too() -> None:
     """``move(out, v, profile=...)``: the same constraint, at the call's line."""
-    t, (x, y, *rest) = small_task()
+    # dsl's builder, which reads no file: models/approach.json is named, not read (the
+    # snapfit.api builder would refuse it: no such file beside tests/api/helpers.py).
+    t, (x, y, *rest) = small_task(TextBuilder)
     st = t.state("a")
     line = next_line()
     st.move(y, -12 * mm_s, profile="models/approach.json")
