@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -20,9 +21,9 @@ from dsl.model import Task
 from dsl.param_misuse import collapsed
 from dsl.params import ParamTable, check_params
 from dsl.pending import with_pending
+from dsl.source_map import SourceMap
 from dsl.text.front import parse_task
 from dsl.yaml.front import parse_yaml
-from dsl.yaml.reader import SourceMap
 
 SYNTAXES = ("yaml", "task")
 
@@ -91,7 +92,7 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
     errors, warnings = _split(_locate(collapsed(found, table.params), text, source))
     if errors:
         raise TaskFileError(errors)
-    return task, warnings
+    return task.with_source_map(source), warnings
 
 
 def load_text(text: str, filename: str = "<text>", syntax: str = "yaml") -> Task:
@@ -168,9 +169,31 @@ def load_file_with_warnings(path: str | Path, params: Mapping[str, str] | None =
     """Load and check a task file; return it with its warnings, each with its source line.
     ``pending``: as :func:`load_with_warnings`."""
     try:
-        return load_with_warnings(_read(path), str(path), syntax_of(path), params, pending)
+        task, warnings = load_with_warnings(_read(path), str(path), syntax_of(path), params,
+                                            pending)
     except TaskFileError as e:
         raise type(e)(_with_suffix_hint(e.diagnostics, path)) from None
+    _LOADED.pop(_key(path), None)
+    _LOADED[_key(path)] = task
+    while len(_LOADED) > _KEEP_LOADED:
+        del _LOADED[next(iter(_LOADED))]  # the oldest load
+    return task, warnings
+
+
+# The last task loaded from each file (by absolute path), so that an error found after the
+# load (dsl.relocate) is placed with the source map the load recorded; a few files at most.
+_LOADED: dict[str, Task] = {}
+_KEEP_LOADED = 16
+
+
+def _key(path: str | Path) -> str:
+    return os.path.abspath(path)
+
+
+def loaded(path: str | Path) -> Task | None:
+    """The task last loaded (by :func:`load`, :func:`load_file_with_warnings`) from the file
+    at ``path`` in this process, with its source map; None if none was."""
+    return _LOADED.get(_key(path))
 
 
 def _with_suffix_hint(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:

@@ -30,6 +30,7 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    PrivateAttr,
     SerializerFunctionWrapHandler,
     field_serializer,
     field_validator,
@@ -42,6 +43,7 @@ from dsl.errors import SourcePos
 from dsl.expression_tree import Expr
 from dsl.fields import PHYSICS_STEP_S, Q, Sourced
 from dsl.presets import apply_preset
+from dsl.source_map import SourceMap
 
 _DEG = math.pi / 180.0
 
@@ -645,6 +647,19 @@ class Task(Node):
     estimators: dict[str, Estimator] = Field(default_factory=dict)
     elements: dict[str, Element] = Field(default_factory=dict)
     tree: TaskTree | None = None
+    # Where each key path is written, as the loader read it (dsl.source_map): no part of
+    # the task (not in its JSON, so not in its equality), kept for the errors found later.
+    _source: SourceMap | None = PrivateAttr(default=None)
+
+    @property
+    def source_map(self) -> SourceMap | None:
+        """The source map of the text this task was loaded from (None: built in code)."""
+        return self._source
+
+    def with_source_map(self, source: SourceMap) -> Task:
+        """This task, keeping ``source`` as its :attr:`source_map`."""
+        self._source = source  # a private attribute: settable though the model is frozen
+        return self
 
     def to_json_dict(self) -> dict[str, Any]:
         """The model as plain JSON data, without source positions (the golden format).

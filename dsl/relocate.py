@@ -3,9 +3,10 @@
 The checks that need the simulator or the solver (``snapfit``: the scene's parameters, the
 robot model's sites, the scene's frames) see only the loaded :class:`~dsl.model.Task`,
 whose nodes keep the position of their block (``scene estop_box ...``, ``robot ur5e:``),
-not of each key. :func:`relocated` reads the file's source map again and moves each such
-diagnostic to the key path it names (``scene.params.slot`` -> the ``slot=6`` it is
-about), with the source line for the caret, as the load's own errors have.
+not of each key. :func:`relocated` moves each such diagnostic to the key path it names
+(``scene.params.slot`` -> the ``slot=6`` it is about) with the source map the load kept
+(``dsl.load.loaded``: the task last loaded from the file, :attr:`~dsl.model.Task.source_map`),
+and gives it the source line for the caret, as the load's own errors have.
 """
 
 from __future__ import annotations
@@ -13,21 +14,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from dsl.errors import Diagnostic, TaskFileError
-from dsl.load import syntax_of
-from dsl.params import ParamTable
-from dsl.text.front import parse_task
-from dsl.yaml.front import parse_yaml
-from dsl.yaml.reader import SourceMap
-
-
-def _source_map(text: str, filename: str, syntax: str) -> SourceMap | None:
-    try:
-        if syntax == "task":
-            return parse_task(text, filename, ParamTable())[1].source
-        return parse_yaml(text, filename, ParamTable())[1].source
-    except TaskFileError:
-        return None  # the file does not parse (edited since?): keep the positions given
+from dsl.errors import Diagnostic
+from dsl.load import loaded
 
 
 def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
@@ -39,7 +27,8 @@ def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
         text = Path(path).read_text(encoding="utf-8").removeprefix("\ufeff")
     except (OSError, UnicodeError):
         return diags
-    source = _source_map(text, str(path), syntax_of(path))
+    task = loaded(path)
+    source = task.source_map if task is not None else None
     lines = text.splitlines()
     out = []
     for d in diags:

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 from dsl.builder.caller import diagnostic
 from dsl.builder.quantities import Quantity
 from dsl.errors import Diagnostic, SourcePos
+from dsl.source_map import SourceMap
 from dsl.units import Quantity as DslQuantity
-from dsl.yaml.reader import SourceMap
 
 
 @dataclass

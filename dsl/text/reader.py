@@ -26,8 +26,9 @@ from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable, preset_problem
+from dsl.source_map import SourceMap
 from dsl.units import Quantity, UnitError, normalize_unit_text
-from dsl.yaml.reader import SourceMap, field_problem, join
+from dsl.yaml.reader import field_problem, join
 
 # The number of a quantity as written, with its sign (`- 3` is spelt `-3`).
 _NUMBER = re.compile(r"\s*(-?\s*(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")

@@ -26,10 +26,11 @@ from dsl.fields import q_of
 from dsl.limits import MAX_YAML_DEPTH
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_problem
+from dsl.source_map import SourceMap
 from dsl.units import UnitError, dims_words
 from dsl.yaml.elements import read_element, read_tree
 from dsl.yaml.estimators import read_estimator
-from dsl.yaml.reader import Key, Reader, Skip, SourceMap, join, kind_of
+from dsl.yaml.reader import Key, Reader, Skip, join, kind_of
 from dsl.yaml.states import read_state
 from dsl.yaml.values import (
     expr_value,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, TypeVar
 
 import yaml
@@ -29,6 +29,7 @@ from dsl.errors import (
 from dsl.fields import Q, renamed_key
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable
+from dsl.source_map import SourceMap
 from dsl.unit_reading import regrouped
 from dsl.units import DIMENSIONLESS, Dims, Quantity, UnitError, dims_noun, dims_unit, dims_words
 
@@ -41,29 +42,6 @@ _NULL = "tag:yaml.org,2002:null"
 
 class Skip(Exception):
     """The value at hand is wrong; its diagnostic is recorded already."""
-
-
-@dataclass
-class SourceMap:
-    """Where each key path sits in the file: the value's position and the key's."""
-
-    values: dict[str, SourcePos] = field(default_factory=dict)
-    keys: dict[str, SourcePos] = field(default_factory=dict)
-    # Key paths whose value is a block (mapping or list): a problem with the whole block
-    # (a state without exits) is shown at its key, not at its first line.
-    blocks: set[str] = field(default_factory=set)
-
-    def find(self, key_path: str) -> SourcePos | None:
-        """The position of ``key_path``, or of its nearest recorded parent."""
-        if key_path in self.blocks and key_path in self.keys:
-            return self.keys[key_path]
-        path = key_path
-        while path:
-            if path in self.values:
-                return self.values[path]
-            cut = max(path.rfind("."), path.rfind("["))
-            path = path[:cut] if cut > 0 else ""
-        return None
 
 
 def join(path: str, key: str | int) -> str:
