@@ -10,8 +10,9 @@ import dsl
 from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.errors import Diagnostic, TaskFileError
 from snapfit.api import mm_s, snap
+from snapfit.model_files import check_model_files
 from tests.api.helpers import holding, next_line, small_task
-from tests.paths import TASK_MODELS
+from tests.paths import TASK_MODELS, TASKS
 
 
 def _refusal(t: TextBuilder, line: int) -> Diagnostic:
@@ -52,3 +53,16 @@ def test_the_shipped_models_build() -> None:
     st.until(snap(model=str(TASK_MODELS / "snap.json")), "done")
     t.initial(st)
     assert str(TASK_MODELS / "snap.json") in dsl.to_json(t.build())
+
+
+def test_the_tree_s_observation_model_is_read_too() -> None:
+    """The third kind of model file, through the same function build() calls: the shipped
+    tree task passes; naming a file that is not there is refused at the tree."""
+    path = TASKS / "peg_in_hole.task"
+    check_model_files(dsl.load(path))
+    text = path.read_text(encoding="utf-8").replace('"models/peg_observation.json"',
+                                                    '"models/no_such_observation.json"')
+    with pytest.raises(TaskFileError) as e:
+        check_model_files(dsl.load_text(text, str(path), "task"))
+    (d,) = e.value.diagnostics
+    assert d.message.startswith("no observation model at ") and d.key_path == "tree.observations"
