@@ -21,9 +21,9 @@ from collections.abc import Mapping
 from dsl import model as m
 from dsl.cycle_checks import cycle_diagnostics
 from dsl.element_checks import element_diagnostics
-from dsl.errors import Diagnostic, SourcePos
+from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
-from dsl.exit_checks import dead_exit_diagnostics
+from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr, Name
 from dsl.fields import q_of
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
@@ -54,9 +54,9 @@ class _Found:
         self.incomplete_chain = False
         """A chain lacks coordinates: the names it lacks are not reported again elsewhere."""
 
-    def error(self, message: str, key_path: str, pos: SourcePos | None = None,
+    def error(self, message: str | Problem, key_path: str, pos: SourcePos | None = None,
               hint: str = "") -> None:
-        self.diags.append(Diagnostic(message, pos, key_path=key_path, hint=hint))
+        self.diags.append(Problem.of(message).at(pos, key_path, hint))
 
     def warn(self, message: str, key_path: str, pos: SourcePos | None = None,
              hint: str = "") -> None:
@@ -313,10 +313,7 @@ def _check_reachable(task: m.Task, f: _Found) -> None:
             if name not in seen:
                 seen.add(name)
                 todo.append(name)
-    for name in [*task.states, *task.final]:
-        if name not in seen:
-            where = f"states.{name}" if name in task.states else f"final.{name}"
-            f.warn(f"state '{name}' is unreachable from '{task.initial}'", where)
+    f.diags.extend(unreachable_diagnostics(task, seen))
 
 
 def _check_theta(task: m.Task, f: _Found) -> None:

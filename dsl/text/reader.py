@@ -20,14 +20,15 @@ from typing import Any
 from lark import Token, Tree
 from pydantic import BaseModel, ValidationError
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError, field_word, retagged
+from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word, retagged
 from dsl.expression_parser import expression_from_tree, parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable, preset_problem
+from dsl.source_map import SourceMap
 from dsl.units import Quantity, UnitError, normalize_unit_text
-from dsl.yaml.reader import SourceMap, field_problem, join
+from dsl.yaml.reader import field_problem, join
 
 # The number of a quantity as written, with its sign (`- 3` is spelt `-3`).
 _NUMBER = re.compile(r"\s*(-?\s*(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
@@ -75,10 +76,12 @@ class Builder:
             return SourcePos(self.file, item.line or 1, item.column or 1)
         return SourcePos(self.file, getattr(item.meta, "line", 1), getattr(item.meta, "column", 1))
 
-    def fail(self, where: Item | SourcePos, message: str, path: str = "", hint: str = "") -> Skip:
+    def fail(self, where: Item | SourcePos, message: str | Problem, path: str = "",
+             hint: str = "") -> Skip:
         pos = where if isinstance(where, SourcePos) else self.pos(where)
-        self.diags.append(Diagnostic(message, pos, key_path=path, hint=hint))
-        return Skip(message)
+        why = Problem.of(message)
+        self.diags.append(why.at(pos, path, hint))
+        return Skip(why.message)
 
     def absorb(self, err: TaskFileError, path: str) -> Skip:
         self.diags.extend(retagged(err.diagnostics, path))
@@ -91,6 +94,12 @@ class Builder:
         if anchor:
             self.out.anchors.append((pos.line, pos.col, path))
         return pos
+
+    def mark_value(self, path: str, item: Item) -> None:
+        """Record that the value of ``path`` is the name at ``item`` (``ft_sensr`` of
+        ``ft_sensor ft_sensr``): a problem found with it after the load (a site the robot
+        model lacks) is shown at the name, as YAML shows it at its value, not its key."""
+        self.out.source.values[path] = self.pos(item)
 
     def choice(self, tok: Token, choices: list[str], what: str, path: str) -> str:
         """``tok`` must be one of ``choices``; else an error with a suggestion."""
