@@ -120,7 +120,10 @@ def cmd_robot(args: argparse.Namespace) -> int:
         angles = ", ".join(f"{math.degrees(q):.1f}" for q in home)
         print(f"home (e-stop slot {args.slot}, by IK): {angles} deg")
     except UnreachableError as e:
-        print(f"home: {e}")
+        # No home, no figures at it: the arm's mass and gains at a pose it cannot take
+        # would be numbers of nothing (an unreachable pose gave 1e26 kg).
+        print(f"home: {e}; the figures at home (effective mass, drive gains) are left out")
+        return EXIT_OK
     mujoco.mj_forward(model, data)
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, arm.flange_site)
     mass = effective_mass_kg(model, data, site, data.site_xmat[site].reshape(3, 3)[:, 2])

@@ -117,8 +117,7 @@ def _home_by_ik(task: Task, default_home: tuple[float, ...]) -> tuple[float, ...
     try:
         return _solve(arm_file_of(task), _stamp(arm_file_of(task)), default_home)
     except UnreachableError as e:
-        raise TaskFileError([Diagnostic(f"robot.home not given, and the scene's start pose "
-                                        f"(the flange above the part, z down) {e}",
+        raise TaskFileError([Diagnostic(f"robot.home not given, and {e}",
                                         task.robot.pos, "robot.home")]) from e
 
 
@@ -128,7 +127,7 @@ def _solve(file: ArmFile | None, stamp: float, default_home: tuple[float, ...]
     arm = _prepared(file, stamp)
     pos, rot = builtin_flange_pose(default_home)
     return solve_home(arm.spec.compile(), arm.joints, arm.flange_site, pos, rot,
-                      "the scene's start pose")
+                      "the scene's start pose (the flange above the part, z down)")
 
 
 def drive_lines(task: Task) -> list[str]:
