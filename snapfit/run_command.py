@@ -94,6 +94,12 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise TaskFileError([Diagnostic(
             f"--until: unknown state '{until}'{hint}; states are {', '.join(names)}")])
+    finals = [st.name for st in compiled.states if st.final is not None]
+    if until in finals:
+        # A pause is taken on entering a state; a final one ends the run instead.
+        raise TaskFileError([Diagnostic(
+            f"--until {until}: '{until}' is a final state, where the run ends by itself with "
+            f"no snapshot; name a working state to pause in")])
     options = RunOptions(stop_at=until,
                          on_transition=step_prompt(sys.stdin, sys.stdout, task) if step else None)
     robot_state = None
@@ -105,6 +111,10 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
                 f"--seed {seed}: the snapshot {from_snapshot} was taken with seed {shot.seed}, "
                 f"and a resumed run keeps the snapshot's seed (its sampled truth); leave out "
                 f"--seed, or take a snapshot of seed {seed} with --until")])
+        if until is not None and until == shot.state:
+            raise TaskFileError([Diagnostic(
+                f"--until {until}: the snapshot resumes in '{until}' itself, and a pause is "
+                f"taken on entering a state; name a state after it")])
         seed = shot.seed
         robot_state = shot.robot
         options.resume = shot.resume()

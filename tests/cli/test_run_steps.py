@@ -36,6 +36,11 @@ def test_until_then_from_finishes_the_task(tmp_path: Path,
     assert names[: len(s["states"]) - 1] == [v["name"] for v in s["states"][:-1]]
     assert names[len(s["states"]) - 1] == "x_search"
     assert r["sim_truth"]["seated"] and r["sim_truth"]["snapped"]
+    # --until the state the snapshot resumes in could never pause (a pause is taken on
+    # entering a state): refused, where it once ran to the end without a word.
+    assert main(["run", ESTOP, "--from", str(snapshot), "--until", "x_search", "--out",
+                 str(tmp_path)]) == 2
+    assert "resumes in 'x_search' itself" in capsys.readouterr().err
     # The resumed run's trace (and so its plot) is the whole run: the paused run's rows,
     # then its own, one row per tick from t = 0 (the tick both recorded kept once).
     before = json.loads((snapshot.parent / "trace.json").read_text())["rows"]
@@ -73,6 +78,10 @@ def test_until_unknown_state_is_bad_input(tmp_path: Path,
     """An --until state the task lacks: exit 2 with a did-you-mean, nothing run."""
     assert main(["run", ESTOP, "--until", "x_serch", "--out", str(tmp_path)]) == 2
     assert "did you mean 'x_search'" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+    # A final state ends the run with no snapshot: no state to pause in.
+    assert main(["run", ESTOP, "--until", "done", "--out", str(tmp_path)]) == 2
+    assert "'done' is a final state" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
 
 
