@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from dsl.model import Task
 from dsl.signal_typing import signal_dims
-from dsl.units import format_quantity
+from dsl.units import dims_unit, parse_unit
 
 if TYPE_CHECKING:  # the report formats a run; it needs no solver or simulator to load
     from snapfit.runner import RunReport
@@ -47,7 +47,12 @@ def _stored(value: float, dims: tuple[int, int, int, int] | None) -> str:
     """A stored value to 4 significant digits in its readable unit."""
     if math.isnan(value):
         return "never kept"
-    return format_quantity(float(f"{value:.4g}"), dims) if dims is not None else f"{value:g}"
+    if dims is None:
+        return f"{value:.4g}"
+    # Rounded in the unit it is shown in: rounded in SI first, 0.001076 m read back as
+    # 1.0759999999999998 mm.
+    unit = dims_unit(dims)
+    return f"{value / parse_unit(unit)[0]:.4g} {unit}".strip()
 
 
 def truth_words(t: dict[str, object]) -> str:
