@@ -81,7 +81,9 @@ def _check(args: argparse.Namespace) -> None:
                             ("--first-seed", args.first_seed, 0),
                             ("--rounds", args.rounds, 1), ("--tree-runs", args.tree_runs, 0)):
         if value < lo:
-            raise PrepareOptionsError(f"{flag} is a whole number >= {lo}, not {value}")
+            also = (" (0 only with --tree-runs N, a pass of tree runs alone)"
+                    if flag == "--per-pair" and value == 0 else "")
+            raise PrepareOptionsError(f"{flag} is a whole number >= {lo}, not {value}{also}")
     if max(args.per_pair, args.concept) > MAX_PER_PAIR:
         raise PrepareOptionsError(f"--per-pair and --concept are at most {MAX_PER_PAIR} (the "
                                   "seed scheme's room per pair)")
