@@ -250,9 +250,12 @@ class Episode:
     sim: MujocoSim
 
     def truth_summary(self) -> dict[str, Any]:
-        # The largest true contact force on the tool over the run, from MuJoCo's contacts
-        # (no filter, no noise): what the parts really felt.
-        peak = {"peak_contact_force_n": round(self.robot.contact_peak.peak_n, 3)}
+        # The true contact force on the tool over the run, from MuJoCo's contacts (no
+        # filter, no noise): the largest net force (what the parts really felt, the wrist
+        # sensor's force less inertia and weight) and the largest of one contact point.
+        cp = self.robot.contact_peak
+        peak = {"peak_contact_force_n": round(cp.peak_n, 3),
+                "peak_point_contact_force_n": round(cp.peak_point_n, 3)}
         if isinstance(self.truth, PegTruth):
             return {**self.truth.summary(), **peak}
         assert isinstance(self.params, EstopSceneParams)

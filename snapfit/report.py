@@ -27,7 +27,10 @@ def timeline_text(report: RunReport) -> str:
     lines.append("")
     lines.append(f"result: {verdict} in {r.cycle_time_s:.3f} s: {r.reason}")
     true_peak = report.sim_truth.get("peak_contact_force_n")
-    true_text = "" if true_peak is None else f"; the simulator's true contact {true_peak:.2f} N"
+    point = report.sim_truth.get("peak_point_contact_force_n")
+    true_text = "" if true_peak is None else (
+        f"; the simulator's true net contact {true_peak:.2f} N"
+        + ("" if point is None else f", one contact point at most {point:.2f} N"))
     lines.append(f"peak force {r.peak_force_n:.2f} N (unfiltered {r.peak_raw_force_n:.2f} N"
                  f"{true_text}), peak torque {r.peak_torque_nm:.3f} N m")
     for cap in r.speed_caps:  # the impact-speed caps (runtime.impact)

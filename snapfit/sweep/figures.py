@@ -61,6 +61,7 @@ def row_of(summary: dict[str, Any]) -> dict[str, Any]:
         "peak_force_n": summary["peak_force_n"],
         "peak_torque_nm": summary["peak_torque_nm"],
         "peak_contact_force_n": t.get("peak_contact_force_n"),
+        "peak_point_contact_force_n": t.get("peak_point_contact_force_n"),
         "goal_reached": t["goal_reached"],
         "truth": truth_words(t),
         "verdict_agrees_with_truth": verdict_agrees(summary),
@@ -100,6 +101,8 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     cycles = [float(s["cycle_time_s"]) for s in ok]
     contact = [float(s["sim_truth"]["peak_contact_force_n"]) for s in runs
                if s["sim_truth"].get("peak_contact_force_n") is not None]
+    point = [float(s["sim_truth"]["peak_point_contact_force_n"]) for s in runs
+             if s["sim_truth"].get("peak_point_contact_force_n") is not None]
     per_state: dict[str, list[float]] = {}
     for s in runs:
         for name, dt in state_times_s(s).items():
@@ -131,6 +134,8 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
                                if n else None),
         "peak_contact_force_n_median": _stat(contact, None, 2),
         "peak_contact_force_n_max": round(max(contact), 2) if contact else None,
+        "peak_point_contact_force_n_median": _stat(point, None, 2),
+        "peak_point_contact_force_n_max": round(max(point), 2) if point else None,
         # Mean over the runs that entered the state [s].
         "state_time_s_mean": {k: round(statistics.fmean(v), 4) for k, v in per_state.items()},
         "failure_reasons": dict(failures.most_common()),

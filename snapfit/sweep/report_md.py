@@ -29,7 +29,7 @@ def headline(report: dict[str, Any]) -> str:
             f"{report['verdict_agrees_with_truth']}/{report['runs']}; cycle time median "
             f"{_fmt(report['cycle_time_s_median'], 's')}, "
             f"p95 {_fmt(report['cycle_time_s_p95'], 's')}; peak filtered force max "
-            f"{_fmt(report['peak_force_n_max'], 'N')}, peak true "
+            f"{_fmt(report['peak_force_n_max'], 'N')}, peak true net "
             f"contact force max {_fmt(report['peak_contact_force_n_max'], 'N')}")
 
 
@@ -82,9 +82,12 @@ def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
         f"| cycle time p95 | {_fmt(report['cycle_time_s_p95'], 's')} |",
         f"| peak filtered wrist force, median / max | {_fmt(report['peak_force_n_median'], 'N')}"
         f" / {_fmt(report['peak_force_n_max'], 'N')} |",
-        f"| peak true contact force, median / max | "
+        f"| peak true net contact force on the tool, median / max | "
         f"{_fmt(report['peak_contact_force_n_median'], 'N')} / "
         f"{_fmt(report['peak_contact_force_n_max'], 'N')} |",
+        f"| peak true force of one contact point, median / max | "
+        f"{_fmt(report.get('peak_point_contact_force_n_median'), 'N')} / "
+        f"{_fmt(report.get('peak_point_contact_force_n_max'), 'N')} |",
         f"| episodes per minute | {_fmt(report['episodes_per_min'])} |", "",
         "## Time per state", "", "| state | mean time [s] |", "| --- | ---: |",
     ]

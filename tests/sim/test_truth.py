@@ -76,9 +76,10 @@ def _reference_peak_n(sim: MujocoSim, tool_geoms: set[int]) -> float:
 
 
 def test_contact_peak_is_the_largest_true_contact_force_over_the_run() -> None:
-    """TruthRecordingRobot samples the true contact force after every step: its peak is 0
-    while nothing touches, then equals the largest per-tick reference over a press, and
-    bounds the largest normal force the snapshot saw on the switch."""
+    """TruthRecordingRobot samples the true contact force after every step: both peaks are
+    0 while nothing touches; over a press the point peak equals the largest per-step
+    single-contact reference, and bounds the largest normal force the snapshot saw on the
+    switch (the net peak: tests/e2e/test_true_contact.py)."""
     sim = MujocoSim.from_model(build_estop_model(EstopSceneParams()))
     robot = TruthRecordingRobot(sim, UR5E_JOINT_NAMES, UR5E_FLANGE_SITE, UR5E_FT_SITE, 0.001,
                                 FtSensorParams())
@@ -89,7 +90,7 @@ def test_contact_peak_is_the_largest_true_contact_force_over_the_run() -> None:
     assert {"adapter", "switch_block", "switch_ridge"} <= names
     for _ in range(50):
         robot.step()
-    assert robot.contact_peak.peak_n == 0.0
+    assert robot.contact_peak.peak_n == 0.0 and robot.contact_peak.peak_point_n == 0.0
     reference: list[float] = []
     step = robot.step
 
@@ -100,7 +101,7 @@ def test_contact_peak_is_the_largest_true_contact_force_over_the_run() -> None:
     robot.step = step_and_check  # type: ignore[method-assign]
     log = press_into_slot(robot, SimTruth(sim), 3, TOOL_LENGTH_NOMINAL_M)
     assert log.final is not None and log.final.snapped
-    peak = robot.contact_peak.peak_n
-    assert peak > 10.0  # a 20 N press
-    assert abs(peak - max(reference)) < 1e-9 * max(1.0, peak)
-    assert peak >= log.max_contact_force_n - 1e-9
+    point = robot.contact_peak.peak_point_n
+    assert point > 10.0  # a 20 N press
+    assert abs(point - max(reference)) < 1e-9 * max(1.0, point)
+    assert point >= log.max_contact_force_n - 1e-9
