@@ -222,6 +222,8 @@ class ContactPeak:
         if from_cfrc_ext and not any(int(t) in _RNE_POST_SENSORS for t in m.sensor_type):
             raise SimError("cfrc_ext is filled only by a force, torque or acceleration sensor")
         self._cfrc_ext = sim.data.cfrc_ext[lo:hi, 3:6] if from_cfrc_ext else None
+        self.reads_cfrc_ext = bool(from_cfrc_ext)
+        """True: the net is read from ``cfrc_ext``; False: summed from the contacts."""
         self._tool_bodies = frozenset(range(lo, hi))
         # A set of ints, not a numpy mask: per contact, a set lookup is the cheapest test
         # (this runs every physics step).

@@ -199,3 +199,16 @@ def test_check_warns_where_the_impact_cap_lowers_a_speed(
     assert "warning: state 'push': its force loop's free-space speed on z, 20 mm/s" in err
     assert "contact stiffness 2.2e+06 N/m" in err and "kg along the motion" in err
     assert main(["check", "--strict", str(path)]) == 2
+
+
+@pytest.mark.parametrize("key", sorted(ARMS))
+def test_the_arm_files_add_nothing_but_contacts_to_the_tools_cfrc_ext(
+        key: str, tmp_path: Path) -> None:
+    """No equality and no flex in the scene around the file: the true net contact force
+    on the tool is read from cfrc_ext (sim.truth.ContactPeak), not summed from contacts."""
+    from sim.truth import cfrc_ext_is_contacts_only
+    from snapfit.episode import build_episode
+
+    episode = build_episode(dsl.load(task_for(key, tmp_path)), 0)
+    assert episode.sim.model.neq == 0 and cfrc_ext_is_contacts_only(episode.sim.model)
+    assert episode.robot.contact_peak.reads_cfrc_ext

@@ -47,6 +47,7 @@ def _run_checked(path: Path, tool_body: str, seed: int) -> tuple[RunReport, floa
     assert cfrc_ext_is_contacts_only(sim.model)  # the scenes have no equality, no flex
     tool = {int(b) for b in tool_body_ids(sim.model, tool_body)}
     summed = ContactPeak(sim, tool_body, from_cfrc_ext=False)
+    assert robot.contact_peak.reads_cfrc_ext and not summed.reads_cfrc_ext
     sample = robot._on_physics_step  # the truth's probe: wrapped, not replaced
     assert sample is not None
     largest = [0.0, 0]  # the running maximum [N], the samples whose net is not 0

@@ -18,9 +18,11 @@ from sim import (
     TruthRecordingRobot,
     build_estop_model,
 )
-from sim.truth import tool_geom_mask
+from sim.estop_scene import SLOT_PITCH_M
+from sim.truth import tool_body_ids, tool_geom_mask
 from tests.sim.arm_in_scene import arm_in_scene
-from tests.sim.cartesian_press import press_into_slot
+from tests.sim.cartesian_press import press_at, press_into_slot
+from tests.sim.net_contact import net_contact_force_n
 
 
 def test_truth_follows_a_scripted_insertion() -> None:
@@ -105,3 +107,26 @@ def test_contact_peak_is_the_largest_true_contact_force_over_the_run() -> None:
     assert point > 10.0  # a 20 N press
     assert abs(point - max(reference)) < 1e-9 * max(1.0, point)
     assert point >= log.max_contact_force_n - 1e-9
+
+
+def test_a_flat_face_pressed_at_40_n_is_40_n_of_net_contact_force_on_the_tool() -> None:
+    """The switch's flat bottom held on the box top at 40 N (between slots 3 and 4): the
+    load is split over 4 contact points, each far below 40 N, while the net contact force
+    on the tool (what ContactPeak's peak_n follows) is the raw wrist force (the tool's
+    weight is compensated and it is at rest) to 0.1 N."""
+    sim = MujocoSim.from_model(build_estop_model(EstopSceneParams()))
+    robot = TruthRecordingRobot(sim, UR5E_JOINT_NAMES, UR5E_FLANGE_SITE, UR5E_FT_SITE, 0.001,
+                                FtSensorParams())
+    robot.reset(ESTOP_HOME_Q_BY_SLOT[3])
+    truth = SimTruth(sim)
+    p, r = truth.true_slot_frame(3)
+    above = p + r @ np.array([SLOT_PITCH_M / 2, 0.0, 0.0]) + [0.0, 0.0,
+                                                             TOOL_LENGTH_NOMINAL_M + 0.008]
+    log = press_at(robot, truth, above, r @ np.diag([1.0, -1.0, -1.0]), 40.0, 3.0)
+    assert log.final is not None and log.final.switch_in_slot is None  # on the top face
+    assert abs(log.fz_n[-1] - 40.0) < 0.5
+    net = net_contact_force_n(sim, {int(b) for b in tool_body_ids(sim.model)})
+    assert np.linalg.norm(net - robot.wrench_raw()[:3]) < 0.1
+    tool = {int(g) for g in np.flatnonzero(tool_geom_mask(sim.model))}
+    assert sim.data.ncon >= 3 and _reference_peak_n(sim, tool) < 0.5 * np.linalg.norm(net)
+    assert robot.contact_peak.peak_n >= np.linalg.norm(net) - 1e-9
