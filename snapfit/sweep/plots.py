@@ -89,7 +89,7 @@ def plot_forces(report: dict[str, Any], path: Path) -> Path:
     top = max([1.0] + [max(r["peak_force_n"], r["peak_contact_force_n"]) for r in rows])
     ax.plot([0, top], [0, top], color="gray", linewidth=0.8, label="equal")
     ax.set_xlabel("peak filtered wrist force [N]")
-    ax.set_ylabel("peak true contact force [N]")
+    ax.set_ylabel("peak true net contact force on the tool [N]")
     ax.legend()
     return _save(fig, path)
 

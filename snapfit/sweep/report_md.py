@@ -9,9 +9,9 @@ AGREEMENT_RULE = (
     "A verdict *agrees with the truth* when the runtime's `success` equals the simulator's "
     "`sim_truth.goal_reached` at the end of the run (e-stop: the switch seated and snapped; "
     "peg-in-hole: the peg inserted). The "
-    "truth, including the peak true contact force (the largest norm of MuJoCo's contact "
-    "force on the tool over the run, from `mj_contactForce`, unfiltered), is recorded "
-    "beside the run and never reaches the runtime."
+    "truth, including the peak true contact force (the largest norm of the net contact "
+    "force on the tool over the run, from MuJoCo's contacts, unfiltered; and the largest "
+    "of one contact point), is recorded beside the run and never reaches the runtime."
 )
 
 
