@@ -1,9 +1,10 @@
 """Ground truth of the e-stop scene, kept apart from the robot (the runtime never gets it).
 
 :class:`SimTruth` reads the state at one instant; :class:`ContactPeak` follows a whole run
-(the largest true contact force on the tool) and :class:`SnapClock` (when the latch
-snapped), sampled by :class:`TruthRecordingRobot` after
-every control period. Both read MuJoCo's own contacts, never the filtered sensor.
+(the largest true net contact force on the tool, and the largest of one contact point),
+sampled by :class:`TruthRecordingRobot` after every physics step, and :class:`SnapClock`
+(when the latch snapped) after every control period. They read MuJoCo's own contacts and
+joints, never the filtered sensor (docs/true_contact.md).
 """
 
 from __future__ import annotations
