@@ -209,7 +209,7 @@ class ContactPeak:
     def __init__(self, sim: MujocoSim, tool_body: str = TOOL_BODY, *,
                  from_cfrc_ext: bool | None = None) -> None:
         """``from_cfrc_ext``: read the net from ``cfrc_ext`` (None: where it holds contacts
-        alone); False sums the contacts (for the tests, on any model)."""
+        alone and a sensor makes MuJoCo fill it); False sums the contacts (any model)."""
         self._sim = sim
         m = sim.model
         bodies = tool_body_ids(m, tool_body)
@@ -218,9 +218,10 @@ class ContactPeak:
         lo, hi = int(bodies[0]), int(bodies[-1]) + 1
         if hi - lo != bodies.size:
             raise SimError(f"the bodies below {tool_body!r} are not numbered in one run")
+        filled = any(int(t) in _RNE_POST_SENSORS for t in m.sensor_type)
         if from_cfrc_ext is None:
-            from_cfrc_ext = cfrc_ext_is_contacts_only(m)
-        if from_cfrc_ext and not any(int(t) in _RNE_POST_SENSORS for t in m.sensor_type):
+            from_cfrc_ext = filled and cfrc_ext_is_contacts_only(m)
+        if from_cfrc_ext and not filled:
             raise SimError("cfrc_ext is filled only by a force, torque or acceleration sensor")
         self._cfrc_ext = sim.data.cfrc_ext[lo:hi, 3:6] if from_cfrc_ext else None
         self.reads_cfrc_ext = bool(from_cfrc_ext)
