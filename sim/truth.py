@@ -422,13 +422,19 @@ class TruthRecordingRobot(MujocoRobot):
         self._on_period = None if clock is None else clock.sample
 
     def save_state(self) -> dict[str, Any]:
-        """The robot's state and, in the e-stop scene, the snap clock's (its history)."""
+        """The robot's state, the true contact peaks so far and, in the e-stop scene, the
+        snap clock's (its history): a resumed run's truth covers the whole run, as the
+        runtime's own peaks do."""
         state = super().save_state()
+        state["contact_peak_n"] = [self.contact_peak.peak_n, self.contact_peak.peak_point_n]
         if self.snap_clock is not None:
             state["snap_clock"] = self.snap_clock.state()
         return state
 
     def restore_state(self, state: dict[str, Any]) -> None:
         super().restore_state(state)
+        if "contact_peak_n" in state:  # older snapshots: none, the peaks start at 0
+            net, point = (float(v) for v in state["contact_peak_n"])
+            self.contact_peak.peak_n, self.contact_peak.peak_point_n = net, point
         if self.snap_clock is not None and "snap_clock" in state:  # older snapshots: none
             self.snap_clock.restore(state["snap_clock"])

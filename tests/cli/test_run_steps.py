@@ -71,6 +71,11 @@ def test_a_resumed_run_goes_on_as_the_run_that_was_not_paused(
     code, r = _run_json(capsys, "--from", s["snapshot"], "--out", str(tmp_path))
     assert r["sim_truth"]["snapped"] and r["success"]
     assert r["sim_truth"]["snap_time_s"] == whole["sim_truth"]["snap_time_s"] is not None
+    # The true peaks go with the snapshot as the runtime's own do: the resumed run's truth
+    # is the whole run's, not only the part after the pause.
+    for key in ("peak_contact_force_n", "peak_point_contact_force_n"):
+        assert r["sim_truth"][key] == whole["sim_truth"][key]
+    assert r["peak_raw_force_n"] == whole["peak_raw_force_n"]
 
 
 def test_until_unknown_state_is_bad_input(tmp_path: Path,
