@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from dsl.errors import SnapfitError
+from dsl.goal_check import GoalCheck
 
 OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
 OBSERVATION_MODEL_VERSION: Literal[1] = 1
@@ -148,6 +149,9 @@ class ObservationModel(_Frozen):
     """The measured initial concept (state -> probability; empty when the dataset had none)."""
     elements: dict[str, ElementObservation] = Field(min_length=1)
     provenance: dict[str, str | int | float]
+    goal_check: GoalCheck | None = None
+    """The sensed test of the goal (``dsl.goal_check``); a model learned before it had
+    none, and its tree's verdict is then its leaf's."""
 
     def element(self, name: str) -> ElementObservation:
         try:

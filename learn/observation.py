@@ -29,6 +29,7 @@ from dsl.observation_model import (
     state_key,
 )
 from learn.errors import ModelError
+from learn.goal_check import fit_goal_check
 from learn.peg_dataset import Dataset, Trial
 
 COVARIANCE_FLOOR = 1e-3
@@ -288,6 +289,7 @@ def fit_observation_model(data: Dataset, goal: str = "S18",
     model = ObservationModel(
         task=data.task, channels=data.channels, sample_period_s=data.sample_period_s,
         goal=goal, initial_belief=belief, elements={f.name: f.observation for f in fits},
+        goal_check=fit_goal_check(list(data.trials), data.channels, goal),
         provenance={"dataset": data.path, "trials": len(data.trials),
                     "rows_left_out": data.left_out,
                     "covariance_floor": COVARIANCE_FLOOR, "initial_belief": source})

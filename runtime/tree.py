@@ -23,6 +23,12 @@ every state the element was tried from), so the label's own evidence names where
 may be even when the old belief could not explain it. Mass on a state no trial started
 from (a dead end of the model) cannot be tracked and is dropped.
 
+The verdict (with a model that has one, ``ObservationModel.goal_check``): the sensed test
+of the goal, asked after every element on the element's last samples (``dsl.goal_check``).
+In ends the run in success whatever the branch; out drops the goal from the belief, and a
+success leaf it does not confirm is treated as a label gone wrong (re-planned; without a
+hook, the run fails). ``misclassify`` swaps labels only: the test is not the classifier.
+
 Re-planning (the hook :data:`Replanner`, the designer, wired by ``snapfit.tree_wiring``):
 when a label is one the node has no branch for, or when the belief says the label was
 likely wrong (its trust, the probability that it is right, below ``likely_wrong``). The
@@ -50,12 +56,14 @@ from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
 from runtime.trace import StateVisit, Trace
 
-CHANNELS = ("Fy", "Fz", "Mtheta", "z")
+CHANNELS = ("Fy", "Fz", "Mtheta", "y", "z")
 """The sensed series an observation is made of: the forces along the outputs y, z, theta
-[N, N m] and the peg's measured height ``z`` (the output, in the nominal hole frame) [m].
-The height is what tells a Downward that stopped on the floor of the slot from one that
-stopped on the top surface: their forces are alike (docs/peg_tree.md)."""
-POSITION_CHANNELS = ("z",)
+[N, N m] and the peg's measured position ``y``, ``z`` (the outputs, in the nominal hole
+frame) [m]. The height is what tells a Downward that stopped on the floor of the slot from
+one that stopped on the top surface: their forces are alike. The side position is what
+tells a slide that ended on the top left of the slot from one that ended on its right: a
+finished slide feels the same on either side (docs/peg_tree.md)."""
+POSITION_CHANNELS = ("y", "z")
 """The channels that are a measured output's value, not the force along it."""
 
 
@@ -141,6 +149,7 @@ class TreeRouter:
         self.label: str | None = None
         self.p_label = 1.0
         self.pending: StateVisit | None = None
+        self.goal_sensed: bool | None = None
         self.records = []
         self.failure: str | None = None
         # Its own stream (the episode's seed, spawned apart), so swaps do not move the
@@ -176,6 +185,7 @@ class TreeRouter:
         self.label = self._maybe_swapped(said)
         p = self._track(element, self.label)
         self.p_label = self.trust(element, p)
+        self.goal_sensed = self._sense_goal(series)
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
             "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
@@ -185,6 +195,26 @@ class TreeRouter:
             "belief": {s: round(p, 6) for s, p in self.belief.items()}})
         if self.label != said:
             self.records[-1]["swapped_from"] = said
+        if self.goal_sensed is not None:
+            self.records[-1]["goal_sensed"] = self.goal_sensed
+
+    def _sense_goal(self, series: Mapping[str, np.ndarray]) -> bool | None:
+        """The model's sensed test of the goal on the element's series (None without
+        one). When it says out, the belief's goal mass goes: the peg is measured not in."""
+        om = self.observations
+        if om is None or om.goal_check is None:
+            return None
+        inside = om.goal_check.inside(series)
+        if not inside and self.belief.get(om.goal, 0.0) > 0.0:
+            rest = {s: p for s, p in self.belief.items() if s != om.goal and p > 0.0}
+            total = sum(rest.values())
+            # All of it on the goal: where the peg is instead is unknown; the states the
+            # element was tried from (where it can go on from) are as good as any.
+            self.belief = ({s: p / total for s, p in rest.items()} if total > 0 else
+                           dict.fromkeys(sorted(el.initial_states),
+                                         1.0 / len(el.initial_states))
+                           if (el := om.elements.get(self.node.element or "")) else {})
+        return inside
 
     def trust(self, element: str, p_label: float) -> float:
         """The probability that a label of probability ``p_label`` (from the belief) is
@@ -233,16 +263,26 @@ class TreeRouter:
         if len(self.records) >= MAX_TREE_ELEMENTS:
             self.failure = f"the tree ran {len(self.records)} elements without an end"
             return final_of(self.task, "failure")
+        # With a sensed test of the goal the verdict is its: in is success whatever the
+        # branch, and a success leaf the test does not confirm is a label gone wrong.
+        if self.goal_sensed:
+            return final_of(self.task, "success")
+        unconfirmed = (self.goal_sensed is False and nxt is not None
+                       and nxt.result == "success")
         # A failure leaf is the designer's depth bound (or a belief it found stuck): the
         # belief there is not lost, so the run re-plans from it as from an unplanned label.
         failure_leaf = nxt is not None and nxt.result == "failure"
-        if (nxt is None or doubt or failure_leaf) and self.replan is not None:
+        if (nxt is None or doubt or failure_leaf or unconfirmed) and self.replan is not None:
             new = self.replan(dict(self.belief), list(self.records))
             if new is not None:
                 self.records[-1]["replanned"] = True
-                self.records[-1]["replan_reason"] = ("unplanned" if nxt is None else
-                                                     "failure_leaf" if failure_leaf else "doubt")
+                self.records[-1]["replan_reason"] = (
+                    "unplanned" if nxt is None else "failure_leaf" if failure_leaf
+                    else "goal_not_sensed" if unconfirmed else "doubt")
                 nxt = new
+        if unconfirmed and nxt is not None and nxt.result == "success":
+            self.failure = "the tree reached a success leaf but the goal is not sensed"
+            return final_of(self.task, "failure")
         if nxt is None:
             self.failure = (f"the tree has no branch for label '{label}' after "
                             f"{self.node.element}")

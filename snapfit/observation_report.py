@@ -32,6 +32,12 @@ def transition_table_text(model: ObservationModel) -> str:
                      + "   ".join(f"{lab} [{' '.join(str(n) for n in row)}]"
                                   for lab, row in zip(e.confusion_labels, e.confusion,
                                                       strict=True)))
+    g = model.goal_check
+    if g is not None:
+        lines.append(f"goal test ({model.goal} sensed from the last sample of "
+                     f"{', '.join(g.channels)}): {g.errors} wrong of {g.trials} trials "
+                     f"({g.goal_trials} in the goal), {g.cv_errors} in 10-fold "
+                     "cross-validation")
     return "\n".join(lines)
 
 
@@ -48,7 +54,10 @@ def summary(model: ObservationModel) -> dict[str, Any]:
                          "trials": r.trials, "cluster": r.majority_label}
                         for r in e.transitions]}
         for name, e in model.elements.items()},
-        "initial_belief": model.initial_belief, "goal": model.goal}
+        "initial_belief": model.initial_belief, "goal": model.goal,
+        "goal_check": None if model.goal_check is None else {
+            k: getattr(model.goal_check, k)
+            for k in ("channels", "trials", "goal_trials", "errors", "cv_errors")}}
 
 
 def _pyplot() -> Any:

@@ -61,7 +61,8 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
     """Two seeds of the shipped tree: the run ends, its verdict agrees with the ground
     truth (inserted), every element's record has the model's feature names and one of the
     model's labels for that element, and every believed (not doubted) label moved the
-    belief exactly as dsl.observation_model.update_belief does from the belief before."""
+    belief exactly as dsl.observation_model.update_belief does from the belief before
+    (less the goal where the sensed goal test said out)."""
     model = observation_model(task)
     report = run_episode(compile_for_scene(task), seed, RunOptions())
     assert report.success == report.sim_truth["inserted"], report.result.reason
@@ -77,6 +78,10 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
             total = sum(known.values())
             want = om.update_belief(el, {s: p / total for s, p in known.items()}, r["label"],
                                     0.0, model.goal)
+            if r.get("goal_sensed") is False and want.get(model.goal, 0.0) < 1.0:
+                # the sensed goal test said out: the goal's mass goes (runtime.tree)
+                rest = {s: p for s, p in want.items() if s != model.goal}
+                want = {s: p / sum(rest.values()) for s, p in rest.items()}
             assert r["belief"] == pytest.approx({s: round(p, 6) for s, p in want.items()},
                                                 abs=2e-6)
         belief = r["belief"]

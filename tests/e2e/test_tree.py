@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import dsl
+from dsl.goal_check import GoalCheck
 from dsl.trees import TreeNode
 from runtime.executor import RunOptions, Status
 from runtime.tree import TreeRouter, features
@@ -45,7 +46,7 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     """Seed 5 runs Downward three times (free, free, then blocked on the floor: the
     success leaf) and the truth says inserted; seed 1 is blocked at once (the failure
     leaf), not inserted: the verdict agrees with the truth both times. Each element's
-    record has its features (mean and std of Fy, Fz, Mtheta and the height z), label,
+    record has its features (mean and std of Fy, Fz, Mtheta and the position y, z), label,
     end and belief."""
     router = TreeRouter(compiled.task, nearest)
     report = run_episode(compiled, seed, RunOptions(router=router))
@@ -56,7 +57,7 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     assert tree["n_elements"] == len(labels)
     for e in tree["elements"]:
         assert e["element"] == "Downward" and e["planned"]
-        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta", "z")
+        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta", "y", "z")
                                       for k in ("mean", "std")}  # the model's names
         assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
         assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no model given
@@ -132,3 +133,34 @@ def test_running_a_tree_without_an_observation_model_is_bad_input(
     for cmd in ("run", "check"):
         assert main([cmd, str(TREE), "--out", "/tmp"] if cmd == "run" else [cmd, str(TREE)]) == 2
         assert "the tree names no observation model" in capsys.readouterr().err
+
+
+def _with_goal_check(tmp_path: Path, below_m: float):  # type: ignore[no-untyped-def]
+    """The synthetic observation model with a sensed goal test "in when the last z is
+    below ``below_m``" (one channel, unit scale: score = -(z - below_m))."""
+    from tests.learn.synthetic_peg import fitted_model
+
+    check = GoalCheck(channels=("z",), center=(below_m,), scale=(1.0,), weights=(-1.0,),
+                      intercept=0.0, trials=0, goal_trials=0, errors=0, cv_errors=0)
+    return fitted_model(tmp_path).model_copy(update={"goal_check": check})
+
+
+def test_the_verdict_is_the_sensed_goal_test_not_the_leaf(compiled, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """With a sensed goal test the tree ends in success when it says in and never at a
+    success leaf it does not confirm. Seed 5 inserts (free, free, blocked on the floor
+    10 mm down; the first two end at -3 and -8 mm): a test "in below -9 mm" confirms the
+    success leaf; one "in below -20 mm" does not, and the run fails, saying why, with the
+    goal left out of the belief (the truth says inserted: a bad test makes a verdict that
+    disagrees, which is why the shipped one is learned from the trials' truth)."""
+    for below, success in ((-0.009, True), (-0.020, False)):
+        (tmp_path / str(below)).mkdir()
+        model = _with_goal_check(tmp_path / str(below), below)
+        router = TreeRouter(compiled.task, nearest, observations=model)
+        r = run_episode(compiled, 5, RunOptions(router=router)).result
+        tree = r.summary()["tree"]
+        assert r.success is success
+        assert [e["goal_sensed"] for e in tree["elements"]] == [False, False, success]
+        if not success:
+            assert tree["failure"] == ("the tree reached a success leaf but the goal is "
+                                       "not sensed")
+            assert model.goal not in tree["elements"][-1]["belief"]
