@@ -5,14 +5,14 @@ truth. A tree's success leaf is reached by a chain of labels, and one wrong labe
 Downward stopped on the rim classified as stopped on the floor) ends a run at success
 with the peg out. So the verdict is not the leaf's but this test's: after every element,
 the last sample of each channel (the tick the element stopped on: the peg's measured
-position ``y``, ``z`` and the forces along the outputs, SI) goes through a linear rule
-learned from the preparatory trials (``learn.goal_check``: logistic regression on the
-standardised end values, the label "the trial ended in the goal" from the trials'
-ground truth). The runtime ends the run in success when it says in, and never at a
+height ``z`` and tilt ``theta`` and the forces along the outputs, SI), and its magnitude, go
+through a linear rule learned from the preparatory trials (``learn.goal_check``: logistic
+regression on the standardised end values, the label "the trial ended in the goal" from
+the trials' ground truth). The runtime ends the run in success when it says in, and never at a
 success leaf when it says out (docs/peg_tree.md).
 
-Stored in the observation model (``ObservationModel.goal_check``), as data: the channels,
-their standardisation, the weights and the intercept.
+Stored in the observation model (``ObservationModel.goal_check``), as data: its terms
+(channel, signed or magnitude, standardisation, weight) and the intercept.
 """
 
 from __future__ import annotations
@@ -20,55 +20,96 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field
+
+ENVELOPE_SLACK = 0.1
+"""How far outside the goal trials' range of a term (as a share of the range's width) a
+value may lie and still be judged by the line. A line fitted where the trials are says
+nothing of where they are not: a peg that had slid off the part's end and dropped 7 mm
+lay deeper than any inserted trial, and the line said in."""
 
 
-class GoalCheck(BaseModel):
-    """``inside`` when ``sum_i w_i (x_i - c_i) / s_i + b > 0``, ``x_i`` the last sample of
-    ``channels[i]`` (SI); with the fit's figures on its own trials."""
+class Term(BaseModel):
+    """One input of the rule: the last sample of ``channel`` (SI), or its magnitude
+    (``magnitude``: the geometry is mirror-symmetric, so a side force or a tilt says the
+    same whichever side it is on), standardised by ``center`` and ``scale``, times
+    ``weight``."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    channels: tuple[str, ...] = Field(min_length=1)
-    center: tuple[float, ...]
-    scale: tuple[float, ...]
-    weights: tuple[float, ...]
+    channel: str
+    magnitude: bool = False
+    center: float
+    scale: float = Field(gt=0)
+    weight: float
+    goal_low: float
+    goal_high: float
+    """The range of the value over the trials that ended in the goal: the rule is trusted
+    only within it (widened by :data:`ENVELOPE_SLACK` of its width)."""
+
+    def value(self, x: float) -> float:
+        return abs(x) if self.magnitude else x
+
+    def within(self, v: float) -> bool:
+        slack = ENVELOPE_SLACK * (self.goal_high - self.goal_low)
+        return self.goal_low - slack <= v <= self.goal_high + slack
+
+    @property
+    def name(self) -> str:
+        return f"|end({self.channel})|" if self.magnitude else f"end({self.channel})"
+
+
+class GoalCheck(BaseModel):
+    """``inside`` when ``sum_i w_i (x_i - c_i) / s_i + b > 0`` over its :class:`Term`\\ s,
+    ``x_i`` a channel's last sample or its magnitude; with the fit's figures on its own
+    trials."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    terms: tuple[Term, ...] = Field(min_length=1)
     intercept: float
     trials: int = Field(ge=0)
     """The trials it was fitted on (those the safety limits stopped are left out)."""
     goal_trials: int = Field(ge=0)
     """Of them, the ones that ended in the goal."""
-    errors: int = Field(ge=0)
-    """Its wrong answers on those trials."""
-    cv_errors: int = Field(ge=0)
-    """Its wrong answers in 10-fold cross-validation (each trial judged by the rule fitted
-    without its fold)."""
+    false_in: int = Field(ge=0)
+    """Its wrong answers on those trials: said in, not in the goal..."""
+    false_out: int = Field(ge=0)
+    """... and said out, in the goal."""
+    cv_false_in: int = Field(ge=0)
+    """The same in 10-fold cross-validation (each trial judged by the rule fitted without
+    its fold)."""
+    cv_false_out: int = Field(ge=0)
 
-    @model_validator(mode="after")
-    def _sizes(self) -> GoalCheck:
-        n = len(self.channels)
-        if not (len(self.center) == len(self.scale) == len(self.weights) == n):
-            raise ValueError(f"center, scale and weights must have {n} values, one per channel")
-        if any(not s > 0 or not np.isfinite(s) for s in self.scale):
-            raise ValueError("scale must be positive and finite")
-        return self
+    @property
+    def channels(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(t.channel for t in self.terms))
 
     def score(self, series: Mapping[str, np.ndarray]) -> float | None:
         """The rule's value on an element's series (> 0: in), or None when a channel is
         missing or empty (nothing to judge by)."""
-        total = self.intercept
-        for ch, c, s, w in zip(self.channels, self.center, self.scale, self.weights,
-                               strict=True):
-            x = series.get(ch)
+        values = self._values(series)
+        if values is None:
+            return None
+        return self.intercept + sum(t.weight * (v - t.center) / t.scale
+                                    for t, v in zip(self.terms, values, strict=True))
+
+    def _values(self, series: Mapping[str, np.ndarray]) -> list[float] | None:
+        out = []
+        for t in self.terms:
+            x = series.get(t.channel)
             if x is None or len(x) == 0 or not np.isfinite(x[-1]):
                 return None
-            total += w * (float(x[-1]) - c) / s
-        return total
+            out.append(t.value(float(x[-1])))
+        return out
 
     def inside(self, series: Mapping[str, np.ndarray]) -> bool:
-        """The goal is sensed: the rule says in (module docstring)."""
-        value = self.score(series)
-        return value is not None and value > 0.0
+        """The goal is sensed: the rule says in, and every term's value lies where the
+        goal trials' did (:data:`ENVELOPE_SLACK`)."""
+        values = self._values(series)
+        score = self.score(series)
+        return (values is not None and score is not None and score > 0.0
+                and all(t.within(v) for t, v in zip(self.terms, values, strict=True)))
 
 
-__all__ = ["GoalCheck"]
+__all__ = ["ENVELOPE_SLACK", "GoalCheck", "Term"]

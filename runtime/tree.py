@@ -56,14 +56,15 @@ from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
 from runtime.trace import StateVisit, Trace
 
-CHANNELS = ("Fy", "Fz", "Mtheta", "y", "z")
+CHANNELS = ("Fy", "Fz", "Mtheta", "y", "z", "theta")
 """The sensed series an observation is made of: the forces along the outputs y, z, theta
-[N, N m] and the peg's measured position ``y``, ``z`` (the outputs, in the nominal hole
-frame) [m]. The height is what tells a Downward that stopped on the floor of the slot from
-one that stopped on the top surface: their forces are alike. The side position is what
-tells a slide that ended on the top left of the slot from one that ended on its right: a
-finished slide feels the same on either side (docs/peg_tree.md)."""
-POSITION_CHANNELS = ("y", "z")
+[N, N m] and the peg's measured pose ``y``, ``z``, ``theta`` (the outputs, in the nominal
+hole frame) [m, rad]. The height is what tells a Downward that stopped on the floor of the
+slot from one that stopped on the top surface: their forces are alike. The side position
+is what tells a slide that ended on the top left of the slot from one that ended on its
+right: a finished slide feels the same on either side. The tilt is what tells a peg
+wedged a few degrees over near the floor from one on it (docs/peg_tree.md)."""
+POSITION_CHANNELS = ("y", "z", "theta")
 """The channels that are a measured output's value, not the force along it."""
 
 

@@ -35,9 +35,10 @@ def transition_table_text(model: ObservationModel) -> str:
     g = model.goal_check
     if g is not None:
         lines.append(f"goal test ({model.goal} sensed from the last sample of "
-                     f"{', '.join(g.channels)}): {g.errors} wrong of {g.trials} trials "
-                     f"({g.goal_trials} in the goal), {g.cv_errors} in 10-fold "
-                     "cross-validation")
+                     f"{', '.join(g.channels)}, and their magnitudes), on {g.trials} "
+                     f"trials ({g.goal_trials} in the goal): {g.false_in} false in, "
+                     f"{g.false_out} false out; in 10-fold cross-validation "
+                     f"{g.cv_false_in} false in, {g.cv_false_out} false out")
     return "\n".join(lines)
 
 
@@ -57,7 +58,8 @@ def summary(model: ObservationModel) -> dict[str, Any]:
         "initial_belief": model.initial_belief, "goal": model.goal,
         "goal_check": None if model.goal_check is None else {
             k: getattr(model.goal_check, k)
-            for k in ("channels", "trials", "goal_trials", "errors", "cv_errors")}}
+            for k in ("channels", "trials", "goal_trials", "false_in", "false_out",
+                      "cv_false_in", "cv_false_out")}}
 
 
 def _pyplot() -> Any:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import dsl
-from dsl.goal_check import GoalCheck
+from dsl.goal_check import GoalCheck, Term
 from dsl.trees import TreeNode
 from runtime.executor import RunOptions, Status
 from runtime.tree import TreeRouter, features
@@ -46,7 +46,7 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     """Seed 5 runs Downward three times (free, free, then blocked on the floor: the
     success leaf) and the truth says inserted; seed 1 is blocked at once (the failure
     leaf), not inserted: the verdict agrees with the truth both times. Each element's
-    record has its features (mean and std of Fy, Fz, Mtheta and the position y, z), label,
+    record has its features (mean and std of Fy, Fz, Mtheta and the pose y, z, theta), label,
     end and belief."""
     router = TreeRouter(compiled.task, nearest)
     report = run_episode(compiled, seed, RunOptions(router=router))
@@ -57,8 +57,8 @@ def test_the_tree_takes_the_branch_of_each_label(compiled, seed: int, labels: li
     assert tree["n_elements"] == len(labels)
     for e in tree["elements"]:
         assert e["element"] == "Downward" and e["planned"]
-        assert set(e["features"]) == {f"{k}({c})" for c in ("Fy", "Fz", "Mtheta", "y", "z")
-                                      for k in ("mean", "std")}  # the model's names
+        assert set(e["features"]) == {f"{k}({c})" for k in ("mean", "std")  # the model's
+                                      for c in ("Fy", "Fz", "Mtheta", "y", "z", "theta")}
         assert e["element_end"] == ("threshold" if e["label"] == "blocked" else "step")
         assert e["belief"] == {"S9": 0.25, "S5": 0.375, "S6": 0.375}  # no model given
     visits = [v for v in r.states if v.name == "tree:Downward"]
@@ -140,8 +140,10 @@ def _with_goal_check(tmp_path: Path, below_m: float):  # type: ignore[no-untyped
     below ``below_m``" (one channel, unit scale: score = -(z - below_m))."""
     from tests.learn.synthetic_peg import fitted_model
 
-    check = GoalCheck(channels=("z",), center=(below_m,), scale=(1.0,), weights=(-1.0,),
-                      intercept=0.0, trials=0, goal_trials=0, errors=0, cv_errors=0)
+    check = GoalCheck(terms=(Term(channel="z", center=below_m, scale=1.0, weight=-1.0,
+                                   goal_low=-1.0, goal_high=0.0),),
+                      intercept=0.0, trials=0, goal_trials=0, false_in=0, false_out=0,
+                      cv_false_in=0, cv_false_out=0)
     return fitted_model(tmp_path).model_copy(update={"goal_check": check})
 
 
