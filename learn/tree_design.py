@@ -139,22 +139,34 @@ def _same(a: Belief, b: Belief) -> bool:
 
 
 def choose(model: ObservationModel, belief: Belief, weights: Weights,
-           h: dict[str, float]) -> tuple[str, dict[str, tuple[float, Belief]], float] | None:
+           h: dict[str, float]) -> tuple[str, dict[str, tuple[float, Belief]], float,
+                                         float] | None:
     """The element of least expected cost from ``belief`` (name order breaks ties), with its
-    outcomes; ``None`` if none applies. An element that can only leave the belief as it is
-    (no motion, no information) is never chosen."""
-    best: tuple[str, dict[str, tuple[float, Belief]], float] | None = None
-    support = {s for s, p in belief.items() if p > 0}
+    outcomes and the mass it leaves untracked; ``None`` if none applies. An element that can
+    only leave the belief as it is (no motion, no information) is never chosen.
+
+    Mass on a state the element was never tried from cannot be followed through it (the
+    runtime's belief drops it the same way, ``runtime.tree``): it is counted lost, at
+    :func:`dead_end` elements, and the outcomes are those of the rest. Without this a
+    belief holding a trace of a state only some elements were tried from (the tree runs
+    reach a few rare ones) left no element to choose, and the branch ended stuck."""
+    best: tuple[str, dict[str, tuple[float, Belief]], float, float] | None = None
+    dead = dead_end(model)
     for name in sorted(model.elements):
         e: ElementObservation = model.elements[name]
-        if not support <= e.initial_states | {model.goal}:
+        covered = {s: p for s, p in belief.items()
+                   if p > 0 and (s in e.initial_states or s == model.goal)}
+        kept = sum(covered.values())
+        if kept <= 0:
             continue
-        outcomes = predict(e, belief, absorbing=model.goal)
-        if all(_same(post, belief) for _, post in outcomes.values()):
+        lost = max(0.0, 1.0 - kept)
+        start = {s: p / kept for s, p in covered.items()}
+        outcomes = predict(e, start, absorbing=model.goal)
+        if all(_same(post, start) for _, post in outcomes.values()):
             continue
-        c = _cost(outcomes, h, weights)
+        c = (1.0 - lost) * _cost(outcomes, h, weights) + lost * weights.steps * dead
         if best is None or c < best[2] - 1e-12:
-            best = (name, outcomes, c)
+            best = (name, outcomes, c, lost)
     return best
 
 
@@ -206,8 +218,12 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
                 report.stuck_probability += reach
             report.expected_elements += reach * depth
             return Node(b, result="failure")
-        name, outcomes, cost = chosen
+        name, outcomes, cost, lost = chosen
         node = Node(b, element=name, cost=cost)
+        if lost > 0:
+            report.dead_probability += reach * lost
+            report.expected_elements += reach * lost * (depth + 1)
+            reach *= 1.0 - lost
         # The likeliest label is never pruned: an element node needs a branch (the text
         # syntax has no element without one), and its outcome is the likeliest there.
         keep = max(outcomes, key=lambda lab: (outcomes[lab][0], lab))
