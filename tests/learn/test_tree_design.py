@@ -86,6 +86,22 @@ def test_a_belief_no_element_was_tried_from_is_a_failure(model: om.ObservationMo
     assert root.element == "Downward" and report.success_probability == pytest.approx(0.8)
 
 
+def test_a_trace_on_a_state_one_element_was_not_tried_from_does_not_rule_it_out(
+        model: om.ObservationModel) -> None:
+    """Downward with its trials from S1 taken away: from 99 % S7 (Downward inserts) and 1 %
+    S1, Downward is still chosen, that 1 % counted lost (dead) for it, instead of Downward
+    being ruled out for a trace of mass (the tree runs' rare states made a third of a
+    designed tree end stuck that way)."""
+    down = model.elements["Downward"]
+    cut = down.model_copy(update={"transitions": tuple(
+        r for r in down.transitions if r.initial_state != "S1")})
+    cut_model = model.model_copy(update={"elements": {**model.elements, "Downward": cut}})
+    root, report = design(cut_model, {"S7": 0.99, "S1": 0.01}, 3)
+    assert root.element == "Downward"
+    assert report.dead_probability == pytest.approx(0.01)
+    assert report.success_probability == pytest.approx(0.99)
+
+
 def test_steps_to_goal_are_the_worlds(model: om.ObservationModel) -> None:
     h = steps_to_goal(model)
     assert h["S18"] == 0 and h["S4"] == h["S7"] == 1 and h["S1"] == h["S2"] == 2
