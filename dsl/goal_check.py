@@ -44,13 +44,19 @@ class Term(BaseModel):
     weight: float
     goal_low: float
     goal_high: float
-    """The range of the value over the trials that ended in the goal: the rule is trusted
-    only within it (widened by :data:`ENVELOPE_SLACK` of its width)."""
+    """The range of the value over the trials that ended in the goal."""
+    bounded: bool = False
+    """The rule is trusted only within that range (widened by :data:`ENVELOPE_SLACK` of
+    its width): for the height alone, which the slot's floor bounds for a peg that is in
+    (the forces and the tilt of a peg in range wider in a tree's runs than in the trials
+    a first test is fitted to)."""
 
     def value(self, x: float) -> float:
         return abs(x) if self.magnitude else x
 
     def within(self, v: float) -> bool:
+        if not self.bounded:
+            return True
         slack = ENVELOPE_SLACK * (self.goal_high - self.goal_low)
         return self.goal_low - slack <= v <= self.goal_high + slack
 
@@ -104,8 +110,8 @@ class GoalCheck(BaseModel):
         return out
 
     def inside(self, series: Mapping[str, np.ndarray]) -> bool:
-        """The goal is sensed: the rule says in, and every term's value lies where the
-        goal trials' did (:data:`ENVELOPE_SLACK`)."""
+        """The goal is sensed: the rule says in, and every bounded term's value lies where
+        the goal trials' did (:data:`ENVELOPE_SLACK`)."""
         values = self._values(series)
         score = self.score(series)
         return (values is not None and score is not None and score > 0.0

@@ -19,6 +19,11 @@ from dsl.goal_check import ENVELOPE_SLACK, GoalCheck, Term
 from learn.peg_dataset import ABORTED, Trial
 
 FOLDS = 10
+BOUNDED_CHANNELS = ("z",)
+"""The channels whose (signed) end value must lie within the goal trials' range
+(``dsl.goal_check.Term.bounded``): the height, bounded by the slot's floor. The first
+test bounded every term, and on the first pass's recipe trials that was too narrow: in
+that tree's runs it said out for most insertions (1,028 elements run from the goal)."""
 LEFT_OUT_CHANNELS = ("y",)
 """Channels the rule does not use: where the slot lies along y is the part's uncertainty
 (2 mm either way), so the peg's side position says nothing a line can use, and a line
@@ -66,12 +71,14 @@ def fit_goal_check(trials: list[Trial], channels: tuple[str, ...],
                            cv=StratifiedKFold(FOLDS, shuffle=True, random_state=0))
     n = len(channels)
     low, high = x[y].min(axis=0), x[y].max(axis=0)
+    bounded = np.array([k < n and channels[k] in BOUNDED_CHANNELS for k in range(2 * n)])
     terms = tuple(Term(channel=channels[k % n], magnitude=k >= n, center=float(center[k]),
                        scale=float(scale[k]), weight=float(fit.coef_[0][k]),
-                       goal_low=float(low[k]), goal_high=float(high[k]))
+                       goal_low=float(low[k]), goal_high=float(high[k]),
+                       bounded=bool(bounded[k]))
                   for k in range(2 * n))
-    inside = np.all((x >= low - ENVELOPE_SLACK * (high - low))
-                    & (x <= high + ENVELOPE_SLACK * (high - low)), axis=1)
+    slack = ENVELOPE_SLACK * (high - low)
+    inside = np.all(((x >= low - slack) & (x <= high + slack)) | ~bounded, axis=1)
     said = fit.predict(z) & inside
     cv = cv & inside
     return GoalCheck(terms=terms, intercept=float(fit.intercept_[0]), trials=len(used),

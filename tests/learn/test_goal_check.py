@@ -67,7 +67,7 @@ def test_outside_the_goal_trials_range_is_not_in() -> None:
     beyond it): a peg deeper than any insertion (it slid off the part's end and dropped)
     is out, though the line alone says in."""
     check = GoalCheck(terms=(Term(channel="z", center=0.0, scale=0.001, weight=-1.0,
-                                  goal_low=-0.0065, goal_high=-0.005),),
+                                  goal_low=-0.0065, goal_high=-0.005, bounded=True),),
                       intercept=0.0, trials=0, goal_trials=0, false_in=0, false_out=0,
                       cv_false_in=0, cv_false_out=0)
     assert check.inside({"z": np.array([-0.006])})
