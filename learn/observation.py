@@ -277,11 +277,7 @@ def fit_observation_model(data: Dataset, goal: str = "S18",
     """The model of every element with trials (an element needs at least 2)."""
     fits = []
     for name in data.elements:
-        # The goal is absorbing (the designer plans no element from it, and the runtime
-        # ends a run there once its goal test says in): a trial that started in it is a
-        # tree run whose test missed the goal, and teaches the goal test (below), not the
-        # element's transitions.
-        trials = [t for t in data.trials if t.element == name and t.initial_state != goal]
+        trials = [t for t in data.trials if t.element == name]
         if not trials:
             continue
         if len(trials) < 2:
