@@ -14,6 +14,7 @@ robot:
   limits:
     force: 40 N
     torque: 5 N m
+    raw_force: 60 N
     joint_speed: 60 deg/s
 
 scene:
