@@ -1,7 +1,8 @@
 """Read the preparatory trials' dataset (``snapfit.peg_dataset`` version 1, JSON lines).
 
 Line 1 is the header: ``{"format": "snapfit.peg_dataset", "version": 1, "task": ...,
-"elements": [...], "channels": ["Fy", "Fz", "Mtheta", "z"], "sample_period_s": ...}`` with,
+"elements": [...], "channels": ["Fy", "Fz", "Mtheta", "y", "z", "theta"],
+"sample_period_s": ...}`` with,
 where the preparation measured it, ``"initial_concept"``: state -> probability or count. Every
 further line is one trial: ``{"element", "seed", "intended_state", "initial_state",
 "next_state", "end_reason", "series": {channel: [values, SI]}, "duration_s"}``; other keys

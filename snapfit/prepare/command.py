@@ -36,7 +36,8 @@ def add_parser(sub: Any) -> None:
         description="Bring the peg into each contact state reachable from S0 (by a recipe "
         "per state, checked against the ground truth), apply each task element (Left, Right, "
         "Downward, CW, CCW) N times with the part's pose and the sensor noise sampled from "
-        "the trial's seed, record the sensed Fy, Fz, Mtheta and height z over the element and "
+        "the trial's seed, record the sensed Fy, Fz, Mtheta and pose y, z, theta over the "
+        "element and "
         "the true initial and next contact states, and write dataset.jsonl (docs/peg_dataset.md), "
         "report.md and report.json into a NEW folder under --out.")
     p.add_argument("file", help="a peg_in_hole task file (its robot, scene, chain and outputs "
