@@ -61,7 +61,7 @@ def test_the_file_format(small_run: tuple[int, Path, str]) -> None:
     assert (head["format"], head["version"]) == ("snapfit.peg_dataset", 1)
     assert set(HEADER_KEYS) <= set(head)
     assert head["elements"] == ["Left", "Right", "Downward", "CW", "CCW"]
-    assert head["channels"] == ["Fy", "Fz", "Mtheta", "z"]
+    assert head["channels"] == ["Fy", "Fz", "Mtheta", "y", "z", "theta"]
     assert head["sample_period_s"] == pytest.approx(0.005)
     concept = head["initial_concept"]
     assert concept["trials"] == 3 and sum(concept["next_states"].values()) == 3
