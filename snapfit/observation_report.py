@@ -32,6 +32,13 @@ def transition_table_text(model: ObservationModel) -> str:
                      + "   ".join(f"{lab} [{' '.join(str(n) for n in row)}]"
                                   for lab, row in zip(e.confusion_labels, e.confusion,
                                                       strict=True)))
+    g = model.goal_check
+    if g is not None:
+        lines.append(f"goal test ({model.goal} sensed from the last sample of "
+                     f"{', '.join(g.channels)}, and their magnitudes), on {g.trials} "
+                     f"trials ({g.goal_trials} in the goal): {g.false_in} false in, "
+                     f"{g.false_out} false out; in 10-fold cross-validation "
+                     f"{g.cv_false_in} false in, {g.cv_false_out} false out")
     return "\n".join(lines)
 
 
@@ -48,7 +55,11 @@ def summary(model: ObservationModel) -> dict[str, Any]:
                          "trials": r.trials, "cluster": r.majority_label}
                         for r in e.transitions]}
         for name, e in model.elements.items()},
-        "initial_belief": model.initial_belief, "goal": model.goal}
+        "initial_belief": model.initial_belief, "goal": model.goal,
+        "goal_check": None if model.goal_check is None else {
+            k: getattr(model.goal_check, k)
+            for k in ("channels", "trials", "goal_trials", "false_in", "false_out",
+                      "cv_false_in", "cv_false_out")}}
 
 
 def _pyplot() -> Any:
