@@ -20,7 +20,8 @@ from typing import Any
 from lark import Token, Tree
 from pydantic import BaseModel, ValidationError
 
-from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word, retagged
+from dsl.collector import Collector, Skip
+from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word
 from dsl.expression_parser import expression_from_tree, parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
@@ -32,10 +33,6 @@ from dsl.yaml.reader import field_problem, join
 
 # The number of a quantity as written, with its sign (`- 3` is spelt `-3`).
 _NUMBER = re.compile(r"\s*(-?\s*(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
-
-
-class Skip(Exception):
-    """The statement at hand is wrong; its diagnostic is recorded already."""
 
 
 @dataclass
@@ -58,7 +55,7 @@ class TaskSource:
 Item = Tree[Token] | Token
 
 
-class Builder:
+class Builder(Collector):
     """Turns one file's parse tree into model objects, collecting every diagnostic."""
 
     def __init__(self, text: str, filename: str, table: ParamTable | None = None) -> None:
@@ -78,14 +75,8 @@ class Builder:
 
     def fail(self, where: Item | SourcePos, message: str | Problem, path: str = "",
              hint: str = "") -> Skip:
-        pos = where if isinstance(where, SourcePos) else self.pos(where)
-        why = Problem.of(message)
-        self.diags.append(why.at(pos, path, hint))
-        return Skip(why.message)
-
-    def absorb(self, err: TaskFileError, path: str) -> Skip:
-        self.diags.extend(retagged(err.diagnostics, path))
-        return Skip(str(err))
+        return self.record(where if isinstance(where, SourcePos) else self.pos(where),
+                           message, path, hint)
 
     def mark(self, path: str, item: Item, anchor: bool = True) -> SourcePos:
         """Record where ``path`` is written; ``anchor``: a statement the formatter keeps."""

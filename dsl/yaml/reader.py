@@ -17,6 +17,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
+from dsl.collector import Collector, Skip
 from dsl.errors import (
     Diagnostic,
     Problem,
@@ -24,7 +25,6 @@ from dsl.errors import (
     TaskFileError,
     WrongDims,
     field_word,
-    retagged,
 )
 from dsl.fields import Q, renamed_key
 from dsl.params import ParamTable
@@ -38,10 +38,6 @@ T = TypeVar("T")
 _STR = "tag:yaml.org,2002:str"
 _BOOL = "tag:yaml.org,2002:bool"
 _NULL = "tag:yaml.org,2002:null"
-
-
-class Skip(Exception):
-    """The value at hand is wrong; its diagnostic is recorded already."""
 
 
 def join(path: str, key: str | int) -> str:
@@ -75,7 +71,7 @@ class Key:
     required: bool = True
 
 
-class Reader:
+class Reader(Collector):
     """Reads one file's composed YAML into model objects, collecting every diagnostic."""
 
     def __init__(self, filename: str, table: ParamTable | None = None) -> None:
@@ -99,15 +95,8 @@ class Reader:
 
     def fail(self, where: Node | SourcePos | None, message: str | Problem, path: str,
              hint: str = "") -> Skip:
-        pos = self.pos(where) if isinstance(where, Node) else where
-        why = Problem.of(message)
-        self.diags.append(why.at(pos, path, hint))
-        return Skip(why.message)
-
-    def absorb(self, err: TaskFileError, path: str) -> Skip:
-        """Take over the diagnostics of an error raised by a sub-parser (expressions)."""
-        self.diags.extend(retagged(err.diagnostics, path))
-        return Skip(str(err))
+        return self.record(self.pos(where) if isinstance(where, Node) else where, message,
+                           path, hint)
 
     def each(self, node: Node, path: str, what: str,
              read_one: Callable[[Reader, Node, str], T]) -> tuple[T, ...]:
