@@ -10,35 +10,27 @@ from hypothesis import strategies as st
 
 from dsl import units as u
 
+# Each dimension with the spellings of it the task language reads: (text, SI value).
+SPELLINGS: dict[u.Dims, list[tuple[str, float]]] = {
+    u.LENGTH: [("-3 mm", -0.003), ("2.5 cm", 0.025), ("1 m", 1.0)],
+    u.ANGLE: [("180 deg", math.pi), ("0.5 rad", 0.5)],
+    u.FORCE: [("4 N", 4.0)],
+    u.TORQUE: [("5 N m", 5.0), ("5 N*m", 5.0), ("300 N mm", 0.3)],
+    u.VELOCITY: [("40 mm/s", 0.04), ("0.1 m/s", 0.1)],
+    u.ANGULAR_VELOCITY: [("60 deg/s", math.pi / 3), ("2 rad/s", 2.0)],
+    u.TIME: [("3 s", 3.0), ("20 ms", 0.02)],
+    u.RATE: [("8 /s", 8.0), ("8 1/s", 8.0)],
+    u.FORCE_GAIN: [("0.5 mm/s/N", 0.0005)],
+    u.TORQUE_GAIN: [("20 deg/s/(N m)", 20 * math.pi / 180)],
+    u.STIFFNESS: [("1 N/mm", 1000.0)],
+    u.ANGULAR_STIFFNESS: [("2 N m/rad", 2.0)],
+    (2, 0, 0, 0): [("2 m^2", 2.0)],
+    u.DIMENSIONLESS: [("7", 7.0)],
+}
 
-@pytest.mark.parametrize(
-    ("text", "value_si", "dims"),
-    [
-        ("-3 mm", -0.003, u.LENGTH),
-        ("2.5 cm", 0.025, u.LENGTH),
-        ("1 m", 1.0, u.LENGTH),
-        ("180 deg", math.pi, u.ANGLE),
-        ("0.5 rad", 0.5, u.ANGLE),
-        ("4 N", 4.0, u.FORCE),
-        ("5 N m", 5.0, u.TORQUE),
-        ("5 N*m", 5.0, u.TORQUE),
-        ("300 N mm", 0.3, u.TORQUE),
-        ("40 mm/s", 0.04, u.VELOCITY),
-        ("0.1 m/s", 0.1, u.VELOCITY),
-        ("60 deg/s", math.pi / 3, u.ANGULAR_VELOCITY),
-        ("2 rad/s", 2.0, u.ANGULAR_VELOCITY),
-        ("3 s", 3.0, u.TIME),
-        ("20 ms", 0.02, u.TIME),
-        ("8 /s", 8.0, u.RATE),
-        ("8 1/s", 8.0, u.RATE),
-        ("0.5 mm/s/N", 0.0005, u.FORCE_GAIN),
-        ("20 deg/s/(N m)", 20 * math.pi / 180, u.TORQUE_GAIN),
-        ("1 N/mm", 1000.0, u.STIFFNESS),
-        ("2 N m/rad", 2.0, u.ANGULAR_STIFFNESS),
-        ("2 m^2", 2.0, (2, 0, 0, 0)),
-        ("7", 7.0, u.DIMENSIONLESS),
-    ],
-)
+
+@pytest.mark.parametrize(("text", "value_si", "dims"), [
+    (text, value_si, dims) for dims, forms in SPELLINGS.items() for text, value_si in forms])
 def test_parse_quantity_gives_si_value_and_dims(text: str, value_si: float, dims: u.Dims) -> None:
     """Every unit form of the task language reads to the right SI value and dimension."""
     q = u.parse_quantity(text)
