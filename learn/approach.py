@@ -44,14 +44,10 @@ import numpy as np
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, extract_contacts, sweep_request
-from learn.errors import ModelError
+from learn.errors import ApproachModelError
 
 FORMAT = "snapfit-approach-model"
 VERSION = 1
-
-
-class ApproachModelError(ModelError):
-    """An approach model file cannot be used (unreadable, other format or version)."""
 
 
 @dataclass(frozen=True)

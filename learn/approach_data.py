@@ -23,7 +23,7 @@ import numpy as np
 from dsl import model as m
 from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.load import load_text
-from learn.errors import ModelError
+from learn.errors import ApproachDataError
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
 # First contact shows as a step in the raw (unfiltered) wrist force: above this departure
@@ -33,10 +33,6 @@ IMPACT_WINDOW_TICKS = 5
 # The searched output's axis in the raw wrench (world axes): the slot axes are the world's
 # up to the box's yaw (a few degrees), which changes the component by under 0.1 %.
 _RAW_AXIS = {"x": "wrench_raw_fx", "y": "wrench_raw_fy", "z": "wrench_raw_fz"}
-
-
-class ApproachDataError(ModelError):
-    """A sweep folder cannot be read as training data for the approach model."""
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,5 @@
-"""The one error of the learning package: a model or a training folder that cannot be used."""
+"""The learning package's errors: one root (a model or a training folder that cannot be used)
+and the subclasses that say which."""
 
 from __future__ import annotations
 
@@ -14,3 +15,11 @@ class ModelError(SnapfitError):
         super().__init__(f"{path}: {reason}")
         self.path = str(path)
         self.reason = reason
+
+
+class ApproachDataError(ModelError):
+    """A sweep folder cannot be read as training data for the approach model."""
+
+
+class ApproachModelError(ModelError):
+    """An approach model file cannot be used (unreadable, other format or version)."""
