@@ -12,8 +12,6 @@ element's.
 from __future__ import annotations
 
 import numpy as np
-from sklearn.linear_model import LogisticRegression
-from sklearn.model_selection import StratifiedKFold, cross_val_predict
 
 from dsl.goal_check import ENVELOPE_SLACK, GoalCheck, Term
 from learn.peg_dataset import ABORTED, Trial
@@ -51,6 +49,11 @@ def end_values(trials: list[Trial], channels: tuple[str, ...]) -> np.ndarray:
 def fit_goal_check(trials: list[Trial], channels: tuple[str, ...],
                    goal: str) -> GoalCheck | None:
     """The rule, or None when the trials do not hold both outcomes (nothing to learn)."""
+    # scikit-learn costs ~1.5 s to import; only learning fits, so every other command
+    # (check's 1 s budget among them) starts without it, as learn.observation's clustering.
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.model_selection import StratifiedKFold, cross_val_predict
+
     channels = tuple(c for c in channels if c not in LEFT_OUT_CHANNELS)
     used = [t for t in trials if t.next_state != ABORTED
             and all(len(t.series.get(c, ())) for c in channels)]

@@ -1,0 +1,19 @@
+"""Start-up stays light: the CLI's commands load without the learning libraries.
+
+scikit-learn takes ~1.5-2 s to import, more than ``check``'s whole 1 s budget; only the
+learners fit with it, so they import it when they fit. It crept back into start-up twice
+(a module-level import in a learner the CLI's parser reaches), hence this test.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+
+def test_the_cli_and_its_parser_do_not_import_scikit_learn() -> None:
+    code = ("import sys, snapfit.cli; snapfit.cli.build_parser(); "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'sklearn')[:3])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]", f"imported at start-up: {out}"
