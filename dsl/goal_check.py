@@ -95,8 +95,9 @@ class GoalCheck(BaseModel):
         """The rule's value on an element's series (> 0: in), or None when a channel is
         missing or empty (nothing to judge by)."""
         values = self._values(series)
-        if values is None:
-            return None
+        return None if values is None else self._score(values)
+
+    def _score(self, values: list[float]) -> float:
         return self.intercept + sum(t.weight * (v - t.center) / t.scale
                                     for t, v in zip(self.terms, values, strict=True))
 
@@ -113,8 +114,7 @@ class GoalCheck(BaseModel):
         """The goal is sensed: the rule says in, and every bounded term's value lies where
         the goal trials' did (:data:`ENVELOPE_SLACK`)."""
         values = self._values(series)
-        score = self.score(series)
-        return (values is not None and score is not None and score > 0.0
+        return (values is not None and self._score(values) > 0.0
                 and all(t.within(v) for t, v in zip(self.terms, values, strict=True)))
 
 

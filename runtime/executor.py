@@ -510,8 +510,9 @@ class Executor:
         """Estimators (issue 7): the flange's measured twist in, chi_u and chi_u_dot out.
         Only those of this state (``_enter``): elsewhere an estimate stands."""
         index = self.state.index
+        # The flange's measured twist, once for all of them.
+        np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
         for _, est in self._estimating:
-            np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
             est.tick(index, self._twist, self.robot.flange_rotation())
             self.in_chi_u[est.index] = est.kf.s
             self.in_chi_u_dot[est.index] = est.rate_m_s

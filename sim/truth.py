@@ -229,9 +229,8 @@ class ContactPeak:
         self._tool_bodies = frozenset(range(lo, hi))
         # A set of ints, not a numpy mask: per contact, a set lookup is the cheapest test
         # (this runs every physics step).
-        mask = tool_geom_mask(m, tool_body)
-        self._tool_geoms = frozenset(int(g) for g in np.flatnonzero(mask))
         self._geom_body = m.geom_bodyid.tolist()
+        self._tool_geoms = frozenset(g for g, b in enumerate(self._geom_body) if lo <= b < hi)
         self._force6 = np.zeros(6)
         # The contact list once: its fields are read from MjData at each access (the
         # current contacts), without the ~0.5 us of making the list every sample.
