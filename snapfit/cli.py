@@ -203,9 +203,6 @@ def cmd_explain(args: argparse.Namespace) -> int:
         # Refuse before any work, so a bad --graph leaves nothing half done.
         if picture.suffix.lower() not in PICTURE_SUFFIXES:
             raise GraphError(f"--graph {args.graph}: the picture is .png or .svg")
-        if not picture.parent.is_dir():
-            raise GraphError(f"--graph: cannot write {picture}: No such file or directory (no "
-                             f"folder {picture.parent})")
         from snapfit.tree_graph import tree_path
 
         refuse_existing(picture, picture.with_suffix(".mmd"), tree_path(picture))

@@ -36,8 +36,8 @@ def refuse_existing(*paths: Path | str | None) -> None:
                                     "file name)")
         folder = Path(path).parent
         if not folder.is_dir():
-            raise OutputPathError(str(path), f"no folder {folder} (make it first, or give "
-                                  "another path)")
+            raise OutputPathError(str(path), f"No such file or directory (no folder {folder}: "
+                                  "make it first, or give another path)")
 
 
 def check_out_parent(parent: Path) -> None:
