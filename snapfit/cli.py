@@ -31,7 +31,7 @@ from snapfit.errors import (
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
-from snapfit.outdir import OutputExistsError, OutputPathError, refuse_existing
+from snapfit.outdir import OutputPathError, refuse_existing
 from snapfit.report import check_text
 from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
 from snapfit.watcher import Watcher
@@ -150,9 +150,7 @@ def _write_new(path: str | None, text: str) -> None:
         sys.stdout.write(text)
         return
     out = Path(path)
-    if out.exists():
-        raise OutputExistsError(f"{path} exists; -o never overwrites a file (choose a new "
-                                "name, or remove the old file first)")
+    refuse_existing(out)
     try:
         out.write_text(text, encoding="utf-8")
     except OSError as e:
