@@ -29,6 +29,7 @@ from runtime.trace import StateVisit
 from snapfit.episode import Episode, scene_frames
 from snapfit.errors import UsageError
 from snapfit.offscreen import Camera, OffscreenRenderer, cameras, model_cameras
+from snapfit.outdir import refuse_existing
 
 DEFAULT_FPS = 30.0
 MIN_FPS = 30.0
@@ -54,10 +55,7 @@ def check_video_path(path: Path, fps: float) -> None:
     """Refuse, before the run, a video file that exists, a missing folder, a bad fps."""
     if path.suffix.lower() != ".mp4":
         raise UsageError(f"--video {path}: the file must end in .mp4")
-    if path.exists():
-        raise UsageError(f"--video {path} exists; give a new file (nothing is overwritten)")
-    if not path.parent.is_dir():
-        raise UsageError(f"--video {path}: the folder {path.parent} does not exist")
+    refuse_existing(path)  # a file there, or no folder for it
     if not (math.isfinite(fps) and MIN_FPS <= fps <= MAX_FPS):
         raise UsageError(f"--fps {fps:g}: give {MIN_FPS:g} to {MAX_FPS:g} frames per second")
     _ffmpeg()
