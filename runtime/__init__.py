@@ -1,8 +1,10 @@
 """runtime: executes a compiled task against anything that speaks the Robot protocol."""
 
 from runtime.errors import ConditionError
-from runtime.executor import Executor, Resume, RunOptions, RunResult, Status, run
+from runtime.executor import Executor, run
 from runtime.robot import Robot
+from runtime.run_options import Resume, RunOptions
+from runtime.run_result import RunResult, Status
 from runtime.trace import SafetyStop, StateVisit, Trace
 
 __all__ = [

@@ -17,45 +17,32 @@ Lifecycle (each hook runs once, in this order, except ``update`` which runs ever
 
 from __future__ import annotations
 
-import enum
 import itertools
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from dsl.elements import element_end
 from dsl.errors import SnapfitError
-from runtime.chatter import (
-    MIN_RMS_SPEED_RAD_S,
-    WINDOW_TICKS,
-    Chatter,
-    chatter_text,
-    find_chatter,
-)
-from runtime.conditions import CompiledCondition, compile_condition
 from runtime.estimator import CoordinateEstimator, build_estimators
-from runtime.impact import ImpactCaps, SpeedCap
+from runtime.impact import ImpactCaps
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
 from runtime.profiles import ProfileDriver, load_speed_profiles
 from runtime.robot import Robot
+from runtime.run_options import RunOptions
+from runtime.run_result import RunResult, Status
+from runtime.safety import SafetyMonitor
 from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
 from runtime.snap_models import load_snap_models
 from runtime.stores import StateStores, stored_names
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
-from runtime.tree import TreeRouter
+from runtime.transitions import StateExits
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
 
-# A run that reaches no final state in this long is cut short (its states' own timeouts
-# normally end it much earlier). Simulated time [s].
-MAX_EPISODE_S = 120.0
-# Closest |cos(theta)| of a ZYX rotation to its singularity before the run stops: 85 deg.
-SINGULARITY_COS = math.cos(math.radians(85.0))
 # Newton iterations that converge the feature coordinates before the first tick.
 INITIAL_NEWTON_CALLS = 30
 # The output speed [m/s] of the probe that finds where an output moves the flange
@@ -63,123 +50,9 @@ INITIAL_NEWTON_CALLS = 30
 _PROBE_SPEED_M_S = 1e-3
 
 
-class Status(enum.Enum):
-    """What one tick left the run in."""
-
-    RUNNING = "running"
-    """Still in a non-final state; call ``update`` again."""
-    SUCCEEDED = "succeeded"
-    """Entered a final state marked ``success``."""
-    FAILED = "failed"
-    """Entered a final state marked ``failure`` (a timeout or guard led there)."""
-    ABORTED = "aborted"
-    """A safety limit was passed; the robot was stopped."""
-    PAUSED = "paused"
-    """Entered the state named by ``stop_at`` (develop-one-step-at-a-time runs)."""
-
-
 # Status.RUNNING as a plain name: an Enum member through its class costs ~0.25 us a lookup
 # (Python 3.11), and the loop asks several times a tick.
 _RUNNING = Status.RUNNING
-
-
-@dataclass(frozen=True)
-class Resume:
-    """Where a resumed run starts: the state to enter and what came before it.
-
-    Built from a snapshot that a ``stop_at`` run saved; the robot must already be restored
-    to that snapshot's physical state.
-    """
-
-    state: str
-    visits: tuple[StateVisit, ...] = ()
-    peak_force_n: float = 0.0
-    peak_torque_nm: float = 0.0
-    estimates: dict[str, tuple[float, float]] = field(default_factory=dict)
-    """Each estimator's estimate and std [m] when the run paused (``RunResult.estimates``)."""
-    peak_raw_force_n: float = 0.0
-    peak_raw_torque_nm: float = 0.0
-
-
-@dataclass
-class RunOptions:
-    """Choices of one run. Every field is explicit; none changes the physics."""
-
-    stop_at: str | None = None
-    """Name of a state: the run ends (``PAUSED``) when it is entered."""
-    timed: bool = False
-    """Record the controller's cost per tick [s] (``assembly-run bench``)."""
-    on_transition: Callable[[StateVisit, str], bool | None] | None = None
-    """Called at each transition with the visit just ended and the next state's name;
-    returning ``False`` pauses the run there (``--step``'s quit)."""
-    max_episode_s: float = MAX_EPISODE_S
-    resume: Resume | None = None
-    """Start in this state instead of the task's initial one (``run --from SNAPSHOT``)."""
-    router: TreeRouter | None = None
-    """Chooses the branches of a task sequence tree (``runtime.tree``); reset per run."""
-    before_stop: Callable[[], None] | None = None
-    """Called as the run ends, before the robot is stopped: ``run --until`` saves the robot's
-    state here, so ``--from`` goes on with the motion the pause cut, not a stopped arm."""
-    after_step: Callable[[float], None] | None = None
-    """Called after each control period of the robot with its time [s]: ``run --video``
-    renders a frame there, ``run --view`` paces its window. It reads; it changes nothing."""
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """The outcome of a run, as the runtime saw it (no simulator truth in here)."""
-
-    status: Status
-    final_state: str | None
-    reason: str
-    states: tuple[StateVisit, ...]
-    cycle_time_s: float
-    peak_force_n: float
-    peak_torque_nm: float
-    abort: SafetyStop | None
-    trace: Trace
-    tick_s: np.ndarray | None = field(default=None, repr=False)
-    estimates: dict[str, tuple[float, float]] = field(default_factory=dict)
-    """Each estimator's final estimate and its std [m]."""
-    peak_raw_force_n: float = 0.0
-    """The largest unfiltered (per-tick) contact force [N]; ``peak_force_n`` is filtered."""
-    peak_raw_torque_nm: float = 0.0
-    stored: dict[str, float] = field(default_factory=dict)
-    """Each stored value's last value (SI; NaN: never kept)."""
-    tree: dict[str, Any] | None = None
-    """A tree's run (``runtime.tree.TreeRouter.summary``): each element, its features, the
-    label and the belief; None for a plain state machine."""
-    speed_caps: tuple[SpeedCap, ...] = ()
-    """The speeds the impact-speed cap lowered (runtime.impact), first of each."""
-
-    @property
-    def success(self) -> bool:
-        return self.status is Status.SUCCEEDED
-
-    def summary(self) -> dict[str, Any]:
-        """The JSON summary (``assembly-run run --json``) without simulator truth."""
-        out: dict[str, Any] = {
-            "success": self.success,
-            "status": self.status.value,
-            "final_state": self.final_state,
-            "reason": self.reason,
-            "states": [v.to_json() for v in self.states],
-            "cycle_time_s": round(self.cycle_time_s, 6),
-            "peak_force_n": round(self.peak_force_n, 4),
-            "peak_torque_nm": round(self.peak_torque_nm, 5),
-            "peak_raw_force_n": round(self.peak_raw_force_n, 4),
-            "peak_raw_torque_nm": round(self.peak_raw_torque_nm, 5),
-        }
-        if self.abort is not None:
-            out["abort"] = self.abort.to_json()
-        if self.stored:  # NaN (never kept) is null in JSON
-            out["stored"] = {k: None if math.isnan(v) else round(v, 9)
-                             for k, v in self.stored.items()}
-        if self.tree is not None:
-            out["tree"] = self.tree
-        if self.speed_caps:
-            out["speed_caps"] = [c.to_json() for c in self.speed_caps]
-        return out
 
 
 class Executor:
@@ -231,7 +104,6 @@ class Executor:
             lo, hi, robot.joint_positions().copy(), robot.control_period_s)
         if not self._shaping.needed:
             self._shaping = None
-        self._qdot_sq = 0.0
         buf: Any
         buf, self._eval = tp.callable.buffer()
         for i, a in enumerate(self.inputs):
@@ -261,12 +133,7 @@ class Executor:
         period = self.robot.control_period_s
         # The model files of snap(model="..."), read and checked (a positioned error if not).
         models = load_snap_models(c.task, period)
-        self.conds: list[tuple[list[tuple[CompiledCondition, int]], list[CompiledCondition]]] = []
-        for st in c.states:
-            trans = [(compile_condition(e, self.signals, period, models), tgt)
-                     for e, tgt in st.transitions]
-            guards = [compile_condition(e, self.signals, period, models) for e in st.fail_if]
-            self.conds.append((trans, guards))
+        self.exits = [StateExits(st, self.signals, period, models) for st in c.states]
         self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
                                        self.in_ff, self.in_fd) for st in c.states]
         # Learned approach profiles (runtime.profiles): fast to the model's edge, then slow.
@@ -297,15 +164,15 @@ class Executor:
         self._cols_body = slice(sl["time"].start, sl[body[-1]].stop)
         assert self._cols_body.stop - self._cols_body.start == self._frame.size
         self._cols_qdot = sl["qdot"]
-        self._cols_q = sl["q"]
-        self._chatter_in = WINDOW_TICKS  # ticks to the next look for chatter
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
-        self._max_force = lim.max_force_n
-        self._max_torque = lim.max_torque_nm
         # Not declared, the raw signal is held to the filtered limit (never to none).
-        self._max_raw_force = lim.raw_force_limit_n
-        self._max_raw_torque = lim.raw_torque_limit_nm
+        self.safety = SafetyMonitor(
+            max_force_n=lim.max_force_n, max_torque_nm=lim.max_torque_nm,
+            max_raw_force_n=lim.raw_force_limit_n, max_raw_torque_nm=lim.raw_torque_limit_nm,
+            wrench_raw=robot.wrench_raw, trace=self.trace, cols_q=sl["q"],
+            joints=c.task.robot.joints, period_s=period)
+        self._check_safety = self.safety.check  # bound once: one call a tick, no chain
         self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
@@ -327,10 +194,11 @@ class Executor:
         for v in self.visits:  # a resumed run counts the entries before its pause
             if v.name in names:
                 self.signals.entries[names.index(v.name)] += 1
-        self.peak_force = res.peak_force_n if res else 0.0
-        self.peak_torque = res.peak_torque_nm if res else 0.0
-        self.peak_raw_force = res.peak_raw_force_n if res else 0.0
-        self.peak_raw_torque = res.peak_raw_torque_nm if res else 0.0
+        safety = self.safety
+        safety.peak_force = res.peak_force_n if res else 0.0
+        safety.peak_torque = res.peak_torque_nm if res else 0.0
+        safety.peak_raw_force = res.peak_raw_force_n if res else 0.0
+        safety.peak_raw_torque = res.peak_raw_torque_nm if res else 0.0
         self.status = Status.RUNNING
         self.abort: SafetyStop | None = None
         self.reason = ""
@@ -381,15 +249,9 @@ class Executor:
             self.profile.enter()
         if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
             self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
-        self.trans, self.guards = self.conds[st.index]
-        for cc, _ in self.trans:
-            for d in cc.detectors:
-                d.reset()
-        for cc in self.guards:
-            for d in cc.detectors:
-                d.reset()
-        self._detectors = [d for cc in (*self.guards, *(t for t, _ in self.trans))
-                           for d in cc.detectors]
+        exits = self.exits[st.index]
+        exits.enter()
+        self._fire = exits.fire  # bound once per state: one call a tick (runtime.transitions)
         if st.final is not None:
             self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
         elif self.options.stop_at == st.name:
@@ -408,9 +270,8 @@ class Executor:
         self.in_ff[:], self.in_kp[:], self.in_kf[:] = saved
         return np.asarray(self._in_jq6[:3] @ self.out_qdot / _PROBE_SPEED_M_S)
 
-    def _leave(self, target: int, exit_text: str, t_s: float,
-               readings: tuple[tuple[Any, float], ...] = (),
-               transition: int | None = None) -> None:
+    def _leave(self, t_s: float, target: int, exit_text: str,
+               readings: tuple[tuple[Any, float], ...], transition: int | None) -> None:
         for keep in self.stores[self.state.index].exit:  # as the transition fired
             keep()
         # A state that runs a task element says what ended it (dsl.elements.element_end).
@@ -455,7 +316,7 @@ class Executor:
                 self.robot.step()
             except SnapfitError as e:
                 # The robot (or simulator) refused to go on: stop and say why.
-                self._stop_for("diverged", float("nan"), 0.0, "", t_s)
+                self._stop_for(t_s, "diverged", float("nan"), 0.0, "")
                 self.reason = f"{self.reason} ({e})"
                 self.robot.stop()
                 return self.status
@@ -491,15 +352,20 @@ class Executor:
         self.in_chi[:] = self.out_chi
         if self.rates is not None:
             self.rates.update()
-        self._safety(t_s)
-        if self.status is _RUNNING:
-            self._transitions(t_s)
+        # Safety (runtime.safety) from the magnitudes the tick computes (solver.controller's
+        # ``monitor``: C is cheaper), then the state's exits (runtime.transitions).
+        min_cos, force, torque, qdot_sq = self.out_monitor.tolist()
+        breach = self._check_safety(min_cos, force, torque, qdot_sq)
+        if breach is not None:
+            self._stop_for(t_s, *breach)
+        elif self.status is _RUNNING and (exit_ := self._fire()) is not None:
+            self._leave(t_s, *exit_)
         # A pause commands what a running tick would: the state ``run --until`` saves (in
         # ``before_stop``, before the stop) is then the one the unpaused run goes on from.
         if self.status is _RUNNING or self.status is Status.PAUSED:
             if self._shaping is not None:  # joint limits, posture (runtime.joint_shaping)
                 self._shaping.apply(self.out_qdot, r.joint_positions(), self._in_jq6,
-                                    math.sqrt(self._qdot_sq))
+                                    math.sqrt(qdot_sq))
             r.command_joint_velocities(self.out_qdot)
         else:
             r.stop()
@@ -526,79 +392,12 @@ class Executor:
             frame[2 * k] = est.kf.s
             frame[2 * k + 1] = est.kf.std
 
-    def _stop_for(self, limit: str, measured: float, threshold: float, unit: str,
-                  t_s: float, detail: str = "") -> None:
+    def _stop_for(self, t_s: float, limit: str, measured: float, threshold: float, unit: str,
+                  detail: str = "") -> None:
         self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s, detail)
         self.status = Status.ABORTED
         self.reason = str(self.abort)
         self.visits.append(StateVisit(self.state.name, self.t_entry, t_s, f"safety stop: {limit}"))
-
-    def _safety(self, t_s: float) -> None:
-        # The tick computes the magnitudes (solver.controller's ``monitor``): C is cheaper.
-        min_cos, force, torque, qdot_sq = self.out_monitor.tolist()
-        self._qdot_sq = qdot_sq  # |qdot_j| <= its root: the joint shaping's skip test
-        if force > self.peak_force:
-            self.peak_force = force
-        if torque > self.peak_torque:
-            self.peak_torque = torque
-        # The unfiltered wrench of this tick: an impact is over before the moving average
-        # shows it (the filtered signal is for control; a hard stop watches the raw peak).
-        fx, fy, fz, mx, my, mz = self.robot.wrench_raw().tolist()
-        raw_force = math.hypot(fx, fy, fz)
-        raw_torque = math.hypot(mx, my, mz)
-        if raw_force > self.peak_raw_force:
-            self.peak_raw_force = raw_force
-        if raw_torque > self.peak_raw_torque:
-            self.peak_raw_torque = raw_torque
-        check: tuple[str, float, float, str] | None = None
-        if not (math.isfinite(force) and math.isfinite(torque) and math.isfinite(qdot_sq)):
-            check = ("diverged", float("nan"), 0.0, "")
-        elif force > self._max_force:
-            check = ("max_force", force, self._max_force, "N")
-        elif torque > self._max_torque:
-            check = ("max_torque", torque, self._max_torque, "N m")
-        elif raw_force > self._max_raw_force:
-            check = ("max_raw_force", raw_force, self._max_raw_force, "N")
-        elif raw_torque > self._max_raw_torque:
-            check = ("max_raw_torque", raw_torque, self._max_raw_torque, "N m")
-        elif min_cos < SINGULARITY_COS:
-            theta = math.degrees(math.acos(min(min_cos, 1.0)))
-            check = ("euler_singularity", theta, 85.0, "deg")
-        if check is not None:
-            self._stop_for(*check, t_s)
-            return
-        self._chatter_in -= 1  # the countdown here: a method call a tick saved
-        if not self._chatter_in and (seen := self._chatter()) is not None:
-            joints = self.compiled.task.robot.joints
-            name = joints[seen.joint] if seen.joint < len(joints) else f"joint {seen.joint}"
-            self._stop_for("chatter", seen.rms_speed_rad_s, MIN_RMS_SPEED_RAD_S, "rad/s", t_s,
-                           chatter_text(seen, name, self.robot.control_period_s))
-
-    def _chatter(self) -> Chatter | None:
-        """A joint ringing at about the physics rate in the trace's last rows
-        (runtime.chatter): every WINDOW_TICKS ticks (``_safety`` counts down in between)."""
-        self._chatter_in = WINDOW_TICKS
-        rows = self.trace.recent(WINDOW_TICKS)
-        if rows is None:
-            return None
-        return find_chatter(rows[:, self._cols_q], self.robot.control_period_s)
-
-    def _transitions(self, t_s: float) -> None:
-        for d in self._detectors:  # the guards' first, then the transitions' (as written)
-            d.update()
-        st = self.state
-        for cc in self.guards:
-            if cc.fn():
-                assert st.on_failure is not None
-                self._leave(st.on_failure, f"fail_if {cc.text}", t_s, cc.read())
-                return
-        for i, (cc, target) in enumerate(self.trans):
-            if cc.fn():
-                self._leave(target, cc.text, t_s, cc.read(), i)
-                return
-        if st.timeout_s is not None and self.signals.clock[1] >= st.timeout_s:
-            assert st.timeout_target is not None
-            self._leave(st.timeout_target, f"timeout {st.timeout_s:g} s", t_s)
 
     def _record(self, t_s: float) -> None:
         row = self.trace.next_row()
@@ -644,14 +443,14 @@ class Executor:
             reason=self.reason,
             states=tuple(visits),
             cycle_time_s=t_end,
-            peak_force_n=self.peak_force,
-            peak_torque_nm=self.peak_torque,
+            peak_force_n=self.safety.peak_force,
+            peak_torque_nm=self.safety.peak_torque,
             abort=self.abort,
             trace=self.trace,
             tick_s=tick_s,
             estimates={e.name: (e.kf.s, e.kf.std) for e in self.estimators},
-            peak_raw_force_n=self.peak_raw_force,
-            peak_raw_torque_nm=self.peak_raw_torque,
+            peak_raw_force_n=self.safety.peak_raw_force,
+            peak_raw_torque_nm=self.safety.peak_raw_torque,
             stored=dict(zip(self.signals.stored_names, self.signals.stored.tolist(),
                             strict=True)),
             tree=self.options.router.summary() if self.options.router is not None else None,

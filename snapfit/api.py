@@ -77,7 +77,7 @@ from dsl.builder.state import FinalState, StateBuilder
 from dsl.builder.task import ChainBuilder
 from dsl.builder.task import TaskBuilder as _TaskBuilder
 from dsl.model import Task
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from snapfit.errors import UsageError
 from snapfit.model_files import check_model_files
 from snapfit.report import timeline_text

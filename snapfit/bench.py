@@ -32,7 +32,9 @@ import mujoco
 import numpy as np
 
 import dsl
-from runtime.executor import Executor, RunOptions, Status
+from runtime.executor import Executor
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import dsl
 from dsl.errors import Diagnostic, SnapfitError, TaskFileError
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from sim import PEG_CONTACT_STATES
 from snapfit.runner import compile_for_scene, run_episode
 from solver.compile import CompiledTask

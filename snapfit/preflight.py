@@ -21,8 +21,9 @@ from __future__ import annotations
 
 from dsl.errors import Diagnostic
 from dsl.model import Task
-from runtime.executor import Executor, RunOptions
+from runtime.executor import Executor
 from runtime.impact import SpeedCap
+from runtime.run_options import RunOptions
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene
 from snapfit.tree_wiring import tree_router

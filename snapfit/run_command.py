@@ -20,7 +20,8 @@ from dsl.model import Task
 from dsl.pending import is_pending
 from dsl.signal_typing import expr_dims
 from dsl.units import ANGLE, LENGTH, format_quantity
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from runtime.trace import StateVisit, read_rows
 from snapfit import snapshot as snap
 from snapfit.errors import InternalError, UsageError

@@ -16,7 +16,9 @@ from typing import Any, Literal
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from dsl.tree_lowering import lower_tree
-from runtime.executor import RunOptions, RunResult, Status, run
+from runtime.executor import run
+from runtime.run_options import RunOptions
+from runtime.run_result import RunResult, Status
 from sim import SimError
 from snapfit.episode import Episode, build_episode, resolved, scene_frames
 from snapfit.outdir import new_run_dir

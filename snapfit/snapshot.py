@@ -19,7 +19,8 @@ from typing import Any
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from dsl.versioned import VersionedFileError, read_versioned
-from runtime.executor import Resume, RunResult
+from runtime.run_options import Resume
+from runtime.run_result import RunResult
 from runtime.trace import StateVisit
 
 FORMAT = "snapfit-snapshot"

@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 
 from dsl.model import Task
-from runtime.executor import RunOptions
 from runtime.robot import Robot
+from runtime.run_options import RunOptions
 from runtime.trace import StateVisit
 from snapfit.episode import Episode, scene_frames
 from snapfit.errors import UsageError

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
     from dsl.model import Task
-    from runtime.executor import RunOptions
+    from runtime.run_options import RunOptions
     from snapfit.episode import Episode
 
 

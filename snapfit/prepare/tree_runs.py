@@ -23,7 +23,8 @@ from typing import Any
 
 import dsl
 from dsl.tree_lowering import element_of
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from runtime.trace import StateVisit
 from sim import PegTruth
 from snapfit.episode import build_episode

@@ -20,7 +20,8 @@ from typing import Any
 import dsl
 from dsl.model import Task
 from dsl.observation_model import element_samples
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from runtime.trace import Trace
 from runtime.tree import CHANNELS, POSITION_CHANNELS, channel_column
 from sim import PegTruth

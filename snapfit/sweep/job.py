@@ -18,7 +18,7 @@ from typing import Any
 
 import dsl
 from dsl.load import load_with_warnings, syntax_of
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from snapfit.runner import compile_for_scene, run_episode
 from snapfit.sweep.vary import apply_vary, parse_vary
 from solver.compile import CompiledTask

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 import dsl
-from runtime.executor import RunOptions, Status
 from runtime.profiles import load_speed_profiles
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from snapfit.runner import compile_for_scene, run_episode
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -12,7 +12,7 @@ from pathlib import Path
 import mujoco
 
 import dsl
-from runtime.executor import Status
+from runtime.run_result import Status
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene, run_episode
 

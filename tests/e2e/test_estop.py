@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 import dsl
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode
 from tests.golden import assert_golden

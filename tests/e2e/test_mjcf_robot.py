@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import dsl
-from runtime.executor import Status
+from runtime.run_result import Status
 from sim import ESTOP_HOME_Q_BY_SLOT
 from sim.ur5e import ur5e_mjcf
 from snapfit.runner import compile_for_scene, run_episode

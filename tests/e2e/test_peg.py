@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 import dsl
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from sim import PEG_CONTACT_STATES
 from snapfit.cli import main
 from snapfit.peg_survey import survey

@@ -14,7 +14,7 @@ import pytest
 import dsl
 from dsl import observation_model as om
 from dsl.tree_lowering import element_state, lower_tree
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from runtime.tree import CHANNELS, LIKELY_WRONG_P
 from snapfit.cli import main
 from snapfit.prepare.elements import ELEMENTS

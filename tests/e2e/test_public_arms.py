@@ -19,8 +19,8 @@ import pytest
 
 import dsl
 from dsl.errors import TaskFileError
-from runtime.executor import Status
 from runtime.joint_shaping import LIMIT_MARGIN_RAD
+from runtime.run_result import Status
 from sim import ArmFile
 from sim.arm import ADDED_FT_SITE, prepare_arm
 from sim.arm_drive import gain_reports, stability_problems

@@ -6,7 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import dsl
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from snapfit.runner import compile_for_scene, run_episode
 from tests.paths import beside_task_models
 

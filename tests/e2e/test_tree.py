@@ -15,7 +15,8 @@ import pytest
 import dsl
 from dsl.goal_check import GoalCheck, Term
 from dsl.trees import TreeNode
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from runtime.tree import TreeRouter, features
 from snapfit.runner import compile_for_scene, run_episode
 

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import dsl
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from sim.estop_scene import TOOL_BODY as ESTOP_TOOL_BODY
 from sim.peg_scene import TOOL_BODY as PEG_TOOL_BODY
 from sim.truth import ContactPeak, cfrc_ext_is_contacts_only, tool_body_ids

@@ -36,7 +36,8 @@ from hypothesis import strategies as st
 
 import dsl
 from dsl.errors import SnapfitError, TaskFileError
-from runtime.executor import RunOptions, Status
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from snapfit.cli import main
 from snapfit.prepare.dataset import (
     FORMAT,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from snapfit.prepare.recipes import RECIPES, TRIAL_STATE, Recipe, _mirror
 from snapfit.prepare.session import header_text, trial_seed
 from snapfit.prepare.trial import TrialJob

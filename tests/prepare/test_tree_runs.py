@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import dsl
-from runtime.executor import RunOptions
+from runtime.run_options import RunOptions
 from runtime.tree import features
 from snapfit.cli import main
 from snapfit.prepare.tree_runs import INTENDED, TreeRunJob, run_tree

@@ -11,7 +11,9 @@ import pytest
 
 from dsl.expression_tree import Compare, Name, Num
 from dsl.model import Transition
-from runtime.executor import Executor, Resume, RunOptions, Status, run
+from runtime.executor import Executor, run
+from runtime.run_options import Resume, RunOptions
+from runtime.run_result import Status
 from solver.compile import compile_task
 from tests.runtime.fake_robot import FakeRobot
 from tests.runtime.tasks import N, S, probe_task
@@ -191,7 +193,7 @@ def test_conditions_read_the_tick_buffers_themselves() -> None:
     assert ex.signals.y_ref is ex.in_yref
     with pytest.raises(dataclasses.FrozenInstanceError):
         ex.signals.y = np.zeros(6)  # type: ignore[misc]
-    down_exit, _ = ex.conds[compiled.state_index("down")][0][0]
+    down_exit, _ = ex.exits[compiled.state_index("down")].transitions[0]
     iz = compiled.output_names.index("z")
     ex.out_fy[iz] = 2.0
     assert down_exit.fn() is False

@@ -8,8 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from runtime.executor import Status, run
+from runtime.executor import run
 from runtime.impact import cap_plan
+from runtime.run_result import Status
 from solver.compile import compile_task
 from tests.runtime.fake_robot import FakeRobot
 from tests.runtime.tasks import probe_task

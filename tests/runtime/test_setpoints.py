@@ -14,7 +14,9 @@ import pytest
 
 from dsl.expression_parser import parse_expression
 from dsl.model import Constraint, HoldMode, PositionMode, SpiralMode, State, Transition, WiggleMode
-from runtime.executor import RunOptions, Status, run
+from runtime.executor import run
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from runtime.setpoints import spiral_point
 from solver.compile import compile_task
 from tests.runtime.fake_robot import FakeRobot

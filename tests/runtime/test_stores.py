@@ -9,7 +9,9 @@ import numpy as np
 
 from dsl.expression_parser import parse_expression
 from dsl.model import Store, Transition
-from runtime.executor import RunOptions, Status, run
+from runtime.executor import run
+from runtime.run_options import RunOptions
+from runtime.run_result import Status
 from solver.compile import compile_task
 from tests.runtime.fake_robot import FakeRobot
 from tests.runtime.tasks import probe_task
