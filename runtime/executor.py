@@ -9,15 +9,19 @@ Lifecycle (each hook runs once, in this order, except ``update`` which runs ever
 ``update``      one control tick (docs/architecture.md, "The control tick"): read
                 sensors -> (estimators) -> controller outputs and forces -> detectors and
                 conditions -> switch state -> joint rates of the active state -> safety
-                -> command -> trace. Returns a :class:`Status`.
+                -> command -> trace. Returns a :class:`~runtime.run_result.Status`.
 ``terminate``   stop the robot and freeze the result.
 
-:func:`run` drives the whole lifecycle and returns a :class:`RunResult`.
+:func:`run` drives the whole lifecycle and returns a :class:`~runtime.run_result.RunResult`
+(its choices: :class:`~runtime.run_options.RunOptions`). The executor is the state machine
+and the loop; the parts it drives are modules of their own: the tick's buffers and its
+start-up evaluations (``runtime.tick_buffers``), the estimators (``runtime.estimation``),
+a state's exits (``runtime.transitions``), the safety limits (``runtime.safety``). Each is
+bound once in ``setup``, so a tick makes one call into each and follows no attribute chain.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 import time
 from typing import Any
@@ -26,7 +30,8 @@ import numpy as np
 
 from dsl.elements import element_end
 from dsl.errors import SnapfitError
-from runtime.estimator import CoordinateEstimator, build_estimators
+from runtime.estimation import Estimation
+from runtime.estimator import build_estimators
 from runtime.impact import ImpactCaps
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
@@ -39,16 +44,10 @@ from runtime.setpoints import SetpointDriver
 from runtime.signal_buffer import SignalBuffer
 from runtime.snap_models import load_snap_models
 from runtime.stores import StateStores, stored_names
+from runtime.tick_buffers import TickBuffers
 from runtime.trace import SafetyStop, StateVisit, Trace, TraceLayout
 from runtime.transitions import StateExits
 from solver.compile import REF_ENTRY, CompiledState, CompiledTask
-
-# Newton iterations that converge the feature coordinates before the first tick.
-INITIAL_NEWTON_CALLS = 30
-# The output speed [m/s] of the probe that finds where an output moves the flange
-# (runtime.impact): small, so that no joint meets its speed limit.
-_PROBE_SPEED_M_S = 1e-3
-
 
 # Status.RUNNING as a plain name: an Enum member through its class costs ~0.25 us a lookup
 # (Python 3.11), and the loop asks several times a tick.
@@ -74,28 +73,14 @@ class Executor:
         """Allocate every buffer and compile every condition (before any motion)."""
         c = self.compiled
         tp = c.tick
-        self.inputs = [np.zeros(n) for n in tp.input_sizes]
-        self.results = [np.zeros(n) for n in tp.output_sizes]
-        # The trace's groups q .. qdot as one frame whose parts ARE the tick's buffers p, r,
-        # wrench (inputs 0, 1, 6) and y, f_y, qdot (results 1, 2, 3): a row's body is then
-        # one copy of the frame (a fifth of the cost of a concatenate of the eight). The
-        # time and state columns lead it (the state written on entering one), the
-        # estimates (and their std) follow, written when an estimator updates (_estimate).
-        nj = tp.n_joints
-        sizes = [1, 1, nj, 3, 9, 6, 6, tp.output_sizes[1], tp.output_sizes[2], nj,
-                 2 * len(c.task.estimators)]
-        assert sizes[3:6] == [tp.input_sizes[i] for i in (0, 1, 6)]
-        assert tp.output_sizes[3] == nj
-        self._frame = np.zeros(sum(sizes))
-        (self._frame_time, self._frame_state, self._frame_q, self.inputs[0], self.inputs[1],
-         self.inputs[6], self._frame_raw, self.results[1], self.results[2], self.results[3],
-         self._frame_est) = np.split(self._frame, np.cumsum(sizes)[:-1].tolist())
-        (self.in_p, self.in_r, self.in_jq, self.in_chi, self.in_chi_u, self.in_chi_u_dot,
-         self.in_w, self.in_ff, self.in_kp, self.in_yref, self.in_kf, self.in_fd,
-         self.in_weight, self.in_qmax) = self.inputs
-        self.out_chi, self.out_y, self.out_fy, self.out_qdot, self.out_monitor = self.results
-        self._in_r33 = self.in_r.reshape(3, 3)
-        self._in_jq6 = self.in_jq.reshape(6, tp.n_joints)
+        tick = self.tick = TickBuffers(tp, len(c.task.estimators))
+        # What the loop reads every tick, bound once as the executor's own: no chain a tick.
+        self.in_p, self.in_w, self.in_chi = tick.in_p, tick.in_w, tick.in_chi
+        self._in_r33, self._in_jq6, self._eval = tick.in_r33, tick.in_jq6, tick.eval
+        self.out_chi, self.out_qdot = tick.out_chi, tick.out_qdot
+        self.out_monitor = tick.out_monitor
+        self._frame, self._frame_time = tick.frame, tick.frame_time
+        self._frame_q, self._frame_raw = tick.frame_q, tick.frame_raw
         # The robot's joint limits are kept and, if it is redundant, a posture towards
         # where it starts (runtime.joint_shaping); an arm without either needs no shaping.
         robot = self.robot
@@ -104,49 +89,38 @@ class Executor:
             lo, hi, robot.joint_positions().copy(), robot.control_period_s)
         if not self._shaping.needed:
             self._shaping = None
-        buf: Any
-        buf, self._eval = tp.callable.buffer()
-        for i, a in enumerate(self.inputs):
-            buf.set_arg(i, a.data)
-        for i, a in enumerate(self.results):
-            buf.set_res(i, a.data)
-        self._buf = buf  # keeps the buffer (and the views) alive
-        self.in_chi_u[:] = self._chi_u0
-        # --- estimators (issue 7): their estimates are chi_u and chi_u_dot every tick ---
-        self.estimators: list[CoordinateEstimator] = build_estimators(
-            c.task, c.uncertainty_names, tuple(s.name for s in c.states))
-        self._twist = np.zeros(6)
-        resumed = self.options.resume.estimates if self.options.resume else {}
-        for est in self.estimators:
-            if est.name in resumed:  # a resumed run goes on from the paused run's estimate
-                est.kf.s, std = resumed[est.name]
-                est.kf.p = std * std
-            self.in_chi_u[est.index] = est.kf.s
-        self._frame_estimates(list(enumerate(self.estimators)))
-        # --- end estimators ---
-        self.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
+        tick.in_chi_u[:] = self._chi_u0
+        # Estimators (issue 7): their estimates are chi_u and chi_u_dot (runtime.estimation).
+        self.estimators = build_estimators(c.task, c.uncertainty_names,
+                                           tuple(s.name for s in c.states))
+        self.estimation = Estimation(
+            self.estimators, tick.in_chi_u, tick.in_chi_u_dot, tick.frame_est, tick.in_jq6,
+            robot.joint_velocities, robot.flange_rotation,
+            self.options.resume.estimates if self.options.resume else {})
+        self._estimate = self.estimation.tick  # bound once: one call a tick, no chain
+        tick.in_qmax[0] = c.task.robot.limits.max_joint_speed_rad_s
         # The signals ARE the tick's result buffers: no copy between controller and guards.
-        self.signals = SignalBuffer(c.output_names, c.output_is_angle, y=self.out_y,
-                                    f_y=self.out_fy, y_ref=self.in_yref,
+        self.signals = SignalBuffer(c.output_names, c.output_is_angle, y=tick.out_y,
+                                    f_y=tick.out_fy, y_ref=tick.in_yref,
                                     state_names=tuple(s.name for s in c.states),
                                     stored_names=stored_names(c.task))
         period = self.robot.control_period_s
         # The model files of snap(model="..."), read and checked (a positioned error if not).
         models = load_snap_models(c.task, period)
         self.exits = [StateExits(st, self.signals, period, models) for st in c.states]
-        self.drivers = [SetpointDriver(st.varying, self.signals, period, self.in_yref,
-                                       self.in_ff, self.in_fd) for st in c.states]
+        self.drivers = [SetpointDriver(st.varying, self.signals, period, tick.in_yref,
+                                       tick.in_ff, tick.in_fd) for st in c.states]
         # Learned approach profiles (runtime.profiles): fast to the model's edge, then slow.
         speeds = load_speed_profiles(c.task)
         index = {n: i for i, n in enumerate(c.output_names)}
-        self.profiles = [ProfileDriver(speeds.get(st.name, ()), index, self.out_y, self.in_ff)
+        self.profiles = [ProfileDriver(speeds.get(st.name, ()), index, tick.out_y, tick.in_ff)
                          for st in c.states]
         self.stores = [StateStores(c.task.states.get(st.name), self.signals, period)
                        for st in c.states]
         exprs = [e for st in c.states for e in (*(t for t, _ in st.transitions), *st.fail_if,
                                                  *(v.expr for v in st.varying if v.expr))]
         exprs += [k.expr for s in c.task.states.values() for k in s.stores]
-        self.rates = (RateTracker(self.out_y, self.signals.y_rate, period)
+        self.rates = (RateTracker(tick.out_y, self.signals.y_rate, period)
                       if reads_rate(exprs) else None)
         layout = TraceLayout(tp.n_joints, c.output_names, c.output_is_angle,
                              tuple(e.name for e in self.estimators),
@@ -157,12 +131,7 @@ class Executor:
         if elements:
             self.trace.meta["elements"] = elements
         sl = self.trace.slices
-        body = ("time", "state", "q", "p", "r", "wrench", "wrench_raw", "y", "f_y", "qdot",
-                *(("estimates",) if self.estimators else ()))
-        assert all(sl[a].stop == sl[b].start for a, b in itertools.pairwise(body)), \
-            "the trace's groups time .. qdot (.. estimates) are adjacent"
-        self._cols_body = slice(sl["time"].start, sl[body[-1]].stop)
-        assert self._cols_body.stop - self._cols_body.start == self._frame.size
+        self._cols_body = tick.body_columns(sl)
         self._cols_qdot = sl["qdot"]
         self._sl_stored = sl.get("stored")
         lim = c.task.robot.limits
@@ -173,7 +142,7 @@ class Executor:
             wrench_raw=robot.wrench_raw, trace=self.trace, cols_q=sl["q"],
             joints=c.task.robot.joints, period_s=period)
         self._check_safety = self.safety.check  # bound once: one call a tick, no chain
-        self.impact = ImpactCaps(c, robot, self._flange_velocity_of)
+        self.impact = ImpactCaps(c, robot, tick.flange_velocity_of)
         n_max = int(self.options.max_episode_s / period) + 2
         self._tick_s = np.zeros(n_max) if self.options.timed else None
         self._n_ticks = 0
@@ -181,11 +150,8 @@ class Executor:
     # --- initialise ----------------------------------------------------------------------
     def initialise(self) -> None:
         """Converge the feature coordinates at the current pose and enter the initial state."""
-        self._read()
-        self.in_weight[:] = 0.0
-        for _ in range(INITIAL_NEWTON_CALLS):
-            self._eval()
-            self.in_chi[:] = self.out_chi
+        self.tick.read(self.robot)
+        self.tick.converge()
         if self.rates is not None:
             self.rates.start()
         res = self.options.resume
@@ -209,14 +175,6 @@ class Executor:
         if res is not None and self.status is Status.PAUSED:
             self.status = Status.RUNNING  # resuming at the state we paused on goes on
 
-    def _read(self) -> None:
-        r = self.robot
-        # Slice assignment: the copy of np.copyto without its dispatch (a third of the cost).
-        self.in_p[:] = r.flange_position()
-        self._in_r33[:] = r.flange_rotation()  # row-major views: no reshape per tick
-        self._in_jq6[:] = r.flange_jacobian()
-        self.in_w[:] = r.wrench()
-
     def _enter(self, st: CompiledState, t_s: float) -> None:
         self.state = st
         self.t_entry = t_s
@@ -224,31 +182,29 @@ class Executor:
         for keep in self.stores[st.index].entry:
             keep()
         self._row_entry = self.trace.n_rows
-        self._frame_state[0] = st.index  # the trace's state column from now on
+        tick = self.tick
+        tick.frame_state[0] = st.index  # the trace's state column from now on
         law = st.law
-        self.in_ff[:] = law.ff
-        self.in_kp[:] = law.kp
-        self.in_kf[:] = law.kf
-        self.in_fd[:] = law.f_d
-        self.in_weight[:] = law.weight
-        self.signals.y_entry[:] = self.out_y
-        self.in_yref[:] = np.where(law.ref_kind == REF_ENTRY, self.out_y + law.ref_value,
+        tick.in_ff[:] = law.ff
+        tick.in_kp[:] = law.kp
+        tick.in_kf[:] = law.kf
+        tick.in_fd[:] = law.f_d
+        tick.in_weight[:] = law.weight
+        self.signals.y_entry[:] = tick.out_y
+        tick.in_yref[:] = np.where(law.ref_kind == REF_ENTRY, tick.out_y + law.ref_value,
                                    law.ref_value)
         self.signals.clock[1] = 0.0
         self.driver = self.drivers[st.index]
         self._driving = bool(self.driver)  # once per state, not a __bool__ call per tick
         if self._driving:
             self.driver.update(0.0)
-        # The estimators that update in this state (the others' estimates stand, and so do
-        # the chi_u and chi_u_dot their last update wrote: no work per tick for them).
-        self._estimating: list[tuple[int, CoordinateEstimator]] = [
-            (k, e) for k, e in enumerate(self.estimators) if st.index in e.states]
+        self._estimating = self.estimation.enter(st.index)  # any estimator updating here
         self.profile = self.profiles[st.index]
         self._profiling = bool(self.profile)  # once per state, as _driving
         if self._profiling:
             self.profile.enter()
         if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
-            self.impact.apply(st, self.in_ff, self.in_kf, self.in_fd)
+            self.impact.apply(st, tick.in_ff, tick.in_kf, tick.in_fd)
         exits = self.exits[st.index]
         exits.enter()
         self._fire = exits.fire  # bound once per state: one call a tick (runtime.transitions)
@@ -256,19 +212,6 @@ class Executor:
             self.status = Status.SUCCEEDED if st.final == "success" else Status.FAILED
         elif self.options.stop_at == st.name:
             self.status = Status.PAUSED
-
-    def _flange_velocity_of(self, i: int) -> np.ndarray:
-        """The flange's linear velocity [m/s] per 1 m/s of output ``i`` alone, now: one
-        evaluation of the tick with only that output's feed-forward (the next tick's
-        evaluation overwrites what it leaves in the results)."""
-        saved = self.in_ff.copy(), self.in_kp.copy(), self.in_kf.copy()
-        self.in_ff[:] = 0.0
-        self.in_kp[:] = 0.0
-        self.in_kf[:] = 0.0
-        self.in_ff[i] = _PROBE_SPEED_M_S
-        self._eval()
-        self.in_ff[:], self.in_kp[:], self.in_kf[:] = saved
-        return np.asarray(self._in_jq6[:3] @ self.out_qdot / _PROBE_SPEED_M_S)
 
     def _leave(self, t_s: float, target: int, exit_text: str,
                readings: tuple[tuple[Any, float], ...], transition: int | None) -> None:
@@ -334,7 +277,7 @@ class Executor:
         """
         r = self.robot
         t_s = r.time_s
-        # _read, inline: a call a tick saved
+        # TickBuffers.read, inline: a call a tick saved
         self.in_p[:] = r.flange_position()
         self._in_r33[:] = r.flange_rotation()
         self._in_jq6[:] = r.flange_jacobian()
@@ -372,26 +315,6 @@ class Executor:
         self._record(t_s)
         return t_s
 
-    def _estimate(self) -> None:
-        """Estimators (issue 7): the flange's measured twist in, chi_u and chi_u_dot out.
-        Only those of this state (``_enter``): elsewhere an estimate stands."""
-        index = self.state.index
-        # The flange's measured twist, once for all of them.
-        np.matmul(self._in_jq6, self.robot.joint_velocities(), out=self._twist)
-        for _, est in self._estimating:
-            est.tick(index, self._twist, self.robot.flange_rotation())
-            self.in_chi_u[est.index] = est.kf.s
-            self.in_chi_u_dot[est.index] = est.rate_m_s
-        self._frame_estimates(self._estimating)
-
-    def _frame_estimates(self, estimators: list[tuple[int, CoordinateEstimator]]) -> None:
-        """The trace's estimate and std columns of ``estimators`` (each with its place in
-        ``self.estimators``) after they changed: in the frame, which each row copies."""
-        frame = self._frame_est
-        for k, est in estimators:
-            frame[2 * k] = est.kf.s
-            frame[2 * k + 1] = est.kf.std
-
     def _stop_for(self, t_s: float, limit: str, measured: float, threshold: float, unit: str,
                   detail: str = "") -> None:
         self.abort = SafetyStop(limit, measured, threshold, unit, self.state.name, t_s, detail)
@@ -403,7 +326,7 @@ class Executor:
         row = self.trace.next_row()
         r = self.robot
         # The groups time .. qdot are adjacent in the row (TraceLayout's order) and in the
-        # frame (setup), which holds all but time, q and wrench_raw already.
+        # frame (runtime.tick_buffers), which holds all but time, q and wrench_raw already.
         self._frame_time[0] = t_s
         self._frame_q[:] = r.joint_positions()
         self._frame_raw[:] = r.wrench_raw()

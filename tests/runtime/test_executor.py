@@ -188,14 +188,14 @@ def test_conditions_read_the_tick_buffers_themselves() -> None:
     compiled = compile_task(probe_task(), {"slot": SLOT})
     ex = Executor(compiled, FakeRobot(Q0, floor_z_m=0.1), RunOptions())
     ex.setup()
-    assert ex.signals.y is ex.out_y
-    assert ex.signals.f_y is ex.out_fy
-    assert ex.signals.y_ref is ex.in_yref
+    assert ex.signals.y is ex.tick.out_y
+    assert ex.signals.f_y is ex.tick.out_fy
+    assert ex.signals.y_ref is ex.tick.in_yref
     with pytest.raises(dataclasses.FrozenInstanceError):
         ex.signals.y = np.zeros(6)  # type: ignore[misc]
     down_exit, _ = ex.exits[compiled.state_index("down")].transitions[0]
     iz = compiled.output_names.index("z")
-    ex.out_fy[iz] = 2.0
+    ex.tick.out_fy[iz] = 2.0
     assert down_exit.fn() is False
-    ex.out_fy[iz] = 4.0
+    ex.tick.out_fy[iz] = 4.0
     assert down_exit.fn() is True
