@@ -69,7 +69,8 @@ class TickBuffers:
     def body_columns(self, slices: Mapping[str, slice]) -> slice:
         """The columns of a trace row that are the frame, from the trace's group ``slices``."""
         body = FRAME_GROUPS if self.n_estimators else FRAME_GROUPS[:-1]
-        assert all(slices[a].stop == slices[b].start for a, b in itertools.pairwise(body)), \
+        assert all(g in slices for g in body) and all(
+            slices[a].stop == slices[b].start for a, b in itertools.pairwise(body)), \
             "the trace's groups time .. qdot (.. estimates) are adjacent"
         cols = slice(slices["time"].start, slices[body[-1]].stop)
         assert cols.stop - cols.start == self.frame.size
