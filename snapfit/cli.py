@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import dsl
@@ -33,7 +32,16 @@ from snapfit.errors import (
 from snapfit.learn_command import add_learn_parser
 from snapfit.outdir import OutputPathError, refuse_existing
 from snapfit.report import check_text
-from snapfit.subcommand import TASK_FILE_HELP, add_command, json_option, output_option
+from snapfit.subcommand import (
+    TASK_FILE_HELP,
+    add_command,
+    json_option,
+    misclassify_option,
+    output_option,
+    param_option,
+    parse_count,
+    parse_seed,
+)
 from snapfit.watcher import Watcher
 from solver.errors import SolverError
 
@@ -219,53 +227,6 @@ def cmd_explain(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _whole_number(minimum: int, what: str) -> Callable[[str], int]:
-    """An argparse type: a whole number >= ``minimum``; ``what`` names it in the message."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            value = minimum - 1
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{what} is a whole number >= {minimum}, "
-                                             f"not '{text}'")
-        return value
-
-    return parse
-
-
-# Seeds: numpy's SeedSequence takes no negative seeds.
-_seed = _whole_number(0, "a seed")
-_count = _whole_number(1, "a count")
-
-
-def _param_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                   help="override a parameter the task declares for this run, e.g. "
-                        "--param 'contact_force=4 N' (the unit must be the parameter's; "
-                        "repeat for several)")
-
-
-def _probability(text: str) -> float:
-    try:
-        p = float(text)
-    except ValueError:
-        p = math.nan
-    if not 0.0 <= p <= 1.0:  # also refuses nan
-        raise argparse.ArgumentTypeError(f"a probability from 0 to 1, got '{text}'")
-    return p
-
-
-def _misclassify_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
-                   help="for testing a tree: swap each observation's label for another of "
-                        "its node's with probability P (seeded by --seed; default 0)")
-    p.add_argument("--no-replan", dest="replan", action="store_false",
-                   help="for comparison: a tree does not re-plan on an unplanned or likely "
-                        "wrong label (an unplanned one fails the run)")
-
-
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="assembly-run",
@@ -280,8 +241,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = add_command(sub, "run", cmd_run, "run a task in simulation")
     r.add_argument("file", help=TASK_FILE_HELP)
-    r.add_argument("--seed", type=_seed, default=None, help="seed of the sampled uncertainties "
-                   "and the sensor noise (default 0; with --from, the snapshot's)")
+    r.add_argument("--seed", type=parse_seed, default=None,
+                   help="seed of the sampled uncertainties and the sensor noise (default 0; "
+                   "with --from, the snapshot's)")
     r.add_argument("--out", default=str(DEFAULT_OUT),
                    help="parent folder of the new run folder (default ./runs)")
     json_option(r, "the summary")
@@ -289,8 +251,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stop when STATE is entered and save snapshot.json in the run folder")
     r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
                    help="resume from a snapshot saved by --until (same seed, same truth)")
-    _param_option(r)
-    _misclassify_option(r)
+    param_option(r)
+    misclassify_option(r)
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
     _watch_options(r)
@@ -299,16 +261,16 @@ def build_parser() -> argparse.ArgumentParser:
                     "measure the control tick, real-time factor, compile time")
     b.add_argument("file", nargs="?", default="tasks/estop_button.yaml",
                    help="task file (default tasks/estop_button.yaml)")
-    b.add_argument("--seed", type=_seed, default=0, help="seed of the benchmarked run")
+    b.add_argument("--seed", type=parse_seed, default=0, help="seed of the benchmarked run")
     json_option(b, "the figures")
 
     w = add_command(sub, "sweep", cmd_sweep,
                     "run many seeds of a task, locally or on a Dask cluster; write a report")
     w.add_argument("file", nargs="?", default=None,
                    help="task file (.yaml or .task); optional with --resume")
-    w.add_argument("--seeds", type=_count, default=None, help="number of seeds (default 20)")
-    w.add_argument("--first-seed", type=_seed, default=None, help="first seed (default 0)")
-    w.add_argument("--workers", type=_count, default=None,
+    w.add_argument("--seeds", type=parse_count, default=None, help="number of seeds (default 20)")
+    w.add_argument("--first-seed", type=parse_seed, default=None, help="first seed (default 0)")
+    w.add_argument("--workers", type=parse_count, default=None,
                    help="local processes (default 2; 1 runs in this process)")
     w.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster whose scheduler is at ADDRESS "
@@ -325,8 +287,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--traces", action="store_true",
                    help="also keep each run's trace (runs/<seed>/trace.csv, trace.json)")
     json_option(w, "the report")
-    _param_option(w)
-    _misclassify_option(w)
+    param_option(w)
+    misclassify_option(w)
 
     f = add_command(sub, "fmt", cmd_fmt,
                     "convert a task file between .task and YAML, or reformat it")

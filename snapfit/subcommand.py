@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import inspect
+import math
 from collections.abc import Callable
 
 Command = Callable[[argparse.Namespace], int]
@@ -40,3 +41,53 @@ def output_option(parser: argparse.ArgumentParser) -> None:
 def new_model_option(parser: argparse.ArgumentParser) -> None:
     """``--out MODEL.json``: where a learner writes its model (never over an existing one)."""
     parser.add_argument("--out", required=True, metavar="MODEL.json", help="must not exist")
+
+
+def whole_number(minimum: int, what: str) -> Callable[[str], int]:
+    """An argparse type: a whole number >= ``minimum``; ``what`` names it in the message."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = minimum - 1
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{what} is a whole number >= {minimum}, "
+                                             f"not '{text}'")
+        return value
+
+    return parse
+
+
+# Seeds: numpy's SeedSequence takes no negative seeds.
+parse_seed = whole_number(0, "a seed")
+parse_count = whole_number(1, "a count")
+
+
+def param_option(p: argparse.ArgumentParser) -> None:
+    """``--param NAME=VALUE`` (``run``, ``sweep``): a declared parameter's override."""
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a parameter the task declares for this run, e.g. "
+                        "--param 'contact_force=4 N' (the unit must be the parameter's; "
+                        "repeat for several)")
+
+
+def _probability(text: str) -> float:
+    """An argparse type: a probability from 0 to 1."""
+    try:
+        p = float(text)
+    except ValueError:
+        p = math.nan
+    if not 0.0 <= p <= 1.0:  # also refuses nan
+        raise argparse.ArgumentTypeError(f"a probability from 0 to 1, got '{text}'")
+    return p
+
+
+def misclassify_option(p: argparse.ArgumentParser) -> None:
+    """``--misclassify P`` and ``--no-replan`` (``run``, ``sweep``): testing a tree."""
+    p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
+                   help="for testing a tree: swap each observation's label for another of "
+                        "its node's with probability P (seeded by --seed; default 0)")
+    p.add_argument("--no-replan", dest="replan", action="store_false",
+                   help="for comparison: a tree does not re-plan on an unplanned or likely "
+                        "wrong label (an unplanned one fails the run)")
