@@ -9,39 +9,41 @@ estimate and std columns are written (runtime.tick_buffers).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
 from runtime.estimator import CoordinateEstimator
 
 
+@dataclass(eq=False)
 class Estimation:
     """``estimators`` writing ``chi_u``, ``chi_u_dot`` and the frame's ``frame_est`` [m,
     m/s]; the twist is ``jq6`` (the flange Jacobian's buffer) times ``joint_velocities()``,
-    the rotation ``flange_rotation()`` (the robot's). ``resumed``: each estimator's estimate
-    and std [m] when a resumed run paused (``Resume.estimates``)."""
+    the rotation ``flange_rotation()`` (the robot's; both bound once: no attribute chain per
+    tick). ``resumed``: each estimator's estimate and std [m] when a resumed run paused
+    (``Resume.estimates``)."""
 
-    def __init__(self, estimators: list[CoordinateEstimator], chi_u: np.ndarray,
-                 chi_u_dot: np.ndarray, frame_est: np.ndarray, jq6: np.ndarray,
-                 joint_velocities: Callable[[], np.ndarray],
-                 flange_rotation: Callable[[], np.ndarray],
-                 resumed: Mapping[str, tuple[float, float]]) -> None:
-        self.estimators = estimators
-        self._chi_u = chi_u
-        self._chi_u_dot = chi_u_dot
-        self._frame_est = frame_est
-        self._jq6 = jq6
-        self._joint_velocities = joint_velocities  # bound once: no attribute chain per tick
-        self._flange_rotation = flange_rotation
+    estimators: list[CoordinateEstimator]
+    chi_u: np.ndarray
+    chi_u_dot: np.ndarray
+    frame_est: np.ndarray
+    jq6: np.ndarray
+    joint_velocities: Callable[[], np.ndarray]
+    flange_rotation: Callable[[], np.ndarray]
+    resumed: InitVar[Mapping[str, tuple[float, float]]]
+    _twist: np.ndarray = field(init=False, repr=False)
+    _state: int = field(init=False, default=-1)
+    _active: list[tuple[int, CoordinateEstimator]] = field(init=False, default_factory=list)
+
+    def __post_init__(self, resumed: Mapping[str, tuple[float, float]]) -> None:
         self._twist = np.zeros(6)
-        self._state = -1
-        self._active: list[tuple[int, CoordinateEstimator]] = []
-        for est in estimators:
+        for est in self.estimators:
             if est.name in resumed:  # a resumed run goes on from the paused run's estimate
                 est.kf.s, std = resumed[est.name]
                 est.kf.p = std * std
-            chi_u[est.index] = est.kf.s
-        self._write_frame(list(enumerate(estimators)))
+            self.chi_u[est.index] = est.kf.s
+        self._write_frame(list(enumerate(self.estimators)))
 
     def enter(self, state: int) -> bool:
         """On entering state ``state`` (its index): whether any estimator updates there."""
@@ -53,17 +55,17 @@ class Estimation:
         """One update of the estimators of this state: the flange's twist in, chi_u out."""
         index = self._state
         # The flange's measured twist, once for all of them.
-        np.matmul(self._jq6, self._joint_velocities(), out=self._twist)
+        np.matmul(self.jq6, self.joint_velocities(), out=self._twist)
         for _, est in self._active:
-            est.tick(index, self._twist, self._flange_rotation())
-            self._chi_u[est.index] = est.kf.s
-            self._chi_u_dot[est.index] = est.rate_m_s
+            est.tick(index, self._twist, self.flange_rotation())
+            self.chi_u[est.index] = est.kf.s
+            self.chi_u_dot[est.index] = est.rate_m_s
         self._write_frame(self._active)
 
     def _write_frame(self, estimators: list[tuple[int, CoordinateEstimator]]) -> None:
         """The frame's estimate and std columns of ``estimators`` (each with its place in
         ``self.estimators``) after they changed: each trace row copies the frame."""
-        frame = self._frame_est
+        frame = self.frame_est
         for k, est in estimators:
             frame[2 * k] = est.kf.s
             frame[2 * k + 1] = est.kf.std

@@ -7,9 +7,10 @@ Lifecycle (each hook runs once, in this order, except ``update`` which runs ever
 ``initialise``  read the robot once, converge the feature coordinates from the measured
                 flange pose, enter the initial state.
 ``update``      one control tick (docs/architecture.md, "The control tick"): read
-                sensors -> (estimators) -> controller outputs and forces -> detectors and
-                conditions -> switch state -> joint rates of the active state -> safety
-                -> command -> trace. Returns a :class:`~runtime.run_result.Status`.
+                sensors -> (estimators) -> controller outputs and forces -> safety ->
+                detectors and conditions -> switch state (the tick again, with the new
+                state's law) -> command -> trace. Returns a
+                :class:`~runtime.run_result.Status`.
 ``terminate``   stop the robot and freeze the result.
 
 :func:`run` drives the whole lifecycle and returns a :class:`~runtime.run_result.RunResult`

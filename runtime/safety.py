@@ -1,6 +1,6 @@
 """The safety limits a run is held to, checked every tick: which one stops the robot, and why.
 
-Step 4 of the control tick (docs/architecture.md, "The control tick"). The tick computes
+Step 3 of the control tick (docs/architecture.md, "The control tick"). The tick computes
 the magnitudes it needs (solver.controller's ``monitor``: the rotation's distance to its
 singularity, the filtered force and torque, ``qdot . qdot``); :meth:`SafetyMonitor.check`
 adds the unfiltered wrench of this tick (an impact is over before the moving average shows

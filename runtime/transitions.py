@@ -1,6 +1,6 @@
 """What ends a state: its guards (``fail_if``), its transitions and its timeout.
 
-Step 3 of the control tick (docs/architecture.md, "The control tick"). The conditions are
+Step 4 of the control tick (docs/architecture.md, "The control tick"). The conditions are
 compiled to closures once, before the run (runtime.conditions); each tick of a running
 state :meth:`StateExits.fire` updates their stateful detectors and returns the first exit
 that holds: the guards first, then the transitions in the order written, then the
