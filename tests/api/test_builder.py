@@ -9,7 +9,7 @@ import pytest
 
 import dsl
 from dsl import model as m
-from dsl.errors import TaskFileError
+from dsl.errors import TaskFileError, TaskWarning
 from snapfit.api import (
     DimensionError,
     Fz,
@@ -27,6 +27,7 @@ from snapfit.api import (
     ms,
     s,
     save,
+    time_in_state,
     translate,
     uniform,
     ur5e,
@@ -46,7 +47,8 @@ def test_constraints_follow_the_output_order() -> None:
     st = t.state("a")
     st.move(z, -1 * mm_s)
     st.hold(x, y, *rest)
-    st.timeout(1 * s, "done")
+    st.until(time_in_state > 1 * s, "done")
+    st.timeout(2 * s, "failed")
     t.initial(st)
     assert list(t.build().states["a"].constraints) == ["x", "y", "z", "phi", "theta", "psi"]
 
@@ -147,10 +149,15 @@ def test_the_builder_refuses_an_infinite_velocity_with_the_task_files_message() 
 def test_build_keeps_warnings() -> None:
     """Warnings do not stop build(); they are kept on the builder."""
     t, outs = small_task()
-    t.initial(holding(t, "a", outs))
+    a = holding(t, "a", outs)
+    a.timeout(2 * s, "failed")
+    t.initial(a)
     t.state("orphan").timeout(1 * s, "done")
-    t.build()
-    assert any("unreachable" in w.message for w in t.warnings)
+    with pytest.warns(TaskWarning, match="state 'orphan' is unreachable"):
+        t.build()
+    assert [w.message for w in t.warnings] == [
+        "state 'orphan' is unreachable from 'a': no exit of a state the run can reach leads "
+        "to it, so it never runs"]
 
 
 # --- save ------------------------------------------------------------------------------------

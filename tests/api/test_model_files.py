@@ -9,7 +9,7 @@ import pytest
 import dsl
 from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.errors import Diagnostic, TaskFileError
-from snapfit.api import mm_s, snap
+from snapfit.api import mm_s, s, snap
 from snapfit.model_files import check_model_files
 from tests.api.helpers import holding, next_line, small_task
 from tests.paths import TASK_MODELS, TASKS
@@ -51,6 +51,7 @@ def test_the_shipped_models_build() -> None:
     t, outs = small_task()
     st = holding(t, "push", outs)
     st.until(snap(model=str(TASK_MODELS / "snap.json")), "done")
+    st.timeout(2 * s, "failed")
     t.initial(st)
     assert str(TASK_MODELS / "snap.json") in dsl.to_json(t.build())
 

@@ -8,6 +8,7 @@ import pytest
 
 import dsl
 from dsl import model as m
+from dsl.errors import TaskWarning
 from dsl.text.writer import write_task
 from snapfit.api import N, deg, entries, mm, mm_s, rate, s, stalled, time_in_state
 from tests.api.helpers import small_task
@@ -24,8 +25,10 @@ def test_spiral_wiggle_and_a_ramp_build_the_modes_and_save_as_text() -> None:
     st.force(theta, 0.001 * N * mm / s * time_in_state)
     st.hold(phi)
     st.until(time_in_state > 1 * s, "done")
+    st.timeout(2 * s, "failed")
     t.initial(st)
-    task = t.build()
+    with pytest.warns(TaskWarning, match="can reach [+]-90 deg, where the ZYX angles are singular"):
+        task = t.build()
     c = task.states["search"].constraints
     assert isinstance(c["x"], m.SpiralMode) and c["x"].partner == "y"
     assert isinstance(c["psi"], m.WiggleMode) and c["psi"].frequency_hz == pytest.approx(3.0)
@@ -73,6 +76,7 @@ def test_entries_counts_a_state_given_by_handle_or_name() -> None:
     push.hold(x, y, phi, theta, psi)
     push.until((time_in_state > 1 * s) & (entries(push) >= 3), "failed")
     push.until(time_in_state > 1 * s, "push")
+    push.until(z < -5 * mm, "done")
     t.initial(push)
     task = t.build()
     assert task.states["push"].transitions[0].condition.to_text() == \
@@ -93,6 +97,7 @@ def test_store_returns_a_signal_later_states_read() -> None:
     back.move(y, 5 * mm_s)
     back.hold(x, z, phi, theta, psi)
     back.until(y > wall + 2 * mm, "done")
+    back.timeout(2 * s, "failed")
     t.initial(search)
     task = t.build()
     assert write_task(task).count("store wall_y = y on exit") == 1

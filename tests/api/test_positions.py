@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from dsl.errors import Diagnostic, TaskFileError
-from snapfit.api import DimensionError, Fz, N, Nm, TaskBuilder, mm, mm_s, s
+from snapfit.api import DimensionError, Fz, N, Nm, TaskBuilder, mm, mm_s, s, time_in_state
 from tests.api.helpers import holding, next_line, small_task
 
 HERE = __file__
@@ -131,7 +131,8 @@ def test_positions_are_kept_on_the_built_nodes() -> None:
     st = t.state("a")
     st.hold(*outs[:2], *outs[3:])
     st.move(outs[2], 1 * mm_s)
-    st.timeout(1 * s, "done")
+    st.until(time_in_state > 1 * s, "done")
+    st.timeout(2 * s, "failed")
     t.initial(st)
     task = t.build()
     state = task.states["a"]

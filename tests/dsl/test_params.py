@@ -10,7 +10,7 @@ import pytest
 
 import dsl
 from dsl import model as m
-from dsl.errors import TaskFileError
+from dsl.errors import TaskFileError, TaskWarning
 from dsl.expression_tree import BinOp, Compare, Num
 from dsl.params import ParamError, parse_overrides
 
@@ -180,7 +180,8 @@ def test_the_builder_warns_of_an_unused_parameter_and_refuses_a_shadowing_one() 
         return t
 
     t = task(("spare",))
-    t.build()
+    with pytest.warns(TaskWarning, match="parameter 'spare' is never used"):
+        t.build()
     assert [d.message for d in t.warnings] == ["parameter 'spare' is never used"]
     with pytest.raises(TaskFileError) as e:
         task(("z",)).build()

@@ -2,11 +2,14 @@
 
 1500 mutants of the shipped .task and .yaml files (both kinds mixed) go to each parser.
 Every one must load, or raise TaskFileError whose diagnostics all have positions, within
-1 s. A bigger campaign: ``python -m tests.fuzz.campaign --inputs 20000``.
+1 s of CPU time (the process's own, so a machine loaded by other work does not make a fast
+parser look like a hang: on a 2-core machine with ten other processes running, the peg
+tree's mutants took 1.5 s of wall time). A bigger campaign: ``python -m tests.fuzz.campaign --inputs 20000``.
 """
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import pytest
@@ -25,7 +28,7 @@ def test_the_fuzz_sources_hold_both_syntaxes() -> None:
 
 
 def _check(syntax: str, capsys: pytest.CaptureFixture[str]) -> None:
-    stats = run(SOURCES, INPUTS, seed=0, syntaxes=(syntax,))
+    stats = run(SOURCES, INPUTS, seed=0, clock=time.process_time, syntaxes=(syntax,))
     with capsys.disabled():
         print(f"\nfuzz {stats.summary()}")
     assert [f"{e.reason}\n{e.text[:300]!r}" for e in stats.escapes[:3]] == []
@@ -36,7 +39,7 @@ def _check(syntax: str, capsys: pytest.CaptureFixture[str]) -> None:
 def test_mutants_given_to_the_task_parser_only_raise_positioned_errors(
         capsys: pytest.CaptureFixture[str]) -> None:
     """1500 mutants, seed 0, syntax="task": no other exception, no diagnostic without a
-    position, no input slower than 1 s; most mutants are rejected."""
+    position, no input slower than 1 s of CPU; most mutants are rejected."""
     _check("task", capsys)
 
 
