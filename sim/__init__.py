@@ -24,13 +24,14 @@ from sim.estop_scene import (
     nominal_frames,
 )
 from sim.estop_scene import TOOL_BODY as ESTOP_TOOL_BODY
+from sim.ft_sensor import FtSensorParams
 from sim.peg_contacts import STATES as PEG_CONTACT_STATES
 from sim.peg_contacts import ContactState
 from sim.peg_scene import PEG_HOME_Q, PegSceneParams, build_peg_model, check_dimensions
 from sim.peg_scene import TOOL_BODY as PEG_TOOL_BODY
 from sim.peg_scene import nominal_frames as peg_nominal_frames
 from sim.peg_truth import PegTruth, PegTruthSnapshot
-from sim.robot import FtSensorParams, MujocoRobot
+from sim.robot import MujocoRobot
 from sim.simulation import MujocoSim
 from sim.truth import ContactPeak, SimTruth, SnapClock, TruthRecordingRobot, TruthSnapshot
 from sim.uncertainty import sample_uncertainties

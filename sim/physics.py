@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import mujoco
 
+from sim.errors import SimError
+
 CONTACT_SOLREF = (0.005, 1.0)
 """Contact time constant [s] and damping ratio."""
 
@@ -39,6 +41,15 @@ def contact_default_xml() -> str:
 
 TIMESTEP_S = 0.001
 """Physics timestep [s]."""
+
+
+def steps_of(duration_s: float, dt: float, what: str) -> int:
+    """``duration_s`` [s] as a whole number of timesteps ``dt`` [s] (a delay line's length, a
+    sensor's sample period); :class:`SimError` naming ``what`` if it is none."""
+    steps = round(duration_s / dt)
+    if steps < 0 or abs(steps * dt - duration_s) > 1e-9:
+        raise SimError(f"{what} = {duration_s} is not a whole number of timesteps ({dt} s)")
+    return steps
 
 IMPRATIO = 10.0
 """Frictional-to-normal constraint impedance ratio (100 cut creep, 10 is enough here)."""

@@ -15,24 +15,9 @@ sent. The command goes through a delay line of physics steps (a ring of commands
 step the command of ``latency_s`` ago is integrated. ``stop`` empties the line: a
 protective stop is the robot controller's own act, not a command through the interface.
 
-Wrench: MuJoCo's ``<force>``/``<torque>`` at the F/T site give the force and torque that
-the parent (the flange) exerts on the tool subtree, in site axes, about the site origin
-(the flange origin). The protocol wants the environment's wrench on the tool in world
-axes: the reading is rotated to world axes and subtracted from the tare (the same reading
-at home, arm settled, no contact: the tool's weight). Then seeded Gaussian noise and the
-bias drift (a random walk) are added (``wrench_raw``) and a moving average over
-``filter_window_s`` gives ``wrench``. A real cell's sensor is imperfect in the ways
-:class:`FtSensorParams` declares: each axis saturates at its range (clipped in the
-sensor's axes before the tare, as a strain-gauge channel does: the tool's weight counts),
-a new reading comes every ``sample_period_s`` (held in between), and a reading is
-``latency_s`` old (a delay line of readings). By default the force is sampled every
-physics step, with no range, drift or extra latency. MuJoCo computes sensors at the start
-of a step, so the wrench is one timestep old, like a real sensor's latency; the kinematic
+Wrench: the wrist F/T sensor model (:mod:`sim.ft_sensor`: tare, saturation, sample rate,
+latency, noise, drift, the moving average) samples after every physics step; the kinematic
 readings are recomputed after the last substep and match the measured joint positions.
-
-The tare is exact for the force at any orientation (the weight is fixed in world axes) and
-for the moment at the home orientation; tilting the tool by angle a away from home leaves
-a moment error of about m g |c| a (0.2 kg, 50 mm, 0.03 rad: 3e-3 N m).
 
 Nothing here allocates per tick: readings live in preallocated arrays that each ``step``
 overwrites (the joint positions and the flange position are live views of ``qpos`` and
@@ -48,7 +33,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -68,6 +52,8 @@ from sim.arm_drive import (
 )
 from sim.effective_mass import effective_mass_kg
 from sim.errors import SimDivergedError, SimError, UnstableGainError
+from sim.ft_sensor import FtSensor, FtSensorParams
+from sim.physics import steps_of
 from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
 
@@ -76,7 +62,6 @@ FloatArray = NDArray[np.float64]
 SETTLE_TIME_S = 0.3
 """Time the arm holds home at ``reset`` before the tare [s]: servos and hooks settle."""
 
-_NOISE_BLOCK = 4096
 _STATE_SIG = mujoco.mjtState.mjSTATE_INTEGRATION
 _BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
     int(mujoco.mjtWarning.mjWARN_BADQPOS),
@@ -87,34 +72,6 @@ _BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
 
 # The longest control period the simulated robot accepts [s].
 MAX_CONTROL_PERIOD_S = 1.0
-# The longest moving-average window of the wrist sensor model [s].
-MAX_FILTER_WINDOW_S = 10.0
-
-
-@dataclass(frozen=True)
-class FtSensorParams:
-    """The parameters of the simulated wrist F/T sensor (the task's ``dsl.model.SensorSpec``
-    plus the noise seed, as the simulator takes them).
-
-    ``filter_window_s``: moving-average window [s] (at least one timestep).
-    ``noise_force_n`` [N], ``noise_torque_nm`` [N m]: standard deviation of the white
-    Gaussian noise added per sample, per axis. ``seed``: seed of the noise generator.
-    ``force_range_n`` [N], ``torque_range_nm`` [N m]: per-axis saturation (None: none).
-    ``force_drift_n_per_s``, ``torque_drift_nm_per_s``: RMS change of the bias random walk
-    over one second, per axis (a separate generator, so the noise stream of a seed does not
-    depend on it). ``sample_period_s`` [s], ``latency_s`` [s]: whole numbers of timesteps.
-    """
-
-    filter_window_s: float = 0.010
-    noise_force_n: float = 0.0
-    noise_torque_nm: float = 0.0
-    seed: int = 0
-    force_range_n: float | None = None
-    torque_range_nm: float | None = None
-    force_drift_n_per_s: float = 0.0
-    torque_drift_nm_per_s: float = 0.0
-    sample_period_s: float = 0.001
-    latency_s: float = 0.0
 
 
 def _run_of(idx: NDArray[np.intp]) -> slice | None:
@@ -123,14 +80,6 @@ def _run_of(idx: NDArray[np.intp]) -> slice | None:
     if idx.size and bool(np.all(np.diff(idx) == 1)):
         return slice(int(idx[0]), int(idx[-1]) + 1)
     return None
-
-
-def _steps_of(duration_s: float, dt: float, what: str) -> int:
-    """``duration_s`` as a whole number of timesteps ``dt``; SimError if it is none."""
-    steps = round(duration_s / dt)
-    if steps < 0 or abs(steps * dt - duration_s) > 1e-9:
-        raise SimError(f"{what} = {duration_s} is not a whole number of timesteps ({dt} s)")
-    return steps
 
 
 class MujocoRobot:
@@ -222,52 +171,20 @@ class MujocoRobot:
         self._qd_now = np.zeros(n)
         self._flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, flange_site)
         self._ft = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, ft_site)
-        self._force_adr = self._sensor_adr(mujoco.mjtSensor.mjSENS_FORCE, ft_site)
-        self._torque_adr = self._sensor_adr(mujoco.mjtSensor.mjSENS_TORQUE, ft_site)
+        ft = FtSensor(m, sim.data, self._ft, ft_site, sensor, dt)
+        self._ft_sensor = ft
+        # What step needs of the sensor, bound once: one call a physics step, no chains.
+        self._sample_wrench = ft.sample
+        self._ring_sum, self._inv_window_6 = ft.window_sum, ft.inv_window
+        self._raw, self._filtered = ft.raw, ft.filtered
 
-        window = round(sensor.filter_window_s / dt) if math.isfinite(sensor.filter_window_s) \
-            else 0
-        if window < 1:
-            raise SimError(f"filter_window_s = {sensor.filter_window_s} is below one timestep")
-        if window * dt > MAX_FILTER_WINDOW_S:
-            # The moving average keeps every sample of its window in memory.
-            raise SimError(f"filter_window_s = {sensor.filter_window_s} is longer than the "
-                           f"{MAX_FILTER_WINDOW_S:g} s the sensor model can average over")
-        self._sensor = sensor
-        self._cmd_line = np.zeros((_steps_of(latency_s, dt, "latency_s"), n))
+        self._cmd_line = np.zeros((steps_of(latency_s, dt, "latency_s"), n))
         self._cmd_idx = 0
-        self._sample_steps = max(_steps_of(sensor.sample_period_s, dt, "sample_period_s"), 1)
-        self._hold = 0  # physics steps since the last new reading
-        self._reading_line = np.zeros((_steps_of(sensor.latency_s, dt, "sensor latency_s"), 6))
-        self._reading_idx = 0
-        self._delayed = np.zeros(6)
-        self._sample = np.zeros(6)  # the sensor's current output: tared, noisy, drifted
-        self._ranges: tuple[float, float] | None = None  # per-axis saturation, if any
-        if sensor.force_range_n is not None or sensor.torque_range_nm is not None:
-            self._ranges = (math.inf if sensor.force_range_n is None else sensor.force_range_n,
-                            math.inf if sensor.torque_range_nm is None
-                            else sensor.torque_range_nm)
-        self._clipped = np.zeros(6)  # the reading in sensor axes after saturation
-        self._drift_step = np.array([sensor.force_drift_n_per_s] * 3
-                                    + [sensor.torque_drift_nm_per_s] * 3) * math.sqrt(
-            self._sample_steps * dt)  # per-sample step of the random walk, so RMS(1 s) = drift
-        self._drifting = bool(np.any(self._drift_step > 0.0))
-        self._bias = np.zeros(6)
-        self._drift_rng = np.random.default_rng((sensor.seed, 1))
-        self._window = window
-        self._ring = np.zeros((window, 6))
-        self._ring_sum = np.zeros(6)
-        self._ring_idx = 0
-        self._rng = np.random.default_rng(sensor.seed)
-        self._noise_scale = np.array([sensor.noise_force_n] * 3 + [sensor.noise_torque_nm] * 3)
-        self._noise = np.zeros((_NOISE_BLOCK, 6))
-        self._noise_idx = _NOISE_BLOCK
 
         self._q_ref = np.zeros(n)
         self._qdot_cmd = np.zeros(n)
         self._qdot_grow = np.zeros(n)  # the impedance's bound on the next command [rad/s]
         self._dq = np.zeros(n)
-        self._tare = np.zeros(6)
         self._t0 = 0.0
         self._diverged = False
         self._qd = np.zeros(n)
@@ -276,15 +193,9 @@ class MujocoRobot:
         self._jac_all = np.zeros((6, m.nv))  # every dof: [linear; angular]
         self._jacp = self._jac_all[:3]
         self._jacr = self._jac_all[3:]
-        self._raw = np.zeros(6)
-        self._filtered = np.zeros(6)
-        self._reading = np.zeros(6)  # the sensor's reading in world axes, before the tare
         self._state = np.zeros(mujoco.mj_stateSize(m, _STATE_SIG))
         # Views into MjData and the buffers, made once (MjData's arrays never move).
         d = self._d
-        self._force_view = d.sensordata[self._force_adr : self._force_adr + 3]
-        self._torque_view = d.sensordata[self._torque_adr : self._torque_adr + 3]
-        self._rot_ft_view = d.site_xmat[self._ft].reshape(3, 3)
         self._rot_view = d.site_xmat[self._flange].reshape(3, 3)
         self._qpos, self._qvel, self._qacc, self._ctrl = d.qpos, d.qvel, d.qacc, d.ctrl
         # The joint positions and the flange position are live views into MjData where they
@@ -311,27 +222,11 @@ class MujocoRobot:
         self._lo_list, self._hi_list = self._q_lo.tolist(), self._q_hi.tolist()
         self._ref_step_max = self._ref_step_at(self._max_speed)
         self._ref_room = -1.0  # the references' room to their bounds [rad]; < 0: look
-        self._noise_rows = list(self._noise)  # row views, refilled in place
-        self._inv_window_6 = np.full(6, 1.0 / window)
-        self._reading_f = self._reading[:3]
-        self._reading_t = self._reading[3:]
-        self._slots = list(self._ring)  # row views: the ring's slot i is self._slots[i]
-        self._inv_window = 1.0 / window
         self._delayed_cmd = bool(len(self._cmd_line))
         self._on_physics_step = on_physics_step
         self._on_period: Callable[[], None] | None = None
         """Called after every control period (a subclass's truth probe; not the protocol)."""
-        # The default sensor: sampled every step, no reading delay, no bias drift.
-        self._plain = (self._sample_steps == 1 and not len(self._reading_line)
-                       and not self._drifting)
         self._refresh_kinematics()
-
-    def _sensor_adr(self, kind: mujoco.mjtSensor, site_name: str) -> int:
-        m = self._m
-        for s in range(m.nsensor):
-            if m.sensor_type[s] == kind and m.sensor_objid[s] == self._ft:
-                return int(m.sensor_adr[s])
-        raise SimError(f"site '{site_name}' has no {str(kind).rsplit('_', 1)[-1].lower()} sensor")
 
     # --- Robot protocol -------------------------------------------------------------
 
@@ -495,7 +390,7 @@ class MujocoRobot:
         self._qdot_cmd[:] = 0.0
         if not self._impedance:
             d.ctrl[self._act] = home
-        self._tare[:] = 0.0
+        self._ft_sensor.clear_tare()
         self._diverged = False
         mujoco.mj_forward(m, d)
         self.flange_mass_kg = effective_mass_kg(m, d, self._flange,
@@ -522,48 +417,25 @@ class MujocoRobot:
             )
             if any(self._in_subtree(b, tool_body) for b in bodies):
                 raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
-        self._read_sensor()
-        self._tare[:] = self._reading  # tare - reading = 0 at rest
-        self._ring[:] = 0.0
-        self._ring_sum[:] = 0.0
-        self._ring_idx = 0
-        self._raw[:] = 0.0
-        self._filtered[:] = 0.0
+        self._ft_sensor.tare()
         self._cmd_line[:] = 0.0
         self._cmd_idx = 0
-        self._reading_line[:] = self._reading  # the delayed readings start at rest
-        self._reading_idx = 0
-        self._hold = self._sample_steps - 1  # the first step takes a new reading
-        self._sample[:] = 0.0
-        self._bias[:] = 0.0
         self._t0 = float(d.time)
         self._refresh_kinematics()
 
     def save_state(self) -> dict[str, Any]:
-        """A JSON-serialisable snapshot: physics state, servo references, filter, tare, noise."""
+        """A JSON-serialisable snapshot: physics state, servo references, the command's
+        delay line and the sensor's state (:meth:`sim.ft_sensor.FtSensor.state`)."""
         mujoco.mj_getState(self._m, self._d, self._state, _STATE_SIG)
         return {
             "physics": self._state.tolist(),
             "q_ref": self._q_ref.tolist(),
             "qdot_cmd": self._qdot_cmd.tolist(),
-            "tare": self._tare.tolist(),
             "t0": self._t0,
-            "ring": self._ring.tolist(),
-            "ring_idx": self._ring_idx,
-            "raw": self._raw.tolist(),
-            "noise": self._noise.tolist(),
-            "noise_idx": self._noise_idx,
-            "rng": self._rng.bit_generator.state,
             "diverged": self._diverged,
             "cmd_line": self._cmd_line.tolist(),
             "cmd_idx": self._cmd_idx,
-            "reading_line": self._reading_line.tolist(),
-            "reading_idx": self._reading_idx,
-            "hold": self._hold,
-            # The plain sensor's output is wrench_raw itself (it does not keep _sample).
-            "sample": (self._raw if self._plain else self._sample).tolist(),
-            "bias": self._bias.tolist(),
-            "drift_rng": self._drift_rng.bit_generator.state,
+            **self._ft_sensor.state(),
         }
 
     def restore_state(self, state: dict[str, Any]) -> None:
@@ -578,29 +450,12 @@ class MujocoRobot:
         self._q_ref[:] = state["q_ref"]
         self._qdot_cmd[:] = state["qdot_cmd"]
         self._ref_room = -1.0
-        self._tare[:] = state["tare"]
         self._t0 = float(state["t0"])
-        self._ring[:] = state["ring"]
-        self._ring_idx = int(state["ring_idx"])
-        np.sum(self._ring, axis=0, out=self._ring_sum)
-        np.multiply(self._ring_sum, self._inv_window, out=self._filtered)
-        self._raw[:] = state["raw"]
-        self._noise[:] = state["noise"]
-        self._noise_idx = int(state["noise_idx"])
-        self._rng.bit_generator.state = state["rng"]
+        self._ft_sensor.restore(state)
         self._diverged = bool(state["diverged"])
         if "cmd_line" in state:  # snapshots from before the delay lines have none
             self._cmd_line[:] = np.asarray(state["cmd_line"]).reshape(self._cmd_line.shape)
             self._cmd_idx = int(state["cmd_idx"])
-            self._reading_line[:] = np.asarray(state["reading_line"]).reshape(
-                self._reading_line.shape)
-            self._reading_idx = int(state["reading_idx"])
-            self._hold = int(state["hold"])
-            self._sample[:] = state["sample"]
-            self._bias[:] = state["bias"]
-            self._drift_rng.bit_generator.state = state["drift_rng"]
-        else:
-            self._sample[:] = self._raw
         # A snapshot's commands faster than this robot's limit (another task's) move the
         # references further a step: the clamp's skip counts with that.
         fastest = float(np.max(np.abs(self._qdot_cmd), initial=0.0))
@@ -636,80 +491,6 @@ class MujocoRobot:
                 return True
             body = int(m.body_parentid[body])
         return False
-
-    def _read_sensor(self) -> None:
-        """The F/T reading (flange on tool) rotated to world axes, into ``self._reading``;
-        each axis saturated at its range first, in the sensor's own axes."""
-        rot = self._rot_ft_view
-        force, torque = self._force_view, self._torque_view
-        if self._ranges is not None:
-            f_max, t_max = self._ranges
-            c = self._clipped
-            np.clip(force, -f_max, f_max, out=c[:3])
-            np.clip(torque, -t_max, t_max, out=c[3:])
-            force, torque = c[:3], c[3:]
-        rot.dot(force, out=self._reading_f)  # the method: np.dot without its dispatch
-        rot.dot(torque, out=self._reading_t)
-
-    def _new_sample(self) -> None:
-        """The sensor's next output into ``self._sample``: the (delayed) reading tared, with
-        noise and the drifting bias."""
-        reading = self._reading
-        line = self._reading_line
-        if len(line):  # the reading of latency_s ago reaches the controller now
-            row = line[self._reading_idx]
-            np.copyto(self._delayed, row)
-            np.copyto(row, reading)
-            self._reading_idx = (self._reading_idx + 1) % len(line)
-            reading = self._delayed
-        self._hold += 1
-        if self._hold < self._sample_steps:
-            return  # between two readings the sensor's output holds
-        self._hold = 0
-        sample = self._sample
-        np.subtract(self._tare, reading, out=sample)  # environment on tool
-        if self._noise_idx >= _NOISE_BLOCK:
-            self._refill_noise()
-        sample += self._noise_rows[self._noise_idx]
-        self._noise_idx += 1
-        if self._drifting:
-            self._bias += self._drift_rng.standard_normal(6) * self._drift_step
-            sample += self._bias
-
-    def _refill_noise(self) -> None:
-        self._rng.standard_normal(out=self._noise)
-        self._noise *= self._noise_scale
-        self._noise_idx = 0
-
-    def _sample_wrench(self) -> None:
-        """One physics step of the sensor: its output into the ring's next slot and
-        ``wrench_raw``."""
-        ring_sum = self._ring_sum
-        slot = self._slots[self._ring_idx]
-        ring_sum -= slot  # the oldest sample leaves the window
-        if self._ranges is None:  # _read_sensor without saturation, inline: a call a step
-            self._rot_ft_view.dot(self._force_view, out=self._reading_f)
-            self._rot_ft_view.dot(self._torque_view, out=self._reading_t)
-        else:
-            self._read_sensor()
-        if self._plain:
-            # A new reading every step, no delay, no drift (the default sensor): the sample
-            # is made in its ring slot, the same operations as _new_sample without a copy
-            # (the output between readings, _sample, is not needed: there is no between).
-            np.subtract(self._tare, self._reading, out=slot)
-            if self._noise_idx >= _NOISE_BLOCK:
-                self._refill_noise()
-            slot += self._noise_rows[self._noise_idx]
-            self._noise_idx += 1
-        else:
-            self._new_sample()
-            slot[:] = self._sample
-        ring_sum += slot
-        self._raw[:] = slot
-        self._ring_idx += 1
-        if self._ring_idx == self._window:
-            self._ring_idx = 0
-            np.add.reduce(self._ring, axis=0, out=ring_sum)  # drop accumulated round-off
 
     def _impedance_torque(self, dq: FloatArray) -> None:
         """The joint torques of the impedance (``sim.arm_drive``) into ``qfrc_applied``: M

@@ -34,7 +34,8 @@ from sim.estop_scene import (
     hook_joint_name,
     slot_offset_m,
 )
-from sim.robot import FtSensorParams, MujocoRobot
+from sim.ft_sensor import FtSensorParams
+from sim.robot import MujocoRobot
 from sim.simulation import MujocoSim
 
 SEATED_TOLERANCE_M = 0.001

@@ -15,7 +15,7 @@ from sim import (
     SimError,
     nominal_frames,
 )
-from sim.robot import _steps_of
+from sim.physics import steps_of
 from tests.sim.arm_in_scene import arm_in_scene, replays_exactly
 from tests.sim.cartesian_press import press_at
 
@@ -55,9 +55,9 @@ def test_without_latency_a_command_takes_effect_in_its_own_step() -> None:
 
 
 def test_durations_must_be_whole_numbers_of_steps() -> None:
-    assert _steps_of(0.004, 0.001, "latency_s") == 4
+    assert steps_of(0.004, 0.001, "latency_s") == 4
     with pytest.raises(SimError, match=r"latency_s = 0\.0015 is not a whole number"):
-        _steps_of(0.0015, 0.001, "latency_s")
+        steps_of(0.0015, 0.001, "latency_s")
 
 
 def _press(sensor: FtSensorParams) -> tuple[MujocoRobot, list[float]]:
