@@ -194,3 +194,58 @@ def stability_problems(reports: list[GainReport], dt: float) -> list[str]:
             f"(bound: kp <= I / dt^2 = {r.bound:.4g} N m/rad); lower kp to at most "
             f"{r.bound:.4g} or add armature=\"{armature:.3g}\" to the joint")
     return out
+
+
+class ImpedanceDrive:
+    """The impedance's joint torques (the module doc's law), written into ``qfrc_applied``
+    every physics step by :meth:`torque`.
+
+    ``qadr``, ``vadr``: the driven joints' ``qpos`` and dof addresses. ``q_ref``: the
+    robot's servo references [rad], the array itself (read at every step, never copied).
+    ``torque_limit_nm`` [N m]: per joint (inf: none). ``dt`` [s]: the physics step. The
+    gains ``w2`` [1/s^2] and ``kd`` [1/s] (:func:`impedance_gains`) are 0 until the robot
+    sets them at reset, from the arm at home. Nothing allocates per step.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, qadr: NDArray[np.intp],
+                 vadr: NDArray[np.intp], q_ref: FloatArray, torque_limit_nm: list[float],
+                 dt: float) -> None:
+        n = len(qadr)
+        self._m, self._d = model, data
+        self._qadr, self._vadr = qadr, vadr
+        self._q_ref = q_ref
+        self._dt = dt
+        self._torque_limit = np.array(torque_limit_nm)
+        self.w2, self.kd = 0.0, 0.0
+        self._acc = np.zeros(n)
+        self._acc_d = np.zeros(n)
+        self._acc_full = np.zeros(model.nv)
+        self._tau_full = np.zeros(model.nv)
+        self._tau = np.zeros(n)
+        self._bias_arm = np.zeros(n)
+        self._q_now = np.zeros(n)
+        self._qd_now = np.zeros(n)
+        self._qpos, self._qvel = data.qpos, data.qvel  # MjData's arrays never move
+
+    def torque(self, dq: FloatArray) -> None:
+        """The joint torques into ``qfrc_applied``: M and ``qfrc_bias`` are those of the last
+        step, ``dq`` [rad] this step's reference change."""
+        m, d = self._m, self._d
+        self._qpos.take(self._qadr, out=self._q_now)
+        self._qvel.take(self._vadr, out=self._qd_now)
+        acc, acc_d = self._acc, self._acc_d
+        np.subtract(self._q_ref, self._q_now, out=acc)
+        acc *= self.w2
+        np.multiply(dq, 1.0 / self._dt, out=acc_d)
+        acc_d -= self._qd_now
+        acc_d *= self.kd
+        acc += acc_d
+        self._acc_full[self._vadr] = acc
+        mujoco.mj_mulM(m, d, self._tau_full, self._acc_full)
+        tau = self._tau
+        self._tau_full.take(self._vadr, out=tau)
+        d.qfrc_bias.take(self._vadr, out=self._bias_arm)
+        tau += self._bias_arm
+        np.maximum(tau, -self._torque_limit, out=tau)
+        np.minimum(tau, self._torque_limit, out=tau)
+        d.qfrc_applied[self._vadr] = tau

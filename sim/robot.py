@@ -42,25 +42,22 @@ from numpy.typing import NDArray
 from sim.arm_drive import (
     IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2,
     GainReport,
+    ImpedanceDrive,
     actuation_of,
-    bandwidth_hz,
     drive_kind,
-    gain_reports,
-    impedance_gains,
-    joint_inertias,
     stability_problems,
 )
 from sim.effective_mass import effective_mass_kg
 from sim.errors import SimDivergedError, SimError, UnstableGainError
 from sim.ft_sensor import FtSensor, FtSensorParams
+from sim.home import SETTLE_TIME_S, drive_at_home, tool_in_contact
+from sim.joint_limits import reference_bounds, reference_room, reference_step_max
+from sim.kinematic_readings import KinematicReadings
 from sim.physics import steps_of
 from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
 
 FloatArray = NDArray[np.float64]
-
-SETTLE_TIME_S = 0.3
-"""Time the arm holds home at ``reset`` before the tare [s]: servos and hooks settle."""
 
 _STATE_SIG = mujoco.mjtState.mjSTATE_INTEGRATION
 _BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
@@ -72,14 +69,6 @@ _BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
 
 # The longest control period the simulated robot accepts [s].
 MAX_CONTROL_PERIOD_S = 1.0
-
-
-def _run_of(idx: NDArray[np.intp]) -> slice | None:
-    """``idx`` as a slice when it is a run of consecutive indices (a view then gathers it for
-    a third of ``take``'s cost), else None."""
-    if idx.size and bool(np.all(np.diff(idx) == 1)):
-        return slice(int(idx[0]), int(idx[-1]) + 1)
-    return None
 
 
 class MujocoRobot:
@@ -145,30 +134,10 @@ class MujocoRobot:
         self._impedance = kind == "impedance"
         self._servo_kp = [a.kp for a in actuations]
         self._act = np.array([a.actuator for a in actuations], dtype=np.intp)
-        self._torque_limit = np.array([a.torque_limit_nm for a in actuations])
-        self._w2, self._kd = 0.0, 0.0
         self.bandwidth_hz = 0.0  # the impedance's, chosen at reset from the arm at home
         self.flange_mass_kg = math.nan
         self.gains: list[GainReport] = []
-        self._acc = np.zeros(n)
-        self._acc_d = np.zeros(n)
-        self._acc_full = np.zeros(m.nv)
-        self._tau_full = np.zeros(m.nv)
-        self._tau = np.zeros(n)
-        self._bias_arm = np.zeros(n)
-        self._q_now = np.zeros(n)
-        # The references stay inside the joint ranges (and a servo's ctrlrange, which MuJoCo
-        # clamps ctrl to): a reference past a limit would wind up, and the arm would sit at
-        # the limit until the commands had undone the excess.
-        self._q_lo = np.full(n, -math.inf)
-        self._q_hi = np.full(n, math.inf)
-        for i, (j, a) in enumerate(zip(joints, actuations, strict=True)):
-            if m.jnt_limited[j]:
-                self._q_lo[i], self._q_hi[i] = m.jnt_range[j]
-            if a.kind == "servo" and m.actuator_ctrllimited[a.actuator]:
-                lo, hi = m.actuator_ctrlrange[a.actuator]
-                self._q_lo[i], self._q_hi[i] = max(self._q_lo[i], lo), min(self._q_hi[i], hi)
-        self._qd_now = np.zeros(n)
+        self._q_lo, self._q_hi = reference_bounds(m, joints, actuations)  # sim.joint_limits
         self._flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, flange_site)
         self._ft = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, ft_site)
         ft = FtSensor(m, sim.data, self._ft, ft_site, sensor, dt)
@@ -182,32 +151,22 @@ class MujocoRobot:
         self._cmd_idx = 0
 
         self._q_ref = np.zeros(n)
+        self._impedance_drive = ImpedanceDrive(m, sim.data, self._qadr, self._vadr, self._q_ref,
+                                            [a.torque_limit_nm for a in actuations], dt)
+        self._impedance_torque = self._impedance_drive.torque  # bound once: a call a step
         self._qdot_cmd = np.zeros(n)
         self._qdot_grow = np.zeros(n)  # the impedance's bound on the next command [rad/s]
         self._dq = np.zeros(n)
         self._t0 = 0.0
         self._diverged = False
-        self._qd = np.zeros(n)
-        self._rot = np.zeros((3, 3))
-        self._jac = np.zeros((6, n))
-        self._jac_all = np.zeros((6, m.nv))  # every dof: [linear; angular]
-        self._jacp = self._jac_all[:3]
-        self._jacr = self._jac_all[3:]
         self._state = np.zeros(mujoco.mj_stateSize(m, _STATE_SIG))
         # Views into MjData and the buffers, made once (MjData's arrays never move).
         d = self._d
-        self._rot_view = d.site_xmat[self._flange].reshape(3, 3)
-        self._qpos, self._qvel, self._qacc, self._ctrl = d.qpos, d.qvel, d.qacc, d.ctrl
-        # The joint positions and the flange position are live views into MjData where they
-        # can be (qpos and site_xpos hold them from one refresh to the next step): no copy.
-        # The rotation, the joint rates and the Jacobian stay arrays of their own: numpy's
-        # BLAS calls on them (the estimator's products) must see the same memory as always.
-        self._pos = d.site_xpos[self._flange]
-        q_run, v_run = _run_of(self._qadr), _run_of(self._vadr)
-        self._q_live = q_run is not None
-        self._q = d.qpos[q_run] if q_run is not None else np.zeros(n)
-        self._qd_view = d.qvel[v_run] if v_run is not None else None
-        self._jac_view = self._jac_all[:, v_run] if v_run is not None else None
+        self._qpos, self._qacc, self._ctrl = d.qpos, d.qacc, d.ctrl
+        readings = KinematicReadings(m, d, self._qadr, self._vadr, self._flange)
+        self._refresh_kinematics = readings.refresh  # bound once: a call a period
+        self._q, self._qd, self._pos = readings.q, readings.qd, readings.pos
+        self._rot, self._jac = readings.rot, readings.jac
         # mjWARN_BADQPOS, BADQVEL, BADQACC are three consecutive counters: one live view.
         assert _BAD_QVEL == _BAD_QPOS + 1 and _BAD_QACC == _BAD_QPOS + 2
         self._bad_warnings = d.warning.number[_BAD_QPOS:_BAD_QACC + 1]
@@ -220,7 +179,7 @@ class MujocoRobot:
         self._dt_n = np.full(n, dt)
         self._q_bounded = bool(np.isfinite(self._q_lo).any() or np.isfinite(self._q_hi).any())
         self._lo_list, self._hi_list = self._q_lo.tolist(), self._q_hi.tolist()
-        self._ref_step_max = self._ref_step_at(self._max_speed)
+        self._ref_step_max = reference_step_max(self._max_speed, dt)
         self._ref_room = -1.0  # the references' room to their bounds [rad]; < 0: look
         self._delayed_cmd = bool(len(self._cmd_line))
         self._on_physics_step = on_physics_step
@@ -324,7 +283,7 @@ class MujocoRobot:
                 if self._ref_room < 0.0:
                     np.maximum(q_ref, self._q_lo, out=q_ref)
                     np.minimum(q_ref, self._q_hi, out=q_ref)
-                    self._ref_room = self._reference_room()
+                    self._ref_room = reference_room(q_ref, self._lo_list, self._hi_list)
             if self._impedance:
                 self._impedance_torque(dq)
             else:
@@ -393,13 +352,11 @@ class MujocoRobot:
         self._ft_sensor.clear_tare()
         self._diverged = False
         mujoco.mj_forward(m, d)
-        self.flange_mass_kg = effective_mass_kg(m, d, self._flange,
-                                                d.site_xmat[self._flange].reshape(3, 3)[:, 2])
-        if self._impedance:
-            self.bandwidth_hz = bandwidth_hz(self.flange_mass_kg)
-            self._w2, self._kd = impedance_gains(self.bandwidth_hz)
-        self.gains = gain_reports(self._joint_names, self.drive, self._servo_kp,
-                                  joint_inertias(m, d, self._vadr), self._dt, self._w2)
+        at_home = drive_at_home(m, d, self._flange, self._joint_names, self.drive,
+                                self._servo_kp, self._vadr, self._dt)
+        self.flange_mass_kg, self.bandwidth_hz = at_home.flange_mass_kg, at_home.bandwidth_hz
+        self._impedance_drive.w2, self._impedance_drive.kd = at_home.w2, at_home.kd
+        self.gains = at_home.gains
         problems = stability_problems(self.gains, self._dt)
         if problems:
             raise UnstableGainError(problems)
@@ -409,14 +366,8 @@ class MujocoRobot:
                 self._impedance_torque(self._dq)
             mujoco.mj_step(m, d)
         self._check_divergence()
-        tool_body = int(m.site_bodyid[self._ft])
-        for c in range(d.ncon):
-            bodies = (
-                int(m.geom_bodyid[d.contact.geom1[c]]),
-                int(m.geom_bodyid[d.contact.geom2[c]]),
-            )
-            if any(self._in_subtree(b, tool_body) for b in bodies):
-                raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
+        if tool_in_contact(m, d, int(m.site_bodyid[self._ft])):
+            raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
         self._ft_sensor.tare()
         self._cmd_line[:] = 0.0
         self._cmd_idx = 0
@@ -460,60 +411,13 @@ class MujocoRobot:
         # references further a step: the clamp's skip counts with that.
         fastest = float(np.max(np.abs(self._qdot_cmd), initial=0.0))
         fastest = max(fastest, float(np.max(np.abs(self._cmd_line), initial=0.0)))
-        self._ref_step_max = self._ref_step_at(max(self._max_speed, fastest))
+        self._ref_step_max = reference_step_max(max(self._max_speed, fastest), self._dt)
         if not self._impedance:
             self._d.ctrl[self._act] = self._q_ref
         mujoco.mj_forward(self._m, self._d)
         self._refresh_kinematics()
 
     # --- internals ------------------------------------------------------------------
-
-    def _ref_step_at(self, speed_rad_s: float) -> float:
-        """The most a reference moves in one physics step [rad] when no command is faster
-        than ``speed_rad_s`` (a command is clamped to the speed limit; the impedance's
-        scaling keeps it too). The slack is far above the rounding of ``q_ref += dq``, so a
-        reference with more room than this stays inside its bounds."""
-        return speed_rad_s * self._dt * (1.0 + 1e-6) + 1e-12
-
-    def _reference_room(self) -> float:
-        """The smallest distance [rad] of a servo reference from its bound, just after the
-        clamp (0 at a bound, inf with none). A NaN reference counts no distance: the clamp
-        leaves it NaN as well, so skipping it is the same."""
-        room = math.inf
-        for q, lo, hi in zip(self._q_ref.tolist(), self._lo_list, self._hi_list, strict=True):
-            room = min(room, q - lo, hi - q)
-        return room
-
-    def _in_subtree(self, body: int, root: int) -> bool:
-        m = self._m
-        while body > 0:
-            if body == root:
-                return True
-            body = int(m.body_parentid[body])
-        return False
-
-    def _impedance_torque(self, dq: FloatArray) -> None:
-        """The joint torques of the impedance (``sim.arm_drive``) into ``qfrc_applied``: M
-        and ``qfrc_bias`` are those of the last step, ``dq`` this step's reference change."""
-        m, d = self._m, self._d
-        self._qpos.take(self._qadr, out=self._q_now)
-        self._qvel.take(self._vadr, out=self._qd_now)
-        acc, acc_d = self._acc, self._acc_d
-        np.subtract(self._q_ref, self._q_now, out=acc)
-        acc *= self._w2
-        np.multiply(dq, 1.0 / self._dt, out=acc_d)
-        acc_d -= self._qd_now
-        acc_d *= self._kd
-        acc += acc_d
-        self._acc_full[self._vadr] = acc
-        mujoco.mj_mulM(m, d, self._tau_full, self._acc_full)
-        tau = self._tau
-        self._tau_full.take(self._vadr, out=tau)
-        d.qfrc_bias.take(self._vadr, out=self._bias_arm)
-        tau += self._bias_arm
-        np.maximum(tau, -self._torque_limit, out=tau)
-        np.minimum(tau, self._torque_limit, out=tau)
-        d.qfrc_applied[self._vadr] = tau
 
     def _check_divergence(self) -> None:
         bad = any(self._bad_warnings.tolist())  # one of the counters above zero
@@ -524,24 +428,3 @@ class MujocoRobot:
         if bad or not math.isfinite(float(qacc.dot(qacc) + qpos.dot(qpos))):
             self._diverged = True
             raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
-
-    def _refresh_kinematics(self) -> None:
-        # Not mj_step1 (which would make the next step's mj_step2 do only the rest): it
-        # also remakes the contacts without their forces, and the truth read after a run
-        # (mj_contactForce) would see the new contacts with stale forces.
-        m, d = self._m, self._d
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        # Slice assignment: the same copy as np.copyto or take, at a third of the cost.
-        if not self._q_live:
-            self._qpos.take(self._qadr, out=self._q)
-        if self._qd_view is not None:
-            self._qd[:] = self._qd_view
-        else:
-            self._qvel.take(self._vadr, out=self._qd)
-        self._rot[:] = self._rot_view
-        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._flange)
-        if self._jac_view is not None:
-            self._jac[:] = self._jac_view
-        else:
-            self._jac_all.take(self._vadr, axis=1, out=self._jac)
