@@ -36,6 +36,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from sim.errors import SimError
+
 FloatArray = NDArray[np.float64]
 
 IMPEDANCE_FLANGE_STIFFNESS_N_M = 1e5
@@ -118,6 +120,18 @@ def actuation_of(model: mujoco.MjModel, joint: int) -> JointActuation:
     if gear != 1.0 or np.any(model.actuator_gear[a, 1:] != 0.0):
         return JointActuation("servo", a, kp, limit, problem=f"has gear {gear:g}")
     return JointActuation("servo", a, kp, limit)
+
+
+def joint_drive(model: mujoco.MjModel, joints: list[int]
+                ) -> tuple[DriveKind, list[JointActuation]]:
+    """How ``joints`` (ids) are driven, and each one's actuation; :class:`SimError` for a mix
+    of servos and torque, or an actuator that is neither."""
+    actuations = [actuation_of(model, j) for j in joints]
+    kind = drive_kind(actuations)
+    if kind is None or any(a.problem is not None for a in actuations):
+        raise SimError("the joints are driven either all by position servos or all by "
+                       "torque (motors or no actuators)")
+    return kind, actuations
 
 
 def drive_kind(actuations: list[JointActuation]) -> DriveKind | None:

@@ -39,11 +39,17 @@ def reference_bounds(model: mujoco.MjModel, joints: Sequence[int],
     return q_lo, q_hi
 
 
-def reference_step_max(speed_rad_s: float, dt: float) -> float:
+def reference_step_max(speed_rad_s: float, dt: float, *commands: FloatArray) -> float:
     """The most a reference moves in one physics step of ``dt`` [s] [rad] when no command is
     faster than ``speed_rad_s`` (a command is clamped to the speed limit; the impedance's
-    scaling keeps it too). The slack is far above the rounding of ``q_ref += dq``, so a
-    reference with more room than this stays inside its bounds."""
+    scaling keeps it too) nor than any of ``commands`` [rad/s] (a snapshot's, which another
+    task's faster limit may have let through). The slack is far above the rounding of
+    ``q_ref += dq``, so a reference with more room than this stays inside its bounds."""
+    if commands:
+        fastest = float(np.max(np.abs(commands[0]), initial=0.0))
+        for c in commands[1:]:
+            fastest = max(fastest, float(np.max(np.abs(c), initial=0.0)))
+        speed_rad_s = max(speed_rad_s, fastest)
     return speed_rad_s * dt * (1.0 + 1e-6) + 1e-12
 
 

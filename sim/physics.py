@@ -14,6 +14,8 @@ One place for the numbers, so the built-in arm, the e-stop scene and the tool ag
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 
 from sim.errors import SimError
@@ -43,11 +45,13 @@ TIMESTEP_S = 0.001
 """Physics timestep [s]."""
 
 
-def steps_of(duration_s: float, dt: float, what: str) -> int:
-    """``duration_s`` [s] as a whole number of timesteps ``dt`` [s] (a delay line's length, a
-    sensor's sample period); :class:`SimError` naming ``what`` if it is none."""
-    steps = round(duration_s / dt)
-    if steps < 0 or abs(steps * dt - duration_s) > 1e-9:
+def steps_of(duration_s: float, dt: float, what: str, least: int = 0) -> int:
+    """``duration_s`` [s] as a whole number, at least ``least``, of timesteps ``dt`` [s] (a
+    control period, a delay line's length, a sensor's sample period); :class:`SimError`
+    naming ``what`` if it is none (an infinite or NaN duration included)."""
+    # round() of an infinite duration would raise OverflowError: refuse it as not whole.
+    steps = round(duration_s / dt) if math.isfinite(duration_s / dt) else least - 1
+    if steps < least or abs(steps * dt - duration_s) > 1e-9:
         raise SimError(f"{what} = {duration_s} is not a whole number of timesteps ({dt} s)")
     return steps
 

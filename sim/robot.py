@@ -3,30 +3,32 @@
 Drive: like an industrial position interface, each joint velocity command [rad/s] is
 integrated into the joint position servo references every physics step (substeps when
 the control period spans several timesteps), clamped to the joint speed limit; each
-reference stays inside its joint's range (and a servo's ``ctrlrange``), so it never winds
-up past a limit. An arm
-whose joints have torque motors or no actuators is driven to the same references by a
-joint-space impedance computed every physics step (``sim.arm_drive``), written into
+reference stays inside its joint's range and a servo's ``ctrlrange``
+(:mod:`sim.joint_limits`), so it never winds up past a limit. An arm whose joints have
+torque motors or no actuators is driven to the same references by a joint-space impedance
+computed every physics step (:class:`sim.arm_drive.ImpedanceDrive`), written into
 ``qfrc_applied``. Before the settle at ``reset`` every joint's gain is checked against the
-physics step (``UnstableGainError`` names the joint, the gain, the bound and the fix).
+physics step (:mod:`sim.home`; ``UnstableGainError`` names the joint, the gain, the bound
+and the fix).
 
 Interface latency (``latency_s``): a joint command takes effect that long after it is
 sent. The command goes through a delay line of physics steps (a ring of commands): at each
 step the command of ``latency_s`` ago is integrated. ``stop`` empties the line: a
 protective stop is the robot controller's own act, not a command through the interface.
 
-Wrench: the wrist F/T sensor model (:mod:`sim.ft_sensor`: tare, saturation, sample rate,
+Readings: the wrist F/T sensor model (:mod:`sim.ft_sensor`: tare, saturation, sample rate,
 latency, noise, drift, the moving average) samples after every physics step; the kinematic
-readings are recomputed after the last substep and match the measured joint positions.
+readings (:mod:`sim.kinematic_readings`) are recomputed after the last substep and match
+the measured joint positions. A snapshot (``save_state``) holds the physics state
+(:class:`sim.simulation.MujocoSim`), the references, the command's delay line and the
+sensor's state.
 
-Nothing here allocates per tick: readings live in preallocated arrays that each ``step``
-overwrites (the joint positions and the flange position are live views of ``qpos`` and
-``site_xpos``, which hold them from the end of one step to the next); noise is drawn in
-blocks. ``step`` is the inner loop of every sweep, so it calls
-as few numpy functions as it can (about 20; each costs ~0.3 us, as much as the arithmetic):
-views into ``MjData`` and the ring buffer's rows are made once, gathers use the array
-methods (``ndarray.take``: a third of the cost of ``np.take``), and the divergence check
-reads MuJoCo's warning counters through one live view.
+Nothing here allocates per tick. ``step`` is the inner loop of every sweep, so it calls as
+few numpy functions as it can (about 20; each costs ~0.3 us, as much as the arithmetic):
+each part above keeps its own preallocated arrays and views into ``MjData``, made once, and
+the robot binds each part's per-step method and arrays once, so that a step makes the calls
+it made when they were its own methods and follows no attribute chain; the divergence
+check (:mod:`sim.divergence`) reads MuJoCo's warning counters through one live view.
 """
 
 from __future__ import annotations
@@ -43,10 +45,10 @@ from sim.arm_drive import (
     IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2,
     GainReport,
     ImpedanceDrive,
-    actuation_of,
-    drive_kind,
+    joint_drive,
     stability_problems,
 )
+from sim.divergence import DivergenceCheck
 from sim.effective_mass import effective_mass_kg
 from sim.errors import SimDivergedError, SimError, UnstableGainError
 from sim.ft_sensor import FtSensor, FtSensorParams
@@ -58,14 +60,6 @@ from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
 
 FloatArray = NDArray[np.float64]
-
-_STATE_SIG = mujoco.mjtState.mjSTATE_INTEGRATION
-_BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
-    int(mujoco.mjtWarning.mjWARN_BADQPOS),
-    int(mujoco.mjtWarning.mjWARN_BADQVEL),
-    int(mujoco.mjtWarning.mjWARN_BADQACC),
-)
-
 
 # The longest control period the simulated robot accepts [s].
 MAX_CONTROL_PERIOD_S = 1.0
@@ -104,13 +98,7 @@ class MujocoRobot:
         m = sim.model
         self._m, self._d = m, sim.data
         dt = float(m.opt.timestep)
-        # round() of an infinite period would raise OverflowError: refuse it as not whole.
-        finite = math.isfinite(control_period_s / dt)
-        substeps = round(control_period_s / dt) if finite else 0
-        if substeps < 1 or abs(substeps * dt - control_period_s) > 1e-9:
-            raise SimError(
-                f"control_period_s = {control_period_s} is not a whole number of timesteps ({dt} s)"
-            )
+        substeps = steps_of(control_period_s, dt, "control_period_s", least=1)
         if control_period_s > MAX_CONTROL_PERIOD_S:
             # One control tick steps the physics substeps times: 1e305 s would never return.
             raise SimError(f"control_period_s = {control_period_s} is longer than the "
@@ -125,11 +113,7 @@ class MujocoRobot:
         self._qadr = np.array([m.jnt_qposadr[j] for j in joints], dtype=np.intp)
         self._vadr = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
         self._joint_names = list(joint_names)
-        actuations = [actuation_of(m, j) for j in joints]
-        kind = drive_kind(actuations)
-        if kind is None or any(a.problem is not None for a in actuations):
-            raise SimError("the joints are driven either all by position servos or all by "
-                           "torque (motors or no actuators)")
+        kind, actuations = joint_drive(m, joints)
         self.drive = kind
         self._impedance = kind == "impedance"
         self._servo_kp = [a.kp for a in actuations]
@@ -159,17 +143,14 @@ class MujocoRobot:
         self._dq = np.zeros(n)
         self._t0 = 0.0
         self._diverged = False
-        self._state = np.zeros(mujoco.mj_stateSize(m, _STATE_SIG))
         # Views into MjData and the buffers, made once (MjData's arrays never move).
         d = self._d
-        self._qpos, self._qacc, self._ctrl = d.qpos, d.qacc, d.ctrl
+        self._ctrl = d.ctrl
         readings = KinematicReadings(m, d, self._qadr, self._vadr, self._flange)
         self._refresh_kinematics = readings.refresh  # bound once: a call a period
         self._q, self._qd, self._pos = readings.q, readings.qd, readings.pos
         self._rot, self._jac = readings.rot, readings.jac
-        # mjWARN_BADQPOS, BADQVEL, BADQACC are three consecutive counters: one live view.
-        assert _BAD_QVEL == _BAD_QPOS + 1 and _BAD_QACC == _BAD_QPOS + 2
-        self._bad_warnings = d.warning.number[_BAD_QPOS:_BAD_QACC + 1]
+        self._physics_bad = DivergenceCheck(d).diverged  # bound once: a call a period
         # Per-element bounds and factors as arrays: a ufunc with a Python float converts it
         # every call (~0.3 us); with an array of the same values it computes the same.
         self._speed_hi = np.full(n, self._max_speed)
@@ -293,7 +274,8 @@ class MujocoRobot:
             if on_step is not None:
                 on_step()
         np.multiply(self._ring_sum, self._inv_window_6, out=self._filtered)
-        self._check_divergence()
+        if self._physics_bad():
+            self._diverge()
         self._refresh_kinematics()
         if self._on_period is not None:
             self._on_period()
@@ -365,7 +347,8 @@ class MujocoRobot:
             if self._impedance:
                 self._impedance_torque(self._dq)
             mujoco.mj_step(m, d)
-        self._check_divergence()
+        if self._physics_bad():
+            self._diverge()
         if tool_in_contact(m, d, int(m.site_bodyid[self._ft])):
             raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
         self._ft_sensor.tare()
@@ -377,9 +360,8 @@ class MujocoRobot:
     def save_state(self) -> dict[str, Any]:
         """A JSON-serialisable snapshot: physics state, servo references, the command's
         delay line and the sensor's state (:meth:`sim.ft_sensor.FtSensor.state`)."""
-        mujoco.mj_getState(self._m, self._d, self._state, _STATE_SIG)
         return {
-            "physics": self._state.tolist(),
+            "physics": self._sim.physics_state(),
             "q_ref": self._q_ref.tolist(),
             "qdot_cmd": self._qdot_cmd.tolist(),
             "t0": self._t0,
@@ -391,13 +373,7 @@ class MujocoRobot:
 
     def restore_state(self, state: dict[str, Any]) -> None:
         """Resume from a :meth:`save_state` snapshot of a robot on the same model."""
-        physics = np.asarray(state["physics"], dtype=float)
-        if physics.shape != self._state.shape:
-            raise SimError(
-                f"snapshot has {physics.size} physics values; this model needs {self._state.size}"
-            )
-        self._state[:] = physics
-        mujoco.mj_setState(self._m, self._d, self._state, _STATE_SIG)
+        self._sim.restore_physics_state(state["physics"])
         self._q_ref[:] = state["q_ref"]
         self._qdot_cmd[:] = state["qdot_cmd"]
         self._ref_room = -1.0
@@ -409,9 +385,8 @@ class MujocoRobot:
             self._cmd_idx = int(state["cmd_idx"])
         # A snapshot's commands faster than this robot's limit (another task's) move the
         # references further a step: the clamp's skip counts with that.
-        fastest = float(np.max(np.abs(self._qdot_cmd), initial=0.0))
-        fastest = max(fastest, float(np.max(np.abs(self._cmd_line), initial=0.0)))
-        self._ref_step_max = reference_step_max(max(self._max_speed, fastest), self._dt)
+        self._ref_step_max = reference_step_max(self._max_speed, self._dt, self._qdot_cmd,
+                                                self._cmd_line)
         if not self._impedance:
             self._d.ctrl[self._act] = self._q_ref
         mujoco.mj_forward(self._m, self._d)
@@ -419,12 +394,7 @@ class MujocoRobot:
 
     # --- internals ------------------------------------------------------------------
 
-    def _check_divergence(self) -> None:
-        bad = any(self._bad_warnings.tolist())  # one of the counters above zero
-        # A sum of squares is finite iff every entry is (an entry near 1e154 would overflow
-        # it, far beyond the 1e10 at which MuJoCo itself calls a value bad), and unlike a
-        # plain dot product it never makes 0 * inf, so it raises no numpy warning.
-        qpos, qacc = self._qpos, self._qacc
-        if bad or not math.isfinite(float(qacc.dot(qacc) + qpos.dot(qpos))):
-            self._diverged = True
-            raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
+    def _diverge(self) -> None:
+        """The physics diverged (:mod:`sim.divergence`): set the flag and raise."""
+        self._diverged = True
+        raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")

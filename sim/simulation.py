@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
+import numpy as np
 
 from sim.errors import SimError
+
+_STATE_SIG = mujoco.mjtState.mjSTATE_INTEGRATION
+"""The physics state a snapshot holds: MuJoCo's integration state (time, qpos, qvel, act,
+warm start, ctrl and the other inputs), all a run needs to go on bit for bit."""
 
 
 @dataclass
@@ -46,3 +52,18 @@ class MujocoSim:
             kind_name = str(kind).rsplit("_", 1)[-1].lower()
             raise SimError(f"unknown {kind_name} '{name}'; {kind_name}s are {valid}")
         return index
+
+    def physics_state(self) -> list[Any]:
+        """The physics state now (``_STATE_SIG``) as JSON data, for a snapshot."""
+        state = np.zeros(mujoco.mj_stateSize(self.model, _STATE_SIG))
+        mujoco.mj_getState(self.model, self.data, state, _STATE_SIG)
+        return list(state.tolist())
+
+    def restore_physics_state(self, values: Any) -> None:
+        """Set the physics state from :meth:`physics_state` of a simulation of the same
+        model; :class:`SimError` when the number of values is not this model's."""
+        physics = np.asarray(values, dtype=float)
+        size = mujoco.mj_stateSize(self.model, _STATE_SIG)
+        if physics.shape != (size,):
+            raise SimError(f"snapshot has {physics.size} physics values; this model needs {size}")
+        mujoco.mj_setState(self.model, self.data, physics, _STATE_SIG)

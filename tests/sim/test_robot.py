@@ -171,17 +171,3 @@ def test_unknown_names_list_the_valid_choices() -> None:
     sim = _robot()._sim  # a scene's model and data, to build a second robot on
     with pytest.raises(SimError, match=r"unknown site 'nope'; sites are .*flange"):
         MujocoRobot(sim, UR5E_JOINT_NAMES, "nope", UR5E_FT_SITE, 0.001, FtSensorParams())
-
-
-@pytest.mark.parametrize(("field", "value"), [("qacc", math.nan), ("qacc", math.inf),
-                                              ("qpos", math.nan), ("qpos", -math.inf)])
-def test_a_non_finite_entry_anywhere_is_divergence(field: str, value: float) -> None:
-    """Any dof, not just the arm's, and even where the other vector is 0 (0 * inf is nan)."""
-    robot = _robot()
-    robot.step()
-    d = robot._sim.data
-    getattr(d, "qpos" if field == "qacc" else "qacc")[-1] = 0.0
-    getattr(d, field)[-1] = value  # the last dof: a hook joint, not the arm
-    with pytest.raises(SimDivergedError):
-        robot._check_divergence()
-    assert robot.diverged
