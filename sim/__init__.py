@@ -3,7 +3,9 @@ e-stop and peg-in-hole scenes, the simulated robot (the runtime's ``Robot`` prot
 truth and uncertainty sampling."""
 
 from sim.arm import ArmFile
+from sim.contact_peak import ContactPeak
 from sim.errors import RobotModelError, SimDivergedError, SimError
+from sim.estop_model import build_estop_model, estop_mjcf
 from sim.estop_scene import CONTACT_STIFFNESS_N_M as ESTOP_CONTACT_STIFFNESS_N_M
 from sim.estop_scene import (
     ESTOP_HOME_Q,
@@ -19,8 +21,6 @@ from sim.estop_scene import (
     SWITCH_SIZE_Y_M,
     TOOL_LENGTH_NOMINAL_M,
     EstopSceneParams,
-    build_estop_model,
-    estop_mjcf,
     nominal_frames,
 )
 from sim.estop_scene import TOOL_BODY as ESTOP_TOOL_BODY
@@ -33,7 +33,7 @@ from sim.peg_scene import nominal_frames as peg_nominal_frames
 from sim.peg_truth import PegTruth, PegTruthSnapshot
 from sim.robot import MujocoRobot
 from sim.simulation import MujocoSim
-from sim.truth import ContactPeak, SimTruth, SnapClock, TruthRecordingRobot, TruthSnapshot
+from sim.truth import SimTruth, SnapClock, TruthRecordingRobot, TruthSnapshot
 from sim.uncertainty import sample_uncertainties
 from sim.ur5e import (
     UR5E_FLANGE_SITE,

@@ -205,8 +205,8 @@ def test_check_warns_where_the_impact_cap_lowers_a_speed(
 def test_the_arm_files_add_nothing_but_contacts_to_the_tools_cfrc_ext(
         key: str, tmp_path: Path) -> None:
     """No equality and no flex in the scene around the file: the true net contact force
-    on the tool is read from cfrc_ext (sim.truth.ContactPeak), not summed from contacts."""
-    from sim.truth import cfrc_ext_is_contacts_only
+    on the tool is read from cfrc_ext (sim.contact_peak.ContactPeak), not summed from contacts."""
+    from sim.contact_peak import cfrc_ext_is_contacts_only
     from snapfit.episode import build_episode
 
     episode = build_episode(dsl.load(task_for(key, tmp_path)), 0)

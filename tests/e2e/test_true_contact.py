@@ -13,9 +13,9 @@ import pytest
 
 import dsl
 from runtime.executor import RunOptions, Status
+from sim.contact_peak import ContactPeak, cfrc_ext_is_contacts_only, tool_body_ids
 from sim.estop_scene import TOOL_BODY as ESTOP_TOOL_BODY
 from sim.peg_scene import TOOL_BODY as PEG_TOOL_BODY
-from sim.truth import ContactPeak, cfrc_ext_is_contacts_only, tool_body_ids
 from snapfit.episode import build_episode
 from snapfit.runner import RunReport, compile_for_scene, run_episode
 from tests.sim.net_contact import net_contact_force_n

@@ -18,8 +18,8 @@ from sim import (
     TruthRecordingRobot,
     build_estop_model,
 )
+from sim.contact_peak import tool_body_ids, tool_geom_mask
 from sim.estop_scene import SLOT_PITCH_M
-from sim.truth import tool_body_ids, tool_geom_mask
 from tests.sim.arm_in_scene import arm_in_scene
 from tests.sim.cartesian_press import press_at, press_into_slot
 from tests.sim.net_contact import net_contact_force_n
