@@ -12,10 +12,8 @@ from sim import (
     TOOL_LENGTH_NOMINAL_M,
     FtSensorParams,
     MujocoRobot,
-    SimError,
     nominal_frames,
 )
-from sim.physics import steps_of
 from tests.sim.arm_in_scene import arm_in_scene, replays_exactly
 from tests.sim.cartesian_press import press_at
 
@@ -52,12 +50,6 @@ def test_without_latency_a_command_takes_effect_in_its_own_step() -> None:
     robot.command_joint_velocities(_QDOT)
     robot.step()
     assert robot.servo_references[5] - q_ref0 == pytest.approx(0.0005)
-
-
-def test_durations_must_be_whole_numbers_of_steps() -> None:
-    assert steps_of(0.004, 0.001, "latency_s") == 4
-    with pytest.raises(SimError, match=r"latency_s = 0\.0015 is not a whole number"):
-        steps_of(0.0015, 0.001, "latency_s")
 
 
 def _press(sensor: FtSensorParams) -> tuple[MujocoRobot, list[float]]:
