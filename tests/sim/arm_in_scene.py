@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import mujoco
 import numpy as np
@@ -40,6 +40,20 @@ def arm_in_scene(scene: EstopSceneParams | mujoco.MjModel | None = None,
                         sensor or FtSensorParams(), latency_s=latency_s)
     robot.reset(ESTOP_HOME_Q_BY_SLOT[params.slot if home_slot is None else home_slot])
     return robot, SimTruth(sim)
+
+
+def bare_arm(q_rad: Sequence[float]) -> tuple[MujocoSim, np.ndarray, np.ndarray, int]:
+    """The built-in arm in the nominal scene with no robot around it, its joints at ``q_rad``
+    [rad], forward computed: the simulation, the joints' qpos and dof addresses, the flange
+    site's id (for testing the robot's parts on their own)."""
+    sim = MujocoSim.from_model(build_estop_model(EstopSceneParams()))
+    m, d = sim.model, sim.data
+    joints = [sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, j) for j in UR5E_JOINT_NAMES]
+    qadr = np.array([m.jnt_qposadr[j] for j in joints], dtype=np.intp)
+    vadr = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
+    d.qpos[qadr] = q_rad
+    mujoco.mj_forward(m, d)
+    return sim, qadr, vadr, sim.id_of(mujoco.mjtObj.mjOBJ_SITE, UR5E_FLANGE_SITE)
 
 
 def replays_exactly(robot: MujocoRobot, drive: Callable[[int], None], ticks: int) -> bool:

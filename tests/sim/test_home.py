@@ -3,20 +3,13 @@
 from __future__ import annotations
 
 import mujoco
-import numpy as np
 import pytest
 
-from sim import (
-    ESTOP_HOME_Q,
-    UR5E_FLANGE_SITE,
-    UR5E_JOINT_NAMES,
-    EstopSceneParams,
-    MujocoSim,
-    build_estop_model,
-)
+from sim import ESTOP_HOME_Q, UR5E_JOINT_NAMES
 from sim.arm_drive import bandwidth_hz, impedance_gains
 from sim.estop_scene import BOX_BODY, TOOL_BODY
 from sim.home import drive_at_home, tool_in_contact
+from tests.sim.arm_in_scene import bare_arm
 
 _BLOCKS = """<mujoco>
 <worldbody>
@@ -47,15 +40,10 @@ def test_a_contact_of_the_tool_or_a_body_below_it_counts() -> None:
 
 
 def test_the_built_in_arm_at_home_touches_nothing_and_has_servo_gains() -> None:
-    sim = MujocoSim.from_model(build_estop_model(EstopSceneParams()))
+    sim, _, dofs, flange = bare_arm(ESTOP_HOME_Q)
     m, d = sim.model, sim.data
-    joints = [sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, j) for j in UR5E_JOINT_NAMES]
-    d.qpos[[m.jnt_qposadr[j] for j in joints]] = ESTOP_HOME_Q
-    mujoco.mj_forward(m, d)
     assert not tool_in_contact(m, d, sim.id_of(mujoco.mjtObj.mjOBJ_BODY, TOOL_BODY))
     assert not tool_in_contact(m, d, sim.id_of(mujoco.mjtObj.mjOBJ_BODY, BOX_BODY))
-    dofs = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
-    flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, UR5E_FLANGE_SITE)
     kp = [1000.0] * 6
     servo = drive_at_home(m, d, flange, list(UR5E_JOINT_NAMES), "servo", kp, dofs, 0.001)
     assert 1.0 < servo.flange_mass_kg < 20.0

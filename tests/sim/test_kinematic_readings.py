@@ -5,27 +5,16 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from sim import (
-    ESTOP_HOME_Q,
-    UR5E_FLANGE_SITE,
-    UR5E_JOINT_NAMES,
-    EstopSceneParams,
-    MujocoSim,
-    build_estop_model,
-)
+from sim import ESTOP_HOME_Q, MujocoSim
 from sim.kinematic_readings import KinematicReadings
+from tests.sim.arm_in_scene import bare_arm
 
 
 def _arm() -> tuple[MujocoSim, np.ndarray, np.ndarray, int]:
-    """The built-in arm in the e-stop scene, off home and moving: qpos and dof addresses."""
-    sim = MujocoSim.from_model(build_estop_model(EstopSceneParams()))
-    m, d = sim.model, sim.data
-    joints = [sim.id_of(mujoco.mjtObj.mjOBJ_JOINT, j) for j in UR5E_JOINT_NAMES]
-    qadr = np.array([m.jnt_qposadr[j] for j in joints], dtype=np.intp)
-    vadr = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
-    d.qpos[qadr] = np.add(ESTOP_HOME_Q, [0.1, -0.05, 0.08, 0.02, -0.03, 0.2])
-    d.qvel[vadr] = [0.3, -0.2, 0.1, 0.05, -0.4, 0.6]
-    return sim, qadr, vadr, sim.id_of(mujoco.mjtObj.mjOBJ_SITE, UR5E_FLANGE_SITE)
+    """The built-in arm off home and moving: qpos and dof addresses, the flange."""
+    sim, qadr, vadr, flange = bare_arm(np.add(ESTOP_HOME_Q, [0.1, -0.05, 0.08, 0.02, -0.03, 0.2]))
+    sim.data.qvel[vadr] = [0.3, -0.2, 0.1, 0.05, -0.4, 0.6]
+    return sim, qadr, vadr, flange
 
 
 def test_the_readings_are_mujocos_after_a_refresh() -> None:
