@@ -97,7 +97,6 @@ class FtSensor:
             # The moving average keeps every sample of its window in memory.
             raise SimError(f"filter_window_s = {params.filter_window_s} is longer than the "
                            f"{MAX_FILTER_WINDOW_S:g} s the sensor model can average over")
-        self.params = params
         self._sample_steps = max(steps_of(params.sample_period_s, dt, "sample_period_s"), 1)
         self._hold = 0  # physics steps since the last new reading
         self._reading_line = np.zeros((steps_of(params.latency_s, dt, "sensor latency_s"), 6))
