@@ -3,52 +3,38 @@
 Drive: like an industrial position interface, each joint velocity command [rad/s] is
 integrated into the joint position servo references every physics step (substeps when
 the control period spans several timesteps), clamped to the joint speed limit; each
-reference stays inside its joint's range (and a servo's ``ctrlrange``), so it never winds
-up past a limit. An arm
-whose joints have torque motors or no actuators is driven to the same references by a
-joint-space impedance computed every physics step (``sim.arm_drive``), written into
+reference stays inside its joint's range and a servo's ``ctrlrange``
+(:mod:`sim.joint_limits`), so it never winds up past a limit. An arm whose joints have
+torque motors or no actuators is driven to the same references by a joint-space impedance
+computed every physics step (:class:`sim.arm_drive.ImpedanceDrive`), written into
 ``qfrc_applied``. Before the settle at ``reset`` every joint's gain is checked against the
-physics step (``UnstableGainError`` names the joint, the gain, the bound and the fix).
+physics step (:mod:`sim.home`; ``UnstableGainError`` names the joint, the gain, the bound
+and the fix).
 
 Interface latency (``latency_s``): a joint command takes effect that long after it is
 sent. The command goes through a delay line of physics steps (a ring of commands): at each
 step the command of ``latency_s`` ago is integrated. ``stop`` empties the line: a
 protective stop is the robot controller's own act, not a command through the interface.
 
-Wrench: MuJoCo's ``<force>``/``<torque>`` at the F/T site give the force and torque that
-the parent (the flange) exerts on the tool subtree, in site axes, about the site origin
-(the flange origin). The protocol wants the environment's wrench on the tool in world
-axes: the reading is rotated to world axes and subtracted from the tare (the same reading
-at home, arm settled, no contact: the tool's weight). Then seeded Gaussian noise and the
-bias drift (a random walk) are added (``wrench_raw``) and a moving average over
-``filter_window_s`` gives ``wrench``. A real cell's sensor is imperfect in the ways
-:class:`FtSensorParams` declares: each axis saturates at its range (clipped in the
-sensor's axes before the tare, as a strain-gauge channel does: the tool's weight counts),
-a new reading comes every ``sample_period_s`` (held in between), and a reading is
-``latency_s`` old (a delay line of readings). By default the force is sampled every
-physics step, with no range, drift or extra latency. MuJoCo computes sensors at the start
-of a step, so the wrench is one timestep old, like a real sensor's latency; the kinematic
-readings are recomputed after the last substep and match the measured joint positions.
+Readings: the wrist F/T sensor model (:mod:`sim.ft_sensor`: tare, saturation, sample rate,
+latency, noise, drift, the moving average) samples after every physics step; the kinematic
+readings (:mod:`sim.kinematic_readings`) are recomputed after the last substep and match
+the measured joint positions. A snapshot (``save_state``) holds the physics state
+(:class:`sim.simulation.MujocoSim`), the references, the command's delay line and the
+sensor's state.
 
-The tare is exact for the force at any orientation (the weight is fixed in world axes) and
-for the moment at the home orientation; tilting the tool by angle a away from home leaves
-a moment error of about m g |c| a (0.2 kg, 50 mm, 0.03 rad: 3e-3 N m).
-
-Nothing here allocates per tick: readings live in preallocated arrays that each ``step``
-overwrites (the joint positions and the flange position are live views of ``qpos`` and
-``site_xpos``, which hold them from the end of one step to the next); noise is drawn in
-blocks. ``step`` is the inner loop of every sweep, so it calls
-as few numpy functions as it can (about 20; each costs ~0.3 us, as much as the arithmetic):
-views into ``MjData`` and the ring buffer's rows are made once, gathers use the array
-methods (``ndarray.take``: a third of the cost of ``np.take``), and the divergence check
-reads MuJoCo's warning counters through one live view.
+Nothing here allocates per tick. ``step`` is the inner loop of every sweep, so it calls as
+few numpy functions as it can (about 20; each costs ~0.3 us, as much as the arithmetic):
+each part above keeps its own preallocated arrays and views into ``MjData``, made once, and
+the robot binds each part's per-step method and arrays once, so that a step makes the calls
+it made when they were its own methods and follows no attribute chain; the divergence
+check (:mod:`sim.divergence`) reads MuJoCo's warning counters through one live view.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -58,79 +44,25 @@ from numpy.typing import NDArray
 from sim.arm_drive import (
     IMPEDANCE_MAX_JOINT_ACCEL_RAD_S2,
     GainReport,
-    actuation_of,
-    bandwidth_hz,
-    drive_kind,
-    gain_reports,
-    impedance_gains,
-    joint_inertias,
+    ImpedanceDrive,
+    joint_drive,
     stability_problems,
 )
+from sim.divergence import DivergenceCheck
 from sim.effective_mass import effective_mass_kg
 from sim.errors import SimDivergedError, SimError, UnstableGainError
+from sim.ft_sensor import FtSensor, FtSensorParams
+from sim.home import SETTLE_TIME_S, drive_at_home, tool_in_contact
+from sim.joint_limits import reference_bounds, reference_room, reference_step_max
+from sim.kinematic_readings import KinematicReadings
+from sim.physics import steps_of
 from sim.simulation import MujocoSim
 from sim.ur5e import UR5E_MAX_JOINT_SPEED_RAD_S
 
 FloatArray = NDArray[np.float64]
 
-SETTLE_TIME_S = 0.3
-"""Time the arm holds home at ``reset`` before the tare [s]: servos and hooks settle."""
-
-_NOISE_BLOCK = 4096
-_STATE_SIG = mujoco.mjtState.mjSTATE_INTEGRATION
-_BAD_QPOS, _BAD_QVEL, _BAD_QACC = (
-    int(mujoco.mjtWarning.mjWARN_BADQPOS),
-    int(mujoco.mjtWarning.mjWARN_BADQVEL),
-    int(mujoco.mjtWarning.mjWARN_BADQACC),
-)
-
-
 # The longest control period the simulated robot accepts [s].
 MAX_CONTROL_PERIOD_S = 1.0
-# The longest moving-average window of the wrist sensor model [s].
-MAX_FILTER_WINDOW_S = 10.0
-
-
-@dataclass(frozen=True)
-class FtSensorParams:
-    """The parameters of the simulated wrist F/T sensor (the task's ``dsl.model.SensorSpec``
-    plus the noise seed, as the simulator takes them).
-
-    ``filter_window_s``: moving-average window [s] (at least one timestep).
-    ``noise_force_n`` [N], ``noise_torque_nm`` [N m]: standard deviation of the white
-    Gaussian noise added per sample, per axis. ``seed``: seed of the noise generator.
-    ``force_range_n`` [N], ``torque_range_nm`` [N m]: per-axis saturation (None: none).
-    ``force_drift_n_per_s``, ``torque_drift_nm_per_s``: RMS change of the bias random walk
-    over one second, per axis (a separate generator, so the noise stream of a seed does not
-    depend on it). ``sample_period_s`` [s], ``latency_s`` [s]: whole numbers of timesteps.
-    """
-
-    filter_window_s: float = 0.010
-    noise_force_n: float = 0.0
-    noise_torque_nm: float = 0.0
-    seed: int = 0
-    force_range_n: float | None = None
-    torque_range_nm: float | None = None
-    force_drift_n_per_s: float = 0.0
-    torque_drift_nm_per_s: float = 0.0
-    sample_period_s: float = 0.001
-    latency_s: float = 0.0
-
-
-def _run_of(idx: NDArray[np.intp]) -> slice | None:
-    """``idx`` as a slice when it is a run of consecutive indices (a view then gathers it for
-    a third of ``take``'s cost), else None."""
-    if idx.size and bool(np.all(np.diff(idx) == 1)):
-        return slice(int(idx[0]), int(idx[-1]) + 1)
-    return None
-
-
-def _steps_of(duration_s: float, dt: float, what: str) -> int:
-    """``duration_s`` as a whole number of timesteps ``dt``; SimError if it is none."""
-    steps = round(duration_s / dt)
-    if steps < 0 or abs(steps * dt - duration_s) > 1e-9:
-        raise SimError(f"{what} = {duration_s} is not a whole number of timesteps ({dt} s)")
-    return steps
 
 
 class MujocoRobot:
@@ -166,13 +98,7 @@ class MujocoRobot:
         m = sim.model
         self._m, self._d = m, sim.data
         dt = float(m.opt.timestep)
-        # round() of an infinite period would raise OverflowError: refuse it as not whole.
-        finite = math.isfinite(control_period_s / dt)
-        substeps = round(control_period_s / dt) if finite else 0
-        if substeps < 1 or abs(substeps * dt - control_period_s) > 1e-9:
-            raise SimError(
-                f"control_period_s = {control_period_s} is not a whole number of timesteps ({dt} s)"
-            )
+        substeps = steps_of(control_period_s, dt, "control_period_s", least=1)
         if control_period_s > MAX_CONTROL_PERIOD_S:
             # One control tick steps the physics substeps times: 1e305 s would never return.
             raise SimError(f"control_period_s = {control_period_s} is longer than the "
@@ -187,119 +113,44 @@ class MujocoRobot:
         self._qadr = np.array([m.jnt_qposadr[j] for j in joints], dtype=np.intp)
         self._vadr = np.array([m.jnt_dofadr[j] for j in joints], dtype=np.intp)
         self._joint_names = list(joint_names)
-        actuations = [actuation_of(m, j) for j in joints]
-        kind = drive_kind(actuations)
-        if kind is None or any(a.problem is not None for a in actuations):
-            raise SimError("the joints are driven either all by position servos or all by "
-                           "torque (motors or no actuators)")
+        kind, actuations = joint_drive(m, joints)
         self.drive = kind
         self._impedance = kind == "impedance"
         self._servo_kp = [a.kp for a in actuations]
         self._act = np.array([a.actuator for a in actuations], dtype=np.intp)
-        self._torque_limit = np.array([a.torque_limit_nm for a in actuations])
-        self._w2, self._kd = 0.0, 0.0
         self.bandwidth_hz = 0.0  # the impedance's, chosen at reset from the arm at home
         self.flange_mass_kg = math.nan
         self.gains: list[GainReport] = []
-        self._acc = np.zeros(n)
-        self._acc_d = np.zeros(n)
-        self._acc_full = np.zeros(m.nv)
-        self._tau_full = np.zeros(m.nv)
-        self._tau = np.zeros(n)
-        self._bias_arm = np.zeros(n)
-        self._q_now = np.zeros(n)
-        # The references stay inside the joint ranges (and a servo's ctrlrange, which MuJoCo
-        # clamps ctrl to): a reference past a limit would wind up, and the arm would sit at
-        # the limit until the commands had undone the excess.
-        self._q_lo = np.full(n, -math.inf)
-        self._q_hi = np.full(n, math.inf)
-        for i, (j, a) in enumerate(zip(joints, actuations, strict=True)):
-            if m.jnt_limited[j]:
-                self._q_lo[i], self._q_hi[i] = m.jnt_range[j]
-            if a.kind == "servo" and m.actuator_ctrllimited[a.actuator]:
-                lo, hi = m.actuator_ctrlrange[a.actuator]
-                self._q_lo[i], self._q_hi[i] = max(self._q_lo[i], lo), min(self._q_hi[i], hi)
-        self._qd_now = np.zeros(n)
+        self._q_lo, self._q_hi = reference_bounds(m, joints, actuations)  # sim.joint_limits
         self._flange = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, flange_site)
         self._ft = sim.id_of(mujoco.mjtObj.mjOBJ_SITE, ft_site)
-        self._force_adr = self._sensor_adr(mujoco.mjtSensor.mjSENS_FORCE, ft_site)
-        self._torque_adr = self._sensor_adr(mujoco.mjtSensor.mjSENS_TORQUE, ft_site)
+        ft = FtSensor(m, sim.data, self._ft, ft_site, sensor, dt)
+        self._ft_sensor = ft
+        # What step needs of the sensor, bound once: one call a physics step, no chains.
+        self._sample_wrench = ft.sample
+        self._ring_sum, self._inv_window_6 = ft.window_sum, ft.inv_window
+        self._raw, self._filtered = ft.raw, ft.filtered
 
-        window = round(sensor.filter_window_s / dt) if math.isfinite(sensor.filter_window_s) \
-            else 0
-        if window < 1:
-            raise SimError(f"filter_window_s = {sensor.filter_window_s} is below one timestep")
-        if window * dt > MAX_FILTER_WINDOW_S:
-            # The moving average keeps every sample of its window in memory.
-            raise SimError(f"filter_window_s = {sensor.filter_window_s} is longer than the "
-                           f"{MAX_FILTER_WINDOW_S:g} s the sensor model can average over")
-        self._sensor = sensor
-        self._cmd_line = np.zeros((_steps_of(latency_s, dt, "latency_s"), n))
+        self._cmd_line = np.zeros((steps_of(latency_s, dt, "latency_s"), n))
         self._cmd_idx = 0
-        self._sample_steps = max(_steps_of(sensor.sample_period_s, dt, "sample_period_s"), 1)
-        self._hold = 0  # physics steps since the last new reading
-        self._reading_line = np.zeros((_steps_of(sensor.latency_s, dt, "sensor latency_s"), 6))
-        self._reading_idx = 0
-        self._delayed = np.zeros(6)
-        self._sample = np.zeros(6)  # the sensor's current output: tared, noisy, drifted
-        self._ranges: tuple[float, float] | None = None  # per-axis saturation, if any
-        if sensor.force_range_n is not None or sensor.torque_range_nm is not None:
-            self._ranges = (math.inf if sensor.force_range_n is None else sensor.force_range_n,
-                            math.inf if sensor.torque_range_nm is None
-                            else sensor.torque_range_nm)
-        self._clipped = np.zeros(6)  # the reading in sensor axes after saturation
-        self._drift_step = np.array([sensor.force_drift_n_per_s] * 3
-                                    + [sensor.torque_drift_nm_per_s] * 3) * math.sqrt(
-            self._sample_steps * dt)  # per-sample step of the random walk, so RMS(1 s) = drift
-        self._drifting = bool(np.any(self._drift_step > 0.0))
-        self._bias = np.zeros(6)
-        self._drift_rng = np.random.default_rng((sensor.seed, 1))
-        self._window = window
-        self._ring = np.zeros((window, 6))
-        self._ring_sum = np.zeros(6)
-        self._ring_idx = 0
-        self._rng = np.random.default_rng(sensor.seed)
-        self._noise_scale = np.array([sensor.noise_force_n] * 3 + [sensor.noise_torque_nm] * 3)
-        self._noise = np.zeros((_NOISE_BLOCK, 6))
-        self._noise_idx = _NOISE_BLOCK
 
         self._q_ref = np.zeros(n)
+        self._impedance_drive = ImpedanceDrive(m, sim.data, self._qadr, self._vadr, self._q_ref,
+                                            [a.torque_limit_nm for a in actuations], dt)
+        self._impedance_torque = self._impedance_drive.torque  # bound once: a call a step
         self._qdot_cmd = np.zeros(n)
         self._qdot_grow = np.zeros(n)  # the impedance's bound on the next command [rad/s]
         self._dq = np.zeros(n)
-        self._tare = np.zeros(6)
         self._t0 = 0.0
         self._diverged = False
-        self._qd = np.zeros(n)
-        self._rot = np.zeros((3, 3))
-        self._jac = np.zeros((6, n))
-        self._jac_all = np.zeros((6, m.nv))  # every dof: [linear; angular]
-        self._jacp = self._jac_all[:3]
-        self._jacr = self._jac_all[3:]
-        self._raw = np.zeros(6)
-        self._filtered = np.zeros(6)
-        self._reading = np.zeros(6)  # the sensor's reading in world axes, before the tare
-        self._state = np.zeros(mujoco.mj_stateSize(m, _STATE_SIG))
         # Views into MjData and the buffers, made once (MjData's arrays never move).
         d = self._d
-        self._force_view = d.sensordata[self._force_adr : self._force_adr + 3]
-        self._torque_view = d.sensordata[self._torque_adr : self._torque_adr + 3]
-        self._rot_ft_view = d.site_xmat[self._ft].reshape(3, 3)
-        self._rot_view = d.site_xmat[self._flange].reshape(3, 3)
-        self._qpos, self._qvel, self._qacc, self._ctrl = d.qpos, d.qvel, d.qacc, d.ctrl
-        # The joint positions and the flange position are live views into MjData where they
-        # can be (qpos and site_xpos hold them from one refresh to the next step): no copy.
-        # The rotation, the joint rates and the Jacobian stay arrays of their own: numpy's
-        # BLAS calls on them (the estimator's products) must see the same memory as always.
-        self._pos = d.site_xpos[self._flange]
-        q_run, v_run = _run_of(self._qadr), _run_of(self._vadr)
-        self._q_live = q_run is not None
-        self._q = d.qpos[q_run] if q_run is not None else np.zeros(n)
-        self._qd_view = d.qvel[v_run] if v_run is not None else None
-        self._jac_view = self._jac_all[:, v_run] if v_run is not None else None
-        # mjWARN_BADQPOS, BADQVEL, BADQACC are three consecutive counters: one live view.
-        assert _BAD_QVEL == _BAD_QPOS + 1 and _BAD_QACC == _BAD_QPOS + 2
-        self._bad_warnings = d.warning.number[_BAD_QPOS:_BAD_QACC + 1]
+        self._ctrl = d.ctrl
+        readings = KinematicReadings(m, d, self._qadr, self._vadr, self._flange)
+        self._refresh_kinematics = readings.refresh  # bound once: a call a period
+        self._q, self._qd, self._pos = readings.q, readings.qd, readings.pos
+        self._rot, self._jac = readings.rot, readings.jac
+        self._physics_bad = DivergenceCheck(d).diverged  # bound once: a call a period
         # Per-element bounds and factors as arrays: a ufunc with a Python float converts it
         # every call (~0.3 us); with an array of the same values it computes the same.
         self._speed_hi = np.full(n, self._max_speed)
@@ -309,29 +160,13 @@ class MujocoRobot:
         self._dt_n = np.full(n, dt)
         self._q_bounded = bool(np.isfinite(self._q_lo).any() or np.isfinite(self._q_hi).any())
         self._lo_list, self._hi_list = self._q_lo.tolist(), self._q_hi.tolist()
-        self._ref_step_max = self._ref_step_at(self._max_speed)
+        self._ref_step_max = reference_step_max(self._max_speed, dt)
         self._ref_room = -1.0  # the references' room to their bounds [rad]; < 0: look
-        self._noise_rows = list(self._noise)  # row views, refilled in place
-        self._inv_window_6 = np.full(6, 1.0 / window)
-        self._reading_f = self._reading[:3]
-        self._reading_t = self._reading[3:]
-        self._slots = list(self._ring)  # row views: the ring's slot i is self._slots[i]
-        self._inv_window = 1.0 / window
         self._delayed_cmd = bool(len(self._cmd_line))
         self._on_physics_step = on_physics_step
         self._on_period: Callable[[], None] | None = None
         """Called after every control period (a subclass's truth probe; not the protocol)."""
-        # The default sensor: sampled every step, no reading delay, no bias drift.
-        self._plain = (self._sample_steps == 1 and not len(self._reading_line)
-                       and not self._drifting)
         self._refresh_kinematics()
-
-    def _sensor_adr(self, kind: mujoco.mjtSensor, site_name: str) -> int:
-        m = self._m
-        for s in range(m.nsensor):
-            if m.sensor_type[s] == kind and m.sensor_objid[s] == self._ft:
-                return int(m.sensor_adr[s])
-        raise SimError(f"site '{site_name}' has no {str(kind).rsplit('_', 1)[-1].lower()} sensor")
 
     # --- Robot protocol -------------------------------------------------------------
 
@@ -429,7 +264,7 @@ class MujocoRobot:
                 if self._ref_room < 0.0:
                     np.maximum(q_ref, self._q_lo, out=q_ref)
                     np.minimum(q_ref, self._q_hi, out=q_ref)
-                    self._ref_room = self._reference_room()
+                    self._ref_room = reference_room(q_ref, self._lo_list, self._hi_list)
             if self._impedance:
                 self._impedance_torque(dq)
             else:
@@ -439,7 +274,8 @@ class MujocoRobot:
             if on_step is not None:
                 on_step()
         np.multiply(self._ring_sum, self._inv_window_6, out=self._filtered)
-        self._check_divergence()
+        if self._physics_bad():
+            self._diverge()
         self._refresh_kinematics()
         if self._on_period is not None:
             self._on_period()
@@ -495,16 +331,14 @@ class MujocoRobot:
         self._qdot_cmd[:] = 0.0
         if not self._impedance:
             d.ctrl[self._act] = home
-        self._tare[:] = 0.0
+        self._ft_sensor.clear_tare()
         self._diverged = False
         mujoco.mj_forward(m, d)
-        self.flange_mass_kg = effective_mass_kg(m, d, self._flange,
-                                                d.site_xmat[self._flange].reshape(3, 3)[:, 2])
-        if self._impedance:
-            self.bandwidth_hz = bandwidth_hz(self.flange_mass_kg)
-            self._w2, self._kd = impedance_gains(self.bandwidth_hz)
-        self.gains = gain_reports(self._joint_names, self.drive, self._servo_kp,
-                                  joint_inertias(m, d, self._vadr), self._dt, self._w2)
+        at_home = drive_at_home(m, d, self._flange, self._joint_names, self.drive,
+                                self._servo_kp, self._vadr, self._dt)
+        self.flange_mass_kg, self.bandwidth_hz = at_home.flange_mass_kg, at_home.bandwidth_hz
+        self._impedance_drive.w2, self._impedance_drive.kd = at_home.w2, at_home.kd
+        self.gains = at_home.gains
         problems = stability_problems(self.gains, self._dt)
         if problems:
             raise UnstableGainError(problems)
@@ -513,99 +347,46 @@ class MujocoRobot:
             if self._impedance:
                 self._impedance_torque(self._dq)
             mujoco.mj_step(m, d)
-        self._check_divergence()
-        tool_body = int(m.site_bodyid[self._ft])
-        for c in range(d.ncon):
-            bodies = (
-                int(m.geom_bodyid[d.contact.geom1[c]]),
-                int(m.geom_bodyid[d.contact.geom2[c]]),
-            )
-            if any(self._in_subtree(b, tool_body) for b in bodies):
-                raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
-        self._read_sensor()
-        self._tare[:] = self._reading  # tare - reading = 0 at rest
-        self._ring[:] = 0.0
-        self._ring_sum[:] = 0.0
-        self._ring_idx = 0
-        self._raw[:] = 0.0
-        self._filtered[:] = 0.0
+        if self._physics_bad():
+            self._diverge()
+        if tool_in_contact(m, d, int(m.site_bodyid[self._ft])):
+            raise SimError("the tool is in contact at home; cannot tare the F/T sensor")
+        self._ft_sensor.tare()
         self._cmd_line[:] = 0.0
         self._cmd_idx = 0
-        self._reading_line[:] = self._reading  # the delayed readings start at rest
-        self._reading_idx = 0
-        self._hold = self._sample_steps - 1  # the first step takes a new reading
-        self._sample[:] = 0.0
-        self._bias[:] = 0.0
         self._t0 = float(d.time)
         self._refresh_kinematics()
 
     def save_state(self) -> dict[str, Any]:
-        """A JSON-serialisable snapshot: physics state, servo references, filter, tare, noise."""
-        mujoco.mj_getState(self._m, self._d, self._state, _STATE_SIG)
+        """A JSON-serialisable snapshot: physics state, servo references, the command's
+        delay line and the sensor's state (:meth:`sim.ft_sensor.FtSensor.state`)."""
         return {
-            "physics": self._state.tolist(),
+            "physics": self._sim.physics_state(),
             "q_ref": self._q_ref.tolist(),
             "qdot_cmd": self._qdot_cmd.tolist(),
-            "tare": self._tare.tolist(),
             "t0": self._t0,
-            "ring": self._ring.tolist(),
-            "ring_idx": self._ring_idx,
-            "raw": self._raw.tolist(),
-            "noise": self._noise.tolist(),
-            "noise_idx": self._noise_idx,
-            "rng": self._rng.bit_generator.state,
             "diverged": self._diverged,
             "cmd_line": self._cmd_line.tolist(),
             "cmd_idx": self._cmd_idx,
-            "reading_line": self._reading_line.tolist(),
-            "reading_idx": self._reading_idx,
-            "hold": self._hold,
-            # The plain sensor's output is wrench_raw itself (it does not keep _sample).
-            "sample": (self._raw if self._plain else self._sample).tolist(),
-            "bias": self._bias.tolist(),
-            "drift_rng": self._drift_rng.bit_generator.state,
+            **self._ft_sensor.state(),
         }
 
     def restore_state(self, state: dict[str, Any]) -> None:
         """Resume from a :meth:`save_state` snapshot of a robot on the same model."""
-        physics = np.asarray(state["physics"], dtype=float)
-        if physics.shape != self._state.shape:
-            raise SimError(
-                f"snapshot has {physics.size} physics values; this model needs {self._state.size}"
-            )
-        self._state[:] = physics
-        mujoco.mj_setState(self._m, self._d, self._state, _STATE_SIG)
+        self._sim.restore_physics_state(state["physics"])
         self._q_ref[:] = state["q_ref"]
         self._qdot_cmd[:] = state["qdot_cmd"]
         self._ref_room = -1.0
-        self._tare[:] = state["tare"]
         self._t0 = float(state["t0"])
-        self._ring[:] = state["ring"]
-        self._ring_idx = int(state["ring_idx"])
-        np.sum(self._ring, axis=0, out=self._ring_sum)
-        np.multiply(self._ring_sum, self._inv_window, out=self._filtered)
-        self._raw[:] = state["raw"]
-        self._noise[:] = state["noise"]
-        self._noise_idx = int(state["noise_idx"])
-        self._rng.bit_generator.state = state["rng"]
+        self._ft_sensor.restore(state)
         self._diverged = bool(state["diverged"])
         if "cmd_line" in state:  # snapshots from before the delay lines have none
             self._cmd_line[:] = np.asarray(state["cmd_line"]).reshape(self._cmd_line.shape)
             self._cmd_idx = int(state["cmd_idx"])
-            self._reading_line[:] = np.asarray(state["reading_line"]).reshape(
-                self._reading_line.shape)
-            self._reading_idx = int(state["reading_idx"])
-            self._hold = int(state["hold"])
-            self._sample[:] = state["sample"]
-            self._bias[:] = state["bias"]
-            self._drift_rng.bit_generator.state = state["drift_rng"]
-        else:
-            self._sample[:] = self._raw
         # A snapshot's commands faster than this robot's limit (another task's) move the
         # references further a step: the clamp's skip counts with that.
-        fastest = float(np.max(np.abs(self._qdot_cmd), initial=0.0))
-        fastest = max(fastest, float(np.max(np.abs(self._cmd_line), initial=0.0)))
-        self._ref_step_max = self._ref_step_at(max(self._max_speed, fastest))
+        self._ref_step_max = reference_step_max(self._max_speed, self._dt, self._qdot_cmd,
+                                                self._cmd_line)
         if not self._impedance:
             self._d.ctrl[self._act] = self._q_ref
         mujoco.mj_forward(self._m, self._d)
@@ -613,154 +394,7 @@ class MujocoRobot:
 
     # --- internals ------------------------------------------------------------------
 
-    def _ref_step_at(self, speed_rad_s: float) -> float:
-        """The most a reference moves in one physics step [rad] when no command is faster
-        than ``speed_rad_s`` (a command is clamped to the speed limit; the impedance's
-        scaling keeps it too). The slack is far above the rounding of ``q_ref += dq``, so a
-        reference with more room than this stays inside its bounds."""
-        return speed_rad_s * self._dt * (1.0 + 1e-6) + 1e-12
-
-    def _reference_room(self) -> float:
-        """The smallest distance [rad] of a servo reference from its bound, just after the
-        clamp (0 at a bound, inf with none). A NaN reference counts no distance: the clamp
-        leaves it NaN as well, so skipping it is the same."""
-        room = math.inf
-        for q, lo, hi in zip(self._q_ref.tolist(), self._lo_list, self._hi_list, strict=True):
-            room = min(room, q - lo, hi - q)
-        return room
-
-    def _in_subtree(self, body: int, root: int) -> bool:
-        m = self._m
-        while body > 0:
-            if body == root:
-                return True
-            body = int(m.body_parentid[body])
-        return False
-
-    def _read_sensor(self) -> None:
-        """The F/T reading (flange on tool) rotated to world axes, into ``self._reading``;
-        each axis saturated at its range first, in the sensor's own axes."""
-        rot = self._rot_ft_view
-        force, torque = self._force_view, self._torque_view
-        if self._ranges is not None:
-            f_max, t_max = self._ranges
-            c = self._clipped
-            np.clip(force, -f_max, f_max, out=c[:3])
-            np.clip(torque, -t_max, t_max, out=c[3:])
-            force, torque = c[:3], c[3:]
-        rot.dot(force, out=self._reading_f)  # the method: np.dot without its dispatch
-        rot.dot(torque, out=self._reading_t)
-
-    def _new_sample(self) -> None:
-        """The sensor's next output into ``self._sample``: the (delayed) reading tared, with
-        noise and the drifting bias."""
-        reading = self._reading
-        line = self._reading_line
-        if len(line):  # the reading of latency_s ago reaches the controller now
-            row = line[self._reading_idx]
-            np.copyto(self._delayed, row)
-            np.copyto(row, reading)
-            self._reading_idx = (self._reading_idx + 1) % len(line)
-            reading = self._delayed
-        self._hold += 1
-        if self._hold < self._sample_steps:
-            return  # between two readings the sensor's output holds
-        self._hold = 0
-        sample = self._sample
-        np.subtract(self._tare, reading, out=sample)  # environment on tool
-        if self._noise_idx >= _NOISE_BLOCK:
-            self._refill_noise()
-        sample += self._noise_rows[self._noise_idx]
-        self._noise_idx += 1
-        if self._drifting:
-            self._bias += self._drift_rng.standard_normal(6) * self._drift_step
-            sample += self._bias
-
-    def _refill_noise(self) -> None:
-        self._rng.standard_normal(out=self._noise)
-        self._noise *= self._noise_scale
-        self._noise_idx = 0
-
-    def _sample_wrench(self) -> None:
-        """One physics step of the sensor: its output into the ring's next slot and
-        ``wrench_raw``."""
-        ring_sum = self._ring_sum
-        slot = self._slots[self._ring_idx]
-        ring_sum -= slot  # the oldest sample leaves the window
-        if self._ranges is None:  # _read_sensor without saturation, inline: a call a step
-            self._rot_ft_view.dot(self._force_view, out=self._reading_f)
-            self._rot_ft_view.dot(self._torque_view, out=self._reading_t)
-        else:
-            self._read_sensor()
-        if self._plain:
-            # A new reading every step, no delay, no drift (the default sensor): the sample
-            # is made in its ring slot, the same operations as _new_sample without a copy
-            # (the output between readings, _sample, is not needed: there is no between).
-            np.subtract(self._tare, self._reading, out=slot)
-            if self._noise_idx >= _NOISE_BLOCK:
-                self._refill_noise()
-            slot += self._noise_rows[self._noise_idx]
-            self._noise_idx += 1
-        else:
-            self._new_sample()
-            slot[:] = self._sample
-        ring_sum += slot
-        self._raw[:] = slot
-        self._ring_idx += 1
-        if self._ring_idx == self._window:
-            self._ring_idx = 0
-            np.add.reduce(self._ring, axis=0, out=ring_sum)  # drop accumulated round-off
-
-    def _impedance_torque(self, dq: FloatArray) -> None:
-        """The joint torques of the impedance (``sim.arm_drive``) into ``qfrc_applied``: M
-        and ``qfrc_bias`` are those of the last step, ``dq`` this step's reference change."""
-        m, d = self._m, self._d
-        self._qpos.take(self._qadr, out=self._q_now)
-        self._qvel.take(self._vadr, out=self._qd_now)
-        acc, acc_d = self._acc, self._acc_d
-        np.subtract(self._q_ref, self._q_now, out=acc)
-        acc *= self._w2
-        np.multiply(dq, 1.0 / self._dt, out=acc_d)
-        acc_d -= self._qd_now
-        acc_d *= self._kd
-        acc += acc_d
-        self._acc_full[self._vadr] = acc
-        mujoco.mj_mulM(m, d, self._tau_full, self._acc_full)
-        tau = self._tau
-        self._tau_full.take(self._vadr, out=tau)
-        d.qfrc_bias.take(self._vadr, out=self._bias_arm)
-        tau += self._bias_arm
-        np.maximum(tau, -self._torque_limit, out=tau)
-        np.minimum(tau, self._torque_limit, out=tau)
-        d.qfrc_applied[self._vadr] = tau
-
-    def _check_divergence(self) -> None:
-        bad = any(self._bad_warnings.tolist())  # one of the counters above zero
-        # A sum of squares is finite iff every entry is (an entry near 1e154 would overflow
-        # it, far beyond the 1e10 at which MuJoCo itself calls a value bad), and unlike a
-        # plain dot product it never makes 0 * inf, so it raises no numpy warning.
-        qpos, qacc = self._qpos, self._qacc
-        if bad or not math.isfinite(float(qacc.dot(qacc) + qpos.dot(qpos))):
-            self._diverged = True
-            raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
-
-    def _refresh_kinematics(self) -> None:
-        # Not mj_step1 (which would make the next step's mj_step2 do only the rest): it
-        # also remakes the contacts without their forces, and the truth read after a run
-        # (mj_contactForce) would see the new contacts with stale forces.
-        m, d = self._m, self._d
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        # Slice assignment: the same copy as np.copyto or take, at a third of the cost.
-        if not self._q_live:
-            self._qpos.take(self._qadr, out=self._q)
-        if self._qd_view is not None:
-            self._qd[:] = self._qd_view
-        else:
-            self._qvel.take(self._vadr, out=self._qd)
-        self._rot[:] = self._rot_view
-        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._flange)
-        if self._jac_view is not None:
-            self._jac[:] = self._jac_view
-        else:
-            self._jac_all.take(self._vadr, axis=1, out=self._jac)
+    def _diverge(self) -> None:
+        """The physics diverged (:mod:`sim.divergence`): set the flag and raise."""
+        self._diverged = True
+        raise SimDivergedError(self.time_s, "non-finite state or MuJoCo instability warning")
