@@ -4,7 +4,8 @@
 Every one must load, or raise TaskFileError whose diagnostics all have positions, within
 1 s of CPU time (the process's own, so a machine loaded by other work does not make a fast
 parser look like a hang: on a 2-core machine with ten other processes running, the peg
-tree's mutants took 1.5 s of wall time). A bigger campaign: ``python -m tests.fuzz.campaign --inputs 20000``.
+tree's mutants took 1.5 s of wall time). A bigger campaign:
+``python -m tests.fuzz.campaign --inputs 20000``.
 """
 
 from __future__ import annotations
