@@ -4,8 +4,9 @@
 raises the errors and hands back the warnings. Warnings (the task can run, but likely not
 as meant): an unreachable state; a ZYX ``theta`` that can reach +-90 deg (under force or
 compliant control, under velocity control without a timeout or with one long enough, or a
-position setpoint within 15 deg of it); a force setpoint
-above the robot's limit; an uncertainty coordinate without a declared distribution.
+position setpoint within 15 deg of it: ``dsl.theta_checks``); a force setpoint above the
+robot's limit (``dsl.safety_limit_checks``); an uncertainty coordinate without a declared
+distribution.
 
 Diagnostics carry a key path (``states.approach.until[0]``); where a model node has no
 position for it, the loader finds it through the front end's source map.
@@ -14,38 +15,37 @@ position for it, the loader finds it through the front end's source map.
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections import Counter
 from collections.abc import Mapping
 
 from dsl import model as m
+from dsl.chains import RotateZYX, Translate
+from dsl.control_modes import HoldMode, PositionMode
 from dsl.cycle_checks import cycle_diagnostics
+from dsl.dimension_rules import TypeProblem
 from dsl.element_checks import element_diagnostics
 from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
-from dsl.expression_tree import Call, Expr, Name
-from dsl.fields import q_of
+from dsl.expression_tree import Call, Expr
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
+from dsl.name_suggestions import unknown
 from dsl.robots import FLANGE_ROLE
+from dsl.safety_limit_checks import force_limit_diagnostics, sensor_range_diagnostics
 from dsl.setpoint_checks import setpoint_diagnostics
 from dsl.signal_typing import (
     Context,
-    TypeProblem,
     check_condition,
     constraint_dims,
     output_dims,
     output_expr_dims,
     signal_dims,
-    unknown,
 )
 from dsl.stored import store_diagnostics
+from dsl.theta_checks import theta_diagnostics
 from dsl.trees import TREE_STATE
-from dsl.units import ANGLE, ANGULAR_VELOCITY, LENGTH, TIME, Quantity, format_quantity
+from dsl.units import Quantity
 from dsl.yaml.reader import dims_problem
-
-# A position setpoint this close to +-90 deg makes the ZYX angles ill-conditioned.
-THETA_MARGIN_RAD = math.radians(15.0)
 
 
 class _Found:
@@ -113,11 +113,11 @@ def _check_chains(task: m.Task, f: _Found) -> None:
         for link in ("o1_f1", "f1_f2", "f2_o2"):
             axes: Counter[str] = Counter()
             for i, t in enumerate(getattr(chain, link)):
-                if isinstance(t, m.Translate):
+                if isinstance(t, Translate):
                     axes.update(a.axis for a in t.axes)
                     for a in t.axes:
                         owners.setdefault(a.coord, []).append(f"{base}.{link}[{i}]")
-                elif isinstance(t, m.RotateZYX):
+                elif isinstance(t, RotateZYX):
                     for c in t.coords:
                         owners.setdefault(c, []).append(f"{base}.{link}[{i}]")
             for axis, n in axes.items():
@@ -273,7 +273,7 @@ def _check_state_signals(task: m.Task, f: _Found) -> None:
             if call.fn != "error":
                 return
             mode = state.constraints.get(out)
-            if not isinstance(mode, m.PositionMode | m.HoldMode):
+            if not isinstance(mode, PositionMode | HoldMode):
                 how = f"under {mode.mode} control" if mode is not None else "free"
                 raise TypeProblem(f"error({out}) needs '{out}' under position or hold control "
                                   f"in state '{sname}'; it is {how} there", call.pos)
@@ -316,77 +316,6 @@ def _check_reachable(task: m.Task, f: _Found) -> None:
     f.diags.extend(unreachable_diagnostics(task, seen))
 
 
-def _check_theta(task: m.Task, f: _Found) -> None:
-    thetas = {t.coords[1] for ch in task.chains.values() for t in ch.transforms()
-              if isinstance(t, m.RotateZYX) and not t.uncertain}
-    watched = {name for name, out in task.outputs.items()
-               if isinstance(out.expr, Name) and out.expr.id in thetas}
-    hint = "ZYX angles are singular at theta = +-90 deg; keep theta in position control away " \
-           "from it, or turn the chain's frames so the motion uses phi or psi"
-    # Where theta can start: the largest absolute setpoint any state gives it.
-    start = max((abs(c.setpoint_si) for st in task.states.values()
-                 for o, c in st.constraints.items()
-                 if o in watched and isinstance(c, m.PositionMode) and not c.relative),
-                default=0.0)
-    for sname, state in task.states.items():
-        for out in sorted(watched & set(state.constraints)):
-            c = state.constraints[out]
-            path = f"states.{sname}.constraints.{out}"
-            if isinstance(c, m.VelocityMode) and state.timeout is not None:
-                # A timed velocity move is bounded: |v| * timeout from where theta starts.
-                reach = start + abs(c.velocity_si) * state.timeout.after_s
-                if reach >= math.pi / 2 - THETA_MARGIN_RAD:
-                    f.warn(f"'{out}' moves at {format_quantity(c.velocity_si, ANGULAR_VELOCITY)} "
-                           f"for up to {format_quantity(state.timeout.after_s, TIME)} in state "
-                           f"'{sname}' and can come within 15 deg of 90 deg, where the ZYX "
-                           "angles are singular", path, c.pos, hint)
-            elif isinstance(c, m.VelocityMode | m.ForceMode | m.CompliantMode):
-                f.warn(f"'{out}' is under {c.mode} control in state '{sname}' and can reach "
-                       "+-90 deg, where the ZYX angles are singular", path, c.pos, hint)
-            elif isinstance(c, m.PositionMode) and not c.relative and \
-                    abs(abs(c.setpoint_si) - math.pi / 2) < THETA_MARGIN_RAD:
-                f.warn(f"the setpoint of '{out}' in state '{sname}' is "
-                       f"{format_quantity(c.setpoint_si, ANGLE)}, within 15 deg of 90 deg, "
-                       "where the ZYX angles are singular", path, c.pos, hint)
-
-
-def _check_force_limits(task: m.Task, f: _Found) -> None:
-    dims = output_dims(task)
-    lim = task.robot.limits
-    for sname, state in task.states.items():
-        for out, c in state.constraints.items():
-            if not isinstance(c, m.ForceMode) or dims.get(out) not in (LENGTH, ANGLE):
-                continue
-            field = "max_torque_nm" if dims[out] == ANGLE else "max_force_n"
-            limit, q = getattr(lim, field), q_of(m.Limits, field)
-            key, effort = q.key, q.dims
-            assert effort is not None
-            if abs(c.setpoint_si) > limit:
-                f.warn(f"the force setpoint of '{out}' in state '{sname}' is "
-                       f"{format_quantity(c.setpoint_si, effort)}, above robot.limits.{key} "
-                       f"{format_quantity(limit, effort)}: the run would stop there",
-                       f"states.{sname}.constraints.{out}.force", c.pos)
-
-
-def _check_limits_within_range(task: m.Task, f: _Found) -> None:
-    """A force or torque limit the sensor cannot read (each axis saturates at its range,
-    so a magnitude never passes sqrt(3) times it) is a stop that can never fire."""
-    lim, sensor = task.robot.limits, task.scene.sensor
-    for field, rng in (("max_force_n", sensor.force_range_n),
-                       ("max_raw_force_n", sensor.force_range_n),
-                       ("max_torque_nm", sensor.torque_range_nm),
-                       ("max_raw_torque_nm", sensor.torque_range_nm)):
-        limit, q = getattr(lim, field), q_of(m.Limits, field)
-        if rng is None or limit is None or limit <= math.sqrt(3.0) * rng:
-            continue
-        assert q.dims is not None
-        rkey = "force_range" if "force" in field else "torque_range"
-        f.warn(f"robot.limits.{q.key} {format_quantity(limit, q.dims)} is more than the "
-               f"sensor can read: scene.sensor.{rkey} {format_quantity(rng, q.dims)} per "
-               f"axis reads at most {format_quantity(round(math.sqrt(3.0) * rng, 1), q.dims)}"
-               f"; that stop can never fire", f"robot.limits.{q.key}", lim.pos)
-
-
 def check_task(task: m.Task) -> list[Diagnostic]:
     """Every static problem of ``task``, errors then warnings in the order found."""
     f = _Found()
@@ -401,11 +330,11 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     f.diags.extend(dead_exit_diagnostics(task))
     f.diags.extend(store_diagnostics(task))
     _check_reachable(task, f)
-    _check_theta(task, f)
-    _check_force_limits(task, f)
+    f.diags.extend(theta_diagnostics(task))
+    f.diags.extend(force_limit_diagnostics(task))
     f.diags.extend(estimator_diagnostics(task))
     f.diags.extend(element_diagnostics(task))
-    _check_limits_within_range(task, f)
+    f.diags.extend(sensor_range_diagnostics(task))
     if f.incomplete_chain:
         # Every use of a coordinate the chain lacks would repeat the chain's one error.
         kept = [d for d in f.diags if not _knock_on(d)]
@@ -430,4 +359,4 @@ def _knock_on(d: Diagnostic) -> bool:
             and d.message.startswith(_KNOCK_ON))
 
 
-__all__ = ["THETA_MARGIN_RAD", "check_task", "setpoint_units"]
+__all__ = ["check_task", "setpoint_units"]

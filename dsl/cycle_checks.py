@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from dsl import model as m
 from dsl.errors import Diagnostic
 from dsl.expression_tree import Call, Expr, Name, walk
-from dsl.signal_typing import unknown
+from dsl.name_suggestions import unknown
 
 
 def _conditions(state: m.State) -> Iterator[tuple[Expr, str]]:

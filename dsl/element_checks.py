@@ -14,8 +14,9 @@ from __future__ import annotations
 import difflib
 
 from dsl import model as m
+from dsl.dimension_rules import TypeProblem
 from dsl.errors import Diagnostic
-from dsl.signal_typing import Context, TypeProblem, check_condition, output_dims, signal_dims
+from dsl.signal_typing import Context, check_condition, output_dims, signal_dims
 from dsl.trees import TREE_STATE
 
 

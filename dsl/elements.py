@@ -33,11 +33,14 @@ from pydantic import field_serializer
 
 from dsl import model as m
 from dsl import units as u
+from dsl.chains import coord_is_angle
+from dsl.control_modes import Constraint
 from dsl.expression_tree import Call, Compare, Expr, Name, Num
 from dsl.fields import Q
+from dsl.node import Node
 
 
-class ElementStep(m.Node):
+class ElementStep(Node):
     """The step size: ``distance_si`` along ``output`` (m on a length, rad on an angle),
     signed; the element ends when the output's travel since its start has passed it."""
 
@@ -45,11 +48,11 @@ class ElementStep(m.Node):
     distance_si: Annotated[float, Q(None, "step", "a step size")]
 
 
-class Element(m.Node):
+class Element(Node):
     """A task element: constraints per output, a step, stop thresholds (module docstring)."""
 
     description: str = ""
-    constraints: dict[str, m.Constraint]
+    constraints: dict[str, Constraint]
     step: ElementStep
     stops: tuple[Expr, ...] = ()
 
@@ -84,7 +87,7 @@ def _is_angle(task: m.Task, output: str) -> bool:
     out = task.outputs.get(output)
     if out is None or not isinstance(out.expr, Name):
         return False
-    return any(m.coord_is_angle(ch, out.expr.id) for ch in task.chains.values())
+    return any(coord_is_angle(ch, out.expr.id) for ch in task.chains.values())
 
 
 def expand_state(task: m.Task, state: m.State) -> m.State:
@@ -103,7 +106,7 @@ def expand_state(task: m.Task, state: m.State) -> m.State:
                                     "transitions": exits + state.transitions})
 
 
-def own_parts(task: m.Task, state: m.State) -> tuple[dict[str, m.Constraint],
+def own_parts(task: m.Task, state: m.State) -> tuple[dict[str, Constraint],
                                                      tuple[m.Transition, ...]]:
     """The constraints and transitions ``state`` gives itself (what the writers write):
     without what its element added."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 import difflib
 
 from dsl import model as m
+from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
 
 
@@ -20,13 +21,13 @@ def _hint(name: str, choices: list[str]) -> str:
     return f"did you mean '{close[0]}'?" if close else ""
 
 
-def _link_problem(chain: m.Chain, coord: str) -> str:
+def _link_problem(chain: Chain, coord: str) -> str:
     """Why the chain's f2_o2 link does not fit the measurement model, or ''."""
     translated = False
     for t in chain.f2_o2:
-        if isinstance(t, m.RotateZYX) or (isinstance(t, m.Fixed) and any(t.rpy_rad)):
+        if isinstance(t, RotateZYX) or (isinstance(t, Fixed) and any(t.rpy_rad)):
             return "its chain's f2_o2 link rotates"
-        if isinstance(t, m.Translate):
+        if isinstance(t, Translate):
             translated |= any(a.coord == coord for a in t.axes)
     return "" if translated else "it is not a translation of the chain's f2_o2 link"
 

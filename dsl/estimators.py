@@ -22,7 +22,7 @@ from pydantic import Field
 
 from dsl import units as u
 from dsl.fields import Q
-from dsl.model import Node
+from dsl.node import Node
 
 
 class Estimator(Node):

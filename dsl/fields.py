@@ -38,7 +38,7 @@ fact of the simulator, stated here because ``check`` must refuse what ``run`` wo
 class Sourced(float):
     """A quantity value folded from a parameter expression, with the expression's text.
 
-    Readers and the builder give such a float to a model field; :class:`dsl.model.Node`
+    Readers and the builder give such a float to a model field; :class:`dsl.node.Node`
     records ``source`` in its ``param_exprs`` and keeps a plain float, so the runtime
     stays numeric and the writers can write the names back.
     """

@@ -3,7 +3,7 @@
 ``param push_force = 25 N`` (``.task``) or ``params: {push_force: 25 N}`` (YAML) declares a
 parameter; any quantity may then be written as an expression of parameters and quantities
 (``push_force``, ``push_force + 5 N``, ``2 * search_speed``, ``-search_speed``), with
-dimensions checked as conditions check them (``dsl.signal_typing.arith_dims``). A parameter
+dimensions checked as conditions check them (``dsl.dimension_rules.arith_dims``). A parameter
 may use the parameters declared before it, so there are no cycles.
 
 The value is folded here, at load time: a model field holds the SI float the runtime reads,
@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pydantic import BaseModel
 
 from dsl import model as m
+from dsl.dimension_rules import TypeProblem, arith_dims
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_parser import parse_expression
 from dsl.expression_tree import (
@@ -43,13 +44,9 @@ from dsl.expression_tree import (
     walk,
 )
 from dsl.fields import Sourced, q_of
-from dsl.signal_typing import (
-    TIME_SIGNALS,
-    TypeProblem,
-    arith_dims,
-    did_you_mean,
-    signal_dims,
-)
+from dsl.name_suggestions import did_you_mean
+from dsl.node import Node
+from dsl.signal_typing import TIME_SIGNALS, signal_dims
 from dsl.units import Dims, Quantity, UnitError, dims_words, format_quantity, parse_quantity
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -296,7 +293,7 @@ def _texts(node: object) -> Iterator[str]:
     elif isinstance(node, m.Param):
         yield node.text
     elif isinstance(node, BaseModel):
-        if isinstance(node, m.Node):
+        if isinstance(node, Node):
             yield from node.param_exprs.values()
         for name in type(node).model_fields:
             yield from _texts(getattr(node, name))

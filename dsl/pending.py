@@ -10,6 +10,7 @@ holds every output; the run pauses as the machine enters it, so it never acts.
 from __future__ import annotations
 
 from dsl import model as m
+from dsl.control_modes import HoldMode
 
 PENDING = "not written yet: the run pauses on entering it (run --until)"
 """The description of a placeholder state (:func:`is_pending`)."""
@@ -42,6 +43,6 @@ def with_pending(task: m.Task, name: str) -> m.Task:
     if not failures:
         return task
     stub = m.State(description=PENDING,
-                   constraints={out: m.HoldMode() for out in task.outputs},
+                   constraints={out: HoldMode() for out in task.outputs},
                    timeout=m.Timeout(after_s=1.0, target=failures[0]))
     return task.model_copy(update={"states": {**task.states, name: stub}})

@@ -4,7 +4,7 @@ A task names a preset and gets its fields; a field written in the task overrides
 preset's value (``sensor preset ur_e_series, filter 10 ms`` / YAML ``sensor: {preset:
 ur_e_series, filter: 10 ms}``; ``interface ur_e_series`` in the robot block / YAML
 ``robot: {interface: ur_e_series, ...}``). This module is the one table of them: each entry
-maps model fields (``dsl.model.SensorSpec``, ``dsl.model.RobotSpec``) to SI values, with
+maps model fields (``dsl.scene_spec.SensorSpec``, ``dsl.robot_spec.RobotSpec``) to SI values, with
 its source beside it. Only what a source states is in an entry; everything else stays the
 task's to declare (a datasheet states no bias drift, so no preset sets one).
 
@@ -45,7 +45,7 @@ SENSOR_PRESETS: dict[str, dict[str, float]] = {
         "sample_period_s": 0.010,
     },
 }
-"""Sensor preset name -> ``dsl.model.SensorSpec`` field -> SI value."""
+"""Sensor preset name -> ``dsl.scene_spec.SensorSpec`` field -> SI value."""
 
 INTERFACE_PRESETS: dict[str, dict[str, float]] = {
     # UR e-series through RTDE: the controller runs at 500 Hz (UR e-series datasheet,
@@ -64,7 +64,7 @@ INTERFACE_PRESETS: dict[str, dict[str, float]] = {
         "latency_s": 0.001,
     },
 }
-"""Interface preset name -> ``dsl.model.RobotSpec`` field -> SI value."""
+"""Interface preset name -> ``dsl.robot_spec.RobotSpec`` field -> SI value."""
 
 # Which model field names a preset, and its table: model class name -> (field, table, noun).
 _BY_MODEL: dict[str, tuple[str, dict[str, dict[str, float]], str]] = {

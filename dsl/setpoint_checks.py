@@ -9,16 +9,10 @@ acts on a length or an angle output.
 from __future__ import annotations
 
 from dsl import model as m
+from dsl.control_modes import SpiralMode, WiggleMode
+from dsl.dimension_rules import BOOL, TypeProblem
 from dsl.errors import Diagnostic
-from dsl.signal_typing import (
-    BOOL,
-    Context,
-    TypeProblem,
-    constraint_dims,
-    infer,
-    output_dims,
-    signal_dims,
-)
+from dsl.signal_typing import Context, constraint_dims, infer, output_dims, signal_dims
 from dsl.units import ANGLE, LENGTH, dims_words
 
 _KEY = {"position": "position", "velocity": "velocity", "force": "force"}
@@ -51,15 +45,15 @@ def setpoint_diagnostics(task: m.Task, signals: dict[str, tuple[int, int, int, i
                         f"the {c.mode} setpoint of '{out}' must be {dims_words(want)}; "
                         f"'{expr.to_text()}' is {what}", expr.pos or c.pos,
                         key_path=f"{path}.{key}"))
-            if isinstance(c, m.SpiralMode):
+            if isinstance(c, SpiralMode):
                 found += _spiral(sname, state, out, c, outs, path)
-            if isinstance(c, m.WiggleMode) and outs[out] not in (LENGTH, ANGLE):
+            if isinstance(c, WiggleMode) and outs[out] not in (LENGTH, ANGLE):
                 found.append(Diagnostic(f"a wiggle needs a length or angle output; '{out}' is "
                                         f"{dims_words(outs[out])}", c.pos, key_path=path))
     return found
 
 
-def _spiral(sname: str, state: m.State, out: str, c: m.SpiralMode,
+def _spiral(sname: str, state: m.State, out: str, c: SpiralMode,
             outs: dict[str, tuple[int, int, int, int]], path: str) -> list[Diagnostic]:
     if c.partner == out:
         return [Diagnostic(f"a spiral runs in the plane of two outputs; '{out}' is given "

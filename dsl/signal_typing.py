@@ -10,21 +10,32 @@ A condition may read, for a task:
 
 Typing is dimensional: a comparison needs equal dimensions, ``and``/``or``/``not`` need
 conditions, and a condition must be true or false. Output expressions may only combine one
-chain's feature coordinates with ``+ - * /`` and numbers.
+chain's feature coordinates with ``+ - * /`` and numbers. The types and the rules that
+combine them are ``dsl.dimension_rules``'; this module applies them to a task's signals.
 """
 
 from __future__ import annotations
 
-import difflib
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal, Union
 
-from dsl.errors import Diagnostic, SourcePos, TaskFileError
+from dsl.chains import Chain, coord_is_angle
+from dsl.dimension_rules import (
+    BOOL,
+    ExprType,
+    TypeProblem,
+    arith_dims,
+    compare_dims,
+    mismatch_text,
+    same_dims,
+    snap_dims,
+    type_words,
+)
+from dsl.errors import TaskFileError
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
-from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
-from dsl.model import Chain, Task, coord_is_angle
+from dsl.model import Task
+from dsl.name_suggestions import did_you_mean, unknown
 from dsl.units import (
     ANGLE,
     DIMENSIONLESS,
@@ -36,16 +47,10 @@ from dsl.units import (
     TORQUE,
     TORQUE_GAIN,
     Dims,
-    dims_noun,
-    dims_unit,
     dims_words,
     div,
-    format_quantity,
     mul,
 )
-
-BOOL: Literal["bool"] = "bool"
-ExprType = Union[Dims, Literal["bool"]]  # noqa: UP007
 
 TIME_SIGNALS = ("time_in_state", "time")
 
@@ -71,55 +76,6 @@ def snap_model_path(call: Call) -> Keyword | None:
     if call.fn == "snap" and len(call.args) == 1 and isinstance(call.args[0], Keyword):
         return call.args[0]
     return None
-
-
-class TypeProblem(Exception):
-    """Internal: one typing problem, with the node where it was found."""
-
-    def __init__(self, message: str, pos: SourcePos | None, hint: str = "") -> None:
-        super().__init__(message)
-        self.message = message
-        self.pos = pos
-        self.hint = hint
-
-    def diagnostic(self, key_path: str = "") -> Diagnostic:
-        return Diagnostic(self.message, self.pos, key_path=key_path, hint=self.hint)
-
-
-def _type_words(t: ExprType) -> str:
-    return "a condition" if t == BOOL else dims_words(t)
-
-
-def did_you_mean(name: str, choices: Sequence[str]) -> str:
-    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name``, else ``""``.
-
-    Names longer than MAX_NAME_LENGTH are not compared (an error of their own; comparing
-    two strings costs the product of their lengths).
-    """
-    if len(name) > MAX_NAME_LENGTH:
-        return ""
-    short = [c for c in choices if len(c) <= MAX_NAME_LENGTH]
-    close = difflib.get_close_matches(name, short, n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
-def listing(choices: Sequence[str]) -> str:
-    """``"a, b, c"``; past MAX_LISTED_NAMES, the first ones and how many more."""
-    if not choices:
-        return "(none)"
-    if len(choices) <= MAX_LISTED_NAMES:
-        return ", ".join(choices)
-    return f"{', '.join(choices[:MAX_LISTED_NAMES])} and {len(choices) - MAX_LISTED_NAMES:,} more"
-
-
-def unknown(kind: str, name: str, choices: Sequence[str], plural: str,
-            suggest: bool = True) -> str:
-    """``"unknown state 'y_serch' (did you mean 'y_search'?); states are a, b"``.
-
-    ``suggest=False`` leaves out the "did you mean" (a caller with many unknown names).
-    """
-    guess = did_you_mean(name, choices) if suggest else ""
-    return f"unknown {kind} '{name}'{guess}; {plural} are {listing(choices)}"
 
 
 def chain_of(task: Task, coord: str) -> tuple[str, Chain] | None:
@@ -166,7 +122,7 @@ def output_expr_dims(expr: Expr, task: Task) -> Dims:
         if isinstance(e, BinOp):
             left, right = walk(e.left), walk(e.right)
             if e.op in "+-" and left != right:
-                raise TypeProblem(_mismatch_text(e, left, right), e.pos)
+                raise TypeProblem(mismatch_text(e, left, right), e.pos)
             if e.op == "*":
                 return mul(left, right)
             if e.op == "/":
@@ -248,71 +204,6 @@ class Context:
     # The task's parameters, for the "did you mean" of a name that is neither a signal nor
     # a parameter (a parameter's name is folded away before typing: dsl.params).
     params: tuple[str, ...] = ()
-
-
-def _mismatch_text(e: BinOp | Compare, left: ExprType, right: ExprType) -> str:
-    verb = {"+": "adds", "-": "subtracts"}.get(e.op, "compares")
-    joiner = {"+": "to", "-": "from"}.get(e.op, "with")
-    first, second = (right, left) if e.op in "+-" else (left, right)
-    return f"'{e.to_text()}' {verb} {_type_words(first)} {joiner} {_type_words(second)}"
-
-
-def text_example(number: float, dims: Dims) -> str:
-    """``"10 N"``: how a task file writes ``number`` as a quantity of ``dims``."""
-    return f"{format_quantity(number, DIMENSIONLESS)} {dims_unit(dims)}"
-
-
-# --- the dimension rules, shared with the builder (dsl.builder), which applies them to
-# --- Python operators as they are called. Each raises TypeProblem.
-
-
-def arith_dims(e: BinOp, left: Dims, right: Dims) -> Dims:
-    """``+``/``-`` need one dimension; ``*``/``/`` multiply and divide dimensions."""
-    if e.op in "+-":
-        if left != right:
-            raise TypeProblem(_mismatch_text(e, left, right), e.pos)
-        return left
-    return mul(left, right) if e.op == "*" else div(left, right)
-
-
-def compare_dims(e: Compare, left: ExprType, right: ExprType,
-                 example: Callable[[float, Dims], str] = text_example) -> None:
-    """Both sides of a comparison have one dimension. ``Fz > 10`` is a missing unit, its
-    hint spelt by ``example`` (the builder spells it in Python: ``10 * N``)."""
-    if BOOL in (left, right):
-        raise TypeProblem(f"'{e.op}' compares quantities; '{e.to_text()}' compares "
-                          f"{_type_words(left)} with {_type_words(right)}", e.pos)
-    if left == right:
-        return
-    for quantity, number, t in ((e.left, e.right, left), (e.right, e.left, right)):
-        if (isinstance(number, Num) and number.dims == DIMENSIONLESS and t != BOOL
-                and t != DIMENSIONLESS):
-            raise TypeProblem(
-                f"{quantity.to_text()} is {dims_noun(t)}; give the number a unit, e.g. "
-                f"{example(number.value_si, t)}", number.pos)
-    raise TypeProblem(_mismatch_text(e, left, right), e.pos)
-
-
-def same_dims(call: Call, a: Dims, b: Dims) -> Dims:
-    """``min(a, b)`` / ``max(a, b)``: one dimension."""
-    if a != b:
-        raise TypeProblem(f"'{call.to_text()}' mixes {dims_words(a)} and {dims_words(b)}",
-                          call.pos)
-    return a
-
-
-def snap_dims(call: Call, signal: Dims | None, drop: Dims, window: Dims) -> None:
-    """``snap(F, drop, window)``: a force or torque, a drop like it, a time window
-    (``signal`` None: not known yet, checked later)."""
-    if signal is not None and signal not in (FORCE, TORQUE):
-        raise TypeProblem(f"snap() watches a force or a torque; '{call.args[0].to_text()}' is "
-                          f"{dims_words(signal)}", call.args[0].pos)
-    if signal is not None and drop != signal:
-        raise TypeProblem(f"the drop of snap() must be {dims_words(signal)} like "
-                          f"'{call.args[0].to_text()}'; got {dims_words(drop)}", call.args[1].pos)
-    if window != TIME:
-        raise TypeProblem(f"the window of snap() is a time [s]; got {dims_words(window)}",
-                          call.args[2].pos)
 
 
 def _numeric(e: Expr, ctx: Context, what: str) -> Dims:
@@ -437,7 +328,7 @@ def infer(e: Expr, ctx: Context) -> ExprType:
             t = infer(o, ctx)
             if t != BOOL:
                 raise TypeProblem(f"'{word}' joins conditions; '{o.to_text()}' is "
-                                  f"{_type_words(t)}", o.pos)
+                                  f"{type_words(t)}", o.pos)
         return BOOL
     if isinstance(e, Keyword):
         raise TypeProblem(f"'{e.to_text()}' stands only as an argument of a call",
@@ -450,7 +341,7 @@ def check_condition(e: Expr, ctx: Context) -> None:
     t = infer(e, ctx)
     if t != BOOL:
         raise TypeProblem(f"a condition must be true or false; '{e.to_text()}' is "
-                          f"{_type_words(t)}", e.pos, hint="compare it, e.g. 'Fz > 5 N'")
+                          f"{type_words(t)}", e.pos, hint="compare it, e.g. 'Fz > 5 N'")
 
 
 def expr_dims(expr: Expr, task: Task) -> ExprType:

@@ -43,7 +43,8 @@ def read_store(text: str, pos: SourcePos, path: str, table: ParamTable) -> m.Sto
 def store_diagnostics(task: m.Task) -> list[Diagnostic]:
     """A store's name must be new (no output, signal or parameter); one name keeps one
     dimension; its expression is a quantity of the task's signals."""
-    from dsl.signal_typing import BOOL, Context, TypeProblem, infer, output_dims, signal_dims
+    from dsl.dimension_rules import BOOL, TypeProblem
+    from dsl.signal_typing import Context, infer, output_dims, signal_dims
 
     found: list[Diagnostic] = []
     outs = output_dims(task)

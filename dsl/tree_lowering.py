@@ -16,6 +16,7 @@ run any of them.
 from __future__ import annotations
 
 from dsl import model as m
+from dsl.control_modes import Constraint, HoldMode
 from dsl.elements import expand_state
 from dsl.expression_parser import parse_expression
 from dsl.trees import TREE_STATE
@@ -70,7 +71,7 @@ def lower_tree(task: m.Task) -> m.Task:
         if st.timeout is not None and st.timeout.target == TREE_STATE:
             fix["timeout"] = st.timeout.model_copy(update={"target": root})
         states[name] = st.model_copy(update=fix)
-    hold_all: dict[str, m.Constraint] = {o: m.HoldMode() for o in task.outputs}
+    hold_all: dict[str, Constraint] = {o: HoldMode() for o in task.outputs}
     settle = parse_expression(f"time_in_state > {SETTLE_S:g} s")
     for el in task.elements:
         run = m.ElementRun(element=el, target=settle_state(el))

@@ -23,7 +23,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from dsl.model import Node
+from dsl.node import Node
 
 TREE_STATE = "tree"
 """The name transitions use to enter the tree."""

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from dsl import model as m
+from dsl.control_modes import VelocityMode
 from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.load import load_text
 from learn.errors import ApproachDataError
@@ -85,14 +86,14 @@ def searches_of(task: m.Task) -> list[Search]:
     """The task's guarded searches, in state order."""
     found: list[Search] = []
     for name, s in task.states.items():
-        moving = [(o, c) for o, c in s.constraints.items() if isinstance(c, m.VelocityMode)]
+        moving = [(o, c) for o, c in s.constraints.items() if isinstance(c, VelocityMode)]
         if len(moving) != 1:
             continue
         for t in s.transitions:
             guard = _guard_of(t)
             if guard is not None:
                 out, c = moving[0]
-                assert isinstance(c, m.VelocityMode)
+                assert isinstance(c, VelocityMode)
                 found.append(Search(name, out, c.velocity_si, t.condition.to_text(),
                                     guard[0], guard[1]))
                 break

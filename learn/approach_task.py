@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from dsl import model as m
+from dsl.control_modes import VelocityMode
 from dsl.text.writer import write_task
 from learn.approach import ApproachModelError, profiles_of
 
@@ -29,7 +30,7 @@ def apply_profiles(task: m.Task, model: dict[str, Any], profile_path: str) -> m.
             continue
         search = states.get(p.state)
         c = search.constraints.get(p.output) if search is not None else None
-        if search is None or not isinstance(c, m.VelocityMode):
+        if search is None or not isinstance(c, VelocityMode):
             raise ApproachModelError(model.get("sweep", "<model>"),
                                      f"the task has no state {p.state!r} moving "
                                      f"{p.output!r} at a velocity, as the model has")

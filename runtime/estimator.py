@@ -32,8 +32,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dsl.chains import Chain, Fixed, Translate
 from dsl.estimators import Estimator
-from dsl.model import Chain, Fixed, Task, Translate
+from dsl.model import Task
 
 MIN_RATE_RAD_S = math.radians(1.0)
 """Below this turning rate [rad/s] a measurement row is skipped (``C`` too small to tell)."""

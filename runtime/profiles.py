@@ -32,6 +32,7 @@ import numpy as np
 
 from dsl import model as m
 from dsl.builder.caller import source_line
+from dsl.control_modes import VelocityMode
 from dsl.errors import Diagnostic, TaskFileError
 from learn.approach import Profile, load_profiles
 from learn.errors import ModelError
@@ -44,7 +45,7 @@ class ProfileRef:
 
     state: str
     output: str
-    mode: m.VelocityMode
+    mode: VelocityMode
 
     @property
     def key_path(self) -> str:
@@ -70,7 +71,7 @@ def profile_refs(task: m.Task) -> Iterator[ProfileRef]:
     """Every velocity constraint of the task that names a profile, in file order."""
     for name, st in task.states.items():
         for out, c in st.constraints.items():
-            if isinstance(c, m.VelocityMode) and c.profile is not None:
+            if isinstance(c, VelocityMode) and c.profile is not None:
                 yield ProfileRef(name, out, c)
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
-from dsl.signal_typing import did_you_mean
+from dsl.name_suggestions import did_you_mean
 from dsl.units import ANGLE, ANGULAR_STIFFNESS, DIMENSIONLESS, LENGTH, dims_noun
 from sim import (
     ESTOP_CONTACT_STIFFNESS_N_M,

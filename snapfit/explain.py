@@ -11,9 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from dsl import control_modes as cm
 from dsl import model as m
+from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
 from dsl.fields import q_of
+from dsl.node import Node
+from dsl.scene_spec import Distribution
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.stored import store_text
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
@@ -36,24 +40,24 @@ def _table(rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
 # --- chains ------------------------------------------------------------------------------
 
 
-def _transform_text(t: m.Translate | m.RotateZYX | m.Fixed) -> tuple[str, str]:
+def _transform_text(t: Translate | RotateZYX | Fixed) -> tuple[str, str]:
     """(what the transform does, which coordinates it brings and of which kind)."""
-    if isinstance(t, m.Fixed):
+    if isinstance(t, Fixed):
         parts = []
         for field, value in (("xyz_m", t.xyz_m), ("rpy_rad", t.rpy_rad)):
             if any(value):
-                dims = field_dims(m.Fixed, field)
+                dims = field_dims(Fixed, field)
                 shown = ", ".join(_quantity(v, dims) for v in value)
                 parts.append(f"{field.split('_')[0]} [{shown}]")
         return "fixed " + (", ".join(parts) or "identity"), "-"
     kind = "uncertain" if t.uncertain else "feature"
-    if isinstance(t, m.Translate):
+    if isinstance(t, Translate):
         axes = ", ".join(f"{a.axis}: {'-' if a.sign == -1 else ''}{a.coord}" for a in t.axes)
         return f"translate {axes}", f"{kind} {', '.join(a.coord for a in t.axes)}"
     return f"rotate_zyx {', '.join(t.coords)}", f"{kind} {', '.join(t.coords)}"
 
 
-def _chain_lines(task: m.Task, name: str, chain: m.Chain) -> list[str]:
+def _chain_lines(task: m.Task, name: str, chain: Chain) -> list[str]:
     lines = [f"chain {name}: {chain.o1} -> {chain.f1} -> {chain.f2} -> {chain.o2}"]
     for role in ("o1", "o2"):
         ref = getattr(chain, role)
@@ -74,7 +78,7 @@ def _chain_lines(task: m.Task, name: str, chain: m.Chain) -> list[str]:
     return lines
 
 
-def _distribution(d: m.Distribution) -> str:
+def _distribution(d: Distribution) -> str:
     values = ", ".join(format_quantity(p, d.dims) for p in d.params_si)
     return values if d.kind == "fixed" else f"{d.kind} [{values}]"
 
@@ -95,13 +99,13 @@ def _default_gain(task: m.Task, mode: str, out: Dims | None) -> str:
     return f"{format_quantity(value, field_dims(m.Defaults, field))} (default)"
 
 
-def _named(text: str, c: m.Node, field: str) -> str:
+def _named(text: str, c: Node, field: str) -> str:
     """A value, followed by the parameter expression it was written as: ``3 N (contact)``."""
     source = c.src(field)
     return f"{text} ({source})" if source is not None else text
 
 
-def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) -> list[str]:
+def _constraint_row(task: m.Task, out: str, c: cm.Constraint, dims: Dims | None) -> list[str]:
     def sd(field: str) -> Dims | None:
         return constraint_dims(c.mode, field, dims) if dims is not None else None
 
@@ -109,23 +113,23 @@ def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) 
         return _named(_quantity(value_si, dims), c, field)
 
     gain = _default_gain(task, c.mode, dims)
-    if isinstance(c, m.PositionMode):
+    if isinstance(c, cm.PositionMode):
         setpoint = (shown(c.setpoint_si, sd("position"), "setpoint_si")
                     + (" (relative)" if c.relative else ""))
         if c.gain_per_s is not None:
             gain = shown(c.gain_per_s, RATE, "gain_per_s")
-    elif isinstance(c, m.HoldMode):
+    elif isinstance(c, cm.HoldMode):
         setpoint = "entry value"
         if c.gain_per_s is not None:
             gain = shown(c.gain_per_s, RATE, "gain_per_s")
-    elif isinstance(c, m.VelocityMode):
+    elif isinstance(c, cm.VelocityMode):
         setpoint = shown(c.velocity_si, sd("velocity"), "velocity_si") + (
             f" (profile {c.profile})" if c.profile is not None else "")
-    elif isinstance(c, m.ForceMode):
+    elif isinstance(c, cm.ForceMode):
         setpoint = shown(c.setpoint_si, sd("force"), "setpoint_si")
         if c.gain_si is not None:
             gain = shown(c.gain_si, sd("gain"), "gain_si")
-    elif isinstance(c, m.SpiralMode | m.WiggleMode):
+    elif isinstance(c, cm.SpiralMode | cm.WiggleMode):
         setpoint = pattern_text(c, dims)
         if c.gain_per_s is not None:
             gain = shown(c.gain_per_s, RATE, "gain_per_s")
@@ -140,11 +144,11 @@ def _constraint_row(task: m.Task, out: str, c: m.Constraint, dims: Dims | None) 
     return [out, c.mode, setpoint, gain]
 
 
-def pattern_text(c: m.SpiralMode | m.WiggleMode, dims: Dims | None) -> str:
+def pattern_text(c: cm.SpiralMode | cm.WiggleMode, dims: Dims | None) -> str:
     """``with y: pitch 1 mm, speed 10 mm/s, radius 5 mm`` / ``1 deg at 2 Hz``."""
-    if isinstance(c, m.SpiralMode):
-        parts = [f"{q_of(m.SpiralMode, f).key} "
-                 f"{_named(_quantity(getattr(c, f), q_of(m.SpiralMode, f).dims), c, f)}"
+    if isinstance(c, cm.SpiralMode):
+        parts = [f"{q_of(cm.SpiralMode, f).key} "
+                 f"{_named(_quantity(getattr(c, f), q_of(cm.SpiralMode, f).dims), c, f)}"
                  for f in ("pitch_m", "speed_m_s", "radius_m")]
         return f"with {c.partner}: {', '.join(parts)} (around the entry value)"
     return (f"{_named(_quantity(c.amplitude_si, dims), c, 'amplitude_si')} at "
@@ -160,7 +164,7 @@ def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
     rows = [["output", "mode", "setpoint", "gain"]]
     rows += [_constraint_row(task, o, c, dims.get(o)) for o, c in state.constraints.items()]
     lines += _table(rows)
-    spiralled = {c.partner for c in state.constraints.values() if isinstance(c, m.SpiralMode)}
+    spiralled = {c.partner for c in state.constraints.values() if isinstance(c, cm.SpiralMode)}
     free = [o for o in task.outputs if o not in state.constraints and o not in spiralled]
     if free:
         lines.append(f"  free: {', '.join(free)}")

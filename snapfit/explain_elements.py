@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from dsl import model as m
+from dsl.control_modes import Constraint
 from dsl.elements import step_condition
 from dsl.signal_typing import output_dims
 from dsl.text.trees import tree_lines
@@ -17,7 +18,7 @@ from dsl.text.writer import INDENT, text
 
 
 def element_lines(task: m.Task, table: Callable[[list[list[str]]], list[str]],
-                  row: Callable[[m.Task, str, m.Constraint], list[str]]) -> list[str]:
+                  row: Callable[[m.Task, str, Constraint], list[str]]) -> list[str]:
     """The ``elements`` part of explain; ``table`` and ``row`` are explain's own."""
     lines: list[str] = []
     dims = output_dims(task)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from dsl.model import Chain, Fixed, RotateZYX, Transform, Translate
+from dsl.chains import Chain, Fixed, RotateZYX, Transform, Translate
 from solver.transforms import Pose, compose, identity_pose, rot_zyx, vee
 
 _AXIS = {"x": 0, "y": 1, "z": 2}

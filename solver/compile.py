@@ -16,19 +16,10 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from dsl import control_modes as cm
+from dsl.chains import coord_is_angle
 from dsl.expression_tree import Expr, ExprNode, Name
-from dsl.model import (
-    CompliantMode,
-    Constraint,
-    ForceMode,
-    HoldMode,
-    PositionMode,
-    SpiralMode,
-    Task,
-    VelocityMode,
-    WiggleMode,
-    coord_is_angle,
-)
+from dsl.model import Task
 from dsl.robots import FLANGE_ROLE
 from solver.chain import build_chain
 from solver.controller import TickProblem, build_tick
@@ -113,7 +104,7 @@ def _given(gain: float | None, default: float) -> float:
     return default if gain is None else gain
 
 
-def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, ...],
+def _law(task: Task, constraints: Mapping[str, cm.Constraint], outputs: tuple[str, ...],
          is_angle: tuple[bool, ...]) -> StateLaw:
     n = len(outputs)
     arr = {k: np.zeros(n) for k in ("ff", "kp", "kf", "f_d", "weight", "ref_kind", "ref_value")}
@@ -124,26 +115,26 @@ def _law(task: Task, constraints: Mapping[str, Constraint], outputs: tuple[str, 
             continue  # free output: weight 0
         arr["weight"][i] = 1.0
         force_gain = d.torque_gain_rad_per_s_nm if is_angle[i] else d.force_gain_m_per_s_n
-        if isinstance(c, PositionMode):
+        if isinstance(c, cm.PositionMode):
             arr["kp"][i] = _given(c.gain_per_s, d.position_gain_per_s)
             arr["ref_kind"][i] = REF_ENTRY if c.relative else REF_SETPOINT
             arr["ref_value"][i] = c.setpoint_si
-        elif isinstance(c, HoldMode):
+        elif isinstance(c, cm.HoldMode):
             arr["kp"][i] = _given(c.gain_per_s, d.position_gain_per_s)
             arr["ref_kind"][i] = REF_ENTRY
-        elif isinstance(c, VelocityMode):
+        elif isinstance(c, cm.VelocityMode):
             arr["ff"][i] = c.velocity_si
-        elif isinstance(c, ForceMode):
+        elif isinstance(c, cm.ForceMode):
             arr["kf"][i] = _given(c.gain_si, force_gain)
             arr["f_d"][i] = c.setpoint_si
-        elif isinstance(c, CompliantMode):
+        elif isinstance(c, cm.CompliantMode):
             gain = _given(c.gain_si, force_gain)
             arr["kf"][i] = gain
             arr["kp"][i] = gain * c.stiffness_si
             arr["ref_kind"][i] = REF_ENTRY
-        elif isinstance(c, SpiralMode | WiggleMode):
+        elif isinstance(c, cm.SpiralMode | cm.WiggleMode):
             # Position control around the entry value; the runtime moves y_ref and ff.
-            rows = [i, outputs.index(c.partner)] if isinstance(c, SpiralMode) else [i]
+            rows = [i, outputs.index(c.partner)] if isinstance(c, cm.SpiralMode) else [i]
             for r in rows:
                 arr["weight"][r] = 1.0
                 arr["kp"][r] = _given(c.gain_per_s, d.position_gain_per_s)

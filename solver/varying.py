@@ -13,7 +13,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Literal
 
-from dsl import model as m
+from dsl.control_modes import (
+    Constraint,
+    ForceMode,
+    PositionMode,
+    SpiralMode,
+    VelocityMode,
+    WiggleMode,
+)
 from dsl.expression_tree import Expr
 
 Kind = Literal["y_ref", "y_ref_entry", "ff", "f_d", "spiral", "wiggle"]
@@ -36,21 +43,21 @@ class VaryingSetpoint:
     params: tuple[float, ...] = ()
 
 
-def varying_setpoints(constraints: Mapping[str, m.Constraint],
+def varying_setpoints(constraints: Mapping[str, Constraint],
                       outputs: tuple[str, ...]) -> tuple[VaryingSetpoint, ...]:
     """The setpoints of one state that change while it lasts, in output order."""
     found: list[VaryingSetpoint] = []
     for i, name in enumerate(outputs):
         c = constraints.get(name)
-        if isinstance(c, m.PositionMode) and c.expr is not None:
+        if isinstance(c, PositionMode) and c.expr is not None:
             found.append(VaryingSetpoint("y_ref_entry" if c.relative else "y_ref", i, c.expr))
-        elif isinstance(c, m.VelocityMode) and c.expr is not None:
+        elif isinstance(c, VelocityMode) and c.expr is not None:
             found.append(VaryingSetpoint("ff", i, c.expr))
-        elif isinstance(c, m.ForceMode) and c.expr is not None:
+        elif isinstance(c, ForceMode) and c.expr is not None:
             found.append(VaryingSetpoint("f_d", i, c.expr))
-        elif isinstance(c, m.SpiralMode):
+        elif isinstance(c, SpiralMode):
             found.append(VaryingSetpoint("spiral", i, partner=outputs.index(c.partner),
                                          params=(c.pitch_m, c.speed_m_s, c.radius_m)))
-        elif isinstance(c, m.WiggleMode):
+        elif isinstance(c, WiggleMode):
             found.append(VaryingSetpoint("wiggle", i, params=(c.amplitude_si, c.frequency_hz)))
     return tuple(found)

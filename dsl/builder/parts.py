@@ -17,12 +17,16 @@ from pydantic import ValidationError
 from dsl import model as m
 from dsl.builder.caller import caller_pos, diagnostic
 from dsl.builder.quantities import DimensionError, Quantity, as_quantity, si_of
+from dsl.chains import AxisCoord, Fixed, RotateZYX, Translate
 from dsl.errors import TaskFileError
 from dsl.fields import keyed, q_of, renamed_key, required
+from dsl.node import Node
+from dsl.robot_spec import Limits, RobotSpec
 from dsl.robots import UR5E_FLANGE_SITE, UR5E_FT_SITE, UR5E_JOINT_NAMES
+from dsl.scene_spec import Distribution, SceneSpec, SensorSpec
 from dsl.units import dims_words
 
-NodeT = TypeVar("NodeT", bound=m.Node)
+NodeT = TypeVar("NodeT", bound=Node)
 
 
 def make(cls: type[NodeT], what: str, **fields: Any) -> NodeT:
@@ -36,7 +40,7 @@ def make(cls: type[NodeT], what: str, **fields: Any) -> NodeT:
         raise TaskFileError([diagnostic(f"{what}: {problems}", pos)]) from None
 
 
-def quantities(model: type[m.Node], **given: object) -> dict[str, float]:
+def quantities(model: type[Node], **given: object) -> dict[str, float]:
     """Keyword arguments named by the keys of ``model``'s quantity fields -> its SI fields;
     None (an optional argument not given) is left out, so the model's default holds.
 
@@ -61,90 +65,90 @@ def quantities(model: type[m.Node], **given: object) -> dict[str, float]:
             for key, value in given.items() if value is not None}
 
 
-_BUILDERS: dict[type[m.Node], str] = {m.Limits: "limits", m.RobotSpec: "ur5e",
-                                      m.SensorSpec: "ft_sensor", m.Defaults: "gains"}
+_BUILDERS: dict[type[Node], str] = {Limits: "limits", RobotSpec: "ur5e",
+                                    SensorSpec: "ft_sensor", m.Defaults: "gains"}
 
 
 # --- robot -----------------------------------------------------------------------------------
 
 
-def limits(**keys: Quantity) -> m.Limits:
+def limits(**keys: Quantity) -> Limits:
     """The safety limits: the run stops the robot when a measured value passes one.
 
     The keys of the ``limits`` line: ``force``, ``torque``, ``joint_speed`` (all required),
     ``raw_force``, ``raw_torque`` (the unfiltered wrench's; not given: ``force``, ``torque``).
     """
-    return make(m.Limits, "robot limits", **quantities(m.Limits, **keys))
+    return make(Limits, "robot limits", **quantities(Limits, **keys))
 
 
-def ur5e(*, limits: m.Limits, **keys: Quantity) -> m.RobotSpec:
+def ur5e(*, limits: Limits, **keys: Quantity) -> RobotSpec:
     """The built-in UR5e-class arm, its flange and wrist F/T sensor sites, with ``limits``
     and the robot's quantities: ``period`` (the control period, required)."""
-    return make(m.RobotSpec, "robot", model="ur5e", joints=UR5E_JOINT_NAMES,
+    return make(RobotSpec, "robot", model="ur5e", joints=UR5E_JOINT_NAMES,
                 flange=UR5E_FLANGE_SITE, ft_sensor=UR5E_FT_SITE, limits=limits,
-                **quantities(m.RobotSpec, **keys))
+                **quantities(RobotSpec, **keys))
 
 
 # --- scene -----------------------------------------------------------------------------------
 
 
-def ft_sensor(**keys: Quantity | None) -> m.SensorSpec:
+def ft_sensor(**keys: Quantity | None) -> SensorSpec:
     """The wrist force/torque sensor, by the keys of the ``sensor`` line: ``filter`` (the
     moving-average window, required), ``force_noise`` / ``torque_noise`` (std, 0 unless
     given), ``force_range`` / ``torque_range`` (where each axis saturates; not declared
     unless given), ``force_drift`` / ``torque_drift`` (bias random walk, 0 unless given),
     ``sample_period`` (1 ms unless given), ``latency`` (0 unless given). A datasheet
     ``preset`` is a key of the task files only."""
-    return make(m.SensorSpec, "sensor", **quantities(m.SensorSpec, **keys))
+    return make(SensorSpec, "sensor", **quantities(SensorSpec, **keys))
 
 
 def _distribution(kind: Literal["uniform", "normal", "fixed"], *values: Quantity
-                  ) -> m.Distribution:
+                  ) -> Distribution:
     qs = [as_quantity(v, f"a parameter of {kind}()") for v in values]
     for q in qs:
-        si_of(q, q_of(m.Distribution, "params_si"))
+        si_of(q, q_of(Distribution, "params_si"))
     for q in qs[1:]:
         if q.dims != qs[0].dims:
             raise DimensionError(f"the parameters of {kind}() mix {dims_words(qs[0].dims)} and "
                                  f"{dims_words(q.dims)}: {', '.join(map(str, qs))}")
-    return make(m.Distribution, f"{kind}()", kind=kind,
+    return make(Distribution, f"{kind}()", kind=kind,
                 params_si=tuple(q.value_si for q in qs), dims=qs[0].dims)
 
 
-def uniform(lo: Quantity, hi: Quantity) -> m.Distribution:
+def uniform(lo: Quantity, hi: Quantity) -> Distribution:
     """An uncertainty drawn uniformly from ``[lo, hi]`` per episode."""
     return _distribution("uniform", lo, hi)
 
 
-def normal(mean: Quantity, std: Quantity) -> m.Distribution:
+def normal(mean: Quantity, std: Quantity) -> Distribution:
     """An uncertainty drawn from a normal distribution per episode."""
     return _distribution("normal", mean, std)
 
 
-def constant(value: Quantity) -> m.Distribution:
+def constant(value: Quantity) -> Distribution:
     """An uncertainty pinned to one value (the task language's ``fixed``)."""
     return _distribution("fixed", value)
 
 
-def scene(name: str, *, sensor: m.SensorSpec,
-          **entries: int | float | str | Quantity | m.Distribution) -> m.SceneSpec:
+def scene(name: str, *, sensor: SensorSpec,
+          **entries: int | float | str | Quantity | Distribution) -> SceneSpec:
     """A built-in scene: keyword distributions are its uncertainties, other keywords its
     parameters (``slot=3``); quantities are given in SI."""
     params: dict[str, int | float | str] = {}
-    uncertainties: dict[str, m.Distribution] = {}
+    uncertainties: dict[str, Distribution] = {}
     for key, value in entries.items():
-        if isinstance(value, m.Distribution):
+        if isinstance(value, Distribution):
             uncertainties[key] = value
         elif isinstance(value, Quantity):
             params[key] = value.value_si
         else:
             params[key] = value
-    return make(m.SceneSpec, f"scene '{name}'", name=name, params=params,
+    return make(SceneSpec, f"scene '{name}'", name=name, params=params,
                 uncertainties=uncertainties, sensor=sensor)
 
 
-def estop_box(*, sensor: m.SensorSpec,
-              **entries: int | float | str | Quantity | m.Distribution) -> m.SceneSpec:
+def estop_box(*, sensor: SensorSpec,
+              **entries: int | float | str | Quantity | Distribution) -> SceneSpec:
     """The built-in e-stop button box scene (``slot=``, uncertainties ``box_x`` ... ``z_u``)."""
     return scene("estop_box", sensor=sensor, **entries)
 
@@ -165,36 +169,36 @@ def gains(**keys: Quantity | float | None) -> m.Defaults:
 # --- transforms ------------------------------------------------------------------------------
 
 
-def _axis(axis: str, coord: str) -> m.AxisCoord:
+def _axis(axis: str, coord: str) -> AxisCoord:
     if not isinstance(coord, str):
         raise TypeError(f"translate({axis}=...) takes a coordinate name such as '{axis}', "
                         f"got {coord!r}")
     sign: Literal[1, -1] = -1 if coord.startswith("-") else 1
-    return make(m.AxisCoord, f"translate({axis}=...)", axis=axis, coord=coord.lstrip("-"),
+    return make(AxisCoord, f"translate({axis}=...)", axis=axis, coord=coord.lstrip("-"),
                 sign=sign)
 
 
-def translate(uncertain: bool = False, **axes: str) -> m.Translate:
+def translate(uncertain: bool = False, **axes: str) -> Translate:
     """Translation along axes of the current frame, one coordinate each: ``translate(z="z")``.
 
     A leading ``-`` moves against the axis (``z="-z_u"``). ``uncertain=True`` makes the
     coordinates uncertainty coordinates (not controlled; estimated or sampled).
     """
-    return make(m.Translate, "translate()",
+    return make(Translate, "translate()",
                 axes=tuple(_axis(axis, coord) for axis, coord in axes.items()),
                 uncertain=uncertain)
 
 
-def rotate_zyx(phi: str, theta: str, psi: str, *, uncertain: bool = False) -> m.RotateZYX:
+def rotate_zyx(phi: str, theta: str, psi: str, *, uncertain: bool = False) -> RotateZYX:
     """ZYX Euler rotation ``Rz(phi) Ry(theta) Rx(psi)`` with the three coordinate names."""
-    return make(m.RotateZYX, "rotate_zyx()", coords=(phi, theta, psi), uncertain=uncertain)
+    return make(RotateZYX, "rotate_zyx()", coords=(phi, theta, psi), uncertain=uncertain)
 
 
 def fixed(*, xyz: tuple[Quantity, Quantity, Quantity] | None = None,
-          rpy: tuple[Quantity, Quantity, Quantity] | None = None) -> m.Fixed:
+          rpy: tuple[Quantity, Quantity, Quantity] | None = None) -> Fixed:
     """A constant transform: translation ``xyz`` (lengths), then rotation ``rpy`` (angles)."""
     fields: dict[str, tuple[float, ...]] = {}
     for field, values in (("xyz_m", xyz), ("rpy_rad", rpy)):
         if values is not None:
-            fields[field] = tuple(si_of(v, q_of(m.Fixed, field)) for v in values)
-    return make(m.Fixed, "fixed()", **fields)
+            fields[field] = tuple(si_of(v, q_of(Fixed, field)) for v in values)
+    return make(Fixed, "fixed()", **fields)

@@ -8,7 +8,7 @@ a unit is a :class:`Quantity`, which keeps the number as written and the unit, s
 condition built from it reads as the user wrote it (``Fz > 10 N``) and its SI value is
 computed exactly as a task file's ``"10 N"`` is. Adding or comparing quantities of
 different dimensions raises :class:`DimensionError` at the line that did it; the rules
-of signals (``Fz > 10 * mm``) are ``dsl.signal_typing``'s, applied as each operator runs.
+of signals (``Fz > 10 * mm``) are ``dsl.dimension_rules``', applied as each operator runs.
 """
 
 from __future__ import annotations

@@ -16,9 +16,9 @@ from typing import Literal, TypeVar
 
 from dsl.builder.caller import caller_pos
 from dsl.builder.quantities import DimensionError, Quantity, Unit, as_quantity, example
+from dsl.dimension_rules import TypeProblem, arith_dims, compare_dims, same_dims, snap_dims
 from dsl.errors import SourcePos
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
-from dsl.signal_typing import TypeProblem, arith_dims, compare_dims, same_dims, snap_dims
 from dsl.units import DIMENSIONLESS, FORCE, TIME, TORQUE, Dims, div
 
 T = TypeVar("T")

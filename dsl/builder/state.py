@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
+from dsl import control_modes as cm
 from dsl import model as m
 from dsl.builder.caller import caller_pos
 from dsl.builder.parts import make
@@ -25,6 +26,7 @@ from dsl.builder.signal_objects import Signal, as_condition
 from dsl.errors import SourcePos
 from dsl.expression_tree import Name
 from dsl.fields import q_of
+from dsl.node import Node
 
 
 class Named(Protocol):
@@ -57,7 +59,7 @@ def output_name(out: Output) -> str:
     raise TypeError(f"a constraint acts on an output: its handle or its name, got {out!r}")
 
 
-def _checked(value: object, model: type[m.Node], field: str) -> Quantity:
+def _checked(value: object, model: type[Node], field: str) -> Quantity:
     """``value`` as a quantity for ``model.field``: finite and in its range (dsl.fields)."""
     q = as_quantity(value, q_of(model, field).what)
     si_of(q, q_of(model, field))
@@ -85,8 +87,8 @@ class StateBuilder:
         self._record = record
         self._base = f"{section}.{name}"
         self._run: m.ElementRun | None = None
-        self._constraints: dict[str, tuple[m.Constraint, SourcePos | None]] = {}
-        self._claimed: dict[str, tuple[m.Constraint, SourcePos | None]] = {}  # by a spiral
+        self._constraints: dict[str, tuple[cm.Constraint, SourcePos | None]] = {}
+        self._claimed: dict[str, tuple[cm.Constraint, SourcePos | None]] = {}  # by a spiral
         self._stores: list[m.Store] = []
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
@@ -98,7 +100,7 @@ class StateBuilder:
 
     # --- constraints ---------------------------------------------------------------------
 
-    def _constrain(self, out: Output, mode: m.Constraint, pos: SourcePos | None,
+    def _constrain(self, out: Output, mode: cm.Constraint, pos: SourcePos | None,
                    quantities: dict[str, Quantity]) -> None:
         name = output_name(out)
         path = f"{self._base}.constraints.{name}"
@@ -116,9 +118,9 @@ class StateBuilder:
             self._record.quantity(key, q, pos)
 
     def _rate(self, gain: Quantity | None) -> float | None:
-        return None if gain is None else si_of(gain, q_of(m.PositionMode, "gain_per_s"))
+        return None if gain is None else si_of(gain, q_of(cm.PositionMode, "gain_per_s"))
 
-    def _effort(self, mode: type[m.ForceMode | m.CompliantMode], field: str,
+    def _effort(self, mode: type[cm.ForceMode | cm.CompliantMode], field: str,
                 value: Quantity, gain: Quantity | None
                 ) -> tuple[float, float | None, dict[str, Quantity]]:
         """The setpoint or stiffness ``field`` and the optional gain of a force or
@@ -137,13 +139,13 @@ class StateBuilder:
         ``relative``); ``gain`` [1/s] overrides the default position gain."""
         pos = caller_pos()
         if isinstance(setpoint, Signal):  # read every tick: ``1 * mm_s * time_in_state``
-            mode = m.PositionMode(setpoint_si=0.0, expr=setpoint.node, relative=relative,
-                                  gain_per_s=self._rate(gain), pos=pos)
+            mode = cm.PositionMode(setpoint_si=0.0, expr=setpoint.node, relative=relative,
+                                   gain_per_s=self._rate(gain), pos=pos)
             self._constrain(out, mode, pos, {})
             return
-        q = _checked(setpoint, m.PositionMode, "setpoint_si")
-        mode = m.PositionMode(setpoint_si=q.value_si, relative=relative,
-                              gain_per_s=self._rate(gain), pos=pos)
+        q = _checked(setpoint, cm.PositionMode, "setpoint_si")
+        mode = cm.PositionMode(setpoint_si=q.value_si, relative=relative,
+                               gain_per_s=self._rate(gain), pos=pos)
         self._constrain(out, mode, pos, {"position": q})
 
     def hold(self, *outs: Output, gain: Quantity | None = None) -> None:
@@ -151,7 +153,7 @@ class StateBuilder:
         pos = caller_pos()
         rate = self._rate(gain)
         for out in outs:
-            self._constrain(out, m.HoldMode(gain_per_s=rate, pos=pos), pos, {})
+            self._constrain(out, cm.HoldMode(gain_per_s=rate, pos=pos), pos, {})
 
     def move(self, out: Output, velocity: Quantity | Signal, *,
              profile: str | None = None) -> None:
@@ -163,12 +165,12 @@ class StateBuilder:
         pos = caller_pos()
         where = pos if profile is not None else None
         if isinstance(velocity, Signal):  # read every tick
-            self._constrain(out, m.VelocityMode(velocity_si=0.0, expr=velocity.node, pos=pos,
-                                                profile=profile, profile_pos=where), pos, {})
+            self._constrain(out, cm.VelocityMode(velocity_si=0.0, expr=velocity.node, pos=pos,
+                                                 profile=profile, profile_pos=where), pos, {})
             return
-        q = _checked(velocity, m.VelocityMode, "velocity_si")
-        self._constrain(out, m.VelocityMode(velocity_si=q.value_si, pos=pos, profile=profile,
-                                            profile_pos=where), pos, {"velocity": q})
+        q = _checked(velocity, cm.VelocityMode, "velocity_si")
+        self._constrain(out, cm.VelocityMode(velocity_si=q.value_si, pos=pos, profile=profile,
+                                             profile_pos=where), pos, {"velocity": q})
 
     def force(self, out: Output, setpoint: Quantity | Signal, *,
               gain: Quantity | None = None) -> None:
@@ -176,22 +178,22 @@ class StateBuilder:
         an angle output); ``gain`` overrides the default force or torque gain."""
         pos = caller_pos()
         if isinstance(setpoint, Signal):  # read every tick
-            kept = {} if gain is None else {"gain": _checked(gain, m.ForceMode, "gain_si")}
-            mode = m.ForceMode(setpoint_si=0.0, expr=setpoint.node,
-                               gain_si=kept["gain"].value_si if kept else None, pos=pos)
+            kept = {} if gain is None else {"gain": _checked(gain, cm.ForceMode, "gain_si")}
+            mode = cm.ForceMode(setpoint_si=0.0, expr=setpoint.node,
+                                gain_si=kept["gain"].value_si if kept else None, pos=pos)
             self._constrain(out, mode, pos, kept)
             return
-        value, g, kept = self._effort(m.ForceMode, "setpoint_si", setpoint, gain)
-        self._constrain(out, m.ForceMode(setpoint_si=value, gain_si=g, pos=pos), pos, kept)
+        value, g, kept = self._effort(cm.ForceMode, "setpoint_si", setpoint, gain)
+        self._constrain(out, cm.ForceMode(setpoint_si=value, gain_si=g, pos=pos), pos, kept)
 
     def spiral(self, out: Output, partner: Output, *, pitch: Quantity, speed: Quantity,
                radius: Quantity, gain: Quantity | None = None) -> None:
         """A spiral search in the plane of ``out`` and ``partner`` (two length outputs)
         around their entry values (docs/language.md, "Search patterns")."""
         pos = caller_pos()
-        fields = {f: si_of(v, q_of(m.SpiralMode, f)) for f, v in
+        fields = {f: si_of(v, q_of(cm.SpiralMode, f)) for f, v in
                   (("pitch_m", pitch), ("speed_m_s", speed), ("radius_m", radius))}
-        mode = make(m.SpiralMode, "spiral()", partner=output_name(partner),
+        mode = make(cm.SpiralMode, "spiral()", partner=output_name(partner),
                     gain_per_s=self._rate(gain), **fields)
         self._constrain(out, mode, pos, {})
         self._claim(partner, mode, pos)
@@ -200,13 +202,13 @@ class StateBuilder:
                gain: Quantity | None = None) -> None:
         """A sine of ``amplitude`` at ``frequency`` around the entry value of ``out``."""
         pos = caller_pos()
-        q = _checked(amplitude, m.WiggleMode, "amplitude_si")
-        mode = make(m.WiggleMode, "wiggle()", amplitude_si=q.value_si,
-                    frequency_hz=si_of(frequency, q_of(m.WiggleMode, "frequency_hz")),
+        q = _checked(amplitude, cm.WiggleMode, "amplitude_si")
+        mode = make(cm.WiggleMode, "wiggle()", amplitude_si=q.value_si,
+                    frequency_hz=si_of(frequency, q_of(cm.WiggleMode, "frequency_hz")),
                     gain_per_s=self._rate(gain))
         self._constrain(out, mode, pos, {"wiggle": q})
 
-    def _claim(self, out: Output, mode: m.Constraint, pos: SourcePos | None) -> None:
+    def _claim(self, out: Output, mode: cm.Constraint, pos: SourcePos | None) -> None:
         """The spiral's second output: taken, so that another constraint on it is refused."""
         name = output_name(out)
         if name in self._constraints or name in self._claimed:
@@ -219,8 +221,8 @@ class StateBuilder:
                   gain: Quantity | None = None) -> None:
         """A spring of ``stiffness`` around the entry value of ``out``."""
         pos = caller_pos()
-        value, g, kept = self._effort(m.CompliantMode, "stiffness_si", stiffness, gain)
-        mode = make(m.CompliantMode, "compliant()", stiffness_si=value, gain_si=g)
+        value, g, kept = self._effort(cm.CompliantMode, "stiffness_si", stiffness, gain)
+        mode = make(cm.CompliantMode, "compliant()", stiffness_si=value, gain_si=g)
         self._constrain(out, mode, pos, kept)
 
     def store(self, name: str, value: Signal, *, on_exit: bool = False) -> Signal:
@@ -286,7 +288,7 @@ class StateBuilder:
 
     # --- the model -----------------------------------------------------------------------
 
-    def constraints_in(self, output_order: list[str]) -> dict[str, m.Constraint]:
+    def constraints_in(self, output_order: list[str]) -> dict[str, cm.Constraint]:
         """The constraints given, in the task's output order (then any others)."""
         rank = {name: i for i, name in enumerate(output_order)}
         names = sorted(self._constraints, key=lambda n: rank.get(n, len(rank)))

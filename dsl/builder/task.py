@@ -29,12 +29,15 @@ from dsl.builder.quantities import Quantity, as_quantity, parameter
 from dsl.builder.record import Record
 from dsl.builder.signal_objects import Signal
 from dsl.builder.state import FinalState, StateBuilder, Target, target_name
+from dsl.chains import Chain, Fixed, FrameSpec, RotateZYX, Transform, Translate
 from dsl.checks import check_task, setpoint_units
 from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError, TaskWarning
 from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.params import check_params
+from dsl.robot_spec import RobotSpec
+from dsl.scene_spec import SceneSpec
 from dsl.trees import TaskTree
 from dsl.units import ANGLE, LENGTH, Dims
 
@@ -53,12 +56,12 @@ class ChainBuilder:
         self.frames = frames
         self.pos = pos
         self._record = record
-        self._links: dict[str, tuple[m.Transform, ...]] = {}
+        self._links: dict[str, tuple[Transform, ...]] = {}
 
-    def _link(self, link: str, transforms: tuple[m.Transform, ...]) -> ChainBuilder:
+    def _link(self, link: str, transforms: tuple[Transform, ...]) -> ChainBuilder:
         pos = caller_pos()
         path = f"chains.{self.name}.{link}"
-        bad = [t for t in transforms if not isinstance(t, m.Translate | m.RotateZYX | m.Fixed)]
+        bad = [t for t in transforms if not isinstance(t, Translate | RotateZYX | Fixed)]
         if bad:
             raise TypeError(f"a link is made of translate(), rotate_zyx() and fixed(); got "
                             f"{bad[0]!r}")
@@ -69,15 +72,15 @@ class ChainBuilder:
         self._record.at(path, pos)
         return self
 
-    def o1_f1(self, *transforms: m.Transform) -> ChainBuilder:
+    def o1_f1(self, *transforms: Transform) -> ChainBuilder:
         """The link from the object frame o1 to the feature frame f1."""
         return self._link("o1_f1", transforms)
 
-    def f1_f2(self, *transforms: m.Transform) -> ChainBuilder:
+    def f1_f2(self, *transforms: Transform) -> ChainBuilder:
         """The link between the two feature frames."""
         return self._link("f1_f2", transforms)
 
-    def f2_o2(self, *transforms: m.Transform) -> ChainBuilder:
+    def f2_o2(self, *transforms: Transform) -> ChainBuilder:
         """The link from the feature frame f2 to the object frame o2."""
         return self._link("f2_o2", transforms)
 
@@ -85,20 +88,20 @@ class ChainBuilder:
         """The dimension of every coordinate declared so far (length or angle)."""
         dims: dict[str, Dims] = {}
         for t in (t for link in self._links.values() for t in link):
-            if isinstance(t, m.Translate):
+            if isinstance(t, Translate):
                 dims.update((a.coord, LENGTH) for a in t.axes)
-            elif isinstance(t, m.RotateZYX):
+            elif isinstance(t, RotateZYX):
                 dims.update((c, ANGLE) for c in t.coords)
         return dims
 
-    def build(self) -> m.Chain:
+    def build(self) -> Chain:
         for link in LINKS:
             if link not in self._links:
                 self._record.problem(f"chain '{self.name}' has no {link} link: call "
                                      f".{link}(...) on it", self.pos, f"chains.{self.name}")
         o1, f1, f2, o2 = self.frames
         links: dict[str, Any] = {link: self._links.get(link, ()) for link in LINKS}
-        return m.Chain(o1=o1, f1=f1, f2=f2, o2=o2, pos=self.pos, **links)
+        return Chain(o1=o1, f1=f1, f2=f2, o2=o2, pos=self.pos, **links)
 
 
 class TaskBuilder:
@@ -108,8 +111,8 @@ class TaskBuilder:
     are the model's robot, scene and defaults sections, given whole.
     """
 
-    def __init__(self, name: str, description: str = "", *, robot: m.RobotSpec,
-                 scene: m.SceneSpec, gains: m.Defaults) -> None:
+    def __init__(self, name: str, description: str = "", *, robot: RobotSpec,
+                 scene: SceneSpec, gains: m.Defaults) -> None:
         self.pos = caller_pos()
         self.name = name
         self.description = description
@@ -119,7 +122,7 @@ class TaskBuilder:
         for key, node in (("robot", robot), ("scene", scene), ("defaults", gains)):
             self._record.at(key, node.pos)
         self._params: dict[str, m.Param] = {}
-        self._frames: dict[str, m.FrameSpec] = {}
+        self._frames: dict[str, FrameSpec] = {}
         self._chains: dict[str, ChainBuilder] = {}
         self._outputs: dict[str, m.Output] = {}
         self._final: dict[str, FinalState] = {}
@@ -180,7 +183,7 @@ class TaskBuilder:
                             "one of scene='...' or robot='...'")
         source, ref = ("scene", scene) if scene is not None else ("robot", robot)
         if self._unique("frame", name, self._frames, pos, f"frames.{name}"):
-            self._frames[name] = make(m.FrameSpec, f"frame '{name}'", source=source, ref=ref)
+            self._frames[name] = make(FrameSpec, f"frame '{name}'", source=source, ref=ref)
         return name
 
     def chain(self, name: str, *, o1: str, f1: str, f2: str, o2: str) -> ChainBuilder:

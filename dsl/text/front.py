@@ -2,9 +2,10 @@
 
 The text is parsed by :mod:`dsl.text.parser` (grammar ``dsl/task.lark``); each top-level
 statement is then read by one function of the table ``_SECTIONS`` below, into the fields
-of the model. States live in :mod:`dsl.text.states`, the reading machinery in
-:mod:`dsl.text.reader`. Key paths and the model are the YAML front end's, so
-``dsl.checks`` runs unchanged and ``load_text(yaml) == load_text(task)`` for one task.
+of the model. States live in :mod:`dsl.text.states`, frames and chains in
+:mod:`dsl.text.chains`, the reading machinery in :mod:`dsl.text.reader`. Key paths and the
+model are the YAML front end's, so ``dsl.checks`` runs unchanged and
+``load_text(yaml) == load_text(task)`` for one task.
 
 A model node's ``pos`` is where its statement (or, for a link's transform, its keyword)
 starts; a transition and a timeout sit at their target state's name, as in YAML.
@@ -23,6 +24,9 @@ from dsl.expression_tree import Expr, Name
 from dsl.fields import keyed, q_of, required
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_fillable, preset_problem
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import Distribution, SceneSpec, SensorSpec
+from dsl.text.chains import read_chain, read_frame
 from dsl.text.elements import read_element
 from dsl.text.estimators import read_estimator
 from dsl.text.parser import parse_tree
@@ -36,7 +40,7 @@ Fields = dict[str, Any]
 # --- robot ---------------------------------------------------------------------------------
 
 
-def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
+def _robot(b: Builder, tree: Tree[Token]) -> RobotSpec:
     fields: Fields = {}
     head = tree.children[0]
     if isinstance(head, Token):
@@ -44,7 +48,7 @@ def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
         b.mark_value("robot.model", head)
     seen: dict[str, Any] = {}
     failed = False
-    quantities = keyed(m.RobotSpec)
+    quantities = keyed(RobotSpec)
     for item in subtrees(tree):
         word = str(item.data)
         path = f"robot.{word}"
@@ -67,21 +71,21 @@ def _robot(b: Builder, tree: Tree[Token]) -> m.RobotSpec:
                 fields[field] = b.field_value(args[0], path, q)
             elif word == "home":
                 fields["home_q_rad"] = tuple(
-                    b.field_value(q, f"{path}[{i}]", q_of(m.RobotSpec, "home_q_rad"))
+                    b.field_value(q, f"{path}[{i}]", q_of(RobotSpec, "home_q_rad"))
                     for i, q in enumerate(args))
             else:
-                fields["limits"] = keyed_line(b, item, "limit", m.Limits, "robot.limits",
+                fields["limits"] = keyed_line(b, item, "limit", Limits, "robot.limits",
                                           "the limits line")
         except Skip:
             failed = True
     supplied = preset_fillable("RobotSpec", fields)  # what a named interface preset gives
     need = [k for k, (f, _) in quantities.items()
-            if required(m.RobotSpec, f) and f not in supplied]
+            if required(RobotSpec, f) and f not in supplied]
     require(b, seen, ["flange", *need, "limits"], tree, "robot",
              "the robot block")
     if failed:
         raise Skip("robot")
-    return b.build(m.RobotSpec, fields, tree, "robot")
+    return b.build(RobotSpec, fields, tree, "robot")
 
 
 Item = Tree[Token] | Token
@@ -99,11 +103,11 @@ def _param(b: Builder, tree: Tree[Token]) -> tuple[str, int | float | str]:
 _DISTRIBUTIONS = {"uniform": 2, "normal": 2, "fixed": 1}
 
 
-def _uncertain(b: Builder, tree: Tree[Token], path: str) -> m.Distribution:
+def _uncertain(b: Builder, tree: Tree[Token], path: str) -> Distribution:
     kind_tok, *qtrees = tree.children[2:]
     assert isinstance(kind_tok, Token)
     kind = b.choice(kind_tok, list(_DISTRIBUTIONS), "distribution", path)
-    params = q_of(m.Distribution, "params_si")
+    params = q_of(Distribution, "params_si")
     qs = [b.quantity(q, f"{path}[{i}]") for i, q in enumerate(qtrees)]
     for i, q in enumerate(qtrees):
         b.field_value(q, f"{path}[{i}]", params)
@@ -115,15 +119,15 @@ def _uncertain(b: Builder, tree: Tree[Token], path: str) -> m.Distribution:
     if len({q.dims for q in qs}) > 1:
         raise b.fail(kind_tok, f"the two values of {kind} must have one dimension; got "
                      f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}", path)
-    return b.build(m.Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
-                                    "dims": qs[0].dims}, tree, path)
+    return b.build(Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
+                                  "dims": qs[0].dims}, tree, path)
 
 
-def _scene(b: Builder, tree: Tree[Token]) -> m.SceneSpec:
+def _scene(b: Builder, tree: Tree[Token]) -> SceneSpec:
     head = tree.children[0]
     assert isinstance(head, Token)
     params: dict[str, int | float | str] = {}
-    uncertainties: dict[str, m.Distribution] = {}
+    uncertainties: dict[str, Distribution] = {}
     fields: Fields = {"name": b.text_of(head), "params": params,
                       "uncertainties": uncertainties}
     b.mark_value("scene.name", head)
@@ -146,107 +150,17 @@ def _scene(b: Builder, tree: Tree[Token]) -> m.SceneSpec:
             else:
                 b.once(seen, "sensor", item, "the 'sensor' line", "scene.sensor")
                 b.mark("scene.sensor", item)
-                fields["sensor"] = keyed_line(b, item, "sensor_item", m.SensorSpec,
+                fields["sensor"] = keyed_line(b, item, "sensor_item", SensorSpec,
                                           "scene.sensor", "the sensor line")
         except Skip:
             failed = True
     require(b, seen, ["sensor"], tree, "scene", "the scene block")
     if failed:
         raise Skip("scene")
-    return b.build(m.SceneSpec, fields, tree, "scene")
+    return b.build(SceneSpec, fields, tree, "scene")
 
 
-# --- frames, chains, outputs ------------------------------------------------------------------
-
-def _frame(b: Builder, tree: Tree[Token], path: str) -> m.FrameSpec:
-    _, source, ref = tree.children
-    assert isinstance(source, Token)
-    kind = b.choice(source, ["scene", "robot"], "frame source", path)
-    b.mark_value(f"{path}.{kind}", ref)
-    return b.build(m.FrameSpec, {"source": kind, "ref": b.text_of(ref)}, tree, path)
-
-
-def _translate(b: Builder, tree: Tree[Token], path: str) -> m.Translate:
-    axes = []
-    for i, ax in enumerate(subtrees(tree, "axis")):
-        axis_tok, minus, coord = ax.children
-        assert isinstance(axis_tok, Token)
-        axis = b.choice(axis_tok, ["x", "y", "z"], "axis", f"{path}.axes[{i}]")
-        name = str(coord) if coord is not None else axis
-        axes.append(b.build(m.AxisCoord, {"axis": axis, "coord": name,
-                                          "sign": -1 if minus is not None else 1}, ax, path))
-    return b.build(m.Translate, {"axes": tuple(axes), "uncertain": tree.children[0] is not None},
-                   tree, path)
-
-
-def _fixed(b: Builder, tree: Tree[Token], path: str) -> m.Fixed:
-    if tree.children[0] is not None:
-        raise b.fail(tree, "a fixed transform has no coordinates; 'uncertain' applies to "
-                     "translate and rotate_zyx", path)
-    fields: Fields = {}
-    for vec in subtrees(tree, "vector"):
-        name_tok, *qtrees = vec.children
-        assert isinstance(name_tok, Token)
-        parts = {q_of(m.Fixed, f).key: f for f in ("xyz_m", "rpy_rad")}
-        name = b.choice(name_tok, list(parts), "fixed part", path)
-        field = parts[name]
-        if field in fields:
-            raise b.fail(vec, f"{name} is given twice in one fixed transform", path)
-        if len(qtrees) != 3:
-            raise b.fail(vec, f"{name} takes three values, got {len(qtrees)}", path)
-        fields[field] = tuple(b.field_value(q, f"{path}.{name}[{i}]", q_of(m.Fixed, field))
-                              for i, q in enumerate(qtrees))
-    return b.build(m.Fixed, fields, tree, path)
-
-
-def _transform(b: Builder, tree: Tree[Token], path: str) -> Any:
-    if tree.data == "translate":
-        return _translate(b, tree, path)
-    if tree.data == "rotate":
-        coords = tuple(str(t) for t in tokens(tree) if t.type == "NAME")
-        return b.build(m.RotateZYX, {"coords": coords, "uncertain": tree.children[0] is not None},
-                       tree, path)
-    return _fixed(b, tree, path)
-
-
-_LINKS = ["o1_f1", "f1_f2", "f2_o2"]
-
-
-def _chain(b: Builder, tree: Tree[Token], path: str) -> m.Chain:
-    _, o1, f1, f2, o2, *links = tree.children
-    fields: Fields = {}
-    for key, tok in zip(("o1", "f1", "f2", "o2"), (o1, f1, f2, o2), strict=True):
-        b.mark(f"{path}.{key}", tok, anchor=False)
-        fields[key] = str(tok)
-    seen: dict[str, Any] = {}
-    failed = False
-    for link in links:
-        assert isinstance(link, Tree)
-        name_tok = link.children[0]
-        assert isinstance(name_tok, Token)
-        try:
-            name = b.choice(name_tok, _LINKS, "link", f"{path}.{name_tok}")
-            sub = f"{path}.{name}"
-            b.once(seen, name, link, f"link {name}", sub)
-            b.mark(sub, link)
-            out = []
-            for i, t in enumerate(subtrees(link)):
-                b.mark(f"{sub}[{i}]", t, anchor=False)
-                try:
-                    out.append(_transform(b, t, f"{sub}[{i}]"))
-                except Skip:
-                    failed = True
-            fields[name] = tuple(out)
-        except Skip:
-            failed = True
-    missing = [k for k in _LINKS if k not in seen]
-    if missing and not failed:
-        b.fail(tree, f"missing link {', '.join(missing)} in chain '{tree.children[0]}': a chain "
-               "gives o1_f1, f1_f2 and f2_o2", f"{path}.{missing[0]}")
-    if failed or missing:
-        raise Skip(path)
-    return b.build(m.Chain, fields, tree, path)
-
+# --- outputs -------------------------------------------------------------------------------
 
 def _output(b: Builder, tree: Tree[Token], outputs: dict[str, m.Output]) -> None:
     pairs: list[tuple[Token, Expr]]
@@ -355,9 +269,9 @@ class _Task:
         elif kind == "scene":
             self.one("scene", tree, "the scene block", _scene, "scene")
         elif kind == "frame":
-            self.named("frames", tree, "frame", _frame)
+            self.named("frames", tree, "frame", read_frame)
         elif kind == "chain":
-            self.named("chains", tree, "chain", _chain)
+            self.named("chains", tree, "chain", read_chain)
         elif kind in ("outputs", "output"):
             self.seen.setdefault("outputs", tree)
             _output(self.b, tree, self.fields["outputs"])

@@ -24,6 +24,8 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.fields import quantity_fields
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import SensorSpec
 
 
 class LayoutError(Exception):
@@ -120,7 +122,7 @@ _INSTEAD = {
     "uncertainties": "each uncertainty is one line: 'uncertain NAME uniform(-3 mm, 3 mm)'",
     # The old YAML keys of quantity fields (dsl.fields.Q.renamed): 'max_force' -> 'force'.
     **{old: f"'{old}' is an old YAML key; {q.what} is written '{q.key} ...'"
-       for model in (m.RobotSpec, m.Limits, m.SensorSpec, m.Defaults)
+       for model in (RobotSpec, Limits, SensorSpec, m.Defaults)
        for _, q in quantity_fields(model) for old in q.renamed},
 }
 

@@ -15,6 +15,7 @@ from typing import Any, TypeVar
 from lark import Token, Tree
 
 from dsl import model as m
+from dsl.control_modes import CompliantMode, ForceMode, HoldMode, PositionMode, VelocityMode
 from dsl.elements import Element
 from dsl.fields import q_of
 from dsl.text.patterns import PATTERNS, read_pattern
@@ -33,9 +34,9 @@ def _gain(b: Builder, tree: Any, path: str, position: bool) -> dict[str, float]:
         return {}
     q = tree.children[0]
     if position:
-        return {"gain_per_s": b.field_value(q, f"{path}.gain", q_of(m.PositionMode,
+        return {"gain_per_s": b.field_value(q, f"{path}.gain", q_of(PositionMode,
                                                                     "gain_per_s"))}
-    return {"gain_si": b.keep(q, f"{path}.gain", q_of(m.ForceMode, "gain_si"))}
+    return {"gain_si": b.keep(q, f"{path}.gain", q_of(ForceMode, "gain_si"))}
 
 
 def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
@@ -45,30 +46,30 @@ def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
         return read_pattern(b, tree, path)
     if kind in ("move_to", "move_by"):
         value, expr = b.setpoint(args[1], f"{path}.position",
-                                 q_of(m.PositionMode, "setpoint_si"))
+                                 q_of(PositionMode, "setpoint_si"))
         fields = {"setpoint_si": value, "expr": expr,
                   "relative": kind == "move_by", **_gain(b, args[2], path, True)}
-        return b.build(m.PositionMode, fields, tree, path)
+        return b.build(PositionMode, fields, tree, path)
     if kind == "move_at":
         velocity, expr = b.setpoint(args[1], f"{path}.velocity",
-                                    q_of(m.VelocityMode, "velocity_si"))
+                                    q_of(VelocityMode, "velocity_si"))
         named: dict[str, Any] = {}
         if isinstance(args[2], Tree):  # profile "FILE": a learned approach model
             where = args[2].children[0]
             b.mark(f"{path}.profile", where, anchor=False)
             named = {"profile": b.text_of(where), "profile_pos": b.pos(where)}
-        return b.build(m.VelocityMode, {"velocity_si": velocity, "expr": expr, **named},
+        return b.build(VelocityMode, {"velocity_si": velocity, "expr": expr, **named},
                        tree, path)
     if kind == "hold":
-        return b.build(m.HoldMode, _gain(b, args[-1], path, True), tree, path)
+        return b.build(HoldMode, _gain(b, args[-1], path, True), tree, path)
     if kind == "force":
-        value, expr = b.setpoint(args[1], f"{path}.force", q_of(m.ForceMode, "setpoint_si"))
+        value, expr = b.setpoint(args[1], f"{path}.force", q_of(ForceMode, "setpoint_si"))
         fields = {"setpoint_si": value, "expr": expr, **_gain(b, args[2], path, False)}
-        return b.build(m.ForceMode, fields, tree, path)
+        return b.build(ForceMode, fields, tree, path)
     fields = {"stiffness_si": b.keep(args[1], f"{path}.compliant.stiffness",
-                                     q_of(m.CompliantMode, "stiffness_si")),
+                                     q_of(CompliantMode, "stiffness_si")),
               **_gain(b, args[2], path, False)}
-    return b.build(m.CompliantMode, fields, tree, path, {"stiffness_si": "compliant.stiffness"})
+    return b.build(CompliantMode, fields, tree, path, {"stiffness_si": "compliant.stiffness"})
 
 
 class StateFields:

@@ -19,11 +19,15 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from dsl import control_modes as cm
 from dsl import model as m
+from dsl.chains import Fixed, RotateZYX, Transform
 from dsl.elements import Element, own_parts
 from dsl.expression_tree import Name
 from dsl.fields import default, keyed, q_of, required
+from dsl.node import Node
 from dsl.presets import preset_values
+from dsl.robot_spec import RobotSpec
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.stored import store_text
 from dsl.text.estimators import estimator_lines
@@ -97,7 +101,7 @@ class _Writer:
                 return written
         return format_quantity(value_si, dims)
 
-    def keyed(self, node: m.Node, section: str) -> list[str]:
+    def keyed(self, node: Node, section: str) -> list[str]:
         """``word quantity`` of each quantity field of ``node`` that is required or not at
         its default, in field order (the keys and units come from ``dsl.fields``)."""
         model = type(node)
@@ -140,7 +144,7 @@ class _Writer:
         for part in self.keyed(r, "robot"):
             self.add(part, 1, (f"robot.{part.split()[0]}",))
         if r.home_q_rad is not None:
-            angle = q_of(m.RobotSpec, "home_q_rad").dims
+            angle = q_of(RobotSpec, "home_q_rad").dims
             assert angle is not None
             home = ", ".join(self.q(f"robot.home[{i}]", v, angle, r.src(f"home_q_rad[{i}]"))
                              for i, v in enumerate(r.home_q_rad))
@@ -166,11 +170,11 @@ class _Writer:
             self.add(f"frame {name} = {frame.source} {text(frame.ref)}",
                      anchors=(f"frames.{name}",), blank=i == 0)
 
-    def transform(self, t: m.Transform, path: str) -> str:
-        if isinstance(t, m.Fixed):
+    def transform(self, t: Transform, path: str) -> str:
+        if isinstance(t, Fixed):
             parts = ["fixed"]
             for field in ("xyz_m", "rpy_rad"):
-                values, q = getattr(t, field), q_of(m.Fixed, field)
+                values, q = getattr(t, field), q_of(Fixed, field)
                 name, dims = q.key, q.dims
                 assert dims is not None
                 if any(values):
@@ -180,7 +184,7 @@ class _Writer:
                     parts.append(f"{name}({shown})")
             return " ".join(parts)
         prefix = "uncertain " if t.uncertain else ""
-        if isinstance(t, m.RotateZYX):
+        if isinstance(t, RotateZYX):
             return f"{prefix}rotate_zyx {' '.join(t.coords)}"
         axes = [a.axis if (a.coord == a.axis and a.sign == 1)
                 else f"{a.axis}={'-' if a.sign < 0 else ''}{a.coord}" for a in t.axes]
@@ -230,7 +234,7 @@ class _Writer:
 
     # --- states -------------------------------------------------------------------------
 
-    def constraint(self, out: str, c: m.Constraint, path: str) -> str:
+    def constraint(self, out: str, c: cm.Constraint, path: str) -> str:
         out_dims = self.dims.get(out, DIMENSIONLESS)
 
         def dims(field: str) -> Dims:
@@ -241,27 +245,27 @@ class _Writer:
             return expr.to_text() if expr is not None else self.q(f"{path}.{field}", value,
                                                                    d, c.src(src))
 
-        if isinstance(c, m.PositionMode):
+        if isinstance(c, cm.PositionMode):
             how = "by" if c.relative else "to"
             setpoint = varying("position", c.setpoint_si, out_dims, "setpoint_si")
             return f"move {out} {how} {setpoint}" + self.gain(path, c, "gain_per_s",
                                                                dims("gain"))
-        if isinstance(c, m.VelocityMode):
+        if isinstance(c, cm.VelocityMode):
             speed = varying("velocity", c.velocity_si, dims("velocity"), "velocity_si")
             profile = f" profile {quoted(c.profile)}" if c.profile is not None else ""
             return f"move {out} at {speed}{profile}"
-        if isinstance(c, m.ForceMode):
+        if isinstance(c, cm.ForceMode):
             force = varying("force", c.setpoint_si, dims("force"), "setpoint_si")
             return f"force {out} {force}" + self.gain(path, c, "gain_si", dims("gain"))
-        if isinstance(c, m.SpiralMode | m.WiggleMode):
+        if isinstance(c, cm.SpiralMode | cm.WiggleMode):
             return self.pattern(out, c, path)
-        assert isinstance(c, m.CompliantMode)
+        assert isinstance(c, cm.CompliantMode)
         stiffness = self.q(f"{path}.compliant.stiffness", c.stiffness_si, dims("stiffness"),
                            c.src("stiffness_si"))
         return f"compliant {out} stiffness {stiffness}" + self.gain(path, c, "gain_si",
                                                                      dims("gain"))
 
-    def pattern(self, out: str, c: m.SpiralMode | m.WiggleMode, path: str) -> str:
+    def pattern(self, out: str, c: cm.SpiralMode | cm.WiggleMode, path: str) -> str:
         """``spiral x y pitch ... speed ... radius ...`` or ``wiggle psi amplitude ...``."""
         def word(field: str) -> str:
             q = q_of(type(c), field)
@@ -271,28 +275,28 @@ class _Writer:
                 text = format_frequency(getattr(c, field))
             return f"{q.key} {text}"
 
-        rate = q_of(m.SpiralMode, "gain_per_s").dims
+        rate = q_of(cm.SpiralMode, "gain_per_s").dims
         assert rate is not None
         gain = self.gain(path, c, "gain_per_s", rate)
-        if isinstance(c, m.SpiralMode):
+        if isinstance(c, cm.SpiralMode):
             fields = " ".join(word(f) for f in ("pitch_m", "speed_m_s", "radius_m"))
             return f"spiral {out} {c.partner} {fields}{gain}"
         amplitude = self.q(f"{path}.wiggle", c.amplitude_si, self.dims.get(out, DIMENSIONLESS),
                            c.src("amplitude_si"))
         return f"wiggle {out} amplitude {amplitude} {word('frequency_hz')}{gain}"
 
-    def gain(self, path: str, c: m.Node, field: str, dims: Dims) -> str:
+    def gain(self, path: str, c: Node, field: str, dims: Dims) -> str:
         value = getattr(c, field)
         if value is None:
             return ""
         return f" gain {self.q(f'{path}.gain', value, dims, c.src(field))}"
 
-    def constraints(self, base: str, constraints: dict[str, m.Constraint]) -> None:
+    def constraints(self, base: str, constraints: dict[str, cm.Constraint]) -> None:
         """A block's constraints: acting ones in output order, then the holds."""
         holds: dict[tuple[float | None, str | None], list[str]] = {}
-        hold_of: dict[str, m.HoldMode] = {}
+        hold_of: dict[str, cm.HoldMode] = {}
         for out, c in constraints.items():
-            if isinstance(c, m.HoldMode):
+            if isinstance(c, cm.HoldMode):
                 holds.setdefault((c.gain_per_s, c.src("gain_per_s")), []).append(out)
                 hold_of[out] = c
             else:
@@ -300,7 +304,7 @@ class _Writer:
                          (f"{base}.constraints.{out}",))
         # What does not move is held: one line per gain, after the constraints that act.
         for group in holds.values():
-            rate = q_of(m.HoldMode, "gain_per_s").dims
+            rate = q_of(cm.HoldMode, "gain_per_s").dims
             assert rate is not None
             line = "hold " + " ".join(group) + self.gain(f"{base}.constraints.{group[0]}",
                                                           hold_of[group[0]], "gain_per_s", rate)

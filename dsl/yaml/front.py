@@ -4,8 +4,9 @@ The file is composed with PyYAML's safe composer, so every key and value keeps i
 and column; nothing is constructed as arbitrary Python. Each section is read through one
 key table below (``_TASK``, ``_ROBOT``, ...): a YAML key, the model field it fills, and
 the function that reads its value. A new section is one more entry in ``_TASK``. The
-``states`` section lives in :mod:`dsl.yaml.states`, shared value readers in
-:mod:`dsl.yaml.values`, the reading machinery in :mod:`dsl.yaml.reader`.
+``states`` section lives in :mod:`dsl.yaml.states`, ``frames`` and ``chains`` in
+:mod:`dsl.yaml.chains`, shared value readers in :mod:`dsl.yaml.values`, the reading
+machinery in :mod:`dsl.yaml.reader`.
 
 A model node's ``pos`` is where its YAML value starts (see dsl.yaml.states for the two
 exceptions).
@@ -26,8 +27,11 @@ from dsl.fields import q_of
 from dsl.limits import MAX_YAML_DEPTH
 from dsl.params import ParamError, ParamTable
 from dsl.presets import preset_problem
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import Distribution, SceneSpec, SensorSpec
 from dsl.source_map import SourceMap
 from dsl.units import UnitError, dims_words
+from dsl.yaml.chains import read_chain, read_frame
 from dsl.yaml.elements import read_element, read_tree
 from dsl.yaml.estimators import read_estimator
 from dsl.yaml.reader import Key, Reader, Skip, join, kind_of
@@ -44,7 +48,7 @@ from dsl.yaml.values import (
 
 
 def _home(r: Reader, node: Node, path: str) -> tuple[float, ...]:
-    angle = q_of(m.RobotSpec, "home_q_rad")
+    angle = q_of(RobotSpec, "home_q_rad")
     return tuple(r.field_value(item, sub, angle).value_si
                  for _, item, sub in r.elements(node, path, "home"))
 
@@ -55,9 +59,9 @@ _BOOL_TAG = "tag:yaml.org,2002:bool"
 
 
 # --- robot and scene ---------------------------------------------------------------------
-# The keys of quantity fields come from the model (dsl.fields): quantity_keys(m.Limits).
+# The keys of quantity fields come from the model (dsl.fields): quantity_keys(Limits).
 
-_LIMITS = quantity_keys(m.Limits)
+_LIMITS = quantity_keys(Limits)
 
 
 def _preset(model_name: str) -> Any:
@@ -78,25 +82,25 @@ _ROBOT = {
     "joints": Key("joints", names_value, required=False),
     "flange": Key("flange", text_value),
     "ft_sensor": Key("ft_sensor", text_value, required=False),
-    **quantity_keys(m.RobotSpec),
+    **quantity_keys(RobotSpec),
     "home": Key("home_q_rad", _home, required=False),
-    "limits": Key("limits", section_value(m.Limits, _LIMITS, "robot.limits")),
+    "limits": Key("limits", section_value(Limits, _LIMITS, "robot.limits")),
 }
 
 _SENSOR = {"preset": Key("preset", _preset("SensorSpec"), required=False),
-           **quantity_keys(m.SensorSpec)}
+           **quantity_keys(SensorSpec)}
 
 
 def _params(r: Reader, node: Node, path: str) -> dict[str, Any]:
     return {k: r.plain(v, sub) for k, v, sub in r.items(node, path, "scene.params")}
 
 
-def _distribution(r: Reader, node: Node, path: str, name: str) -> m.Distribution:
-    params = q_of(m.Distribution, "params_si")
+def _distribution(r: Reader, node: Node, path: str, name: str) -> Distribution:
+    params = q_of(Distribution, "params_si")
     if isinstance(node, ScalarNode):
         q = r.field_value(node, path, params)
-        return r.build(m.Distribution, {"kind": "fixed", "params_si": (q.value_si,),
-                                        "dims": q.dims}, node, path)
+        return r.build(Distribution, {"kind": "fixed", "params_si": (q.value_si,),
+                                      "dims": q.dims}, node, path)
     kind, vnode = one_key(r, node, path, ["uniform", "normal"], f"uncertainty '{name}'")
     sub = join(path, kind)
     qs = [r.field_value(item, isub, params) for _, item, isub in r.elements(vnode, sub, kind)]
@@ -106,8 +110,8 @@ def _distribution(r: Reader, node: Node, path: str, name: str) -> m.Distribution
     if qs[0].dims != qs[1].dims:
         raise r.fail(vnode, f"the two values of {kind} must have one dimension; got "
                      f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}", sub)
-    return r.build(m.Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
-                                    "dims": qs[0].dims}, node, path)
+    return r.build(Distribution, {"kind": kind, "params_si": tuple(q.value_si for q in qs),
+                                  "dims": qs[0].dims}, node, path)
 
 
 _SCENE = {
@@ -115,106 +119,11 @@ _SCENE = {
     "params": Key("params", _params, required=False),
     "uncertainties": Key("uncertainties", mapping_of(_distribution, "scene.uncertainties"),
                          required=False),
-    "sensor": Key("sensor", section_value(m.SensorSpec, _SENSOR, "scene.sensor")),
+    "sensor": Key("sensor", section_value(SensorSpec, _SENSOR, "scene.sensor")),
 }
 
 
-# --- frames, chains, outputs ----------------------------------------------------------------
-
-def _frame(r: Reader, node: Node, path: str, name: str) -> m.FrameSpec:
-    source, vnode = one_key(r, node, path, ["scene", "robot"], f"frame '{name}'")
-    return r.build(m.FrameSpec, {"source": source, "ref": r.text(vnode, join(path, source))},
-                   node, path)
-
-
-def _translate(r: Reader, node: Node, path: str) -> tuple[m.AxisCoord, ...]:
-    axes = []
-    for axis, vnode, sub in r.items(node, path, "translate"):
-        if axis not in ("x", "y", "z"):
-            r.unknown_key(vnode, axis, sub, ["x", "y", "z"], "translate")
-            raise Skip(path)
-        coord = r.text(vnode, sub, "a translated axis")
-        sign = -1 if coord.startswith("-") else 1
-        axes.append(r.build(m.AxisCoord, {"axis": axis, "coord": coord.lstrip("-").strip(),
-                                          "sign": sign}, vnode, sub))
-    return tuple(axes)
-
-
-def _rotate(r: Reader, node: Node, path: str) -> tuple[str, ...]:
-    names = names_value(r, node, path)
-    if len(names) != 3:
-        raise r.fail(node, f"rotate_zyx takes three angle names [phi, theta, psi], got "
-                     f"{len(names)}", path)
-    return names
-
-
-def _fixed(r: Reader, node: Node, path: str) -> dict[str, Any]:
-    fields: dict[str, Any] = {}
-    parts = {q_of(m.Fixed, f).key: f for f in ("xyz_m", "rpy_rad")}
-    for key, vnode, sub in r.items(node, path, "fixed"):
-        if key not in parts:
-            r.unknown_key(vnode, key, sub, list(parts), "fixed")
-            raise Skip(path)
-        field = parts[key]
-        values = [r.field_value(item, isub, q_of(m.Fixed, field)).value_si
-                  for _, item, isub in r.elements(vnode, sub, key)]
-        if len(values) != 3:
-            raise r.fail(vnode, f"{key} takes three values, got {len(values)}", sub)
-        fields[field] = tuple(values)
-    return fields
-
-
-_TRANSFORMS = ["translate", "rotate_zyx", "fixed"]
-
-
-def _transform(r: Reader, node: Node, path: str) -> Any:
-    kinds: list[tuple[str, Node, str]] = []
-    uncertain = False
-    failed = False
-    for key, vnode, sub in r.items(node, path, "a chain link"):
-        if key in _TRANSFORMS:
-            kinds.append((key, vnode, sub))
-        elif key == "uncertain":
-            uncertain = r.boolean(vnode, sub, "uncertain")
-        else:
-            r.unknown_key(vnode, key, sub, [*_TRANSFORMS, "uncertain"], "a chain link")
-            failed = True
-    if len(kinds) != 1:
-        raise r.fail(node, "each chain link gives one transform: translate, rotate_zyx or fixed"
-                     + (f"; got {', '.join(k for k, _, _ in kinds)}" if kinds else ""), path)
-    if failed:
-        raise Skip(path)
-    kind, vnode, sub = kinds[0]
-    if kind == "translate":
-        return r.build(m.Translate, {"axes": _translate(r, vnode, sub), "uncertain": uncertain},
-                       node, path)
-    if kind == "rotate_zyx":
-        return r.build(m.RotateZYX, {"coords": _rotate(r, vnode, sub), "uncertain": uncertain},
-                       node, path)
-    if uncertain:
-        raise r.fail(node, "a fixed transform has no coordinates; 'uncertain' applies to "
-                     "translate and rotate_zyx", join(path, "uncertain"))
-    return r.build(m.Fixed, _fixed(r, vnode, sub), node, path)
-
-
-def _link(r: Reader, node: Node, path: str) -> tuple[Any, ...]:
-    return r.each(node, path, "a chain link", _transform)
-
-
-_CHAIN = {
-    "o1": Key("o1", text_value),
-    "f1": Key("f1", text_value),
-    "f2": Key("f2", text_value),
-    "o2": Key("o2", text_value),
-    "o1_f1": Key("o1_f1", _link),
-    "f1_f2": Key("f1_f2", _link),
-    "f2_o2": Key("f2_o2", _link),
-}
-
-
-def _chain(r: Reader, node: Node, path: str, name: str) -> m.Chain:
-    return r.section(node, path, f"chain '{name}'", m.Chain, _CHAIN)
-
+# --- outputs -------------------------------------------------------------------------------
 
 def _outputs(r: Reader, node: Node, path: str) -> dict[str, m.Output]:
     out: dict[str, m.Output] = {}
@@ -295,10 +204,10 @@ _TASK = {
     "version": Key("version", lambda r, n, p: r.integer(n, p, "version"), required=False),
     "description": Key("description", text_value, required=False),
     "params": Key("params", _params_value, required=False),
-    "robot": Key("robot", section_value(m.RobotSpec, _ROBOT, "robot")),
-    "scene": Key("scene", section_value(m.SceneSpec, _SCENE, "scene")),
-    "frames": Key("frames", mapping_of(_frame, "frames")),
-    "chains": Key("chains", mapping_of(_chain, "chains")),
+    "robot": Key("robot", section_value(RobotSpec, _ROBOT, "robot")),
+    "scene": Key("scene", section_value(SceneSpec, _SCENE, "scene")),
+    "frames": Key("frames", mapping_of(read_frame, "frames")),
+    "chains": Key("chains", mapping_of(read_chain, "chains")),
     "outputs": Key("outputs", _outputs),
     "defaults": Key("defaults", section_value(m.Defaults, _DEFAULTS, "defaults")),
     "initial": Key("initial", text_value),

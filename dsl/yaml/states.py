@@ -11,12 +11,14 @@ from typing import Any
 
 from yaml.nodes import MappingNode, Node, ScalarNode
 
+from dsl import control_modes as cm
 from dsl import model as m
 from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_timeout, parse_transition
 from dsl.expression_tree import Expr, Num
 from dsl.fields import Sourced, q_of
-from dsl.signal_typing import did_you_mean
+from dsl.name_suggestions import did_you_mean
+from dsl.node import Node as ModelNode
 from dsl.stored import read_store
 from dsl.units import Quantity, UnitError
 from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
@@ -36,7 +38,7 @@ _MODE_KEYS = {
 }
 
 
-def _keep(model: type[m.Node], field: str) -> Any:
+def _keep(model: type[ModelNode], field: str) -> Any:
     """A reader of a quantity whose dimension depends on the output: kept for dsl.checks."""
     def read(r: Reader, node: Node, path: str) -> float:
         q = r.field_value(node, path, q_of(model, field))
@@ -45,7 +47,7 @@ def _keep(model: type[m.Node], field: str) -> Any:
     return read
 
 
-def _varying(model: type[m.Node], field: str) -> Any:
+def _varying(model: type[ModelNode], field: str) -> Any:
     """A setpoint: a quantity (as :func:`_keep`: ``(value, None)``) or an expression that
     reads signals, evaluated every tick (``(0.0, expr)``; typed by dsl.checks)."""
     def read(r: Reader, node: Node, path: str) -> tuple[float, Expr | None]:
@@ -73,13 +75,13 @@ def _pattern(r: Reader, mode: str, pairs: dict[str, tuple[Node, str]], fields: d
              node: Node, path: str) -> Any:
     """``{spiral: y, pitch: 1 mm, speed: 10 mm/s, radius: 5 mm}`` or ``{wiggle: 1 deg,
     frequency: 2 Hz}``: the search patterns."""
-    model = m.SpiralMode if mode == "spiral" else m.WiggleMode
+    model = cm.SpiralMode if mode == "spiral" else cm.WiggleMode
     v, sub = pairs[mode]
     if mode == "spiral":
         fields["partner"] = r.text(v, sub, "the spiral's second output")
         names = {"pitch": "pitch_m", "speed": "speed_m_s", "radius": "radius_m"}
     else:
-        fields["amplitude_si"] = _keep(m.WiggleMode, "amplitude_si")(r, v, sub)
+        fields["amplitude_si"] = _keep(cm.WiggleMode, "amplitude_si")(r, v, sub)
         names = {"frequency": "frequency_hz"}
     for key, field in names.items():
         if key not in pairs:
@@ -91,8 +93,8 @@ def _pattern(r: Reader, mode: str, pairs: dict[str, tuple[Node, str]], fields: d
 
 
 def _compliant(r: Reader, node: Node, path: str) -> dict[str, Any]:
-    keys = {"stiffness": Key("stiffness_si", _keep(m.CompliantMode, "stiffness_si")),
-            "gain": Key("gain_si", _keep(m.CompliantMode, "gain_si"), False)}
+    keys = {"stiffness": Key("stiffness_si", _keep(cm.CompliantMode, "stiffness_si")),
+            "gain": Key("gain_si", _keep(cm.CompliantMode, "gain_si"), False)}
     fields: dict[str, Any] = {}
     present = set()
     for key, vnode, sub in r.items(node, path, "compliant"):
@@ -109,7 +111,7 @@ def _compliant(r: Reader, node: Node, path: str) -> dict[str, Any]:
 def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     hint = "e.g. 'z: {position: 25 mm}', 'z: hold' or 'z: {velocity: -8 mm/s}'"
     if isinstance(node, ScalarNode) and node.value == "hold":
-        return r.build(m.HoldMode, {}, node, path)
+        return r.build(cm.HoldMode, {}, node, path)
     if not isinstance(node, MappingNode):
         near = did_you_mean(str(node.value), ["hold"]) if isinstance(node, ScalarNode) else ""
         raise r.fail(node, f"a constraint is 'hold' or a mapping with a mode "
@@ -133,33 +135,33 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     if "gain" in pairs:
         gnode, gsub = pairs["gain"]
         if mode in ("position", "hold", "spiral", "wiggle"):
-            gain = q_of(m.PositionMode, "gain_per_s")
+            gain = q_of(cm.PositionMode, "gain_per_s")
             fields["gain_per_s"] = r.field_value(gnode, gsub, gain).value_si
         else:
-            fields["gain_si"] = _keep(m.ForceMode, "gain_si")(r, gnode, gsub)
+            fields["gain_si"] = _keep(cm.ForceMode, "gain_si")(r, gnode, gsub)
     if mode in ("spiral", "wiggle"):
         return _pattern(r, mode, pairs, fields, node, path)
     if mode == "position":
-        fields["setpoint_si"], fields["expr"] = _varying(m.PositionMode, "setpoint_si")(r, v, sub)
+        fields["setpoint_si"], fields["expr"] = _varying(cm.PositionMode, "setpoint_si")(r, v, sub)
         if "relative" in pairs:
             fields["relative"] = r.boolean(*pairs["relative"], "relative")
-        return r.build(m.PositionMode, fields, node, path)
+        return r.build(cm.PositionMode, fields, node, path)
     if mode == "hold":
         if not (isinstance(v, ScalarNode) and v.tag == "tag:yaml.org,2002:bool" and
                 v.value.lower() == "true"):
             raise r.fail(v, "write 'hold' alone, or 'hold: true' with a gain", sub)
-        return r.build(m.HoldMode, fields, node, path)
+        return r.build(cm.HoldMode, fields, node, path)
     if mode == "velocity":
-        velocity, expr = _varying(m.VelocityMode, "velocity_si")(r, v, sub)
+        velocity, expr = _varying(cm.VelocityMode, "velocity_si")(r, v, sub)
         fields = {"velocity_si": velocity, "expr": expr}
         if "profile" in pairs:  # a learned approach model file (runtime/profiles.py)
             pnode, psub = pairs["profile"]
             fields.update(profile=text_value(r, pnode, psub), profile_pos=r.pos(pnode))
-        return r.build(m.VelocityMode, fields, node, path)
+        return r.build(cm.VelocityMode, fields, node, path)
     if mode == "force":
-        fields["setpoint_si"], fields["expr"] = _varying(m.ForceMode, "setpoint_si")(r, v, sub)
-        return r.build(m.ForceMode, fields, node, path)
-    return r.build(m.CompliantMode, {**fields, **_compliant(r, v, sub)}, node, path)
+        fields["setpoint_si"], fields["expr"] = _varying(cm.ForceMode, "setpoint_si")(r, v, sub)
+        return r.build(cm.ForceMode, fields, node, path)
+    return r.build(cm.CompliantMode, {**fields, **_compliant(r, v, sub)}, node, path)
 
 
 def _constraints(r: Reader, node: Node, path: str) -> dict[str, Any]:

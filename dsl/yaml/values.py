@@ -10,11 +10,11 @@ from typing import Any
 
 from yaml.nodes import Node
 
-from dsl import model as m
 from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, keyed, required
+from dsl.node import Node as ModelNode
 from dsl.yaml.reader import Key, Reader, Skip
 
 
@@ -25,7 +25,7 @@ def quantity_value(field: Q) -> Any:
     return read
 
 
-def quantity_keys(model: type[m.Node]) -> dict[str, Key]:
+def quantity_keys(model: type[ModelNode]) -> dict[str, Key]:
     """The keys of ``model``'s quantity fields, derived from the fields (``dsl.fields``)."""
     return {key: Key(field, quantity_value(q), required(model, field))
             for key, (field, q) in keyed(model).items()}
@@ -41,7 +41,7 @@ def names_value(r: Reader, node: Node, path: str) -> tuple[str, ...]:
                  for _, item, sub in r.elements(node, path, what))
 
 
-def section_value(model: type[m.Node], keys: dict[str, Key], where: str) -> Any:
+def section_value(model: type[ModelNode], keys: dict[str, Key], where: str) -> Any:
     def read(r: Reader, node: Node, path: str) -> Any:
         return r.section(node, path, where, model, keys)
     return read

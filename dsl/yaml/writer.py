@@ -17,20 +17,25 @@ from typing import Any
 
 import yaml
 
+from dsl import control_modes as cm
 from dsl import model as m
+from dsl.chains import Chain, Fixed, FrameSpec, RotateZYX, Translate
 from dsl.elements import Element, ElementStep, own_parts
 from dsl.errors import SnapfitError
 from dsl.estimators import Estimator
 from dsl.expression_tree import Name
 from dsl.fields import q_of
+from dsl.node import Node
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import Distribution, SceneSpec, SensorSpec
 from dsl.signal_typing import constraint_dims, output_dims
 from dsl.stored import store_text
 from dsl.trees import TaskTree, TreeNode
 from dsl.units import DIMENSIONLESS, Dims, format_frequency, format_quantity
+from dsl.yaml.chains import CHAIN_KEYS
 from dsl.yaml.elements import ELEMENT_KEYS, TREE_KEYS, node_data
 from dsl.yaml.estimators import ESTIMATOR_KEYS
 from dsl.yaml.front import (
-    _CHAIN,
     _DEFAULTS,
     _LIMITS,
     _ROBOT,
@@ -42,13 +47,13 @@ from dsl.yaml.reader import Key
 from dsl.yaml.states import _STATE
 
 # Model classes read by a key table: the YAML key -> field mapping of each section.
-SECTIONS: dict[type[m.Node], Mapping[str, Key]] = {
+SECTIONS: dict[type[Node], Mapping[str, Key]] = {
     m.Task: _TASK,
-    m.RobotSpec: _ROBOT,
-    m.Limits: _LIMITS,
-    m.SceneSpec: _SCENE,
-    m.SensorSpec: _SENSOR,
-    m.Chain: _CHAIN,
+    RobotSpec: _ROBOT,
+    Limits: _LIMITS,
+    SceneSpec: _SCENE,
+    SensorSpec: _SENSOR,
+    Chain: CHAIN_KEYS,
     m.Defaults: _DEFAULTS,
     m.State: _STATE,
     Estimator: ESTIMATOR_KEYS,
@@ -64,7 +69,7 @@ class NotWritableError(SnapfitError):
         super().__init__(f"{field}: {message}")
 
 
-def field_dims(model: type[m.Node], field: str) -> Dims:
+def field_dims(model: type[Node], field: str) -> Dims:
     """The dimension of a quantity field of ``model`` (its :class:`dsl.fields.Q`)."""
     dims = q_of(model, field).dims
     if dims is None:
@@ -129,26 +134,26 @@ def _quantity(value_si: float, dims: Dims, source: str | None = None) -> Any:
     return float(text) if dims == DIMENSIONLESS else text
 
 
-def _distribution(d: m.Distribution) -> Any:
+def _distribution(d: Distribution) -> Any:
     if d.kind == "fixed":
         return _quantity(d.params_si[0], d.dims, d.src("params_si[0]"))
     return _Flow({d.kind: _FlowList(_quantity(p, d.dims, d.src(f"params_si[{i}]"))
                                     for i, p in enumerate(d.params_si))})
 
 
-def _transform(t: m.Translate | m.RotateZYX | m.Fixed) -> dict[str, Any]:
-    if isinstance(t, m.Translate):
+def _transform(t: Translate | RotateZYX | Fixed) -> dict[str, Any]:
+    if isinstance(t, Translate):
         axes = _Flow({a.axis: ("-" if a.sign == -1 else "") + a.coord for a in t.axes})
         out: dict[str, Any] = {"translate": axes}
-    elif isinstance(t, m.RotateZYX):
+    elif isinstance(t, RotateZYX):
         out = {"rotate_zyx": _FlowList(t.coords)}
     else:
         parts = _Flow()
         for field in ("xyz_m", "rpy_rad"):
             value = getattr(t, field)
             if any(value):
-                parts[q_of(m.Fixed, field).key] = _FlowList(
-                    _quantity(v, field_dims(m.Fixed, field), t.src(f"{field}[{i}]"))
+                parts[q_of(Fixed, field).key] = _FlowList(
+                    _quantity(v, field_dims(Fixed, field), t.src(f"{field}[{i}]"))
                     for i, v in enumerate(value))
         return {"fixed": parts}
     if t.uncertain:
@@ -172,29 +177,29 @@ def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
             return c.expr.to_text()
         return _quantity(value_si, want, c.src(model_field))
 
-    if isinstance(c, m.SpiralMode | m.WiggleMode):
+    if isinstance(c, cm.SpiralMode | cm.WiggleMode):
         return _pattern(c, out_dims)
-    if isinstance(c, m.HoldMode):
+    if isinstance(c, cm.HoldMode):
         if c.gain_per_s is None:
             return "hold"
         return _Flow({"hold": True, "gain": _quantity(c.gain_per_s,
-                                                      field_dims(m.HoldMode, "gain_per_s"),
+                                                      field_dims(cm.HoldMode, "gain_per_s"),
                                                       c.src("gain_per_s"))})
     out = _Flow()
-    if isinstance(c, m.PositionMode):
+    if isinstance(c, cm.PositionMode):
         out["position"] = q(c.setpoint_si, "position", "setpoint_si")
         if c.relative:
             out["relative"] = True
         if c.gain_per_s is not None:
-            out["gain"] = _quantity(c.gain_per_s, field_dims(m.PositionMode, "gain_per_s"),
+            out["gain"] = _quantity(c.gain_per_s, field_dims(cm.PositionMode, "gain_per_s"),
                                     c.src("gain_per_s"))
         return out
-    if isinstance(c, m.VelocityMode):
+    if isinstance(c, cm.VelocityMode):
         out["velocity"] = q(c.velocity_si, "velocity", "velocity_si")
         if c.profile is not None:
             out["profile"] = c.profile
         return out
-    if isinstance(c, m.ForceMode):
+    if isinstance(c, cm.ForceMode):
         out["force"] = q(c.setpoint_si, "force", "setpoint_si")
     else:
         inner = _Flow({"stiffness": q(c.stiffness_si, "stiffness", "stiffness_si")})
@@ -206,10 +211,10 @@ def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
     return out
 
 
-def _pattern(c: m.SpiralMode | m.WiggleMode, out_dims: Dims | None) -> Any:
+def _pattern(c: cm.SpiralMode | cm.WiggleMode, out_dims: Dims | None) -> Any:
     """``{spiral: y, pitch: 1 mm, ...}`` / ``{wiggle: 1 deg, frequency: 2 Hz}``."""
     model = type(c)
-    if isinstance(c, m.SpiralMode):
+    if isinstance(c, cm.SpiralMode):
         out = _Flow({"spiral": c.partner})
         fields: tuple[str, ...] = ("pitch_m", "speed_m_s", "radius_m")
     else:
@@ -234,11 +239,11 @@ class _Writer:
         self.task = task
         self.out_dims = output_dims(task)
 
-    def section(self, node: m.Node, table: Mapping[str, Key]) -> dict[str, Any]:
+    def section(self, node: Node, table: Mapping[str, Key]) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for key, spec in table.items():
             value = getattr(node, spec.field)
-            if (value is None and isinstance(node, m.RobotSpec) and spec.field == "model"
+            if (value is None and isinstance(node, RobotSpec) and spec.field == "model"
                     and node.mjcf is None):
                 raise NotWritableError("robot.model", "a YAML file cannot say 'no model'; "
                                        "an absent key means the default model")
@@ -250,14 +255,14 @@ class _Writer:
             out[key] = written
         return out
 
-    def value(self, owner: m.Node, field: str, value: Any) -> Any:
-        if isinstance(value, m.Node) and type(value) in SECTIONS:
+    def value(self, owner: Node, field: str, value: Any) -> Any:
+        if isinstance(value, Node) and type(value) in SECTIONS:
             return self.section(value, SECTIONS[type(value)])
         if isinstance(owner, m.State | Element):
             return self.state_value(owner, field, value)
         if isinstance(value, TreeNode):
             return node_data(value)
-        if isinstance(owner, m.Chain) and isinstance(value, tuple):
+        if isinstance(owner, Chain) and isinstance(value, tuple):
             return [_transform(t) for t in value]
         if field == "outputs":
             return _outputs(value)
@@ -276,11 +281,11 @@ class _Writer:
     def item(self, v: Any) -> Any:
         if isinstance(v, m.Param):
             return v.text
-        if isinstance(v, m.Distribution):
+        if isinstance(v, Distribution):
             return _distribution(v)
-        if isinstance(v, m.FrameSpec):
+        if isinstance(v, FrameSpec):
             return _Flow({v.source: v.ref})
-        if isinstance(v, m.Node) and type(v) in SECTIONS:
+        if isinstance(v, Node) and type(v) in SECTIONS:
             return self.section(v, SECTIONS[type(v)])
         return v
 

@@ -14,8 +14,9 @@ import re
 
 from pydantic import ValidationError
 
-from dsl.model import Distribution, Task
-from dsl.signal_typing import did_you_mean
+from dsl.model import Task
+from dsl.name_suggestions import did_you_mean
+from dsl.scene_spec import Distribution
 from dsl.units import UnitError, dims_words, format_quantity, parse_quantity
 from snapfit.errors import UsageError
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl import model as m
+from dsl.chains import Translate
 from dsl.errors import TaskFileError
 from snapfit.api import (
     DimensionError,
@@ -181,7 +181,7 @@ def test_saved_yaml_loads_back_equal(tmp_path: Path) -> None:
 
 def test_model_nodes_are_the_dsl_model() -> None:
     """The parts are dsl.model nodes, not look-alikes."""
-    assert isinstance(translate(z="-z_u", uncertain=True), m.Translate)
+    assert isinstance(translate(z="-z_u", uncertain=True), Translate)
     assert translate(z="-z_u").axes[0].sign == -1
 
 

@@ -7,7 +7,7 @@ import json
 import pytest
 
 import dsl
-from dsl import model as m
+from dsl.control_modes import PositionMode, SpiralMode, WiggleMode
 from dsl.text.writer import write_task
 from snapfit.api import N, deg, entries, mm, mm_s, rate, s, stalled, time_in_state
 from tests.api.helpers import small_task
@@ -27,9 +27,9 @@ def test_spiral_wiggle_and_a_ramp_build_the_modes_and_save_as_text() -> None:
     t.initial(st)
     task = t.build()
     c = task.states["search"].constraints
-    assert isinstance(c["x"], m.SpiralMode) and c["x"].partner == "y"
-    assert isinstance(c["psi"], m.WiggleMode) and c["psi"].frequency_hz == pytest.approx(3.0)
-    assert isinstance(c["z"], m.PositionMode) and c["z"].expr is not None
+    assert isinstance(c["x"], SpiralMode) and c["x"].partner == "y"
+    assert isinstance(c["psi"], WiggleMode) and c["psi"].frequency_hz == pytest.approx(3.0)
+    assert isinstance(c["z"], PositionMode) and c["z"].expr is not None
     text = write_task(task)
     assert "spiral x y pitch 1.5 mm speed 10 mm/s radius 5 mm" in text
     back = dsl.load_text(text, "b.task", "task")

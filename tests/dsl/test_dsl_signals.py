@@ -7,11 +7,12 @@ from pathlib import Path
 import pytest
 
 from dsl import units as u
+from dsl.dimension_rules import BOOL
 from dsl.errors import TaskFileError
 from dsl.expression_parser import parse_expression
 from dsl.load import load_text
 from dsl.model import Task
-from dsl.signal_typing import BOOL, expr_dims, output_dims, signal_dims
+from dsl.signal_typing import expr_dims, output_dims, signal_dims
 
 MINIMAL = Path(__file__).parent / "data" / "minimal.yaml"
 

@@ -10,8 +10,12 @@ import pytest
 
 import dsl
 from dsl import model as m
+from dsl.chains import Translate
+from dsl.control_modes import CompliantMode, ForceMode, HoldMode, PositionMode, VelocityMode
 from dsl.errors import SourcePos, TaskFileError
 from dsl.expression_tree import Compare, ExprNode
+from dsl.node import Node
+from dsl.scene_spec import Distribution
 from dsl.units import ANGLE, LENGTH
 from tests.model_walk import model_nodes
 
@@ -37,13 +41,13 @@ def test_shipped_task_reads_into_si_values() -> None:
     assert task.robot.limits.max_joint_speed_rad_s == pytest.approx(math.pi / 3)
     assert task.defaults.torque_gain_rad_per_s_nm == pytest.approx(math.radians(20))
     grasp = task.chains["switch"].f2_o2[1]
-    assert isinstance(grasp, m.Translate) and grasp.uncertain
+    assert isinstance(grasp, Translate) and grasp.uncertain
     assert grasp.axes[0].coord == "z_u" and grasp.axes[0].sign == -1
     assert task.chains["switch"].feature_coords() == ("x", "y", "z", "phi", "theta", "psi")
     assert task.scene.uncertainties["z_u"].dims == LENGTH
     assert task.scene.uncertainties["box_yaw"].dims == ANGLE
     z = task.states["fast_z_search"].constraints["z"]
-    assert isinstance(z, m.VelocityMode) and z.velocity_si == pytest.approx(-0.04)
+    assert isinstance(z, VelocityMode) and z.velocity_si == pytest.approx(-0.04)
 
 
 def test_every_model_node_has_a_source_position() -> None:
@@ -52,7 +56,7 @@ def test_every_model_node_has_a_source_position() -> None:
     nodes = model_nodes(task)
     assert len(nodes) > 50
     for node in nodes:
-        assert isinstance(node, m.Node | ExprNode)
+        assert isinstance(node, Node | ExprNode)
         assert node.pos is not None and node.pos.file == "t.yaml", node
 
 
@@ -81,14 +85,14 @@ def test_constraint_forms() -> None:
                  "      phi: {compliant: {stiffness: 2 N m/rad, gain: 10 deg/s/(N m)}}\n"
                  "      theta: {hold: true, gain: 2 /s}\n")
     c = _front(text).states["search"].constraints
-    assert c["psi"] == m.HoldMode()
-    assert c["x"] == m.PositionMode(setpoint_si=0.002, gain_per_s=4.0, relative=True)
+    assert c["psi"] == HoldMode()
+    assert c["x"] == PositionMode(setpoint_si=0.002, gain_per_s=4.0, relative=True)
     y = c["y"]
-    assert isinstance(y, m.ForceMode) and y.setpoint_si == 3.0
+    assert isinstance(y, ForceMode) and y.setpoint_si == 3.0
     assert y.gain_si == pytest.approx(0.0002)
     phi = c["phi"]
-    assert isinstance(phi, m.CompliantMode) and phi.stiffness_si == 2.0
-    assert c["theta"] == m.HoldMode(gain_per_s=2.0)
+    assert isinstance(phi, CompliantMode) and phi.stiffness_si == 2.0
+    assert c["theta"] == HoldMode(gain_per_s=2.0)
 
 
 def test_output_expressions_distributions_and_home() -> None:
@@ -102,8 +106,8 @@ def test_output_expressions_distributions_and_home() -> None:
                         "  home: [0 deg, -90 deg, 90 deg, 0 deg, 0 deg, 0 rad]")
     task = _front(text)
     assert task.outputs["tilt"].expr.to_text() == "phi + theta"
-    assert task.scene.uncertainties["z_u"] == m.Distribution(kind="normal", params_si=(0, 0.002),
-                                                             dims=LENGTH)
+    assert task.scene.uncertainties["z_u"] == Distribution(kind="normal", params_si=(0, 0.002),
+                                                           dims=LENGTH)
     assert task.scene.uncertainties["box_yaw"].kind == "fixed"
     assert task.robot.home_q_rad == pytest.approx((0, -math.pi / 2, math.pi / 2, 0, 0, 0))
 

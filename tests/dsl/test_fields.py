@@ -14,9 +14,13 @@ import pytest
 from pydantic import ValidationError
 
 import dsl
+from dsl import chains, control_modes, robot_spec, scene_spec
 from dsl import model as m
 from dsl.errors import TaskFileError
 from dsl.fields import PHYSICS_STEP_S, Q, keyed, q_of, quantity_fields
+from dsl.node import Node
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import SensorSpec
 from dsl.text.writer import write_task
 from dsl.units import FORCE, TIME
 from dsl.yaml.writer import write_yaml
@@ -91,7 +95,7 @@ def test_the_front_end_tables_are_the_model_fields() -> None:
     (besides the sensor's ``preset``, a name, not a quantity)."""
     from dsl.yaml.writer import SECTIONS
 
-    for model in (m.Limits, m.SensorSpec, m.Defaults):
+    for model in (Limits, SensorSpec, m.Defaults):
         table = {k: v for k, v in SECTIONS[model].items() if k != "preset"}
         assert list(table) == list(keyed(model))
         assert [k.field for k in table.values()] == [f for f, _ in keyed(model).values()]
@@ -99,8 +103,10 @@ def test_the_front_end_tables_are_the_model_fields() -> None:
 
 def test_every_float_field_of_the_model_declares_a_quantity() -> None:
     """No quantity field without its Q: the schema and writers would not know its unit."""
-    nodes = [c for c in vars(m).values()
-             if isinstance(c, type) and issubclass(c, m.Node) and c is not m.Node]
+    modules = (m, chains, control_modes, robot_spec, scene_spec)  # the model's modules
+    nodes = [c for mod in modules for c in vars(mod).values()
+             if isinstance(c, type) and issubclass(c, Node) and c is not Node]
+    assert control_modes.PositionMode in nodes and chains.Fixed in nodes
     for cls in nodes:
         declared = dict(quantity_fields(cls))
         for name, info in cls.model_fields.items():
@@ -112,12 +118,12 @@ def test_every_float_field_of_the_model_declares_a_quantity() -> None:
 def test_the_model_refuses_out_of_range_values_however_it_is_built() -> None:
     """A snapshot or model_validate cannot hold an infinite limit or a zero period either."""
     with pytest.raises(ValidationError, match="a force limit is above 0 N and at most 1000 N"):
-        m.Limits(max_force_n=math.inf, max_torque_nm=5.0, max_joint_speed_rad_s=1.0)
+        Limits(max_force_n=math.inf, max_torque_nm=5.0, max_joint_speed_rad_s=1.0)
     with pytest.raises(ValidationError, match="not a whole number of physics steps"):
-        q = q_of(m.RobotSpec, "control_period_s")
-        m.RobotSpec(joints=("a",), flange="f", ft_sensor="s", control_period_s=0.0015,
-                    limits=m.Limits(max_force_n=60.0, max_torque_nm=5.0,
-                                    max_joint_speed_rad_s=1.0))
+        q = q_of(RobotSpec, "control_period_s")
+        RobotSpec(joints=("a",), flange="f", ft_sensor="s", control_period_s=0.0015,
+                  limits=Limits(max_force_n=60.0, max_torque_nm=5.0,
+                                max_joint_speed_rad_s=1.0))
     assert q.step == PHYSICS_STEP_S
 
 
@@ -126,7 +132,7 @@ def test_the_model_refuses_out_of_range_values_however_it_is_built() -> None:
     (math.inf, False), (math.nan, False), (1e-12, False)])
 def test_the_control_period_range(value: float, ok: bool) -> None:
     """1 ms to 100 ms, a whole number of the 1 ms physics step, finite."""
-    assert (q_of(m.RobotSpec, "control_period_s").problem(value, "x") is None) is ok
+    assert (q_of(RobotSpec, "control_period_s").problem(value, "x") is None) is ok
 
 
 def test_range_words() -> None:
@@ -179,7 +185,7 @@ def test_every_keyed_quantity_is_in_the_language_reference() -> None:
     """docs/language.md has a row for each key (the one place a new key is documented by
     hand, step 3 of docs/architecture.md 'Adding a keyed quantity')."""
     reference = (ROOT / "docs" / "language.md").read_text(encoding="utf-8")
-    for model, prefix in ((m.RobotSpec, ""), (m.Limits, "limits."), (m.SensorSpec, "sensor."),
+    for model, prefix in ((RobotSpec, ""), (Limits, "limits."), (SensorSpec, "sensor."),
                           (m.Defaults, "")):
         for key in keyed(model):
             assert f"| `{prefix}{key}`" in reference or f"`{key}`" in reference, key

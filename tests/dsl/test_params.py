@@ -10,6 +10,7 @@ import pytest
 
 import dsl
 from dsl import model as m
+from dsl.control_modes import PositionMode, VelocityMode
 from dsl.errors import TaskFileError
 from dsl.expression_tree import BinOp, Compare, Num
 from dsl.params import ParamError, parse_overrides
@@ -61,11 +62,11 @@ def test_values_are_folded_to_si_floats() -> None:
     assert t.robot.limits.src("max_force_n") == "15 * press"
     search = t.states["search"]
     velocity = search.constraints["z"]
-    assert isinstance(velocity, m.VelocityMode)
+    assert isinstance(velocity, VelocityMode)
     assert type(velocity.velocity_si) is float and velocity.velocity_si == -0.008
     assert velocity.src("velocity_si") == "-speed"
     approach = t.states["approach"].constraints["z"]
-    assert isinstance(approach, m.PositionMode)
+    assert isinstance(approach, PositionMode)
     assert math.isclose(approach.setpoint_si, 0.025) and approach.src("setpoint_si") == \
         "above + 5 mm"
     assert search.timeout is not None and search.timeout.after_s == 3.0

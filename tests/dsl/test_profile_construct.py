@@ -14,6 +14,7 @@ import yaml
 import dsl
 from dsl import model as m
 from dsl.builder.task import TaskBuilder as TextBuilder
+from dsl.control_modes import VelocityMode
 from dsl.errors import SourcePos, TaskFileError
 from snapfit.api import mm_s, s, time_in_state
 from snapfit.cli import main
@@ -24,9 +25,9 @@ FAST = ROOT / "tasks" / "estop_button_fast.task"
 NAMED = 'move y at -12 mm/s profile "models/approach.json"'
 
 
-def _y(task: m.Task) -> m.VelocityMode:
+def _y(task: m.Task) -> VelocityMode:
     c = task.states["y_search"].constraints["y"]
-    assert isinstance(c, m.VelocityMode)
+    assert isinstance(c, VelocityMode)
     return c
 
 
@@ -63,7 +64,7 @@ def test_the_builder_names_the_profile_too() -> None:
     st.timeout(2 * s, "failed")
     t.initial(st)
     built = t.build().states["a"].constraints["y"]
-    assert isinstance(built, m.VelocityMode)
+    assert isinstance(built, VelocityMode)
     assert built == _y(dsl.load(FAST)).model_copy(update={"pos": built.pos})
     assert built.profile_pos is not None
     assert (built.profile_pos.file, built.profile_pos.line) == (__file__, line)

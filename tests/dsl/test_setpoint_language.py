@@ -14,6 +14,7 @@ import pytest
 
 import dsl
 from dsl import model as m
+from dsl.control_modes import ForceMode, PositionMode, SpiralMode, WiggleMode
 from dsl.errors import TaskFileError
 from dsl.text.writer import write_task
 from dsl.yaml.writer import write_yaml
@@ -39,15 +40,15 @@ def _task() -> m.Task:
 def test_the_task_syntax_builds_the_patterns_and_keeps_the_expressions() -> None:
     """The spiral on x (with y), the wiggle on psi, and two setpoints read every tick."""
     c = _task().states["approach"].constraints
-    assert isinstance(c["x"], m.SpiralMode)
+    assert isinstance(c["x"], SpiralMode)
     assert (c["x"].partner, c["x"].pitch_m, c["x"].speed_m_s, c["x"].radius_m,
             c["x"].gain_per_s) == ("y", 0.0015, 0.01, 0.005, 12.0)
     assert "y" not in c  # the spiral's, not free and not constrained twice
-    assert isinstance(c["psi"], m.WiggleMode) and c["psi"].frequency_hz == 3.0
+    assert isinstance(c["psi"], WiggleMode) and c["psi"].frequency_hz == 3.0
     assert c["psi"].amplitude_si == pytest.approx(0.0349065850398866)
-    assert isinstance(c["z"], m.PositionMode) and c["z"].relative
+    assert isinstance(c["z"], PositionMode) and c["z"].relative
     assert c["z"].expr is not None and c["z"].expr.to_text() == "-2 mm/s * time_in_state"
-    assert isinstance(c["theta"], m.ForceMode) and c["theta"].expr is not None
+    assert isinstance(c["theta"], ForceMode) and c["theta"].expr is not None
 
 
 def test_yaml_and_task_write_and_read_back_the_same_model() -> None:
@@ -111,7 +112,7 @@ def test_stores_read_in_both_syntaxes_and_are_signals_of_the_task() -> None:
     assert [(s.name, s.expr.to_text(), s.when) for s in stores] == [
         ("start_z", "z", "entry"), ("touch_fz", "Fz", "exit")]
     force = task.states["press"].constraints["z"]
-    assert isinstance(force, m.ForceMode) and force.expr is not None
+    assert isinstance(force, ForceMode) and force.expr is not None
     yaml_text = write_yaml(task)
     assert '      - "touch_fz = Fz on exit"' in yaml_text
     back = dsl.load_text(yaml_text, "t.yaml", "yaml")
@@ -142,7 +143,7 @@ def test_a_constant_setpoint_may_be_arithmetic_on_quantities() -> None:
                                  "    move z to 3 mm + 0.5 mm\n")
     task = dsl.load_text(text, "t.task", "task")
     z = task.states["approach"].constraints["z"]
-    assert isinstance(z, m.PositionMode) and z.expr is None
+    assert isinstance(z, PositionMode) and z.expr is None
     assert z.setpoint_si == pytest.approx(0.0035)
     assert "move z to 3 mm + 0.5 mm" in write_task(task)
     assert "z: {position: 3 mm + 0.5 mm}" in write_yaml(task)

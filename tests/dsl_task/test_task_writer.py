@@ -8,6 +8,9 @@ import pytest
 
 import dsl
 from dsl import model as m
+from dsl.chains import AxisCoord, Translate
+from dsl.control_modes import CompliantMode, HoldMode, PositionMode
+from dsl.scene_spec import Distribution
 from tests.golden import assert_golden
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -47,19 +50,19 @@ def test_every_construct_of_the_model_survives_the_round_trip() -> None:
     scene = task.scene.model_copy(update={
         "params": {"slot": 3, "scale": 1.5, "mode": "fast", "label": "two words", "k": -2},
         "uncertainties": {**task.scene.uncertainties,
-                          "mass": m.Distribution(kind="normal", params_si=(0.5, 0.01),
-                                                 dims=(0, 1, 0, 0)),
-                          "z_u": m.Distribution(kind="fixed", params_si=(0.002,),
-                                                dims=(1, 0, 0, 0))}})
+                          "mass": Distribution(kind="normal", params_si=(0.5, 0.01),
+                                               dims=(0, 1, 0, 0)),
+                          "z_u": Distribution(kind="fixed", params_si=(0.002,),
+                                              dims=(1, 0, 0, 0))}})
     chain = task.chains["switch"].model_copy(update={"o1_f1": (
-        m.Translate(axes=(m.AxisCoord(axis="x", coord="x"), m.AxisCoord(axis="y", coord="y"),
-                          m.AxisCoord(axis="z", coord="z", sign=-1))),)})
+        Translate(axes=(AxisCoord(axis="x", coord="x"), AxisCoord(axis="y", coord="y"),
+                        AxisCoord(axis="z", coord="z", sign=-1))),)})
     approach = task.states["approach"]
     constraints = dict(approach.constraints)
-    constraints["x"] = m.PositionMode(setpoint_si=0.002, relative=True, gain_per_s=4.0)
-    constraints["y"] = m.CompliantMode(stiffness_si=500.0, gain_si=0.002)
-    constraints["phi"] = m.HoldMode(gain_per_s=3.0)
-    constraints["psi"] = m.HoldMode(gain_per_s=3.0)
+    constraints["x"] = PositionMode(setpoint_si=0.002, relative=True, gain_per_s=4.0)
+    constraints["y"] = CompliantMode(stiffness_si=500.0, gain_si=0.002)
+    constraints["phi"] = HoldMode(gain_per_s=3.0)
+    constraints["psi"] = HoldMode(gain_per_s=3.0)
     state = approach.model_copy(update={"constraints": constraints,
                                         "description": 'say "hi" # not a comment'})
     outputs = {**task.outputs, "tilt": m.Output(expr=dsl.parse_expression("theta + psi / 2"))}

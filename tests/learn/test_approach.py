@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl import model as m
+from dsl.control_modes import VelocityMode
 from dsl.text.writer import write_task
 from dsl.transient_contact import stiffness_from_impact
 from learn.approach import (
@@ -168,7 +168,7 @@ def test_profiled_task_names_the_profile_in_the_search(sweep: Path) -> None:
     again = dsl.load_text(write_task(task), "fast.task", syntax="task")
     assert list(again.states) == list(base.states)
     y = again.states["y_search"].constraints["y"]
-    assert isinstance(y, m.VelocityMode)
+    assert isinstance(y, VelocityMode)
     assert (y.profile, y.velocity_si) == ("models/m.json", -0.012)
     assert again.to_json_dict()["states"]["y_search"]["constraints"]["y"]["profile"] == \
         "models/m.json"
@@ -206,7 +206,7 @@ def test_learn_approach_command_writes_model_and_task(sweep: Path, tmp_path: Pat
     fast = dsl.load(task)
     assert fast.task == "fast"
     y = fast.states["y_search"].constraints["y"]
-    assert isinstance(y, m.VelocityMode) and y.profile == "m.json"  # beside the task
+    assert isinstance(y, VelocityMode) and y.profile == "m.json"  # beside the task
     assert main(args) == 2  # both exist now
 
 
@@ -241,4 +241,4 @@ def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path
     assert dsl.load(twin) == dsl.load(task)
     assert "--write-yaml" in twin.read_text().splitlines()[1]
     y = dsl.load(twin).states["y_search"].constraints["y"]
-    assert isinstance(y, m.VelocityMode) and y.profile == "m.json"
+    assert isinstance(y, VelocityMode) and y.profile == "m.json"

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import dsl
 from dsl import model as m
+from dsl.control_modes import VelocityMode
 from dsl.text.writer import write_task
 from learn.approach import load_model
 from learn.approach_task import apply_profiles
@@ -23,7 +24,7 @@ def _without_profiles(task: m.Task) -> m.Task:
     states = {}
     for name, s in task.states.items():
         plain = {o: c.model_copy(update={"profile": None, "profile_pos": None})
-                 if isinstance(c, m.VelocityMode) and c.profile else c
+                 if isinstance(c, VelocityMode) and c.profile else c
                  for o, c in s.constraints.items()}
         states[name] = s.model_copy(update={"constraints": plain})
     return task.model_copy(update={"states": states})
@@ -38,7 +39,7 @@ def test_shipped_fast_task_is_the_model_applied_to_its_plain_design() -> None:
     assert write_task(shipped) == write_task(made)
     assert dsl.load(FAST.with_suffix(".yaml")) == shipped
     named = {n for n, s in shipped.states.items() for c in s.constraints.values()
-             if isinstance(c, m.VelocityMode) and c.profile == "models/approach.json"}
+             if isinstance(c, VelocityMode) and c.profile == "models/approach.json"}
     assert named == PROFILED
     assert set(model["settings"]["searches"]) == PROFILED | {"x_search"}  # no fast phase
 

@@ -4,24 +4,12 @@ from __future__ import annotations
 
 import math
 
+from dsl.chains import FrameSpec
+from dsl.control_modes import ForceMode, HoldMode, PositionMode, VelocityMode
 from dsl.expression_tree import Call, Compare, Name, Num
-from dsl.model import (
-    Defaults,
-    ForceMode,
-    FrameSpec,
-    HoldMode,
-    Limits,
-    Output,
-    PositionMode,
-    RobotSpec,
-    SceneSpec,
-    SensorSpec,
-    State,
-    Task,
-    Timeout,
-    Transition,
-    VelocityMode,
-)
+from dsl.model import Defaults, Output, State, Task, Timeout, Transition
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import SceneSpec, SensorSpec
 from tests.solver.chains import estop_chain
 
 N = (1, 1, -2, 0)

@@ -12,8 +12,9 @@ import math
 import numpy as np
 import pytest
 
+from dsl.control_modes import Constraint, HoldMode, PositionMode, SpiralMode, WiggleMode
 from dsl.expression_parser import parse_expression
-from dsl.model import Constraint, HoldMode, PositionMode, SpiralMode, State, Transition, WiggleMode
+from dsl.model import State, Transition
 from runtime.executor import RunOptions, Status, run
 from runtime.setpoints import spiral_point
 from solver.compile import compile_task

@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dsl.model import AxisCoord, Chain, Fixed, RotateZYX, Translate
+from dsl.chains import AxisCoord, Chain, Fixed, RotateZYX, Translate
 
 
 def estop_chain(tool_length_m: float = 0.15) -> Chain:

@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 
 import dsl
-from dsl.model import Distribution, Task
+from dsl.model import Task
+from dsl.scene_spec import Distribution
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene, run_episode
 

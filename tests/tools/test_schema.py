@@ -12,7 +12,10 @@ import yaml
 
 import dsl
 from dsl import model as m
+from dsl.control_modes import HoldMode
 from dsl.fields import Q
+from dsl.robot_spec import Limits, RobotSpec
+from dsl.scene_spec import SensorSpec
 from dsl.units import FORCE
 from dsl.yaml.reader import Key
 from dsl.yaml.values import quantity_value
@@ -89,7 +92,7 @@ def test_sections_mirror_the_key_tables() -> None:
     """Each section's properties are exactly its key table's keys; required ones required."""
     schema = dsl.task_schema()
     robot = schema["properties"]["robot"]
-    table = SECTIONS[m.RobotSpec]
+    table = SECTIONS[RobotSpec]
     assert list(robot["properties"]) == list(table)
     assert robot["required"] == [k for k, spec in table.items() if spec.required]
     assert list(_state_schema(schema)["properties"]) == list(SECTIONS[m.State])
@@ -102,13 +105,13 @@ def test_constraint_modes_come_from_the_model() -> None:
     alternatives = constraint["additionalProperties"]["oneOf"]
     modes = {a["required"][0] for a in alternatives if "required" in a}
     assert modes == {"position", "hold", "velocity", "force", "compliant", "spiral", "wiggle"}
-    assert {"const": "hold", "description": m.HoldMode.__doc__} in alternatives
+    assert {"const": "hold", "description": HoldMode.__doc__} in alternatives
 
 
 def test_a_new_key_in_a_table_appears_in_the_schema(monkeypatch: pytest.MonkeyPatch) -> None:
     """The schema is generated: a key added to the sensor table shows up, with its unit."""
     q = Q(FORCE, "force_noise_max", "a force noise")
-    monkeypatch.setitem(SECTIONS[m.SensorSpec], "force_noise_max",  # type: ignore[index]
+    monkeypatch.setitem(SECTIONS[SensorSpec], "force_noise_max",  # type: ignore[index]
                         Key("noise_force_n", quantity_value(q), False))
     sensor = dsl.task_schema()["properties"]["scene"]["properties"]["sensor"]
     assert "force_noise_max" in sensor["properties"]
@@ -148,7 +151,7 @@ def test_descriptions_come_from_the_model_docstrings() -> None:
     schema = dsl.task_schema()
     assert _state_schema(schema)["description"].startswith("One state of the machine")
     limits = schema["properties"]["robot"]["properties"]["limits"]
-    assert " ".join(limits["description"].split()) == " ".join((m.Limits.__doc__ or "").split())
+    assert " ".join(limits["description"].split()) == " ".join((Limits.__doc__ or "").split())
     assert "a torque [N m]" in limits["properties"]["torque"]["description"]
 
 

@@ -1,0 +1,46 @@
+"""The words of an unknown name: a "did you mean", and the names there are.
+
+Every refusal of a name (an unknown state, output, signal, function, parameter, scene or
+robot word) says what was meant if a known name is close, and lists the known ones:
+``unknown state 'y_serch' (did you mean 'y_search'?); states are a, b``. The lengths that
+keep this cheap on hostile input are ``dsl.limits``'.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Sequence
+
+from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
+
+
+def did_you_mean(name: str, choices: Sequence[str]) -> str:
+    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name``, else ``""``.
+
+    Names longer than MAX_NAME_LENGTH are not compared (an error of their own; comparing
+    two strings costs the product of their lengths).
+    """
+    if len(name) > MAX_NAME_LENGTH:
+        return ""
+    short = [c for c in choices if len(c) <= MAX_NAME_LENGTH]
+    close = difflib.get_close_matches(name, short, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def listing(choices: Sequence[str]) -> str:
+    """``"a, b, c"``; past MAX_LISTED_NAMES, the first ones and how many more."""
+    if not choices:
+        return "(none)"
+    if len(choices) <= MAX_LISTED_NAMES:
+        return ", ".join(choices)
+    return f"{', '.join(choices[:MAX_LISTED_NAMES])} and {len(choices) - MAX_LISTED_NAMES:,} more"
+
+
+def unknown(kind: str, name: str, choices: Sequence[str], plural: str,
+            suggest: bool = True) -> str:
+    """``"unknown state 'y_serch' (did you mean 'y_search'?); states are a, b"``.
+
+    ``suggest=False`` leaves out the "did you mean" (a caller with many unknown names).
+    """
+    guess = did_you_mean(name, choices) if suggest else ""
+    return f"unknown {kind} '{name}'{guess}; {plural} are {listing(choices)}"
