@@ -15,9 +15,14 @@ dimension, its key in both task syntaxes, its noun in messages and its range. Th
 the one table the readers, writers, schema, checks and builder derive from (see
 ``dsl.fields`` and docs/architecture.md, "Adding a keyed quantity").
 
-The top-level :class:`Task` mirrors the file's sections. New sections (estimators,
-detectors, task elements, trees) are added as new optional fields; the front ends map a
-section name to a field, so an old file stays valid.
+The top-level :class:`Task` mirrors the file's sections. This module holds the task, its
+outputs, states and their exits, the default gains and the parameters; the other sections
+are models of their own, on the same base :class:`dsl.node.Node`: the robot
+(``dsl.robot_spec``), the scene and its sensor (``dsl.scene_spec``), frames and chains
+(``dsl.chains``), the control modes of a constraint (``dsl.control_modes``), estimators,
+task elements and trees (``dsl.estimators``, ``dsl.elements``, ``dsl.trees``). New
+sections are added as new optional fields; the front ends map a section name to a field,
+so an old file stays valid.
 """
 
 from __future__ import annotations

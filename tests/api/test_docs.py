@@ -85,3 +85,16 @@ def test_doc_save_block(doc: dict[str, Any]) -> None:
     """The save block writes both syntaxes, each loading back to the shipped task."""
     assert _as_shipped(dsl.to_json(dsl.load(doc["saved_yaml"]))) == dsl.to_json(shipped())
     assert _as_shipped(dsl.to_json(dsl.load(doc["saved_task"]))) == dsl.to_json(shipped())
+
+
+def test_the_types_the_page_names_at_dsl_model_are_there() -> None:
+    """Every ``dsl.model.NAME`` the page names is a class there: the section types are
+    defined in their own modules (dsl.robot_spec, dsl.scene_spec, dsl.chains), and
+    dsl.model keeps the names the page documents."""
+    import dsl.model
+
+    named = set(re.findall(r"`dsl\.model\.(\w+)`", DOC.read_text(encoding="utf-8")))
+    assert {"RobotSpec", "Limits", "Distribution", "Translate", "Task"} <= named
+    for name in sorted(named):
+        assert isinstance(getattr(dsl.model, name, None), type), name
+        assert name in dsl.model.__all__, name
