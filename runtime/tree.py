@@ -47,6 +47,7 @@ import numpy as np
 from dsl.model import Task
 from dsl.observation_model import (
     STATISTICS,
+    ElementObservation,
     ObservationModel,
     element_samples,
     predict,
@@ -101,6 +102,19 @@ class Classifier(Protocol):
     def __call__(self, element: str, series: Mapping[str, np.ndarray]) -> str: ...
 
 
+class PoseSense(Protocol):
+    """What the robot's kinematics say of the contact state, from the last sample of each
+    channel of an element (channel -> value, SI; ``snapfit.pose_sense``)."""
+
+    def possible(self, state: str, end: Mapping[str, float]) -> bool:
+        """Whether the peg may be in ``state`` where it is measured."""
+        ...
+
+    def goal(self, end: Mapping[str, float]) -> bool | None:
+        """The goal is sensed (None: nothing to judge by)."""
+        ...
+
+
 Replanner = Callable[[Mapping[str, float], list[dict[str, Any]]], TreeNode | None]
 """The re-plan hook: (belief, the records so far) -> a new subtree to go on with, or None
 (the run fails, or goes on with its planned branch if it had one). Wired by the caller to
@@ -129,6 +143,9 @@ class TreeRouter:
     observations: ObservationModel | None = None
     """The observation model: the belief is tracked with it, and the series are sampled at
     its ``sample_period_s`` (without it, every control tick)."""
+    pose: PoseSense | None = None
+    """What the kinematics say of the state: with it the belief keeps only the states the
+    measured pose allows, and the goal is its test (not the model's)."""
     misclassify: float = 0.0
     """For testing: the probability of swapping each label for another of the node's
     branch labels (``--misclassify P``), drawn from ``seed``."""
@@ -182,17 +199,20 @@ class TreeRouter:
 
     def _observe(self, element: str, visit: StateVisit, trace: Trace) -> None:
         series = self._series(trace, visit)
+        end = {ch: float(x[-1]) for ch, x in series.items() if len(x)}
         said = self.classify(element, series)
         self.label = self._maybe_swapped(said)
-        p = self._track(element, self.label)
+        p = self._track(element, self.label, end)
         self.p_label = self.trust(element, p)
-        self.goal_sensed = self._sense_goal(series)
+        self.goal_sensed = (self.pose.goal(end) if self.pose is not None
+                            else self._sense_goal(series))
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
             "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
             "features": {k: round(v, 6) for k, v in features(series).items()},
             "label": self.label, "planned": self.label in self.node.branches,
             "label_probability": round(p, 6), "label_trust": round(self.p_label, 6),
+            "end": {ch: round(v, 6) for ch, v in end.items()},
             "belief": {s: round(p, 6) for s, p in self.belief.items()}})
         if self.label != said:
             self.records[-1]["swapped_from"] = said
@@ -229,8 +249,10 @@ class TreeRouter:
         wrong = err / max(len(el.labels) - 1, 1)
         return right / (right + wrong)
 
-    def _track(self, element: str, label: str) -> float:
-        """Move the belief on by ``label``; return P(label | the belief before it)."""
+    def _track(self, element: str, label: str, end: Mapping[str, float]) -> float:
+        """Move the belief on by ``label`` (and, with a :class:`PoseSense`, by the
+        measured pose ``end``); return P(label | the belief before it), times the share of
+        the moved belief the pose leaves possible."""
         om = self.observations
         if om is None or element not in om.elements:
             return 1.0
@@ -240,16 +262,53 @@ class TreeRouter:
         total = sum(known.values())
         known = {s: p / total for s, p in known.items()} if total > 0 else {}
         p_label = predict(el, known, 0.0, om.goal).get(label, (0.0, {}))[0] if known else 0.0
+        widened = False
         if self.trust(element, p_label) < self.likely_wrong:
-            even = DOUBT_SPREAD / len(el.initial_states)
-            widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
-            for s in el.initial_states:
-                widened[s] = widened.get(s, 0.0) + even
-            known = widened
+            known, widened = self._widened(el, known), True
         after = update_belief(el, known, label, 0.0, om.goal)
+        kept = 1.0
+        if self.pose is not None:
+            after, kept = self._posed(after, end)
+            if not widened and self.trust(element, p_label * kept) < self.likely_wrong:
+                # The pose rules out where the label says the peg went: doubt the belief.
+                again, kept_again = self._posed(
+                    update_belief(el, self._widened(el, known), label, 0.0, om.goal), end)
+                if kept_again > 0.0:
+                    after = again
+            if not after:  # the label cannot explain the pose: where the pose allows
+                after = self._posed(dict.fromkeys(self._model_states(), 1.0), end)[0]
         if after:
             self.belief = after
-        return p_label
+        return p_label * kept
+
+    @staticmethod
+    def _widened(el: ElementObservation, known: dict[str, float]) -> dict[str, float]:
+        """``known`` with :data:`DOUBT_SPREAD` of it spread over the element's starts."""
+        even = DOUBT_SPREAD / len(el.initial_states)
+        widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
+        for s in el.initial_states:
+            widened[s] = widened.get(s, 0.0) + even
+        return widened
+
+    def _posed(self, belief: Mapping[str, float],
+               end: Mapping[str, float]) -> tuple[dict[str, float], float]:
+        """``belief`` on the states the measured pose leaves possible (renormalised; empty
+        if none), and the share of it they held."""
+        assert self.pose is not None
+        total = sum(belief.values())
+        kept = {s: p for s, p in belief.items() if p > 0 and self.pose.possible(s, end)}
+        mass = sum(kept.values())
+        if mass <= 0.0 or total <= 0.0:
+            return {}, 0.0
+        return {s: p / mass for s, p in kept.items()}, mass / total
+
+    def _model_states(self) -> list[str]:
+        om = self.observations
+        assert om is not None
+        states = {om.goal}
+        for el in om.elements.values():
+            states |= set(el.initial_states)
+        return sorted(states)
 
     def _maybe_swapped(self, label: str) -> str:
         if self.misclassify <= 0.0 or self.rng.random() >= self.misclassify:
@@ -310,6 +369,7 @@ __all__ = [
     "MIN_ERROR_RATE",
     "POSITION_CHANNELS",
     "Classifier",
+    "PoseSense",
     "Replanner",
     "TreeRouter",
     "channel_column",

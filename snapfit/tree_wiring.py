@@ -24,6 +24,7 @@ from dsl.model import Task
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
 from runtime.tree import Classifier, Replanner, TreeRouter
+from snapfit.pose_sense import pose_sense
 
 REPLAN_DEPTH = 6
 """The depth bound of a tree re-planned online [elements] (the designer's default is 8;
@@ -101,7 +102,8 @@ def tree_router(task: Task, seed: int, misclassify: float = 0.0,
     model = observation_model(task)
     return TreeRouter(task, model_classifier(model),
                       replan=model_replanner(model) if replan else None,
-                      observations=model, misclassify=misclassify, seed=seed)
+                      observations=model, pose=pose_sense(task), misclassify=misclassify,
+                      seed=seed)
 
 
 __all__ = ["REPLAN_DEPTH", "model_classifier", "model_replanner", "observation_model",

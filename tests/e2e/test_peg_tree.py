@@ -20,6 +20,7 @@ from snapfit.cli import main
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.elements import element_state as trial_state
 from snapfit.runner import compile_for_scene, run_episode
+from snapfit.pose_sense import pose_sense
 from snapfit.tree_wiring import observation_model
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -61,13 +62,17 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
     """Two seeds of the shipped tree: the run ends, its verdict agrees with the ground
     truth (inserted), every element's record has the model's feature names and one of the
     model's labels for that element, and every believed (not doubted) label moved the
-    belief exactly as dsl.observation_model.update_belief does from the belief before
-    (less the goal where the sensed goal test said out)."""
+    belief exactly as dsl.observation_model.update_belief does from the belief before,
+    less the states the measured pose at the element's end rules out (snapfit.pose_sense),
+    and the truth is never among those."""
     model = observation_model(task)
+    sense = pose_sense(task)
+    assert sense is not None
     report = run_episode(compile_for_scene(task), seed, RunOptions())
     assert report.success == report.sim_truth["inserted"], report.result.reason
     records = report.result.summary()["tree"]["elements"]
     assert records
+    assert sense.possible(report.sim_truth["contact_state"], records[-1]["end"])
     belief = dict(task.tree.initial_belief) if task.tree else {}
     for r in records:
         el = model.element(r["element"])
@@ -78,10 +83,8 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
             total = sum(known.values())
             want = om.update_belief(el, {s: p / total for s, p in known.items()}, r["label"],
                                     0.0, model.goal)
-            if r.get("goal_sensed") is False and want.get(model.goal, 0.0) < 1.0:
-                # the sensed goal test said out: the goal's mass goes (runtime.tree)
-                rest = {s: p for s, p in want.items() if s != model.goal}
-                want = {s: p / sum(rest.values()) for s, p in rest.items()}
+            want = {s: p for s, p in want.items() if sense.possible(s, r["end"])}
+            want = {s: p / sum(want.values()) for s, p in want.items()}
             assert r["belief"] == pytest.approx({s: round(p, 6) for s, p in want.items()},
                                                 abs=2e-6)
         belief = r["belief"]
@@ -149,7 +152,7 @@ def test_a_likely_wrong_label_widens_the_belief_and_re_plans(task: dsl.Task) -> 
 
     router = TreeRouter(task, lambda e, s: wrong, replan=hook, observations=model)
     router.belief = {"S9": 1.0}
-    assert router._track("Downward", wrong) == 0.0
+    assert router._track("Downward", wrong, {}) == 0.0
     widened = {s: DOUBT_SPREAD / len(el.initial_states) for s in el.initial_states}
     widened["S9"] += 1.0 - DOUBT_SPREAD
     assert router.belief == pytest.approx(om.update_belief(el, widened, wrong, 0.0, model.goal))

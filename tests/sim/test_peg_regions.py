@@ -1,0 +1,78 @@
+"""The state regions of sim.peg_regions: every state's own recipe pose (sim.peg_poses,
+recognised from MuJoCo's contacts in tests/sim/test_peg_contacts.py) lies in its region
+wherever the part is within its bounds, and a measured pose the part's bounds cannot
+explain rules a state out."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from sim import PegSceneParams
+from sim.peg_contacts import HoleShape
+from sim.peg_poses import Pose, PosingModel, state_poses
+from sim.peg_regions import PartBounds, possible, regions
+
+PARAMS = PegSceneParams(depth_m=0.006)  # the shipped task's slot
+SHAPE = HoleShape(half_width_m=PARAMS.slot_width_m / 2, chamfer_m=PARAMS.chamfer_m,
+                  depth_m=PARAMS.depth_m, peg_radius_m=PARAMS.peg_diameter_m / 2)
+PART = PartBounds(y_m=(-0.002, 0.002), z_m=(-0.0005, 0.0005),
+                  theta_rad=(math.radians(-1.0), math.radians(1.0)))
+
+
+def _measured(pose: Pose, dy: float, dz: float, dtheta: float) -> tuple[float, float, float]:
+    """The pose in the nominal frame of a part offset by (dy, dz) and turned by dtheta."""
+    c, s = math.cos(dtheta), math.sin(dtheta)
+    return (dy + c * pose.y_m - s * pose.z_m, dz + s * pose.y_m + c * pose.z_m,
+            pose.theta_rad + dtheta)
+
+
+def _tilt(theta: float) -> float:
+    return SHAPE.peg_radius_m * math.sin(abs(theta) + PART.max_tilt_rad)
+
+
+@pytest.fixture(scope="module")
+def poses() -> dict[str, Pose]:
+    return state_poses(PosingModel(PARAMS))
+
+
+def test_every_state_is_possible_at_its_own_pose_wherever_the_part_is(
+        poses: dict[str, Pose]) -> None:
+    """Each of S0..S22, at its recipe pose, with the part at every corner of its bounds."""
+    boxes = regions(SHAPE)
+    assert set(poses) <= set(boxes)
+    corners = itertools.product(PART.y_m, PART.z_m, PART.theta_rad)
+    for (dy, dz, dth), (sid, pose) in itertools.product(list(corners), poses.items()):
+        y, z, theta = _measured(pose, dy, dz, dth)
+        assert possible(boxes[sid], y, z, _tilt(theta), PART), (sid, dy, dz, dth, pose)
+
+
+def test_the_side_is_known_past_the_parts_offset_bound(poses: dict[str, Pose]) -> None:
+    """A corner on the top left of the slot is left of the slot's centre by at least
+    ``w + c - r`` (0.7 mm): measured 1.5 mm right of the nominal hole, more than the part's
+    2 mm offset can explain, it is impossible, and its mirror is not; near the nominal hole
+    both are possible (the ambiguity the part's uncertainty leaves)."""
+    boxes = regions(SHAPE)
+    top = poses["S1"].z_m
+    assert not possible(boxes["S1"], 0.0015, top, _tilt(0.0), PART)
+    assert possible(boxes["S2"], 0.0015, top, _tilt(0.0), PART)
+    assert not possible(boxes["S2"], -0.0015, top, _tilt(0.0), PART)
+    assert possible(boxes["S1"], 0.0, top, _tilt(0.0), PART)
+    assert possible(boxes["S2"], 0.0, top, _tilt(0.0), PART)
+
+
+def test_the_floor_is_only_where_the_slots_depth_and_the_parts_height_allow(
+        poses: dict[str, Pose]) -> None:
+    """The goal needs the peg's bottom at the floor's height, -6 mm +- 0.5 mm: on the top
+    surface (z = 0) or 1 mm above the lowest floor it is out; a peg in the slot 3 mm down
+    can be in no top or rim state."""
+    boxes = regions(SHAPE)
+    assert possible(boxes["S18"], 0.0, -0.0062, _tilt(0.0), PART)
+    assert not possible(boxes["S18"], 0.0, 0.0, _tilt(0.0), PART)
+    assert not possible(boxes["S18"], 0.0, -0.0045, _tilt(0.0), PART)
+    assert not possible(boxes["S18"], 0.0, -0.0075, _tilt(0.0), PART)
+    for sid in ("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8"):
+        assert not possible(boxes[sid], 0.0, -0.003, _tilt(0.0), PART), sid
+    assert possible(boxes["S9"], 0.0, -0.003, _tilt(0.0), PART)
