@@ -103,14 +103,27 @@ class Classifier(Protocol):
 
 
 class PoseSense(Protocol):
-    """What the robot's kinematics say of the contact state, from the last sample of each
-    channel of an element (channel -> value, SI; ``snapfit.pose_sense``)."""
+    """What the robot's kinematics say of the contact state (``snapfit.pose_sense``): it
+    keeps the belief jointly with what the measured poses say of the part, from the last
+    sample of each channel of an element (``end``: channel -> value, SI). One per run."""
 
-    def possible(self, state: str, end: Mapping[str, float]) -> bool:
-        """Whether the peg may be in ``state`` where it is measured."""
+    def reset(self) -> None:
+        """Forget the run so far."""
         ...
 
-    def goal(self, end: Mapping[str, float]) -> bool | None:
+    def update(self, prior: Mapping[str, float], moves: Mapping[str, Mapping[str, float]],
+               end: Mapping[str, float],
+               commit: bool = True) -> tuple[dict[str, float], float]:
+        """The belief after an element from ``prior`` whose model move from each state is
+        ``moves[state][next]`` (``P(label, next | state)``), measured at ``end``, and the
+        share of the moved mass the pose allows (empty and 0 when it allows none)."""
+        ...
+
+    def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
+        """The belief over ``states`` from the pose alone."""
+        ...
+
+    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
         """The goal is sensed (None: nothing to judge by)."""
         ...
 
@@ -170,6 +183,8 @@ class TreeRouter:
         self.goal_sensed: bool | None = None
         self.records = []
         self.failure: str | None = None
+        if self.pose is not None:
+            self.pose.reset()
         # Its own stream (the episode's seed, spawned apart), so swaps do not move the
         # physics' or the sensor's random draws.
         self.rng = np.random.default_rng([self.seed, 0x7EE])
@@ -204,7 +219,7 @@ class TreeRouter:
         self.label = self._maybe_swapped(said)
         p = self._track(element, self.label, end)
         self.p_label = self.trust(element, p)
-        self.goal_sensed = (self.pose.goal(end) if self.pose is not None
+        self.goal_sensed = (self.pose.goal(end, self.belief) if self.pose is not None
                             else self._sense_goal(series))
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
@@ -262,24 +277,36 @@ class TreeRouter:
         total = sum(known.values())
         known = {s: p / total for s, p in known.items()} if total > 0 else {}
         p_label = predict(el, known, 0.0, om.goal).get(label, (0.0, {}))[0] if known else 0.0
-        widened = False
-        if self.trust(element, p_label) < self.likely_wrong:
-            known, widened = self._widened(el, known), True
-        after = update_belief(el, known, label, 0.0, om.goal)
-        kept = 1.0
-        if self.pose is not None:
-            after, kept = self._posed(after, end)
-            if not widened and self.trust(element, p_label * kept) < self.likely_wrong:
-                # The pose rules out where the label says the peg went: doubt the belief.
-                again, kept_again = self._posed(
-                    update_belief(el, self._widened(el, known), label, 0.0, om.goal), end)
-                if kept_again > 0.0:
-                    after = again
-            if not after:  # the label cannot explain the pose: where the pose allows
-                after = self._posed(dict.fromkeys(self._model_states(), 1.0), end)[0]
+        widened = self.trust(element, p_label) < self.likely_wrong
+        if widened:
+            known = self._widened(el, known)
+        if self.pose is None:
+            after = update_belief(el, known, label, 0.0, om.goal)
+            if after:
+                self.belief = after
+            return p_label
+        after, kept = self.pose.update(known, self._moves(el, known, label), end, commit=False)
+        if not widened and self.trust(element, p_label * kept) < self.likely_wrong:
+            # The pose rules out where the label says the peg went: doubt the belief.
+            known = self._widened(el, known)
+        after, _ = self.pose.update(known, self._moves(el, known, label), end)
+        if not after:  # no move explains the pose: where the pose alone allows
+            after = self.pose.restart(self._model_states(), end)
         if after:
             self.belief = after
         return p_label * kept
+
+    def _moves(self, el: ElementObservation, known: Mapping[str, float],
+               label: str) -> dict[str, dict[str, float]]:
+        """``P(label, next | state)`` for each state of ``known``, by the model."""
+        om = self.observations
+        assert om is not None
+        out: dict[str, dict[str, float]] = {}
+        for s in known:
+            got = predict(el, {s: 1.0}, 0.0, om.goal).get(label)
+            if got is not None:
+                out[s] = {n: got[0] * q for n, q in got[1].items()}
+        return out
 
     @staticmethod
     def _widened(el: ElementObservation, known: dict[str, float]) -> dict[str, float]:
@@ -289,18 +316,6 @@ class TreeRouter:
         for s in el.initial_states:
             widened[s] = widened.get(s, 0.0) + even
         return widened
-
-    def _posed(self, belief: Mapping[str, float],
-               end: Mapping[str, float]) -> tuple[dict[str, float], float]:
-        """``belief`` on the states the measured pose leaves possible (renormalised; empty
-        if none), and the share of it they held."""
-        assert self.pose is not None
-        total = sum(belief.values())
-        kept = {s: p for s, p in belief.items() if p > 0 and self.pose.possible(s, end)}
-        mass = sum(kept.values())
-        if mass <= 0.0 or total <= 0.0:
-            return {}, 0.0
-        return {s: p / mass for s, p in kept.items()}, mass / total
 
     def _model_states(self) -> list[str]:
         om = self.observations

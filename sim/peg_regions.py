@@ -7,22 +7,24 @@ not know is the part's pose, only that it lies within the task's declared uncert
 the peg's bottom centre, in the TRUE hole frame, in a region fixed by the slot's shape: a
 corner on the top surface left of the opening is at least ``w + c`` left of the centre,
 a peg inside the slot is within ``w - r`` of it, on the floor at ``-h``, and so on. A
-measured pose that no part pose within its bounds can bring into a state's region rules
-the state out: this is the support of the measurement's likelihood under that state
+measured pose that a candidate part pose cannot bring into a state's region rules out
+that pair of state and part pose: this is the support of the measurement's likelihood
 (flat on it, zero off it; nothing is assumed about where inside its region a state leaves
-the peg). ``snapfit.pose_sense`` uses it to weigh the tree's belief and to sense the goal
-(docs/peg_tree.md, "Kinematic sensing").
+the peg). ``snapfit.pose_sense`` keeps the tree's belief over pairs of contact state and
+candidate part pose with it, and senses the goal (docs/peg_tree.md, "Kinematic sensing").
 
-Each region is a box in (y, z) of the bottom centre [m], made wider by :data:`MARGIN_M`
-and by what a tilt moves the lowest point (``r sin |tilt|``) or the part's rotation moves
-a point at the box's far end. Boxes are generous on purpose: a state wrongly ruled out
-costs the belief its truth, one kept costs only the information.
+Each region is a box in (y, z) of the bottom centre [m] in the part's frame, made wider by
+:data:`MARGIN_M` and, in height, by what a tilt moves the lowest point (``r sin |tilt|``).
+Boxes are generous on purpose: a state wrongly ruled out costs the belief its truth, one
+kept costs only the information.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from sim.peg_contacts import GOAL, STATES, TOL_M, HoleShape
 
@@ -31,20 +33,38 @@ MARGIN_M = 0.00015
 small shift of a corner along y (``r (1 - cos)``, 0.04 mm at 5 deg), and a rounding."""
 FAR_M = 1.0
 """An unbounded side of a region [m]."""
+GRID_Y_M = 0.0002
+"""The candidate part poses' spacing along y [m] (:func:`part_grid`): about the margin."""
+GRID_Z_M = 0.0001
+"""... along z [m]: the top surface's height is measured to a tenth of a millimetre."""
+GRID_THETA_N = 5
+"""... and the number of candidate angles."""
 
 
 @dataclass(frozen=True)
-class PartBounds:
-    """The declared range of the part's pose: its offset along y and z [m] and its
-    rotation about x [rad] (``lo``, ``hi`` each)."""
+class PartPoses:
+    """Candidate poses of the part (one per entry): its offset along y and z [m] and its
+    rotation about x [rad], as arrays of one length."""
 
-    y_m: tuple[float, float]
-    z_m: tuple[float, float]
-    theta_rad: tuple[float, float]
+    y_m: np.ndarray
+    z_m: np.ndarray
+    theta_rad: np.ndarray
 
-    @property
-    def max_tilt_rad(self) -> float:
-        return max(abs(self.theta_rad[0]), abs(self.theta_rad[1]))
+    def __len__(self) -> int:
+        return len(self.y_m)
+
+
+def part_grid(y_m: tuple[float, float], z_m: tuple[float, float],
+              theta_rad: tuple[float, float]) -> PartPoses:
+    """Every corner of a grid over the declared box of the part's pose: :data:`GRID_Y_M`,
+    :data:`GRID_Z_M` apart, and :data:`GRID_THETA_N` angles (a fixed pose is one value)."""
+    def axis(lo: float, hi: float, n: int) -> np.ndarray:
+        return np.linspace(lo, hi, max(n, 1)) if hi > lo else np.array([lo])
+    ys = axis(*y_m, math.ceil((y_m[1] - y_m[0]) / GRID_Y_M) + 1)
+    zs = axis(*z_m, math.ceil((z_m[1] - z_m[0]) / GRID_Z_M) + 1)
+    ts = axis(*theta_rad, GRID_THETA_N)
+    gy, gz, gt = np.meshgrid(ys, zs, ts, indexing="ij")
+    return PartPoses(gy.ravel(), gz.ravel(), gt.ravel())
 
 
 @dataclass(frozen=True)
@@ -85,24 +105,21 @@ def regions(shape: HoleShape) -> dict[str, Region]:
     return out
 
 
-def possible(region: Region, y_m: float, z_m: float, tilt_m: float,
-             part: PartBounds) -> bool:
-    """Whether a part pose within ``part`` puts the measured bottom centre ``(y_m, z_m)``
-    (nominal hole frame) in ``region``. ``tilt_m``: how far the peg's tilt can lower its
-    lowest point below the centre (``r sin |tilt|``) [m]."""
-    sin_p = math.sin(part.max_tilt_rad)
-    # the part's rotation moves a point by its distance from the hole's axis: at most the
-    # region's far side, or where the peg is measured plus the part's offset
-    far_y = min(max(abs(region.y_lo), abs(region.y_hi)),
-                abs(y_m) + max(abs(part.y_m[0]), abs(part.y_m[1])))
-    far_z = max(abs(region.z_lo), abs(region.z_hi))
-    slack_y = MARGIN_M + far_z * sin_p
-    slack_z = MARGIN_M + tilt_m + far_y * sin_p
-    y_ok = (region.y_lo + part.y_m[0] - slack_y <= y_m
-            <= region.y_hi + part.y_m[1] + slack_y)
-    z_ok = (region.z_lo + part.z_m[0] - slack_z <= z_m
-            <= region.z_hi + part.z_m[1] + slack_z)
-    return y_ok and z_ok
+def possible(region: Region, y_m: float, z_m: float, theta_rad: float,
+             parts: PartPoses, radius_m: float) -> np.ndarray:
+    """For each candidate part pose, whether it puts the measured bottom centre ``(y_m,
+    z_m)`` (nominal hole frame) and tilt ``theta_rad`` in ``region``: the pose taken into
+    that part's frame, and the region widened by :data:`MARGIN_M` and, in height, by how far
+    the tilt (relative to the part, at most ``|theta| + |part theta|``) lowers the peg's
+    lowest point below its centre (``r sin``, ``radius_m`` the peg's radius)."""
+    dy, dz = y_m - parts.y_m, z_m - parts.z_m
+    c, s = np.cos(parts.theta_rad), np.sin(parts.theta_rad)
+    y_rel, z_rel = c * dy + s * dz, -s * dy + c * dz
+    tilt = np.minimum(abs(theta_rad) + np.abs(parts.theta_rad), math.pi / 2)
+    slack_z = MARGIN_M + radius_m * np.sin(tilt)
+    return ((region.y_lo - MARGIN_M <= y_rel) & (y_rel <= region.y_hi + MARGIN_M)
+            & (region.z_lo - slack_z <= z_rel) & (z_rel <= region.z_hi + slack_z))
 
 
-__all__ = ["FAR_M", "MARGIN_M", "PartBounds", "Region", "possible", "regions"]
+__all__ = ["FAR_M", "GRID_THETA_N", "GRID_Y_M", "GRID_Z_M", "MARGIN_M", "PartPoses", "Region",
+           "part_grid", "possible", "regions"]

@@ -1,19 +1,23 @@
 """What the robot's own kinematics say about a peg-in-hole tree's contact state.
 
 The arm measures its flange, so the peg's pose (the outputs ``y``, ``z``, ``theta``, in
-the NOMINAL hole frame) is known; the part's pose is known only within the task's declared
-uncertainty. :mod:`sim.peg_regions` gives the region of the peg's bottom centre each
-contact state allows; with the declared part bounds that is the support of the measured
-pose's likelihood under each state. The router (``runtime.tree``) asks this module, after
-every element, on the element's last sample:
+the NOMINAL hole frame) is known; the part's pose is known only to lie within the task's
+declared uncertainty (``part_y``, ``part_z``, ``part_theta``). :mod:`sim.peg_regions`
+gives the region of the peg's bottom centre each contact state allows, in the part's
+frame. The router's belief (``runtime.tree``) is kept here over pairs (contact state,
+candidate part pose): a grid over the declared box (:func:`sim.peg_regions.part_grid`), a
+uniform prior on it (the declared distribution). After every element, on its last sample:
 
-- :meth:`PegPoseSense.possible`: may the peg be in this state, given where it is measured?
-  The belief's mass on the states it rules out goes (a likelihood of zero), which tells a
-  slide that ended left of the slot from one that ended right of it once the peg is
-  measured farther from the nominal hole than the part can be offset;
-- :meth:`PegPoseSense.goal`: the sensed goal test: the floor is where the peg's bottom is
-  (the goal state is possible) and it presses on it (``Fz`` at least
-  :data:`GOAL_PRESS_N`). Never the simulator's truth.
+- :meth:`PegPoseSense.update`: the model's move (``P(label, next | state)``) carries each
+  state's part posterior to the next states, and a pair whose region the measured pose is
+  not in goes (a likelihood of zero). The part does not move, so what one element
+  measured narrows the others: a first Downward that stopped on the top surface fixes the
+  part's height to a tenth of a millimetre, and a later slide that ended at that height
+  cannot be in the slot; a peg measured farther from the nominal hole than the part can be
+  offset is on that side of it;
+- :meth:`PegPoseSense.goal`: the sensed goal test: the peg presses down (``Fz`` at least
+  :data:`GOAL_PRESS_N`) where the floor is, for at least :data:`GOAL_SHARE` of the part
+  posterior. Never the simulator's truth.
 
 Built only for the ``peg_in_hole`` scene with uniform (or fixed) part uncertainties;
 otherwise :func:`pose_sense` gives None and the router runs as before
@@ -22,13 +26,14 @@ otherwise :func:`pose_sense` gives None and the router runs as before
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from dsl.model import Distribution, Task
 from sim.peg_contacts import GOAL, UNLISTED, HoleShape
-from sim.peg_regions import PartBounds, Region, possible, regions
+from sim.peg_regions import PartPoses, Region, part_grid, possible, regions
 from snapfit.episode import peg_params_of
 
 GOAL_PRESS_N = 5.0
@@ -36,6 +41,12 @@ GOAL_PRESS_N = 5.0
 sensed: Downward presses up to its 10 N stop, so a peg on the floor reads 10 N there; the
 slides and turns press with 2 N only, and a peg hovering in the slot reads about 0. Below
 it the goal is not confirmed (a success leaf re-plans; the next Downward presses)."""
+GOAL_SHARE = 0.5
+"""The share of the part posterior for which the pressing peg must be at the floor."""
+
+Posterior = dict[str, np.ndarray]
+"""For each contact state with belief, the weights of the candidate part poses given it
+(summing to 1)."""
 
 
 def _bounds(d: Distribution | None) -> tuple[float, float] | None:
@@ -48,36 +59,85 @@ def _bounds(d: Distribution | None) -> tuple[float, float] | None:
     return None  # unbounded: nothing is ruled out
 
 
-@dataclass(frozen=True)
+@dataclass
 class PegPoseSense:
-    """The peg scene's state regions and its declared part bounds (module docstring)."""
+    """The peg scene's state regions and the candidate part poses (module docstring).
+    ``posterior``: the run's part posterior given each state (reset per run)."""
 
     shape: HoleShape
-    part: PartBounds
+    parts: PartPoses
     regions: Mapping[str, Region]
+    posterior: Posterior = field(default_factory=dict)
 
-    def _tilt_m(self, end: Mapping[str, float]) -> float:
-        tilt = abs(end.get("theta", 0.0)) + self.part.max_tilt_rad
-        return self.shape.peg_radius_m * math.sin(min(tilt, math.pi / 2))
+    def reset(self) -> None:
+        self.posterior = {}
 
-    def possible(self, state: str, end: Mapping[str, float]) -> bool:
-        """Whether the peg, measured at ``end`` (channel -> its last value, SI), may be in
-        ``state``. A contact set the table does not list (``unlisted``), or an end without
-        the pose, rules nothing out; a state the geometry does not know is none the peg can
-        be in (``aborted``: the trials' safety stop, and this element was not stopped)."""
+    def _ok(self, state: str, end: Mapping[str, float]) -> np.ndarray:
+        """Which candidate part poses allow ``state`` at the measured ``end``. A contact
+        set the table does not list (``unlisted``), or an end without the pose, rules
+        nothing out; a state the geometry does not know is none the peg can be in
+        (``aborted``: the trials' safety stop, and this element was not stopped)."""
         region = self.regions.get(state)
         if region is None:
-            return state == UNLISTED.id
+            return np.full(len(self.parts), state == UNLISTED.id)
         if "y" not in end or "z" not in end:
-            return True
-        return possible(region, end["y"], end["z"], self._tilt_m(end), self.part)
+            return np.ones(len(self.parts), dtype=bool)
+        return possible(region, end["y"], end["z"], end.get("theta", 0.0), self.parts,
+                        self.shape.peg_radius_m)
 
-    def goal(self, end: Mapping[str, float]) -> bool | None:
-        """The goal is sensed: the bottom at the floor's height and pressing on it (None
-        without the pose or the force)."""
+    def _part(self, belief: Mapping[str, float]) -> np.ndarray:
+        """The part posterior over every state of ``belief`` (uniform where none)."""
+        out = np.zeros(len(self.parts))
+        for s, p in belief.items():
+            if s in self.posterior:
+                out += p * self.posterior[s]
+        total = out.sum()
+        return out / total if total > 0 else np.full(len(self.parts), 1.0 / len(self.parts))
+
+    def update(self, prior: Mapping[str, float], moves: Mapping[str, Mapping[str, float]],
+               end: Mapping[str, float],
+               commit: bool = True) -> tuple[dict[str, float], float]:
+        """The belief after an element run from ``prior`` whose model move from each state
+        is ``moves[state][next]`` (``P(label, next | state)``), measured at ``end``; and
+        the share of the moved mass the pose left. Empty (and nothing kept) when the pose
+        rules out every pair. ``commit``: keep the new part posterior."""
+        fallback = self._part(prior)
+        weights: dict[str, np.ndarray] = {}
+        moved = 0.0
+        for s, p in prior.items():
+            given = self.posterior.get(s, fallback)
+            for nxt, q in moves.get(s, {}).items():
+                if p * q > 0:
+                    moved += p * q
+                    weights[nxt] = weights.get(nxt, 0.0) + p * q * given
+        kept: dict[str, np.ndarray] = {}
+        for nxt, w in weights.items():
+            w = w * self._ok(nxt, end)
+            if w.sum() > 0:
+                kept[nxt] = w
+        mass = sum(float(w.sum()) for w in kept.values())
+        if mass <= 0.0 or moved <= 0.0:
+            return {}, 0.0
+        if commit:
+            self.posterior = {s: w / w.sum() for s, w in kept.items()}
+        return {s: float(w.sum()) / mass for s, w in sorted(kept.items())}, mass / moved
+
+    def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
+        """Where the pose alone allows, when no move explains it: each of ``states``
+        weighed by the share of the part poses (from the uniform prior) that allow it."""
+        uniform = {s: {s: 1.0} for s in states}
+        self.posterior = {}
+        return self.update(dict.fromkeys(states, 1.0 / len(states)), uniform, end)[0] \
+            if states else {}
+
+    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
+        """The goal is sensed (module docstring); None without the pose or the force."""
         if "z" not in end or "Fz" not in end:
             return None
-        return self.possible(GOAL, end) and end["Fz"] >= GOAL_PRESS_N
+        if end["Fz"] < GOAL_PRESS_N:
+            return False
+        part = self._part(belief)
+        return float(part @ self._ok(GOAL, end)) >= GOAL_SHARE
 
 
 def pose_sense(task: Task) -> PegPoseSense | None:
@@ -91,7 +151,7 @@ def pose_sense(task: Task) -> PegPoseSense | None:
     p = peg_params_of(task)
     shape = HoleShape(half_width_m=p.slot_width_m / 2, chamfer_m=p.chamfer_m,
                       depth_m=p.depth_m, peg_radius_m=p.peg_diameter_m / 2)
-    return PegPoseSense(shape, PartBounds(y, z, theta), regions(shape))
+    return PegPoseSense(shape, part_grid(y, z, theta), regions(shape))
 
 
-__all__ = ["GOAL_PRESS_N", "PegPoseSense", "pose_sense"]
+__all__ = ["GOAL_PRESS_N", "GOAL_SHARE", "PegPoseSense", "Posterior", "pose_sense"]
