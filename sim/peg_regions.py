@@ -13,7 +13,8 @@ that pair of state and part pose: this is the support of the measurement's likel
 the peg). ``snapfit.pose_sense`` keeps the tree's belief over pairs of contact state and
 candidate part pose with it, and senses the goal (docs/peg_tree.md, "Kinematic sensing").
 
-Each region is a box in (y, z) of the bottom centre [m] in the part's frame, made wider by
+Each region is a box in (y, z) of the bottom centre [m] in the part's frame (inside the
+slot, two: its funnel), made wider by
 :data:`MARGIN_M` and, in height, by what a tilt moves the lowest point (``r sin |tilt|``).
 Boxes are generous on purpose: a state wrongly ruled out costs the belief its truth, one
 kept costs only the information.
@@ -77,38 +78,50 @@ class Region:
     z_hi: float
 
 
-def regions(shape: HoleShape) -> dict[str, Region]:
+Boxes = tuple[Region, ...]
+"""A state's region: the union of its boxes."""
+
+
+def regions(shape: HoleShape) -> dict[str, Boxes]:
     """Each state's region (the module docstring), by state id; S0 and every state the
-    table lists."""
+    table lists. Inside the slot the region is its funnel: between the walls below the
+    chamfers' foot, up to ``c`` wider a side within the chamfers' height."""
     w, c, h, r = shape.half_width_m, shape.chamfer_m, shape.depth_m, shape.peg_radius_m
     top = (0.0, 0.0)                       # a corner or the bottom on the top surface
     rim = (-c, 0.0)                        # on the chamfer: down to its foot
-    inside_y = (-(w - r), w - r)           # the peg between the walls
+    inside = w - r                         # the peg between the walls
     left_of = -(w + c) + r                 # a left corner on the top: the centre left of this
-    out: dict[str, Region] = {
+    out: dict[str, Boxes] = {k: (v,) for k, v in {
         "S0": Region(-FAR_M, FAR_M, 0.0, FAR_M),
         "S1": Region(-FAR_M, left_of, *top), "S2": Region(-left_of, FAR_M, *top),
         "S3": Region(-(w + c) - r, -w + r, *rim), "S4": Region(w - r, w + c + r, *rim),
         "S5": Region(-FAR_M, left_of, -c, 0.0), "S6": Region(-left_of, FAR_M, -c, 0.0),
         "S7": Region(-(w + c) + r, -w + r, *rim), "S8": Region(w - r, w + c - r, *rim),
-        GOAL: Region(*inside_y, -h, -h),
+        GOAL: Region(-inside, inside, -h, -h),
         "S19": Region(-FAR_M, -(w + c) - r, *top), "S20": Region(w + c + r, FAR_M, *top),
         "S21": Region(-FAR_M, -(w + c) - r, *top), "S22": Region(w + c + r, FAR_M, *top),
-    }
-    entry = w + c - r                      # the chamfers widen the opening by c a side
+    }.items()}
+
+    def funnel(z_hi: float) -> Boxes:
+        walls = Region(-inside, inside, -h, min(z_hi, -c))
+        if z_hi <= -c:
+            return (walls,)
+        entry = w + c - r                  # the chamfers widen the opening by c a side
+        return (walls, Region(-entry, entry, -c, z_hi))
+
     for i in (10, 11, 14, 15, 16, 17):     # a corner on a wall: the bottom below the rim
-        out[f"S{i}"] = Region(-entry, entry, -h, -c)
+        out[f"S{i}"] = funnel(-c)
     for i in (12, 13):                     # a side on a rim: the bottom below the touch
-        out[f"S{i}"] = Region(-entry, entry, -h, -TOL_M)
+        out[f"S{i}"] = funnel(-TOL_M)
     for s in STATES:  # the rest (S9) in the slot: between the walls, above the floor
-        out.setdefault(s.id, Region(-entry, entry, -h, 0.0))
+        out.setdefault(s.id, funnel(0.0))
     return out
 
 
-def possible(region: Region, y_m: float, z_m: float, theta_rad: float,
+def possible(boxes: Boxes, y_m: float, z_m: float, theta_rad: float,
              parts: PartPoses, radius_m: float) -> np.ndarray:
     """For each candidate part pose, whether it puts the measured bottom centre ``(y_m,
-    z_m)`` (nominal hole frame) and tilt ``theta_rad`` in ``region``: the pose taken into
+    z_m)`` (nominal hole frame) and tilt ``theta_rad`` in one of ``boxes``: the pose taken into
     that part's frame, and the region widened by :data:`MARGIN_M` and, in height, by how far
     the tilt (relative to the part, at most ``|theta| + |part theta|``) lowers the peg's
     lowest point below its centre (``r sin``, ``radius_m`` the peg's radius)."""
@@ -117,9 +130,23 @@ def possible(region: Region, y_m: float, z_m: float, theta_rad: float,
     y_rel, z_rel = c * dy + s * dz, -s * dy + c * dz
     tilt = np.minimum(abs(theta_rad) + np.abs(parts.theta_rad), math.pi / 2)
     slack_z = MARGIN_M + radius_m * np.sin(tilt)
-    return ((region.y_lo - MARGIN_M <= y_rel) & (y_rel <= region.y_hi + MARGIN_M)
-            & (region.z_lo - slack_z <= z_rel) & (z_rel <= region.z_hi + slack_z))
+    out = np.zeros(len(parts), dtype=bool)
+    for b in boxes:
+        out |= ((b.y_lo - MARGIN_M <= y_rel) & (y_rel <= b.y_hi + MARGIN_M)
+                & (b.z_lo - slack_z <= z_rel) & (z_rel <= b.z_hi + slack_z))
+    return out
 
 
-__all__ = ["FAR_M", "GRID_THETA_N", "GRID_Y_M", "GRID_Z_M", "MARGIN_M", "PartPoses", "Region",
-           "part_grid", "possible", "regions"]
+__all__ = [
+    "FAR_M",
+    "GRID_THETA_N",
+    "GRID_Y_M",
+    "GRID_Z_M",
+    "MARGIN_M",
+    "Boxes",
+    "PartPoses",
+    "Region",
+    "part_grid",
+    "possible",
+    "regions",
+]

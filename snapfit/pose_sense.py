@@ -33,7 +33,7 @@ import numpy as np
 
 from dsl.model import Distribution, Task
 from sim.peg_contacts import GOAL, UNLISTED, HoleShape
-from sim.peg_regions import PartPoses, Region, part_grid, possible, regions
+from sim.peg_regions import Boxes, PartPoses, part_grid, possible, regions
 from snapfit.episode import peg_params_of
 
 GOAL_PRESS_N = 5.0
@@ -66,7 +66,7 @@ class PegPoseSense:
 
     shape: HoleShape
     parts: PartPoses
-    regions: Mapping[str, Region]
+    regions: Mapping[str, Boxes]
     posterior: Posterior = field(default_factory=dict)
 
     def reset(self) -> None:
@@ -99,8 +99,10 @@ class PegPoseSense:
                commit: bool = True) -> tuple[dict[str, float], float]:
         """The belief after an element run from ``prior`` whose model move from each state
         is ``moves[state][next]`` (``P(label, next | state)``), measured at ``end``; and
-        the share of the moved mass the pose left. Empty (and nothing kept) when the pose
-        rules out every pair. ``commit``: keep the new part posterior."""
+        the share of the moved belief on the states the pose leaves possible (for some part
+        pose: how much of what the label said the pose contradicts, not how much it
+        narrowed the part). Empty (and 0) when the pose rules out every pair. ``commit``:
+        keep the new part posterior."""
         fallback = self._part(prior)
         weights: dict[str, np.ndarray] = {}
         moved = 0.0
@@ -111,16 +113,18 @@ class PegPoseSense:
                     moved += p * q
                     weights[nxt] = weights.get(nxt, 0.0) + p * q * given
         kept: dict[str, np.ndarray] = {}
+        share = 0.0  # the moved mass of the states the pose leaves possible
         for nxt, w in weights.items():
-            w = w * self._ok(nxt, end)
-            if w.sum() > 0:
-                kept[nxt] = w
+            allowed = w * self._ok(nxt, end)
+            if allowed.sum() > 0:
+                kept[nxt] = allowed
+                share += float(w.sum())
         mass = sum(float(w.sum()) for w in kept.values())
         if mass <= 0.0 or moved <= 0.0:
             return {}, 0.0
         if commit:
             self.posterior = {s: w / w.sum() for s, w in kept.items()}
-        return {s: float(w.sum()) / mass for s, w in sorted(kept.items())}, mass / moved
+        return {s: float(w.sum()) / mass for s, w in sorted(kept.items())}, share / moved
 
     def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
         """Where the pose alone allows, when no move explains it: each of ``states``

@@ -1,6 +1,6 @@
 """The state regions of sim.peg_regions: every state's own recipe pose (sim.peg_poses,
 recognised from MuJoCo's contacts in tests/sim/test_peg_contacts.py) lies in its region
-wherever the part is within its bounds, and a measured pose the part's bounds cannot
+wherever the part is within its bounds, and a measured pose no part pose within them can
 explain rules a state out."""
 
 from __future__ import annotations
@@ -8,18 +8,24 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 import pytest
 
 from sim import PegSceneParams
 from sim.peg_contacts import HoleShape
 from sim.peg_poses import Pose, PosingModel, state_poses
-from sim.peg_regions import PartBounds, possible, regions
+from sim.peg_regions import PartPoses, part_grid, possible, regions
 
 PARAMS = PegSceneParams(depth_m=0.006)  # the shipped task's slot
 SHAPE = HoleShape(half_width_m=PARAMS.slot_width_m / 2, chamfer_m=PARAMS.chamfer_m,
                   depth_m=PARAMS.depth_m, peg_radius_m=PARAMS.peg_diameter_m / 2)
-PART = PartBounds(y_m=(-0.002, 0.002), z_m=(-0.0005, 0.0005),
-                  theta_rad=(math.radians(-1.0), math.radians(1.0)))
+BOUNDS = ((-0.002, 0.002), (-0.0005, 0.0005), (math.radians(-1.0), math.radians(1.0)))
+GRID = part_grid(*BOUNDS)  # the shipped task's declared part uncertainty
+R = SHAPE.peg_radius_m
+
+
+def _one(dy: float, dz: float, dtheta: float) -> PartPoses:
+    return PartPoses(np.array([dy]), np.array([dz]), np.array([dtheta]))
 
 
 def _measured(pose: Pose, dy: float, dz: float, dtheta: float) -> tuple[float, float, float]:
@@ -27,10 +33,6 @@ def _measured(pose: Pose, dy: float, dz: float, dtheta: float) -> tuple[float, f
     c, s = math.cos(dtheta), math.sin(dtheta)
     return (dy + c * pose.y_m - s * pose.z_m, dz + s * pose.y_m + c * pose.z_m,
             pose.theta_rad + dtheta)
-
-
-def _tilt(theta: float) -> float:
-    return SHAPE.peg_radius_m * math.sin(abs(theta) + PART.max_tilt_rad)
 
 
 @pytest.fixture(scope="module")
@@ -43,10 +45,10 @@ def test_every_state_is_possible_at_its_own_pose_wherever_the_part_is(
     """Each of S0..S22, at its recipe pose, with the part at every corner of its bounds."""
     boxes = regions(SHAPE)
     assert set(poses) <= set(boxes)
-    corners = itertools.product(PART.y_m, PART.z_m, PART.theta_rad)
+    corners = itertools.product(*BOUNDS)
     for (dy, dz, dth), (sid, pose) in itertools.product(list(corners), poses.items()):
         y, z, theta = _measured(pose, dy, dz, dth)
-        assert possible(boxes[sid], y, z, _tilt(theta), PART), (sid, dy, dz, dth, pose)
+        assert possible(boxes[sid], y, z, theta, _one(dy, dz, dth), R).all(), (sid, dy, dz)
 
 
 def test_the_side_is_known_past_the_parts_offset_bound(poses: dict[str, Pose]) -> None:
@@ -56,11 +58,13 @@ def test_the_side_is_known_past_the_parts_offset_bound(poses: dict[str, Pose]) -
     both are possible (the ambiguity the part's uncertainty leaves)."""
     boxes = regions(SHAPE)
     top = poses["S1"].z_m
-    assert not possible(boxes["S1"], 0.0015, top, _tilt(0.0), PART)
-    assert possible(boxes["S2"], 0.0015, top, _tilt(0.0), PART)
-    assert not possible(boxes["S2"], -0.0015, top, _tilt(0.0), PART)
-    assert possible(boxes["S1"], 0.0, top, _tilt(0.0), PART)
-    assert possible(boxes["S2"], 0.0, top, _tilt(0.0), PART)
+    assert not possible(boxes["S1"], 0.0015, top, 0.0, GRID, R).any()
+    assert possible(boxes["S2"], 0.0015, top, 0.0, GRID, R).any()
+    assert not possible(boxes["S2"], -0.0015, top, 0.0, GRID, R).any()
+    assert possible(boxes["S1"], 0.0, top, 0.0, GRID, R).any()
+    assert possible(boxes["S2"], 0.0, top, 0.0, GRID, R).any()
+    # the part poses that allow it: offset at least 0.7 mm - margin to the right
+    assert GRID.y_m[possible(boxes["S1"], 0.0, top, 0.0, GRID, R)].min() >= 0.0005
 
 
 def test_the_floor_is_only_where_the_slots_depth_and_the_parts_height_allow(
@@ -69,10 +73,12 @@ def test_the_floor_is_only_where_the_slots_depth_and_the_parts_height_allow(
     surface (z = 0) or 1 mm above the lowest floor it is out; a peg in the slot 3 mm down
     can be in no top or rim state."""
     boxes = regions(SHAPE)
-    assert possible(boxes["S18"], 0.0, -0.0062, _tilt(0.0), PART)
-    assert not possible(boxes["S18"], 0.0, 0.0, _tilt(0.0), PART)
-    assert not possible(boxes["S18"], 0.0, -0.0045, _tilt(0.0), PART)
-    assert not possible(boxes["S18"], 0.0, -0.0075, _tilt(0.0), PART)
+    assert possible(boxes["S18"], 0.0, -0.0062, 0.0, GRID, R).any()
+    for z in (0.0, -0.0045, -0.0075):
+        assert not possible(boxes["S18"], 0.0, z, 0.0, GRID, R).any(), z
     for sid in ("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8"):
-        assert not possible(boxes[sid], 0.0, -0.003, _tilt(0.0), PART), sid
-    assert possible(boxes["S9"], 0.0, -0.003, _tilt(0.0), PART)
+        assert not possible(boxes[sid], 0.0, -0.003, 0.0, GRID, R).any(), sid
+    assert possible(boxes["S9"], 0.0, -0.003, 0.0, GRID, R).any()
+    # on the floor 6.2 mm down: the part is 0 to 0.5 mm low, give or take the margin
+    lows = GRID.z_m[possible(boxes["S18"], 0.0, -0.0062, 0.0, GRID, R)]
+    assert lows.min() < -0.00035 and lows.max() < 0.0001
