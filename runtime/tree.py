@@ -23,6 +23,15 @@ every state the element was tried from), so the label's own evidence names where
 may be even when the old belief could not explain it. Mass on a state no trial started
 from (a dead end of the model) cannot be tracked and is dropped.
 
+With a :class:`PoseSense` (``pose``, wired by ``snapfit.tree_wiring`` for the peg scene:
+``snapfit.pose_sense``) the belief is kept by it, jointly with what the measured poses say
+of the part: each state's move by the label (``P(label, next | state)``, the model's, as
+above) is weighed by whether the measured pose at the element's end (the last sample of
+each channel) can be in the next state; a label whose move the pose contradicts (its
+probability times the share of the moved belief the pose leaves) is doubted as above, and
+one no move explains restarts the belief from the pose alone. Its goal test is then the
+verdict (the model's, if any, is not asked).
+
 The verdict (with a model that has one, ``ObservationModel.goal_check``): the sensed test
 of the goal, asked after every element on the element's last samples (``dsl.goal_check``).
 In ends the run in success whatever the branch; out drops the goal from the belief, and a

@@ -5,7 +5,9 @@ versioned JSON file, relative to the task file's folder), read by
 ``dsl.observation_model.load``. The classifier is ``dsl.observation_model.classify`` on
 it, the router tracks its belief with the same model, and the re-plan hook is the tree
 designer run online (``learn.tree_design.replan(model, belief, depth)``; the runtime does
-not import learn, so the hook is wired here). A missing or unreadable model is bad input
+not import learn, so the hook is wired here). For the peg scene the router also gets the
+kinematic sense (``snapfit.pose_sense``: the belief over contact state and part pose, and
+the goal test, from the measured pose). A missing or unreadable model is bad input
 (exit 2), said once, before the run, at the tree's position.
 """
 
