@@ -334,6 +334,23 @@ class TreeRouter:
             states |= set(el.initial_states)
         return sorted(states)
 
+    def _drop_goal(self) -> None:
+        """A success leaf the kinematic goal test does not confirm: the belief without the
+        goal (as the model's goal test drops it, :meth:`_sense_goal`), or, when the goal
+        held it all, the states the pose allows; so the re-plan presses or searches on
+        instead of ending at the same leaf."""
+        om = self.observations
+        if om is None or self.pose is None:
+            return
+        rest = {s: p for s, p in self.belief.items() if s != om.goal and p > 0.0}
+        total = sum(rest.values())
+        if total > 0:
+            self.belief = {s: p / total for s, p in rest.items()}
+        elif self.records and "end" in self.records[-1]:
+            states = [s for s in self._model_states() if s != om.goal]
+            self.belief = self.pose.restart(states, self.records[-1]["end"]) or self.belief
+        self.records[-1]["belief"] = {s: round(p, 6) for s, p in self.belief.items()}
+
     def _maybe_swapped(self, label: str) -> str:
         if self.misclassify <= 0.0 or self.rng.random() >= self.misclassify:
             return label
@@ -356,6 +373,8 @@ class TreeRouter:
         # A failure leaf is the designer's depth bound (or a belief it found stuck): the
         # belief there is not lost, so the run re-plans from it as from an unplanned label.
         failure_leaf = nxt is not None and nxt.result == "failure"
+        if unconfirmed and self.pose is not None:
+            self._drop_goal()
         if (nxt is None or doubt or failure_leaf or unconfirmed) and self.replan is not None:
             new = self.replan(dict(self.belief), list(self.records))
             if new is not None:
