@@ -29,7 +29,7 @@ import numpy as np
 
 from sim.peg_contacts import GOAL, STATES, TOL_M, HoleShape
 
-MARGIN_M = 0.00015
+MARGIN_M = 0.00006
 """Slack on every side of a region [m]: contact penetration (0.01-0.05 mm), the tilt's
 small shift of a corner along y (``r (1 - cos)``, 0.04 mm at 5 deg), and a rounding."""
 FAR_M = 1.0
@@ -88,14 +88,16 @@ def regions(shape: HoleShape) -> dict[str, Boxes]:
     chamfers' foot, up to ``c`` wider a side within the chamfers' height."""
     w, c, h, r = shape.half_width_m, shape.chamfer_m, shape.depth_m, shape.peg_radius_m
     top = (0.0, 0.0)                       # a corner or the bottom on the top surface
-    rim = (-c, 0.0)                        # on the chamfer: down to its foot
+    rim = (-c, 0.0)                        # a corner on the chamfer: down to its foot
     inside = w - r                         # the peg between the walls
     left_of = -(w + c) + r                 # a left corner on the top: the centre left of this
     out: dict[str, Boxes] = {k: (v,) for k, v in {
         "S0": Region(-FAR_M, FAR_M, 0.0, FAR_M),
         "S1": Region(-FAR_M, left_of, *top), "S2": Region(-left_of, FAR_M, *top),
-        "S3": Region(-(w + c) - r, -w + r, *rim), "S4": Region(w - r, w + c + r, *rim),
-        "S5": Region(-FAR_M, left_of, -c, 0.0), "S6": Region(-left_of, FAR_M, -c, 0.0),
+        # the bottom face on a rim rests on its top edge (a flat face on a 45 deg slope
+        # touches its higher edge): at the top's height, give or take the tilt
+        "S3": Region(-(w + c) - r, -w + r, *top), "S4": Region(w - r, w + c + r, *top),
+        "S5": Region(-FAR_M, left_of, *top), "S6": Region(-left_of, FAR_M, *top),
         "S7": Region(-(w + c) + r, -w + r, *rim), "S8": Region(w - r, w + c - r, *rim),
         GOAL: Region(-inside, inside, -h, -h),
         "S19": Region(-FAR_M, -(w + c) - r, *top), "S20": Region(w + c + r, FAR_M, *top),

@@ -79,6 +79,7 @@ def test_the_floor_is_only_where_the_slots_depth_and_the_parts_height_allow(
     for sid in ("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8"):
         assert not possible(boxes[sid], 0.0, -0.003, 0.0, GRID, R).any(), sid
     assert possible(boxes["S9"], 0.0, -0.003, 0.0, GRID, R).any()
-    # on the floor 6.2 mm down: the part is 0 to 0.5 mm low, give or take the margin
+    # on the floor 6.2 mm down: the part is 0.2 mm low, give or take the margin and the
+    # lowest corner's drop with the part's tilt (0.09 mm at 1 deg)
     lows = GRID.z_m[possible(boxes["S18"], 0.0, -0.0062, 0.0, GRID, R)]
-    assert lows.min() < -0.00035 and lows.max() < 0.0001
+    assert -0.00036 < lows.min() <= -0.0002 <= lows.max() < -0.00004
