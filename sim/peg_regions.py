@@ -13,9 +13,12 @@ that pair of state and part pose: this is the support of the measurement's likel
 the peg). ``snapfit.pose_sense`` keeps the tree's belief over pairs of contact state and
 candidate part pose with it, and senses the goal (docs/peg_tree.md, "Kinematic sensing").
 
-Each region is a box in (y, z) of the bottom centre [m] in the part's frame (inside the
-slot, two: its funnel), made wider by
-:data:`MARGIN_M` and, in height, by what a tilt moves the lowest point (``r sin |tilt|``).
+A state is what :func:`sim.peg_contacts.classify` names it, so a region's bounds along
+the surfaces follow the recogniser's reach (``TOL_M``, 0.2 mm: a corner is a contact within
+it of the peg's side, the rim reaches it onto the top and down the wall), and its bounds
+across them are physical (the peg does not go into the part). Each region is a box in
+(y, z) of the bottom centre [m] in the part's frame (inside the slot, two: its funnel),
+made wider by :data:`MARGIN_M` and by what a tilt moves the corners (:func:`possible`).
 Boxes are generous on purpose: a state wrongly ruled out costs the belief its truth, one
 kept costs only the information.
 """
@@ -29,9 +32,10 @@ import numpy as np
 
 from sim.peg_contacts import GOAL, STATES, TOL_M, HoleShape
 
-MARGIN_M = 0.00006
-"""Slack on every side of a region [m]: contact penetration (0.01-0.05 mm), the tilt's
-small shift of a corner along y (``r (1 - cos)``, 0.04 mm at 5 deg), and a rounding."""
+MARGIN_M = 0.0001
+"""Slack on every side of a region [m]: contact penetration (0.01-0.05 mm at 10 N, more
+in a wedge: a peg wedged 11 deg over in the slot, S14, lay 0.07 mm past its box in a tree
+run) and a rounding."""
 FAR_M = 1.0
 """An unbounded side of a region [m]."""
 GRID_Y_M = 0.0002
@@ -87,10 +91,13 @@ def regions(shape: HoleShape) -> dict[str, Boxes]:
     table lists. Inside the slot the region is its funnel: between the walls below the
     chamfers' foot, up to ``c`` wider a side within the chamfers' height."""
     w, c, h, r = shape.half_width_m, shape.chamfer_m, shape.depth_m, shape.peg_radius_m
+    t = TOL_M                              # the recogniser's reach of a feature
     top = (0.0, 0.0)                       # a corner or the bottom on the top surface
-    rim = (-c, 0.0)                        # a corner on the chamfer: down to its foot
+    rim = (-c - 2 * t, 0.0)                # a corner on the rim: down to t below its foot
     inside = w - r                         # the peg between the walls
-    left_of = -(w + c) + r                 # a left corner on the top: the centre left of this
+    # a corner on the top: the top is named beyond t of the rim, the corner within t of
+    # the peg's side, so the centre is left of this
+    left_of = -(w + c) + r - t
     out: dict[str, Boxes] = {k: (v,) for k, v in {
         "S0": Region(-FAR_M, FAR_M, 0.0, FAR_M),
         "S1": Region(-FAR_M, left_of, *top), "S2": Region(-left_of, FAR_M, *top),
@@ -98,7 +105,9 @@ def regions(shape: HoleShape) -> dict[str, Boxes]:
         # touches its higher edge): at the top's height, give or take the tilt
         "S3": Region(-(w + c) - r, -w + r, *top), "S4": Region(w - r, w + c + r, *top),
         "S5": Region(-FAR_M, left_of, *top), "S6": Region(-left_of, FAR_M, *top),
-        "S7": Region(-(w + c) + r, -w + r, *rim), "S8": Region(w - r, w + c - r, *rim),
+        # a corner on the rim: the rim is named from t inside the wall to t onto the top
+        "S7": Region(-(w + c) + r - 2 * t, -w + r + t, *rim),
+        "S8": Region(w - r - t, w + c - r + 2 * t, *rim),
         GOAL: Region(-inside, inside, -h, -h),
         "S19": Region(-FAR_M, -(w + c) - r, *top), "S20": Region(w + c + r, FAR_M, *top),
         "S21": Region(-FAR_M, -(w + c) - r, *top), "S22": Region(w + c + r, FAR_M, *top),
@@ -124,17 +133,19 @@ def possible(boxes: Boxes, y_m: float, z_m: float, theta_rad: float,
              parts: PartPoses, radius_m: float) -> np.ndarray:
     """For each candidate part pose, whether it puts the measured bottom centre ``(y_m,
     z_m)`` (nominal hole frame) and tilt ``theta_rad`` in one of ``boxes``: the pose taken into
-    that part's frame, and the region widened by :data:`MARGIN_M` and, in height, by how far
-    the tilt (relative to the part, at most ``|theta| + |part theta|``) lowers the peg's
-    lowest point below its centre (``r sin``, ``radius_m`` the peg's radius)."""
+    that part's frame, and the region widened by :data:`MARGIN_M` and by what the tilt
+    (relative to the part, at most ``|theta| + |part theta|``) moves the peg's corners: its
+    lowest point below the centre (``r sin``, ``radius_m`` the peg's radius), its corners in
+    toward the centre (``r (1 - cos)``)."""
     dy, dz = y_m - parts.y_m, z_m - parts.z_m
     c, s = np.cos(parts.theta_rad), np.sin(parts.theta_rad)
     y_rel, z_rel = c * dy + s * dz, -s * dy + c * dz
     tilt = np.minimum(abs(theta_rad) + np.abs(parts.theta_rad), math.pi / 2)
     slack_z = MARGIN_M + radius_m * np.sin(tilt)
+    slack_y = MARGIN_M + radius_m * (1.0 - np.cos(tilt))  # a tilted peg's corners come in
     out = np.zeros(len(parts), dtype=bool)
     for b in boxes:
-        out |= ((b.y_lo - MARGIN_M <= y_rel) & (y_rel <= b.y_hi + MARGIN_M)
+        out |= ((b.y_lo - slack_y <= y_rel) & (y_rel <= b.y_hi + slack_y)
                 & (b.z_lo - slack_z <= z_rel) & (z_rel <= b.z_hi + slack_z))
     return out
 
