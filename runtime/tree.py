@@ -132,8 +132,8 @@ class PoseSense(Protocol):
         """The belief over ``states`` from the pose alone."""
         ...
 
-    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
-        """The goal is sensed (None: nothing to judge by)."""
+    def goal(self, end: Mapping[str, float]) -> bool | None:
+        """The goal is sensed at the last element's end (None: nothing to judge by)."""
         ...
 
 
@@ -228,7 +228,7 @@ class TreeRouter:
         self.label = self._maybe_swapped(said)
         p = self._track(element, self.label, end)
         self.p_label = self.trust(element, p)
-        self.goal_sensed = (self.pose.goal(end, self.belief) if self.pose is not None
+        self.goal_sensed = (self.pose.goal(end) if self.pose is not None
                             else self._sense_goal(series))
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
@@ -334,6 +334,18 @@ class TreeRouter:
             states |= set(el.initial_states)
         return sorted(states)
 
+    def _replanned(self, nxt: TreeNode | None, reason: str) -> TreeNode | None:
+        """The re-plan hook's subtree from the current belief (marked with ``reason``), or
+        ``nxt`` without a hook or when it has none."""
+        if self.replan is None:
+            return nxt
+        new = self.replan(dict(self.belief), list(self.records))
+        if new is None:
+            return nxt
+        self.records[-1]["replanned"] = True
+        self.records[-1]["replan_reason"] = reason
+        return new
+
     def _drop_goal(self) -> None:
         """A success leaf the kinematic goal test does not confirm: the belief without the
         goal (as the model's goal test drops it, :meth:`_sense_goal`), or, when the goal
@@ -375,14 +387,16 @@ class TreeRouter:
         failure_leaf = nxt is not None and nxt.result == "failure"
         if unconfirmed and self.pose is not None:
             self._drop_goal()
-        if (nxt is None or doubt or failure_leaf or unconfirmed) and self.replan is not None:
-            new = self.replan(dict(self.belief), list(self.records))
-            if new is not None:
-                self.records[-1]["replanned"] = True
-                self.records[-1]["replan_reason"] = (
-                    "unplanned" if nxt is None else "failure_leaf" if failure_leaf
-                    else "goal_not_sensed" if unconfirmed else "doubt")
-                nxt = new
+        if nxt is None or doubt or failure_leaf or unconfirmed:
+            nxt = self._replanned(nxt, "unplanned" if nxt is None else "failure_leaf"
+                                  if failure_leaf else "goal_not_sensed" if unconfirmed
+                                  else "doubt")
+        if (self.pose is not None and not unconfirmed and self.goal_sensed is False
+                and nxt is not None and nxt.result == "success"):
+            # A re-planned success leaf the kinematic goal test does not confirm either.
+            unconfirmed = True
+            self._drop_goal()
+            nxt = self._replanned(nxt, "goal_not_sensed")
         if unconfirmed and nxt is not None and nxt.result == "success":
             self.failure = "the tree reached a success leaf but the goal is not sensed"
             return final_of(self.task, "failure")
