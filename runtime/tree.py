@@ -132,8 +132,9 @@ class PoseSense(Protocol):
         """The belief over ``states`` from the pose alone."""
         ...
 
-    def goal(self, end: Mapping[str, float]) -> bool | None:
-        """The goal is sensed at the last element's end (None: nothing to judge by)."""
+    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
+        """The goal is sensed at the last element's end, the belief moved by it (None:
+        nothing to judge by)."""
         ...
 
 
@@ -228,7 +229,7 @@ class TreeRouter:
         self.label = self._maybe_swapped(said)
         p = self._track(element, self.label, end)
         self.p_label = self.trust(element, p)
-        self.goal_sensed = (self.pose.goal(end) if self.pose is not None
+        self.goal_sensed = (self.pose.goal(end, self.belief) if self.pose is not None
                             else self._sense_goal(series))
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),

@@ -17,8 +17,7 @@ uniform prior on it (the declared distribution). After every element, on its las
   offset is on that side of it;
 - :meth:`PegPoseSense.goal`: the sensed goal test: the peg presses down (``Fz`` at least
   :data:`GOAL_PRESS_N`) where the floor is, for at least :data:`GOAL_SHARE` of the part
-  posterior the earlier elements left (of its part poses under which the measured pose is
-  possible at all). Never the simulator's truth.
+  posterior. Never the simulator's truth.
 
 Built only for the ``peg_in_hole`` scene with uniform (or fixed) part uncertainties;
 otherwise :func:`pose_sense` gives None and the router runs as before
@@ -43,9 +42,7 @@ sensed: Downward presses up to its 10 N stop, so a peg on the floor reads 10 N t
 slides and turns press with 2 N only, and a peg hovering in the slot reads about 0. Below
 it the goal is not confirmed (a success leaf re-plans; the next Downward presses)."""
 GOAL_SHARE = 0.5
-"""The share of the part posterior (before the element, of its poses under which the
-measured pose is possible in some state) for which the pressing peg must be at the floor:
-the goal is the likelier."""
+"""The share of the part posterior for which the pressing peg must be at the floor."""
 
 Posterior = dict[str, np.ndarray]
 """For each contact state with belief, the weights of the candidate part poses given it
@@ -71,12 +68,9 @@ class PegPoseSense:
     parts: PartPoses
     regions: Mapping[str, Boxes]
     posterior: Posterior = field(default_factory=dict)
-    before: np.ndarray | None = None
-    """The part posterior over the belief before the last element (what the earlier
-    elements measured of the part): what the goal test judges the last one against."""
 
     def reset(self) -> None:
-        self.posterior, self.before = {}, None
+        self.posterior = {}
 
     def _ok(self, state: str, end: Mapping[str, float]) -> np.ndarray:
         """Which candidate part poses allow ``state`` at the measured ``end``. A contact
@@ -110,8 +104,6 @@ class PegPoseSense:
         narrowed the part). Empty (and 0) when the pose rules out every pair. ``commit``:
         keep the new part posterior."""
         fallback = self._part(prior)
-        if commit:
-            self.before = fallback
         weights: dict[str, np.ndarray] = {}
         moved = 0.0
         for s, p in prior.items():
@@ -136,32 +128,20 @@ class PegPoseSense:
 
     def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
         """Where the pose alone allows, when no move explains it: each of ``states``
-        weighed by the share of the part poses (from the uniform prior) that allow it.
-        What the earlier elements said of the part is dropped from the belief, not from
-        the goal test."""
-        if not states:
-            return {}
-        before, self.posterior = self.before, {}
-        got = self.update(dict.fromkeys(states, 1.0 / len(states)),
-                          {s: {s: 1.0} for s in states}, end)[0]
-        self.before = before  # the goal test still judges against the earlier elements
-        return got
+        weighed by the share of the part poses (from the uniform prior) that allow it."""
+        uniform = {s: {s: 1.0} for s in states}
+        self.posterior = {}
+        return self.update(dict.fromkeys(states, 1.0 / len(states)), uniform, end)[0] \
+            if states else {}
 
-    def goal(self, end: Mapping[str, float]) -> bool | None:
-        """The goal is sensed (module docstring); None without the pose or the force. The
-        part posterior it is judged on is the one before the element (:attr:`before`):
-        after it, a belief the label put on the goal holds only part poses that agree."""
+    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
+        """The goal is sensed (module docstring); None without the pose or the force."""
         if "z" not in end or "Fz" not in end:
             return None
         if end["Fz"] < GOAL_PRESS_N:
             return False
-        part = self.before if self.before is not None else self._part({})
-        # the part poses under which the peg can be anywhere at all where it is measured
-        anywhere = np.zeros(len(self.parts), dtype=bool)
-        for state in self.regions:
-            anywhere |= self._ok(state, end)
-        total = float(part @ anywhere)
-        return total > 0 and float(part @ self._ok(GOAL, end)) / total >= GOAL_SHARE
+        part = self._part(belief)
+        return float(part @ self._ok(GOAL, end)) >= GOAL_SHARE
 
 
 def pose_sense(task: Task) -> PegPoseSense | None:

@@ -50,20 +50,19 @@ def test_a_side_far_from_the_nominal_hole_rules_out_the_other(sense: PegPoseSens
 
 
 def test_the_goal_is_a_press_at_the_floors_height(sense: PegPoseSense) -> None:
-    """6.3 mm down (the floor of a part 0.3 mm low) and pressing: in; not pressing, or
-    pressing on the top surface, or 1.5 mm above the floor: out. After a touch of the top
-    that put the part 0.3 mm high, the same press 6.3 mm down is not the floor (a wedged
-    peg). A pose every state rules out gives nothing."""
-    floor = _end(0.0, -6.3, GOAL_PRESS_N + 5)
-    assert sense.goal(floor) is True
-    assert sense.goal(_end(0.0, -6.3, GOAL_PRESS_N - 3)) is False
+    """6 mm down (the slot's depth) and pressing: in; not pressing, or pressing on the top
+    surface, or 1.5 mm above the floor: out. A pose every state rules out gives nothing."""
+    def after(end: dict[str, float]) -> dict[str, float]:
+        sense.reset()  # from the slot: on the floor or still above it
+        return sense.update({"S9": 1.0}, {"S9": {"S18": 0.5, "S9": 0.5}}, end)[0]
+
+    floor = _end(0.0, -6.0, GOAL_PRESS_N + 5)
+    assert sense.goal(floor, after(floor)) is True
+    light = _end(0.0, -6.0, GOAL_PRESS_N - 3)
+    assert sense.goal(light, after(light)) is False
     for z_mm in (0.0, -4.5):
-        assert sense.goal(_end(0.0, z_mm, 11)) is False, z_mm
-    top, _ = sense.update({"S0": 1.0}, {"S0": {"S1": 0.5, "S2": 0.5}}, _end(0.0, 0.3, 10))
-    moved, _ = sense.update(top, {"S1": {"S14": 1.0}, "S2": {"S15": 1.0}}, floor)
-    assert moved == {}  # the part is too high for any state there: the router restarts
-    assert sense.restart(["S14", "S15", "S18"], floor)  # the pose alone allows these
-    assert sense.goal(floor) is False
-    assert sense.goal({"Fz": 11.0}) is None
+        high = _end(0.0, z_mm, 11)
+        assert sense.goal(high, after(high)) is False, z_mm
+    assert sense.goal({"Fz": 11.0}, {"S18": 1.0}) is None
     assert sense.update({"S0": 1.0}, {"S0": {"S1": 1.0}}, _end(0.0, -3.0)) == ({}, 0.0)
     assert sense.update({"S0": 1.0}, {"S0": {"aborted": 1.0}}, _end(0.0, 0.0)) == ({}, 0.0)
