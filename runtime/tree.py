@@ -23,6 +23,15 @@ every state the element was tried from), so the label's own evidence names where
 may be even when the old belief could not explain it. Mass on a state no trial started
 from (a dead end of the model) cannot be tracked and is dropped.
 
+With a :class:`PoseSense` (``pose``, wired by ``snapfit.tree_wiring`` for the peg scene:
+``snapfit.pose_sense``) the belief is kept by it, jointly with what the measured poses say
+of the part: each state's move by the label (``P(label, next | state)``, the model's, as
+above) is weighed by whether the measured pose at the element's end (the last sample of
+each channel) can be in the next state; a label whose move the pose contradicts (its
+probability times the share of the moved belief the pose leaves) is doubted as above, and
+one no move explains restarts the belief from the pose alone. Its goal test is then the
+verdict (the model's, if any, is not asked).
+
 The verdict (with a model that has one, ``ObservationModel.goal_check``): the sensed test
 of the goal, asked after every element on the element's last samples (``dsl.goal_check``).
 In ends the run in success whatever the branch; out drops the goal from the belief, and a
@@ -47,6 +56,7 @@ import numpy as np
 from dsl.model import Task
 from dsl.observation_model import (
     STATISTICS,
+    ElementObservation,
     ObservationModel,
     element_samples,
     predict,
@@ -101,6 +111,33 @@ class Classifier(Protocol):
     def __call__(self, element: str, series: Mapping[str, np.ndarray]) -> str: ...
 
 
+class PoseSense(Protocol):
+    """What the robot's kinematics say of the contact state (``snapfit.pose_sense``): it
+    keeps the belief jointly with what the measured poses say of the part, from the last
+    sample of each channel of an element (``end``: channel -> value, SI). One per run."""
+
+    def reset(self) -> None:
+        """Forget the run so far."""
+        ...
+
+    def update(self, prior: Mapping[str, float], moves: Mapping[str, Mapping[str, float]],
+               end: Mapping[str, float],
+               commit: bool = True) -> tuple[dict[str, float], float]:
+        """The belief after an element from ``prior`` whose model move from each state is
+        ``moves[state][next]`` (``P(label, next | state)``), measured at ``end``, and the
+        share of the moved mass the pose allows (empty and 0 when it allows none)."""
+        ...
+
+    def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
+        """The belief over ``states`` from the pose alone."""
+        ...
+
+    def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
+        """The goal is sensed at the last element's end, the belief moved by it (None:
+        nothing to judge by)."""
+        ...
+
+
 Replanner = Callable[[Mapping[str, float], list[dict[str, Any]]], TreeNode | None]
 """The re-plan hook: (belief, the records so far) -> a new subtree to go on with, or None
 (the run fails, or goes on with its planned branch if it had one). Wired by the caller to
@@ -129,6 +166,9 @@ class TreeRouter:
     observations: ObservationModel | None = None
     """The observation model: the belief is tracked with it, and the series are sampled at
     its ``sample_period_s`` (without it, every control tick)."""
+    pose: PoseSense | None = None
+    """What the kinematics say of the state: with it the belief keeps only the states the
+    measured pose allows, and the goal is its test (not the model's)."""
     misclassify: float = 0.0
     """For testing: the probability of swapping each label for another of the node's
     branch labels (``--misclassify P``), drawn from ``seed``."""
@@ -153,6 +193,8 @@ class TreeRouter:
         self.goal_sensed: bool | None = None
         self.records = []
         self.failure: str | None = None
+        if self.pose is not None:
+            self.pose.reset()
         # Its own stream (the episode's seed, spawned apart), so swaps do not move the
         # physics' or the sensor's random draws.
         self.rng = np.random.default_rng([self.seed, 0x7EE])
@@ -182,17 +224,20 @@ class TreeRouter:
 
     def _observe(self, element: str, visit: StateVisit, trace: Trace) -> None:
         series = self._series(trace, visit)
+        end = {ch: float(x[-1]) for ch, x in series.items() if len(x)}
         said = self.classify(element, series)
         self.label = self._maybe_swapped(said)
-        p = self._track(element, self.label)
+        p = self._track(element, self.label, end)
         self.p_label = self.trust(element, p)
-        self.goal_sensed = self._sense_goal(series)
+        self.goal_sensed = (self.pose.goal(end, self.belief) if self.pose is not None
+                            else self._sense_goal(series))
         self.records.append({
             "element": element, "t_start_s": round(visit.t_start_s, 6),
             "t_end_s": round(visit.t_end_s, 6), "element_end": visit.element_end,
             "features": {k: round(v, 6) for k, v in features(series).items()},
             "label": self.label, "planned": self.label in self.node.branches,
             "label_probability": round(p, 6), "label_trust": round(self.p_label, 6),
+            "end": {ch: round(v, 6) for ch, v in end.items()},
             "belief": {s: round(p, 6) for s, p in self.belief.items()}})
         if self.label != said:
             self.records[-1]["swapped_from"] = said
@@ -229,8 +274,10 @@ class TreeRouter:
         wrong = err / max(len(el.labels) - 1, 1)
         return right / (right + wrong)
 
-    def _track(self, element: str, label: str) -> float:
-        """Move the belief on by ``label``; return P(label | the belief before it)."""
+    def _track(self, element: str, label: str, end: Mapping[str, float]) -> float:
+        """Move the belief on by ``label`` (and, with a :class:`PoseSense`, by the
+        measured pose ``end``); return P(label | the belief before it), times the share of
+        the moved belief the pose leaves possible."""
         om = self.observations
         if om is None or element not in om.elements:
             return 1.0
@@ -240,16 +287,82 @@ class TreeRouter:
         total = sum(known.values())
         known = {s: p / total for s, p in known.items()} if total > 0 else {}
         p_label = predict(el, known, 0.0, om.goal).get(label, (0.0, {}))[0] if known else 0.0
-        if self.trust(element, p_label) < self.likely_wrong:
-            even = DOUBT_SPREAD / len(el.initial_states)
-            widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
-            for s in el.initial_states:
-                widened[s] = widened.get(s, 0.0) + even
-            known = widened
-        after = update_belief(el, known, label, 0.0, om.goal)
+        widened = self.trust(element, p_label) < self.likely_wrong
+        if widened:
+            known = self._widened(el, known)
+        if self.pose is None:
+            after = update_belief(el, known, label, 0.0, om.goal)
+            if after:
+                self.belief = after
+            return p_label
+        after, kept = self.pose.update(known, self._moves(el, known, label), end, commit=False)
+        if not widened and self.trust(element, p_label * kept) < self.likely_wrong:
+            # The pose rules out where the label says the peg went: doubt the belief.
+            known = self._widened(el, known)
+        after, _ = self.pose.update(known, self._moves(el, known, label), end)
+        if not after:  # no move explains the pose: where the pose alone allows
+            after = self.pose.restart(self._model_states(), end)
         if after:
             self.belief = after
-        return p_label
+        return p_label * kept
+
+    def _moves(self, el: ElementObservation, known: Mapping[str, float],
+               label: str) -> dict[str, dict[str, float]]:
+        """``P(label, next | state)`` for each state of ``known``, by the model."""
+        om = self.observations
+        assert om is not None
+        out: dict[str, dict[str, float]] = {}
+        for s in known:
+            got = predict(el, {s: 1.0}, 0.0, om.goal).get(label)
+            if got is not None:
+                out[s] = {n: got[0] * q for n, q in got[1].items()}
+        return out
+
+    @staticmethod
+    def _widened(el: ElementObservation, known: dict[str, float]) -> dict[str, float]:
+        """``known`` with :data:`DOUBT_SPREAD` of it spread over the element's starts."""
+        even = DOUBT_SPREAD / len(el.initial_states)
+        widened = {s: (1.0 - DOUBT_SPREAD) * p for s, p in known.items()}
+        for s in el.initial_states:
+            widened[s] = widened.get(s, 0.0) + even
+        return widened
+
+    def _model_states(self) -> list[str]:
+        om = self.observations
+        assert om is not None
+        states = {om.goal}
+        for el in om.elements.values():
+            states |= set(el.initial_states)
+        return sorted(states)
+
+    def _replanned(self, nxt: TreeNode | None, reason: str) -> TreeNode | None:
+        """The re-plan hook's subtree from the current belief (marked with ``reason``), or
+        ``nxt`` without a hook or when it has none."""
+        if self.replan is None:
+            return nxt
+        new = self.replan(dict(self.belief), list(self.records))
+        if new is None:
+            return nxt
+        self.records[-1]["replanned"] = True
+        self.records[-1]["replan_reason"] = reason
+        return new
+
+    def _drop_goal(self) -> None:
+        """A success leaf the kinematic goal test does not confirm: the belief without the
+        goal (as the model's goal test drops it, :meth:`_sense_goal`), or, when the goal
+        held it all, the states the pose allows; so the re-plan presses or searches on
+        instead of ending at the same leaf."""
+        om = self.observations
+        if om is None or self.pose is None:
+            return
+        rest = {s: p for s, p in self.belief.items() if s != om.goal and p > 0.0}
+        total = sum(rest.values())
+        if total > 0:
+            self.belief = {s: p / total for s, p in rest.items()}
+        elif self.records and "end" in self.records[-1]:
+            states = [s for s in self._model_states() if s != om.goal]
+            self.belief = self.pose.restart(states, self.records[-1]["end"]) or self.belief
+        self.records[-1]["belief"] = {s: round(p, 6) for s, p in self.belief.items()}
 
     def _maybe_swapped(self, label: str) -> str:
         if self.misclassify <= 0.0 or self.rng.random() >= self.misclassify:
@@ -273,14 +386,18 @@ class TreeRouter:
         # A failure leaf is the designer's depth bound (or a belief it found stuck): the
         # belief there is not lost, so the run re-plans from it as from an unplanned label.
         failure_leaf = nxt is not None and nxt.result == "failure"
-        if (nxt is None or doubt or failure_leaf or unconfirmed) and self.replan is not None:
-            new = self.replan(dict(self.belief), list(self.records))
-            if new is not None:
-                self.records[-1]["replanned"] = True
-                self.records[-1]["replan_reason"] = (
-                    "unplanned" if nxt is None else "failure_leaf" if failure_leaf
-                    else "goal_not_sensed" if unconfirmed else "doubt")
-                nxt = new
+        if unconfirmed and self.pose is not None:
+            self._drop_goal()
+        if nxt is None or doubt or failure_leaf or unconfirmed:
+            nxt = self._replanned(nxt, "unplanned" if nxt is None else "failure_leaf"
+                                  if failure_leaf else "goal_not_sensed" if unconfirmed
+                                  else "doubt")
+        if (self.pose is not None and not unconfirmed and self.goal_sensed is False
+                and nxt is not None and nxt.result == "success"):
+            # A re-planned success leaf the kinematic goal test does not confirm either.
+            unconfirmed = True
+            self._drop_goal()
+            nxt = self._replanned(nxt, "goal_not_sensed")
         if unconfirmed and nxt is not None and nxt.result == "success":
             self.failure = "the tree reached a success leaf but the goal is not sensed"
             return final_of(self.task, "failure")
@@ -310,6 +427,7 @@ __all__ = [
     "MIN_ERROR_RATE",
     "POSITION_CHANNELS",
     "Classifier",
+    "PoseSense",
     "Replanner",
     "TreeRouter",
     "channel_column",

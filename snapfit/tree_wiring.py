@@ -5,7 +5,9 @@ versioned JSON file, relative to the task file's folder), read by
 ``dsl.observation_model.load``. The classifier is ``dsl.observation_model.classify`` on
 it, the router tracks its belief with the same model, and the re-plan hook is the tree
 designer run online (``learn.tree_design.replan(model, belief, depth)``; the runtime does
-not import learn, so the hook is wired here). A missing or unreadable model is bad input
+not import learn, so the hook is wired here). For the peg scene the router also gets the
+kinematic sense (``snapfit.pose_sense``: the belief over contact state and part pose, and
+the goal test, from the measured pose). A missing or unreadable model is bad input
 (exit 2), said once, before the run, at the tree's position.
 """
 
@@ -24,6 +26,7 @@ from dsl.model import Task
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
 from runtime.tree import Classifier, Replanner, TreeRouter
+from snapfit.pose_sense import pose_sense
 
 REPLAN_DEPTH = 6
 """The depth bound of a tree re-planned online [elements] (the designer's default is 8;
@@ -101,7 +104,8 @@ def tree_router(task: Task, seed: int, misclassify: float = 0.0,
     model = observation_model(task)
     return TreeRouter(task, model_classifier(model),
                       replan=model_replanner(model) if replan else None,
-                      observations=model, misclassify=misclassify, seed=seed)
+                      observations=model, pose=pose_sense(task), misclassify=misclassify,
+                      seed=seed)
 
 
 __all__ = ["REPLAN_DEPTH", "model_classifier", "model_replanner", "observation_model",

@@ -16,7 +16,9 @@ from dsl import observation_model as om
 from dsl.tree_lowering import element_state, lower_tree
 from runtime.run_options import RunOptions
 from runtime.tree import CHANNELS, LIKELY_WRONG_P
+from sim.peg_regions import PartPoses, possible
 from snapfit.cli import main
+from snapfit.pose_sense import pose_sense
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.elements import element_state as trial_state
 from snapfit.runner import compile_for_scene, run_episode
@@ -61,13 +63,21 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
     """Two seeds of the shipped tree: the run ends, its verdict agrees with the ground
     truth (inserted), every element's record has the model's feature names and one of the
     model's labels for that element, and every believed (not doubted) label moved the
-    belief exactly as dsl.observation_model.update_belief does from the belief before
-    (less the goal where the sensed goal test said out)."""
+    belief within the states dsl.observation_model.update_belief gives from the belief
+    before (the kinematic sense, snapfit.pose_sense, only takes states away); the truth
+    at the end is in its region at the true part pose (sim.peg_regions)."""
     model = observation_model(task)
+    sense = pose_sense(task)
+    assert sense is not None
     report = run_episode(compile_for_scene(task), seed, RunOptions())
     assert report.success == report.sim_truth["inserted"], report.result.reason
     records = report.result.summary()["tree"]["elements"]
     assert records
+    true = {k: np.array([v]) for k, v in report.sampled.items()}
+    end = records[-1]["end"]
+    assert possible(sense.regions[report.sim_truth["contact_state"]], end["y"], end["z"],
+                    end["theta"], PartPoses(true["part_y"], true["part_z"],
+                                            true["part_theta"]), sense.shape.peg_radius_m)[0]
     belief = dict(task.tree.initial_belief) if task.tree else {}
     for r in records:
         el = model.element(r["element"])
@@ -78,12 +88,7 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
             total = sum(known.values())
             want = om.update_belief(el, {s: p / total for s, p in known.items()}, r["label"],
                                     0.0, model.goal)
-            if r.get("goal_sensed") is False and want.get(model.goal, 0.0) < 1.0:
-                # the sensed goal test said out: the goal's mass goes (runtime.tree)
-                rest = {s: p for s, p in want.items() if s != model.goal}
-                want = {s: p / sum(rest.values()) for s, p in rest.items()}
-            assert r["belief"] == pytest.approx({s: round(p, 6) for s, p in want.items()},
-                                                abs=2e-6)
+            assert set(r["belief"]) <= set(want), (r["belief"], want)
         belief = r["belief"]
 
 
@@ -149,7 +154,7 @@ def test_a_likely_wrong_label_widens_the_belief_and_re_plans(task: dsl.Task) -> 
 
     router = TreeRouter(task, lambda e, s: wrong, replan=hook, observations=model)
     router.belief = {"S9": 1.0}
-    assert router._track("Downward", wrong) == 0.0
+    assert router._track("Downward", wrong, {}) == 0.0
     widened = {s: DOUBT_SPREAD / len(el.initial_states) for s in el.initial_states}
     widened["S9"] += 1.0 - DOUBT_SPREAD
     assert router.belief == pytest.approx(om.update_belief(el, widened, wrong, 0.0, model.goal))
