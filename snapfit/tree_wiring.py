@@ -25,7 +25,8 @@ from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
-from runtime.tree import Classifier, Replanner, TreeRouter
+from runtime.tree import Replanner, TreeRouter
+from runtime.tree_sensing import Classifier
 from snapfit.pose_sense import pose_sense
 
 REPLAN_DEPTH = 6

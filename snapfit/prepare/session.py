@@ -26,7 +26,7 @@ from typing import Any, cast
 
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
-from runtime.tree import CHANNELS
+from runtime.tree_sensing import CHANNELS
 from sim import PEG_CONTACT_STATES
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.recipes import RECIPES

@@ -23,7 +23,7 @@ from dsl.observation_model import element_samples
 from runtime.run_options import RunOptions
 from runtime.run_result import Status
 from runtime.trace import Trace
-from runtime.tree import CHANNELS, POSITION_CHANNELS, channel_column
+from runtime.tree_sensing import CHANNELS, POSITION_CHANNELS, channel_column
 from sim import PegTruth
 from snapfit.episode import build_episode
 from snapfit.prepare.elements import ELEMENTS, end_reason
@@ -40,7 +40,7 @@ POSITION_DIGITS = 7
 
 def channel_series(trace: Trace, t_start_s: float, t_end_s: float,
                    decimate: int) -> dict[str, list[float]]:
-    """Every channel (:data:`runtime.tree.CHANNELS`) of an element's sensed series, by the
+    """Every channel (:data:`runtime.tree_sensing.CHANNELS`) of an element's sensed series, by the
     one sampling rule the runtime's tree router classifies by (``element_samples``)."""
     time_s = trace.column("time_s")
     return {c: [round(float(v), POSITION_DIGITS if c in POSITION_CHANNELS else SERIES_DIGITS)

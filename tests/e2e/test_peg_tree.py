@@ -15,7 +15,8 @@ import dsl
 from dsl import observation_model as om
 from dsl.tree_lowering import element_state, lower_tree
 from runtime.run_options import RunOptions
-from runtime.tree import CHANNELS, LIKELY_WRONG_P
+from runtime.tree import LIKELY_WRONG_P
+from runtime.tree_sensing import CHANNELS
 from sim.peg_regions import PartPoses, possible
 from snapfit.cli import main
 from snapfit.pose_sense import pose_sense

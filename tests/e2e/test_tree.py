@@ -17,7 +17,8 @@ from dsl.goal_check import GoalCheck, Term
 from dsl.trees import TreeNode
 from runtime.run_options import RunOptions
 from runtime.run_result import Status
-from runtime.tree import TreeRouter, features
+from runtime.tree import TreeRouter
+from runtime.tree_sensing import features
 from snapfit.runner import compile_for_scene, run_episode
 
 TREE = Path(__file__).parent / "data" / "peg_tree.task"

@@ -12,7 +12,7 @@ import pytest
 
 import dsl
 from runtime.run_options import RunOptions
-from runtime.tree import features
+from runtime.tree_sensing import features
 from snapfit.cli import main
 from snapfit.prepare.tree_runs import INTENDED, TreeRunJob, run_tree
 from snapfit.runner import compile_for_scene, run_episode
