@@ -72,12 +72,19 @@ class TickProblem:
     n_uncertain: int
     """Uncertainty coordinates ``chi_u`` (the estimator's states among them)."""
     n_outputs: int
-    input_sizes: tuple[int, ...]
-    """The length of each of ``function``'s inputs, in its argument order."""
-    output_sizes: tuple[int, ...]
     native: ca.Function | None = None
     """The same function compiled to machine code (``solver.native``), when built."""
     backend_note: str = "CasADi VM"
+
+    @property
+    def input_sizes(self) -> tuple[int, ...]:
+        """The length of each of ``function``'s inputs, in its argument order."""
+        return tuple(int(self.function.numel_in(i)) for i in range(self.function.n_in()))
+
+    @property
+    def output_sizes(self) -> tuple[int, ...]:
+        """The length of each of ``function``'s results, in their order."""
+        return tuple(int(self.function.numel_out(i)) for i in range(self.function.n_out()))
 
     @property
     def callable(self) -> ca.Function:
@@ -217,6 +224,4 @@ def build_tick(
         n_features=n_f,
         n_uncertain=n_u,
         n_outputs=n_out,
-        input_sizes=tuple(int(x.numel()) for x in inputs),
-        output_sizes=tuple(int(x.numel()) for x in results),
     )
