@@ -34,6 +34,7 @@ import numpy as np
 from dsl.model import Distribution, Task
 from sim.peg_contacts import GOAL, UNLISTED, HoleShape
 from sim.peg_regions import Boxes, PartPoses, part_grid, possible, regions
+from sim.peg_truth import shape_of
 from snapfit.episode import peg_params_of
 
 GOAL_PRESS_N = 5.0
@@ -152,9 +153,7 @@ def pose_sense(task: Task) -> PegPoseSense | None:
     y, z, theta = (_bounds(u.get(k)) for k in ("part_y", "part_z", "part_theta"))
     if y is None or z is None or theta is None:
         return None
-    p = peg_params_of(task)
-    shape = HoleShape(half_width_m=p.slot_width_m / 2, chamfer_m=p.chamfer_m,
-                      depth_m=p.depth_m, peg_radius_m=p.peg_diameter_m / 2)
+    shape = shape_of(peg_params_of(task))
     return PegPoseSense(shape, part_grid(y, z, theta), regions(shape))
 
 

@@ -12,13 +12,12 @@ import numpy as np
 import pytest
 
 from sim import PegSceneParams
-from sim.peg_contacts import HoleShape
 from sim.peg_poses import Pose, PosingModel, state_poses
 from sim.peg_regions import PartPoses, part_grid, possible, regions
+from sim.peg_truth import shape_of
 
 PARAMS = PegSceneParams(depth_m=0.006)  # the shipped task's slot
-SHAPE = HoleShape(half_width_m=PARAMS.slot_width_m / 2, chamfer_m=PARAMS.chamfer_m,
-                  depth_m=PARAMS.depth_m, peg_radius_m=PARAMS.peg_diameter_m / 2)
+SHAPE = shape_of(PARAMS)
 BOUNDS = ((-0.002, 0.002), (-0.0005, 0.0005), (math.radians(-1.0), math.radians(1.0)))
 GRID = part_grid(*BOUNDS)  # the shipped task's declared part uncertainty
 R = SHAPE.peg_radius_m
