@@ -232,11 +232,13 @@ class TreeRouter:
             if after:
                 self.belief = after
             return p_label
-        after, kept = self.pose.update(known, self._moves(el, known, label), end, commit=False)
+        moves = self._moves(el, known, label)
+        after, kept = self.pose.update(known, moves, end, commit=False)
         if not widened and self.trust(element, p_label * kept) < self.likely_wrong:
             # The pose rules out where the label says the peg went: doubt the belief.
             known = self._widened(el, known)
-        after, _ = self.pose.update(known, self._moves(el, known, label), end)
+            moves = self._moves(el, known, label)
+        after, _ = self.pose.update(known, moves, end)
         if not after:  # no move explains the pose: where the pose alone allows
             after = self.pose.restart(self._model_states(), end)
         if after:
