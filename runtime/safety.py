@@ -28,8 +28,11 @@ from runtime.chatter import (
 )
 from runtime.trace import Trace
 
-# Closest |cos(theta)| of a ZYX rotation to its singularity before the run stops: 85 deg.
-SINGULARITY_COS = math.cos(math.radians(85.0))
+SINGULARITY_DEG = 85.0
+"""The largest |theta| [deg] of a ZYX rotation before the run stops (the angles are
+singular at 90 deg)."""
+SINGULARITY_COS = math.cos(math.radians(SINGULARITY_DEG))
+"""The same as the closest |cos(theta)| the tick's monitor may report."""
 
 Breach = tuple[str, float, float, str, str]
 """A limit passed: its name, the measured value, the limit, their unit, and the detail
@@ -90,7 +93,7 @@ class SafetyMonitor:
             return ("max_raw_torque", raw_torque, self._max_raw_torque, "N m", "")
         if min_cos < SINGULARITY_COS:
             theta = math.degrees(math.acos(min(min_cos, 1.0)))
-            return ("euler_singularity", theta, 85.0, "deg", "")
+            return ("euler_singularity", theta, SINGULARITY_DEG, "deg", "")
         self._chatter_in -= 1  # the countdown here: a method call a tick saved
         if not self._chatter_in and (seen := self._chatter()) is not None:
             joints = self._joints
