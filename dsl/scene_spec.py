@@ -78,7 +78,7 @@ class SensorSpec(Node):
         return apply_preset("SensorSpec", data)
 
     # 0 is "no filter" to the language; the simulated sensor wants at least one physics
-    # step (sim.robot refuses less), a refusal of that robot, not of the task.
+    # step (sim.ft_sensor refuses less), a refusal of that robot, not of the task.
     filter_window_s: Annotated[float, Q(
         u.TIME, "filter", "a filter window", least=0, upto=1.0, renamed=("filter_window",),
         doc="the moving-average window of the wrench")]
