@@ -10,6 +10,15 @@ One place for the numbers, so the built-in arm, the e-stop scene and the tool ag
   stated: ``multiccd`` and ``nativeccd`` on (the 4.x defaults, pinned so a version change
   or a robot file cannot silently alter the snap signature), nothing disabled, nothing
   extra enabled.
+- Convex collision tolerance: ``ccd_tolerance`` 1e-8 m, not MuJoCo's 1e-6 m
+  (``CCD_TOLERANCE_M``). The peg scene's cylinder meets the slot's boxes through the
+  general convex collider; at 1e-6 m its penetration did not converge where the peg's rim
+  passed a box's vertex (the foot of a chamfer, a rim's edge), and a contact 0.24 mm deep
+  with its normal straight down appeared for one step: a 62 to 91 N single-tick spike of
+  the wrist's unfiltered force, which stopped 11 of 500 peg-tree runs on the raw-force
+  limit. At 1e-8 m the same 11 seeds run through (their unfiltered peak 32 to 38 N, the
+  floor's impact). Box-box contacts (the e-stop scene) do not use it: the e-stop traces
+  are bit-identical either way.
 """
 
 from __future__ import annotations
@@ -55,6 +64,9 @@ def steps_of(duration_s: float, dt: float, what: str, least: int = 0) -> int:
         raise SimError(f"{what} = {duration_s} is not a whole number of timesteps ({dt} s)")
     return steps
 
+CCD_TOLERANCE_M = 1e-8
+"""Convergence tolerance of the convex collider's penetration depth [m] (module doc)."""
+
 IMPRATIO = 10.0
 """Frictional-to-normal constraint impedance ratio (100 cut creep, 10 is enough here)."""
 
@@ -77,5 +89,6 @@ def pin_options(spec: mujoco.MjSpec) -> None:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = IMPRATIO
+    spec.option.ccd_tolerance = CCD_TOLERANCE_M
     spec.option.disableflags = 0
     spec.option.enableflags = 0

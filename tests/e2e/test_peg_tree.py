@@ -93,6 +93,21 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
         belief = r["belief"]
 
 
+def test_the_rim_passing_a_chamfers_foot_does_not_spike_the_unfiltered_force(
+        task: dsl.Task) -> None:
+    """Seed 215: the first Downward lands the peg's rim on the right chamfer, which it
+    slides down to the chamfer's foot (a box's vertex). With MuJoCo's default convex
+    tolerance (1e-6 m) the penetration there did not converge and one step's contact,
+    0.24 mm deep and pointing straight down, read 82 N on the unfiltered wrist force: a
+    raw-force safety stop. At sim.physics.CCD_TOLERANCE_M the rim passes the foot and the
+    run's unfiltered peak is the floor's impact, under the task's 60 N limit."""
+    report = run_episode(compile_for_scene(task), 215, RunOptions())
+    summary = report.result.summary()
+    assert "max_raw_force" not in (report.result.reason or ""), report.result.reason
+    assert summary["peak_raw_force_n"] < 60.0
+    assert report.success and report.sim_truth["inserted"]
+
+
 def test_the_runtimes_features_are_the_trials_features(task: dsl.Task) -> None:
     """The classifier sees what the trials recorded: the same sampling rule (every
     sample-period-th tick counted back from the tick that stopped the element)."""

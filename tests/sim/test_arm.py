@@ -31,7 +31,13 @@ from sim import (
 )
 from sim.arm import prepare_arm
 from sim.estop_scene import BOX_BODY, SWITCH_BODY, TOOL_BODY, hook_joint_name
-from sim.physics import _OPTION_FIELDS, CONTACT_SOLREF, IMPRATIO, TIMESTEP_S
+from sim.physics import (
+    _OPTION_FIELDS,
+    CCD_TOLERANCE_M,
+    CONTACT_SOLREF,
+    IMPRATIO,
+    TIMESTEP_S,
+)
 from sim.ur5e import ur5e_mjcf
 from tests.sim.arm_in_scene import arm_in_scene
 from tests.sim.cartesian_press import press_into_slot
@@ -155,14 +161,17 @@ def test_added_sensors_sit_at_the_named_ft_site(tmp_path: Path) -> None:
 
 
 def test_scene_options_are_pinned_whatever_the_robot_file_sets(tmp_path: Path) -> None:
-    """Timestep, integrator, cone, impratio and flags are the scene's, not the file's."""
+    """Timestep, integrator, cone, impratio, the convex collider's tolerance and flags are
+    the scene's, not the file's."""
     option = ('<option timestep="0.004" integrator="Euler" cone="pyramidal" impratio="1" '
-              'iterations="3"><flag contact="disable" multiccd="disable"/></option>')
+              'iterations="3" ccd_tolerance="0.001">'
+              '<flag contact="disable" multiccd="disable"/></option>')
     model = build_estop_model(EstopSceneParams(), _toy(tmp_path, option=option))
     assert model.opt.timestep == TIMESTEP_S
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert model.opt.impratio == IMPRATIO
+    assert model.opt.ccd_tolerance == CCD_TOLERANCE_M
     assert model.opt.disableflags == 0 and model.opt.enableflags == 0
     assert model.opt.iterations == mujoco.MjModel.from_xml_string("<mujoco/>").opt.iterations
 
