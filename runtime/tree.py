@@ -239,8 +239,9 @@ class TreeRouter:
             known = self._widened(el, known)
             moves = self._moves(el, known, label)
         after, _ = self.pose.update(known, moves, end)
-        if not after:  # no move explains the pose: where the pose alone allows
-            after = self.pose.restart(self._model_states(), end)
+        if not after:  # no move explains the pose: where the pose alone allows, the
+            # part where the elements before measured it (it does not move)
+            after = self.pose.restart(self._model_states(), end, held=known)
         if after:
             self.belief = after
         return p_label * kept
@@ -313,13 +314,14 @@ class TreeRouter:
         label = self.label or ""
         nxt = self.node.branches.get(label)
         doubt = self.p_label < self.likely_wrong
+        # With a sensed test of the goal the verdict is its: in is success whatever the
+        # branch (the element that hit the bound included: it was the end), and a success
+        # leaf the test does not confirm is a label gone wrong.
+        if self.goal_sensed:
+            return final_of(self.task, "success")
         if len(self.records) >= MAX_TREE_ELEMENTS:
             self.failure = f"the tree ran {len(self.records)} elements without an end"
             return final_of(self.task, "failure")
-        # With a sensed test of the goal the verdict is its: in is success whatever the
-        # branch, and a success leaf the test does not confirm is a label gone wrong.
-        if self.goal_sensed:
-            return final_of(self.task, "success")
         unconfirmed = (self.goal_sensed is False and nxt is not None
                        and nxt.result == "success")
         # A failure leaf is the designer's depth bound (or a belief it found stuck): the

@@ -168,3 +168,21 @@ def test_the_verdict_is_the_sensed_goal_test_not_the_leaf(compiled, tmp_path: Pa
             assert tree["failure"] == ("the tree reached a success leaf but the goal is "
                                        "not sensed")
             assert model.goal not in tree["elements"][-1]["belief"]
+
+
+def test_an_element_at_the_bound_that_senses_the_goal_ends_in_success(
+        compiled, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
+    """The element bound (runtime.tree.MAX_TREE_ELEMENTS) counts elements run without an
+    end; an element whose end the goal test senses in is the end. Seed 5 inserts with
+    its third element (the test "in below -9 mm"): with the bound at 3 the run succeeds,
+    with the bound at 2 it fails at the bound, saying so (before, a peg sensed in by the
+    30th element was a failure: 2 of 500 peg-tree runs)."""
+    model = _with_goal_check(tmp_path, -0.009)
+    for bound, success in ((3, True), (2, False)):
+        monkeypatch.setattr("runtime.tree.MAX_TREE_ELEMENTS", bound)
+        router = TreeRouter(compiled.task, nearest, observations=model)
+        r = run_episode(compiled, 5, RunOptions(router=router)).result
+        tree = r.summary()["tree"]
+        assert r.success is success and len(tree["elements"]) == bound
+        if not success:
+            assert tree["failure"] == "the tree ran 2 elements without an end"
