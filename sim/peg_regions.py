@@ -80,6 +80,28 @@ class Region:
     y_hi: float
     z_lo: float
     z_hi: float
+    tilt_max_rad: float = math.pi / 2
+    """The most the peg can be tilted relative to the part there [rad] (no bound: pi/2)."""
+
+
+def floor_tilt_max_rad(shape: HoleShape) -> float:
+    """The most a peg whose bottom is on the slot's floor can be tilted [rad]: its lower
+    corner on the floor against one wall, its side against the other wall's top edge (the
+    chamfer's foot, ``h - c`` above the floor), so ``d cos(t) + (h - c) tan(t) = 2 w``
+    (``d`` the peg's diameter, ``w`` the slot's half width; no slack: a wedged peg tilted
+    past it is not on the floor, and a false in costs more than a false out). The 10 mm
+    peg in the 10.4 mm, 6 mm deep slot with 0.5 mm chamfers: 4.48 deg; the inserted pegs
+    of 700 tree runs were at most 3.97 deg over, the wedged ones (S14) 4.6 to 7.1 deg."""
+    w, c, h, r = shape.half_width_m, shape.chamfer_m, shape.depth_m, shape.peg_radius_m
+    d, wall = 2.0 * r, h - c
+    lo, hi = 0.0, math.pi / 2  # d cos + wall tan rises from d (< 2 w) to infinity
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if d * math.cos(mid) + wall * math.tan(mid) > 2.0 * w:
+            hi = mid
+        else:
+            lo = mid
+    return lo
 
 
 Boxes = tuple[Region, ...]
@@ -108,7 +130,7 @@ def regions(shape: HoleShape) -> dict[str, Boxes]:
         # a corner on the rim: the rim is named from t inside the wall to t onto the top
         "S7": Region(-(w + c) + r - 2 * t, -w + r + t, *rim),
         "S8": Region(w - r - t, w + c - r + 2 * t, *rim),
-        GOAL: Region(-inside, inside, -h, -h),
+        GOAL: Region(-inside, inside, -h, -h, floor_tilt_max_rad(shape)),
         "S19": Region(-FAR_M, -(w + c) - r, *top), "S20": Region(w + c + r, FAR_M, *top),
         "S21": Region(-FAR_M, -(w + c) - r, *top), "S22": Region(w + c + r, FAR_M, *top),
     }.items()}
@@ -136,17 +158,20 @@ def possible(boxes: Boxes, y_m: float, z_m: float, theta_rad: float,
     that part's frame, and the region widened by :data:`MARGIN_M` and by what the tilt
     (relative to the part, at most ``|theta| + |part theta|``) moves the peg's corners: its
     lowest point below the centre (``r sin``, ``radius_m`` the peg's radius), its corners in
-    toward the centre (``r (1 - cos)``)."""
+    toward the centre (``r (1 - cos)``); and the tilt relative to the part (``theta -
+    part theta``) within the box's bound (the floor's, :func:`floor_tilt_max_rad`)."""
     dy, dz = y_m - parts.y_m, z_m - parts.z_m
     c, s = np.cos(parts.theta_rad), np.sin(parts.theta_rad)
     y_rel, z_rel = c * dy + s * dz, -s * dy + c * dz
     tilt = np.minimum(abs(theta_rad) + np.abs(parts.theta_rad), math.pi / 2)
+    relative_tilt = np.abs(theta_rad - parts.theta_rad)
     slack_z = MARGIN_M + radius_m * np.sin(tilt)
     slack_y = MARGIN_M + radius_m * (1.0 - np.cos(tilt))  # a tilted peg's corners come in
     out = np.zeros(len(parts), dtype=bool)
     for b in boxes:
         out |= ((b.y_lo - slack_y <= y_rel) & (y_rel <= b.y_hi + slack_y)
-                & (b.z_lo - slack_z <= z_rel) & (z_rel <= b.z_hi + slack_z))
+                & (b.z_lo - slack_z <= z_rel) & (z_rel <= b.z_hi + slack_z)
+                & (relative_tilt <= b.tilt_max_rad))
     return out
 
 
@@ -159,6 +184,7 @@ __all__ = [
     "Boxes",
     "PartPoses",
     "Region",
+    "floor_tilt_max_rad",
     "part_grid",
     "possible",
     "regions",

@@ -13,7 +13,7 @@ import pytest
 
 from sim import PegSceneParams
 from sim.peg_poses import Pose, PosingModel, state_poses
-from sim.peg_regions import PartPoses, part_grid, possible, regions
+from sim.peg_regions import PartPoses, floor_tilt_max_rad, part_grid, possible, regions
 from sim.peg_truth import shape_of
 
 PARAMS = PegSceneParams(depth_m=0.006)  # the shipped task's slot
@@ -82,3 +82,26 @@ def test_the_floor_is_only_where_the_slots_depth_and_the_parts_height_allow(
     # lowest corner's drop with the part's tilt (0.09 mm at 1 deg)
     lows = GRID.z_m[possible(boxes["S18"], 0.0, -0.0062, 0.0, GRID, R)]
     assert -0.00036 < lows.min() <= -0.0002 <= lows.max() < -0.00004
+
+
+def test_a_peg_on_the_floor_is_tilted_at_most_what_the_walls_allow() -> None:
+    """On the floor the peg's lower corner is against one wall and its side at most
+    against the other wall's top edge: d cos(t) + (h - c) tan(t) = 2 w at the bound
+    (4.48 deg here). A peg whose bottom centre is where an inserted one's would be but
+    tilted 5 deg relative to the part (a wedged S14 of a tree run: 5.1 deg, 0.9 mm up)
+    is not in; at 4 deg it is; the part's own turn counts (theta - part theta)."""
+    t = floor_tilt_max_rad(SHAPE)
+    w, c, h = SHAPE.half_width_m, SHAPE.chamfer_m, SHAPE.depth_m
+    assert 2 * R * math.cos(t) + (h - c) * math.tan(t) == pytest.approx(2 * w, abs=1e-12)
+    assert math.degrees(t) == pytest.approx(4.48, abs=0.01)
+    boxes = regions(SHAPE)
+    for tilt_deg, inside in ((4.0, True), (5.0, False), (-5.0, False)):
+        tilt = math.radians(tilt_deg)
+        z = -h + R * math.sin(abs(tilt))  # the lowest corner on the floor
+        assert bool(possible(boxes["S18"], 0.0, z, tilt, _one(0.0, 0.0, 0.0), R)[0]) is inside
+    # 5 deg measured with the part turned 1 deg the same way: 4 deg relative, in
+    tilt = math.radians(5.0)
+    part = _one(0.0, 0.0, math.radians(1.0))
+    y, z, _ = _measured(Pose(0.0, -h + R * math.sin(math.radians(4.0)), 0.0), 0.0, 0.0,
+                        math.radians(1.0))
+    assert possible(boxes["S18"], y, z, tilt, part, R)[0]
