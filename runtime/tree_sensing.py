@@ -54,8 +54,10 @@ class PoseSense(Protocol):
         share of the moved mass the pose allows (empty and 0 when it allows none)."""
         ...
 
-    def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
-        """The belief over ``states`` from the pose alone."""
+    def restart(self, states: list[str], end: Mapping[str, float],
+                held: Mapping[str, float] | None = None) -> dict[str, float]:
+        """The belief over ``states`` from the pose alone (and what ``held``, the belief
+        before, measured of the part's pose, where it allows any)."""
         ...
 
     def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:

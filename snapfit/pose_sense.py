@@ -127,13 +127,25 @@ class PegPoseSense:
             self.posterior = {s: w / w.sum() for s, w in kept.items()}
         return {s: float(w.sum()) / mass for s, w in sorted(kept.items())}, share / moved
 
-    def restart(self, states: list[str], end: Mapping[str, float]) -> dict[str, float]:
+    def restart(self, states: list[str], end: Mapping[str, float],
+                held: Mapping[str, float] | None = None) -> dict[str, float]:
         """Where the pose alone allows, when no move explains it: each of ``states``
-        weighed by the share of the part poses (from the uniform prior) that allow it."""
-        uniform = {s: {s: 1.0} for s in states}
+        weighed by the share of the part poses that allow it. The part does not move, so
+        with ``held`` (the belief the element started from) the part poses are those its
+        part posterior holds (what the earlier elements measured of the part); where that
+        allows no state at this pose, or without ``held``, the uniform prior."""
+        if not states:
+            return {}
+        even = dict.fromkeys(states, 1.0 / len(states))
+        stay = {s: {s: 1.0} for s in states}
+        if held:
+            part = self._part(held)
+            self.posterior = dict.fromkeys(states, part)
+            after = self.update(even, stay, end)[0]
+            if after:
+                return after
         self.posterior = {}
-        return self.update(dict.fromkeys(states, 1.0 / len(states)), uniform, end)[0] \
-            if states else {}
+        return self.update(even, stay, end)[0]
 
     def goal(self, end: Mapping[str, float], belief: Mapping[str, float]) -> bool | None:
         """The goal is sensed (module docstring); None without the pose or the force."""

@@ -66,3 +66,23 @@ def test_the_goal_is_a_press_at_the_floors_height(sense: PegPoseSense) -> None:
     assert sense.goal({"Fz": 11.0}, {"S18": 1.0}) is None
     assert sense.update({"S0": 1.0}, {"S0": {"S1": 1.0}}, _end(0.0, -3.0)) == ({}, 0.0)
     assert sense.update({"S0": 1.0}, {"S0": {"aborted": 1.0}}, _end(0.0, 0.0)) == ({}, 0.0)
+
+
+def test_a_restart_keeps_what_was_measured_of_the_part(sense: PegPoseSense) -> None:
+    """The part does not move: a restart (no move explains the pose) from a belief whose
+    part posterior a touch of the top fixed 0.4 mm high keeps that height. Measured 0.3
+    mm below the nominal top, the peg is then 0.7 mm under the part's top: in the slot
+    below its chamfer (S10), not on a rim at the top's height (S3); from the uniform
+    prior (no ``held``) it could be either (the part may be 0.3 mm low). A held part
+    under which no state fits the pose falls back on the uniform prior."""
+    def touched() -> dict[str, float]:
+        sense.reset()
+        return sense.update({"S0": 1.0}, {"S0": {"S1": 0.5, "S2": 0.5}},
+                            _end(0.0, 0.4, 10))[0]
+
+    end = _end(-2.0, -0.3)
+    assert sense.restart(["S3", "S10"], end, held=touched()) == pytest.approx({"S10": 1.0})
+    touched()
+    assert set(sense.restart(["S3", "S10"], end)) == {"S3", "S10"}
+    assert sense.restart(["S3"], _end(-2.0, -0.4), held=touched()) == pytest.approx(
+        {"S3": 1.0})
