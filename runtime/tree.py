@@ -238,10 +238,14 @@ class TreeRouter:
             # The pose rules out where the label says the peg went: doubt the belief.
             known = self._widened(el, known)
             moves = self._moves(el, known, label)
-        after, _ = self.pose.update(known, moves, end)
-        if not after:  # no move explains the pose: where the pose alone allows, the
-            # part where the elements before measured it (it does not move)
-            after = self.pose.restart(self._model_states(), end, held=known)
+        after, _ = self.pose.update(known, moves, end, commit=False)
+        plannable = set(self._model_states())
+        if any(s in plannable for s in after):
+            self.pose.update(known, moves, end)
+        else:  # no move explains the pose, or only to states no element was tried from
+            # (`unlisted`): where the pose alone allows, the part where the elements
+            # before measured it (it does not move)
+            after = self.pose.restart(sorted(plannable), end, held=known)
         if after:
             self.belief = after
         return p_label * kept

@@ -108,6 +108,20 @@ def test_the_rim_passing_a_chamfers_foot_does_not_spike_the_unfiltered_force(
     assert report.success and report.sim_truth["inserted"]
 
 
+def test_a_belief_only_on_states_no_element_was_tried_from_restarts(task: dsl.Task) -> None:
+    """Seed 153: a CCW whose label moves the belief only to ``unlisted`` (a contact set the
+    table does not list, from which no element was tried) gave the re-planner nothing to
+    plan from, and the run failed on the designer's failure leaf with the peg 0.4 mm from
+    the slot's centre. Such a belief now restarts from the pose (the part where the
+    elements before measured it) over the states the model knows; the run inserts."""
+    report = run_episode(compile_for_scene(task), 153, RunOptions())
+    records = report.result.summary()["tree"]["elements"]
+    model = observation_model(task)
+    known = {model.goal} | {s for el in model.elements.values() for s in el.initial_states}
+    assert all(set(r["belief"]) & known for r in records), [r["belief"] for r in records]
+    assert report.success and report.sim_truth["inserted"], report.result.reason
+
+
 def test_the_runtimes_features_are_the_trials_features(task: dsl.Task) -> None:
     """The classifier sees what the trials recorded: the same sampling rule (every
     sample-period-th tick counted back from the tick that stopped the element)."""
