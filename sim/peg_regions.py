@@ -156,15 +156,15 @@ def possible(boxes: Boxes, y_m: float, z_m: float, theta_rad: float,
     """For each candidate part pose, whether it puts the measured bottom centre ``(y_m,
     z_m)`` (nominal hole frame) and tilt ``theta_rad`` in one of ``boxes``: the pose taken into
     that part's frame, and the region widened by :data:`MARGIN_M` and by what the tilt
-    (relative to the part, at most ``|theta| + |part theta|``) moves the peg's corners: its
+    relative to that part (``theta - part theta``) moves the peg's corners: its
     lowest point below the centre (``r sin``, ``radius_m`` the peg's radius), its corners in
     toward the centre (``r (1 - cos)``); and the tilt relative to the part (``theta -
     part theta``) within the box's bound (the floor's, :func:`floor_tilt_max_rad`)."""
     dy, dz = y_m - parts.y_m, z_m - parts.z_m
     c, s = np.cos(parts.theta_rad), np.sin(parts.theta_rad)
     y_rel, z_rel = c * dy + s * dz, -s * dy + c * dz
-    tilt = np.minimum(abs(theta_rad) + np.abs(parts.theta_rad), math.pi / 2)
     relative_tilt = np.abs(theta_rad - parts.theta_rad)
+    tilt = np.minimum(relative_tilt, math.pi / 2)
     slack_z = MARGIN_M + radius_m * np.sin(tilt)
     slack_y = MARGIN_M + radius_m * (1.0 - np.cos(tilt))  # a tilted peg's corners come in
     out = np.zeros(len(parts), dtype=bool)
