@@ -149,8 +149,8 @@ def _same(a: Belief, b: Belief) -> bool:
 
 
 def choose(model: ObservationModel, belief: Belief, weights: Weights,
-           h: dict[str, float]) -> tuple[str, dict[str, tuple[float, Belief]], float,
-                                         float] | None:
+           h: dict[str, float], avoid: frozenset[str] = frozenset(),
+           ) -> tuple[str, dict[str, tuple[float, Belief]], float, float] | None:
     """The element of least expected cost from ``belief`` (name order breaks ties), with its
     outcomes and the mass it leaves untracked; ``None`` if none applies. An element that can
     only leave the belief as it is (no motion, no information) is never chosen.
@@ -162,7 +162,7 @@ def choose(model: ObservationModel, belief: Belief, weights: Weights,
     reach a few rare ones) left no element to choose, and the branch ended stuck."""
     best: tuple[str, dict[str, tuple[float, Belief]], float, float] | None = None
     dead = dead_end(model)
-    for name in sorted(model.elements):
+    for name in sorted(set(model.elements) - avoid):
         e: ElementObservation = model.elements[name]
         covered = {s: p for s, p in belief.items()
                    if p > 0 and (s in e.initial_states or s == model.goal)}
@@ -181,8 +181,10 @@ def choose(model: ObservationModel, belief: Belief, weights: Weights,
 
 
 def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
-           weights: Weights | None = None) -> tuple[Node, DesignReport]:
-    """The tree from ``belief`` (state -> probability) and its figures."""
+           weights: Weights | None = None,
+           avoid: frozenset[str] = frozenset()) -> tuple[Node, DesignReport]:
+    """The tree from ``belief`` (state -> probability) and its figures; ``avoid``: elements
+    its root may not run (the runtime's cycle rule, ``runtime.tree_cycles``)."""
     if depth_bound < 0:
         raise ModelError("<design>", f"depth bound must be >= 0, got {depth_bound}")
     total = sum(belief.values())
@@ -219,7 +221,8 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
             return Node(b, result="success")
         # From none of the belief's states did any trial lead on to the goal: do not wander.
         hopeless = all(h.get(s, dead_end(model)) >= dead_end(model) for s in b)
-        chosen = choose(model, b, w, h) if depth < depth_bound and not hopeless else None
+        chosen = (choose(model, b, w, h, avoid if depth == 0 else frozenset())
+                  if depth < depth_bound and not hopeless else None)
         if chosen is None:
             report.goal_probability += reach * b.get(model.goal, 0.0)
             if depth >= depth_bound:
@@ -250,9 +253,11 @@ def design(model: ObservationModel, belief: Belief, depth_bound: int = 8,
 
 
 def replan(model: ObservationModel, belief: Belief, depth: int,
-           weights: Weights | None = None) -> dict[str, Any]:
-    """The JSON node of a tree designed online from the runtime's current belief."""
-    node, _ = design(model, belief, depth, weights)
+           weights: Weights | None = None,
+           avoid: frozenset[str] = frozenset()) -> dict[str, Any]:
+    """The JSON node of a tree designed online from the runtime's current belief (its
+    root running none of ``avoid``)."""
+    node, _ = design(model, belief, depth, weights, avoid)
     return node.to_json()
 
 

@@ -42,7 +42,10 @@ Re-planning (the hook :data:`Replanner`, the designer, wired by ``snapfit.tree_w
 when a label is one the node has no branch for, or when the belief says the label was
 likely wrong (its trust, the probability that it is right, below ``likely_wrong``). The
 run goes on with the subtree the hook designs from the current belief; without a hook an
-unplanned label fails the run (and a doubted one follows its planned branch).
+unplanned label fails the run (and a doubted one follows its planned branch). And when
+the element the tree chooses next would go round a cycle the run has just been round
+(``runtime.tree_cycles``: the same elements and labels back to the same measured pose),
+the hook is asked for a subtree that avoids it (``replan_reason`` ``cycle``).
 """
 
 from __future__ import annotations
@@ -64,6 +67,7 @@ from dsl.observation_model import (
 from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
 from runtime.trace import StateVisit, Trace
+from runtime.tree_cycles import cycling
 from runtime.tree_sensing import CHANNELS, Classifier, PoseSense, channel_column, features
 
 DOUBT_SPREAD = 0.3
@@ -87,10 +91,11 @@ MAX_TREE_ELEMENTS = 30
 """A run of a tree fails after this many elements (a re-planning that never converges)."""
 
 
-Replanner = Callable[[Mapping[str, float], list[dict[str, Any]]], TreeNode | None]
-"""The re-plan hook: (belief, the records so far) -> a new subtree to go on with, or None
-(the run fails, or goes on with its planned branch if it had one). Wired by the caller to
-the tree designer."""
+Replanner = Callable[[Mapping[str, float], list[dict[str, Any]], frozenset[str]],
+                     TreeNode | None]
+"""The re-plan hook: (belief, the records so far, the elements to avoid as the next
+choice) -> a new subtree to go on with, or None (the run fails, or goes on with its
+planned branch if it had one). Wired by the caller to the tree designer."""
 
 
 @dataclass
@@ -279,13 +284,15 @@ class TreeRouter:
             states |= set(el.initial_states)
         return sorted(states)
 
-    def _replanned(self, nxt: TreeNode | None, reason: str) -> TreeNode | None:
+    def _replanned(self, nxt: TreeNode | None, reason: str,
+                   avoid: frozenset[str] = frozenset()) -> TreeNode | None:
         """The re-plan hook's subtree from the current belief (marked with ``reason``), or
-        ``nxt`` without a hook or when it has none."""
+        ``nxt`` without a hook or when it has none. With ``avoid``, only a subtree that
+        runs another element first is taken."""
         if self.replan is None:
             return nxt
-        new = self.replan(dict(self.belief), list(self.records))
-        if new is None:
+        new = self.replan(dict(self.belief), list(self.records), avoid)
+        if new is None or (avoid and (new.element is None or new.element in avoid)):
             return nxt
         self.records[-1]["replanned"] = True
         self.records[-1]["replan_reason"] = reason
@@ -352,6 +359,10 @@ class TreeRouter:
             return final_of(self.task, "failure")
         if nxt.result is not None:
             return final_of(self.task, nxt.result)
+        if nxt.element is not None and cycling(self.records, nxt.element):
+            # the same elements and labels brought the peg back where it was: go round
+            # again and it will again; the designer's next best from here instead
+            nxt = self._replanned(nxt, "cycle", frozenset({nxt.element})) or nxt
         self.node = nxt
         return element_state(nxt.element or "")
 

@@ -85,9 +85,11 @@ def model_classifier(model: om.ObservationModel) -> Classifier:
 
 def model_replanner(model: om.ObservationModel, depth: int = REPLAN_DEPTH) -> Replanner:
     """The designer, online: a subtree from the router's belief (None when it cannot)."""
-    def replan(belief: Mapping[str, float], _records: list[dict[str, Any]]) -> TreeNode | None:
+    def replan(belief: Mapping[str, float], _records: list[dict[str, Any]],
+               avoid: frozenset[str]) -> TreeNode | None:
         try:
-            return TreeNode.model_validate(design_replan(model, dict(belief), depth))
+            return TreeNode.model_validate(design_replan(model, dict(belief), depth,
+                                                         avoid=avoid))
         except om.ObservationModelError:
             return None  # nothing to plan from (every state a dead end): the run fails
     return replan

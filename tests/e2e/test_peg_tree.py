@@ -122,6 +122,20 @@ def test_a_belief_only_on_states_no_element_was_tried_from_restarts(task: dsl.Ta
     assert report.success and report.sim_truth["inserted"], report.result.reason
 
 
+def test_a_run_going_round_a_cycle_re_plans_avoiding_it(task: dsl.Task) -> None:
+    """Seed 131 (the part 1.85 mm to -y): Left ends against the left chamfer and Right
+    carries the peg back over the slot to the right rim, again and again, until the
+    element bound (runtime.tree_cycles). The second time Left ends where it did, with the
+    same label, the router re-plans avoiding Right (``replan_reason`` ``cycle``); the
+    designer's next best (Downward) starts the way in, and the run inserts."""
+    report = run_episode(compile_for_scene(task), 131, RunOptions())
+    records = report.result.summary()["tree"]["elements"]
+    at = next(i for i, r in enumerate(records) if r.get("replan_reason") == "cycle")
+    assert [r["element"] for r in records[at - 2:at + 1]] == ["Left", "Right", "Left"]
+    assert records[at + 1]["element"] != "Right"
+    assert report.success and report.sim_truth["inserted"], report.result.reason
+
+
 def test_the_runtimes_features_are_the_trials_features(task: dsl.Task) -> None:
     """The classifier sees what the trials recorded: the same sampling rule (every
     sample-period-th tick counted back from the tick that stopped the element)."""
@@ -178,7 +192,7 @@ def test_a_likely_wrong_label_widens_the_belief_and_re_plans(task: dsl.Task) -> 
     wrong = next(lab for lab in el.labels if lab not in from_s9)
     asked: list[dict[str, float]] = []
 
-    def hook(belief, _records):  # type: ignore[no-untyped-def]
+    def hook(belief, _records, _avoid):  # type: ignore[no-untyped-def]
         asked.append(dict(belief))
         return task.tree.root if task.tree else None
 

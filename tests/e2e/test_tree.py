@@ -80,7 +80,8 @@ def test_a_label_not_planned_for_fails_or_goes_to_the_replanner(compiled) -> Non
 
     asked = []
 
-    def replan(belief: Mapping[str, float], records: list[dict[str, object]]) -> TreeNode:
+    def replan(belief: Mapping[str, float], records: list[dict[str, object]],
+               avoid: frozenset[str]) -> TreeNode:
         asked.append((dict(belief), len(records)))
         return TreeNode(result="success") if len(records) > 1 else TreeNode(
             element="Downward", branches={"free": TreeNode(result="failure")})
@@ -99,7 +100,8 @@ def test_a_failure_leaf_asks_the_replanner(compiled) -> None:  # type: ignore[no
     'failure_leaf' and goes on with the subtree; without one it fails as before."""
     asked = []
 
-    def replan(belief: Mapping[str, float], records: list[dict[str, object]]) -> TreeNode:
+    def replan(belief: Mapping[str, float], records: list[dict[str, object]],
+               avoid: frozenset[str]) -> TreeNode:
         asked.append(len(records))
         return TreeNode(result="success")
 

@@ -77,6 +77,22 @@ def test_replanning_starts_from_the_belief_it_is_given(model: om.ObservationMode
     assert replan(model, {"S18": 1.0}, 5) == {"result": "success"}
 
 
+def test_an_avoided_element_is_not_the_roots_but_may_come_later(
+        model: om.ObservationModel) -> None:
+    """``avoid`` (the runtime's cycle rule) rules an element out as the first choice
+    only: from S1 or S2 the tree starts with Left (then Right where the peg was on the
+    other side), avoiding Left it starts with Right and still uses Left after it; from S7
+    only Downward moves the peg, so avoiding it leaves a failure leaf (the runtime then
+    keeps its planned branch)."""
+    belief = {"S1": 0.5, "S2": 0.5}
+    assert replan(model, belief, 5)["element"] == "Left"
+    tree = replan(model, belief, 5, avoid=frozenset({"Left"}))
+    assert tree["element"] == "Right"
+    assert any(b.get("element") == "Left" for b in tree["branches"].values())
+    assert replan(model, {"S7": 1.0}, 5, avoid=frozenset({"Downward"})) == {
+        "result": "failure"}
+
+
 def test_a_belief_no_element_was_tried_from_is_a_failure(model: om.ObservationModel) -> None:
     root, report = design(model, {"S9": 1.0})
     assert root.result == "failure" and report.dead_probability == pytest.approx(1.0)
