@@ -17,7 +17,9 @@ uniform prior on it (the declared distribution). After every element, on its las
   offset is on that side of it;
 - :meth:`PegPoseSense.goal`: the sensed goal test: the peg presses down (``Fz`` at least
   :data:`GOAL_PRESS_N`) where the floor is, for at least :data:`GOAL_SHARE` of the part
-  posterior. Never the simulator's truth.
+  posterior, and for at least :data:`GOAL_EVIDENCE` of the part poses that explain the
+  pose at all, judged from the part posterior before the element. Never the simulator's
+  truth.
 
 Built only for the ``peg_in_hole`` scene with uniform (or fixed) part uncertainties;
 otherwise :func:`pose_sense` gives None and the router runs as before
@@ -44,6 +46,14 @@ slides and turns press with 2 N only, and a peg hovering in the slot reads about
 it the goal is not confirmed (a success leaf re-plans; the next Downward presses)."""
 GOAL_SHARE = 0.5
 """The share of the part posterior for which the pressing peg must be at the floor."""
+GOAL_EVIDENCE = 0.05
+"""... and, judged before the element moved the belief (so that a label that put the
+belief on the goal cannot vouch for itself), the least share of the part poses that
+explain the measured pose at all (in any state's region) that put it on the floor, the
+part posterior taken over the belief's states other than the goal. A peg
+on the floor, from a uniform part prior: 0.2 or more (the floor's band of heights against
+the slot's); a peg wedged 1 mm above it after labels that pinned the part's height wrong
+(seed 254 of the peg tree): 0.006."""
 
 Posterior = dict[str, np.ndarray]
 """For each contact state with belief, the weights of the candidate part poses given it
@@ -69,9 +79,13 @@ class PegPoseSense:
     parts: PartPoses
     regions: Mapping[str, Boxes]
     posterior: Posterior = field(default_factory=dict)
+    before: np.ndarray | None = None
+    """The part posterior the last committed update started from, over its states other
+    than the goal (None: uniform)."""
 
     def reset(self) -> None:
         self.posterior = {}
+        self.before = None
 
     def _ok(self, state: str, end: Mapping[str, float]) -> np.ndarray:
         """Which candidate part poses allow ``state`` at the measured ``end``. A contact
@@ -125,6 +139,9 @@ class PegPoseSense:
             return {}, 0.0
         if commit:
             self.posterior = {s: w / w.sum() for s, w in kept.items()}
+            # what the states other than the goal said of the part: a goal believed
+            # before must not vouch for the goal now
+            self.before = self._part({s: p for s, p in prior.items() if s != GOAL})
         return {s: float(w.sum()) / mass for s, w in sorted(kept.items())}, share / moved
 
     def restart(self, states: list[str], end: Mapping[str, float],
@@ -153,8 +170,16 @@ class PegPoseSense:
             return None
         if end["Fz"] < GOAL_PRESS_N:
             return False
-        part = self._part(belief)
-        return float(part @ self._ok(GOAL, end)) >= GOAL_SHARE
+        on_floor = self._ok(GOAL, end)
+        if float(self._part(belief) @ on_floor) < GOAL_SHARE:
+            return False
+        before = (self.before if self.before is not None
+                  else np.full(len(self.parts), 1.0 / len(self.parts)))
+        explained = np.zeros(len(self.parts), dtype=bool)
+        for state in self.regions:
+            explained |= self._ok(state, end)
+        seen = float(before @ explained)
+        return seen > 0.0 and float(before @ on_floor) >= GOAL_EVIDENCE * seen
 
 
 def pose_sense(task: Task) -> PegPoseSense | None:
@@ -169,4 +194,4 @@ def pose_sense(task: Task) -> PegPoseSense | None:
     return PegPoseSense(shape, part_grid(y, z, theta), regions(shape))
 
 
-__all__ = ["GOAL_PRESS_N", "GOAL_SHARE", "PegPoseSense", "Posterior", "pose_sense"]
+__all__ = ["GOAL_EVIDENCE", "GOAL_PRESS_N", "GOAL_SHARE", "PegPoseSense", "Posterior", "pose_sense"]

@@ -86,3 +86,27 @@ def test_a_restart_keeps_what_was_measured_of_the_part(sense: PegPoseSense) -> N
     assert set(sense.restart(["S3", "S10"], end)) == {"S3", "S10"}
     assert sense.restart(["S3"], _end(-2.0, -0.4), held=touched()) == pytest.approx(
         {"S3": 1.0})
+
+
+def test_a_label_that_puts_the_belief_on_the_goal_does_not_vouch_for_it(
+        sense: PegPoseSense) -> None:
+    """A Downward whose label moves the whole belief to the goal, pressing 10 N: 6 mm down
+    and upright it is in; 5.15 mm down, 1.6 mm to +y and 5 deg over (a peg wedged 1 mm
+    above the floor, seed 254 of the peg tree) only part poses the elements before never
+    favoured put it on the floor (0.6 % of those that explain the pose at all, below
+    GOAL_EVIDENCE), so it is not in, though the moved posterior holds only them."""
+    import math
+
+    from snapfit.pose_sense import GOAL_EVIDENCE
+
+    def pressed(y_mm: float, z_mm: float, theta_deg: float) -> bool | None:
+        sense.reset()
+        end = {"y": y_mm * 1e-3, "z": z_mm * 1e-3, "theta": math.radians(theta_deg),
+               "Fz": 10.0}
+        after, _ = sense.update({"S9": 1.0}, {"S9": {"S18": 1.0}}, end)
+        assert after == pytest.approx({"S18": 1.0})
+        return sense.goal(end, after)
+
+    assert GOAL_EVIDENCE == pytest.approx(0.05)
+    assert pressed(0.0, -6.0, 0.0) is True
+    assert pressed(1.6, -5.15, -5.02) is False
