@@ -39,6 +39,28 @@ class LayoutError(Exception):
         self.hint = hint
 
 
+def _glued(prev: Token | None, tok: Token) -> None:
+    """A keyword the lexer matched as the start of a longer word (``untill``, ``untilFz``):
+    a keyword is a whole word, so say so at the word instead of parsing the rest of it as
+    the next token (:class:`LayoutError`)."""
+    if (prev is None or tok.line != prev.end_line or tok.column != prev.end_column
+            or not (str(tok)[:1].isalnum() or str(tok)[:1] == "_")):
+        return
+    key = _keyword(prev.type)
+    if key is None:
+        return
+    word = str(prev) + str(tok)
+    words = sorted(w for w in (_keyword(t.name) for t in parser().terminals) if w)
+    close = difflib.get_close_matches(word, words, n=1, cutoff=0.8)
+    if close:
+        raise LayoutError(f"unknown keyword '{word}' (did you mean '{close[0]}'?)",
+                          prev.line or 1, prev.column or 1,
+                          hint="a keyword is a whole word")
+    raise LayoutError(f"'{word}': the keyword '{key}' runs into '{tok}'; write a space "
+                      f"between them ('{key} {tok}')", prev.line or 1, prev.column or 1,
+                      hint="a keyword is a whole word")
+
+
 class _Layout:
     """Post-lexer: ``_NL`` tokens -> ``_INDENT`` / ``_DEDENT`` by the next line's indentation."""
 
@@ -48,6 +70,7 @@ class _Layout:
         levels = [0]
         last: Token | None = None
         for tok in stream:
+            _glued(last, tok)
             last = tok
             if tok.type != "_NL":
                 yield tok
