@@ -22,8 +22,12 @@ def element_lines(task: m.Task, table: Callable[[list[list[str]]], list[str]],
     """The ``elements`` part of explain; ``table`` and ``row`` are explain's own."""
     lines: list[str] = []
     dims = output_dims(task)
+    in_tree = ({n.element for _, n in task.tree.root.walk() if n.element}
+               if task.tree is not None else set())
     for name, el in task.elements.items():
         users = [s for s, st in task.states.items() if st.run and st.run.element == name]
+        if name in in_tree:
+            users.append("the tree")
         lines.append(f"element {name}" + (f": {el.description}" if el.description else ""))
         rows = [["output", "mode", "setpoint", "gain"]]
         rows += [row(task, o, c) for o, c in el.constraints.items()]

@@ -218,3 +218,12 @@ def test_the_fixed_sequence_baseline_is_the_same_task_without_branches(task: dsl
     runs = [fixed.states[f"e{k}"].run for k in range(1, 7)]
     assert [r.element for r in runs if r is not None] == [
         "Downward", "Right", "Left", "CW", "Right", "Downward"]
+
+
+def test_explain_names_the_tree_as_what_runs_its_elements(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """``explain`` lists, per element, what runs it: in the shipped tree task no state
+    does, the tree does (it said 'no state', a new-user review found)."""
+    assert main(["explain", str(PEG_TREE)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("run by: the tree") == 5 and "run by: no state" not in out
