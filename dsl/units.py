@@ -87,7 +87,7 @@ _DISPLAY: dict[Dims, tuple[str, str]] = {
     ANGULAR_VELOCITY: ("deg/s", "an angular velocity"),
     RATE: ("/s", "a rate"),
     STIFFNESS: ("N/m", "a stiffness"),
-    ANGULAR_STIFFNESS: ("N m/rad", "a rotational stiffness"),
+    ANGULAR_STIFFNESS: ("N m/deg", "a rotational stiffness"),
     FORCE_GAIN: ("mm/s/N", "a force gain"),
     TORQUE_GAIN: ("deg/s/(N m)", "a torque gain"),
     FORCE_RATE: ("N/s", "a force rate"),
@@ -267,8 +267,13 @@ _SI_UNIT: dict[Dims, str] = {
     ANGULAR_VELOCITY: "rad/s",
     FORCE_GAIN: "m/s/N",
     TORQUE_GAIN: "rad/s/(N m)",
+    ANGULAR_STIFFNESS: "N m/rad",
     TIME: "s",
 }
+
+
+_LONG_DIGITS = 12
+"""Characters of a number in the readable unit past which the SI unit is tried instead."""
 
 
 def _shortest(value_si: float, scale: float) -> str | None:
@@ -292,15 +297,20 @@ def format_quantity(value_si: float, dims: Dims) -> str:
 
     Lengths in mm, angles in deg, forces in N, torques in N m, velocities in mm/s or deg/s,
     times in s (ms below one second); other dimensions in SI base units. A value that no
-    decimal in the readable unit gives exactly is shown in the SI unit (``rad``, ``m``).
+    decimal in the readable unit gives exactly, or gives only with a long tail, is shown in
+    the SI unit (``rad``, ``m``) when that is shorter.
     """
     unit = dims_unit(dims)
     if dims == TIME and value_si != 0 and abs(value_si) < 1:
         unit = "ms"
     number = _shortest(value_si, parse_unit(unit)[0])
-    if number is None:
-        unit = _SI_UNIT.get(dims, unit)
-        number = _shortest(value_si, parse_unit(unit)[0]) or repr(value_si)
+    si_unit = _SI_UNIT.get(dims, unit)
+    if number is None or (len(number) > _LONG_DIGITS and si_unit != unit):
+        # Exact in the readable unit only with a long tail (1 N m/rad is 0.0174532925... N
+        # m/deg): the SI unit, where that is shorter.
+        si_number = _shortest(value_si, parse_unit(si_unit)[0]) or repr(value_si)
+        if number is None or len(si_number) < len(number):
+            unit, number = si_unit, si_number
     if unit.startswith("/"):
         return f"{number} {unit}"
     return f"{number} {unit}".strip()

@@ -57,7 +57,7 @@ def test_effort_quantities_follow_the_output_kind() -> None:
         "the force setpoint of 'psi' must be a torque [N m], got a force [N] ('N')",
         "the gain of 'psi' must be a torque gain [deg/s/(N m)], got a force gain [mm/s/N] "
         "('mm/s/N')",
-        "the stiffness of 'phi' must be a rotational stiffness [N m/rad], got a stiffness "
+        "the stiffness of 'phi' must be a rotational stiffness [N m/deg], got a stiffness "
         "[N/m] ('N/m')"]
 
 

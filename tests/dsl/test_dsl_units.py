@@ -82,17 +82,22 @@ def test_malformed_quantities_raise_unit_error(text: str) -> None:
         (0.0005, u.FORCE_GAIN, "0.5 mm/s/N"),
         (2.5, u.DIMENSIONLESS, "2.5"),
         (2.0, (2, 0, 0, 0), "2 m^2"),
+        (100 / math.radians(1), u.ANGULAR_STIFFNESS, "100 N m/deg"),
+        (1.0, u.ANGULAR_STIFFNESS, "1 N m/rad"),
+        (0.1, u.ANGLE, "0.1 rad"),
     ],
 )
 def test_format_quantity_picks_a_readable_unit(value_si: float, dims: u.Dims, text: str) -> None:
-    """Lengths show in mm, angles in deg, short times in ms; trailing zeros are trimmed."""
+    """Lengths show in mm, angles in deg, short times in ms; trailing zeros are trimmed; a
+    value the readable unit gives only with a long tail (1 N m/rad is 0.01745329... N m/deg)
+    is shown in the SI unit."""
     assert u.format_quantity(value_si, dims) == text
 
 
 @given(
     st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False),
     st.sampled_from([u.LENGTH, u.ANGLE, u.FORCE, u.TORQUE, u.VELOCITY, u.ANGULAR_VELOCITY,
-                     u.TIME, u.RATE, u.FORCE_GAIN, u.TORQUE_GAIN, u.STIFFNESS,
+                     u.TIME, u.RATE, u.FORCE_GAIN, u.TORQUE_GAIN, u.STIFFNESS, u.ANGULAR_STIFFNESS,
                      u.DIMENSIONLESS, (0, 0, 2, 1)]),
 )
 def test_format_quantity_round_trips_exactly(value_si: float, dims: u.Dims) -> None:
