@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from dsl.model import Task
 from dsl.signal_typing import signal_dims
@@ -23,6 +23,8 @@ def timeline_text(report: RunReport) -> str:
     lines = [f"{'state':<22}{'start [s]':>10}{'dur [s]':>9}  exit"]
     for v in r.states:
         lines.append(f"{v.name:<22}{v.t_start_s:>10.3f}{v.t_end_s - v.t_start_s:>9.3f}  {v.exit}")
+    if r.tree is not None:
+        lines += ["", *tree_lines(r.tree)]
     verdict = "SUCCESS" if r.success else r.status.value.upper()
     lines.append("")
     lines.append(f"result: {verdict} in {r.cycle_time_s:.3f} s: {r.reason}")
@@ -44,6 +46,37 @@ def timeline_text(report: RunReport) -> str:
                                             for name, v in r.stored.items()))
     lines.append(f"sim truth: {truth_words(report.sim_truth)}")
     return "\n".join(lines)
+
+
+def tree_lines(tree: dict[str, Any], n_belief: int = 3) -> list[str]:
+    """Per element of a tree run: when it ran, what ended it, its label and the belief after.
+
+    ``tree`` is the summary's ``tree`` (``runtime.tree``'s records). The label's trust is
+    its ``label_trust`` (the probability that it is right; "-" for a label the node had no
+    branch for); a label not planned for, or one whose trust was too low, is followed by
+    the re-planning it caused. The belief
+    shows its ``n_belief`` likeliest contact states.
+    """
+    lines = [f"{'element':<12}{'start [s]':>10}{'dur [s]':>9}  {'end':<10}{'label':<7}"
+             f"{'trust':>6}  belief after (likeliest)"]
+    for e in tree.get("elements", []):
+        start, end = float(e["t_start_s"]), float(e["t_end_s"])
+        belief = sorted(e.get("belief", {}).items(), key=lambda kv: (-kv[1], kv[0]))
+        shown = ", ".join(f"{k} {v:.2f}" for k, v in belief[:n_belief])
+        more = len(belief) - n_belief
+        notes = [f"re-planned: {e['replan_reason']}"] if e.get("replanned") else []
+        if e.get("goal_sensed"):
+            notes.append("goal sensed")
+        # A label the node had no branch for has no trust to speak of: its branch is missing.
+        trust = f"{float(e['label_trust']):.2f}" if e.get("planned") else "-"
+        lines.append(f"{e['element']:<12}{start:>10.3f}{end - start:>9.3f}  "
+                     f"{e.get('element_end', ''):<10}{e.get('label', '-'):<7}"
+                     f"{trust:>6}  {shown}"
+                     + (f" (+{more})" if more > 0 else "")
+                     + (f"  [{'; '.join(notes)}]" if notes else ""))
+    if "failure" in tree:
+        lines.append(f"tree failure: {tree['failure']}")
+    return lines
 
 
 def _stored(value: float, dims: tuple[int, int, int, int] | None) -> str:
@@ -68,12 +101,18 @@ def truth_words(t: dict[str, object]) -> str:
             f"z_u {1000 * float(z_u if isinstance(z_u, float | int) else 0.0):+.2f} mm")
 
 
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """``n`` and ``noun``, the noun plural unless ``n`` is 1 ("1 state", "0 states")."""
+    return f"{n} {noun if n == 1 else (plural or noun + 's')}"
+
+
 def check_text(task: Task, source: str, n_warnings: int) -> str:
     """The short summary ``assembly-run check`` prints for a valid task."""
     n_coords = sum(len(c.feature_coords()) for c in task.chains.values())
     n_unc = sum(len(c.uncertainty_coords()) for c in task.chains.values())
-    return (f"{source}: ok: task '{task.task}', {len(task.chains)} chain(s), "
-            f"{n_coords} feature and {n_unc} uncertainty coordinate(s), "
-            f"{len(task.outputs)} outputs, {len(task.states)} states "
+    return (f"{source}: ok: task '{task.task}', {counted(len(task.chains), 'chain')}, "
+            f"{counted(n_coords, 'feature coordinate')}, "
+            f"{counted(n_unc, 'uncertainty coordinate')}, "
+            f"{counted(len(task.outputs), 'output')}, {counted(len(task.states), 'state')} "
             f"(initial '{task.initial}', final {', '.join(task.final)}), "
-            f"{n_warnings} warning(s)")
+            f"{counted(n_warnings, 'warning')}")

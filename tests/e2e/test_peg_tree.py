@@ -22,6 +22,7 @@ from snapfit.cli import main
 from snapfit.pose_sense import pose_sense
 from snapfit.prepare.elements import ELEMENTS
 from snapfit.prepare.elements import element_state as trial_state
+from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode
 from snapfit.tree_wiring import observation_model
 
@@ -66,7 +67,8 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
     model's labels for that element, and every believed (not doubted) label moved the
     belief within the states dsl.observation_model.update_belief gives from the belief
     before (the kinematic sense, snapfit.pose_sense, only takes states away); the truth
-    at the end is in its region at the true part pose (sim.peg_regions)."""
+    at the end is in its region at the true part pose (sim.peg_regions). The text `run`
+    prints has a line per element record, with its label."""
     model = observation_model(task)
     sense = pose_sense(task)
     assert sense is not None
@@ -74,6 +76,10 @@ def test_the_designed_tree_runs_and_its_verdict_agrees_with_the_truth(
     assert report.success == report.sim_truth["inserted"], report.result.reason
     records = report.result.summary()["tree"]["elements"]
     assert records
+    # What `run` prints: after the state table, a line per element with its label.
+    table = timeline_text(report).split("\nelement ", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert [ln.split()[:1] + ln.split()[4:5] for ln in table[1:]] == [
+        [r["element"], r["label"]] for r in records]
     true = {k: np.array([v]) for k, v in report.sampled.items()}
     end = records[-1]["end"]
     assert possible(sense.regions[report.sim_truth["contact_state"]], end["y"], end["z"],
