@@ -243,7 +243,7 @@ class TreeRouter:
             # The pose rules out where the label says the peg went: doubt the belief.
             known = self._widened(el, known)
             moves = self._moves(el, known, label)
-        after, _ = self.pose.update(known, moves, end, commit=False)
+            after, _ = self.pose.update(known, moves, end, commit=False)
         plannable = set(self._model_states())
         if any(s in plannable for s in after):
             self.pose.update(known, moves, end)
