@@ -14,8 +14,9 @@ from collections.abc import Sequence
 from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
 
 
-def did_you_mean(name: str, choices: Sequence[str]) -> str:
-    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name``, else ``""``.
+def did_you_mean(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:
+    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name`` (difflib's ratio at
+    least ``cutoff``), else ``""``.
 
     Names longer than MAX_NAME_LENGTH are not compared (an error of their own; comparing
     two strings costs the product of their lengths).
@@ -23,7 +24,7 @@ def did_you_mean(name: str, choices: Sequence[str]) -> str:
     if len(name) > MAX_NAME_LENGTH:
         return ""
     short = [c for c in choices if len(c) <= MAX_NAME_LENGTH]
-    close = difflib.get_close_matches(name, short, n=1, cutoff=0.6)
+    close = difflib.get_close_matches(name, short, n=1, cutoff=cutoff)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 

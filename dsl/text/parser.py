@@ -13,7 +13,6 @@ reported: independent mistakes in two states are both shown.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import functools
 import re
 from collections.abc import Iterator
@@ -24,6 +23,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.fields import quantity_fields
+from dsl.name_suggestions import did_you_mean
 from dsl.robot_spec import Limits, RobotSpec
 from dsl.scene_spec import SensorSpec
 
@@ -51,9 +51,9 @@ def _glued(prev: Token | None, tok: Token) -> None:
         return
     word = str(prev) + str(tok)
     words = sorted(w for w in (_keyword(t.name) for t in parser().terminals) if w)
-    close = difflib.get_close_matches(word, words, n=1, cutoff=0.8)
-    if close:
-        raise LayoutError(f"unknown keyword '{word}' (did you mean '{close[0]}'?)",
+    guess = did_you_mean(word, words, cutoff=0.8)  # closer than a name's: it is glued
+    if guess:
+        raise LayoutError(f"unknown keyword '{word}'{guess}",
                           prev.line or 1, prev.column or 1,
                           hint="a keyword is a whole word")
     raise LayoutError(f"'{word}': the keyword '{key}' runs into '{tok}'; write a space "
@@ -213,10 +213,8 @@ def _unknown_word(tok: Token, expected: set[str], lines: list[str]) -> Diagnosti
         word = whole.group(0)
     pos = SourcePos("", tok.line or 1, tok.column or 1)
     where = _context(lines, tok.line or 1)
-    close = difflib.get_close_matches(word, words, n=1, cutoff=0.6)
-    guess = f" (did you mean '{close[0]}'?)" if close else ""
-    return Diagnostic(f"unknown keyword '{word}' in {where}{guess}; expected one of "
-                      f"{', '.join(words)}", pos, hint=_INSTEAD.get(word, ""))
+    return Diagnostic(f"unknown keyword '{word}' in {where}{did_you_mean(word, words)}; "
+                      f"expected one of {', '.join(words)}", pos, hint=_INSTEAD.get(word, ""))
 
 
 def _missing_arrow(tok: Token, lines: list[str]) -> Diagnostic | None:
