@@ -11,24 +11,18 @@ given, and no state is called ``tree`` while a tree is declared.
 
 from __future__ import annotations
 
-import difflib
-
 from dsl import model as m
 from dsl.dimension_rules import TypeProblem
 from dsl.errors import Diagnostic
+from dsl.name_suggestions import suggestion
 from dsl.signal_typing import Context, check_condition, output_dims, signal_dims
 from dsl.trees import TREE_STATE
-
-
-def _hint(name: str, choices: list[str]) -> str:
-    close = difflib.get_close_matches(name, choices, n=1)
-    return f"did you mean '{close[0]}'?" if close else ""
 
 
 def _unknown_element(name: str, task: m.Task, key_path: str) -> Diagnostic:
     known = ", ".join(task.elements) or "none are declared"
     return Diagnostic(f"unknown element '{name}' (elements: {known})", None,
-                      key_path=key_path, hint=_hint(name, list(task.elements)))
+                      key_path=key_path, hint=suggestion(name, list(task.elements)))
 
 
 def element_diagnostics(task: m.Task) -> list[Diagnostic]:
@@ -42,11 +36,11 @@ def element_diagnostics(task: m.Task) -> list[Diagnostic]:
             if o not in task.outputs:
                 out.append(Diagnostic(f"element '{name}': unknown output '{o}'", None,
                                       key_path=f"{base}.constraints.{o}",
-                                      hint=_hint(o, outputs)))
+                                      hint=suggestion(o, outputs)))
         if el.step.output not in task.outputs:
             out.append(Diagnostic(f"element '{name}': its step is along '{el.step.output}', "
                                   "not an output", None, key_path=f"{base}.step.output",
-                                  hint=_hint(el.step.output, outputs)))
+                                  hint=suggestion(el.step.output, outputs)))
         if el.step.distance_si == 0.0:
             out.append(Diagnostic(f"element '{name}': a step of 0 ends the element at once",
                                   None, key_path=f"{base}.step"))

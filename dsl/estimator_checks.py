@@ -9,16 +9,10 @@ has one estimator; the states exist and are not final.
 
 from __future__ import annotations
 
-import difflib
-
 from dsl import model as m
 from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
-
-
-def _hint(name: str, choices: list[str]) -> str:
-    close = difflib.get_close_matches(name, choices, n=1)
-    return f"did you mean '{close[0]}'?" if close else ""
+from dsl.name_suggestions import suggestion
 
 
 def _link_problem(chain: Chain, coord: str) -> str:
@@ -46,7 +40,7 @@ def estimator_diagnostics(task: m.Task) -> list[Diagnostic]:
             out.append(Diagnostic(
                 f"estimator '{name}': '{coord}' is not an uncertainty coordinate of a chain "
                 f"(they are: {known})", None, key_path=f"{path}.coordinate",
-                hint=_hint(coord, list(uncertain))))
+                hint=suggestion(coord, list(uncertain))))
         else:
             problem = _link_problem(uncertain[coord], coord)
             if problem:
@@ -65,7 +59,7 @@ def estimator_diagnostics(task: m.Task) -> list[Diagnostic]:
                 out.append(Diagnostic(
                     f"estimator '{name}': '{st}' is {what}; an estimator runs in states "
                     "the machine stays in", None, key_path=f"{path}.states",
-                    hint=_hint(st, states)))
+                    hint=suggestion(st, states)))
     return out
 
 

@@ -14,18 +14,30 @@ from collections.abc import Sequence
 from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
 
 
-def did_you_mean(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:
-    """``" (did you mean 'Fz'?)"`` when a choice is close to ``name`` (difflib's ratio at
-    least ``cutoff``), else ``""``.
+def closest(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str | None:
+    """The choice closest to ``name`` (difflib's ratio at least ``cutoff``), or None.
 
     Names longer than MAX_NAME_LENGTH are not compared (an error of their own; comparing
     two strings costs the product of their lengths).
     """
     if len(name) > MAX_NAME_LENGTH:
-        return ""
+        return None
     short = [c for c in choices if len(c) <= MAX_NAME_LENGTH]
     close = difflib.get_close_matches(name, short, n=1, cutoff=cutoff)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+    return close[0] if close else None
+
+
+def suggestion(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:
+    """``"did you mean 'Fz'?"`` for the :func:`closest` choice (a diagnostic's hint), else
+    ``""``."""
+    close = closest(name, choices, cutoff)
+    return f"did you mean '{close}'?" if close is not None else ""
+
+
+def did_you_mean(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:
+    """``" (did you mean 'Fz'?)"`` for the :func:`closest` choice, else ``""``."""
+    hint = suggestion(name, choices, cutoff)
+    return f" ({hint})" if hint else ""
 
 
 def listing(choices: Sequence[str]) -> str:

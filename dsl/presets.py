@@ -17,9 +17,10 @@ cycle is the control period.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Mapping
 from typing import Any
+
+from dsl.name_suggestions import did_you_mean
 
 SENSOR_PRESETS: dict[str, dict[str, float]] = {
     # The F/T sensor built into the UR e-series tool flange. UR5e datasheet (Universal
@@ -87,9 +88,8 @@ def preset_problem(model_name: str, name: str) -> str | None:
     _, table, noun = _BY_MODEL[model_name]
     if name in table:
         return None
-    close = difflib.get_close_matches(name, list(table), n=1)
-    guess = f" (did you mean '{close[0]}'?)" if close else ""
-    return f"unknown {noun} '{name}'{guess}; presets are {', '.join(table)}"
+    return (f"unknown {noun} '{name}'{did_you_mean(name, list(table))}; presets are "
+            f"{', '.join(table)}")
 
 
 def preset_fillable(model_name: str, fields: Mapping[str, Any]) -> set[str]:

@@ -6,7 +6,6 @@ resumes from one; ``--step`` pauses at each transition (Enter goes on, ``q`` sto
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 import sys
@@ -17,6 +16,7 @@ from typing import TextIO
 import dsl
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.model import Task
+from dsl.name_suggestions import did_you_mean
 from dsl.pending import is_pending
 from dsl.signal_typing import expr_dims
 from dsl.units import ANGLE, LENGTH, format_quantity
@@ -91,10 +91,9 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         tree_router(compiled.task, seed or 0)  # a missing observation model: refused first
     names = [st.name for st in compiled.states]
     if until is not None and until not in names:
-        close = difflib.get_close_matches(until, names, n=1)
-        hint = f" (did you mean '{close[0]}'?)" if close else ""
-        raise TaskFileError([Diagnostic(
-            f"--until: unknown state '{until}'{hint}; states are {', '.join(names)}")])
+        raise TaskFileError([Diagnostic(f"--until: unknown state '{until}'"
+                                        f"{did_you_mean(until, names)}; states are "
+                                        f"{', '.join(names)}")])
     finals = [st.name for st in compiled.states if st.final is not None]
     if until in finals:
         # A pause is taken on entering a state; a final one ends the run instead.

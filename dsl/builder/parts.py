@@ -9,7 +9,6 @@ in. The keyword names are the keys of the task files (``limits(force=...)`` is
 
 from __future__ import annotations
 
-import difflib
 from typing import Any, Literal, TypeVar
 
 from pydantic import ValidationError
@@ -20,6 +19,7 @@ from dsl.builder.quantities import DimensionError, Quantity, as_quantity, si_of
 from dsl.chains import AxisCoord, Fixed, RotateZYX, Translate
 from dsl.errors import TaskFileError
 from dsl.fields import keyed, q_of, renamed_key, required
+from dsl.name_suggestions import closest
 from dsl.node import Node
 from dsl.robot_spec import Limits, RobotSpec
 from dsl.robots import UR5E_FLANGE_SITE, UR5E_FT_SITE, UR5E_JOINT_NAMES
@@ -53,8 +53,8 @@ def quantities(model: type[Node], **given: object) -> dict[str, float]:
     for key in given:
         if key not in table:
             new = renamed_key(model, key)
-            close = [new] if new else difflib.get_close_matches(key, list(table), 1, 0.6)
-            guess = f" (did you mean '{close[0]}'?)" if close else ""
+            close = new or closest(key, list(table))
+            guess = f" (did you mean '{close}'?)" if close else ""
             raise TypeError(f"{fn}() got an unexpected keyword argument '{key}'{guess}; its "
                             f"keywords are {', '.join(table)}")
     missing = [k for k, (f, _) in table.items() if required(model, f) and given.get(k) is None]

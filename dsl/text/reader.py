@@ -11,7 +11,6 @@ Key paths are those of the YAML syntax (``states.approach.until[0]``), so that
 
 from __future__ import annotations
 
-import difflib
 import json
 import re
 from dataclasses import dataclass, field
@@ -25,6 +24,7 @@ from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word
 from dsl.expression_parser import expression_from_tree, parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
+from dsl.name_suggestions import did_you_mean
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable, preset_problem
 from dsl.source_map import SourceMap
@@ -97,9 +97,7 @@ class Builder(Collector):
         word = str(tok)
         if word in choices:
             return word
-        close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
-        guess = f" (did you mean '{close[0]}'?)" if close else ""
-        raise self.fail(tok, f"unknown {what} '{word}'{guess}; {what}s are "
+        raise self.fail(tok, f"unknown {what} '{word}'{did_you_mean(word, choices)}; {what}s are "
                         f"{', '.join(choices)}", path)
 
     def once(self, seen: dict[str, Item], key: str, item: Item, what: str, path: str) -> None:

@@ -8,7 +8,6 @@ the file are still found.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, TypeVar
@@ -27,6 +26,7 @@ from dsl.errors import (
     field_word,
 )
 from dsl.fields import Q, renamed_key
+from dsl.name_suggestions import closest
 from dsl.params import ParamTable
 from dsl.presets import preset_fillable
 from dsl.source_map import SourceMap
@@ -150,14 +150,14 @@ class Reader(Collector):
         A key that ``model`` has renamed (``dsl.fields.Q.renamed``) names its new spelling.
         """
         new = renamed_key(model, key) if model is not None else None
-        close = [new] if new else difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
-        guess = f" (did you mean '{close[0]}'?)" if close else ""
+        close = new or closest(key, valid)
+        guess = f" (did you mean '{close}'?)" if close else ""
         if new:
             guess = f" (did you mean '{new}'? '{key}' is the old name)"
         self.fail(self.source.keys.get(path, self.pos(node)),
                   f"unknown key '{key}' in {where}{guess}; valid keys are {', '.join(valid)}",
                   path)
-        return close[0] if close else None
+        return close
 
     def section(self, node: Node, path: str, where: str, model: type[BaseModel],
                 keys: Mapping[str, Key], extra: Mapping[str, Any] | None = None) -> Any:
