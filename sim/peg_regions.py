@@ -91,7 +91,9 @@ def floor_tilt_max_rad(shape: HoleShape) -> float:
     (``d`` the peg's diameter, ``w`` the slot's half width; no slack: a wedged peg tilted
     past it is not on the floor, and a false in costs more than a false out). The 10 mm
     peg in the 10.4 mm, 6 mm deep slot with 0.5 mm chamfers: 4.48 deg; the inserted pegs
-    of 700 tree runs were at most 3.97 deg over, the wedged ones (S14) 4.6 to 7.1 deg."""
+    of 700 tree runs were at most 3.97 deg over, the wedged ones (S14) 4.6 to 7.1 deg.
+    The root by bisection: scipy.optimize would give the same root (to 1e-16 rad) but
+    takes 0.7 s to import, once per process of every peg run."""
     w, c, h, r = shape.half_width_m, shape.chamfer_m, shape.depth_m, shape.peg_radius_m
     d, wall = 2.0 * r, h - c
     lo, hi = 0.0, math.pi / 2  # d cos + wall tan rises from d (< 2 w) to infinity

@@ -54,8 +54,7 @@ def tree_lines(tree: dict[str, Any], n_belief: int = 3) -> list[str]:
     ``tree`` is the summary's ``tree`` (``runtime.tree``'s records). The label's trust is
     its ``label_trust`` (the probability that it is right; "-" for a label the node had no
     branch for); a label not planned for, or one whose trust was too low, is followed by
-    the re-planning it caused. The belief
-    shows its ``n_belief`` likeliest contact states.
+    the re-planning it caused. The belief shows its ``n_belief`` likeliest contact states.
     """
     lines = [f"{'element':<12}{'start [s]':>10}{'dur [s]':>9}  {'end':<10}{'label':<7}"
              f"{'trust':>6}  belief after (likeliest)"]
