@@ -11,12 +11,12 @@ length output by mistake.
 
 from __future__ import annotations
 
-import difflib
 import math
 import re
 from dataclasses import dataclass
 
 from dsl.errors import SnapfitError
+from dsl.name_suggestions import closest
 
 Dims = tuple[int, int, int, int]
 
@@ -197,9 +197,9 @@ class _UnitParser:
 def unknown_unit(word: str, offset: int = 0) -> UnitError:
     """The error for a unit symbol that is not in :data:`UNITS`, with a suggestion."""
     # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first.
-    close = [u for u in UNITS if u.lower() == word.lower()]
-    close = close or difflib.get_close_matches(word, list(UNITS), n=1, cutoff=0.5)
-    guess = f" (did you mean '{close[0]}'?)" if close else ""
+    close = next((u for u in UNITS if u.lower() == word.lower()), None)
+    close = close or closest(word, list(UNITS), cutoff=0.5)
+    guess = f" (did you mean '{close}'?)" if close else ""
     return UnitError(
         f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}", offset
     )
