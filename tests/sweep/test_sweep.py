@@ -259,16 +259,19 @@ def test_dask_cluster_gives_the_local_rows(dask_scheduler: str, tmp_path: Path,
 
 def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: Path) -> None:
     """SIGINT to a sweep on two local processes: exit 130, no traceback from the workers,
-    every finished run stored, and the message names the --resume command."""
+    every finished run stored, and the message names the --resume command. 20 seeds, so
+    the sweep is far from its end when the signal comes (about 1 s in of some 14 s): once
+    in CI a 6-seed sweep ran to its end after the signal and exited 0 (not reproduced in
+    40 repetitions)."""
     out = tmp_path / "out"
-    proc = _sweep_with_a_run_stored(out, "--seeds", "6", "--workers", "2", new_session=True)
+    proc = _sweep_with_a_run_stored(out, "--seeds", "20", "--workers", "2", new_session=True)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole foreground group
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "Traceback" not in err, err
     folder = only_folder(out)
     stored = len(list(folder.glob("runs/*/summary.json")))
-    assert f"interrupted: {stored} of 6 runs stored in {folder}" in err
+    assert f"interrupted: {stored} of 20 runs stored in {folder}" in err
     assert f"assembly-run sweep --resume {folder}" in err
 
 
