@@ -42,10 +42,23 @@ def local_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, dict[str
 def _sweep_with_a_run_stored(out: Path, *args: str, new_session: bool = False,
                              why: str = "interrupted") -> subprocess.Popen[str]:
     """A sweep of ESTOP_TASK in a child process, returned once its first summary is stored
-    (240 s at most); it must not have ended before then."""
-    proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
-                             *args, "--out", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, start_new_session=new_session)
+    (240 s at most); it must not have ended before then.
+
+    The child starts with SIGINT as a terminal gives it: Python's handler, not blocked. A
+    child inherits an ignored SIGINT and a blocked one from this process, and late in a
+    whole test run this process's SIGINT was in such a state: the Ctrl-C test's sweep
+    then never saw its SIGINT, ran to its end and exited 0 (twice in CI; never when
+    tests/sweep ran alone)."""
+    handler = signal.signal(signal.SIGINT, signal.default_int_handler)
+    mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    try:
+        proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep",
+                                 str(ESTOP_TASK), *args, "--out", str(out)], cwd=ROOT,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                start_new_session=new_session)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        signal.signal(signal.SIGINT, handler)
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
         assert proc.poll() is None, f"the sweep ended before it could be {why}"
@@ -260,9 +273,7 @@ def test_dask_cluster_gives_the_local_rows(dask_scheduler: str, tmp_path: Path,
 def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: Path) -> None:
     """SIGINT to a sweep on two local processes: exit 130, no traceback from the workers,
     every finished run stored, and the message names the --resume command. 20 seeds, so
-    the sweep is far from its end when the signal comes (about 1 s in of some 14 s): once
-    in CI a 6-seed sweep ran to its end after the signal and exited 0 (not reproduced in
-    40 repetitions)."""
+    the sweep is far from its end when the signal comes (about 1 s in of some 14 s)."""
     out = tmp_path / "out"
     proc = _sweep_with_a_run_stored(out, "--seeds", "20", "--workers", "2", new_session=True)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole foreground group
