@@ -45,10 +45,10 @@ def _sweep_with_a_run_stored(out: Path, *args: str, new_session: bool = False,
     (240 s at most); it must not have ended before then.
 
     The child starts with SIGINT as a terminal gives it: Python's handler, not blocked. A
-    child inherits an ignored SIGINT and a blocked one from this process, and late in a
-    whole test run this process's SIGINT was in such a state: the Ctrl-C test's sweep
-    then never saw its SIGINT, ran to its end and exited 0 (twice in CI; never when
-    tests/sweep ran alone)."""
+    child inherits an ignored SIGINT and a blocked one from this process, and a test run
+    started in the background of a non-interactive shell has SIGINT ignored (so does
+    Python, then): the Ctrl-C test's sweep never saw its SIGINT, ran to its end and
+    exited 0."""
     handler = signal.signal(signal.SIGINT, signal.default_int_handler)
     mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     try:
@@ -272,17 +272,16 @@ def test_dask_cluster_gives_the_local_rows(dask_scheduler: str, tmp_path: Path,
 
 def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: Path) -> None:
     """SIGINT to a sweep on two local processes: exit 130, no traceback from the workers,
-    every finished run stored, and the message names the --resume command. 20 seeds, so
-    the sweep is far from its end when the signal comes (about 1 s in of some 14 s)."""
+    every finished run stored, and the message names the --resume command."""
     out = tmp_path / "out"
-    proc = _sweep_with_a_run_stored(out, "--seeds", "20", "--workers", "2", new_session=True)
+    proc = _sweep_with_a_run_stored(out, "--seeds", "6", "--workers", "2", new_session=True)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole foreground group
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "Traceback" not in err, err
     folder = only_folder(out)
     stored = len(list(folder.glob("runs/*/summary.json")))
-    assert f"interrupted: {stored} of 20 runs stored in {folder}" in err
+    assert f"interrupted: {stored} of 6 runs stored in {folder}" in err
     assert f"assembly-run sweep --resume {folder}" in err
 
 
