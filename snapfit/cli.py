@@ -23,6 +23,7 @@ from dsl.yaml.writer import NotWritableError
 from snapfit.errors import (
     EXIT_BAD_INPUT,
     EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
     EXIT_OK,
     InternalError,
     UsageError,
@@ -80,8 +81,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a task in the MuJoCo simulation; print the state timeline and the result; write
-    trace, summary.json and a plot into a new folder under --out. Exit 0 success, 1 failed
-    or aborted."""
+    trace, summary.json and a plot into a new folder under --out. Exit 0 success (or paused
+    as --until asked), 1 failed or aborted, 2 bad input, 3 a simulator or internal error,
+    130 interrupted (the unfinished run's folder removed)."""
     from snapfit.run_command import run_command
 
     return run_command(args.file, args.seed, args.out, args.json, args.until,
@@ -351,6 +353,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as e:
         print(f"assembly-run: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        # Ctrl-C: no traceback. A command that keeps something has said what already.
+        print("assembly-run: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except Exception as e:
         # Everything else is not the user's to fix: one line here, the traceback in a file.
         return _failed(e)

@@ -7,6 +7,7 @@
 - 3, failure: the simulator or the program itself failed (a :class:`sim.SimError` that no
   task file caused, :class:`InternalError`, any unexpected exception). The message is one
   line; the traceback goes to a file (:func:`write_traceback`) that the message names.
+- 130, interrupted (Ctrl-C, as shells report a SIGINT): the command says what it kept.
 
 Every error raised on purpose still derives from the one root
 :class:`dsl.errors.SnapfitError`; this module only says which ones are the user's to fix.
@@ -21,7 +22,7 @@ from pathlib import Path
 
 from dsl.errors import SnapfitError
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 TRACEBACK_FILE = "error.txt"
 """Name of the traceback file in a run folder."""

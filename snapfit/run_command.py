@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -31,6 +32,13 @@ from snapfit.runner import compile_for_scene, run_episode, run_folder, write_out
 from snapfit.tree_wiring import tree_router
 from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
+
+
+def _drop_unfinished(folder: Path, what: str) -> None:
+    """Ctrl-C before a run's outputs were all written: remove its folder (this command made
+    it, new, and a part of the files would pass for a finished run) and say so."""
+    shutil.rmtree(folder, ignore_errors=True)
+    print(f"\ninterrupted: {what}; nothing was kept ({folder} removed)", file=sys.stderr)
 
 
 def tripping_values(visit: StateVisit, task: Task | None) -> str:
@@ -132,6 +140,9 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         # offscreen OpenGL): nothing ran, leave no empty folder.
         folder.rmdir()
         raise
+    except KeyboardInterrupt:
+        _drop_unfinished(folder, f"the run of {file}, seed {seed}, was interrupted")
+        raise
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
     if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole
@@ -139,11 +150,16 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
                            report.result.trace.state_names)
         if before is not None:
             report.result.trace.prepend_rows(before)
-    write_outputs(report, folder, file)
-    shot_path = None
-    if report.robot_state is not None:
-        shot_path = snap.save(snap.take(report.result, task, path, seed, report.robot_state),
-                              folder / "snapshot.json")
+    try:
+        write_outputs(report, folder, file)
+        shot_path = None
+        if report.robot_state is not None:
+            shot_path = snap.save(snap.take(report.result, task, path, seed,
+                                            report.robot_state), folder / "snapshot.json")
+    except KeyboardInterrupt:
+        _drop_unfinished(folder, f"the outputs of {file}, seed {seed}, were interrupted "
+                                 f"while being written")
+        raise
     if as_json:
         summary = report.summary()
         summary["out_dir"] = str(folder)

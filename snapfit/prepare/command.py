@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from snapfit.errors import UsageError
+from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.outdir import check_out_parent, new_run_dir
 from snapfit.prepare.dataset import write_dataset
 from snapfit.prepare.report import figures, report_lines
@@ -23,7 +23,6 @@ from snapfit.sweep.pool import LocalPool, SweepPoolError
 
 DEFAULT_OUT = "datasets"
 DATASET = "dataset.jsonl"
-EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 
 
 class PrepareOptionsError(UsageError):

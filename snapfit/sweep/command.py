@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.params import parse_overrides
-from snapfit.errors import UsageError
+from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.folder import Manifest
 from snapfit.sweep.pool import LocalPool, SweepPoolError
@@ -25,7 +25,6 @@ from snapfit.sweep.session import SweepSession
 DEFAULT_SEEDS = 20
 DEFAULT_WORKERS = 2
 DEFAULT_OUT = "sweeps"
-EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 
 
 class SweepOptionsError(UsageError):

@@ -3,14 +3,20 @@ or of the program, with one line on stderr and the traceback in the file it name
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 import pytest
 
 from sim import MujocoRobot, SimDivergedError
+from snapfit import cli
 from snapfit.cli import main
-from tests.cli.test_cli import ESTOP
+from tests.cli.test_cli import ESTOP, ROOT
+from tests.interrupt import popen_interruptible
 from tests.paths import unwritable_folder
 
 
@@ -102,3 +108,38 @@ def test_an_unwritable_tick_cache_is_a_warning_not_an_error(
     err = capsys.readouterr().err
     assert "assembly-run: warning: cannot write the tick cache" in err
     assert "Traceback" not in err and "warnings.warn" not in err
+
+
+def test_ctrl_c_during_a_run_exits_130_with_no_traceback_and_no_half_folder(
+        tmp_path: Path) -> None:
+    """SIGINT while the run is under way (its folder made): exit 130, no traceback, one
+    line that says the run was interrupted and its folder removed, and nothing left under
+    --out that could pass for a finished run."""
+    out = tmp_path / "out"
+    proc = popen_interruptible([sys.executable, "-m", "snapfit.cli", "run", ESTOP,
+                                "--out", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (out.exists() and any(out.iterdir())):
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err, err
+    assert "interrupted: the run of " in err and "nothing was kept" in err, err
+    assert err.rstrip().endswith("assembly-run: interrupted")
+    assert not any(out.iterdir())
+
+
+def test_ctrl_c_in_any_command_exits_130_with_one_line(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """A KeyboardInterrupt in a command that keeps nothing (here check): exit 130 and
+    'assembly-run: interrupted', not a traceback."""
+
+    def interrupted(*_: object, **__: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_load", interrupted)
+    assert main(["check", ESTOP]) == 130
+    assert capsys.readouterr().err == "assembly-run: interrupted\n"

@@ -19,6 +19,7 @@ import pytest
 
 from snapfit.cli import main
 from snapfit.sweep.figures import wilson_ci95
+from tests.interrupt import popen_interruptible
 from tests.sweep.helpers import ESTOP_TASK, ROOT, lying_task, only_folder, report_of, untimed
 
 REPORT_KEYS = ("runs", "success", "success_rate", "success_ci95", "verdict_agrees_with_truth",
@@ -41,24 +42,12 @@ def local_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, dict[str
 
 def _sweep_with_a_run_stored(out: Path, *args: str, new_session: bool = False,
                              why: str = "interrupted") -> subprocess.Popen[str]:
-    """A sweep of ESTOP_TASK in a child process, returned once its first summary is stored
-    (240 s at most); it must not have ended before then.
-
-    The child starts with SIGINT as a terminal gives it: Python's handler, not blocked. A
-    child inherits an ignored SIGINT and a blocked one from this process, and a test run
-    started in the background of a non-interactive shell has SIGINT ignored (so does
-    Python, then): the Ctrl-C test's sweep never saw its SIGINT, ran to its end and
-    exited 0."""
-    handler = signal.signal(signal.SIGINT, signal.default_int_handler)
-    mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    try:
-        proc = subprocess.Popen([sys.executable, "-m", "snapfit.cli", "sweep",
-                                 str(ESTOP_TASK), *args, "--out", str(out)], cwd=ROOT,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                                start_new_session=new_session)
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
-        signal.signal(signal.SIGINT, handler)
+    """A sweep of ESTOP_TASK in a child process (SIGINT as a terminal gives it), returned
+    once its first summary is stored (240 s at most); it must not have ended before then."""
+    proc = popen_interruptible([sys.executable, "-m", "snapfit.cli", "sweep", str(ESTOP_TASK),
+                                *args, "--out", str(out)], cwd=ROOT,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               start_new_session=new_session)
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline and not list(out.glob("*/runs/*/summary.json")):
         assert proc.poll() is None, f"the sweep ended before it could be {why}"
