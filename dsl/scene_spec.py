@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from dsl import units as u
 from dsl.fields import PHYSICS_STEP_S, Q
@@ -117,3 +117,15 @@ class SceneSpec(Node):
     params: dict[str, int | float | str] = Field(default_factory=dict)
     uncertainties: dict[str, Distribution] = Field(default_factory=dict)
     sensor: SensorSpec
+
+    @field_validator("params", mode="before")
+    @classmethod
+    def _no_booleans(cls, params: Any) -> Any:
+        """A bool (YAML's ``yes``, Python's True) is not the number 1 here: pydantic would
+        take it as one for an int."""
+        if isinstance(params, dict):
+            for key, value in params.items():
+                if isinstance(value, bool):
+                    raise ValueError(f"scene parameter '{key}' is a number or a name, got "
+                                     f"the boolean {value}")
+        return params

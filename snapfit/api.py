@@ -78,6 +78,7 @@ from dsl.builder.task import ChainBuilder
 from dsl.builder.task import TaskBuilder as _TaskBuilder
 from dsl.model import Task
 from runtime.run_options import RunOptions
+from snapfit.episode import resolved
 from snapfit.errors import UsageError
 from snapfit.model_files import check_model_files
 from snapfit.report import timeline_text
@@ -90,11 +91,13 @@ WRITERS: dict[str, Callable[[Task], str]] = {".yaml": dsl.write_yaml, ".yml": ds
 
 class TaskBuilder(_TaskBuilder):
     """A task built in code (:class:`dsl.builder.task.TaskBuilder`), whose ``build()``
-    also reads the model files the task names (snap models, approach profiles, the tree's
-    observation model), as ``check`` and ``run`` of a task file do: a missing or unfit
-    one is a TaskFileError at the call that names it."""
+    also refuses what ``check`` and ``run`` of a task file refuse beyond the text: the
+    scene's checks (an unknown scene parameter or uncertainty, a slot out of range), an arm
+    file that does not load, and the model files the task names (snap models, approach
+    profiles, the tree's observation model), each a TaskFileError at the call at fault."""
 
-    def _check_model_files(self, task: Task) -> None:
+    def _check_runnable(self, task: Task) -> None:
+        resolved(task)  # the scene's checks, the arm file read
         check_model_files(task)
 
 

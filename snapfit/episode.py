@@ -95,6 +95,25 @@ def _not_in_scene(scene: str, kind: str, key: str, known: list[str], lead: str) 
             f"{', '.join(known)}")
 
 
+def _is_number(value: object) -> bool:
+    """An int or a float, not a bool (YAML's ``yes`` is True, and True == 1)."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _shown(value: object) -> str:
+    """A refused scene value as the user wrote it, its kind said where the text hides it."""
+    if isinstance(value, bool):
+        return (f"the boolean {str(value).lower()} (YAML reads yes, no, on, off, true and "
+                f"false as booleans)")
+    if isinstance(value, str):
+        try:
+            float(value)
+        except ValueError:
+            return f"the name {value!r}"
+        return f"the text {value!r} (a number is written without quotes)"
+    return str(value)
+
+
 def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
     """What the built-in scenes reject in a task: unknown scene, parameter, uncertainty or
     robot model; an MJCF robot file that is missing or comes without ``robot.home``."""
@@ -110,17 +129,17 @@ def scene_diagnostics(task: Task, file: str = "") -> list[Diagnostic]:
             out.append(Diagnostic(_not_in_scene(sc.name, "parameter", key, list(known_params),
                                                 "parameters are"),
                                   sc.pos, f"scene.params.{key}"))
-        elif key == "slot" and not (isinstance(value, int) and 1 <= value <= N_SLOTS):
-            out.append(Diagnostic(f"slot must be a whole number from 1 to {N_SLOTS}, got {value}",
-                                  sc.pos, "scene.params.slot"))
-        elif key == "friction" and not (isinstance(value, int | float)
-                                        and not isinstance(value, bool)
-                                        and 0 < value < math.inf):
+        elif key == "slot" and not (_is_number(value) and isinstance(value, int)
+                                    and 1 <= value <= N_SLOTS):
+            out.append(Diagnostic(f"slot must be a whole number from 1 to {N_SLOTS}, got "
+                                  f"{_shown(value)}", sc.pos, "scene.params.slot"))
+        elif key == "friction" and not (_is_number(value) and 0 < value < math.inf):
             out.append(Diagnostic(f"friction is a positive number (the sliding friction "
-                                  f"coefficient), got {value}", sc.pos, "scene.params.friction"))
-        elif sc.name == "peg_in_hole" and not isinstance(value, int | float):
-            out.append(Diagnostic(f"scene parameter '{key}' must be a number, got '{value}'",
-                                  sc.pos, f"scene.params.{key}"))
+                                  f"coefficient), got {_shown(value)}", sc.pos,
+                                  "scene.params.friction"))
+        elif sc.name == "peg_in_hole" and not _is_number(value):
+            out.append(Diagnostic(f"scene parameter '{key}' must be a number, got "
+                                  f"{_shown(value)}", sc.pos, f"scene.params.{key}"))
     if sc.name == "peg_in_hole" and not out:
         try:
             check_dimensions(peg_params_of(task))

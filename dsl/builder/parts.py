@@ -35,9 +35,16 @@ def make(cls: type[NodeT], what: str, **fields: Any) -> NodeT:
     try:
         return cls(pos=pos, **fields)
     except ValidationError as e:
-        problems = "; ".join(f"{'.'.join(str(p) for p in err['loc'])}: {err['msg']}"
-                             for err in e.errors())
+        # A model validator's error has no location and pydantic's "Value error, " lead.
+        problems = "; ".join(dict.fromkeys(_problem(err) for err in e.errors()))
         raise TaskFileError([diagnostic(f"{what}: {problems}", pos)]) from None
+
+
+def _problem(err: Any) -> str:
+    """One pydantic error as ``loc: message`` (the message alone when it has no loc)."""
+    msg = str(err["msg"]).removeprefix("Value error, ")
+    loc = ".".join(str(p) for p in err["loc"])
+    return f"{loc}: {msg}" if loc else msg
 
 
 def quantities(model: type[Node], **given: object) -> dict[str, float]:
@@ -81,9 +88,13 @@ def limits(**keys: Quantity) -> Limits:
     return make(Limits, "robot limits", **quantities(Limits, **keys))
 
 
-def ur5e(*, limits: Limits, **keys: Quantity) -> RobotSpec:
+def ur5e(*, limits: Limits | None = None, **keys: Quantity) -> RobotSpec:
     """The built-in UR5e-class arm, its flange and wrist F/T sensor sites, with ``limits``
-    and the robot's quantities: ``period`` (the control period, required)."""
+    (required) and the robot's quantities: ``period`` (the control period, required)."""
+    if limits is None:  # not Python's own error: that one names no near keyword
+        near = closest("limits", list(keys))
+        guess = f" (got '{near}': did you mean 'limits'?)" if near else ""
+        raise TypeError(f"ur5e() is missing the keyword argument limits{guess}")
     return make(RobotSpec, "robot", model="ur5e", joints=UR5E_JOINT_NAMES,
                 flange=UR5E_FLANGE_SITE, ft_sensor=UR5E_FT_SITE, limits=limits,
                 **quantities(RobotSpec, **keys))
@@ -141,6 +152,9 @@ def scene(name: str, *, sensor: SensorSpec,
             uncertainties[key] = value
         elif isinstance(value, Quantity):
             params[key] = value.value_si
+        elif isinstance(value, bool) or not isinstance(value, int | float | str):
+            raise TypeError(f"{name}() takes {key}= as a number, a quantity, a name or a "
+                            f"distribution, got {value!r}")
         else:
             params[key] = value
     return make(SceneSpec, f"scene '{name}'", name=name, params=params,

@@ -303,24 +303,29 @@ class TaskBuilder:
         # May add problems found only now (a missing link); states that run an element are
         # written out as the loaders write them (dsl.elements.expand).
         task = expand(self._model())
-        found = (list(self._record.problems) + setpoint_units(task, self._record.quantities)
-                 + check_task(task) + check_params(task))
+        checks = setpoint_units(task, self._record.quantities) + check_task(task) + \
+            check_params(task)
+        if self._initial is None:  # "no initial state" is said: not its knock-on as well
+            checks = [d for d in checks if d.key_path != "initial"]
+        found = list(self._record.problems) + checks
         del self._record.problems[at_calls:]  # so that build() may be called again
         placed = _placed(found, self._record)
         errors = [d for d in placed if d.severity == "error"]
         self.warnings = [d for d in placed if d.severity != "error"]
         if errors:
             raise TaskFileError(errors)
-        self._check_model_files(task)
+        self._check_runnable(task)
         for w in self.warnings:  # shown, not only kept: nobody reads t.warnings unasked
             warnings.warn(w.render(), TaskWarning, stacklevel=2)
         return task
 
 
-    def _check_model_files(self, task: m.Task) -> None:
-        """Raise TaskFileError for a model file the task names that is missing or unfit.
-        Reading one takes the runtime, which dsl may not import: ``snapfit.api``'s
-        TaskBuilder does it (``snapfit.model_files``); this one checks the text alone."""
+    def _check_runnable(self, task: m.Task) -> None:
+        """Raise TaskFileError for what ``run`` refuses beyond the text: a scene parameter
+        or uncertainty the scene does not have, an arm file that does not load, a model
+        file the task names that is missing or unfit. That takes the simulator and the
+        runtime, which dsl may not import: ``snapfit.api``'s TaskBuilder does it; this one
+        checks the text alone."""
 
 
 def _placed(diags: list[Diagnostic], record: Record) -> list[Diagnostic]:

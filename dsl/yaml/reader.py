@@ -226,9 +226,14 @@ class Reader(Collector):
         return int(self._construct.construct_object(node))
 
     def plain(self, node: Node, path: str) -> Any:
-        """A scalar as YAML reads it: int, float, bool or text."""
+        """A scalar as YAML reads it: int, float or text. A boolean is refused: no value
+        read this way is one, and a YAML ``yes`` would pass a number's test as 1."""
         if not isinstance(node, ScalarNode) or node.tag == _NULL:
             raise self.fail(node, f"expected a number or a name, got {kind_of(node)}", path)
+        if node.tag == _BOOL:
+            raise self.fail(node, f"expected a number or a name, got {kind_of(node)}: YAML "
+                            f"reads yes, no, on, off, true and false as booleans; quote "
+                            f"the word to mean it as a name", path)
         return self._construct.construct_object(node)
 
     def quantity(self, node: Node, path: str) -> Quantity:

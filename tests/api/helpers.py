@@ -7,6 +7,7 @@ import sys
 import dsl
 from dsl.builder.task import TaskBuilder as TextBuilder
 from dsl.model import Task
+from dsl.scene_spec import SceneSpec
 from snapfit.api import (
     Signal,
     StateBuilder,
@@ -30,13 +31,13 @@ def next_line() -> int:
     return sys._getframe(1).f_lineno + 1
 
 
-def small_task(builder: type[TextBuilder] = TaskBuilder
+def small_task(builder: type[TextBuilder] = TaskBuilder, scene: SceneSpec | None = None
                ) -> tuple[TextBuilder, tuple[Signal, ...]]:
     """A builder with robot, scene, gains, two frames, a 6-DOF chain, outputs and finals.
     ``builder``: snapfit.api's (build() reads the model files named), or dsl's (the text
-    alone)."""
+    alone); ``scene``: the shipped task's unless given."""
     y = shipped()
-    t = builder("small", robot=y.robot, scene=y.scene, gains=y.defaults)
+    t = builder("small", robot=y.robot, scene=scene or y.scene, gains=y.defaults)
     t.frame("slot", scene="slot")
     t.frame("flange", robot="flange")
     c = t.chain("c", o1="slot", f1="f1", f2="f2", o2="flange")

@@ -2,8 +2,8 @@
 both syntaxes, at the token they are about.
 
 Each case is a shipped task file (``.task`` and ``.yaml``) with one edit the file alone
-cannot judge (a slot the box lacks, a misspelt site, scene parameter, scene frame, robot
-model or scene name). ``check`` must exit 2 and print the text pinned in
+cannot judge (a slot the box lacks or a boolean for it, a misspelt site, scene parameter,
+scene frame, robot model or scene name). ``check`` must exit 2 and print the text pinned in
 tests/golden/cli/scene_errors/: the line and column of the edited token (not of its
 block), the source line with a caret, and a "did you mean" where a near name exists.
 Rewrite with ``pytest --update-golden``.
@@ -24,6 +24,8 @@ ROOT = Path(__file__).resolve().parents[2]
 # case -> {syntax: (shipped text, edited text)}
 CASES = {
     "slot_out_of_range": {"task": ("slot=3:", "slot=6:"), "yaml": ("slot: 3 ", "slot: 6 ")},
+    # YAML reads yes as a boolean, which an int check took as 1: the robot went to slot 1.
+    "slot_a_boolean": {"task": ("slot=3:", "slot=yes:"), "yaml": ("slot: 3 ", "slot: yes ")},
     "scene_parameter_misspelt": {"task": ("slot=3:", "slott=3:"),
                                  "yaml": ("slot: 3 ", "slott: 3 ")},
     "sensor_site_misspelt": {"task": ("ft_sensor ft_sensor", "ft_sensor ft_sensr"),
