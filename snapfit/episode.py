@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeGuard
 
 import mujoco
 import numpy as np
@@ -95,7 +95,7 @@ def _not_in_scene(scene: str, kind: str, key: str, known: list[str], lead: str) 
             f"{', '.join(known)}")
 
 
-def _is_number(value: object) -> bool:
+def _is_number(value: object) -> TypeGuard[int | float]:
     """An int or a float, not a bool (YAML's ``yes`` is True, and True == 1)."""
     return isinstance(value, int | float) and not isinstance(value, bool)
 
