@@ -92,7 +92,19 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
     errors, warnings = _split(_locate(collapsed(found, table.params), text, source))
     if errors:
         raise TaskFileError(errors)
-    return task.with_source_map(source), warnings
+    return task.with_source_map(source), [_override_note(w, table) for w in warnings]
+
+
+def _override_note(warning: Diagnostic, table: ParamTable) -> Diagnostic:
+    """An unused parameter that ``--param`` overrides: the warning says the override
+    changes nothing (a literal where the parameter was meant leaves the run as it was)."""
+    name = warning.key_path.removeprefix("params.") if warning.key_path else ""
+    if name not in table.overrides or not warning.message.endswith("is never used"):
+        return warning
+    return dataclasses.replace(
+        warning, message=f"{warning.message}, so --param {name}={table.overrides[name]} "
+                         f"changes nothing",
+        hint=f"use '{name}' where its value is written, or leave out the --param")
 
 
 def load_text(text: str, filename: str = "<text>", syntax: str = "yaml") -> Task:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+import dsl
 from snapfit.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,3 +42,21 @@ def test_a_bad_override_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[st
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert not (tmp_path / "runs").exists()  # refused before any run
+
+
+def test_an_override_of_an_unused_parameter_says_it_changes_nothing(tmp_path: Path) -> None:
+    """The tutorial's slip: the parameter declared, its value still written as a literal in
+    the states. The load's warning for it names the override and says it changes nothing
+    (the generic 'is never used' was all a learner saw, and the run went on unchanged)."""
+    text = Path(ESTOP_TASK).read_text(encoding="utf-8")
+    used = "-level_speed"
+    assert used in text
+    path = tmp_path / "literal.task"
+    path.write_text(text.replace(used, "-15 deg/s"), encoding="utf-8")
+    _, warnings = dsl.load_file_with_warnings(path, {"level_speed": "1 deg/s"})
+    (w,) = [w for w in warnings if w.key_path == "params.level_speed"]
+    assert w.message == ("parameter 'level_speed' is never used, so --param "
+                         "level_speed=1 deg/s changes nothing")
+    _, plain = dsl.load_file_with_warnings(path)
+    (p,) = [w for w in plain if w.key_path == "params.level_speed"]
+    assert p.message == "parameter 'level_speed' is never used"
