@@ -9,6 +9,7 @@ traceback). :mod:`snapfit.errors` sorts the errors. Every command has ``--help``
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import warnings
@@ -186,7 +187,37 @@ def cmd_fmt(args: argparse.Namespace) -> int:
             raise InternalError(f"{args.file}: the YAML written would not read back to the "
                                 "same task; nothing was written")
     _write_new(args.output, text)
+    if args.output is not None and \
+            Path(args.output).absolute().parent != source.absolute().parent:
+        _warn_unfound_files(task, text, Path(args.output), args.to)
     return EXIT_OK
+
+
+def _warn_unfound_files(source_task: dsl.Task, text: str, written: Path, syntax: str) -> None:
+    """``fmt -o`` into another folder keeps the relative paths as written (a snap model,
+    an approach profile, an observation model, an arm file), and they are read from the
+    new file's folder: warn, with ``check``'s own messages at the new file's lines, for
+    each that is not there (when the source's are all beside the source)."""
+    from snapfit.episode import resolved
+    from snapfit.model_files import check_model_files
+
+    def files_found(task: dsl.Task) -> None:
+        resolved(task)
+        check_model_files(task)
+
+    source = Path(source_task.pos.file if source_task.pos is not None else "")
+    try:
+        files_found(source_task)
+    except TaskFileError:
+        return  # the source misses them itself: not for fmt to say
+    try:
+        files_found(dsl.load_text(text, str(written), syntax))
+    except TaskFileError as e:
+        for d in e.diagnostics:
+            print(dataclasses.replace(d, severity="warning").render(), file=sys.stderr)
+        print(f"{written}: warning: the task names files relative to its own folder, which "
+              f"are beside {source} but not beside {written}: copy them there, or write "
+              f"the file beside {source}", file=sys.stderr)
 
 
 def cmd_schema(args: argparse.Namespace) -> int:

@@ -103,3 +103,23 @@ def test_fmt_to_yaml_and_back_keeps_every_parameter_name(tmp_path: Path,
         for name in shipped.params:
             assert text.count(name) >= 2, name  # declared, and used
         assert re.search(r"\bgain:? 1 mm/s/N", text) is None  # no use as a number
+
+
+def test_o_into_another_folder_warns_of_each_model_file_not_beside_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The relative model paths are kept as written and read from the new file's folder:
+    fmt still writes the file (exit 0) and warns, with check's message at the new file's
+    line, for the one not there; written beside its models, no warning."""
+    out = tmp_path / "peg.yaml"
+    assert main(["fmt", str(ROOT / "tasks" / "peg_in_hole.task"), "--to", "yaml",
+                 "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert out.is_file()
+    assert f"{out}:" in err and "warning: no observation model at " in err
+    assert f"{out}: warning: the task names files relative to its own folder" in err
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "peg_observation.json").write_bytes(
+        (ROOT / "tasks" / "models" / "peg_observation.json").read_bytes())
+    assert main(["fmt", str(ROOT / "tasks" / "peg_in_hole.task"), "--to", "yaml",
+                 "-o", str(tmp_path / "beside.yaml")]) == 0
+    assert "warning" not in capsys.readouterr().err
