@@ -18,9 +18,18 @@ import mujoco
 import numpy as np
 
 from dsl.errors import Diagnostic, TaskFileError
+from dsl.fields import PHYSICS_STEP_S
 from dsl.model import Task
 from dsl.name_suggestions import did_you_mean
-from dsl.units import ANGLE, ANGULAR_STIFFNESS, DIMENSIONLESS, LENGTH, dims_noun
+from dsl.units import (
+    ANGLE,
+    ANGULAR_STIFFNESS,
+    DIMENSIONLESS,
+    LENGTH,
+    TIME,
+    dims_noun,
+    format_quantity,
+)
 from sim import (
     ESTOP_CONTACT_STIFFNESS_N_M,
     ESTOP_HOME_Q_BY_SLOT,
@@ -350,9 +359,13 @@ def build_episode(task: Task, seed: int) -> Episode:
                                     contact_stiffness_n_m=stiffness)
     except SimError as e:
         # A joint, site or period the model does not have is a mistake in the task file.
-        if "filter_window" in str(e):
-            raise TaskFileError([Diagnostic(str(e), task.scene.sensor.pos,
-                                            "scene.sensor.filter_window")]) from e
+        if "filter_window" in str(e):  # the one refusal of the window: below one step
+            raise TaskFileError([Diagnostic(
+                f"a filter of {format_quantity(ss.filter_window_s, TIME)} is shorter than "
+                f"one physics step ({format_quantity(PHYSICS_STEP_S, TIME)}), the least "
+                f"the simulated sensor averages over; give at least "
+                f"{format_quantity(PHYSICS_STEP_S, TIME)}", task.scene.sensor.pos,
+                "scene.sensor.filter")]) from e
         raise TaskFileError([Diagnostic(str(e), rb.pos, "robot")]) from e
     truth: SimTruth | PegTruth
     if isinstance(params, PegSceneParams):
