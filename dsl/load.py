@@ -157,8 +157,9 @@ def _read(path: str | Path) -> str:
         data = p.read_bytes()
     except OSError as e:
         reason = e.strerror or str(e)
-        raise TaskFileError([Diagnostic(f"cannot read the task file: {reason}",
-                                        SourcePos(str(path), 1, 1))]) from e
+        # No line of a file that was not read: the message names the file instead.
+        raise TaskFileError([Diagnostic(f"cannot read the task file {path}: {reason}",
+                                        None)]) from e
     return _decode(data, str(path))
 
 

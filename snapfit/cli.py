@@ -43,6 +43,7 @@ from snapfit.subcommand import (
     param_option,
     parse_count,
     parse_seed,
+    refuse_unknown,
 )
 from snapfit.watcher import Watcher
 from solver.errors import SolverError
@@ -363,7 +364,9 @@ def _show_warning(message: Warning | str, category: type[Warning], filename: str
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args, unknown = build_parser().parse_known_args(argv)
+    if unknown:
+        refuse_unknown(args.command_parser, unknown)
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning

@@ -23,8 +23,24 @@ def add_command(sub: argparse._SubParsersAction, name: str, fn: Command,
     docstring as its description, ``fn`` what it runs."""
     parser: argparse.ArgumentParser = sub.add_parser(
         name, help=summary, description=inspect.getdoc(fn) or summary)
-    parser.set_defaults(fn=fn)
+    # command_parser: the parser an unknown option is reported by (its usage, not the top's)
+    parser.set_defaults(fn=fn, command_parser=parser)
     return parser
+
+
+def refuse_unknown(parser: argparse.ArgumentParser, unknown: list[str]) -> None:
+    """Exit 2 with ``parser``'s usage for options it does not have, each with the near
+    option where there is one (argparse itself reports them with the top usage and no
+    hint)."""
+    from dsl.name_suggestions import closest
+
+    # argparse has no public list of a parser's options; _actions is what its help reads.
+    options = [o for a in parser._actions for o in a.option_strings if o.startswith("--")]
+    shown = []
+    for arg in unknown:
+        near = closest(arg.split("=", 1)[0], options) if arg.startswith("--") else None
+        shown.append(f"{arg} (did you mean {near}?)" if near else arg)
+    parser.error(f"unrecognized arguments: {' '.join(shown)}")
 
 
 def json_option(parser: argparse.ArgumentParser, what: str) -> None:

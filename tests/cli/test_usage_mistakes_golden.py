@@ -56,3 +56,23 @@ def test_task_text_under_another_suffix_names_the_suffix(
     path.write_text(TASK.read_text(encoding="utf-8"), encoding="utf-8")
     err = _err(["check", str(path)], tmp_path, capsys)
     assert_golden("cli/usage_mistakes/task_text_as_txt.txt", err, request)
+
+
+@pytest.mark.parametrize(("args", "golden"), [
+    (["run", "FILE", "--sede", "3"], "option_misspelt_run"),
+    (["learn", "snap", "--from", "x", "--out", "y.json", "--evalute", "m.json"],
+     "option_misspelt_learn_snap"),
+])
+def test_an_unknown_option_gets_its_command_usage_and_the_near_option(
+        args: list[str], golden: str, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str], request: pytest.FixtureRequest) -> None:
+    """argparse reported an unknown option with the top-level usage and no hint: now the
+    command's own usage (a learner's too), and each unknown option with its near one. The
+    usage is wrapped at 80 columns whatever the terminal."""
+    monkeypatch.setenv("COLUMNS", "80")
+    with pytest.raises(SystemExit) as info:
+        main([str(TASK) if a == "FILE" else a for a in args])
+    assert info.value.code == 2
+    err = capsys.readouterr().err.replace(str(ROOT) + "/", "")
+    assert "Traceback" not in err
+    assert_golden(f"cli/usage_mistakes/{golden}.txt", err, request)

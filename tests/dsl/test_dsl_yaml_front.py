@@ -135,10 +135,13 @@ def test_load_reads_a_file_and_dumps_json_in_model_order(tmp_path: Path) -> None
 
 
 def test_a_missing_file_is_a_task_file_error(tmp_path: Path) -> None:
-    """An unreadable path raises TaskFileError, not OSError."""
+    """An unreadable path raises TaskFileError, not OSError; the message names the file
+    and claims no line of it (none was read)."""
     with pytest.raises(TaskFileError) as e:
         dsl.load(tmp_path / "nope.yaml")
-    assert e.value.first.message == "cannot read the task file: No such file or directory"
+    assert e.value.first.message == (f"cannot read the task file {tmp_path / 'nope.yaml'}: "
+                                     "No such file or directory")
+    assert e.value.first.pos is None
 
 
 def test_an_unknown_syntax_is_refused() -> None:
