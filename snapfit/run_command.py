@@ -29,7 +29,7 @@ from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
-from snapfit.tree_wiring import tree_router
+from snapfit.tree_wiring import tree_options_note, tree_router
 from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
 
@@ -94,6 +94,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     if until is not None and is_pending(task, until):
         print(f"note: '{until}' is not written yet; the run pauses when the machine would "
               f"enter it", file=sys.stderr)
+    if (note := tree_options_note(task, misclassify, replan)) is not None:
+        print(note, file=sys.stderr)
     compiled = compile_for_scene(task)
     if task.tree is not None:
         tree_router(compiled.task, seed or 0)  # a missing observation model: refused first

@@ -111,5 +111,17 @@ def tree_router(task: Task, seed: int, misclassify: float = 0.0,
                       seed=seed)
 
 
+def tree_options_note(task: Task, misclassify: float, replan: bool) -> str | None:
+    """A note when ``--misclassify`` or ``--no-replan`` is given for a task without a tree,
+    where neither changes anything; None otherwise."""
+    given = [flag for flag, on in (("--misclassify", misclassify > 0.0),
+                                   ("--no-replan", not replan)) if on]
+    if task.tree is None and given:
+        return (f"note: {' and '.join(given)} {'is' if len(given) == 1 else 'are'} for a "
+                f"task with a tree; '{task.task}' has none, so "
+                f"{'it changes' if len(given) == 1 else 'they change'} nothing")
+    return None
+
+
 __all__ = ["REPLAN_DEPTH", "model_classifier", "model_replanner", "observation_model",
-           "observations_path", "tree_router"]
+           "observations_path", "tree_options_note", "tree_router"]

@@ -10,6 +10,7 @@ each summary as it arrives, then writes the report.
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -26,7 +27,7 @@ from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
 from snapfit.sweep.report_md import report_markdown
 from snapfit.sweep.vary import describe, parse_range, parse_vary
-from snapfit.tree_wiring import tree_router
+from snapfit.tree_wiring import tree_options_note, tree_router
 
 
 class ResumeMismatchError(UsageError):
@@ -63,6 +64,8 @@ class SweepSession:
         task = dsl.load(path, dict(params))  # a bad file or --param fails here, once
         parse_vary(vary, task)  # so does a bad --vary, listing the declared names
         tree_router(task, seed=0)  # and a tree without its observation model
+        if (note := tree_options_note(task, misclassify, replan)) is not None:
+            print(note, file=sys.stderr)
         check_out_parent(out)
         manifest = Manifest(task=task.task, file=file, source=path.read_text(encoding="utf-8"),
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
