@@ -228,10 +228,16 @@ def _check_targets(task: m.Task, f: _Found) -> None:
     plural = "states"
     # Finding the closest of n names costs O(n): suggest for the first few unknown ones only.
     suggested = 0
+    # One unknown name is one mistake: said at its first use, its other uses counted (a
+    # final state left out of 'final' was 20 identical errors).
+    uses: dict[str, int] = {}
 
     def target(name: str, key_path: str, pos: SourcePos | None = None) -> None:
         nonlocal suggested
         if name not in known:
+            uses[name] = uses.get(name, 0) + 1
+            if uses[name] > 1:
+                return
             suggested += 1
             f.error(unknown("state", name, names, plural, suggest=suggested <= MAX_SUGGESTIONS),
                     key_path, pos)
@@ -258,6 +264,14 @@ def _check_targets(task: m.Task, f: _Found) -> None:
         if not state.transitions and state.timeout is None:
             f.error(f"state '{sname}' has no exit: give it 'until' transitions or a timeout",
                     base)
+    for i, d in enumerate(f.diags):
+        name = next((n for n in uses if d.message.startswith(f"unknown state '{n}'")), None)
+        if name is not None and uses[name] > 1:
+            more = uses[name] - 1
+            f.diags[i] = dataclasses.replace(d, hint=(
+                f"{more} other exit{'s' * (more > 1)} name{'s' * (more == 1)} '{name}' too "
+                f"(not repeated): fix the name, or declare '{name}' as a state or under "
+                f"final"))
 
 
 def _check_state_signals(task: m.Task, f: _Found) -> None:

@@ -124,3 +124,20 @@ def test_check_of_a_task_built_in_code() -> None:
     assert e.value.diagnostics == [Diagnostic(
         "unknown state 'nowhere'; states are approach, search, done, failed",
         key_path="states.search.timeout")]
+
+
+def test_one_unknown_state_named_by_many_exits_is_one_error() -> None:
+    """The shipped task without 'failed' under final: one error, at its first use, whose
+    hint counts the other exits (they were 20 identical errors); another unknown name is
+    still an error of its own."""
+    text = (Path(__file__).parents[2] / "tasks" / "estop_button.yaml").read_text()
+    assert text.count("  failed: failure\n") == 1
+    text = text.replace("  failed: failure\n", "").replace("-> reseat", "-> reseet")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, str(Path(__file__).parents[2] / "tasks" / "t.yaml"))
+    unknown = [d for d in e.value.diagnostics if d.message.startswith("unknown state")]
+    assert [d.message.split(";")[0] for d in unknown] == [
+        "unknown state 'failed'", "unknown state 'reseet' (did you mean 'reseat'?)"]
+    assert unknown[0].pos is not None and unknown[0].pos.line == 100
+    assert unknown[0].hint.startswith("20 other exits name 'failed' too (not repeated)")
+    assert unknown[1].hint == ""
