@@ -265,12 +265,12 @@ def _check_targets(task: m.Task, f: _Found) -> None:
             f.error(f"state '{sname}' has no exit: give it 'until' transitions or a timeout",
                     base)
     for i, d in enumerate(f.diags):
-        name = next((n for n in uses if d.message.startswith(f"unknown state '{n}'")), None)
-        if name is not None and uses[name] > 1:
-            more = uses[name] - 1
+        named = next((n for n in uses if d.message.startswith(f"unknown state '{n}'")), None)
+        if named is not None and uses[named] > 1:
+            more = uses[named] - 1
             f.diags[i] = dataclasses.replace(d, hint=(
-                f"{more} other exit{'s' * (more > 1)} name{'s' * (more == 1)} '{name}' too "
-                f"(not repeated): fix the name, or declare '{name}' as a state or under "
+                f"{more} other exit{'s' * (more > 1)} name{'s' * (more == 1)} '{named}' too "
+                f"(not repeated): fix the name, or declare '{named}' as a state or under "
                 f"final"))
 
 
