@@ -32,7 +32,7 @@ from snapfit.errors import (
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
-from snapfit.outdir import OutputPathError, refuse_existing
+from snapfit.outdir import OutputExistsError, OutputPathError, refuse_existing
 from snapfit.report import check_text
 from snapfit.subcommand import (
     TASK_FILE_HELP,
@@ -245,7 +245,14 @@ def cmd_explain(args: argparse.Namespace) -> int:
             raise GraphError(f"--graph {args.graph}: the picture is .png or .svg")
         from snapfit.tree_graph import tree_path
 
-        refuse_existing(picture, picture.with_suffix(".mmd"), tree_path(picture))
+        refuse_existing(picture)
+        for side, what in ((picture.with_suffix(".mmd"), "the graph's Mermaid text"),
+                           (tree_path(picture), "the task sequence tree's picture")):
+            if side.exists():  # the user named the picture only: say why this file counts
+                raise OutputExistsError(
+                    f"--graph {picture}: it also writes {side} ({what}), which exists; "
+                    f"nothing is ever overwritten (give the picture another name, or "
+                    f"remove {side})")
     task, warnings = _load(args.file)
     from snapfit.preflight import cap_warnings, preflight
 

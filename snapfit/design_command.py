@@ -226,8 +226,10 @@ def cmd_design(args: argparse.Namespace) -> int:
     if graph is not None:
         plot_tree(root, graph)
     figures = report_figures(report)
+    shown = {"graph": str(graph)} if graph is not None else {}
     if args.json:
-        print(json.dumps({**figures, "tree": str(out), "text": str(text_out)}, indent=1))
+        print(json.dumps({**figures, "tree": str(out), "text": str(text_out), **shown},
+                         indent=1))
     else:
         print(text)
         print(f"depth {figures['depth']} (bound {args.depth}), expected elements "
@@ -236,5 +238,5 @@ def cmd_design(args: argparse.Namespace) -> int:
               f"{figures['stuck_probability']}, pruned {figures['pruned_probability']}, "
               f"dead end {figures['dead_probability']}; "
               f"in the goal at the leaves {figures['goal_probability']}")
-        print(f"wrote {out}, {text_out}")
+        print(f"wrote {', '.join(map(str, (out, text_out, *([graph] if graph else []))))}")
     return EXIT_OK

@@ -121,6 +121,7 @@ def test_design_writes_the_tree_and_reports_it(model_path: Path, tmp_path: Path,
     assert tree["design"]["depth"] == 4 and tree["design"]["expected_elements"] == 2.25
     assert "depth 4 (bound 8), expected elements 2.25" in printed and "stuck 0.0" in printed
     assert out.with_suffix(".txt").read_text().splitlines()[1] == "Downward"
+    assert f"wrote {out}, {out.with_suffix('.txt')}, {tmp_path / 'tree.png'}" in printed
 
 
 def test_design_weights_and_belief_from_the_command_line(

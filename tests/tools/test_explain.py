@@ -75,11 +75,14 @@ def test_mermaid_text_has_every_state_and_edge(tmp_path: Path) -> None:
 
 
 def test_graph_never_overwrites(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """An existing picture or .mmd is left alone: exit 2 before anything is written."""
+    """An existing picture or .mmd is left alone: exit 2 before anything is written. The
+    .mmd the user did not name is said to be the graph's Mermaid text (a PNG after an SVG
+    of one name was refused as 'g.mmd: exists', a file the user never named)."""
     picture = tmp_path / "g.svg"
     (tmp_path / "g.mmd").write_text("mine")
     assert main(["explain", str(ROOT / ESTOP), "--graph", str(picture)]) == 2
-    assert "exists" in capsys.readouterr().err
+    assert (f"--graph {picture}: it also writes {tmp_path / 'g.mmd'} (the graph's Mermaid "
+            f"text), which exists") in capsys.readouterr().err
     assert (tmp_path / "g.mmd").read_text() == "mine" and not picture.exists()
 
 
