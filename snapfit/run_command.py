@@ -129,8 +129,12 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         robot_state = shot.robot
         options.resume = shot.resume()
         if shot.source_sha256 != snap.file_sha256(path):
-            print(f"note: {file} changed since the snapshot was taken; resuming in "
-                  f"'{shot.state}' with the new file", file=sys.stderr)
+            if shot.source_file and Path(shot.source_file) != path.absolute():
+                print(f"note: the snapshot was taken with {shot.source_file}, not {file}; "
+                      f"resuming in '{shot.state}' with {file}", file=sys.stderr)
+            else:
+                print(f"note: {file} changed since the snapshot was taken; resuming in "
+                      f"'{shot.state}' with the new file", file=sys.stderr)
     seed = 0 if seed is None else seed
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)

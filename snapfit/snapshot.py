@@ -48,6 +48,8 @@ class Snapshot:
     """Each estimator's estimate and std [m] at the pause (absent in older snapshots)."""
     peak_raw_force_n: float = 0.0
     peak_raw_torque_nm: float = 0.0
+    source_file: str = ""
+    """The task file it was taken with, absolute ("" in older snapshots)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -59,6 +61,7 @@ class Snapshot:
             "estimates": {n: {"value_m": v, "std_m": sd} for n, (v, sd) in self.estimates.items()},
             "peak_raw_force_n": self.peak_raw_force_n,
             "peak_raw_torque_nm": self.peak_raw_torque_nm,
+            "source_file": self.source_file,
         }
 
     def resume(self) -> Resume:
@@ -77,7 +80,8 @@ def take(result: RunResult, task: Task, source: Path, seed: int,
                     peak_force_n=result.peak_force_n, peak_torque_nm=result.peak_torque_nm,
                     robot=robot_state, estimates=dict(result.estimates),
                     peak_raw_force_n=result.peak_raw_force_n,
-                    peak_raw_torque_nm=result.peak_raw_torque_nm)
+                    peak_raw_torque_nm=result.peak_raw_torque_nm,
+                    source_file=str(source.absolute()))
 
 
 def save(snapshot: Snapshot, path: Path) -> Path:
@@ -125,7 +129,8 @@ def load(path: Path, task: Task) -> Snapshot:
                         estimates=estimates,
                         # Snapshots from before the raw peaks were kept have none.
                         peak_raw_force_n=float(data.get("peak_raw_force_n", 0.0)),
-                        peak_raw_torque_nm=float(data.get("peak_raw_torque_nm", 0.0)))
+                        peak_raw_torque_nm=float(data.get("peak_raw_torque_nm", 0.0)),
+                        source_file=str(data.get("source_file", "")))
     except (KeyError, TypeError, ValueError) as e:
         raise _bad(path, f"snapshot {path} is damaged ({type(e).__name__}: {e}); take a new "
                    "one with --until") from e

@@ -157,3 +157,26 @@ def test_a_resumed_run_keeps_the_unfiltered_peak_of_before_the_pause(
     code, r = _run_json(capsys, "--from", s["snapshot"], "--out", str(tmp_path))
     assert code == 0 and r["peak_raw_force_n"] == whole["peak_raw_force_n"]
     assert r["peak_raw_torque_nm"] >= s["peak_raw_torque_nm"] > 0.0
+
+
+def test_a_resume_with_another_file_says_so_not_that_the_file_changed(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The snapshot names the file it was taken with: resumed with an edited copy elsewhere,
+    the note says which file it was taken with (it said the given file had 'changed');
+    with the same file edited, it says that file changed."""
+    copy = tmp_path / "mine.yaml"
+    text = Path(ESTOP).read_text(encoding="utf-8")
+    copy.write_text(text, encoding="utf-8")
+    (tmp_path / "models").symlink_to(ROOT / "tasks" / "models")
+    assert main(["run", str(copy), "--until", "lift", "--json", "--out", str(tmp_path)]) == 0
+    snapshot = json.loads(capsys.readouterr().out)["snapshot"]
+    assert json.loads(Path(snapshot).read_text())["source_file"] == str(copy.absolute())
+    other = tmp_path / "other.yaml"
+    other.write_text(text + "# edited\n", encoding="utf-8")
+    (tmp_path / "o").mkdir()
+    assert main(["run", str(other), "--from", snapshot, "--out", str(tmp_path / "o")]) == 0
+    assert (f"note: the snapshot was taken with {copy.absolute()}, not {other}; resuming in "
+            f"'lift' with {other}") in capsys.readouterr().err
+    copy.write_text(text + "# edited\n", encoding="utf-8")
+    assert main(["run", str(copy), "--from", snapshot, "--out", str(tmp_path / "o")]) == 0
+    assert f"note: {copy} changed since the snapshot was taken" in capsys.readouterr().err
