@@ -31,12 +31,19 @@ from dsl.scene_spec import SensorSpec
 class LayoutError(Exception):
     """Internal: bad indentation, found while turning line starts into block tokens."""
 
-    def __init__(self, message: str, line: int, col: int, hint: str = "") -> None:
+    def __init__(self, message: str, line: int, col: int, hint: str = "",
+                 began: int | None = None) -> None:
         super().__init__(message)
         self.message = message
         self.line = line
         self.col = col
         self.hint = hint
+        self.began = began
+        """A line the hint names as ``{began}`` (shifted with the text it was found in)."""
+
+    def hint_at(self, offset: int) -> str:
+        """The hint, its line numbers those of text starting ``offset`` lines further on."""
+        return self.hint.format(began=self.began + offset) if self.began else self.hint
 
 
 def _glued(prev: Token | None, tok: Token) -> None:
@@ -68,6 +75,8 @@ class _Layout:
 
     def process(self, stream: Iterator[Token]) -> Iterator[Token]:
         levels = [0]
+        starts = [0]  # the line each level's block began at
+        opened: dict[tuple[int, int], int] = {}  # (depth, width) -> blocks opened so far
         last: Token | None = None
         for tok in stream:
             _glued(last, tok)
@@ -88,16 +97,29 @@ class _Layout:
             width = len(indent)
             if width > levels[-1]:
                 levels.append(width)
+                starts.append(line)
+                opened[len(levels), width] = opened.get((len(levels), width), 0) + 1
                 yield Token.new_borrow_pos("_INDENT", indent, tok)
                 continue
             if width not in levels:
                 valid = " or ".join(str(n) for n in levels)
+                hint, began = "indent every line of a block by the same amount", None
+                depth = len(levels)
+                if levels[-2] < width < levels[-1] and opened.get((depth, width)) and \
+                        opened[depth, levels[-1]] == 1:
+                    # This line is indented as the other blocks of its depth, and the block's
+                    # first line as no other: that line is the one too deep, which only
+                    # this line shows.
+                    hint = (f"the block began at line {{began}}, indented by {levels[-1]}: "
+                            f"if that line is too deep, indent it by {width} as this one; "
+                            f"every line of a block is indented alike")
+                    began = starts[-1]
                 raise LayoutError(f"bad indentation: this line is indented by {width} spaces, "
                                   f"which matches no open block; indent it by {valid}",
-                                  line, width + 1,
-                                  hint="indent every line of a block by the same amount")
+                                  line, width + 1, hint=hint, began=began)
             while width < levels[-1]:
                 levels.pop()
+                starts.pop()
                 yield Token.new_borrow_pos("_DEDENT", indent, tok)
         while len(levels) > 1:
             levels.pop()
@@ -349,11 +371,13 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
     return Diagnostic(f"unexpected {str(tok)!r}; expected {_expected(expected)}", pos)
 
 
-def _first_error(text: str, lines: list[str]) -> Diagnostic | None:
+def _first_error(text: str, lines: list[str], offset: int = 0) -> Diagnostic | None:
+    """The first error of ``text``, which starts ``offset`` lines into the file (its
+    position is shifted by the caller; a line a hint names, here)."""
     try:
         parser().parse(text)
     except LayoutError as e:
-        return Diagnostic(e.message, SourcePos("", e.line, e.col), hint=e.hint)
+        return Diagnostic(e.message, SourcePos("", e.line, e.col), hint=e.hint_at(offset))
     except UnexpectedInput as e:
         return _explain(e, text, lines)
     return None
@@ -376,17 +400,22 @@ def parse_tree(text: str, filename: str) -> Tree[Token]:
     if not text.endswith("\n"):
         text += "\n"
     lines = text.split("\n")
+    whole: LayoutError | None = None
     try:
         return parser().parse(text)
-    except (LayoutError, UnexpectedInput):
+    except LayoutError as e:
+        whole = e  # its hint knows the other blocks' indentation, a block alone does not
+    except UnexpectedInput:
         pass
     found: list[Diagnostic] = []
     for first, end in _blocks(lines):
         # The block alone, its positions shifted back into the file afterwards: padding it
         # with the file's other lines would make this loop quadratic in the file's length.
-        d = _first_error("\n".join(lines[first:end]) + "\n", lines[first:end])
+        d = _first_error("\n".join(lines[first:end]) + "\n", lines[first:end], first)
         if d is not None and d.pos is not None:
             d = dataclasses.replace(d, pos=SourcePos("", d.pos.line + first, d.pos.col))
+            if whole is not None and (whole.line, whole.message) == (d.pos.line, d.message):
+                d = dataclasses.replace(d, hint=whole.hint_at(0))
         if d is not None and d not in found:
             found.append(d)
     if not found:
