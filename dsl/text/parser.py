@@ -413,8 +413,9 @@ def parse_tree(text: str, filename: str) -> Tree[Token]:
         # with the file's other lines would make this loop quadratic in the file's length.
         d = _first_error("\n".join(lines[first:end]) + "\n", lines[first:end], first)
         if d is not None and d.pos is not None:
-            d = dataclasses.replace(d, pos=SourcePos("", d.pos.line + first, d.pos.col))
-            if whole is not None and (whole.line, whole.message) == (d.pos.line, d.message):
+            line = d.pos.line + first
+            d = dataclasses.replace(d, pos=SourcePos("", line, d.pos.col))
+            if whole is not None and (whole.line, whole.message) == (line, d.message):
                 d = dataclasses.replace(d, hint=whole.hint_at(0))
         if d is not None and d not in found:
             found.append(d)
