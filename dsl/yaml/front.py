@@ -243,6 +243,16 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
                           hint="replace the tab with spaces")
     context = getattr(e, "context", None)
     context_mark = getattr(e, "context_mark", None)
+    lines = text.split("\n")
+    quoted = _unclosed_quote(lines, mark.line if mark is not None else len(lines) - 1)
+    if quoted is not None:
+        # A quote left open swallows the lines after it: the error shows up further on.
+        open_at, open_line = quoted
+        return Diagnostic(f"line {open_at + 1} opens a quote it does not close, so YAML "
+                          f"reads on past the end of the line",
+                          SourcePos(filename, open_at + 1, open_line.rindex('"') + 1),
+                          hint=f"close the quote on line {open_at + 1} (the error YAML "
+                               f"gives is at line {pos.line if pos else '?'}: {problem})")
     if mark is not None and "expected <block end>" in problem and context_mark is not None:
         # PyYAML's words for a line that is indented less than its block but more than the
         # block's parent: name the two indentations instead.
@@ -254,10 +264,68 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
                           f"which matches no mapping above it; indent it by "
                           f"{' or '.join(str(w) for w in ways)}", pos,
                           hint="indent every key of a mapping by the same amount")
+    if (problem == "could not find expected ':'" and context_mark is not None
+            and context == "while scanning a simple key"):
+        # The line with the key, not the next one where PyYAML gave up.
+        key_at = SourcePos(filename, context_mark.line + 1, context_mark.column + 1)
+        body = lines[context_mark.line].strip()
+        if (glued := _GLUED_COLON_TEXT.search(body)) is not None:
+            cut = glued.end()
+            return Diagnostic("a ':' with no space after it: YAML reads the line as one "
+                              f"word, not a key and its value; write '{body[:cut]} "
+                              f"{body[cut:]}'", key_at)
+        key, _, rest = body.partition(" ")
+        return Diagnostic(f"this line is neither a key with a value nor a list item: a ':' "
+                          f"is missing after '{key}'; write '{key}: {rest}'", key_at)
+    if "mapping values are not allowed here" in problem and mark is not None:
+        deeper = _deeper_than_the_key_above(lines, mark.line)
+        if deeper is not None:
+            key_above, width, above_width = deeper
+            return Diagnostic(
+                f"bad indentation: this line is indented by {width} spaces, deeper than "
+                f"the key on line {key_above + 1} ({above_width}), so YAML reads it as more of "
+                f"that key's value", SourcePos(filename, mark.line + 1, width + 1),
+                hint=f"indent it by {above_width}, as the key above")
     hint = ""
     if context and context_mark is not None:
         hint = f"{context} at line {context_mark.line + 1}"
     return Diagnostic(f"invalid YAML: {problem}", pos, hint=hint)
+
+
+_GLUED_COLON_TEXT = re.compile(r"^[\w-]+:(?=[^\s:])")
+"""A key glued to its value (``timeout:4 s``)."""
+
+
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip(" "))
+
+
+def _unclosed_quote(lines: list[str], upto: int) -> tuple[int, str] | None:
+    """The nearest line at or above ``upto`` (0-based, 8 lines at most) whose value opens a
+    double quote it does not close, and the line; None if none."""
+    for i in range(upto, max(upto - 8, -1), -1):
+        line = lines[i] if i < len(lines) else ""
+        if _OPEN_QUOTE.match(line):
+            return i, line
+    return None
+
+
+_OPEN_QUOTE = re.compile(r'^\s*(- |[\w-]+: )"[^"]*$')
+"""A value (a list item's or a key's) that opens a double quote and never closes it."""
+
+
+def _deeper_than_the_key_above(lines: list[str], at: int) -> tuple[int, int, int] | None:
+    """(line above, this line's indentation, that line's) when line ``at`` (0-based) is a
+    key indented deeper than the ``key: value`` line above it; None otherwise."""
+    above = next((i for i in range(at - 1, -1, -1)
+                  if lines[i].strip() and not lines[i].lstrip().startswith("#")), None)
+    if above is None or not _KEY_WITH_VALUE.match(lines[above]):
+        return None
+    width, above_width = _indent(lines[at]), _indent(lines[above])
+    return (above, width, above_width) if width > above_width else None
+
+
+_KEY_WITH_VALUE = re.compile(r"^\s*[\w-]+:\s+[^\s#]")
 
 
 class _DepthLimitedLoader(yaml.SafeLoader):

@@ -8,6 +8,7 @@ the file are still found.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, TypeVar
@@ -45,6 +46,10 @@ def join(path: str, key: str | int) -> str:
     if isinstance(key, int):
         return f"{path}[{key}]"
     return f"{path}.{key}" if path else key
+
+
+_GLUED_COLON = re.compile(r":(?=\S)")
+"""A ':' with no space after it, inside a plain key: no key of a task file has one."""
 
 
 def kind_of(node: Node) -> str:
@@ -125,6 +130,13 @@ class Reader(Collector):
                 continue
             key = str(knode.value)
             sub = join(path, key)
+            # A plain key: style None from PyYAML, "" from libyaml (quoted keys are left)
+            glued = _GLUED_COLON.search(key) if not knode.style else None
+            if glued is not None:  # x:{position: 5 mm} is the key 'x:{position'
+                at = glued.start() + 1
+                self.fail(knode, f"'{key}' reads as one key: YAML needs a space after the "
+                          f"':' of '{key[:at]}'", sub)
+                continue
             if key in seen:
                 self.fail(knode, f"duplicate key '{key}' in {what}", sub)
                 continue

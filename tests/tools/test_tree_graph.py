@@ -36,7 +36,8 @@ def test_explain_graph_draws_the_tree_and_never_overwrites(
     picture.unlink()
     picture.with_suffix(".mmd").unlink()
     assert main(["explain", str(PEG_TREE), "--graph", str(picture)]) == 2  # g_tree.png exists
-    assert "g_tree.png: exists; nothing is ever overwritten" in capsys.readouterr().err
+    assert (f"it also writes {tmp_path / 'g_tree.png'} (the task sequence tree's picture), "
+            f"which exists; nothing is ever overwritten") in capsys.readouterr().err
 
 
 def test_a_subtree_below_the_bound_is_counted_not_drawn() -> None:
