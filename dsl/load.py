@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import stat
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -148,7 +149,12 @@ def _decode(data: bytes, filename: str) -> str:
 def _read(path: str | Path) -> str:
     try:
         p = Path(path)
-        size = p.stat().st_size
+        info = p.stat()
+        if not stat.S_ISREG(info.st_mode) and not stat.S_ISDIR(info.st_mode):
+            # A pipe or a device: a read that may never end (st_size says 0 for them).
+            raise TaskFileError([Diagnostic(f"cannot read the task file {path}: not a regular "
+                                            "file (a pipe or a device is never read)", None)])
+        size = info.st_size
         if size > MAX_FILE_BYTES:
             # Read no more than a little past the limit: enough to say where it is passed.
             with p.open("rb") as f:

@@ -16,7 +16,6 @@ docs/observation.md.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from dsl.errors import SnapfitError
 from dsl.goal_check import GoalCheck
+from dsl.json_files import JsonFileError, read_json
 
 OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
 OBSERVATION_MODEL_VERSION: Literal[1] = 1
@@ -170,11 +170,11 @@ def load(path: Path) -> ObservationModel:
     """Read a model written by :meth:`ObservationModel.save`; every defect is an
     :class:`ObservationModelError` naming the file and, for a bad value, its key path."""
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = read_json(path)
     except OSError as e:
         raise ObservationModelError(str(path), f"cannot be read ({e.strerror})") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ObservationModelError(str(path), f"not JSON ({e})") from None
+    except JsonFileError as e:
+        raise ObservationModelError(str(path), str(e)) from None
     if not isinstance(data, dict) or data.get("format") != OBSERVATION_MODEL_FORMAT:
         raise ObservationModelError(str(path), f"not a {OBSERVATION_MODEL_FORMAT} document")
     if data.get("version") != OBSERVATION_MODEL_VERSION:

@@ -23,12 +23,14 @@ def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
     its key path's position (when the file records it) and given its source line."""
     if all(d.source_line for d in diags):
         return diags  # the load's own diagnostics: already at their tokens
+    task = loaded(path)
+    if task is None:
+        return diags  # never read as a task (missing, a pipe): nothing to place them in
     try:
         text = Path(path).read_text(encoding="utf-8").removeprefix("\ufeff")
     except (OSError, UnicodeError):
         return diags
-    task = loaded(path)
-    source = task.source_map if task is not None else None
+    source = task.source_map
     lines = text.splitlines()
     out = []
     for d in diags:

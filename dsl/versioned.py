@@ -8,11 +8,11 @@ the error class that says which kind of file failed).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from dsl.errors import SnapfitError
+from dsl.json_files import read_json
 
 
 class VersionedFileError(SnapfitError):
@@ -43,7 +43,7 @@ def read_versioned(path: Path | str, fmt: str, version: int, what: str,
                    remake: str = "") -> dict[str, Any]:
     """Read and check a versioned JSON file (see :func:`check_versioned`)."""
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        data = read_json(path)
     except (OSError, ValueError) as e:
         raise VersionedFileError(f"cannot read {what.split(' ', 1)[-1]} ({e})") from None
     return check_versioned(data, fmt, version, what, remake)

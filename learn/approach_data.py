@@ -14,7 +14,6 @@ Offline: the sweep folder is data (``sweep.json``, ``runs/<seed>/summary.json`` 
 from __future__ import annotations
 
 import csv
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,6 +22,7 @@ import numpy as np
 from dsl import model as m
 from dsl.control_modes import VelocityMode
 from dsl.expression_tree import Compare, Name, Neg, Num
+from dsl.json_files import read_json
 from dsl.load import load_text
 from learn.errors import ApproachDataError
 
@@ -63,7 +63,7 @@ def sweep_request(sweep_dir: Path) -> tuple[str, str]:
     """(task source text, its file name) of the sweep, from its ``sweep.json``."""
     path = sweep_dir / "sweep.json"
     try:
-        meta = json.loads(path.read_text(encoding="utf-8"))
+        meta = read_json(path)
         text, file = meta["source"], meta["file"]
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise ApproachDataError(path, f"not a sweep folder's request file ({e})") from None
@@ -150,7 +150,7 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], lis
     for run in run_dirs:
         trace_path = run / "trace.csv"
         try:
-            summary = json.loads((run / "summary.json").read_text(encoding="utf-8"))
+            summary = read_json(run / "summary.json")
         except (OSError, ValueError):
             continue
         if not trace_path.is_file():

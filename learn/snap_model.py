@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dsl.json_files import JsonFileError, read_json
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
 
@@ -148,9 +149,9 @@ class SnapModel:
     @staticmethod
     def load(path: Path) -> SnapModel:
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
+            data = read_json(path)
         except OSError as e:
             raise ModelError(str(path), f"cannot read the snap model ({e.strerror})") from e
-        except json.JSONDecodeError as e:
-            raise ModelError(str(path), f"not JSON (line {e.lineno}: {e.msg})") from e
+        except JsonFileError as e:
+            raise ModelError(str(path), str(e)) from e
         return SnapModel.from_json(data, str(path))

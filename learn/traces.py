@@ -6,13 +6,13 @@ numbers) that ``assembly-run sweep --traces`` writes; never the simulator.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
+from dsl.json_files import JsonFileError, read_json
 from learn.errors import ModelError
 
 FloatArray = NDArray[np.float64]
@@ -34,12 +34,12 @@ class RunTrace:
 def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
     """Read one ``runs/<seed>`` folder."""
     try:
-        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
-        meta = json.loads((run_dir / "trace.json").read_text(encoding="utf-8"))
+        summary = read_json(run_dir / "summary.json")
+        meta = read_json(run_dir / "trace.json")
     except OSError as e:
         raise ModelError(str(run_dir), f"no trace here ({e.strerror}); sweep with --traces") from e
-    except json.JSONDecodeError as e:
-        raise ModelError(str(run_dir), f"a summary or trace.json is not JSON ({e.msg})") from e
+    except JsonFileError as e:
+        raise ModelError(str(run_dir), f"a summary or trace.json: {e}") from e
     columns: list[str] = list(meta.get("columns", []))
     wanted = ("time_s", "state", *channels)
     missing = [c for c in wanted if c not in columns]

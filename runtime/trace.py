@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from dsl.json_files import read_json
+
 _BLOCK_ROWS = 8192
 
 
@@ -219,7 +221,7 @@ def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) ->
     layout: a resumed run is then shown from where it resumed)."""
     meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
     try:
-        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+        meta = read_json(meta_path)
         if meta.get("columns") != [*columns, "state_name"] or \
                 meta.get("states") != list(state_names):
             return None

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.json_files import read_json
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -30,7 +31,7 @@ def _summaries(folder: Path) -> list[dict[str, Any]]:
     out = []
     for p in sorted(runs.glob("*/summary.json")):
         try:
-            out.append(json.loads(p.read_text(encoding="utf-8")))
+            out.append(read_json(p))
         except (OSError, ValueError) as e:
             raise UsageError(f"{p}: unreadable summary ({e})") from None
     if not out:

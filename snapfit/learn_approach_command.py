@@ -14,6 +14,7 @@ import shlex
 from pathlib import Path
 
 import dsl
+from dsl.file_paths import expanded
 from dsl.model import Task
 from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
@@ -64,7 +65,7 @@ def _refuse_unfound_snap_models(task: Task, write_task: Path) -> None:
     folder = write_task.absolute().parent
     lost = sorted({r.keyword.value for r in model_refs(task)
                    if model_path(task, r.keyword.value).is_file()
-                   and not (folder / Path(r.keyword.value).expanduser()).is_file()})
+                   and not (folder / expanded(r.keyword.value)).is_file()})
     if lost:
         raise UsageError(f"--write-task {write_task}: the task names snap model "
                          f"{', '.join(lost)} relative to its own folder, and {folder} has "

@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from dsl.json_files import JsonFileError, parse_json
 from snapfit.errors import UsageError
 
 FORMAT = "snapfit.peg_dataset"
@@ -45,8 +46,8 @@ def read_dataset(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     except (OSError, UnicodeDecodeError) as e:
         raise DatasetError(f"{path}: cannot read the dataset ({e})") from e
     try:
-        items = [json.loads(line) for line in lines if line.strip()]
-    except json.JSONDecodeError as e:
+        items = [parse_json(line) for line in lines if line.strip()]
+    except JsonFileError as e:
         raise DatasetError(f"{path}: not JSON lines ({e})") from e
     if not items or not isinstance(items[0], dict) or items[0].get("format") != FORMAT:
         raise DatasetError(f"{path}: the first line is not a {FORMAT} header")

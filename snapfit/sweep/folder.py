@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dsl.json_files import read_json
 from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
 
@@ -113,8 +114,8 @@ class SweepFolder:
             raise SweepFolderError(f"--resume {root}: no {MANIFEST} there; give a folder that "
                                    "'assembly-run sweep' made")
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+            data = read_json(path)
+        except (OSError, ValueError) as e:
             raise SweepFolderError(f"{path}: cannot read the manifest ({e})") from e
         if not isinstance(data, dict):
             raise SweepFolderError(f"{path}: not a {MANIFEST_FORMAT} manifest")
@@ -135,8 +136,8 @@ class SweepFolder:
         for seed in self.manifest.seeds:
             path = self.runs_dir / str(seed) / SUMMARY
             try:
-                data = json.loads(path.read_text(encoding="utf-8"))
-            except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+                data = read_json(path)
+            except (OSError, ValueError):
                 continue
             if isinstance(data, dict) and data.get("seed") == seed:
                 out[seed] = data

@@ -1,0 +1,58 @@
+"""Reading the JSON files snapfit is given back (models, snapshots, sweep summaries,
+dataset lines): the one place that bounds what such a file may be.
+
+A JSON file a user points snapfit at may be anything: a FIFO or ``/dev/zero`` (a read that
+never ends), bytes that are not UTF-8, arrays nested 100,000 deep (Python's decoder
+recurses once per level), an integer of 5,000 digits (Python refuses to convert it). Each
+is a :class:`JsonFileError` here, a ``ValueError`` whose message says what is wrong in
+words, so every reader refuses it as it refuses a file that is not JSON at all.
+"""
+
+from __future__ import annotations
+
+import json
+import stat
+from pathlib import Path
+from typing import Any
+
+MAX_JSON_BYTES = 256 * 1024 * 1024
+"""The largest JSON file read [bytes] (a sweep summary with its trace is a few MB)."""
+
+
+class JsonFileError(ValueError):
+    """A JSON file or text that cannot be read; the message says why, without the path."""
+
+
+def read_json(path: Path | str) -> Any:
+    """The JSON document in the regular file ``path``; ``OSError`` if it cannot be opened,
+    :class:`JsonFileError` if it is no regular file, too large, not UTF-8 or not JSON."""
+    p = Path(path)
+    info = p.stat()
+    if stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError(21, "Is a directory", str(p))
+    if not stat.S_ISREG(info.st_mode):
+        raise JsonFileError("not a regular file (a pipe or a device is never read)")
+    if info.st_size > MAX_JSON_BYTES:
+        raise JsonFileError(f"{info.st_size:,} bytes, more than the {MAX_JSON_BYTES:,} a "
+                            "JSON file may have")
+    return parse_json(p.read_bytes())
+
+
+def parse_json(text: str | bytes) -> Any:
+    """``json.loads`` of ``text`` (UTF-8 when bytes), every refusal a JsonFileError."""
+    try:
+        if isinstance(text, bytes):
+            text = text.decode("utf-8")
+        return json.loads(text)
+    except UnicodeDecodeError as e:
+        raise JsonFileError(f"not UTF-8 text (byte 0x{e.object[e.start]:02x} at "
+                            f"{e.start})") from None
+    except RecursionError:
+        raise JsonFileError("not JSON a reader can take: nested too deeply") from None
+    except json.JSONDecodeError as e:
+        raise JsonFileError(f"not JSON ({e})") from None
+    except ValueError as e:  # an integer of more than 4,300 digits, say
+        raise JsonFileError(f"not JSON a reader can take ({e})") from None
+
+
+__all__ = ["MAX_JSON_BYTES", "JsonFileError", "parse_json", "read_json"]

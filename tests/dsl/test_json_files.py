@@ -1,0 +1,70 @@
+"""dsl.json_files: every JSON file a user points snapfit at is read within bounds, and a
+file that is no regular file, not UTF-8, nested too deeply or holding a 5,000-digit integer
+is a JsonFileError (a ValueError with the reason in words), never a hang or another
+exception; the readers built on it refuse such files as bad input."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl.errors import TaskFileError
+from dsl.file_paths import expanded
+from dsl.json_files import JsonFileError, parse_json, read_json
+from learn.snap_model import ModelError, SnapModel
+
+
+@pytest.mark.parametrize(("content", "says"), [
+    (b"\xff\xfe{}", "not UTF-8 text (byte 0xff at 0)"),
+    (b"[" * 100_000 + b"]" * 100_000, "nested too deeply"),
+    (b'{"n": ' + b"9" * 5000 + b"}", "not JSON a reader can take (Exceeds the limit"),
+    (b"{", "not JSON (Expecting property name"),
+])
+def test_a_bad_json_file_is_a_json_file_error(content: bytes, says: str,
+                                              tmp_path: Path) -> None:
+    path = tmp_path / "m.json"
+    path.write_bytes(content)
+    with pytest.raises(JsonFileError) as info:
+        read_json(path)
+    assert says in str(info.value)
+    assert isinstance(info.value, ValueError)  # what the readers catch
+
+
+def test_a_pipe_or_a_device_is_never_read(tmp_path: Path) -> None:
+    """A FIFO would block the read for ever, /dev/zero would fill the memory."""
+    fifo = tmp_path / "m.json"
+    os.mkfifo(fifo)
+    for path in (fifo, Path("/dev/zero")):
+        with pytest.raises(JsonFileError, match="not a regular file"):
+            read_json(path)
+    with pytest.raises(IsADirectoryError):
+        read_json(tmp_path)
+
+
+def test_good_json_reads() -> None:
+    assert parse_json(b'{"a": [1, 2.5]}') == {"a": [1, 2.5]}
+
+
+def test_a_snap_model_that_is_not_utf8_is_a_model_error(tmp_path: Path) -> None:
+    """It was a UnicodeDecodeError past the reader: exit 3 for bad input."""
+    path = tmp_path / "snap.json"
+    path.write_bytes(b"\xff\xfe\x00{")
+    with pytest.raises(ModelError, match="not UTF-8 text"):
+        SnapModel.load(path)
+
+
+def test_a_task_file_that_is_a_pipe_is_refused_not_read(tmp_path: Path) -> None:
+    fifo = tmp_path / "t.task"
+    os.mkfifo(fifo)
+    with pytest.raises(TaskFileError) as info:
+        dsl.load(fifo)
+    assert "not a regular file" in info.value.first.message
+
+
+def test_an_unknown_home_is_left_as_written() -> None:
+    """~nosuchuser: expanduser raises RuntimeError; the path is then simply not found."""
+    assert expanded("~nosuchuser_snapfit/x.json") == Path("~nosuchuser_snapfit/x.json")
+    assert expanded("models/x.json") == Path("models/x.json")
