@@ -85,6 +85,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     if args.write_yaml is not None and args.write_task is None:
         raise UsageError("--write-yaml needs --write-task (the YAML is that task's twin)")
     refuse_existing(out, args.write_task, args.write_yaml)
+    _refuse_one_path_twice(out, args.write_task, args.write_yaml)
     if not Path(args.sweep).is_dir():
         raise UsageError(f"{args.sweep}: no such sweep folder")
     if args.effective_mass <= 0 or args.speed_factor < 1 or args.k_sigma < 0:
@@ -96,6 +97,9 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
                                args.speed_factor, searches=args.search)
     except ModelError as e:  # the sweep folder cannot be read as training data
         raise UsageError(str(e)) from None
+    # The profiled task is made (and read back) before anything is written: a task the
+    # profiles do not fit leaves no model behind.
+    written = _profiled_texts(args, model, out) if args.task is not None else None
     save_model(model, out)
     for name, p in model["profiles"].items():
         phase = (f"fast {abs(p['fast_speed']) * 1e3:.1f} mm/s until {p['output']} = "
@@ -103,32 +107,48 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         print(f"{name}: contacts {p['contact_mean'] * 1e3:.2f} +- "
               f"{p['contact_std'] * 1e3:.2f} mm over {p['runs']} runs; {phase}")
     print(f"wrote {out}")
-    if args.task is not None:
-        task = dsl.load(Path(args.task))
-        command = "assembly-run learn approach " + " ".join(
-            shlex.quote(a) for a in ["--from", args.sweep, "--out", str(out),
-                                     "--k-sigma", f"{args.k_sigma:g}",
-                                     "--speed-factor", f"{args.speed_factor:g}",
-                                     "--effective-mass", f"{args.effective_mass:g}",
-                                     *[x for st in args.search or [] for x in ("--search", st)],
-                                     "--task", args.task, "--write-task", args.write_task,
-                                     *(["--write-yaml", args.write_yaml]
-                                       if args.write_yaml else [])])
-        stem = Path(args.write_task).stem
-        # The task names the model relative to its own folder (as it reads it back).
-        named = Path(os.path.relpath(out.absolute(), Path(args.write_task).absolute().parent))
+    for path, text in written or []:
+        Path(path).write_text(text, encoding="utf-8")
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _refuse_one_path_twice(*paths: Path | str | None) -> None:
+    """Two outputs named by one path would leave only the last one written."""
+    given = [Path(p).absolute() for p in paths if p is not None]
+    if len(set(given)) < len(given):
+        raise UsageError("--out, --write-task and --write-yaml name the same file: give each "
+                         "output its own path")
+
+
+def _profiled_texts(args: argparse.Namespace, model: dict[str, object], out: Path
+                    ) -> list[tuple[str, str]]:
+    """(path, text) of the profiled task and its YAML twin, each read back; UsageError if
+    the task does not take the model's profiles."""
+    task = dsl.load(Path(args.task))
+    command = "assembly-run learn approach " + " ".join(
+        shlex.quote(a) for a in ["--from", args.sweep, "--out", str(out),
+                                 "--k-sigma", f"{args.k_sigma:g}",
+                                 "--speed-factor", f"{args.speed_factor:g}",
+                                 "--effective-mass", f"{args.effective_mass:g}",
+                                 *[x for st in args.search or [] for x in ("--search", st)],
+                                 "--task", args.task, "--write-task", args.write_task,
+                                 *(["--write-yaml", args.write_yaml]
+                                   if args.write_yaml else [])])
+    stem = Path(args.write_task).stem
+    # The task names the model relative to its own folder (as it reads it back).
+    named = Path(os.path.relpath(out.absolute(), Path(args.write_task).absolute().parent))
+    try:
         text = profiled_task_text(task, model, str(out), command, named.as_posix(),
                                   name=stem if stem.isidentifier() else None)
-        profiled = dsl.load_text(text, args.write_task, syntax="task")  # it must read back
-        yaml_text = None
-        if args.write_yaml is not None:
-            yaml_text = yaml_twin(profiled, args.write_task, command)
-            if dsl.load_text(yaml_text, args.write_yaml, syntax="yaml") != profiled:
-                raise UsageError(f"{args.write_yaml}: the YAML would not read back to the "
-                                 "same task; nothing was written")
-        Path(args.write_task).write_text(text, encoding="utf-8")
-        print(f"wrote {args.write_task}")
-        if yaml_text is not None:
-            Path(args.write_yaml).write_text(yaml_text, encoding="utf-8")
-            print(f"wrote {args.write_yaml}")
-    return EXIT_OK
+    except ModelError as e:  # the sweep's searches are not this task's
+        raise UsageError(f"--task {args.task}: {e}; nothing was written") from None
+    profiled = dsl.load_text(text, args.write_task, syntax="task")  # it must read back
+    texts = [(str(args.write_task), text)]
+    if args.write_yaml is not None:
+        yaml_text = yaml_twin(profiled, args.write_task, command)
+        if dsl.load_text(yaml_text, args.write_yaml, syntax="yaml") != profiled:
+            raise UsageError(f"{args.write_yaml}: the YAML would not read back to the "
+                             "same task; nothing was written")
+        texts.append((str(args.write_yaml), yaml_text))
+    return texts

@@ -242,3 +242,26 @@ def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path
     assert "--write-yaml" in twin.read_text().splitlines()[1]
     y = dsl.load(twin).states["y_search"].constraints["y"]
     assert isinstance(y, VelocityMode) and y.profile == "m.json"
+
+
+def test_learn_approach_never_writes_one_path_twice_nor_a_model_a_task_cannot_take(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--out and --write-task on one path wrote the model, then the task over it (the model
+    was lost); a --task whose states are not the sweep's left the model written and then
+    failed with exit 3. Both are refused (exit 2) with nothing written."""
+    from snapfit.cli import main
+
+    (tmp_path / "models").mkdir()
+    shutil.copy(TASK.parent / "models" / "snap.json", tmp_path / "models" / "snap.json")
+    same = tmp_path / "same.task"
+    base = ["learn", "approach", "--from", str(sweep), "--search", "y_search", "--task",
+            str(TASK)]
+    assert main([*base, "--out", str(same), "--write-task", str(same)]) == 2
+    assert "name the same file" in capsys.readouterr().err and not same.exists()
+    out, task = tmp_path / "m.json", tmp_path / "fast.task"
+    peg = TASK.parent / "peg_in_hole.task"
+    assert main(["learn", "approach", "--from", str(sweep), "--search", "y_search",
+                 "--task", str(peg), "--out", str(out), "--write-task", str(task)]) == 2
+    err = capsys.readouterr().err
+    assert f"--task {peg}: " in err and "nothing was written" in err
+    assert not out.exists() and not task.exists()
