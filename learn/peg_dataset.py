@@ -15,6 +15,7 @@ stopped (``end_reason`` ``abort:...``) ends in :data:`ABORTED`. Every defect is 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -137,8 +138,8 @@ def read_dataset(path: Path) -> Dataset:
     period = float(_field(head, "sample_period_s", (int, float), where))
     if not channels or not all(isinstance(c, str) for c in channels):
         raise ModelError(where, "'channels' must be a non-empty list of names")
-    if period <= 0:
-        raise ModelError(where, "'sample_period_s' must be > 0")
+    if not 0 < period < math.inf:  # NaN fails this too
+        raise ModelError(where, "'sample_period_s' must be a finite number > 0")
     trials = [_trial(row, f"{path}:{n}", channels, elements) for n, row in rows[1:]
               if not _left_out(row)]
     if not trials:

@@ -130,8 +130,9 @@ class SnapModel:
         n = layout.n
         if layout.samples < 2 or not 0 <= layout.snap_index < layout.samples:
             raise bad(f"window of {layout.samples} samples with the snap at {layout.snap_index}")
-        if layout.spacing_s <= 0 or len(layout.offset_weights) != layout.samples:
-            raise bad("window spacing must be positive and offset_weights one per sample")
+        if not 0 < layout.spacing_s < math.inf or len(layout.offset_weights) != layout.samples:
+            raise bad("window spacing must be positive and finite, and offset_weights one "
+                      "per sample")
         if mu.shape != (n,) or sigma.shape != (n, n):
             raise bad(f"mu has shape {mu.shape} and sigma {sigma.shape}; the window needs "
                       f"({n},) and ({n}, {n})")

@@ -25,6 +25,11 @@ DEFAULT_OUT = "datasets"
 DATASET = "dataset.jsonl"
 
 
+MAX_DECIMATION = 10_000
+"""The longest --sample-period in control periods (a trial of a few seconds then still has
+a sample; 1e308 ms ran a whole preparation of one-sample series)."""
+
+
 class PrepareOptionsError(UsageError):
     """Options of ``prepare`` that do not go together or are out of range."""
 
@@ -99,10 +104,12 @@ def prepare_command(args: argparse.Namespace) -> int:
     _check(args)
     task, header = header_text(Path(args.file))  # a bad file fails here, before anything
     period_s = task.robot.control_period_s
-    decimate = round(args.sample_period * 1e-3 / period_s)
+    ratio = args.sample_period * 1e-3 / period_s
+    decimate = round(ratio) if 1 <= ratio <= MAX_DECIMATION else 0  # NaN and inf: 0
     if decimate < 1 or abs(decimate * period_s - args.sample_period * 1e-3) > 1e-9:
         raise PrepareOptionsError(f"--sample-period {args.sample_period:g} ms is not a whole "
-                                  f"number of control periods ({period_s * 1e3:g} ms)")
+                                  f"number of control periods ({period_s * 1e3:g} ms) from 1 "
+                                  f"to {MAX_DECIMATION:,}")
     out = Path(args.out)
     check_out_parent(out)
     if args.tree_runs and task.tree is None:

@@ -23,6 +23,8 @@ from snapfit.sweep.report_md import disagreements, headline
 from snapfit.sweep.session import SweepSession
 
 DEFAULT_SEEDS = 20
+MAX_SEEDS = 1_000_000
+"""The most seeds one sweep runs (its manifest lists every one; 1e9 was 8 GB of list)."""
 DEFAULT_WORKERS = 2
 DEFAULT_OUT = "sweeps"
 
@@ -36,6 +38,9 @@ def _manifest(args: argparse.Namespace) -> Manifest:
     if args.file is None:
         raise SweepOptionsError("sweep needs a task FILE (or --resume DIR)")
     first = args.first_seed if args.first_seed is not None else 0
+    if args.seeds is not None and args.seeds > MAX_SEEDS:
+        raise SweepOptionsError(f"--seeds {args.seeds}: a sweep runs at most {MAX_SEEDS:,} "
+                                "seeds (split a larger study into sweeps by --first-seed)")
     seeds = list(range(first, first + (args.seeds or DEFAULT_SEEDS)))
     params = tuple(sorted(parse_overrides(args.param).items()))
     return SweepSession.check(args.file, seeds, args.vary or [], args.traces,

@@ -11,6 +11,7 @@ something the task does not model.
 from __future__ import annotations
 
 import re
+from typing import Any, Literal
 
 from pydantic import ValidationError
 
@@ -37,7 +38,7 @@ def parse_range(text: str, where: str) -> Distribution:
     try:
         if call is None:
             q = parse_quantity(text)
-            return Distribution(kind="fixed", params_si=(q.value_si,), dims=q.dims)
+            return _distribution("fixed", (q.value_si,), q.dims, where, text)
         kind = call.group("kind")
         if kind not in _ARITY:
             raise VaryError(f"{where}: unknown distribution '{kind}'; write uniform(low, high), "
@@ -52,9 +53,16 @@ def parse_range(text: str, where: str) -> Distribution:
     if qs[0].dims != qs[1].dims:
         raise VaryError(f"{where}: the two values of {kind} must have one dimension; got "
                         f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}")
+    return _distribution("uniform" if kind == "uniform" else "normal",
+                         (qs[0].value_si, qs[1].value_si), qs[0].dims, where, text)
+
+
+def _distribution(kind: Literal["uniform", "normal", "fixed"], params_si: tuple[float, ...],
+                  dims: Any, where: str, text: str) -> Distribution:
+    """The Distribution, or a VaryError in its model's words (a fixed value out of range
+    included: it was a ValidationError past this function, exit 3)."""
     try:
-        return Distribution(kind="uniform" if kind == "uniform" else "normal",
-                            params_si=(qs[0].value_si, qs[1].value_si), dims=qs[0].dims)
+        return Distribution(kind=kind, params_si=params_si, dims=dims)
     except ValidationError as e:
         reason = "; ".join(str(err["msg"]).removeprefix("Value error, ") for err in e.errors())
         raise VaryError(f"{where}: {reason} (got {text.strip()!r})") from e

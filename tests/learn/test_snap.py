@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -91,6 +92,12 @@ def test_json_round_trip_and_version_refusal(tmp_path: Path) -> None:
     path.write_text("{not json")
     with pytest.raises(ModelError, match="not JSON"):
         SnapModel.load(path)
+    # A spacing of Infinity or NaN passed the positive test and failed later (exit 3).
+    data = json.loads(json.dumps(model.to_json()))
+    for bad in (math.inf, math.nan):
+        data["window"]["spacing_s"] = bad
+        with pytest.raises(ModelError, match="positive and finite"):
+            SnapModel.from_json(data)
 
 
 def test_detector_fires_on_an_injected_snap_not_on_noise(tmp_path: Path) -> None:
