@@ -31,6 +31,10 @@ MAX_STATES = 20_000
 # The longest name (of a state, output, coordinate, frame, chain, joint, ...), in characters.
 MAX_NAME_LENGTH = 64
 
+# The longest run of digits in a task file: Python refuses to read an integer of more
+# than 4,300 digits, and no quantity needs 100 (1e308 is the largest float).
+MAX_DIGITS = 100
+
 # Messages about an unknown name list at most this many of the known names ...
 MAX_LISTED_NAMES = 20
 # ... and a "did you mean" is offered for at most this many unknown names of one file:
@@ -44,5 +48,5 @@ def exceeded(what: str, value: int, limit: int, unit: str = "") -> str:
     return f"{what} {value:,}{sep}{unit}; the limit is {limit:,}{sep}{unit}"
 
 
-__all__ = ["MAX_EXPRESSION_DEPTH", "MAX_FILE_BYTES", "MAX_LISTED_NAMES", "MAX_NAME_LENGTH",
-           "MAX_STATES", "MAX_SUGGESTIONS", "MAX_YAML_DEPTH", "exceeded"]
+__all__ = ["MAX_DIGITS", "MAX_EXPRESSION_DEPTH", "MAX_FILE_BYTES", "MAX_LISTED_NAMES",
+           "MAX_NAME_LENGTH", "MAX_STATES", "MAX_SUGGESTIONS", "MAX_YAML_DEPTH", "exceeded"]

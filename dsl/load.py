@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import stat
 from collections.abc import Mapping
 from pathlib import Path
@@ -17,7 +18,7 @@ from pathlib import Path
 from dsl.checks import check_task, setpoint_units
 from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
-from dsl.limits import MAX_FILE_BYTES, exceeded
+from dsl.limits import MAX_DIGITS, MAX_FILE_BYTES, exceeded
 from dsl.model import Task
 from dsl.param_misuse import collapsed
 from dsl.params import ParamTable, check_params
@@ -75,6 +76,7 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
     # Some editors start a UTF-8 file with a byte-order mark; it is no part of the text.
     text = text.removeprefix("\ufeff")
     _check_size(len(text.encode("utf-8", "surrogatepass")), text, filename)
+    _check_digits(text, filename)
     table = ParamTable(overrides=dict(params or {}))
     try:
         if syntax == "task":
@@ -117,6 +119,22 @@ def _position(text: str, index: int, filename: str) -> SourcePos:
     """The line and column (1-based, in characters) of character ``index`` of ``text``."""
     line_start = text.rfind("\n", 0, index) + 1
     return SourcePos(filename, text.count("\n", 0, index) + 1, index - line_start + 1)
+
+
+_DIGIT_RUN = re.compile(rf"[0-9]{{{MAX_DIGITS + 1},}}")
+
+
+def _check_digits(text: str, filename: str) -> None:
+    """Refuse a run of more than MAX_DIGITS digits, at its first digit (a 5,000-digit
+    integer was a ValueError of Python's past every reader: exit 3)."""
+    run = _DIGIT_RUN.search(text)
+    if run is not None:
+        pos = _position(text, run.start(), filename)
+        line = text[run.start() - (pos.col - 1):].split("\n", 1)[0]
+        raise TaskFileError([Diagnostic(
+            exceeded("a number of", run.end() - run.start(), MAX_DIGITS, "digits")
+            + " (MAX_DIGITS)", pos, source_line=line,
+            hint="no quantity needs so many digits: write 1e308 or less, with its unit")])
 
 
 def _check_size(size: int, text: str, filename: str) -> None:
