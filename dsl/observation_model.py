@@ -181,11 +181,42 @@ def load(path: Path) -> ObservationModel:
         raise ObservationModelError(str(path), f"version {data.get('version')!r}; this "
                                     f"snapfit reads version {OBSERVATION_MODEL_VERSION}")
     try:
-        return ObservationModel.model_validate(data)
+        model = ObservationModel.model_validate(data)
     except ValidationError as e:
         err = e.errors()[0]
         where = ".".join(str(p) for p in err["loc"])
         raise ObservationModelError(str(path), f"{where}: {err['msg']}") from None
+    problem = _unusable(model)
+    if problem is not None:
+        raise ObservationModelError(str(path), problem)
+    return model
+
+
+def _unusable(model: ObservationModel) -> str | None:
+    """What keeps a well-formed model from classifying (``key.path: why``), or None: a
+    feature of a channel the model does not record, a centre, scale or cluster mean that
+    is not finite, a covariance that is not symmetric positive definite (the Mahalanobis
+    distance solves with it; a singular one failed the run, after check passed)."""
+    for name, el in model.elements.items():
+        for i, f in enumerate(el.features):
+            if f.channel not in model.channels:
+                return (f"elements.{name}.features.{i}.channel: {f.channel!r} is not one of "
+                        f"the model's channels ({', '.join(model.channels)})")
+        if not (np.all(np.isfinite(el.center)) and np.all(np.isfinite(el.scale))
+                and min(el.scale) > 0):
+            return f"elements.{name}: center and scale must be finite, scale > 0"
+        for j, c in enumerate(el.clusters):
+            cov = np.asarray(c.cov, dtype=float)
+            where = f"elements.{name}.clusters.{j}"
+            if not np.all(np.isfinite(c.mean)) or not np.all(np.isfinite(cov)):
+                return f"{where}: mean and cov must be finite"
+            if not np.allclose(cov, cov.T, rtol=1e-9, atol=0.0):
+                return f"{where}.cov: not symmetric"
+            try:
+                np.linalg.cholesky(cov)
+            except np.linalg.LinAlgError:
+                return f"{where}.cov: not positive definite (a Mahalanobis distance needs one)"
+    return None
 
 
 def feature_values(element: ElementObservation, series: dict[str, FloatArray]) -> FloatArray:

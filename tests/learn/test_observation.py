@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -86,6 +87,27 @@ def test_a_bad_model_file_is_named_with_the_key(fitted: om.ObservationModel,
     (tmp_path / "v7.json").write_text(json.dumps(data))
     with pytest.raises(om.ObservationModelError, match="version 7"):
         om.load(tmp_path / "v7.json")
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda d: d["clusters"][0].update(cov=[[0.0, 0.0], [0.0, 0.0]]),
+     r"clusters\.0\.cov: not positive definite"),
+    (lambda d: d["clusters"][0].update(cov=[[1.0, 0.5], [0.2, 1.0]]),
+     r"clusters\.0\.cov: not symmetric"),
+    (lambda d: d["clusters"][0].update(mean=[float("nan"), 0.0]),
+     r"clusters\.0: mean and cov must be finite"),
+    (lambda d: d["features"][0].update(channel="Nope"),
+     r"features\.0\.channel: 'Nope' is not one of the model's channels"),
+])
+def test_a_model_that_cannot_classify_is_refused_when_read(
+        fitted: om.ObservationModel, tmp_path: Path, edit: Any, says: str) -> None:
+    """check passed such a model and the run then failed (a singular covariance, an
+    unknown channel): refused at load, naming the key."""
+    data = json.loads(fitted.model_dump_json())
+    edit(data["elements"]["Downward"])
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError, match=r"elements\.Downward\." + says):
+        om.load(tmp_path / "bad.json")
 
 
 def test_ward_agrees_with_scipy() -> None:
