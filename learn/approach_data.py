@@ -25,6 +25,7 @@ from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.json_files import read_json
 from dsl.load import load_text
 from learn.errors import ApproachDataError
+from learn.run_summary import summary_problem
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
 # First contact shows as a step in the raw (unfiltered) wrist force: above this departure
@@ -151,8 +152,12 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], lis
         trace_path = run / "trace.csv"
         try:
             summary = read_json(run / "summary.json")
-        except (OSError, ValueError):
-            continue
+        except FileNotFoundError:
+            continue  # a run a killed sweep never finished
+        except (OSError, ValueError) as e:
+            raise ApproachDataError(run / "summary.json", f"unreadable ({e})") from None
+        if (problem := summary_problem(summary, verdict=False)) is not None:
+            raise ApproachDataError(run / "summary.json", problem)
         if not trace_path.is_file():
             raise ApproachDataError(run, "no trace.csv: sweep with --traces")
         trace: dict[str, np.ndarray] | None = None

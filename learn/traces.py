@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from dsl.json_files import JsonFileError, read_json
 from learn.errors import ModelError
+from learn.run_summary import summary_problem
 
 FloatArray = NDArray[np.float64]
 
@@ -40,6 +41,10 @@ def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
         raise ModelError(str(run_dir), f"no trace here ({e.strerror}); sweep with --traces") from e
     except JsonFileError as e:
         raise ModelError(str(run_dir), f"a summary or trace.json: {e}") from e
+    if (problem := summary_problem(summary, verdict=False)) is not None:
+        raise ModelError(str(run_dir / "summary.json"), problem)
+    if not isinstance(meta, dict):
+        raise ModelError(str(run_dir / "trace.json"), "not a trace's JSON object")
     columns: list[str] = list(meta.get("columns", []))
     wanted = ("time_s", "state", *channels)
     missing = [c for c in wanted if c not in columns]

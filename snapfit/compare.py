@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from dsl.json_files import read_json
+from learn.run_summary import summary_problem
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -31,9 +32,12 @@ def _summaries(folder: Path) -> list[dict[str, Any]]:
     out = []
     for p in sorted(runs.glob("*/summary.json")):
         try:
-            out.append(read_json(p))
+            data = read_json(p)
         except (OSError, ValueError) as e:
             raise UsageError(f"{p}: unreadable summary ({e})") from None
+        if (problem := summary_problem(data)) is not None:
+            raise UsageError(f"{p}: not a run summary as a sweep writes it ({problem})")
+        out.append(data)
     if not out:
         raise UsageError(f"{folder}: no run summaries")
     return out

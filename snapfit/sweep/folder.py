@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.json_files import read_json
+from learn.run_summary import summary_problem
 from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
 
@@ -139,8 +140,8 @@ class SweepFolder:
                 data = read_json(path)
             except (OSError, ValueError):
                 continue
-            if isinstance(data, dict) and data.get("seed") == seed:
-                out[seed] = data
+            if summary_problem(data) is None and data.get("seed") == seed:
+                out[seed] = data  # else damaged: the seed is missing and runs again
         return out
 
     def missing_seeds(self) -> list[int]:

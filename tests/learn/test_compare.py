@@ -56,3 +56,24 @@ def test_compare_command_prints_both_and_draws(tmp_path: Path,
     assert line.split()[-1] == "0.500"
     assert main(["compare", str(a), str(tmp_path / "nowhere")]) == 2
     assert "not a sweep folder" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda s: [1, 2, 3], "a list, not a JSON object"),
+    (lambda s: None, "a NoneType, not a JSON object"),
+    (lambda s: {k: v for k, v in s.items() if k != "sim_truth"}, "sim_truth: not a JSON object"),
+    (lambda s: {**s, "peak_force_n": None}, "peak_force_n: not a finite number (got None)"),
+    (lambda s: {**s, "cycle_time_s": "fast"}, "cycle_time_s: not a finite number"),
+    (lambda s: {**s, "states": [{"name": "search"}]}, "states[0].t_start_s: not a finite"),
+])
+def test_a_damaged_summary_is_bad_input_naming_the_file_and_key(
+        edit: object, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A summary that is JSON but not what a sweep writes was exit 3 deep in compare (a
+    list, a null peak, no sim_truth): exit 2 with the file and the key."""
+    a = _sweep(tmp_path, "a", [4.0, 5.0], 80.0)
+    b = _sweep(tmp_path, "b", [3.0, 4.0], 81.0)
+    path = a / "runs" / "1" / "summary.json"
+    path.write_text(json.dumps(edit(json.loads(path.read_text()))))  # type: ignore[operator]
+    assert main(["compare", str(a), str(b)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}: not a run summary as a sweep writes it (" in err and says in err
