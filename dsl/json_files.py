@@ -1,5 +1,6 @@
 """Reading the JSON files snapfit is given back (models, snapshots, sweep summaries,
-dataset lines): the one place that bounds what such a file may be.
+dataset lines): the one place that bounds what such a file may be; and :func:`finite`,
+which keeps NaN out of the JSON snapfit prints.
 
 A JSON file a user points snapfit at may be anything: a FIFO or ``/dev/zero`` (a read that
 never ends), bytes that are not UTF-8, arrays nested 100,000 deep (Python's decoder
@@ -11,6 +12,7 @@ words, so every reader refuses it as it refuses a file that is not JSON at all.
 from __future__ import annotations
 
 import json
+import math
 import stat
 from pathlib import Path
 from typing import Any
@@ -55,4 +57,16 @@ def parse_json(text: str | bytes) -> Any:
         raise JsonFileError(f"not JSON a reader can take ({e})") from None
 
 
-__all__ = ["MAX_JSON_BYTES", "JsonFileError", "parse_json", "read_json"]
+def finite(data: Any) -> Any:
+    """``data`` with every NaN or infinite float made None (JSON's null): json.dumps would
+    write ``NaN``, which is no JSON (a median of no successful runs is NaN)."""
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: finite(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite(v) for v in data]
+    return data
+
+
+__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "parse_json", "read_json"]

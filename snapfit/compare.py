@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from dsl.json_files import read_json
+from dsl.json_files import finite, read_json
 from learn.run_summary import summary_problem
 from snapfit.errors import EXIT_OK, UsageError
-from snapfit.outdir import refuse_existing
+from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 
@@ -101,6 +101,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     true contact force of two sweeps side by side (and the ratios), and draw the mean
     state timelines of both (a bar per state: mean start, mean duration) into a PNG."""
     a, b = Path(args.sweep_a), Path(args.sweep_b)
+    check_plot_path("--png", args.png)
     sa, sb = _summaries(a), _summaries(b)
     fa, fb = figures(sa), figures(sb)
     if args.png:
@@ -108,9 +109,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
         refuse_existing(png)
         _plot(mean_timeline(sa), mean_timeline(sb), (a.name, b.name), png)
     if args.json:
-        print(json.dumps({"a": str(a), "b": str(b), "figures_a": fa, "figures_b": fb,
-                          "timeline_a": mean_timeline(sa), "timeline_b": mean_timeline(sb)},
-                         indent=2))
+        print(json.dumps(finite({"a": str(a), "b": str(b), "figures_a": fa, "figures_b": fb,
+                                 "timeline_a": mean_timeline(sa),
+                                 "timeline_b": mean_timeline(sb)}), indent=2))
         return EXIT_OK
     print(f"{'':<28}{'A':>14}{'B':>14}{'B/A':>8}")
     for key in fa:

@@ -24,7 +24,7 @@ from learn.tree_design import Weights, design, report_figures, tree_document, tr
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.learn_observation_command import parse_belief
 from snapfit.observation_report import plot_tree
-from snapfit.outdir import refuse_existing
+from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 DEFAULT_DEPTH = 8
@@ -181,6 +181,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         raise UsageError(f"-o {out}: the tree is written as .task or .yaml (the task with its "
                          "tree section) or as .json (the tree alone)")
     graph = Path(args.graph) if args.graph else None
+    check_plot_path("--graph", graph)
     refuse_existing(out, text_out, graph)
     task = dsl.load(Path(args.file))
     try:

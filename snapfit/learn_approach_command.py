@@ -9,6 +9,7 @@ UR5e-class arm: 4.0 kg along x, 2.3 kg along y, 3.2 kg along z; docs/approach.md
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import shlex
 from pathlib import Path
@@ -88,8 +89,11 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     _refuse_one_path_twice(out, args.write_task, args.write_yaml)
     if not Path(args.sweep).is_dir():
         raise UsageError(f"{args.sweep}: no such sweep folder")
-    if args.effective_mass <= 0 or args.speed_factor < 1 or args.k_sigma < 0:
-        raise UsageError("--effective-mass must be > 0, --speed-factor >= 1, --k-sigma >= 0")
+    # Written so that NaN fails each (it passed 'not <= 0' and made a model of NaNs).
+    if not (0 < args.effective_mass < math.inf and 1 <= args.speed_factor < math.inf
+            and 0 <= args.k_sigma < math.inf):
+        raise UsageError("--effective-mass must be > 0, --speed-factor >= 1, --k-sigma >= 0, "
+                         "each a finite number")
     if args.task is not None:
         _refuse_unfound_snap_models(dsl.load(Path(args.task)), Path(args.write_task))
     try:

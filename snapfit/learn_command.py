@@ -15,7 +15,7 @@ from typing import Any
 from learn import ModelError, SnapModel
 from learn.snap import RunEvaluation, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
-from snapfit.outdir import refuse_existing
+from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
 
 
@@ -26,6 +26,7 @@ class LearnInputError(UsageError):
 def cmd_learn_snap(args: argparse.Namespace) -> int:
     """Fit (or, with --evaluate, measure) the snap detector."""
     sweep = Path(args.sweep)
+    check_plot_path("--plot", args.plot)
     try:
         if args.evaluate:
             refuse_existing(args.plot)

@@ -40,6 +40,18 @@ def refuse_existing(*paths: Path | str | None) -> None:
                                   "make it first, or give another path)")
 
 
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+"""The picture formats a plot is written in, by the file's suffix (matplotlib's)."""
+
+
+def check_plot_path(option: str, path: Path | str | None) -> None:
+    """Refuse, before any work, a plot file whose suffix names no picture format (a
+    ``.txt`` was matplotlib's error after the other outputs were written)."""
+    if path is not None and Path(path).suffix.lower() not in PLOT_SUFFIXES:
+        raise OutputPathError(str(path), f"{option} draws a picture: give a file ending in "
+                              f"{', '.join(PLOT_SUFFIXES)}")
+
+
 def check_out_parent(parent: Path) -> None:
     """Fail early, before a run, if ``parent`` cannot hold run folders."""
     if parent.exists() and not parent.is_dir():

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from dsl.json_files import finite
 from dsl.params import parse_overrides
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
@@ -121,7 +122,7 @@ def _run(args: argparse.Namespace, session: SweepSession,
               f"stored in {root}; {hint}", file=sys.stderr)
         return EXIT_FAILED
     if args.json:
-        print(json.dumps(report, indent=2))
+        print(json.dumps(finite(report), indent=2))
     else:
         _print_text(report)
     n = report["runs"]

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import dsl
+from dsl.json_files import finite
 from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
@@ -137,5 +138,5 @@ class SweepSession:
         }
         plots = write_plots(report, self.folder.root)
         self.folder.write_text("report.md", report_markdown(report, [p.name for p in plots]))
-        self.folder.write_text("report.json", json.dumps(report, indent=2) + "\n")
+        self.folder.write_text("report.json", json.dumps(finite(report), indent=2) + "\n")
         return report

@@ -77,3 +77,25 @@ def test_a_damaged_summary_is_bad_input_naming_the_file_and_key(
     assert main(["compare", str(a), str(b)]) == 2
     err = capsys.readouterr().err
     assert f"{path}: not a run summary as a sweep writes it (" in err and says in err
+
+
+def test_a_plot_name_with_no_picture_suffix_is_refused_before_any_work(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--png x.txt was matplotlib's 'Format txt is not supported' (exit 3)."""
+    a = _sweep(tmp_path, "a", [4.0, 5.0], 80.0)
+    assert main(["compare", str(a), str(a), "--png", str(tmp_path / "x.txt")]) == 2
+    assert "--png draws a picture: give a file ending in .png, .svg, .pdf" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "x.txt").exists()
+
+
+def test_json_has_null_not_nan_when_no_run_succeeded(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A median of no successful runs is NaN, which json.dumps writes as NaN: not JSON."""
+    a = _sweep(tmp_path, "a", [4.0, 5.0], 80.0)
+    for p in (a / "runs").glob("*/summary.json"):
+        p.write_text(json.dumps({**json.loads(p.read_text()), "success": False}))
+    assert main(["compare", str(a), str(a), "--json"]) == 0
+    out = capsys.readouterr().out
+    assert "NaN" not in out
+    json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
