@@ -72,6 +72,14 @@ class FtSensorParams:
     latency_s: float = 0.0
 
 
+def _index(state: dict[str, Any], key: str, size: int) -> None:
+    """ValueError unless ``state[key]`` is a whole number in ``[0, size)``."""
+    value = state[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or \
+            not 0 <= value < size or value != int(value):
+        raise ValueError(f"{key} = {value!r} is not an index from 0 to {size - 1}")
+
+
 class FtSensor:
     """The sensor at site ``site`` (id; ``site_name`` for messages) of ``model``/``data``,
     with ``params``, sampled every physics step of ``dt`` [s].
@@ -192,7 +200,14 @@ class FtSensor:
         }
 
     def restore(self, state: dict[str, Any]) -> None:
-        """Go on from :meth:`state` (of a sensor with the same parameters)."""
+        """Go on from :meth:`state` (of a sensor with the same parameters). ValueError if
+        an index of the state is out of its buffer's range (a hand-edited snapshot; the
+        run failed on it much later, an IndexError)."""
+        _index(state, "ring_idx", self._window)
+        _index(state, "noise_idx", _NOISE_BLOCK + 1)
+        if "reading_line" in state:
+            _index(state, "reading_idx", max(len(self._reading_line), 1))
+            _index(state, "hold", self._sample_steps)
         self._tare[:] = state["tare"]
         self._ring[:] = state["ring"]
         self._ring_idx = int(state["ring_idx"])

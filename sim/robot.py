@@ -382,7 +382,11 @@ class MujocoRobot:
         self._diverged = bool(state["diverged"])
         if "cmd_line" in state:  # snapshots from before the delay lines have none
             self._cmd_line[:] = np.asarray(state["cmd_line"]).reshape(self._cmd_line.shape)
-            self._cmd_idx = int(state["cmd_idx"])
+            cmd_idx = int(state["cmd_idx"])
+            if not 0 <= cmd_idx < max(len(self._cmd_line), 1):
+                raise ValueError(f"cmd_idx = {cmd_idx} is not an index of the command's "
+                                 f"delay line ({len(self._cmd_line)} steps)")
+            self._cmd_idx = cmd_idx
         # A snapshot's commands faster than this robot's limit (another task's) move the
         # references further a step: the clamp's skip counts with that.
         self._ref_step_max = reference_step_max(self._max_speed, self._dt, self._qdot_cmd,

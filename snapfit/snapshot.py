@@ -118,8 +118,11 @@ def load(path: Path, task: Task) -> Snapshot:
         visits = tuple(StateVisit(str(v["name"]), float(v["t_start_s"]), float(v["t_end_s"]),
                                   str(v["exit"])) for v in data["visits"])
         seed = int(data["seed"])
+        raw_estimates = data.get("estimates", {})
+        if not isinstance(raw_estimates, dict):
+            raise TypeError("estimates is not a JSON object")
         estimates = {str(n): (float(e["value_m"]), float(e["std_m"]))
-                     for n, e in data.get("estimates", {}).items()}
+                     for n, e in raw_estimates.items()}
         if seed < 0 or not isinstance(data["robot"], dict):
             raise ValueError("bad seed or robot state")
         return Snapshot(task=data["task"], source_sha256=str(data["source_sha256"]), seed=seed,

@@ -180,3 +180,25 @@ def test_a_resume_with_another_file_says_so_not_that_the_file_changed(
     copy.write_text(text + "# edited\n", encoding="utf-8")
     assert main(["run", str(copy), "--from", snapshot, "--out", str(tmp_path / "o")]) == 0
     assert f"note: {copy} changed since the snapshot was taken" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda d: d.update(estimates=[1]), "is damaged"),
+    (lambda d: d["robot"].update(ring_idx=10**9), "ring_idx = 1000000000 is not an "
+     "index"),
+    (lambda d: d["robot"].update(noise_idx=-10**9), "noise_idx = -1000000000 is "
+     "not an index"),
+])
+def test_a_snapshot_with_a_bad_index_or_table_is_bad_input(
+        edit: object, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An estimates list was exit 3 at load; a sensor index out of its ring ran on and
+    failed later (exit 3, a list index out of range): both are refused at --from."""
+    code, s = _run_json(capsys, "--until", "lift", "--out", str(tmp_path))
+    assert code == 0
+    data = json.loads(Path(s["snapshot"]).read_text())
+    edit(data)  # type: ignore[operator]
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(data))
+    assert main(["run", ESTOP, "--from", str(bad), "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert says in err and "Traceback" not in err
