@@ -75,6 +75,9 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
                                         f"{', '.join(SYNTAXES)}", SourcePos(filename, 1, 1))])
     # Some editors start a UTF-8 file with a byte-order mark; it is no part of the text.
     text = text.removeprefix("\ufeff")
+    if "\r" in text and "\n" not in text:
+        # Old Mac line ends (CR alone): the .task grammar saw one line ("the file is empty").
+        text = text.replace("\r", "\n")
     _check_size(len(text.encode("utf-8", "surrogatepass")), text, filename)
     _check_digits(text, filename)
     table = ParamTable(overrides=dict(params or {}))

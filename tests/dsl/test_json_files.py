@@ -68,3 +68,4 @@ def test_an_unknown_home_is_left_as_written() -> None:
     """~nosuchuser: expanduser raises RuntimeError; the path is then simply not found."""
     assert expanded("~nosuchuser_snapfit/x.json") == Path("~nosuchuser_snapfit/x.json")
     assert expanded("models/x.json") == Path("models/x.json")
+
