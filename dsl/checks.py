@@ -15,6 +15,7 @@ position for it, the loader finds it through the front end's source map.
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections import Counter
 from collections.abc import Mapping
 
@@ -30,6 +31,7 @@ from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
 from dsl.name_suggestions import unknown
+from dsl.quantity_schema import NAME
 from dsl.robots import FLANGE_ROLE
 from dsl.safety_limit_checks import force_limit_diagnostics, sensor_range_diagnostics
 from dsl.setpoint_checks import setpoint_diagnostics
@@ -208,6 +210,9 @@ def _names(task: m.Task) -> list[tuple[str, str]]:
     return named
 
 
+_IDENTIFIER = re.compile(NAME)
+
+
 def _check_sizes(task: m.Task, f: _Found) -> None:
     """The limits of dsl.limits that only the built task shows: states and name lengths."""
     if len(task.states) > MAX_STATES:
@@ -218,6 +223,16 @@ def _check_sizes(task: m.Task, f: _Found) -> None:
         if len(name) > MAX_NAME_LENGTH:
             f.error(exceeded(f"the name '{name[:20]}...' has", len(name), MAX_NAME_LENGTH,
                              "characters") + " (MAX_NAME_LENGTH)", key_path)
+    # A state, output or element is named in conditions and targets, which read a name
+    # as letters, digits and '_': YAML let 'my state' through, and its .task (fmt) broke.
+    for kind, names in (("state", [*task.states, *task.final]), ("output", task.outputs),
+                        ("element", task.elements)):
+        for name in names:
+            if not _IDENTIFIER.fullmatch(name):
+                path = (f"final.{name}" if name in task.final else f"states.{name}") \
+                    if kind == "state" else f"{kind}s.{name}"
+                f.error(f"the {kind} name {name!r} is not a name: letters, digits and '_', "
+                        f"not starting with a digit", path)
 
 
 def _check_targets(task: m.Task, f: _Found) -> None:
