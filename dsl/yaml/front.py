@@ -338,7 +338,7 @@ class _DepthLimitedLoader(yaml.SafeLoader):
 
     _depth = 0
 
-    def compose_node(self, parent: Node | None, index: Any) -> Node | None:
+    def compose_node(self, parent: Node | None, index: Node | int | None) -> Node:
         event = self.peek_event()
         nested = isinstance(event, yaml.CollectionStartEvent)
         if nested:
@@ -348,7 +348,7 @@ class _DepthLimitedLoader(yaml.SafeLoader):
                     "levels here, the limit (MAX_YAML_DEPTH)", event.start_mark)
             self._depth += 1
         try:
-            node: Node | None = super().compose_node(parent, index)
+            node: Node = super().compose_node(parent, index)
         finally:
             if nested:
                 self._depth -= 1
