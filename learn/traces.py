@@ -51,7 +51,12 @@ def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
     if missing:
         raise ModelError(str(run_dir / "trace.json"), f"no column {', '.join(missing)}")
     idx = [columns.index(c) for c in wanted]
-    data = np.loadtxt(run_dir / "trace.csv", delimiter=",", skiprows=1, usecols=idx, ndmin=2)
+    try:
+        data = np.loadtxt(run_dir / "trace.csv", delimiter=",", skiprows=1, usecols=idx,
+                          ndmin=2)
+    except (OSError, ValueError) as e:  # a cell that is no number, bytes that are not text
+        raise ModelError(str(run_dir / "trace.csv"), f"not a trace as a sweep writes it "
+                         f"({e})") from None
     snap = summary.get("sim_truth", {}).get("snap_time_s")
     return RunTrace(seed=int(summary.get("seed", run_dir.name)), time_s=data[:, 0],
                     channels=data[:, 2:].T.copy(), states=tuple(meta.get("states", [])),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 from pathlib import Path
@@ -40,8 +41,9 @@ def _weights(text: str) -> Weights:
     except ValueError:
         raise argparse.ArgumentTypeError(f"two numbers a,b (entropy, steps), not {text!r}"
                                          ) from None
-    if not (a >= 0 and b >= 0 and a + b > 0):
-        raise argparse.ArgumentTypeError(f"weights must be >= 0, not both 0: {text!r}")
+    if not (0 <= a < math.inf and 0 <= b < math.inf and a + b > 0):
+        raise argparse.ArgumentTypeError(f"weights must be finite and >= 0, not both 0: "
+                                         f"{text!r}")
     return Weights(a, b)
 
 

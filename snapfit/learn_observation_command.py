@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 
 from dsl.observation_model import ObservationModelError
@@ -36,9 +37,12 @@ def parse_belief(text: str) -> dict[str, float]:
             w = float(weight) if eq else float("nan")
         except ValueError:
             w = float("nan")
-        if not state.strip() or not w >= 0:
-            raise UsageError(f"--initial-belief: {part!r} is not STATE=WEIGHT (weight >= 0)")
-        out[state.strip()] = out.get(state.strip(), 0.0) + w
+        if not state.strip() or not 0 <= w < math.inf:
+            raise UsageError(f"--initial-belief: {part!r} is not STATE=WEIGHT (a finite "
+                             f"weight >= 0)")
+        if state.strip() in out:  # it was added up in silence
+            raise UsageError(f"--initial-belief: '{state.strip()}' is given twice")
+        out[state.strip()] = w
     total = sum(out.values())
     if total <= 0:
         raise UsageError("--initial-belief: the weights sum to 0")

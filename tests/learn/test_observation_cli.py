@@ -137,7 +137,10 @@ def test_design_weights_and_belief_from_the_command_line(
 @pytest.mark.parametrize(("extra", "says"), [
     (["--depth", "0"], "--depth must be >= 1"),
     (["--initial-belief", "S1"], "is not STATE=WEIGHT"),
-    (["--weights=-1,1"], "weights must be >= 0"),
+    (["--weights=-1,1"], "weights must be finite and >= 0"),
+    (["--weights=inf,1"], "weights must be finite and >= 0"),
+    (["--initial-belief", "S1=inf"], "is not STATE=WEIGHT (a finite weight >= 0)"),
+    (["--initial-belief", "S1=1,S1=2"], "'S1' is given twice"),
     (["--initial-belief", "S99=1"], "no trial of"),  # a state the trials never started from
     (["-o", "tree.png"], "the tree is written as .task or .yaml"),  # the last -o counts
     (["-o", "/no/such/folder/t.json"], "no folder /no/such/folder"),  # before any work

@@ -123,3 +123,17 @@ def test_learn_and_evaluate_a_sweep_folder(tmp_path: Path) -> None:
 def test_a_folder_without_runs_is_a_model_error(tmp_path: Path) -> None:
     with pytest.raises(ModelError, match="not a sweep folder"):
         learn_from_sweep(tmp_path)
+
+
+def test_a_trace_with_a_cell_that_is_no_number_is_named(tmp_path: Path) -> None:
+    """learn snap said 'could not convert string ... at row 599' without the file."""
+    from learn.traces import load_run
+
+    run = tmp_path / "runs" / "0"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text(json.dumps({"seed": 0, "sim_truth": {}}))
+    (run / "trace.json").write_text(json.dumps({"columns": ["time_s", "state", "f_Fz"],
+                                                "states": ["push"]}))
+    (run / "trace.csv").write_text("time_s,state,f_Fz\n0.0,0,hello\n")
+    with pytest.raises(ModelError, match=r"runs/0/trace.csv: not a trace as a sweep writes"):
+        load_run(run, ("f_Fz",))
