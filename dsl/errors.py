@@ -11,6 +11,7 @@ import it, and it imports nothing of theirs.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 
 class SnapfitError(Exception):
@@ -92,6 +93,12 @@ def _window(line: str, col: int) -> tuple[str, int]:
 # names without them (``gain_si`` is written ``gain``, ``after_s`` is ``after``).
 _FIELD_SUFFIXES = ("_rad_per_s_nm", "_m_per_s_n", "_rad_s", "_per_s", "_si", "_nm", "_rad",
                    "_s", "_n", "_m")
+
+
+def validation_words(err: Any) -> str:
+    """The message of one pydantic error (``ValidationError.errors()`` entry) without the
+    "Value error, " that pydantic puts before a validator's own words."""
+    return str(err["msg"]).removeprefix("Value error, ")
 
 
 def field_word(field: str) -> str:

@@ -17,7 +17,7 @@ from dsl import model as m
 from dsl.builder.caller import caller_pos, diagnostic
 from dsl.builder.quantities import DimensionError, Quantity, as_quantity, si_of
 from dsl.chains import AxisCoord, Fixed, RotateZYX, Translate
-from dsl.errors import TaskFileError
+from dsl.errors import TaskFileError, validation_words
 from dsl.fields import keyed, q_of, renamed_key, required
 from dsl.name_suggestions import closest
 from dsl.node import Node
@@ -42,7 +42,7 @@ def make(cls: type[NodeT], what: str, **fields: Any) -> NodeT:
 
 def _problem(err: Any) -> str:
     """One pydantic error as ``loc: message`` (the message alone when it has no loc)."""
-    msg = str(err["msg"]).removeprefix("Value error, ")
+    msg = validation_words(err)
     loc = ".".join(str(p) for p in err["loc"])
     return f"{loc}: {msg}" if loc else msg
 

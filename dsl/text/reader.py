@@ -20,7 +20,14 @@ from lark import Token, Tree
 from pydantic import BaseModel, ValidationError
 
 from dsl.collector import Collector, Skip
-from dsl.errors import Diagnostic, Problem, SourcePos, TaskFileError, field_word
+from dsl.errors import (
+    Diagnostic,
+    Problem,
+    SourcePos,
+    TaskFileError,
+    field_word,
+    validation_words,
+)
 from dsl.expression_parser import expression_from_tree, parse_expression
 from dsl.expression_tree import Expr
 from dsl.fields import Q, Sourced, keyed, required
@@ -213,7 +220,7 @@ class Builder(Collector):
                 loc = [str(p) for p in err["loc"]]
                 head = (names or {}).get(loc[0], field_word(loc[0])) if loc else ""
                 sub = join(path, head) if head else path
-                msg = str(err["msg"]).removeprefix("Value error, ")
+                msg = validation_words(err)
                 at = self.out.source.values.get(sub, pos)
                 self.fail(at, f"{sub.rsplit('.', 1)[-1]}: {msg[:1].lower()}{msg[1:]}", sub)
             raise Skip(path) from e

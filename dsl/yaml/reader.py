@@ -25,6 +25,7 @@ from dsl.errors import (
     TaskFileError,
     WrongDims,
     field_word,
+    validation_words,
 )
 from dsl.fields import Q, renamed_key
 from dsl.name_suggestions import closest
@@ -215,7 +216,7 @@ class Reader(Collector):
                 sub = path
                 for part in [head, *loc[1:]] if loc else []:
                     sub = join(sub, part if isinstance(part, int) else str(part))
-                msg = str(err["msg"]).removeprefix("Value error, ")
+                msg = validation_words(err)
                 name = sub.rsplit(".", 1)[-1] or "the value"
                 self.fail(self.source.find(sub), f"{name}: {msg[:1].lower()}{msg[1:]}", sub)
             raise Skip(path) from e

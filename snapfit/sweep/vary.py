@@ -15,6 +15,7 @@ from typing import Any, Literal
 
 from pydantic import ValidationError
 
+from dsl.errors import validation_words
 from dsl.model import Task
 from dsl.name_suggestions import did_you_mean
 from dsl.scene_spec import Distribution
@@ -64,7 +65,7 @@ def _distribution(kind: Literal["uniform", "normal", "fixed"], params_si: tuple[
     try:
         return Distribution(kind=kind, params_si=params_si, dims=dims)
     except ValidationError as e:
-        reason = "; ".join(str(err["msg"]).removeprefix("Value error, ") for err in e.errors())
+        reason = "; ".join(validation_words(err) for err in e.errors())
         raise VaryError(f"{where}: {reason} (got {text.strip()!r})") from e
 
 
