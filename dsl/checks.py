@@ -211,10 +211,14 @@ def _names(task: m.Task) -> list[tuple[str, str]]:
 
 
 _IDENTIFIER = re.compile(NAME)
+# The sections of _names whose names conditions and targets read: the kind of each.
+_NAMED_IN_CONDITIONS = {"final": "state", "states": "state", "outputs": "output",
+                        "elements": "element"}
 
 
 def _check_sizes(task: m.Task, f: _Found) -> None:
-    """The limits of dsl.limits that only the built task shows: states and name lengths."""
+    """The limits of dsl.limits that only the built task shows (states, name lengths), and
+    the names that conditions and targets read."""
     if len(task.states) > MAX_STATES:
         extra = list(task.states)[MAX_STATES]
         f.error(exceeded("the task has", len(task.states), MAX_STATES, "states")
@@ -223,16 +227,13 @@ def _check_sizes(task: m.Task, f: _Found) -> None:
         if len(name) > MAX_NAME_LENGTH:
             f.error(exceeded(f"the name '{name[:20]}...' has", len(name), MAX_NAME_LENGTH,
                              "characters") + " (MAX_NAME_LENGTH)", key_path)
-    # A state, output or element is named in conditions and targets, which read a name
-    # as letters, digits and '_': YAML let 'my state' through, and its .task (fmt) broke.
-    for kind, names in (("state", [*task.states, *task.final]), ("output", task.outputs),
-                        ("element", task.elements)):
-        for name in names:
-            if not _IDENTIFIER.fullmatch(name):
-                path = (f"final.{name}" if name in task.final else f"states.{name}") \
-                    if kind == "state" else f"{kind}s.{name}"
-                f.error(f"the {kind} name {name!r} is not a name: letters, digits and '_', "
-                        f"not starting with a digit", path)
+        # A state, output or element is named in conditions and targets, which read a
+        # name as letters, digits and '_': YAML let 'my state' through, and fmt --to task
+        # then wrote a file that did not parse.
+        kind = _NAMED_IN_CONDITIONS.get(key_path.split(".", 1)[0])
+        if kind is not None and not _IDENTIFIER.fullmatch(name):
+            f.error(f"the {kind} name {name!r} is not a name: letters, digits and '_', "
+                    f"not starting with a digit", key_path)
 
 
 def _check_targets(task: m.Task, f: _Found) -> None:
@@ -245,15 +246,17 @@ def _check_targets(task: m.Task, f: _Found) -> None:
     suggested = 0
     # One unknown name is one mistake: said at its first use, its other uses counted (a
     # final state left out of 'final' was 20 identical errors).
-    uses: dict[str, int] = {}
+    uses: Counter[str] = Counter()
+    first_error: dict[str, int] = {}  # name -> index of its error in f.diags
 
     def target(name: str, key_path: str, pos: SourcePos | None = None) -> None:
         nonlocal suggested
         if name not in known:
-            uses[name] = uses.get(name, 0) + 1
+            uses[name] += 1
             if uses[name] > 1:
                 return
             suggested += 1
+            first_error[name] = len(f.diags)
             f.error(unknown("state", name, names, plural, suggest=suggested <= MAX_SUGGESTIONS),
                     key_path, pos)
 
@@ -279,11 +282,10 @@ def _check_targets(task: m.Task, f: _Found) -> None:
         if not state.transitions and state.timeout is None:
             f.error(f"state '{sname}' has no exit: give it 'until' transitions or a timeout",
                     base)
-    for i, d in enumerate(f.diags):
-        named = next((n for n in uses if d.message.startswith(f"unknown state '{n}'")), None)
-        if named is not None and uses[named] > 1:
-            more = uses[named] - 1
-            f.diags[i] = dataclasses.replace(d, hint=(
+    for named, i in first_error.items():
+        more = uses[named] - 1
+        if more:
+            f.diags[i] = dataclasses.replace(f.diags[i], hint=(
                 f"{more} other exit{'s' * (more > 1)} name{'s' * (more == 1)} '{named}' too "
                 f"(not repeated): fix the name, or declare '{named}' as a state or under "
                 f"final"))
