@@ -46,15 +46,20 @@ def parse_json(text: str | bytes) -> Any:
         if isinstance(text, bytes):
             text = text.decode("utf-8")
         return json.loads(text)
-    except UnicodeDecodeError as e:
-        raise JsonFileError(f"not UTF-8 text (byte 0x{e.object[e.start]:02x} at "
-                            f"{e.start})") from None
-    except RecursionError:
-        raise JsonFileError("not JSON a reader can take: nested too deeply") from None
-    except json.JSONDecodeError as e:
-        raise JsonFileError(f"not JSON ({e})") from None
-    except ValueError as e:  # an integer of more than 4,300 digits, say
-        raise JsonFileError(f"not JSON a reader can take ({e})") from None
+    except (ValueError, RecursionError) as e:
+        raise refusal(e) from None
+
+
+def refusal(error: ValueError | RecursionError) -> JsonFileError:
+    """What ``json.loads`` (or the UTF-8 decode before it) raised, in words."""
+    if isinstance(error, UnicodeDecodeError):
+        return JsonFileError(f"not UTF-8 text (byte 0x{error.object[error.start]:02x} at "
+                             f"{error.start})")
+    if isinstance(error, RecursionError):
+        return JsonFileError("not JSON a reader can take: nested too deeply")
+    if isinstance(error, json.JSONDecodeError):
+        return JsonFileError(f"not JSON ({error})")
+    return JsonFileError(f"not JSON a reader can take ({error})")  # 4,300 digits and more
 
 
 def finite(data: Any) -> Any:
@@ -69,4 +74,4 @@ def finite(data: Any) -> Any:
     return data
 
 
-__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "parse_json", "read_json"]
+__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "parse_json", "read_json", "refusal"]

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from dsl.json_files import JsonFileError, parse_json
+from dsl.json_files import refusal
 from dsl.observation_model import FloatArray
 from learn.errors import ModelError
 
@@ -115,12 +115,8 @@ def read_dataset(path: Path) -> Dataset:
             row = json.loads(line)
         except json.JSONDecodeError as e:
             raise ModelError(f"{path}:{number}", f"not JSON ({e.msg}, column {e.colno})") from None
-        except (ValueError, RecursionError):  # 5,000 digits; nested too deeply
-            try:
-                parse_json(line)
-            except JsonFileError as why:
-                raise ModelError(f"{path}:{number}", str(why)) from None
-            raise
+        except (ValueError, RecursionError) as e:  # 5,000 digits; nested too deeply
+            raise ModelError(f"{path}:{number}", str(refusal(e))) from None
         if not isinstance(row, dict):
             raise ModelError(f"{path}:{number}", "a line must be a JSON object")
         rows.append((number, row))
