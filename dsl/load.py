@@ -124,6 +124,12 @@ def _position(text: str, index: int, filename: str) -> SourcePos:
     return SourcePos(filename, text.count("\n", 0, index) + 1, index - line_start + 1)
 
 
+def _line_at(text: str, index: int, pos: SourcePos) -> str:
+    """The line of ``text`` that character ``index`` (at ``pos``) is on, without its end."""
+    start, end = index - (pos.col - 1), text.find("\n", index)
+    return text[start:end if end >= 0 else len(text)]
+
+
 _DIGIT_RUN = re.compile(rf"[0-9]{{{MAX_DIGITS + 1},}}")
 
 
@@ -133,10 +139,9 @@ def _check_digits(text: str, filename: str) -> None:
     run = _DIGIT_RUN.search(text)
     if run is not None:
         pos = _position(text, run.start(), filename)
-        line = text[run.start() - (pos.col - 1):].split("\n", 1)[0]
         raise TaskFileError([Diagnostic(
             exceeded("a number of", run.end() - run.start(), MAX_DIGITS, "digits")
-            + " (MAX_DIGITS)", pos, source_line=line,
+            + " (MAX_DIGITS)", pos, source_line=_line_at(text, run.start(), pos),
             hint="no quantity needs so many digits: write 1e308 or less, with its unit")])
 
 
@@ -146,12 +151,10 @@ def _check_size(size: int, text: str, filename: str) -> None:
         head = text[:MAX_FILE_BYTES].encode("utf-8", "surrogatepass")[:MAX_FILE_BYTES]
         at = len(head.decode("utf-8", "ignore"))
         pos = _position(text, at, filename)
-        line_start = at - (pos.col - 1)
-        line_end = text.find("\n", at)
         raise TaskFileError([Diagnostic(
             exceeded("the task file has", size, MAX_FILE_BYTES, "bytes")
             + " (MAX_FILE_BYTES); it goes past the limit here", pos,
-            source_line=text[line_start:line_end if line_end >= 0 else len(text)])])
+            source_line=_line_at(text, at, pos))])
 
 
 def _decode(data: bytes, filename: str) -> str:
