@@ -105,15 +105,12 @@ def _not_in_scene(scene: str, kind: str, key: str, known: list[str], lead: str) 
 
 
 def _is_number(value: object) -> TypeGuard[int | float]:
-    """An int or a float, not a bool (YAML's ``yes`` is True, and True == 1)."""
-    return isinstance(value, int | float) and not isinstance(value, bool)
+    """An int or a float (a bool never reaches here: the readers and SceneSpec refuse it)."""
+    return isinstance(value, int | float)
 
 
 def _shown(value: object) -> str:
     """A refused scene value as the user wrote it, its kind said where the text hides it."""
-    if isinstance(value, bool):
-        return (f"the boolean {str(value).lower()} (YAML reads yes, no, on, off, true and "
-                f"false as booleans)")
     if isinstance(value, str):
         try:
             float(value)
