@@ -280,6 +280,7 @@ class _Task:
         elif kind == "initial":
             self.b.once(self.seen, "initial", tree, "the 'start' line", "initial")
             self.b.mark("initial", tree)
+            self.b.mark_value("initial", tree.children[0])  # an unknown state: at its name
             self.fields["initial"] = str(tree.children[0])
         elif kind == "final":
             self.seen.setdefault("final", tree)
