@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from dsl import model as m
-from dsl.errors import Diagnostic
+from dsl.errors import Diagnostic, SourcePos
 from dsl.expression_tree import Call, Expr, Name, walk
 from dsl.name_suggestions import unknown
 
@@ -104,12 +104,47 @@ def cycle_diagnostics(task: m.Task) -> list[Diagnostic]:
         members = set(comp)
         if any(reads[s] & (members | {"time"}) for s in comp):
             continue
-        ring = " -> ".join([*comp, comp[0]])
         first = comp[0]
+        path = _ring(task, first, members)
+        last = path[-1]
+        pos, where = _closing_exit(task.states[last], first)
+        ring = " -> ".join([*path, first])
         found.append(Diagnostic(
             f"the states {ring} form a cycle that nothing bounds: the machine may go round "
-            "it until the episode limit", task.states[first].pos, key_path=f"states.{first}",
+            "it until the episode limit", pos, key_path=f"states.{last}{where}",
             severity="warning",
             hint=f"count the tries, e.g. 'until ... and entries({first}) >= 3 -> failed' "
                  f"in state '{first}'"))
     return found
+
+
+def _ring(task: m.Task, first: str, members: set[str]) -> list[str]:
+    """The states of a shortest way round from ``first`` back to it inside its component
+    ``members`` (a component's own order need not be a path), ``first`` leading."""
+    came: dict[str, str] = {}
+    frontier = [first]
+    while frontier:
+        later: list[str] = []
+        for state in frontier:
+            for nxt in _successors(task.states[state]):
+                if nxt == first:
+                    path = [state]
+                    while path[-1] != first:
+                        path.append(came[path[-1]])
+                    return path[::-1]
+                if nxt in members and nxt not in came:
+                    came[nxt] = state
+                    later.append(nxt)
+        frontier = later
+    raise AssertionError(f"no way round from {first!r} in its own component")
+
+
+def _closing_exit(state: m.State, target: str) -> tuple[SourcePos | None, str]:
+    """Where ``state``'s first exit to ``target`` is written and its key path suffix
+    (the state itself for an ``on_failure``, which has no node of its own)."""
+    for i, tr in enumerate(state.transitions):
+        if tr.target == target:
+            return tr.pos or state.pos, f".until[{i}]"
+    if state.timeout is not None and state.timeout.target == target:
+        return state.timeout.pos or state.pos, ".timeout"
+    return state.pos, ".on_failure"
