@@ -30,7 +30,7 @@ from dsl.estimator_checks import estimator_diagnostics
 from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
-from dsl.name_suggestions import unknown
+from dsl.name_suggestions import suggestion, unknown
 from dsl.quantity_schema import NAME
 from dsl.robots import FLANGE_ROLE
 from dsl.safety_limit_checks import force_limit_diagnostics, sensor_range_diagnostics
@@ -128,8 +128,11 @@ def _check_chains(task: m.Task, f: _Found) -> None:
                             f"times; each axis at most once per link", f"{base}.{link}")
         for coord in chain.uncertainty_coords():
             if coord not in task.scene.uncertainties:
+                # At the transform that declares it (owners has it by now), with the scene's
+                # uncertainty it may be a typo of.
                 f.warn(f"uncertainty coordinate '{coord}' has no distribution in "
-                       f"scene.uncertainties; it is taken as 0", f"{base}")
+                       f"scene.uncertainties; it is taken as 0", owners[coord][0],
+                       hint=suggestion(coord, list(task.scene.uncertainties)))
     for coord, where in owners.items():
         if len(where) > 1:
             f.error(f"coordinate '{coord}' is declared {len(where)} times ({', '.join(where)}); "

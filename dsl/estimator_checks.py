@@ -12,7 +12,7 @@ from __future__ import annotations
 from dsl import model as m
 from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
-from dsl.name_suggestions import suggestion
+from dsl.name_suggestions import closest, suggestion
 
 
 def _link_problem(chain: Chain, coord: str) -> str:
@@ -24,6 +24,22 @@ def _link_problem(chain: Chain, coord: str) -> str:
         if isinstance(t, Translate):
             translated |= any(a.coord == coord for a in t.axes)
     return "" if translated else "it is not a translation of the chain's f2_o2 link"
+
+
+def _chain_typo_hint(task: m.Task, coord: str, uncertain: dict[str, Chain]) -> str:
+    """When ``coord`` is a scene uncertainty and a chain's uncertainty coordinate has no
+    distribution (``translate z=-z_v`` for ``z_u``), the typo is likelier in the chain than
+    in the estimator: say where to mend it; else ''."""
+    if coord not in task.scene.uncertainties:
+        return ""
+    orphans = [c for c in uncertain if c not in task.scene.uncertainties]
+    if not orphans:
+        return ""
+    orphan = closest(coord, orphans) or orphans[0]
+    chain = next(n for n, ch in task.chains.items() if ch is uncertain[orphan])
+    return (f"'{coord}' is a scene uncertainty, but chain '{chain}' names its uncertainty "
+            f"coordinate '{orphan}', which the scene does not declare: if that is a typo "
+            f"of '{coord}', mend it in the chain")
 
 
 def estimator_diagnostics(task: m.Task) -> list[Diagnostic]:
@@ -40,7 +56,8 @@ def estimator_diagnostics(task: m.Task) -> list[Diagnostic]:
             out.append(Diagnostic(
                 f"estimator '{name}': '{coord}' is not an uncertainty coordinate of a chain "
                 f"(they are: {known})", None, key_path=f"{path}.coordinate",
-                hint=suggestion(coord, list(uncertain))))
+                hint=_chain_typo_hint(task, coord, uncertain) or
+                suggestion(coord, list(uncertain))))
         else:
             problem = _link_problem(uncertain[coord], coord)
             if problem:

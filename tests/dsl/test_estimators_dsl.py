@@ -98,6 +98,35 @@ def test_bad_estimators_are_positioned_errors_in_both_syntaxes(
         assert any(says in e and e.startswith(f"{line}:") for e in errors), errors
 
 
+@pytest.mark.parametrize(("syntax", "old", "new"), [
+    ("yaml", "translate: {z: -z_u}", "translate: {z: -z_v}"),
+    ("task", "translate z=-z_u", "translate z=-z_v"),
+])
+def test_a_typo_in_the_chain_is_pointed_at_the_chain(syntax: str, old: str, new: str) -> None:
+    """``z_v`` for ``z_u`` in the chain leaves the estimator on a coordinate no chain has:
+    the error stays at the estimator (that is where the names disagree), but its hint says
+    the chain's coordinate has no distribution and is likely the typo; and without the
+    estimator, the chain's warning is at the coordinate's transform with a did-you-mean."""
+    text = {"yaml": YAML, "task": TASK}[syntax]
+    assert old in text
+    bad = text.replace(old, new)
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(bad, f"bad.{syntax}", syntax=syntax)
+    [d] = e.value.diagnostics
+    assert d.hint == ("'z_u' is a scene uncertainty, but chain 'switch' names its uncertainty "
+                      "coordinate 'z_v', which the scene does not declare: if that is a typo "
+                      "of 'z_u', mend it in the chain")
+    no_estimator = bad  # the same file without its estimator
+    if syntax == "yaml":
+        no_estimator = no_estimator[:no_estimator.index("\nestimators:")] + "\n"
+    else:
+        no_estimator = no_estimator.replace(LINE + "\n", "")
+    _, warnings = dsl.load_with_warnings(no_estimator, f"bad.{syntax}", syntax)
+    [w] = [w for w in warnings if "z_v" in w.message]
+    assert w.key_path == "chains.switch.f2_o2[1]" and w.hint == "did you mean 'z_u'?"
+    assert w.pos is not None and new.split()[-1] in no_estimator.splitlines()[w.pos.line - 1]
+
+
 def test_task_line_needs_its_quantities() -> None:
     """A .task estimator without measurement_noise says what to write."""
     bad = TASK.replace(" measurement_noise 2 mm/s,", "")
