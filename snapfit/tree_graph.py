@@ -40,6 +40,12 @@ def tree_path(picture: Path) -> Path:
 
 def draw_tree(tree: TaskTree, path: Path, title: str, max_depth: int = MAX_DEPTH) -> Path:
     """Draw ``tree`` into ``path`` (PNG or SVG by its extension); return ``path``."""
+    tree_figure(tree, title, max_depth).savefig(path, dpi=110)
+    return path
+
+
+def tree_figure(tree: TaskTree, title: str, max_depth: int = MAX_DEPTH) -> Figure:
+    """The picture of ``tree`` (see the module docstring), titled ``title``."""
     boxes: list[tuple[int, float, str, str]] = []  # column, row, text, kind
     edges: list[tuple[int, float, int, float, str]] = []
     next_row = [0.0]
@@ -70,7 +76,9 @@ def draw_tree(tree: TaskTree, path: Path, title: str, max_depth: int = MAX_DEPTH
     ax.set_axis_off()
     ax.set_xlim(-0.8, columns - 0.2)
     ax.set_ylim(next_row[0] - 0.4, -0.8)
-    fig.suptitle(title, fontsize=10)
+    # At 0.1 in from the top, inside the band left for it: suptitle's default (2 % of the
+    # height below the top) lands among the first rows of a tall tree.
+    fig.suptitle(title, fontsize=10, y=1.0 - 0.1 / height_in, va="top")
     for x0, y0, x1, y1, label in edges:
         ax.plot([x0 + 0.35, x1 - 0.35], [y0, y1], "-", color="0.55", lw=0.7)
         ax.text(x1 - 0.38, y1 - 0.12, label, fontsize=6.5, ha="right", va="bottom",
@@ -82,8 +90,7 @@ def draw_tree(tree: TaskTree, path: Path, title: str, max_depth: int = MAX_DEPTH
     belief = ", ".join(f"{s} {p:g}" for s, p in tree.initial_belief.items())
     if belief:
         ax.text(-0.75, -0.6, f"initial belief: {belief}", fontsize=7, color="#555555")
-    fig.savefig(path, dpi=110)
-    return path
+    return fig
 
 
-__all__ = ["MAX_DEPTH", "draw_tree", "tree_path"]
+__all__ = ["MAX_DEPTH", "draw_tree", "tree_figure", "tree_path"]

@@ -6,13 +6,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
 import dsl
 from dsl.trees import TaskTree, TreeNode
 from snapfit.cli import main
 from snapfit.graph import state_graph
-from snapfit.tree_graph import _count, tree_path
+from snapfit.tree_graph import _count, tree_figure, tree_path
 
 ROOT = Path(__file__).resolve().parents[2]
 PEG_TREE = ROOT / "tasks" / "peg_in_hole.task"
@@ -46,3 +47,16 @@ def test_a_subtree_below_the_bound_is_counted_not_drawn() -> None:
         element="Left", branches={"c": leaf, "d": TreeNode(result="failure")})})
     assert _count(node) == (2, 3)
     TaskTree(root=node)  # a valid tree section
+
+
+@pytest.mark.parametrize("max_depth", [1, 4])
+def test_the_title_clears_every_box(max_depth: int) -> None:
+    """The title sits in the band above the first row: on the shipped tree (64 in tall at
+    depth 4) matplotlib's default placement put it among the first column's leaves."""
+    tree = dsl.load(PEG_TREE).tree
+    assert tree is not None
+    fig = tree_figure(tree, "task 'peg_in_hole': its task sequence tree", max_depth)
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    title = fig.texts[0].get_window_extent(renderer)
+    boxes = [p.get_window_extent(renderer) for p in fig.axes[0].patches]
+    assert boxes and not any(title.overlaps(b) for b in boxes)
