@@ -28,7 +28,7 @@ from pathlib import Path
 from dsl.builder.caller import source_line
 from dsl.errors import Diagnostic, TaskFileError
 from dsl.expression_tree import Call, Expr, Keyword, walk
-from dsl.file_paths import expanded
+from dsl.file_paths import beside_task
 from dsl.model import Task
 from dsl.signal_typing import signal_dims, snap_model_path
 from dsl.units import FORCE, TORQUE
@@ -72,10 +72,7 @@ def model_refs(task: Task) -> list[ModelRef]:
 
 def model_path(task: Task, written: str) -> Path:
     """The model file ``written`` names: a relative path from the task file's folder."""
-    path = expanded(written)
-    if not path.is_absolute() and task.pos is not None and task.pos.file:
-        path = Path(task.pos.file).parent / path
-    return path.absolute()
+    return beside_task(written, task.pos.file if task.pos is not None else None)
 
 
 def _fit_problem(model: SnapModel, task: Task, period_s: float) -> str | None:

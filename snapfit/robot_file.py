@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from dsl.errors import Diagnostic, TaskFileError
-from dsl.file_paths import expanded
+from dsl.file_paths import beside_task
 from dsl.model import Task
 from dsl.robots import UR5E_FT_SITE, UR5E_JOINT_NAMES
 from sim import ArmFile
@@ -45,10 +45,7 @@ class ArmNames:
 def robot_path(task: Task) -> Path:
     """The task's ``robot.mjcf`` as a path: relative ones against the task file's folder."""
     assert task.robot.mjcf is not None
-    path = expanded(task.robot.mjcf)
-    if not path.is_absolute() and task.pos is not None and task.pos.file:
-        path = Path(task.pos.file).parent / path
-    return path.absolute()
+    return beside_task(task.robot.mjcf, task.pos.file if task.pos is not None else None)
 
 
 def arm_file_of(task: Task) -> ArmFile | None:

@@ -22,7 +22,7 @@ import numpy as np
 
 from dsl import observation_model as om
 from dsl.errors import Diagnostic, TaskFileError
-from dsl.file_paths import expanded
+from dsl.file_paths import beside_task
 from dsl.model import Task
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
@@ -39,10 +39,7 @@ def observations_path(task: Task) -> Path | None:
     """The tree's observation model file, relative ones against the task file's folder."""
     if task.tree is None or task.tree.observations is None:
         return None
-    path = expanded(task.tree.observations)
-    if not path.is_absolute() and task.pos is not None and task.pos.file:
-        path = Path(task.pos.file).parent / path
-    return path.absolute()
+    return beside_task(task.tree.observations, task.pos.file if task.pos is not None else None)
 
 
 def _refuse(task: Task, why: str) -> TaskFileError:

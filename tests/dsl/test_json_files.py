@@ -12,7 +12,7 @@ import pytest
 
 import dsl
 from dsl.errors import TaskFileError
-from dsl.file_paths import expanded
+from dsl.file_paths import beside_task, expanded
 from dsl.json_files import JsonFileError, parse_json, read_json
 from learn.snap_model import ModelError, SnapModel
 
@@ -69,3 +69,12 @@ def test_an_unknown_home_is_left_as_written() -> None:
     assert expanded("~nosuchuser_snapfit/x.json") == Path("~nosuchuser_snapfit/x.json")
     assert expanded("models/x.json") == Path("models/x.json")
 
+
+
+def test_a_path_beside_the_task_is_absolute_and_normalised(tmp_path: Path) -> None:
+    """A relative model path is taken from the task file's folder, ``..`` folded away, so
+    an error's "the file is ..." shows the path read (it showed ``sub/../models``)."""
+    task = str(tmp_path / "sub" / "t.task")
+    assert beside_task("../models/snap.json", task) == tmp_path / "models" / "snap.json"
+    assert beside_task("/abs/./m.json", task) == Path("/abs/m.json")
+    assert beside_task("m.json", None) == Path.cwd() / "m.json"
