@@ -1,22 +1,30 @@
 """A sweep folder's runs as data: each run's summary, its trace columns and the true snap time.
 
 Reads ``runs/<seed>/summary.json``, ``trace.json`` (the column names) and ``trace.csv`` (the
-numbers) that ``assembly-run sweep --traces`` writes; never the simulator.
+numbers) that ``assembly-run sweep --traces`` writes; never the simulator. Every refusal is
+a :class:`ModelError` naming the one file at fault (and its key, or its column and line).
 """
 
 from __future__ import annotations
 
+import csv
+import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from dsl.json_files import JsonFileError, read_json
+from dsl.json_files import JsonFileError, read_json, refusal
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
 
 FloatArray = NDArray[np.float64]
+
+RUN_FILES = ("summary.json", "trace.json", "trace.csv")
+"""The files of one run folder of a sweep made with ``--traces``."""
 
 
 @dataclass(frozen=True)
@@ -32,45 +40,185 @@ class RunTrace:
     snap_time_s: float | None
 
 
-def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
-    """Read one ``runs/<seed>`` folder."""
+def _short(value: Any) -> str:
+    """``value`` as the message quotes it: its repr, cut at 80 characters."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _read(path: Path, what: str, missing: str = "no such file") -> Any:
+    """The JSON of one run file, or a ModelError naming it: ``missing`` (the words for a
+    file that is not there), a folder, unreadable, not JSON. ``what`` says what the file
+    should be (in the message of a folder)."""
     try:
-        summary = read_json(run_dir / "summary.json")
-        meta = read_json(run_dir / "trace.json")
+        return read_json(path)
+    except IsADirectoryError:
+        raise ModelError(path, f"a folder, not {what}") from None
+    except FileNotFoundError:
+        raise ModelError(path, missing) from None
     except OSError as e:
-        raise ModelError(str(run_dir), f"no trace here ({e.strerror}); sweep with --traces") from e
+        raise ModelError(path, f"cannot be read ({e.strerror})") from None
     except JsonFileError as e:
-        raise ModelError(str(run_dir), f"a summary or trace.json: {e}") from e
+        raise ModelError(path, str(e)) from None
+
+
+def _summary(run_dir: Path) -> tuple[int, float | None]:
+    """The seed and the true snap time [s] (None: no snap) of ``run_dir/summary.json``."""
+    path = run_dir / "summary.json"
+    if not path.exists() and not path.is_symlink():
+        raise ModelError(path, "no such file: the run has a trace but no summary, so it did "
+                         "not finish; finish the sweep with 'assembly-run sweep --resume "
+                         f"{run_dir.parent.parent}'")
+    summary = _read(path, "a run summary")
     if (problem := summary_problem(summary, verdict=False)) is not None:
-        raise ModelError(str(run_dir / "summary.json"), problem)
+        raise ModelError(path, problem)
+    snap = summary.get("sim_truth", {}).get("snap_time_s")
+    if snap is not None and (not isinstance(snap, int | float) or isinstance(snap, bool)
+                             or not math.isfinite(snap)):
+        raise ModelError(path, f"sim_truth.snap_time_s: not a finite number or null (got "
+                         f"{_short(snap)})")
+    return int(summary["seed"]), None if snap is None else float(snap)
+
+
+def _names(meta: dict[str, Any], key: str, path: Path) -> list[str]:
+    """``meta[key]``: a list of names (trace.json's ``columns`` or ``states``)."""
+    value = meta.get(key)
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ModelError(path, f"{key}: not a list of names (got {_short(value)})")
+    return value
+
+
+def _header(path: Path) -> list[str]:
+    """The first row of a trace.csv (its column names)."""
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            return next(csv.reader(fh), [])
+    except IsADirectoryError:
+        raise ModelError(path, "a folder, not a trace") from None
+    except FileNotFoundError:
+        raise ModelError(path, "no such file, though trace.json is there; a sweep with "
+                         "--traces writes both") from None
+    except OSError as e:
+        raise ModelError(path, f"cannot be read ({e.strerror})") from None
+    except UnicodeDecodeError as e:
+        raise ModelError(path, str(refusal(e))) from None
+    except csv.Error as e:
+        raise ModelError(path, f"not a trace as a sweep writes it ({e})") from None
+
+
+def _row_problem(path: Path, columns: list[str], wanted: tuple[str, ...]) -> str:
+    """Where and why ``np.loadtxt`` refused ``path``, found again row by row (only on a
+    refusal: this is slow): a row with too few cells, a cell that is no number."""
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.reader(fh)
+            next(reader, None)
+            for line, row in enumerate(reader, start=2):
+                if len(row) < len(columns):
+                    return (f"line {line} has {len(row)} cells where the header has "
+                            f"{len(columns)}")
+                for name in wanted:
+                    cell = row[columns.index(name)]
+                    try:
+                        float(cell)
+                    except ValueError:
+                        return f"column {name}, line {line}: {_short(cell)} is not a number"
+    except UnicodeDecodeError as e:
+        return str(refusal(e))
+    except (OSError, csv.Error) as e:
+        return f"not a trace as a sweep writes it ({e})"
+    return "not a trace as a sweep writes it"
+
+
+def _check_header(path: Path, header: list[str], columns: list[str]) -> None:
+    """Refuse a trace.csv whose header row is not trace.json's ``columns``: the numbers
+    would be read under the wrong names."""
+    if header == columns:
+        return
+    if not header:
+        raise ModelError(path, "empty: no header row (a sweep's trace starts with one naming "
+                         "its columns)")
+    at = next((i for i, (a, b) in enumerate(zip(header, columns, strict=False)) if a != b),
+              None)
+    if at is not None:
+        raise ModelError(path, f"column {at + 1} of the header row is {header[at]!r} where "
+                         f"trace.json's columns have {columns[at]!r}: the two files are not "
+                         "of one trace")
+    extra = (f"from column {len(header) + 1}: {', '.join(columns[len(header):][:4])}"
+             if len(header) < len(columns) else
+             f"column {len(columns) + 1} is {header[len(columns)]!r}")
+    raise ModelError(path, f"the header row has {len(header)} columns where trace.json's "
+                     f"columns have {len(columns)} ({extra}): the two files are not of one "
+                     "trace")
+
+
+def _check_column(path: Path, name: str, values: FloatArray, states: int) -> None:
+    """Refuse a column whose numbers no sweep writes: not finite, a state that is no index
+    into trace.json's states, a time that goes back. Lines are the file's (header: 1)."""
+    bad = ~np.isfinite(values)
+    if name == "state":
+        bad |= (values != np.round(values)) | (values < 0) | (values >= states)
+    elif name == "time_s":
+        bad[1:] |= np.diff(values) < 0
+    if not bad.any():
+        return
+    row = int(np.argmax(bad))
+    what = (f"not the index of one of the {states} states trace.json lists (0 to "
+            f"{states - 1})" if name == "state" and math.isfinite(values[row])
+            else "earlier than the line before" if name == "time_s" and
+            math.isfinite(values[row]) else "not a finite number")
+    raise ModelError(path, f"column {name}, line {row + 2}: {values[row]:g} is {what}")
+
+
+def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
+    """Read one ``runs/<seed>`` folder: the ``time_s``, ``state`` and ``channels`` columns."""
+    seed, snap = _summary(run_dir)
+    meta_path, csv_path = run_dir / "trace.json", run_dir / "trace.csv"
+    if not meta_path.exists() and not csv_path.exists():
+        raise ModelError(csv_path, "no such file (nor trace.json): this run has a summary but "
+                         "no trace, though other runs of the sweep have one; move its folder "
+                         "out of runs/ to leave it out, or sweep again with --traces")
+    meta = _read(meta_path, "a trace's JSON object", "no such file, though trace.csv is "
+                 "there; a sweep with --traces writes both")
     if not isinstance(meta, dict):
-        raise ModelError(str(run_dir / "trace.json"), "not a trace's JSON object")
-    columns: list[str] = list(meta.get("columns", []))
+        raise ModelError(meta_path, f"not a trace's JSON object: a {type(meta).__name__}")
+    columns = _names(meta, "columns", meta_path)
+    states = _names(meta, "states", meta_path)
     wanted = ("time_s", "state", *channels)
-    missing = [c for c in wanted if c not in columns]
-    if missing:
-        raise ModelError(str(run_dir / "trace.json"), f"no column {', '.join(missing)}")
+    if missing := [c for c in wanted if c not in columns]:
+        raise ModelError(meta_path, f"columns: no {', '.join(missing)} (a sweep's trace "
+                         f"has them; this one has {', '.join(columns[:12]) or 'none'}"
+                         f"{', ...' if len(columns) > 12 else ''})")
+    _check_header(csv_path, _header(csv_path), columns)
     idx = [columns.index(c) for c in wanted]
     try:
-        data = np.loadtxt(run_dir / "trace.csv", delimiter=",", skiprows=1, usecols=idx,
-                          ndmin=2)
-    except (OSError, ValueError) as e:  # a cell that is no number, bytes that are not text
-        raise ModelError(str(run_dir / "trace.csv"), f"not a trace as a sweep writes it "
-                         f"({e})") from None
-    snap = summary.get("sim_truth", {}).get("snap_time_s")
-    return RunTrace(seed=int(summary.get("seed", run_dir.name)), time_s=data[:, 0],
-                    channels=data[:, 2:].T.copy(), states=tuple(meta.get("states", [])),
-                    state_index=data[:, 1].astype(np.int64),
-                    snap_time_s=None if snap is None else float(snap))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "input contained no data": refused below
+            data = np.loadtxt(csv_path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
+    except (OSError, ValueError):  # a cell that is no number, a row too short, not UTF-8
+        raise ModelError(csv_path, _row_problem(csv_path, columns, wanted)) from None
+    if data.shape[0] == 0:
+        raise ModelError(csv_path, "no rows under the header (a sweep's trace has one a tick)")
+    for j, name in enumerate(wanted):
+        _check_column(csv_path, name, data[:, j], len(states))
+    return RunTrace(seed=seed, time_s=data[:, 0], channels=data[:, 2:].T.copy(),
+                    states=tuple(states), state_index=data[:, 1].astype(np.int64),
+                    snap_time_s=snap)
+
+
+def _is_run(folder: Path) -> bool:
+    """Whether ``folder`` holds any file of a run (a folder made by a run that was
+    stopped before it wrote one is skipped)."""
+    return any((folder / name).exists() or (folder / name).is_symlink() for name in RUN_FILES)
 
 
 def load_sweep(sweep_dir: Path, channels: tuple[str, ...]) -> list[RunTrace]:
-    """Every run of a sweep folder that has a trace, by seed."""
+    """Every run of a sweep folder, by seed; each must have its trace."""
     runs = sweep_dir / "runs"
     if not runs.is_dir():
         raise ModelError(str(sweep_dir), "not a sweep folder (no runs/)")
-    dirs = sorted((d for d in runs.iterdir() if (d / "trace.csv").is_file()),
+    dirs = sorted((d for d in runs.iterdir() if d.is_dir() and _is_run(d)),
                   key=lambda d: (len(d.name), d.name))
-    if not dirs:
+    if not any((d / "trace.json").exists() or (d / "trace.csv").exists() for d in dirs):
         raise ModelError(str(sweep_dir), "no run has a trace; sweep with --traces")
     return [load_run(d, channels) for d in dirs]

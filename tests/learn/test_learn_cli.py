@@ -66,3 +66,20 @@ def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     bad.write_text(json.dumps({"format": "snapfit-snap-model", "version": 0}))
     assert main(["learn", "snap", "--evaluate", str(bad), "--from", str(tmp_path)]) == 2
     assert "version 0" in capsys.readouterr().err
+
+
+def test_a_damaged_run_file_is_named_and_exits_2(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """A run's summary.json that is not JSON: the message named the run folder and 'a
+    summary or trace.json', not the file; now the file, exit 2, no model written."""
+    from tests.learn.synthetic import synthetic_run, write_run
+
+    for s in range(3):
+        write_run(tmp_path, synthetic_run(s, 0.4 + 0.05 * s))
+    summary = tmp_path / "runs" / "2" / "summary.json"
+    summary.write_text("{nope")
+    out = tmp_path / "m.json"
+    assert main(["learn", "snap", "--from", str(tmp_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"assembly-run: error: {summary}: not JSON (Expecting property name")
+    assert "Traceback" not in err and not out.exists()

@@ -135,5 +135,121 @@ def test_a_trace_with_a_cell_that_is_no_number_is_named(tmp_path: Path) -> None:
     (run / "trace.json").write_text(json.dumps({"columns": ["time_s", "state", "f_Fz"],
                                                 "states": ["push"]}))
     (run / "trace.csv").write_text("time_s,state,f_Fz\n0.0,0,hello\n")
-    with pytest.raises(ModelError, match=r"runs/0/trace.csv: not a trace as a sweep writes"):
+    with pytest.raises(ModelError, match=r"runs/0/trace.csv: column f_Fz, line 2: 'hello' is "
+                       r"not a number$"):
         load_run(run, ("f_Fz",))
+
+
+def _edit_line(path: Path, line: int, column: int, cell: str) -> None:
+    """Put ``cell`` at ``column`` (0-based) of ``line`` (1-based, the header is 1)."""
+    lines = path.read_text().splitlines()
+    cells = lines[line - 1].split(",")
+    cells[column] = cell
+    lines[line - 1] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _damage(run: Path, how: str) -> None:
+    """Damage one run folder of a synthetic sweep as a hand edit or a crash would."""
+    summary, meta, trace = run / "summary.json", run / "trace.json", run / "trace.csv"
+    cols = ["time_s", "state", "f_Fx", "f_Fz", "f_Mpsi"]
+    if how == "no trace":
+        trace.unlink()
+        meta.unlink()
+    elif how == "no trace.json":
+        meta.unlink()
+    elif how == "no summary":
+        summary.unlink()
+    elif how == "summary a folder":
+        summary.unlink()
+        summary.mkdir()
+    elif how == "summary not JSON":
+        summary.write_text("{nope")
+    elif how == "summary a list":
+        summary.write_text("[1, 2]")
+    elif how == "summary without seed":
+        summary.write_text(json.dumps({"sim_truth": {}}))
+    elif how == "snap time a list":
+        summary.write_text(json.dumps({"seed": 1, "sim_truth": {"snap_time_s": [0.5]}}))
+    elif how == "trace.json a list":
+        meta.write_text("[]")
+    elif how == "columns a number":
+        meta.write_text(json.dumps({"columns": 5, "states": ["push", "done"]}))
+    elif how == "states a number":
+        meta.write_text(json.dumps({"columns": cols, "states": 3}))
+    elif how == "no Fz column":
+        cols.remove("f_Fz")
+        meta.write_text(json.dumps({"columns": cols, "states": ["push", "done"]}))
+    elif how == "csv without Fz":
+        trace.write_text("\n".join(",".join(r.split(",")[:3])
+                                   for r in trace.read_text().splitlines()) + "\n")
+    elif how == "csv empty":
+        trace.write_text("")
+    elif how == "csv a folder":
+        trace.unlink()
+        trace.mkdir()
+    elif how == "csv header only":
+        trace.write_text(",".join(cols) + "\n")
+    elif how == "short row":
+        lines = trace.read_text().splitlines()
+        lines[5] = ",".join(lines[5].split(",")[:3])
+        trace.write_text("\n".join(lines) + "\n")
+    elif how == "state out of range":
+        _edit_line(trace, 6, 1, "7")
+    elif how == "time NaN":
+        _edit_line(trace, 6, 0, "nan")
+    elif how == "Fz infinite":
+        _edit_line(trace, 10, 3, "inf")
+    else:
+        raise AssertionError(how)
+
+
+@pytest.mark.parametrize(("how", "file", "words"), [
+    ("no trace", "trace.csv", "no such file (nor trace.json): this run has a summary but no "
+     "trace, though other runs of the sweep have one"),
+    ("no trace.json", "trace.json", "no such file, though trace.csv is there"),
+    ("no summary", "summary.json", "no such file: the run has a trace but no summary, so it "
+     "did not finish; finish the sweep with 'assembly-run sweep --resume"),
+    ("summary a folder", "summary.json", "a folder, not a run summary"),
+    ("summary not JSON", "summary.json", "not JSON (Expecting property name"),
+    ("summary a list", "summary.json", "not a run summary: a list, not a JSON object"),
+    ("summary without seed", "summary.json", "seed: not a whole number"),
+    ("snap time a list", "summary.json", "sim_truth.snap_time_s: not a finite number or null "
+     "(got [0.5])"),
+    ("trace.json a list", "trace.json", "not a trace's JSON object: a list"),
+    ("columns a number", "trace.json", "columns: not a list of names (got 5)"),
+    ("states a number", "trace.json", "states: not a list of names (got 3)"),
+    ("no Fz column", "trace.json", "columns: no f_Fz (a sweep's trace has them; this one has "
+     "time_s, state, f_Fx, f_Mpsi)"),
+    ("csv without Fz", "trace.csv", "the header row has 3 columns where trace.json's columns "
+     "have 5 (from column 4: f_Fz, f_Mpsi)"),
+    ("csv empty", "trace.csv", "empty: no header row"),
+    ("csv a folder", "trace.csv", "a folder, not a trace"),
+    ("csv header only", "trace.csv", "no rows under the header"),
+    ("short row", "trace.csv", "line 6 has 3 cells where the header has 5"),
+    ("state out of range", "trace.csv", "column state, line 6: 7 is not the index of one of "
+     "the 2 states trace.json lists (0 to 1)"),
+    ("time NaN", "trace.csv", "column time_s, line 6: nan is not a finite number"),
+    ("Fz infinite", "trace.csv", "column f_Fz, line 10: inf is not a finite number"),
+])
+def test_a_damaged_run_file_is_named(tmp_path: Path, how: str, file: str, words: str) -> None:
+    """Each refusal names the one file at fault (and its key or column and line): learn
+    snap said 'runs/1: a summary or trace.json: ...', blamed a missing trace for a missing
+    summary, skipped a run whose trace.csv was a folder, learned from an empty trace, and
+    failed with a traceback (exit 3) on a snap time or trace.json columns of another type."""
+    for s in range(3):
+        write_run(tmp_path, synthetic_run(s, 0.4 + 0.05 * s))
+    _damage(tmp_path / "runs" / "1", how)
+    with pytest.raises(ModelError) as caught:
+        learn_from_sweep(tmp_path, layout=LAYOUT)
+    assert caught.value.path == str(tmp_path / "runs" / "1" / file)
+    assert caught.value.reason.startswith(words), caught.value.reason
+
+
+def test_a_run_folder_with_no_file_yet_is_skipped(tmp_path: Path) -> None:
+    """A seed's folder made before a stopped run wrote anything is no run (and no error)."""
+    for s in range(3):
+        write_run(tmp_path, synthetic_run(s, 0.4 + 0.05 * s))
+    (tmp_path / "runs" / "3").mkdir()
+    (tmp_path / "runs" / "notes.txt").write_text("not a run")
+    assert learn_from_sweep(tmp_path, layout=LAYOUT).provenance["seeds"] == [0, 1, 2]
