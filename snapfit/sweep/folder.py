@@ -65,21 +65,62 @@ class Manifest:
 
     @classmethod
     def from_json(cls, data: dict[str, Any], where: Path) -> Manifest:
+        """The manifest in ``data`` (the parsed ``where``); a :class:`SweepFolderError`
+        naming ``where`` and the key when a key is missing or of another type (a hand edit:
+        ``"seeds": "0"`` ran seed 0 and ``"traces": "no"`` kept traces)."""
         if data.get("format") != MANIFEST_FORMAT or data.get("version") != MANIFEST_VERSION:
             raise SweepFolderError(f"{where}: not a {MANIFEST_FORMAT} manifest of version "
                                    f"{MANIFEST_VERSION}")
-        try:
-            return cls(task=str(data["task"]), file=str(data["file"]),
-                       source=str(data["source"]),
-                       seeds=tuple(int(s) for s in data["seeds"]),
-                       vary=tuple((str(k), str(v)) for k, v in dict(data["vary"]).items()),
-                       traces=bool(data["traces"]),
-                       params=tuple((str(k), str(v))
-                                    for k, v in dict(data.get("params", {})).items()),
-                       misclassify=float(data.get("misclassify", 0.0)),
-                       replan=bool(data.get("replan", True)))
-        except (KeyError, TypeError, ValueError) as e:
-            raise SweepFolderError(f"{where}: damaged manifest ({type(e).__name__}: {e})") from e
+        seeds = _key(data, "seeds", where, list, "a list of whole numbers")
+        if not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
+            raise _bad_key(where, "seeds", "a list of whole numbers", seeds)
+        misclassify = _key(data, "misclassify", where, int | float, "a probability from 0 to 1",
+                           0.0)
+        if isinstance(misclassify, bool) or not 0.0 <= misclassify <= 1.0:
+            raise _bad_key(where, "misclassify", "a probability from 0 to 1", misclassify)
+        return cls(task=_key(data, "task", where, str, "a text"),
+                   file=_key(data, "file", where, str, "a text"),
+                   source=_key(data, "source", where, str, "a text"),
+                   seeds=tuple(seeds), vary=_texts(data, "vary", where),
+                   traces=_key(data, "traces", where, bool, "true or false"),
+                   params=_texts(data, "params", where, {}),
+                   misclassify=float(misclassify),
+                   replan=_key(data, "replan", where, bool, "true or false", True))
+
+
+_MISSING = object()
+
+
+def _bad_key(where: Path, key: str, wanted: str, value: Any) -> SweepFolderError:
+    shown = repr(value)
+    shown = shown if len(shown) <= 60 else shown[:57] + "..."
+    return SweepFolderError(f"{where}: {key}: not {wanted} (got {shown}); the manifest is "
+                            "the sweep's own record: undo the edit, or start a new sweep")
+
+
+def _key(data: dict[str, Any], key: str, where: Path, kind: Any, wanted: str,
+         default: Any = _MISSING) -> Any:
+    """``data[key]`` if it is a ``kind`` (``default`` where the key is absent and a default
+    is given: a key older manifests lack)."""
+    if key not in data:
+        if default is _MISSING:
+            raise SweepFolderError(f"{where}: no key '{key}' (a sweep's manifest has it); "
+                                   "give a folder that 'assembly-run sweep' made")
+        return default
+    value = data[key]
+    if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
+        raise _bad_key(where, key, wanted, value)
+    return value
+
+
+def _texts(data: dict[str, Any], key: str, where: Path,
+           default: Any = _MISSING) -> tuple[tuple[str, str], ...]:
+    """``data[key]``: an object of texts (``vary``, ``params``) as (name, text) pairs."""
+    value = _key(data, key, where, dict, "an object of name: text", default)
+    for name, text in value.items():
+        if not isinstance(text, str):
+            raise _bad_key(where, f"{key}.{name}", "a text", text)
+    return tuple(value.items())
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -94,6 +135,10 @@ class SweepFolder:
     def __init__(self, root: Path, manifest: Manifest) -> None:
         self.root = root
         self.manifest = manifest
+
+    @property
+    def manifest_path(self) -> Path:
+        return self.root / MANIFEST
 
     @property
     def runs_dir(self) -> Path:

@@ -20,7 +20,7 @@ import dsl
 from dsl.load import load_with_warnings, syntax_of
 from runtime.run_options import RunOptions
 from snapfit.runner import compile_for_scene, run_episode
-from snapfit.sweep.vary import apply_vary, parse_vary
+from snapfit.sweep.vary import apply_vary, vary_of
 from solver.compile import CompiledTask
 
 TIMING_FIELDS = ("realtime_factor", "wall_s")
@@ -52,8 +52,7 @@ class SweepJob:
         """The task as the sweep runs it: parsed, with the overrides applied."""
         task = load_with_warnings(self.source, self.file, syntax_of(self.file),
                                   dict(self.params))[0]
-        overrides = parse_vary([f"{k}={v}" for k, v in self.vary], task)
-        return apply_vary(task, overrides)
+        return apply_vary(task, vary_of(self.vary, task))
 
 
 @functools.lru_cache(maxsize=4)

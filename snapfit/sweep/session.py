@@ -17,17 +17,19 @@ from typing import Any
 
 import dsl
 from dsl.json_files import finite
+from dsl.load import load_with_warnings, syntax_of
+from dsl.params import ParamError
 from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
-from snapfit.sweep.folder import Manifest, SweepFolder
+from snapfit.sweep.folder import Manifest, SweepFolder, SweepFolderError
 from snapfit.sweep.job import SweepJob, compiled_task
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
 from snapfit.sweep.report_md import report_markdown
-from snapfit.sweep.vary import describe, parse_range, parse_vary
+from snapfit.sweep.vary import describe, parse_range, parse_vary, vary_of, vary_where
 from snapfit.tree_wiring import tree_options_note, tree_router
 
 
@@ -42,6 +44,20 @@ def _vary_pairs(items: list[str]) -> tuple[tuple[str, str], ...]:
         name, _, text = item.partition("=")
         pairs.append((name.strip(), text.strip()))
     return tuple(pairs)
+
+
+def _check_overrides(folder: SweepFolder) -> None:
+    """The overrides a sweep folder's manifest holds, checked against its task before a
+    seed runs (a hand-edited ``sweep.json``): a refusal names the manifest and its key,
+    not the ``--vary`` or ``--param`` the resuming command did not give."""
+    m, where = folder.manifest, folder.manifest_path
+    try:
+        task = load_with_warnings(m.source, m.file, syntax_of(m.file), dict(m.params))[0]
+    except ParamError as e:
+        words = "; ".join(d.message for d in e.diagnostics)
+        raise SweepFolderError(f"{where}: params: {words} (the manifest keeps the sweep's "
+                               "--param overrides: undo the edit, or start a new sweep)") from e
+    vary_of(m.vary, task, str(where))
 
 
 class SweepSession:
@@ -86,6 +102,7 @@ class SweepSession:
     def resume(cls, folder: Path, file: str | None) -> SweepSession:
         """An existing sweep folder; ``file``, if given, must hold the sweep's task text."""
         opened = SweepFolder.open(folder)
+        _check_overrides(opened)
         if file is not None:
             dsl.load(Path(file))
             text = Path(file).read_text(encoding="utf-8")
@@ -126,8 +143,9 @@ class SweepSession:
             "task": m.task, "file": m.file, "folder": str(self.folder.root),
             "seeds": list(m.seeds),
             "missing_seeds": [s for s in m.seeds if s not in done],
-            "varied_uncertainties": {k: describe(parse_range(v, f"--vary {k}"))
-                                     for k, v in m.vary},
+            "varied_uncertainties": {
+                k: describe(parse_range(v, vary_where(k, str(self.folder.manifest_path))))
+                for k, v in m.vary},
             "params": dict(m.params),
             **({"misclassify": m.misclassify} if m.misclassify else {}),
             **({} if m.replan else {"replan": False}),

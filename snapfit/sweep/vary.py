@@ -70,26 +70,49 @@ def _distribution(kind: Literal["uniform", "normal", "fixed"], params_si: tuple[
 
 
 def parse_vary(items: list[str], task: Task) -> dict[str, Distribution]:
-    """``["z_u=uniform(-10 mm, 10 mm)", ...]`` -> {name: distribution}, checked against the
-    task's declared uncertainties (name and dimension)."""
+    """``["z_u=uniform(-10 mm, 10 mm)", ...]`` (``--vary``) -> {name: distribution}, checked
+    against the task's declared uncertainties (name and dimension)."""
+    pairs = []
+    for item in items:
+        name, eq, text = item.partition("=")
+        if not eq or not name.strip() or not text.strip():
+            names = ", ".join(task.scene.uncertainties) or "(none)"
+            raise VaryError(f"--vary {item!r}: write NAME=RANGE, e.g. "
+                            f"z_u=\"uniform(-10 mm, 10 mm)\"; declared uncertainties: {names}")
+        pairs.append((name.strip(), text.strip()))
+    return vary_of(tuple(pairs), task)
+
+
+def vary_where(name: str, manifest: str | None = None) -> str:
+    """Where an override came from, as messages name it: ``--vary NAME`` on the command
+    line, ``MANIFEST: vary.NAME`` for the one a sweep folder's ``sweep.json`` holds."""
+    if manifest is None:
+        return f"--vary {name}"
+    return f"{manifest}: vary.{name}" if name.isidentifier() else f"{manifest}: vary[{name!r}]"
+
+
+def vary_of(pairs: tuple[tuple[str, str], ...], task: Task,
+            manifest: str | None = None) -> dict[str, Distribution]:
+    """``(name, range text)`` pairs -> {name: distribution}, checked against the task's
+    declared uncertainties (name and dimension). ``manifest``: the sweep.json the pairs
+    were read from (``--resume``), which the messages then name instead of ``--vary``."""
     declared = task.scene.uncertainties
     names = ", ".join(declared) or "(none)"
     out: dict[str, Distribution] = {}
-    for item in items:
-        name, eq, text = item.partition("=")
-        name = name.strip()
-        if not eq or not name or not text.strip():
-            raise VaryError(f"--vary {item!r}: write NAME=RANGE, e.g. "
-                            f"z_u=\"uniform(-10 mm, 10 mm)\"; declared uncertainties: {names}")
+    for name, text in pairs:
+        where = vary_where(name, manifest)
+        if manifest is not None and name in declared and not text.strip():
+            raise VaryError(f"{where}: no range; write one as --vary takes it, e.g. "
+                            f"\"uniform(-10 mm, 10 mm)\", \"normal(0 mm, 2 mm)\" or \"3 mm\"")
         if name not in declared:
-            raise VaryError(f"--vary {name}: the task declares no uncertainty '{name}'"
+            raise VaryError(f"{where}: the task declares no uncertainty '{name}'"
                             f"{did_you_mean(name, list(declared))}; "
                             f"declared uncertainties: {names}")
         if name in out:
-            raise VaryError(f"--vary {name}: given twice")
-        dist = parse_range(text, f"--vary {name}")
+            raise VaryError(f"{where}: given twice")
+        dist = parse_range(text, where)
         if dist.dims != declared[name].dims:
-            raise VaryError(f"--vary {name}: '{name}' is {dims_words(declared[name].dims)}, "
+            raise VaryError(f"{where}: '{name}' is {dims_words(declared[name].dims)}, "
                             f"not {dims_words(dist.dims)} (got {text.strip()!r})")
         out[name] = dist
     return out

@@ -336,3 +336,51 @@ def test_a_killed_dask_worker_loses_no_run(tmp_path: Path) -> None:
 
     job = SweepJob(source=ESTOP_TASK.read_text(), file=str(ESTOP_TASK))
     assert untimed(summary_of(folder, 3)) == untimed(run_seed(job, 3))
+
+
+def _hand_made_sweep(root: Path, traces: bool = False,
+                     edits: dict[str, Any] | None = None) -> Path:
+    """A sweep folder of ESTOP_TASK as `sweep` makes it, no run stored, with ``edits`` made
+    to its sweep.json by hand (the resume must refuse them before any seed runs)."""
+    from snapfit.sweep.folder import Manifest
+
+    manifest = Manifest(task="estop_button", file=str(ESTOP_TASK),
+                        source=ESTOP_TASK.read_text(encoding="utf-8"), seeds=(0, 1), vary=(),
+                        traces=traces).to_json()
+    manifest.update(edits or {})
+    root.mkdir()
+    (root / "runs").mkdir()
+    (root / "sweep.json").write_text(json.dumps(manifest, indent=2))
+    return root
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("vary", {"z_u": "uniform(1 mm)"},
+     "vary.z_u: uniform takes two quantities (low, high), got 1"),
+    ("vary", {"grasp": "3 mm"}, "vary.grasp: the task declares no uncertainty 'grasp'; "
+                                "declared uncertainties: box_x, box_y, box_yaw, z_u"),
+    ("vary", {"z_u": "3 deg"}, "vary.z_u: 'z_u' is a length [mm], not an angle [deg]"),
+    ("vary", {"z_u": " "}, "vary.z_u: no range; write one as --vary takes it"),
+    ("vary", {"z_u": 3}, "vary.z_u: not a text (got 3)"),
+    ("vary", ["z_u"], "vary: not an object of name: text (got ['z_u'])"),
+    ("params", {"contact_force": "3 mm"}, "params: --param contact_force=3 mm: "
+                                          "'contact_force' is a force [N], got a length [mm]"),
+    ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
+    ("traces", "no", "traces: not true or false (got 'no')"),
+    ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
+])
+def test_resume_names_the_manifest_key_of_a_hand_edit(
+        key: str, value: Any, message: str, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """A bad vary entry in sweep.json blamed '--vary z_u', which the resuming command did
+    not give (and an undeclared one was not refused at all when every seed was stored);
+    "seeds": "0" ran seed 0 and "traces": "no" kept traces. Now: exit 2 naming
+    DIR/sweep.json and the key, nothing run or written."""
+    folder = _hand_made_sweep(tmp_path / "sweep", edits={key: value})
+    code = main(["sweep", "--resume", str(folder), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith(f"assembly-run: error: {folder / 'sweep.json'}: {message}"), err
+    assert "--vary z_u" not in err and "Traceback" not in err
+    assert sorted(p.name for p in folder.iterdir()) == ["runs", "sweep.json"]
+    assert not list((folder / "runs").iterdir())
