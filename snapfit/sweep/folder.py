@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,8 @@ from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
 
 MANIFEST = "sweep.json"
+TRACE_FILES = ("trace.csv", "trace.json")
+"""What a run of a sweep with ``--traces`` writes beside its summary."""
 MANIFEST_FORMAT = "snapfit-sweep"
 MANIFEST_VERSION = 1
 SUMMARY = "summary.json"
@@ -123,6 +126,27 @@ def _texts(data: dict[str, Any], key: str, where: Path,
     return tuple(value.items())
 
 
+def _unreplaceable(path: Path, readable: bool) -> str | None:
+    """Why a run's file at ``path`` may not be replaced by a rerun (in words), or None:
+    absent, a regular file (that can be read, with ``readable``) or a link (a rename
+    replaces the link, never what it points to)."""
+    try:
+        info = path.lstat()
+    except FileNotFoundError:
+        return None
+    except OSError as e:
+        return f"a file that cannot be looked at ({e.strerror})"
+    if stat.S_ISLNK(info.st_mode):
+        return None
+    if stat.S_ISDIR(info.st_mode):
+        return "a folder"
+    if not stat.S_ISREG(info.st_mode):
+        return "a pipe or a device, not a regular file"
+    if readable and not os.access(path, os.R_OK):
+        return "a file that cannot be read (permission denied): it may be a finished run"
+    return None
+
+
 def _write_atomic(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text(text, encoding="utf-8")
@@ -188,6 +212,34 @@ class SweepFolder:
             if summary_problem(data) is None and data.get("seed") == seed:
                 out[seed] = data  # else damaged: the seed is missing and runs again
         return out
+
+    def check_resumable(self) -> None:
+        """Refuse (exit 2, before any seed runs) a resume that could not store a seed it
+        runs again, or would replace what the sweep did not write: a ``runs/<seed>`` that
+        is no folder, a summary (or, with --traces, a trace file) that is a folder or no
+        regular file, a summary that cannot be read. A readable summary that is damaged
+        (not JSON, another shape) is the sweep's own file: it is run again and replaced."""
+        if self.runs_dir.exists() and not self.runs_dir.is_dir():
+            raise SweepFolderError(f"{self.runs_dir}: the runs' folder goes here, but this is "
+                                   "a file; move it out of the way and resume again (nothing "
+                                   "was run or written)")
+        done = self.summaries()
+        names = (SUMMARY, *TRACE_FILES) if self.manifest.traces else (SUMMARY,)
+        for seed in self.manifest.seeds:
+            if seed in done:
+                continue
+            folder = self.runs_dir / str(seed)
+            again = (f"move it out of the way and resume again (seed {seed} then runs "
+                     "again; nothing was run or written)")
+            if folder.exists() and not folder.is_dir():
+                raise SweepFolderError(f"{folder}: seed {seed}'s run folder goes here, but "
+                                       f"this is a file; {again}")
+            for name in names:
+                problem = _unreplaceable(folder / name, readable=name == SUMMARY)
+                if problem is not None:
+                    what = "summary" if name == SUMMARY else "trace"
+                    raise SweepFolderError(f"{folder / name}: seed {seed}'s {what} goes here, "
+                                           f"but this is {problem}; {again}")
 
     def missing_seeds(self) -> list[int]:
         done = self.summaries()

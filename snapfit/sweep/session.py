@@ -103,6 +103,7 @@ class SweepSession:
         """An existing sweep folder; ``file``, if given, must hold the sweep's task text."""
         opened = SweepFolder.open(folder)
         _check_overrides(opened)
+        opened.check_resumable()
         if file is not None:
             dsl.load(Path(file))
             text = Path(file).read_text(encoding="utf-8")

@@ -384,3 +384,52 @@ def test_resume_names_the_manifest_key_of_a_hand_edit(
     assert "--vary z_u" not in err and "Traceback" not in err
     assert sorted(p.name for p in folder.iterdir()) == ["runs", "sweep.json"]
     assert not list((folder / "runs").iterdir())
+
+
+@pytest.mark.parametrize("damage", ["summary a folder", "summary a pipe", "run a file",
+                                    "trace a folder"])
+def test_resume_refuses_a_run_path_it_could_not_replace(
+        damage: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """runs/1/summary.json a folder: the resume ran seed 1 and then exited 3 renaming its
+    summary onto the folder (a stray temporary file left, the trace rewritten). Now: exit
+    2 before any seed runs, naming the path; what was there is untouched."""
+    folder = _hand_made_sweep(tmp_path / "sweep", traces=True)
+    run = folder / "runs" / "1"
+    if damage == "run a file":
+        run.write_text("my notes")
+        bad = run
+    else:
+        run.mkdir()
+        bad = run / ("trace.csv" if damage == "trace a folder" else "summary.json")
+        if damage == "summary a pipe":
+            os.mkfifo(bad)
+        else:
+            bad.mkdir()
+            (bad / "mine.txt").write_text("kept")
+    before = sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+    code = main(["sweep", "--resume", str(folder), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    what = {"run a file": "run folder", "trace a folder": "trace"}.get(damage, "summary")
+    assert err.startswith(f"assembly-run: error: {bad}: seed 1's {what} goes here, but this "
+                          "is "), err
+    assert "move it out of the way and resume again (seed 1 then runs again; nothing was " \
+           "run or written)" in err
+    assert sorted(str(p.relative_to(folder)) for p in folder.rglob("*")) == before
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads a file of mode 000")
+def test_resume_refuses_a_summary_it_cannot_read(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """An unreadable summary may be a finished run: not run again and replaced."""
+    folder = _hand_made_sweep(tmp_path / "sweep")
+    summary = folder / "runs" / "1" / "summary.json"
+    summary.parent.mkdir()
+    summary.write_text("{}")
+    summary.chmod(0)
+    try:
+        assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 2
+    finally:
+        summary.chmod(0o644)
+    assert "cannot be read (permission denied): it may be a finished run" in \
+        capsys.readouterr().err
