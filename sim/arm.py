@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from dsl.name_suggestions import did_you_mean, listing
 from sim.arm_drive import DriveKind, actuation_of, drive_kind
 from sim.errors import RobotModelError
 from sim.ur5e import UR5E_FLANGE_SITE, UR5E_FT_SITE, UR5E_JOINT_NAMES, ur5e_mjcf
@@ -118,7 +119,8 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
         model = spec.compile()
     except ValueError as e:
         raise RobotModelError(f"{label}: the robot MJCF does not compile: {e}", "mjcf") from e
-    flange_id = _flange(spec, model, flange, label)
+    flange_id = _flange(model, flange, label)
+    given_flange = flange
     if flange_id < 0:  # a body: its frame is the flange
         body = spec.body(flange)
         body.add_site(name=ADDED_FLANGE_SITE)
@@ -128,8 +130,11 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
     if not joints:
         joints = _chain_joints(model, int(model.site_bodyid[flange_id]))
         if not joints:
-            raise RobotModelError(f"{label}: no hinge joint between the base and the flange; "
-                                  f"joints are {_names(model, _JNT)}", "joints")
+            raise RobotModelError(
+                f"{label}: no hinge joint between the base and the flange '{given_flange}', "
+                "so the arm cannot move it; name a site or body at the arm's end "
+                f"(candidate bodies: {listing(flange_candidates(model))}), or the joints "
+                f"(joints are {_names(model, _JNT)})", "joints")
     for name in joints:
         _check_joint(model, name, label)
     kinds = [actuation_of(model, mujoco.mj_name2id(model, _JNT, j)) for j in joints]
@@ -164,16 +169,36 @@ def _recompile(spec: mujoco.MjSpec, label: str) -> mujoco.MjModel:
                               f"sites added: {e}", "mjcf") from e
 
 
-def _flange(spec: mujoco.MjSpec, model: mujoco.MjModel, name: str, label: str) -> int:
+def _flange(model: mujoco.MjModel, name: str, label: str) -> int:
     """The flange site's id; -1 when ``name`` is a body (the caller adds a site)."""
     s = mujoco.mj_name2id(model, _SITE, name)
     if s >= 0:
         return int(s)
-    if mujoco.mj_name2id(model, _BODY, name) > 0:
+    body = mujoco.mj_name2id(model, _BODY, name)
+    if body > 0:
         return -1
+    sites, bodies = _names(model, _SITE), _names(model, _BODY, skip_world=True)
+    if body == 0:  # MuJoCo's world body, in every file's list of bodies
+        raise RobotModelError(
+            f"{label}: '{name}' is the world body, fixed in space (no joint of the arm moves "
+            "it), so it cannot be the flange; name a site or body at the arm's end: "
+            f"candidate bodies are {listing(flange_candidates(model))}; sites are {sites}",
+            "flange_site")
+    names = [n for n in (*sites.split(", "), *bodies.split(", ")) if n != "(none)"]
     raise RobotModelError(
-        f"{label}: no site or body named '{name}'; sites are {_names(model, _SITE)}; bodies "
-        f"are {_names(model, _BODY)}", "flange_site")
+        f"{label}: no site or body named '{name}'{did_you_mean(name, names)}; sites are "
+        f"{sites}; bodies are {bodies}", "flange_site")
+
+
+def flange_candidates(model: mujoco.MjModel) -> list[str]:
+    """Bodies at the end of a chain of hinge joints: leaves, and bodies below the last
+    joint with no joint of their own (where a flange usually is)."""
+    has_child = set(int(p) for p in model.body_parentid[1:])
+    out = []
+    for b in range(1, model.nbody):
+        if b not in has_child and _chain_joints(model, b):
+            out.append(_body_name(model, b))
+    return out
 
 
 def _chain_joints(model: mujoco.MjModel, body: int) -> tuple[str, ...]:
@@ -208,8 +233,12 @@ _SENSOR = mujoco.mjtObj.mjOBJ_SENSOR
 _COUNT = {_JNT: "njnt", _SITE: "nsite", _BODY: "nbody", _ACT: "nu", _SENSOR: "nsensor"}
 
 
-def _names(model: mujoco.MjModel, kind: mujoco.mjtObj) -> str:
-    names = [mujoco.mj_id2name(model, kind, i) for i in range(getattr(model, _COUNT[kind]))]
+def _names(model: mujoco.MjModel, kind: mujoco.mjtObj, skip_world: bool = False) -> str:
+    """The named elements of ``kind``, in file order (``skip_world``: without body 0, the
+    world, which no file declares and no role can take)."""
+    first = 1 if skip_world else 0
+    names = [mujoco.mj_id2name(model, kind, i)
+             for i in range(first, getattr(model, _COUNT[kind]))]
     return ", ".join(n for n in names if n) or "(none)"
 
 

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from sim import ArmFile
-from sim.arm import prepare_arm
+from sim.arm import flange_candidates, prepare_arm
 from sim.arm_drive import (
     IMPEDANCE_DAMPING_RATIO,
     IMPEDANCE_FLANGE_STIFFNESS_N_M,
@@ -38,7 +38,6 @@ from snapfit.robot_file import builtin_flange_pose
 from snapfit.subcommand import add_command
 
 _JNT = mujoco.mjtObj.mjOBJ_JOINT
-_BODY = mujoco.mjtObj.mjOBJ_BODY
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -48,28 +47,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--flange", default=None,
                    help="the flange site or body (default: the first candidate body)")
     r.add_argument("--slot", type=int, default=3, help="the e-stop slot of the home (1-5)")
-
-
-def _candidates(model: mujoco.MjModel) -> list[str]:
-    """Bodies at the end of a chain of hinge joints: leaves, and bodies below the last
-    joint with no joint of their own (where a flange usually is)."""
-    has_child = set(int(p) for p in model.body_parentid[1:])
-    out = []
-    for b in range(1, model.nbody):
-        below_joint = any(int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_HINGE)
-                          for j in _chain(model, b))
-        if below_joint and b not in has_child:
-            out.append(mujoco.mj_id2name(model, _BODY, b) or f"#{b}")
-    return out
-
-
-def _chain(model: mujoco.MjModel, body: int) -> list[int]:
-    joints: list[int] = []
-    while body > 0:
-        adr = int(model.body_jntadr[body])
-        joints += range(adr, adr + int(model.body_jntnum[body]))
-        body = int(model.body_parentid[body])
-    return joints
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
@@ -87,7 +64,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
         raw = mujoco.MjSpec.from_file(str(path)).compile()
     except ValueError as e:
         raise UsageError(f"{args.file}: the arm file does not load: {e}") from None
-    candidates = _candidates(raw)
+    candidates = flange_candidates(raw)
     flange = args.flange or (candidates[0] if candidates else None)
     if flange is None:
         raise UsageError(f"{args.file}: no body below a hinge joint; name one with --flange")

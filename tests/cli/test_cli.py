@@ -109,3 +109,19 @@ def test_writing_into_a_missing_folder_is_bad_input(args: list[str], tmp_path: P
     assert main([a.format(missing=missing) for a in args]) == 2
     err = capsys.readouterr().err
     assert "No such file or directory" in err and "Traceback" not in err
+
+
+def test_robot_flange_world_says_what_is_wrong_and_what_would_be_right(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`robot FILE --flange world` said "no site or body named 'world'; ... bodies are
+    world, ...": world is a body, MuJoCo's fixed one. Now: exit 2, why it cannot be the
+    flange and the candidates, no traceback."""
+    from sim.ur5e import ur5e_mjcf
+
+    arm = tmp_path / "arm.xml"
+    arm.write_text(ur5e_mjcf())
+    assert main(["robot", str(arm), "--flange", "world"]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"assembly-run: error: {arm}: 'world' is the world body, fixed in space (no "
+                   "joint of the arm moves it), so it cannot be the flange; name a site or body "
+                   "at the arm's end: candidate bodies are tool; sites are flange, ft_sensor\n")

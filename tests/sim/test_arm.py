@@ -266,8 +266,34 @@ def test_unknown_site_lists_the_valid_sites(file_robot: ArmFile, field: str) -> 
         assert str(e) == f'{file_robot.path}: no <site name="nope">; sites are flange, ft_sensor'
     else:  # a flange may be a body too: both lists
         assert str(e) == (f"{file_robot.path}: no site or body named 'nope'; sites are flange, "
-                          "ft_sensor; bodies are world, base, link1, link2, link3, link4, "
-                          "link5, link6, tool")
+                          "ft_sensor; bodies are base, link1, link2, link3, link4, link5, "
+                          "link6, tool")
+
+
+def test_the_world_as_flange_says_no_joint_moves_it(file_robot: ArmFile) -> None:
+    """'world' was refused as "no site or body named 'world'; ... bodies are world, ...":
+    it is a body (MuJoCo's body 0), just not one the arm moves."""
+    e = _error(ArmFile(file_robot.path, UR5E_JOINT_NAMES, "world", UR5E_FT_SITE))
+    assert e.field == "flange_site"
+    assert str(e) == (f"{file_robot.path}: 'world' is the world body, fixed in space (no joint "
+                      "of the arm moves it), so it cannot be the flange; name a site or body "
+                      "at the arm's end: candidate bodies are tool; sites are flange, ft_sensor")
+
+
+def test_a_misspelt_flange_gets_a_did_you_mean(file_robot: ArmFile) -> None:
+    e = _error(ArmFile(file_robot.path, UR5E_JOINT_NAMES, "flang", UR5E_FT_SITE))
+    assert "no site or body named 'flang' (did you mean 'flange'?)" in str(e)
+
+
+def test_a_flange_no_joint_moves_lists_the_candidates(tmp_path: Path) -> None:
+    """A flange body above every hinge joint, the joints left to be found from it."""
+    table = '<body name="table" pos="1 0 0"><geom type="box" size="0.1 0.1 0.1"/></body>'
+    path = _write(tmp_path, _toy_arm(extra_body=table))
+    e = _error(ArmFile(path, (), "table", "ft"))
+    assert e.field == "joints"
+    assert str(e) == (f"{path}: no hinge joint between the base and the flange 'table', so "
+                      "the arm cannot move it; name a site or body at the arm's end "
+                      "(candidate bodies: link2), or the joints (joints are j1, j2)")
 
 
 def test_a_file_without_actuators_is_driven_by_the_impedance(tmp_path: Path) -> None:
