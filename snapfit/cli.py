@@ -9,7 +9,6 @@ traceback). :mod:`snapfit.errors` sorts the errors. Every command has ``--help``
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 import warnings
@@ -190,35 +189,34 @@ def cmd_fmt(args: argparse.Namespace) -> int:
     _write_new(args.output, text)
     if args.output is not None and \
             Path(args.output).absolute().parent != source.absolute().parent:
-        _warn_unfound_files(task, text, Path(args.output), args.to)
+        _warn_unfound_files(task, Path(args.output))
     return EXIT_OK
 
 
-def _warn_unfound_files(source_task: dsl.Task, text: str, written: Path, syntax: str) -> None:
+def _warn_unfound_files(source_task: dsl.Task, written: Path) -> None:
     """``fmt -o`` into another folder keeps the relative paths as written (a snap model,
     an approach profile, an observation model, an arm file), and they are read from the
-    new file's folder: warn, with ``check``'s own messages at the new file's lines, for
-    each that is not there (when the source's are all beside the source)."""
-    from snapfit.episode import resolved
-    from snapfit.model_files import check_model_files
+    new file's folder: warn, at the new file's line, for each that is beside the source
+    but not beside the new file. Only where the files are is looked at, never what is in
+    them: a conversion does not read models (a broken one is ``check``'s to report)."""
+    from dsl.builder.caller import source_line
+    from snapfit.model_files import named_files
 
-    def files_found(task: dsl.Task) -> None:
-        resolved(task)
-        check_model_files(task)
-
+    new_task = dsl.load(written)  # the text just written: its own positions
+    pairs = zip(named_files(source_task), named_files(new_task), strict=False)
+    diags = [dsl.Diagnostic(f"{new.what} '{new.written}': no file at {new.path} (the path is "
+                            f"taken from {written.parent}; it was {old.path})", new.pos,
+                            new.key_path, severity="warning",
+                            source_line=source_line(new.pos) if new.exact else "")
+             for old, new in pairs if old.path.exists() and not new.path.exists()]
+    if not diags:
+        return
+    for d in relocated(diags, written):
+        print(d.render(), file=sys.stderr)
     source = Path(source_task.pos.file if source_task.pos is not None else "")
-    try:
-        files_found(source_task)
-    except TaskFileError:
-        return  # the source misses them itself: not for fmt to say
-    try:
-        files_found(dsl.load_text(text, str(written), syntax))
-    except TaskFileError as e:
-        for d in e.diagnostics:
-            print(dataclasses.replace(d, severity="warning").render(), file=sys.stderr)
-        print(f"{written}: warning: the task names files relative to its own folder, which "
-              f"are beside {source} but not beside {written}: copy them there, or write "
-              f"the file beside {source}", file=sys.stderr)
+    print(f"{written}: warning: the task names files relative to its own folder, which "
+          f"are beside {source} but not beside {written}: copy them there, or write "
+          f"the file beside {source}", file=sys.stderr)
 
 
 def cmd_schema(args: argparse.Namespace) -> int:

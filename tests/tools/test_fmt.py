@@ -115,11 +115,38 @@ def test_o_into_another_folder_warns_of_each_model_file_not_beside_it(
                  "-o", str(out)]) == 0
     err = capsys.readouterr().err
     assert out.is_file()
-    assert f"{out}:" in err and "warning: no observation model at " in err
+    assert f"{out}:" in err and ("warning: observation model 'models/peg_observation.json': "
+                                 f"no file at {tmp_path / 'models' / 'peg_observation.json'}"
+                                 in err)
     assert f"{out}: warning: the task names files relative to its own folder" in err
     (tmp_path / "models").mkdir()
     (tmp_path / "models" / "peg_observation.json").write_bytes(
         (ROOT / "tasks" / "models" / "peg_observation.json").read_bytes())
     assert main(["fmt", str(ROOT / "tasks" / "peg_in_hole.task"), "--to", "yaml",
                  "-o", str(tmp_path / "beside.yaml")]) == 0
+    assert "warning" not in capsys.readouterr().err
+
+
+def test_o_reads_no_model_file_only_looks_where_they_are(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """fmt -o read every model file (and compiled an arm file) to find which were missing
+    beside the new file: a broken one beside the source silenced every warning, and a
+    broken one beside the new file was warned of as "not beside" it, with the reader's
+    "not JSON". A conversion needs only where they are: a broken model converts as any
+    other file (exit 0), and the warning is about the file that is not there."""
+    src = tmp_path / "src"
+    (src / "models").mkdir(parents=True)
+    task = src / "estop_button.task"
+    task.write_text((ROOT / "tasks" / "estop_button.task").read_text())
+    (src / "models" / "snap.json").write_text("{broken")
+    far = tmp_path / "far"
+    far.mkdir()
+    assert main(["fmt", str(task), "--to", "yaml", "-o", str(far / "e.yaml")]) == 0
+    err = capsys.readouterr().err
+    assert f"{far / 'e.yaml'}:" in err and "warning: snap model 'models/snap.json': no file " \
+        f"at {far / 'models' / 'snap.json'}" in err
+    assert "not JSON" not in err
+    (far / "models").mkdir()
+    (far / "models" / "snap.json").write_text("[]")  # there, if no model: check's to say
+    assert main(["fmt", str(task), "--to", "yaml", "-o", str(far / "e2.yaml")]) == 0
     assert "warning" not in capsys.readouterr().err
