@@ -6,7 +6,9 @@ A JSON file a user points snapfit at may be anything: a FIFO or ``/dev/zero`` (a
 never ends), bytes that are not UTF-8, arrays nested 100,000 deep (Python's decoder
 recurses once per level), an integer of 5,000 digits (Python refuses to convert it). Each
 is a :class:`JsonFileError` here, a ``ValueError`` whose message says what is wrong in
-words, so every reader refuses it as it refuses a file that is not JSON at all.
+words, so every reader refuses it as it refuses a file that is not JSON at all. And a
+document that parsed may still hold ``NaN`` or ``Infinity`` (Python's reader takes them):
+:func:`non_finite` names the first, for the model readers that refuse them.
 """
 
 from __future__ import annotations
@@ -62,6 +64,22 @@ def refusal(error: ValueError | RecursionError) -> JsonFileError:
     return JsonFileError(f"not JSON a reader can take ({error})")  # 4,300 digits and more
 
 
+def non_finite(data: Any) -> str | None:
+    """``key.path: NaN is not a finite number`` for the first NaN or infinite number in the
+    JSON ``data`` (``json.loads`` takes ``NaN``, ``Infinity`` and ``1e999``), else None.
+    The key path joins keys and list indices with dots (``sigma.2.5``), as pydantic's
+    locations do; the walk is a loop, so any depth the reader took is walked."""
+    todo: list[tuple[str, Any]] = [("", data)]
+    while todo:
+        path, value = todo.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            return f"{path or '(the document)'}: {json.dumps(value)} is not a finite number"
+        items = (value.items() if isinstance(value, dict) else
+                 enumerate(value) if isinstance(value, list) else ())
+        todo.extend(reversed([(f"{path}.{k}" if path else str(k), v) for k, v in items]))
+    return None
+
+
 def finite(data: Any) -> Any:
     """``data`` with every NaN or infinite float made None (JSON's null): json.dumps would
     write ``NaN``, which is no JSON (a median of no successful runs is NaN)."""
@@ -74,4 +92,5 @@ def finite(data: Any) -> Any:
     return data
 
 
-__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "parse_json", "read_json", "refusal"]
+__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "non_finite", "parse_json", "read_json",
+           "refusal"]

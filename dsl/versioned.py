@@ -3,11 +3,13 @@
 Every data file snapfit writes for itself to read back carries ``"format"`` (what it is) and
 ``"version"`` (of its layout). A file of another format or version is refused with the same
 words wherever it is read; the caller wraps the reason in its own error (the file's path and
-the error class that says which kind of file failed).
+the error class that says which kind of file failed). The version must be the number
+itself: ``true`` (which Python takes as 1) is refused.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -32,9 +34,11 @@ def check_versioned(data: object, fmt: str, version: int, what: str,
     """
     if not isinstance(data, dict) or data.get("format") != fmt:
         raise VersionedFileError(f"not {what} (format must be {fmt!r})")
-    if data.get("version") != version:
+    got = data.get("version")
+    # JSON's true is Python's True, and True == 1: a boolean is no version number.
+    if isinstance(got, bool) or got != version:
         hint = f": remake it with `{remake}`" if remake else ""
-        raise VersionedFileError(f"{what.split(' ', 1)[-1]} version {data.get('version')!r} is "
+        raise VersionedFileError(f"{what.split(' ', 1)[-1]} version {json.dumps(got)} is "
                                  f"not supported (this snapfit reads version {version}){hint}")
     return data
 

@@ -13,7 +13,7 @@ import pytest
 import dsl
 from dsl.errors import TaskFileError
 from dsl.file_paths import beside_task, expanded
-from dsl.json_files import JsonFileError, parse_json, read_json
+from dsl.json_files import JsonFileError, non_finite, parse_json, read_json
 from learn.snap_model import ModelError, SnapModel
 
 
@@ -70,7 +70,6 @@ def test_an_unknown_home_is_left_as_written() -> None:
     assert expanded("models/x.json") == Path("models/x.json")
 
 
-
 def test_a_path_beside_the_task_is_absolute_and_normalised(tmp_path: Path) -> None:
     """A relative model path is taken from the task file's folder, ``..`` folded away, so
     an error's "the file is ..." shows the path read (it showed ``sub/../models``)."""
@@ -78,3 +77,18 @@ def test_a_path_beside_the_task_is_absolute_and_normalised(tmp_path: Path) -> No
     assert beside_task("../models/snap.json", task) == tmp_path / "models" / "snap.json"
     assert beside_task("/abs/./m.json", task) == Path("/abs/m.json")
     assert beside_task("m.json", None) == Path.cwd() / "m.json"
+
+
+@pytest.mark.parametrize(("text", "says"), [
+    ('{"mu": [1, 2, NaN]}', "mu.2: NaN is not a finite number"),
+    ('{"a": {"b": [[0], [1e999]]}}', "a.b.1.0: Infinity is not a finite number"),
+    ('{"a": -Infinity, "b": NaN}', "a: -Infinity is not a finite number"),
+    ('[' * 900 + 'NaN' + ']' * 900, "NaN is not a finite number"),
+])
+def test_non_finite_names_the_first_nan_or_infinity_by_its_key_path(text: str,
+                                                                    says: str) -> None:
+    """Python's JSON reader takes NaN, Infinity and 1e999 (inf); the model readers refuse
+    them by the key path this gives (the walk is a loop: any depth the reader took)."""
+    got = non_finite(parse_json(text))
+    assert got is not None and got.endswith(says), got
+    assert non_finite(parse_json('{"a": [1, 2.5, {"b": true, "c": null}]}')) is None

@@ -22,6 +22,11 @@ def test_a_current_file_reads_back_as_written(tmp_path: Path) -> None:
     ({"format": "g", "version": 3}, "not a thing (format must be 'f')"),
     ({"format": "f", "version": 2},
      "thing version 2 is not supported (this snapfit reads version 3): remake it with `mk`"),
+    # JSON's true is Python's True, which equals 1: it read as version 1.
+    ({"format": "f", "version": True},
+     "thing version true is not supported (this snapfit reads version 3): remake it with `mk`"),
+    ({"format": "f"},
+     "thing version null is not supported (this snapfit reads version 3): remake it with `mk`"),
 ])
 def test_another_format_or_version_is_refused_in_words(data: object, reason: str) -> None:
     with pytest.raises(VersionedFileError) as e:
@@ -36,3 +41,10 @@ def test_a_file_that_is_not_json_names_why(tmp_path: Path) -> None:
         read_versioned(path, "f", 3, "a thing")
     with pytest.raises(VersionedFileError, match=r"^cannot read thing \("):
         read_versioned(tmp_path / "missing.json", "f", 3, "a thing")
+
+
+def test_a_boolean_is_no_version_one() -> None:
+    """``"version": true`` read as version 1 (True == 1 in Python)."""
+    with pytest.raises(VersionedFileError, match="version true is not supported"):
+        check_versioned({"format": "f", "version": True}, "f", 1, "a thing")
+    assert check_versioned({"format": "f", "version": 1}, "f", 1, "a thing")["version"] == 1
