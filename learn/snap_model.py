@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dsl.json_files import JsonFileError, read_json
+from dsl.json_files import JsonFileError, non_finite, read_json
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
 
@@ -106,46 +106,16 @@ class SnapModel:
 
     @staticmethod
     def from_json(data: Any, where: str = "model") -> SnapModel:
-        """Validate and build; a :class:`ModelError` names what is wrong."""
-        def bad(reason: str) -> ModelError:
-            return ModelError(where, reason)
-
+        """Validate and build; a :class:`ModelError` names what is wrong (``key.path: why``,
+        see :func:`_read`)."""
         try:
             data = check_versioned(data, SNAP_MODEL_FORMAT, SNAP_MODEL_VERSION, "a snap model",
                                    "assembly-run learn snap")
+            return _read(data)
         except VersionedFileError as e:
-            raise bad(e.reason) from None
-        try:
-            w = data["window"]
-            layout = WindowLayout(channels=tuple(str(c) for c in w["channels"]),
-                                  samples=int(w["samples"]), spacing_s=float(w["spacing_s"]),
-                                  snap_index=int(w["snap_index"]),
-                                  offset_weights=tuple(float(v) for v in w["offset_weights"]))
-            mu = np.asarray(data["mu"], dtype=float)
-            sigma = np.asarray(data["sigma"], dtype=float)
-            cov, c, p = str(data["cov"]), float(data["c"]), float(data["p"])
-            provenance = dict(data.get("provenance", {}))
-        except (KeyError, TypeError, ValueError) as e:
-            raise bad(f"malformed snap model ({type(e).__name__}: {e})") from e
-        n = layout.n
-        if layout.samples < 2 or not 0 <= layout.snap_index < layout.samples:
-            raise bad(f"window of {layout.samples} samples with the snap at {layout.snap_index}")
-        if not 0 < layout.spacing_s < math.inf or len(layout.offset_weights) != layout.samples:
-            raise bad("window spacing must be positive and finite, and offset_weights one "
-                      "per sample")
-        if mu.shape != (n,) or sigma.shape != (n, n):
-            raise bad(f"mu has shape {mu.shape} and sigma {sigma.shape}; the window needs "
-                      f"({n},) and ({n}, {n})")
-        if cov not in COV_KINDS:
-            raise bad(f"cov {cov!r} is none of {', '.join(COV_KINDS)}")
-        if not (math.isfinite(c) and c > 0) or not np.all(np.isfinite(sigma)):
-            raise bad("c must be positive and sigma finite")
-        try:
-            np.linalg.cholesky(sigma)
-        except np.linalg.LinAlgError as e:
-            raise bad("sigma is not positive definite") from e
-        return SnapModel(layout=layout, mu=mu, sigma=sigma, cov=cov, c=c, p=p,
-                         provenance=provenance)
+            raise ModelError(where, e.reason) from None
+        except _Refused as e:
+            raise ModelError(where, str(e)) from None
 
     @staticmethod
     def load(path: Path) -> SnapModel:
@@ -156,3 +126,137 @@ class SnapModel:
         except JsonFileError as e:
             raise ModelError(str(path), str(e)) from e
         return SnapModel.from_json(data, str(path))
+
+
+# How far from 1 the offset weights may sum (float noise of a JSON round trip).
+_WEIGHT_SUM_TOLERANCE = 1e-6
+# How far from symmetric sigma may be, as a share of its largest entry (float noise).
+_SYMMETRY_TOLERANCE = 1e-9
+
+
+class _Refused(ValueError):
+    """Why the document is no usable snap model: ``key.path: what is wrong``."""
+
+
+def _number(value: Any, key: str) -> float:
+    """``value`` as a float if it is a finite JSON number (a boolean is none)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise _Refused(f"{key}: {json.dumps(value)[:40]} is not a number")
+    try:
+        x = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise _Refused(f"{key}: an integer of {len(str(abs(value)))} digits is not a finite "
+                       "number (a float holds at most about 1.8e308)") from None
+    if not math.isfinite(x):
+        raise _Refused(f"{key}: {json.dumps(x)} is not a finite number")
+    return x
+
+
+def _whole(value: Any, key: str) -> int:
+    """``value`` if it is a JSON integer (not a boolean, not 9.5)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise _Refused(f"{key}: {json.dumps(value)[:40]} is not a whole number")
+    return value
+
+
+def _numbers(value: Any, key: str, count: int) -> FloatArray:
+    """A list of ``count`` finite numbers."""
+    if not isinstance(value, list):
+        raise _Refused(f"{key}: {json.dumps(value)[:40]} is not a list of {count} numbers")
+    if len(value) != count:
+        raise _Refused(f"{key}: has shape ({len(value)},); the window needs ({count},)")
+    return np.array([_number(v, f"{key}.{i}") for i, v in enumerate(value)], dtype=float)
+
+
+def _field(data: dict[str, Any], key: str, path: str = "") -> Any:
+    try:
+        return data[key]
+    except KeyError:
+        raise _Refused(f"{path}{key}: missing (assembly-run learn snap writes it)") from None
+
+
+def _layout(w: Any) -> WindowLayout:
+    """The ``window`` object: channels, samples (>= 2), spacing_s (> 0, finite),
+    snap_index (a sample), offset_weights (one per sample, >= 0, summing to 1)."""
+    if not isinstance(w, dict):
+        raise _Refused("window: must be an object (channels, samples, spacing_s, "
+                       "snap_index, offset_weights)")
+    channels = _field(w, "channels", "window.")
+    if (not isinstance(channels, list) or not channels
+            or not all(isinstance(c, str) for c in channels)):
+        raise _Refused("window.channels: must be a list of trace column names "
+                       "(such as \"f_Fz\", \"f_Mpsi\")")
+    samples = _whole(_field(w, "samples", "window."), "window.samples")
+    snap_index = _whole(_field(w, "snap_index", "window."), "window.snap_index")
+    if samples < 2 or not 0 <= snap_index < samples:
+        raise _Refused(f"window of {samples} samples with the snap at {snap_index}: a window "
+                       "has at least 2 samples and its snap_index is one of them (0 to "
+                       "samples - 1)")
+    spacing = _number(_field(w, "spacing_s", "window."), "window.spacing_s")
+    if spacing <= 0:
+        raise _Refused(f"window.spacing_s: {spacing:g}; the spacing must be positive and "
+                       "finite [s]")
+    ws = _numbers(_field(w, "offset_weights", "window."), "window.offset_weights", samples)
+    if np.any(ws < 0) or abs(float(ws.sum()) - 1.0) > _WEIGHT_SUM_TOLERANCE:
+        raise _Refused(f"window.offset_weights: sum to {float(ws.sum()):.6g}; the offset is "
+                       "their weighted average, so they must be >= 0 and sum to 1")
+    return WindowLayout(channels=tuple(channels), samples=samples, spacing_s=spacing,
+                        snap_index=snap_index, offset_weights=tuple(float(v) for v in ws))
+
+
+def _sigma(value: Any, n: int) -> FloatArray:
+    """``sigma``: n x n finite numbers, symmetric and positive definite."""
+    if not isinstance(value, list) or len(value) != n:
+        got = len(value) if isinstance(value, list) else "no"
+        raise _Refused(f"sigma: has shape ({got} rows); the window needs ({n}, {n})")
+    rows = []
+    for i, row in enumerate(value):
+        if not isinstance(row, list) or len(row) != n:
+            raise _Refused(f"sigma.{i}: not a row of {n} numbers; the window needs "
+                           f"shape ({n}, {n})")
+        rows.append([_number(v, f"sigma.{i}.{j}") for j, v in enumerate(row)])
+    sigma = np.array(rows, dtype=float)
+    asym = np.abs(sigma - sigma.T)
+    if float(asym.max()) > _SYMMETRY_TOLERANCE * float(np.abs(sigma).max()):
+        r, k = (int(x) for x in np.unravel_index(int(np.argmax(asym)), asym.shape))
+        raise _Refused(f"sigma: not symmetric (sigma.{r}.{k} is {sigma[r, k]:.6g} but "
+                       f"sigma.{k}.{r} is {sigma[k, r]:.6g}); a covariance matrix is")
+    try:
+        np.linalg.cholesky(sigma)
+    except np.linalg.LinAlgError:
+        raise _Refused("sigma: not positive definite (the distance inverts it)") from None
+    return sigma
+
+
+def _read(data: dict[str, Any]) -> SnapModel:
+    """The model of a document of the current format and version; :class:`_Refused` at
+    the first problem: a NaN or infinity anywhere, a value of the wrong type, ``mu`` and
+    ``sigma`` that do not fit the window, a sigma that is not a symmetric positive
+    definite matrix, ``c`` (the distance threshold) not positive, ``p`` not a probability
+    in (0, 1), a ``c_squared`` that is not ``c`` squared, ``cov`` of no known kind."""
+    problem = non_finite(data)
+    if problem is not None:
+        raise _Refused(problem)
+    layout = _layout(_field(data, "window"))
+    n = layout.n
+    mu = _numbers(_field(data, "mu"), "mu", n)
+    sigma = _sigma(_field(data, "sigma"), n)
+    cov = _field(data, "cov")
+    if cov not in COV_KINDS:
+        raise _Refused(f"cov: {json.dumps(cov)[:40]} is none of {', '.join(COV_KINDS)}")
+    c = _number(_field(data, "c"), "c")
+    if c <= 0:
+        raise _Refused(f"c: {c:g}; the threshold on the distance must be positive and finite")
+    p = _number(_field(data, "p"), "p")
+    if not 0 < p < 1:
+        raise _Refused(f"p: {p:g} is not a probability in (0, 1)")
+    if "c_squared" in data:
+        c2 = _number(data["c_squared"], "c_squared")
+        if not math.isclose(c2, c * c, rel_tol=1e-9):
+            raise _Refused(f"c_squared: {c2:g} is not c squared ({c * c:g}); the run tests "
+                           "the distance against c: change c, and c_squared with it")
+    provenance = data.get("provenance", {})
+    if not isinstance(provenance, dict):
+        raise _Refused("provenance: must be an object (what the model was learned from)")
+    return SnapModel(layout=layout, mu=mu, sigma=sigma, cov=str(cov), c=c, p=p,
+                     provenance=provenance)

@@ -8,8 +8,8 @@ never code); every problem with it is a :class:`dsl.errors.TaskFileError` at the
 path in the task file, so ``assembly-run check`` reports it with a position (exit 2):
 
 - the file is missing, unreadable, not JSON, or not a valid snap model (another format or
-  version, ``mu``/``sigma`` that do not fit the window, a sigma that is not positive
-  definite);
+  version, a NaN or infinity, ``mu``/``sigma`` that do not fit the window, a sigma that is
+  not symmetric positive definite: ``learn.snap_model`` names the key path of each);
 - a channel of the window is no force or moment signal of this task (the model's channels
   are trace columns, ``f_Fz`` is the signal ``Fz``);
 - the window's sample spacing is not a whole number of the robot's control periods (the

@@ -94,10 +94,81 @@ def test_json_round_trip_and_version_refusal(tmp_path: Path) -> None:
         SnapModel.load(path)
     # A spacing of Infinity or NaN passed the positive test and failed later (exit 3).
     data = json.loads(json.dumps(model.to_json()))
-    for bad in (math.inf, math.nan):
+    for bad, written in ((math.inf, "Infinity"), (math.nan, "NaN")):
         data["window"]["spacing_s"] = bad
-        with pytest.raises(ModelError, match="positive and finite"):
+        with pytest.raises(ModelError, match=f"window.spacing_s: {written} is not a finite"):
             SnapModel.from_json(data)
+    data["window"]["spacing_s"] = 0.0
+    with pytest.raises(ModelError, match="the spacing must be positive and finite"):
+        SnapModel.from_json(data)
+
+
+def _edited(model: SnapModel, key: str, value: object) -> dict[str, object]:
+    """``model``'s JSON with ``key`` (``mu.0``, ``window.samples``: dotted, list indices as
+    numbers) set to ``value``."""
+    data = json.loads(json.dumps(model.to_json()))
+    *head, last = key.split(".")
+    at = data
+    for k in head:
+        at = at[int(k)] if isinstance(at, list) else at[k]
+    if isinstance(at, list):
+        at[int(last)] = value
+    else:
+        at[last] = value
+    return data
+
+
+@pytest.mark.parametrize(("key", "value", "says"), [
+    # Each was read as a model that ran: NaN in mu or a weight made the distance NaN, so
+    # the snap was never detected (a wrong result, not an error).
+    ("mu.3", math.nan, "mu.3: NaN is not a finite number"),
+    ("mu.0", -math.inf, "mu.0: -Infinity is not a finite number"),
+    ("window.offset_weights.2", math.nan, "window.offset_weights.2: NaN is not a finite"),
+    ("window.offset_weights.0", math.inf, "window.offset_weights.0: Infinity is not a"),
+    ("sigma.1.1", math.inf, "sigma.1.1: Infinity is not a finite number"),
+    ("c", math.nan, "c: NaN is not a finite number"),
+    ("c", -1.0, "c: -1; the threshold on the distance must be positive"),
+    ("p", math.nan, "p: NaN is not a finite number"),
+    ("p", 1.5, "p: 1.5 is not a probability in (0, 1)"),
+    ("c_squared", 5.0, "c_squared: 5 is not c squared"),
+    # cholesky reads one triangle: an asymmetric sigma passed, and the run inverted it
+    ("sigma.0.1", 1e-3, "sigma: not symmetric (sigma.0.1 is 0.001 but sigma.1.0 is 0)"),
+    ("sigma.0.0", -1.0, "sigma: not positive definite"),
+    # JSON true is Python's True == 1; 9.5 samples were int(9.5) = 9
+    ("version", True, "snap model version true is not supported"),
+    ("window.samples", True, "window.samples: true is not a whole number"),
+    ("window.samples", 9.5, "window.samples: 9.5 is not a whole number"),
+    ("window.snap_index", 4.0, "window.snap_index: 4.0 is not a whole number"),
+    ("mu.1", True, "mu.1: true is not a number"),
+    ("mu.1", "1.5", 'mu.1: "1.5" is not a number'),
+    pytest.param("mu.1", 10**400, "mu.1: an integer of 401 digits is not a finite number",
+                 id="mu.1-huge-integer"),
+    ("c", True, "c: true is not a number"),
+    ("window.offset_weights", [1.0] * 9, "window.offset_weights: sum to 9; the offset is "
+     "their weighted average, so they must be >= 0 and sum to 1"),
+    ("window.offset_weights", [0.5] * 3, "window.offset_weights: has shape (3,); the "
+     "window needs (9,)"),
+    ("window.channels", ["f_Fz", 2], "window.channels: must be a list of trace column"),
+    ("cov", 3, "cov: 3 is none of diag, band, full"),
+    ("sigma.2", [1.0], "sigma.2: not a row of 18 numbers"),
+    ("provenance", [1], "provenance: must be an object"),
+])
+def test_a_defect_of_the_model_file_is_named_by_its_key(tmp_path: Path, key: str,
+                                                        value: object, says: str) -> None:
+    """Every defect of a snap model is a ModelError naming the key path and what is wrong,
+    never a model that runs wrong nor a traceback."""
+    data = _edited(_model(tmp_path), key, value)
+    with pytest.raises(ModelError) as info:
+        SnapModel.from_json(data, "m.json")
+    assert info.value.reason.startswith(says), info.value.reason
+    assert str(info.value).startswith("m.json: ")
+
+
+def test_a_missing_key_is_named(tmp_path: Path) -> None:
+    data = json.loads(json.dumps(_model(tmp_path).to_json()))
+    del data["window"]["spacing_s"]
+    with pytest.raises(ModelError, match=r"window\.spacing_s: missing"):
+        SnapModel.from_json(data)
 
 
 def test_detector_fires_on_an_injected_snap_not_on_noise(tmp_path: Path) -> None:

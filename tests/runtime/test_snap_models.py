@@ -71,6 +71,14 @@ def _bad(mutate: str) -> dict[str, Any] | None:
         data["window"]["spacing_s"] = 0.0015
     elif mutate == "sigma":
         data["sigma"] = [[-abs(v) for v in row] for row in data["sigma"]]
+    elif mutate == "mu_nan":
+        data["mu"][4] = float("nan")
+    elif mutate == "weight_inf":
+        data["window"]["offset_weights"][0] = float("inf")
+    elif mutate == "asymmetric":
+        data["sigma"][0][1] = 1e-3
+    elif mutate == "version_true":
+        data["version"] = True
     return data
 
 
@@ -80,6 +88,11 @@ def _bad(mutate: str) -> dict[str, Any] | None:
     ("channel", "the model watches 'f_Mchi', which is no force or moment of this task"),
     ("spacing", "1.5 ms apart, not a whole number of the robot's control periods (1 ms)"),
     ("sigma", "not positive definite"),
+    # check passed each of these and the run watched for a snap it could never detect
+    ("mu_nan", "mu.4: NaN is not a finite number"),
+    ("weight_inf", "window.offset_weights.0: Infinity is not a finite number"),
+    ("asymmetric", "sigma: not symmetric (sigma.0.1 is 0.001 but sigma.1.0 is 0)"),
+    ("version_true", "snap model version true is not supported"),
 ])
 def test_a_model_that_cannot_run_is_an_error_at_the_quoted_path(
         tmp_path: Path, mutate: str, words: str) -> None:
