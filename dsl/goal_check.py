@@ -18,9 +18,17 @@ Stored in the observation model (``ObservationModel.goal_check``), as data: its 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Annotated
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
+
+Real = Annotated[float, Field(strict=True)]
+"""A number of a learned model file: an integer or a float, not a boolean (pydantic's lax
+float takes ``true`` as 1.0). That it is finite is the file reader's check
+(``dsl.json_files.non_finite``)."""
+Count = Annotated[int, Field(strict=True, ge=0)]
+"""A count of a learned model file: an integer >= 0, not ``true`` nor ``3.0``."""
 
 ENVELOPE_SLACK = 0.1
 """How far outside the goal trials' range of a term (as a share of the range's width) a
@@ -39,11 +47,11 @@ class Term(BaseModel):
 
     channel: str
     magnitude: bool = False
-    center: float
-    scale: float = Field(gt=0)
-    weight: float
-    goal_low: float
-    goal_high: float
+    center: Real
+    scale: Annotated[float, Field(strict=True, gt=0)]
+    weight: Real
+    goal_low: Real
+    goal_high: Real
     """The range of the value over the trials that ended in the goal."""
     bounded: bool = False
     """The rule is trusted only within that range (widened by :data:`ENVELOPE_SLACK` of
@@ -73,19 +81,19 @@ class GoalCheck(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     terms: tuple[Term, ...] = Field(min_length=1)
-    intercept: float
-    trials: int = Field(ge=0)
+    intercept: Real
+    trials: Count
     """The trials it was fitted on (those the safety limits stopped are left out)."""
-    goal_trials: int = Field(ge=0)
+    goal_trials: Count
     """Of them, the ones that ended in the goal."""
-    false_in: int = Field(ge=0)
+    false_in: Count
     """Its wrong answers on those trials: said in, not in the goal..."""
-    false_out: int = Field(ge=0)
+    false_out: Count
     """... and said out, in the goal."""
-    cv_false_in: int = Field(ge=0)
+    cv_false_in: Count
     """The same in 10-fold cross-validation (each trial judged by the rule fitted without
     its fold)."""
-    cv_false_out: int = Field(ge=0)
+    cv_false_out: Count
 
     @property
     def channels(self) -> tuple[str, ...]:
@@ -118,4 +126,4 @@ class GoalCheck(BaseModel):
                 and all(t.within(v) for t, v in zip(self.terms, values, strict=True)))
 
 
-__all__ = ["ENVELOPE_SLACK", "GoalCheck", "Term"]
+__all__ = ["ENVELOPE_SLACK", "Count", "GoalCheck", "Real", "Term"]

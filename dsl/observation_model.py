@@ -16,18 +16,21 @@ docs/observation.md.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from dsl.errors import SnapfitError
-from dsl.goal_check import GoalCheck
-from dsl.json_files import JsonFileError, read_json
+from dsl.errors import SnapfitError, validation_words
+from dsl.goal_check import Count, GoalCheck, Real
+from dsl.json_files import JsonFileError, non_finite, read_json
+from dsl.name_suggestions import unknown as unknown_name
+from dsl.versioned import VersionedFileError, check_versioned
 
 OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
 OBSERVATION_MODEL_VERSION: Literal[1] = 1
@@ -35,6 +38,8 @@ STATISTICS = ("mean", "std")
 
 FloatArray = NDArray[np.float64]
 Belief = dict[str, float]
+Probability = Annotated[float, Field(strict=True, ge=0.0)]
+"""A belief's value: a number >= 0 (not a boolean; the designer normalises the sum)."""
 
 
 def state_key(state: str) -> tuple[int, str]:
@@ -71,9 +76,9 @@ class Cluster(_Frozen):
     """One label's Gaussian in the standardised feature space (dimensionless)."""
 
     label: str
-    mean: tuple[float, float]
-    cov: tuple[tuple[float, float], tuple[float, float]]
-    members: int = Field(ge=0)
+    mean: tuple[Real, Real]
+    cov: tuple[tuple[Real, Real], tuple[Real, Real]]
+    members: Count
     majority_next_state: str
 
 
@@ -83,8 +88,8 @@ class TransitionRow(_Frozen):
 
     initial_state: str
     next_state: str
-    trials: int = Field(ge=1)
-    label_counts: dict[str, int]
+    trials: Annotated[int, Field(strict=True, ge=1)]
+    label_counts: dict[str, Count]
     majority_label: str
 
 
@@ -92,21 +97,21 @@ class ElementObservation(_Frozen):
     """Everything learned about one element; see the module docstring."""
 
     features: tuple[Feature, Feature]
-    feature_scores: dict[str, float]
+    feature_scores: dict[str, Real]
     """The selection criterion of every candidate pair, ``"f1 + f2"`` -> score (see docs)."""
     criterion: str
-    center: tuple[float, float]
+    center: tuple[Real, Real]
     """Standardisation: the features' means over the element's trials (SI)."""
-    scale: tuple[float, float]
+    scale: tuple[Real, Real]
     """Standardisation: the features' standard deviations (SI; 1 where a feature is constant)."""
     clusters: tuple[Cluster, ...] = Field(min_length=1)
-    distinction_rate: float = Field(ge=0.0, le=1.0)
-    distinction_by_k: dict[str, float]
+    distinction_rate: Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
+    distinction_by_k: dict[str, Real]
     transitions: tuple[TransitionRow, ...] = Field(min_length=1)
     confusion_labels: tuple[str, ...]
-    confusion: tuple[tuple[int, ...], ...]
+    confusion: tuple[tuple[Count, ...], ...]
     """Leave-one-out confusion: row = the trial's cluster, column = the predicted label."""
-    loocv_accuracy: float = Field(ge=0.0, le=1.0)
+    loocv_accuracy: Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
 
     @model_validator(mode="after")
     def _consistent(self) -> ElementObservation:
@@ -143,10 +148,12 @@ class ObservationModel(_Frozen):
     version: Literal[1] = OBSERVATION_MODEL_VERSION
     task: str
     channels: tuple[str, ...]
-    sample_period_s: float = Field(gt=0)
+    sample_period_s: Annotated[float, Field(strict=True, gt=0)]
     goal: str
-    initial_belief: dict[str, float]
-    """The measured initial concept (state -> probability; empty when the dataset had none)."""
+    initial_belief: dict[str, Probability]
+    """The measured initial concept (state -> probability; empty when the dataset had none).
+    Its states are ones the trials started from, or the goal; it need not sum to 1 (the
+    designer normalises it), but a belief that is not empty holds some mass."""
     elements: dict[str, ElementObservation] = Field(min_length=1)
     provenance: dict[str, str | int | float]
     goal_check: GoalCheck | None = None
@@ -175,47 +182,88 @@ def load(path: Path) -> ObservationModel:
         raise ObservationModelError(str(path), f"cannot be read ({e.strerror})") from None
     except JsonFileError as e:
         raise ObservationModelError(str(path), str(e)) from None
-    if not isinstance(data, dict) or data.get("format") != OBSERVATION_MODEL_FORMAT:
-        raise ObservationModelError(str(path), f"not a {OBSERVATION_MODEL_FORMAT} document")
-    if data.get("version") != OBSERVATION_MODEL_VERSION:
-        raise ObservationModelError(str(path), f"version {data.get('version')!r}; this "
-                                    f"snapfit reads version {OBSERVATION_MODEL_VERSION}")
+    try:
+        data = check_versioned(data, OBSERVATION_MODEL_FORMAT, OBSERVATION_MODEL_VERSION,
+                               "an observation model", "assembly-run learn observation")
+    except VersionedFileError as e:
+        raise ObservationModelError(str(path), e.reason) from None
+    problem = non_finite(data)  # pydantic takes NaN and Infinity as floats
+    if problem is not None:
+        raise ObservationModelError(str(path), problem)
     try:
         model = ObservationModel.model_validate(data)
     except ValidationError as e:
-        err = e.errors()[0]
-        where = ".".join(str(p) for p in err["loc"])
-        raise ObservationModelError(str(path), f"{where}: {err['msg']}") from None
+        raise ObservationModelError(str(path), _validation_words(e)) from None
     problem = _unusable(model)
     if problem is not None:
         raise ObservationModelError(str(path), problem)
     return model
 
 
+def _validation_words(e: ValidationError) -> str:
+    """``key.path: what pydantic says, not the value written`` for the first error (the
+    value only when it is one number, word or boolean: a missing key has none)."""
+    err = e.errors()[0]
+    where = ".".join(str(p) for p in err["loc"])
+    got = err.get("input")
+    scalar = got is None or isinstance(got, bool | int | float | str)
+    shown = f", not {json.dumps(got)[:40]}" if scalar and err["type"] != "missing" else ""
+    return f"{where}: {validation_words(err)}{shown}"
+
+
 def _unusable(model: ObservationModel) -> str | None:
-    """What keeps a well-formed model from classifying (``key.path: why``), or None: a
-    feature of a channel the model does not record, a centre, scale or cluster mean that
-    is not finite, a covariance that is not symmetric positive definite (the Mahalanobis
-    distance solves with it; a singular one failed the run, after check passed)."""
+    """What keeps a well-formed model from classifying or planning (``key.path: why``), or
+    None: a feature of a channel the model does not record, a covariance that is not
+    symmetric positive definite (the Mahalanobis distance solves with it; a singular one
+    failed the run, after check passed), label counts that are not one per trial of their
+    transition, an initial belief on a state no trial started from (the designer counted
+    it lost, silently) or with no mass. (Every number is finite: :func:`load` refused a
+    NaN or an infinity before, and the element's own validator a scale that is not > 0.)"""
+    problem = _belief_problem(model)
+    if problem is not None:
+        return problem
     for name, el in model.elements.items():
         for i, f in enumerate(el.features):
             if f.channel not in model.channels:
                 return (f"elements.{name}.features.{i}.channel: {f.channel!r} is not one of "
                         f"the model's channels ({', '.join(model.channels)})")
-        if not (np.all(np.isfinite(el.center)) and np.all(np.isfinite(el.scale))
-                and min(el.scale) > 0):
-            return f"elements.{name}: center and scale must be finite, scale > 0"
         for j, c in enumerate(el.clusters):
             cov = np.asarray(c.cov, dtype=float)
             where = f"elements.{name}.clusters.{j}"
-            if not np.all(np.isfinite(c.mean)) or not np.all(np.isfinite(cov)):
-                return f"{where}: mean and cov must be finite"
             if not np.allclose(cov, cov.T, rtol=1e-9, atol=0.0):
                 return f"{where}.cov: not symmetric"
             try:
                 np.linalg.cholesky(cov)
             except np.linalg.LinAlgError:
                 return f"{where}.cov: not positive definite (a Mahalanobis distance needs one)"
+        for j, row in enumerate(el.transitions):
+            counted = sum(row.label_counts.values())
+            if counted != row.trials:
+                return (f"elements.{name}.transitions.{j}.label_counts: count {counted} "
+                        f"labels for {row.trials} trials (each trial's left-out label is "
+                        "counted once: they must sum to trials)")
+    return None
+
+
+def _belief_problem(model: ObservationModel) -> str | None:
+    """What is wrong with the model's initial concept (``initial_belief``), or None.
+
+    The designer (``learn.tree_design.design``) normalises it, so its sum need not be 1;
+    but a state in it must be one the trials started from, or the goal: mass anywhere
+    else is a dead end it counts as lost (a misspelt ``S44`` for ``S4`` planned a tree
+    for the rest, silently)."""
+    belief = model.initial_belief
+    known = sorted({s for el in model.elements.values() for s in el.initial_states}
+                   | {model.goal}, key=state_key)
+    for state in belief:
+        if state not in known:
+            return (f"initial_belief.{state}: "
+                    + unknown_name("state", state, known, "the states the trials started "
+                                   "from (and the goal)"))
+    if belief and sum(belief.values()) <= 0:
+        return ("initial_belief: every probability is 0; give the states their "
+                "probabilities (the designer normalises the sum), or {} for no initial "
+                "concept")
     return None
 
 

@@ -95,7 +95,7 @@ def test_a_bad_model_file_is_named_with_the_key(fitted: om.ObservationModel,
     (lambda d: d["clusters"][0].update(cov=[[1.0, 0.5], [0.2, 1.0]]),
      r"clusters\.0\.cov: not symmetric"),
     (lambda d: d["clusters"][0].update(mean=[float("nan"), 0.0]),
-     r"clusters\.0: mean and cov must be finite"),
+     r"clusters\.0\.mean\.0: NaN is not a finite number"),
     (lambda d: d["features"][0].update(channel="Nope"),
      r"features\.0\.channel: 'Nope' is not one of the model's channels"),
 ])
@@ -108,6 +108,72 @@ def test_a_model_that_cannot_classify_is_refused_when_read(
     (tmp_path / "bad.json").write_text(json.dumps(data))
     with pytest.raises(om.ObservationModelError, match=r"elements\.Downward\." + says):
         om.load(tmp_path / "bad.json")
+
+
+def _row(d: dict[str, Any]) -> dict[str, Any]:
+    """Downward's first transition (S1 -> S1, 8 trials, {"c1": 8})."""
+    row: dict[str, Any] = d["elements"]["Downward"]["transitions"][0]
+    assert row["trials"] == 8 and row["label_counts"] == {"c1": 8}
+    return row
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    # JSON true == 1 in Python: each of these read as the number it is not
+    (lambda d: d.update(version=True), "observation model version true is not supported "
+     "(this snapfit reads version 1): remake it with `assembly-run learn observation`"),
+    (lambda d: _row(d).update(trials=True),
+     "elements.Downward.transitions.0.trials: Input should be a valid integer, not true"),
+    (lambda d: d["elements"]["Downward"].update(center=[True, 0.0]),
+     "elements.Downward.center.0: Input should be a valid number, not true"),
+    # counts are of trials: a negative one made P(label) negative, and the designer and
+    # the runtime's belief went on with it
+    (lambda d: _row(d)["label_counts"].update(c1=-8), "elements.Downward.transitions.0."
+     "label_counts.c1: Input should be greater than or equal to 0, not -8"),
+    (lambda d: _row(d)["label_counts"].update(c1=12), "elements.Downward.transitions.0."
+     "label_counts: count 12 labels for 8 trials (each trial's left-out label is counted "
+     "once: they must sum to trials)"),
+    # NaN and Infinity anywhere: pydantic takes them as floats
+    (lambda d: d["initial_belief"].update(S1=float("nan")),
+     "initial_belief.S1: NaN is not a finite number"),
+    (lambda d: d["initial_belief"].update(S1=float("inf")),
+     "initial_belief.S1: Infinity is not a finite number"),
+    (lambda d: d.update(sample_period_s=float("inf")),  # was a crash of check (exit 3)
+     "sample_period_s: Infinity is not a finite number"),
+    (lambda d: d["elements"]["Left"]["scale"].__setitem__(1, float("-inf")),
+     "elements.Left.scale.1: -Infinity is not a finite number"),
+    (lambda d: d["initial_belief"].update(S1=-0.25),
+     "initial_belief.S1: Input should be greater than or equal to 0, not -0.25"),
+    # the designer counted the mass of a state no trial started from as lost, silently
+    (lambda d: d["initial_belief"].update(S44=0.25),
+     "initial_belief.S44: unknown state 'S44' (did you mean 'S4'?); the states the trials "
+     "started from (and the goal) are S1, S2, S4, S7, S8, S12, S18"),
+    (lambda d: d.update(initial_belief={"S1": 0.0, "S2": 0}),
+     "initial_belief: every probability is 0; give the states their probabilities (the "
+     "designer normalises the sum), or {} for no initial concept"),
+])
+def test_a_defect_of_the_model_file_is_refused_by_its_key(
+        fitted: om.ObservationModel, tmp_path: Path, edit: Any, says: str) -> None:
+    """A learned model is user data: every defect is an ObservationModelError naming the
+    file and the key path, read before anything runs (check passed each of these)."""
+    data = json.loads(fitted.model_dump_json())
+    edit(data)
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError) as info:
+        om.load(tmp_path / "bad.json")
+    assert info.value.path == str(tmp_path / "bad.json")
+    assert info.value.reason == says
+
+
+def test_an_initial_belief_that_does_not_sum_to_1_is_read_as_weights(
+        fitted: om.ObservationModel, tmp_path: Path) -> None:
+    """The designer normalises the initial concept (learn.tree_design.design), so weights
+    that do not sum to 1 are read as they are, and an empty one is no concept."""
+    data = json.loads(fitted.model_dump_json())
+    for belief in ({"S1": 2.0, "S4": 2.0, "S18": 1.0}, {}):
+        data["initial_belief"] = belief
+        path = tmp_path / f"m{len(belief)}.json"
+        path.write_text(json.dumps(data))
+        assert om.load(path).initial_belief == belief
 
 
 def test_ward_agrees_with_scipy() -> None:
