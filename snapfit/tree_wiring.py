@@ -8,7 +8,10 @@ designer run online (``learn.tree_design.replan(model, belief, depth)``; the run
 not import learn, so the hook is wired here). For the peg scene the router also gets the
 kinematic sense (``snapfit.pose_sense``: the belief over contact state and part pose, and
 the goal test, from the measured pose). A missing or unreadable model is bad input
-(exit 2), said once, before the run, at the tree's position.
+(exit 2), said once, before the run, at the tree's position; so is a tree the model does
+not fit, at the name: a branch label the model does not give its element (the classifier
+never says it, so the branch is never taken), a state of the tree's belief no trial
+started from (the router's belief drops it).
 """
 
 from __future__ import annotations
@@ -21,9 +24,11 @@ from typing import Any
 import numpy as np
 
 from dsl import observation_model as om
-from dsl.errors import Diagnostic, TaskFileError
+from dsl.builder.caller import source_line
+from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.file_paths import beside_task
 from dsl.model import Task
+from dsl.name_suggestions import did_you_mean, listing, unknown
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
 from runtime.tree import Replanner, TreeRouter
@@ -70,7 +75,57 @@ def observation_model(task: Task) -> om.ObservationModel:
     if missing:
         raise _refuse(task, f"the observation model {path.name} has no trials of the "
                       f"task's elements {', '.join(missing)}")
+    problems = _unfit(task, model, path.name)
+    if problems:
+        raise TaskFileError(problems)
     return model
+
+
+def _at(task: Task, key_path: str) -> SourcePos | None:
+    """Where the name of ``key_path`` is written (a branch's label, a belief's state)."""
+    source = task.source_map
+    found = (source.keys.get(key_path) or source.find(key_path)) if source is not None else None
+    return found or (task.tree.pos if task.tree is not None else task.pos)
+
+
+def _branches(node: TreeNode, path: str) -> list[tuple[str, TreeNode, str]]:
+    """(label, decision node, key path of the branch) of every branch under ``node``."""
+    out = []
+    for label, child in node.branches.items():
+        sub = f"{path}.branches.{label}"
+        out += [(label, node, sub), *_branches(child, sub)]
+    return out
+
+
+def _unfit(task: Task, model: om.ObservationModel, name: str) -> list[Diagnostic]:
+    """Each state of the tree's initial belief no trial of the model started from (nor its
+    goal), then each branch label the model does not give its node's element: in file
+    order, the belief being written before the nodes."""
+    assert task.tree is not None
+    out: list[Diagnostic] = []
+    known = sorted({s for el in model.elements.values() for s in el.initial_states}
+                   | {model.goal}, key=om.state_key)
+    for state in task.tree.initial_belief:
+        if state not in known:
+            key_path = f"tree.initial_belief.{state}"
+            pos = _at(task, key_path)
+            out.append(Diagnostic(
+                unknown("state", state, known, f"the states the trials of {name} started "
+                        "from (and its goal)"), pos, key_path, source_line=source_line(pos),
+                hint="the tree's belief follows the model's transitions; mass on a state no "
+                     "trial started from is dropped"))
+    for label, node, key_path in _branches(task.tree.root, "tree.root"):
+        element = model.elements.get(node.element or "")
+        if element is not None and label not in element.labels:
+            pos = _at(task, key_path)
+            out.append(Diagnostic(
+                f"unknown label '{label}' of {node.element}{did_you_mean(label, element.labels)}"
+                f"; {node.element}'s labels in {name} are {listing(element.labels)}", pos,
+                key_path, source_line=source_line(pos),
+                hint="a branch's label is a cluster the observation model gives the element "
+                     "(assembly-run design writes the tree with them): the classifier never "
+                     "says another, so that branch is never taken"))
+    return out
 
 
 def model_classifier(model: om.ObservationModel) -> Classifier:

@@ -99,6 +99,12 @@ class Builder(Collector):
         model lacks) is shown at the name, as YAML shows it at its value, not its key."""
         self.out.source.values[path] = self.pos(item)
 
+    def mark_key(self, path: str, item: Item) -> None:
+        """Record that ``path``'s key is the name at ``item`` (a tree branch's label, a
+        belief's state): a problem with the name found after the load (a label the
+        observation model lacks) is shown at it, as YAML shows it at its key."""
+        self.out.source.keys[path] = self.pos(item)
+
     def choice(self, tok: Token, choices: list[str], what: str, path: str) -> str:
         """``tok`` must be one of ``choices``; else an error with a suggestion."""
         word = str(tok)

@@ -39,6 +39,7 @@ def _node(b: Builder, tree: Tree[Token], path: str) -> TreeNode:
         assert isinstance(label_tok, Token)
         label = b.text_of(label_tok)
         sub = f"{path}.branches.{label}"
+        b.mark_key(sub, label_tok)
         try:
             if label in branches:
                 raise b.fail(label_tok, f"branch '{label}' is given twice in the node of "
@@ -74,6 +75,7 @@ def read_tree(b: Builder, tree: Tree[Token]) -> TaskTree:
             state, prob = item.children
             if str(state) in belief:
                 raise b.fail(state, f"belief of '{state}' is given twice", "tree.initial_belief")
+            b.mark_key(f"tree.initial_belief.{state}", state)
             belief[str(state)] = float(str(prob))
     if belief:
         b.mark("tree.initial_belief", subtrees(tree, "belief")[0], anchor=False)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -25,6 +26,7 @@ from snapfit.prepare.elements import element_state as trial_state
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode
 from snapfit.tree_wiring import observation_model
+from tests.paths import beside_task_models
 
 ROOT = Path(__file__).resolve().parents[2]
 PEG_TREE = ROOT / "tasks" / "peg_in_hole.task"
@@ -165,6 +167,48 @@ def test_an_unreadable_observation_model_is_bad_input(tmp_path: Path,
     err = capsys.readouterr().err
     assert "the observation model is unusable" in err and "version 99" in err
     assert f"{copy}:" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda m: m["initial_belief"].update(S4=float("nan")),
+     "initial_belief.S4: NaN is not a finite number"),
+    (lambda m: m.update(version=True), "observation model version true is not supported"),
+    (lambda m: m["elements"]["Downward"]["transitions"][0]["label_counts"].update(c3=-13),
+     "elements.Downward.transitions.0.label_counts.c3: Input should be greater than or "
+     "equal to 0, not -13"),
+])
+def test_a_model_defect_is_bad_input_with_its_key_path(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: Any, says: str) -> None:
+    """check passed each (and run ran the tree on it): now exit 2, the file and key named."""
+    (tmp_path / "models").mkdir()
+    model = json.loads((ROOT / "tasks" / "models" / "peg_observation.json").read_text())
+    edit(model)
+    (tmp_path / "models" / "peg_observation.json").write_text(json.dumps(model))
+    copy = tmp_path / "peg_in_hole.task"
+    copy.write_text(PEG_TREE.read_text())
+    assert main(["check", str(copy)]) == 2
+    err = capsys.readouterr().err
+    assert f"{tmp_path / 'models' / 'peg_observation.json'}: {says}" in err, err
+    assert "Traceback" not in err
+
+
+def test_a_branch_label_the_model_lacks_is_bad_input_at_its_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A misspelt label was a branch never taken, and check said ok: now check and run
+    exit 2 at the label's line and column, before any physics."""
+    text = PEG_TREE.read_text()
+    old = "        c1 -> Downward:\n            c2 -> success"
+    assert old in text
+    copy = beside_task_models(tmp_path) / "peg_in_hole.task"
+    copy.write_text(text.replace(old, "        c1 -> Downward:\n            c22 -> success", 1))
+    line = text[:text.index(old)].count("\n") + 2
+    for command in (["check", str(copy)], ["run", str(copy), "--out", str(tmp_path / "r")]):
+        assert main(command) == 2
+        err = capsys.readouterr().err
+        assert f"{copy}:{line}:13: error: unknown label 'c22' of Downward (did you mean " \
+               "'c2'?)" in err, err
+        assert "Traceback" not in err
+    assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
 
 
 @pytest.mark.parametrize("weights", [(1.0, 1.0), (0.0, 1.0)])
