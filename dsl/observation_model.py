@@ -152,13 +152,24 @@ class ObservationModel(_Frozen):
     goal: str
     initial_belief: dict[str, Probability]
     """The measured initial concept (state -> probability; empty when the dataset had none).
-    Its states are ones the trials started from, or the goal; it need not sum to 1 (the
-    designer normalises it), but a belief that is not empty holds some mass."""
+    Its states are ones the model names (:attr:`states`); it need not sum to 1 (the designer
+    normalises it), but a belief that is not empty holds some mass."""
     elements: dict[str, ElementObservation] = Field(min_length=1)
     provenance: dict[str, str | int | float]
     goal_check: GoalCheck | None = None
     """The sensed test of the goal (``dsl.goal_check``); a model learned before it had
     none, and its tree's verdict is then its leaf's."""
+
+    @property
+    def states(self) -> list[str]:
+        """Every contact state the model names (its trials' starts and ends, and the goal),
+        in :func:`state_key` order: a state outside them is one the model knows nothing of.
+        Those no trial started from (``aborted``, a state without a recipe) are dead ends
+        the designer counts as lost, and the router's belief drops."""
+        named = {self.goal}
+        for el in self.elements.values():
+            named |= {s for r in el.transitions for s in (r.initial_state, r.next_state)}
+        return sorted(named, key=state_key)
 
     def element(self, name: str) -> ElementObservation:
         try:
@@ -216,10 +227,10 @@ def _unusable(model: ObservationModel) -> str | None:
     None: a feature of a channel the model does not record, a covariance that is not
     symmetric positive definite (the Mahalanobis distance solves with it; a singular one
     failed the run, after check passed), label counts that are not one per trial of their
-    transition, an initial belief on a state no trial started from (the designer counted
+    transition, an initial belief on a state the model does not name (the designer counted
     it lost, silently) or with no mass. (Every number is finite: :func:`load` refused a
     NaN or an infinity before, and the element's own validator a scale that is not > 0.)"""
-    problem = _belief_problem(model)
+    problem = belief_problem(model, model.initial_belief, "initial_belief")
     if problem is not None:
         return problem
     for name, el in model.elements.items():
@@ -245,25 +256,22 @@ def _unusable(model: ObservationModel) -> str | None:
     return None
 
 
-def _belief_problem(model: ObservationModel) -> str | None:
-    """What is wrong with the model's initial concept (``initial_belief``), or None.
-
-    The designer (``learn.tree_design.design``) normalises it, so its sum need not be 1;
-    but a state in it must be one the trials started from, or the goal: mass anywhere
-    else is a dead end it counts as lost (a misspelt ``S44`` for ``S4`` planned a tree
-    for the rest, silently)."""
-    belief = model.initial_belief
-    known = sorted({s for el in model.elements.values() for s in el.initial_states}
-                   | {model.goal}, key=state_key)
+def belief_problem(model: ObservationModel, belief: Belief, key: str) -> str | None:
+    """What is wrong with ``belief`` over the states of ``model`` (``key``: its key path,
+    ``initial_belief``), or None: a state the model does not name (:attr:`~ObservationModel.
+    states`: a misspelt ``S44`` for ``S4``, whose mass the designer counted as lost and the
+    router dropped, silently), or, when not empty, no mass at all. A state it names that no
+    trial started from is a dead end the designer reports; and the sum need not be 1 (the
+    designer normalises it)."""
+    known = model.states
     for state in belief:
         if state not in known:
-            return (f"initial_belief.{state}: "
-                    + unknown_name("state", state, known, "the states the trials started "
-                                   "from (and the goal)"))
+            return (f"{key}.{state}: " + unknown_name(
+                "state", state, known, "the states the model names (its trials' starts and "
+                "ends, and the goal)"))
     if belief and sum(belief.values()) <= 0:
-        return ("initial_belief: every probability is 0; give the states their "
-                "probabilities (the designer normalises the sum), or {} for no initial "
-                "concept")
+        return (f"{key}: every probability is 0; give the states their probabilities (the "
+                "designer normalises the sum), or {} for no initial concept")
     return None
 
 

@@ -25,6 +25,7 @@ from dsl.observation_model import (
     FloatArray,
     ObservationModel,
     TransitionRow,
+    belief_problem,
     state_key,
 )
 from learn.errors import ModelError
@@ -296,4 +297,10 @@ def fit_observation_model(data: Dataset, goal: str = "S18",
         provenance={"dataset": data.path, "trials": len(data.trials),
                     "rows_left_out": data.left_out,
                     "covariance_floor": COVARIANCE_FLOOR, "initial_belief": source})
+    # A concept on a state the trials never name (--initial-belief S44=1 for S4) would be
+    # written, and refused by every reader of the model.
+    problem = belief_problem(model, belief, "--initial-belief" if source == "given"
+                             else "initial_concept")
+    if problem is not None:
+        raise ModelError(data.path, problem)
     return model, fits

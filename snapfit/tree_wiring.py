@@ -10,8 +10,8 @@ kinematic sense (``snapfit.pose_sense``: the belief over contact state and part 
 the goal test, from the measured pose). A missing or unreadable model is bad input
 (exit 2), said once, before the run, at the tree's position; so is a tree the model does
 not fit, at the name: a branch label the model does not give its element (the classifier
-never says it, so the branch is never taken), a state of the tree's belief no trial
-started from (the router's belief drops it).
+never says it, so the branch is never taken), a state of the tree's belief the model
+does not name (a misspelt one, whose mass the router's belief dropped).
 """
 
 from __future__ import annotations
@@ -98,22 +98,23 @@ def _branches(node: TreeNode, path: str) -> list[tuple[str, TreeNode, str]]:
 
 
 def _unfit(task: Task, model: om.ObservationModel, name: str) -> list[Diagnostic]:
-    """Each state of the tree's initial belief no trial of the model started from (nor its
-    goal), then each branch label the model does not give its node's element: in file
-    order, the belief being written before the nodes."""
+    """Each state of the tree's initial belief the model does not name
+    (:attr:`~dsl.observation_model.ObservationModel.states`), then each branch label the
+    model does not give its node's element: in file order, the belief being written before
+    the nodes."""
     assert task.tree is not None
     out: list[Diagnostic] = []
-    known = sorted({s for el in model.elements.values() for s in el.initial_states}
-                   | {model.goal}, key=om.state_key)
+    known = model.states
     for state in task.tree.initial_belief:
         if state not in known:
             key_path = f"tree.initial_belief.{state}"
             pos = _at(task, key_path)
             out.append(Diagnostic(
-                unknown("state", state, known, f"the states the trials of {name} started "
-                        "from (and its goal)"), pos, key_path, source_line=source_line(pos),
-                hint="the tree's belief follows the model's transitions; mass on a state no "
-                     "trial started from is dropped"))
+                unknown("state", state, known, f"the states {name} names (its trials' "
+                        "starts and ends, and the goal)"), pos, key_path,
+                source_line=source_line(pos),
+                hint="the tree's belief follows the model's transitions; the mass of a state "
+                     "it does not name is dropped"))
     for label, node, key_path in _branches(task.tree.root, "tree.root"):
         element = model.elements.get(node.element or "")
         if element is not None and label not in element.labels:

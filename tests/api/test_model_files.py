@@ -123,14 +123,14 @@ def test_a_yaml_trees_unknown_label_is_refused_at_its_key(tmp_path: Path) -> Non
     ("task", "    belief S0 1\n", "    belief S0 0.5, S99 0.5\n", "S99 0.5"),
     ("yaml", "    S0: 1.0\n", "    S00: 1.0\n", "S00: 1.0"),
 ])
-def test_a_tree_belief_on_a_state_the_model_never_started_from_is_refused(
+def test_a_tree_belief_on_a_state_the_model_does_not_name_is_refused(
         tmp_path: Path, syntax: str, old: str, new: str, word: str) -> None:
-    """The router's belief follows the model's transitions and drops mass on a state no
-    trial started from: a misspelt state in the tree's belief was lost, silently."""
+    """The router's belief follows the model's transitions and drops mass on a state the
+    model does not name: a misspelt state in the tree's belief was lost, silently."""
     (d,) = _tree_problems(tmp_path, syntax, [(old, new)])
     name = word.split()[0].rstrip(":")
     assert d.message.startswith(f"unknown state '{name}' (did you mean '{name[:2]}'?); "
-                                "the states the trials of peg_observation.json started "
-                                "from (and its goal) are S0, S1, "), d.message
+                                "the states peg_observation.json names (its trials' starts "
+                                "and ends, and the goal) are S0, S1, "), d.message
     assert d.key_path == f"tree.initial_belief.{name}"
     _at_word(d, word)

@@ -143,10 +143,10 @@ def _row(d: dict[str, Any]) -> dict[str, Any]:
      "elements.Left.scale.1: -Infinity is not a finite number"),
     (lambda d: d["initial_belief"].update(S1=-0.25),
      "initial_belief.S1: Input should be greater than or equal to 0, not -0.25"),
-    # the designer counted the mass of a state no trial started from as lost, silently
+    # the designer counted the mass of a state the model does not name as lost, silently
     (lambda d: d["initial_belief"].update(S44=0.25),
-     "initial_belief.S44: unknown state 'S44' (did you mean 'S4'?); the states the trials "
-     "started from (and the goal) are S1, S2, S4, S7, S8, S12, S18"),
+     "initial_belief.S44: unknown state 'S44' (did you mean 'S4'?); the states the model "
+     "names (its trials' starts and ends, and the goal) are S1, S2, S4, S7, S8, S12, S18"),
     (lambda d: d.update(initial_belief={"S1": 0.0, "S2": 0}),
      "initial_belief: every probability is 0; give the states their probabilities (the "
      "designer normalises the sum), or {} for no initial concept"),
@@ -174,6 +174,19 @@ def test_an_initial_belief_that_does_not_sum_to_1_is_read_as_weights(
         path = tmp_path / f"m{len(belief)}.json"
         path.write_text(json.dumps(data))
         assert om.load(path).initial_belief == belief
+
+
+def test_an_initial_belief_on_a_dead_end_the_model_names_is_read(
+        fitted: om.ObservationModel, tmp_path: Path) -> None:
+    """A state trials ended in but none started from (``aborted``, a state without a
+    recipe) is a dead end the designer counts as lost and reports: the concept measured by
+    the preparation may hold one, so it is not refused."""
+    data = json.loads(fitted.model_dump_json())
+    _row(data)["next_state"] = "aborted"
+    data["initial_belief"] = {"S1": 0.9, "aborted": 0.1}
+    (tmp_path / "m.json").write_text(json.dumps(data))
+    model = om.load(tmp_path / "m.json")
+    assert "aborted" in model.states and "aborted" not in model.elements["Downward"].initial_states
 
 
 def test_ward_agrees_with_scipy() -> None:
@@ -239,6 +252,10 @@ def test_the_initial_concept_comes_from_the_header_else_from_s0(tmp_path: Path) 
     assert model.initial_belief == {"S0": 1.0}
     model, _ = fit_observation_model(read_dataset(path), initial_belief={"S4": 1.0})
     assert model.initial_belief == {"S4": 1.0} and model.provenance["initial_belief"] == "given"
+    # a concept on a state the trials never name was written, and refused by every reader
+    with pytest.raises(ModelError, match=r"--initial-belief\.S44: unknown state 'S44' "
+                       r"\(did you mean 'S4'\?\)"):
+        fit_observation_model(read_dataset(path), initial_belief={"S44": 1.0})
 
 
 def test_the_preparations_own_rows_and_concept_are_read(tmp_path: Path) -> None:
