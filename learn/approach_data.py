@@ -13,7 +13,6 @@ Offline: the sweep folder is data (``sweep.json``, ``runs/<seed>/summary.json`` 
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,7 +24,7 @@ from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.json_files import read_json
 from dsl.load import load_text
 from learn.errors import ApproachDataError
-from learn.run_summary import summary_problem
+from learn.traces import load_run
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
 # First contact shows as a step in the raw (unfiltered) wrist force: above this departure
@@ -101,23 +100,6 @@ def searches_of(task: m.Task) -> list[Search]:
     return found
 
 
-def _read_trace(path: Path) -> dict[str, np.ndarray]:
-    with path.open(encoding="utf-8", newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        raise ApproachDataError(path, "the trace has no rows")
-    cols: dict[str, np.ndarray] = {}
-    for key in rows[0]:
-        if key in ("state_name",):
-            cols[key] = np.array([r[key] for r in rows])
-        else:
-            try:
-                cols[key] = np.array([float(r[key]) for r in rows])
-            except (TypeError, ValueError):
-                continue
-    return cols
-
-
 def impact_force(raw: np.ndarray, window: int = IMPACT_WINDOW_TICKS) -> float | None:
     """The raw force step at first contact along the search [N], or None if none is seen.
 
@@ -147,38 +129,35 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], lis
     contacts = {s.state: Contacts(s) for s in searches}
     run_dirs = sorted((p for p in (root / "runs").glob("*") if p.is_dir()),
                       key=lambda p: int(p.name) if p.name.isdigit() else -1)
+    # The columns the contacts are read from: each search's output, its raw force axis.
+    channels = tuple(dict.fromkeys(
+        [f"y_{s.output}" for s in searches]
+        + [_RAW_AXIS[s.output] for s in searches if s.output in _RAW_AXIS]))
     seeds: list[int] = []
     for run in run_dirs:
-        trace_path = run / "trace.csv"
-        try:
-            summary = read_json(run / "summary.json")
-        except FileNotFoundError:
+        if not (run / "summary.json").exists():
             continue  # a run a killed sweep never finished
-        except (OSError, ValueError) as e:
-            raise ApproachDataError(run / "summary.json", f"unreadable ({e})") from None
-        if (problem := summary_problem(summary, verdict=False)) is not None:
-            raise ApproachDataError(run / "summary.json", problem)
-        if not trace_path.is_file():
-            raise ApproachDataError(run, "no trace.csv: sweep with --traces")
-        trace: dict[str, np.ndarray] | None = None
-        seeds.append(int(summary["seed"]))
-        for st in summary.get("states", []):
+        # learn.traces reads every run file the way learn snap does: a defect is a
+        # ModelError naming the file, and the key, or the column and line.
+        rt = load_run(run, channels)
+        trace = dict(zip(channels, rt.channels, strict=True))
+        time_s = rt.time_s
+        seeds.append(rt.seed)
+        for st in rt.summary.get("states", []):
             c = contacts.get(st.get("name", ""))
             if c is None or st.get("exit") != c.search.guard:
                 continue  # not a search, or it ended otherwise (timeout, position, fail)
-            if trace is None:
-                trace = _read_trace(trace_path)
             t_end = float(st["t_end_s"])
-            i = int(np.searchsorted(trace["time_s"], t_end - 1e-9))
-            i = min(i, len(trace["time_s"]) - 1)
-            c.seeds.append(int(summary["seed"]))
+            i = int(np.searchsorted(time_s, t_end - 1e-9))
+            i = min(i, len(time_s) - 1)
+            c.seeds.append(rt.seed)
             y = trace[f"y_{c.search.output}"]
             c.points.append(float(y[i]))
-            c.starts.append(float(y[int(np.searchsorted(trace["time_s"],
+            c.starts.append(float(y[int(np.searchsorted(time_s,
                                                         float(st["t_start_s"]) - 1e-9))]))
-            in_state = (trace["time_s"] >= float(st["t_start_s"])) & (trace["time_s"] <= t_end)
+            in_state = (time_s >= float(st["t_start_s"])) & (time_s <= t_end)
             axis = _RAW_AXIS.get(c.search.output)
-            if axis is not None and axis in trace:
+            if axis is not None:
                 f = impact_force(trace[axis][in_state])
                 if f is not None:
                     c.impacts.append(f)

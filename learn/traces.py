@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +30,8 @@ RUN_FILES = ("summary.json", "trace.json", "trace.csv")
 @dataclass(frozen=True)
 class RunTrace:
     """One run: ``time_s`` [s], the asked ``channels`` (rows: channel, columns: tick), the
-    state name per tick, and ``snap_time_s``: the simulator's ground-truth snap (None if none)."""
+    state name per tick, ``snap_time_s``: the simulator's ground-truth snap (None if none),
+    and the summary it came with."""
 
     seed: int
     time_s: FloatArray
@@ -38,6 +39,8 @@ class RunTrace:
     states: tuple[str, ...]
     state_index: NDArray[np.int64]
     snap_time_s: float | None
+    summary: dict[str, Any] = field(default_factory=dict)
+    """The run's ``summary.json`` as read (checked by :func:`learn.run_summary.summary_problem`)."""
 
 
 def _short(value: Any) -> str:
@@ -62,8 +65,9 @@ def _read(path: Path, what: str, missing: str = "no such file") -> Any:
         raise ModelError(path, str(e)) from None
 
 
-def _summary(run_dir: Path) -> tuple[int, float | None]:
-    """The seed and the true snap time [s] (None: no snap) of ``run_dir/summary.json``."""
+def _summary(run_dir: Path) -> tuple[int, float | None, dict[str, Any]]:
+    """The seed, the true snap time [s] (None: no snap) and the whole of
+    ``run_dir/summary.json``."""
     path = run_dir / "summary.json"
     if not path.exists() and not path.is_symlink():
         raise ModelError(path, "no such file: the run has a trace but no summary, so it did "
@@ -77,7 +81,7 @@ def _summary(run_dir: Path) -> tuple[int, float | None]:
                              or not math.isfinite(snap)):
         raise ModelError(path, f"sim_truth.snap_time_s: not a finite number or null (got "
                          f"{_short(snap)})")
-    return int(summary["seed"]), None if snap is None else float(snap)
+    return int(summary["seed"]), None if snap is None else float(snap), summary
 
 
 def _names(meta: dict[str, Any], key: str, path: Path) -> list[str]:
@@ -172,7 +176,7 @@ def _check_column(path: Path, name: str, values: FloatArray, states: int) -> Non
 
 def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
     """Read one ``runs/<seed>`` folder: the ``time_s``, ``state`` and ``channels`` columns."""
-    seed, snap = _summary(run_dir)
+    seed, snap, summary = _summary(run_dir)
     meta_path, csv_path = run_dir / "trace.json", run_dir / "trace.csv"
     if not meta_path.exists() and not csv_path.exists():
         raise ModelError(csv_path, "no such file (nor trace.json): this run has a summary but "
@@ -203,7 +207,7 @@ def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
         _check_column(csv_path, name, data[:, j], len(states))
     return RunTrace(seed=seed, time_s=data[:, 0], channels=data[:, 2:].T.copy(),
                     states=tuple(states), state_index=data[:, 1].astype(np.int64),
-                    snap_time_s=snap)
+                    snap_time_s=snap, summary=summary)
 
 
 def _is_run(folder: Path) -> bool:

@@ -32,11 +32,13 @@ from learn.approach import (
 )
 from learn.approach_data import extract_contacts, impact_force
 from learn.approach_task import apply_profiles
+from learn.errors import ModelError
 from tests.paths import TASKS
 
 TASK = TASKS / "estop_button.task"
 COLUMNS = ["time_s", "state", "y_x", "y_y", "y_z", "f_Fx", "f_Fy", "f_Fz",
            "wrench_raw_fx", "wrench_raw_fy", "wrench_raw_fz", "state_name"]
+STATES = ["tilt_back", "y_search", "y_contact"]
 # (seed, y where the far wall is met [m], raw Fy step at the contact [N])
 RUNS = [(0, -0.002, 1.5), (1, 0.001, 2.0), (2, 0.0, 1.6)]
 Y_START_M, V_Y = 0.019, -0.012
@@ -57,7 +59,10 @@ def _write_run(folder: Path, seed: int, y_contact: float, step_n: float) -> None
             name = "tilt_back" if t < T_START_S else ("y_search" if t < t_end else "y_contact")
             y = Y_START_M + V_Y * max(0.0, min(t, t_end) - T_START_S)
             fy = step_n if t >= t_end - 0.0005 else 0.3  # 0.3 N friction, then the wall
-            w.writerow([t, 0, 0.0035, y, -0.001, 0, fy, 3, 0, fy, 3, name])
+            w.writerow([t, STATES.index(name), 0.0035, y, -0.001, 0, fy, 3, 0, fy, 3, name])
+    # What a sweep with --traces writes beside the numbers: the column and state names.
+    (run / "trace.json").write_text(json.dumps({"format": "snapfit-trace", "version": 1,
+                                                "columns": COLUMNS, "states": STATES}))
     states = [
         {"name": "tilt_back", "t_start_s": 0.0, "t_end_s": T_START_S, "exit": "..."},
         {"name": "y_search", "t_start_s": T_START_S, "t_end_s": round(t_end, 3),
@@ -221,6 +226,30 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     assert main(["learn", "approach", "--from", str(tmp_path), "--out",
                  str(tmp_path / "b.json")]) == 2
     assert "not a sweep folder's request file" in capsys.readouterr().err
+
+
+def test_a_damaged_trace_is_exit_2_naming_its_file_column_and_line(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """learn approach reads the runs as learn snap does (learn.traces): a cell that is no
+    number in a column the contacts come from was exit 3 (KeyError 'y_y': the column was
+    dropped as not numeric), and a missing trace.json went unnoticed."""
+    from snapfit.cli import main
+
+    path = sweep / "runs" / "1" / "trace.csv"
+    rows = list(csv.reader(path.open(newline="")))
+    rows[40][COLUMNS.index("y_y")] = "hello"
+    with path.open("w", newline="") as f:
+        csv.writer(f).writerows(rows)
+    assert main(["learn", "approach", "--from", str(sweep), "--out",
+                 str(tmp_path / "a.json")]) == 2
+    assert f"{path}: column y_y, line 41: 'hello' is not a number" in capsys.readouterr().err
+    assert not (tmp_path / "a.json").exists()
+    with path.open("w", newline="") as f:  # mended; now the other file of run 2 goes
+        rows[40][COLUMNS.index("y_y")] = "0.0"
+        csv.writer(f).writerows(rows)
+    (sweep / "runs" / "2" / "trace.json").unlink()
+    with pytest.raises(ModelError, match=r"trace\.json: no such file, though trace\.csv is"):
+        extract_contacts(sweep)
 
 
 def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path,
