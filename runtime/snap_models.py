@@ -34,13 +34,12 @@ from dsl.signal_typing import signal_dims, snap_model_path
 from dsl.units import FORCE, TORQUE
 from learn.errors import ModelError
 from learn.snap_model import SnapModel
+from runtime.sampling import whole_periods
 from runtime.signal_buffer import SignalBuffer
 from runtime.snap_model_detector import ModelSnapDetector
 
 # A trace column of the force or moment along an output is the signal's name after this.
 CHANNEL_PREFIX = "f_"
-# How far from a whole number of control periods a spacing may be (float noise) [periods].
-_SPACING_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -85,8 +84,7 @@ def _fit_problem(model: SnapModel, task: Task, period_s: float) -> str | None:
             return (f"the model watches '{ch}', which is no force or moment of this task "
                     f"(its channels are trace columns f_<signal>; this task's are "
                     f"{', '.join(CHANNEL_PREFIX + n for n in forces)})")
-    steps = model.layout.spacing_s / period_s
-    if round(steps) < 1 or abs(steps - round(steps)) > _SPACING_TOLERANCE:
+    if whole_periods(model.layout.spacing_s, period_s) is None:
         return (f"the model's samples are {model.layout.spacing_s * 1e3:g} ms apart, not a "
                 f"whole number of the robot's control periods ({period_s * 1e3:g} ms): "
                 "learn it from runs at this period")
@@ -127,13 +125,15 @@ def load_snap_models(task: Task, period_s: float) -> dict[str, SnapModel]:
 def model_detector(model: SnapModel, signals: SignalBuffer,
                    period_s: float) -> ModelSnapDetector:
     """The per-tick test of ``model`` over ``signals`` (checked by :func:`load_snap_models`)."""
+    every = whole_periods(model.layout.spacing_s, period_s)
+    assert every is not None, "load_snap_models refuses the spacing"
     sources = []
     for ch in model.layout.channels:
         kind, i = signals.index[ch.removeprefix(CHANNEL_PREFIX)]
         arr = signals.array(kind)
         sources.append(lambda arr=arr, i=i: arr.item(i))
     return ModelSnapDetector(sources, model.mu, model.sigma_inverse(), model.layout.weights(),
-                             model.layout.samples, round(model.layout.spacing_s / period_s),
+                             model.layout.samples, every,
                              model.c * model.c)
 
 

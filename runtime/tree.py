@@ -66,6 +66,7 @@ from dsl.observation_model import (
 )
 from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
+from runtime.sampling import whole_periods
 from runtime.trace import StateVisit, Trace
 from runtime.tree_cycles import cycling
 from runtime.tree_sensing import CHANNELS, Classifier, PoseSense, channel_column, features
@@ -121,7 +122,9 @@ class TreeRouter:
     def __post_init__(self) -> None:
         period = self.task.robot.control_period_s
         om = self.observations
-        self.decimate = max(1, round(om.sample_period_s / period)) if om is not None else 1
+        every = whole_periods(om.sample_period_s, period) if om is not None else 1
+        assert every is not None, "snapfit.tree_wiring refuses the model's sample period"
+        self.decimate = every
         self.reset()
 
     def reset(self) -> None:

@@ -31,6 +31,7 @@ from dsl.model import Task
 from dsl.name_suggestions import did_you_mean, listing, unknown
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
+from runtime.sampling import whole_periods
 from runtime.tree import Replanner, TreeRouter
 from runtime.tree_sensing import Classifier
 from snapfit.pose_sense import pose_sense
@@ -75,6 +76,11 @@ def observation_model(task: Task) -> om.ObservationModel:
     if missing:
         raise _refuse(task, f"the observation model {path.name} has no trials of the "
                       f"task's elements {', '.join(missing)}")
+    if whole_periods(model.sample_period_s, task.robot.control_period_s) is None:
+        raise _refuse(task, f"the observation model {path.name} samples its series every "
+                      f"{model.sample_period_s * 1e3:g} ms, not a whole number of the "
+                      f"robot's control periods ({task.robot.control_period_s * 1e3:g} ms): "
+                      "learn it from trials at this period (assembly-run prepare)")
     problems = _unfit(task, model, path.name)
     if problems:
         raise TaskFileError(problems)

@@ -134,3 +134,15 @@ def test_a_tree_belief_on_a_state_the_model_does_not_name_is_refused(
                                 "and ends, and the goal) are S0, S1, "), d.message
     assert d.key_path == f"tree.initial_belief.{name}"
     _at_word(d, word)
+
+
+def test_a_model_sampled_at_no_whole_number_of_periods_is_refused(tmp_path: Path) -> None:
+    """The model's series are 5 ms apart; at a 2 ms control period the router would take
+    every round(2.5) = 2nd tick, 4 ms, and classify series of another rate than it was
+    fitted at: refused at the tree, not rounded."""
+    (d,) = _tree_problems(tmp_path, "task", [("    period 1 ms  # 1 kHz\n",
+                                              "    period 2 ms\n")])
+    assert d.key_path == "tree.observations"
+    assert d.message == ("the observation model peg_observation.json samples its series "
+                         "every 5 ms, not a whole number of the robot's control periods "
+                         "(2 ms): learn it from trials at this period (assembly-run prepare)")
