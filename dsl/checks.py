@@ -29,6 +29,7 @@ from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr
+from dsl.free_outputs import free_output_diagnostics
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
 from dsl.name_suggestions import suggestion, unknown
 from dsl.quantity_schema import NAME
@@ -360,6 +361,7 @@ def check_task(task: m.Task) -> list[Diagnostic]:
     _check_targets(task, f)
     _check_state_signals(task, f)
     f.diags.extend(setpoint_diagnostics(task))
+    f.diags.extend(free_output_diagnostics(task))
     f.diags.extend(cycle_diagnostics(task))
     f.diags.extend(dead_exit_diagnostics(task))
     f.diags.extend(store_diagnostics(task))

@@ -101,12 +101,15 @@ class State(Node):
     """One state of the machine: a constraint per output, its exits, its failure handling.
 
     ``fail_if`` conditions are guards: when one holds, the state leaves for ``on_failure``.
-    Outputs without a constraint are free (left to the damped least squares). ``stores``:
-    the values kept on entry or exit (:class:`Store`).
+    Outputs without a constraint are free (left to the damped least squares); ``free`` names
+    the ones the author leaves free on purpose (``check`` warns of the others: an output
+    left out by mistake drifts). ``stores``: the values kept on entry or exit
+    (:class:`Store`).
     """
 
     description: str = ""
     constraints: dict[str, Constraint] = Field(default_factory=dict)
+    free: tuple[str, ...] = ()
     transitions: tuple[Transition, ...] = ()
     timeout: Timeout | None = None
     fail_if: tuple[Expr, ...] = ()
@@ -114,7 +117,7 @@ class State(Node):
     stores: tuple[Store, ...] = ()
     # Omitted from JSON when None, so a state without an element keeps its golden form.
     run: ElementRun | None = None
-    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "stores", "run")
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "free", "stores", "run")
 
     @field_serializer("fail_if")
     def _fail_text(self, conds: tuple[Expr, ...]) -> list[str]:

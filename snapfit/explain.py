@@ -16,6 +16,7 @@ from dsl import model as m
 from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
 from dsl.fields import q_of
+from dsl.free_outputs import covered
 from dsl.node import Node
 from dsl.scene_spec import Distribution
 from dsl.signal_typing import constraint_dims, output_dims
@@ -164,10 +165,13 @@ def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
     rows = [["output", "mode", "setpoint", "gain"]]
     rows += [_constraint_row(task, o, c, dims.get(o)) for o, c in state.constraints.items()]
     lines += _table(rows)
-    spiralled = {c.partner for c in state.constraints.values() if isinstance(c, cm.SpiralMode)}
-    free = [o for o in task.outputs if o not in state.constraints and o not in spiralled]
-    if free:
-        lines.append(f"  free: {', '.join(free)}")
+    controlled = covered(state)
+    free = [o for o in task.outputs if o not in controlled]
+    meant = [o for o in free if o in state.free]
+    if meant:
+        lines.append(f"  free: {', '.join(meant)}")
+    if len(meant) < len(free) and state.run is None:  # check warns of these
+        lines.append(f"  free, not said to be: {', '.join(o for o in free if o not in meant)}")
     for st in state.stores:  # stored values (docs/language.md, "Stored values")
         lines.append(f"  store {store_text(st)}")
     return lines

@@ -89,6 +89,7 @@ class StateBuilder:
         self._run: m.ElementRun | None = None
         self._constraints: dict[str, tuple[cm.Constraint, SourcePos | None]] = {}
         self._claimed: dict[str, tuple[cm.Constraint, SourcePos | None]] = {}  # by a spiral
+        self._free: list[str] = []
         self._stores: list[m.Store] = []
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
@@ -154,6 +155,15 @@ class StateBuilder:
         rate = self._rate(gain)
         for out in outs:
             self._constrain(out, cm.HoldMode(gain_per_s=rate, pos=pos), pos, {})
+
+    def free(self, *outs: Output) -> None:
+        """Leave each of ``outs`` without a constraint, on purpose (``free`` in a task
+        file): it goes wherever the other outputs' motions take the tool. ``build()`` warns
+        of an output a state leaves out without this."""
+        pos = caller_pos()
+        for out in outs:
+            self._record.at(f"{self._base}.free[{len(self._free)}]", pos)
+            self._free.append(output_name(out))
 
     def move(self, out: Output, velocity: Quantity | Signal, *,
              profile: str | None = None) -> None:
@@ -299,6 +309,7 @@ class StateBuilder:
         return m.State(
             description=self.description,
             constraints=self.constraints_in(output_order),
+            free=tuple(self._free),
             transitions=tuple(self._transitions),
             timeout=self._timeout,
             fail_if=tuple(t.condition for t in self._fail_if),

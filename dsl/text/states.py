@@ -112,22 +112,29 @@ class StateFields:
         for tok in outs:
             out = str(tok)
             path = f"{self.path}.constraints.{out}"
-            if out in self.first:
-                line = self.b.pos(self.first[out]).line
-                raise self.b.fail(tok, f"'{out}' is constrained twice in state '{self.name}' "
-                                  f"(first at line {line}); give each output one constraint",
-                                  path)
-            self.first[out] = tok
+            self._claim(tok, path)
             self.b.mark(path, tok)
             self.constraints[out] = _constraint(self.b, tree, out, path)
 
-    def _claim(self, tok: Token, path: str) -> None:
+    def claim_free(self, tok: Token, path: str) -> None:
+        """Output ``tok`` of a ``free`` line: given no constraint elsewhere in the state."""
+        self._claim(tok, path, free=True)
+
+    def _claim(self, tok: Token, path: str, free: bool = False) -> None:
         out = str(tok)
         if out in self.first:
-            line = self.b.pos(self.first[out]).line
+            first, was_free = self.first[out]
+            line = self.b.pos(first).line
+            if free and was_free:
+                raise self.b.fail(tok, f"'{out}' is named free twice in state '{self.name}' "
+                                  f"(first at line {line})", path)
+            if free or was_free:
+                raise self.b.fail(tok, f"'{out}' is both free and constrained in state "
+                                  f"'{self.name}' (first at line {line}); 'free' names the "
+                                  "outputs the state gives no constraint", path)
             raise self.b.fail(tok, f"'{out}' is constrained twice in state '{self.name}' "
                               f"(first at line {line}); give each output one constraint", path)
-        self.first[out] = tok
+        self.first[out] = (tok, free)
 
     def exit(self, tree: Tree[Token]) -> None:
         kind = str(tree.data)
@@ -177,10 +184,19 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     name = str(tree.children[0])
     s = StateFields(b, name, path)
 
+    free: list[str] = []
+
     def statement(item: Tree[Token]) -> None:
         if item.data == "run":
             b.once(s.seen, "run", item, f"the run of state '{name}'", f"{path}.run")
             s.fields["run"] = run_of(b, item, path)
+        elif item.data == "free":
+            b.mark(f"{path}.free", item)
+            for tok in tokens(item):
+                at = f"{path}.free[{len(free)}]"  # as YAML records a list's entries
+                b.mark_value(at, tok)
+                s.claim_free(tok, at)
+                free.append(str(tok))
         else:
             s.exit(item)
 
@@ -188,7 +204,7 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     if failed:
         raise Skip(path)
     fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
-              "fail_if": tuple(s.fail_if), "stores": tuple(s.stores)}
+              "fail_if": tuple(s.fail_if), "stores": tuple(s.stores), "free": tuple(free)}
     return b.build(m.State, fields, tree, path, {"transitions": "until"})
 
 

@@ -329,6 +329,8 @@ class _Writer:
         if s.run is not None:
             self.add(f"run {s.run.element} -> {s.run.target}", 1, (f"{base}.run",))
         self.constraints(base, constraints)
+        if s.free:
+            self.add("free " + " ".join(s.free), 1, (f"{base}.free",))
         for i, tr in enumerate(transitions):
             self.add(f"until {tr.condition.to_text()} -> {tr.target}", 1, (f"{base}.until[{i}]",))
         for i, cond in enumerate(s.fail_if):

@@ -22,7 +22,7 @@ from dsl.node import Node as ModelNode
 from dsl.stored import read_store
 from dsl.units import Quantity, UnitError
 from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
-from dsl.yaml.values import expr_value, mapping_of, quantity_value, text_value
+from dsl.yaml.values import expr_value, mapping_of, names_value, quantity_value, text_value
 
 # YAML scalars that are no text: never a setpoint expression.
 _PLAIN_TAGS = ("tag:yaml.org,2002:null", "tag:yaml.org,2002:bool")
@@ -112,6 +112,10 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     hint = "e.g. 'z: {position: 25 mm}', 'z: hold' or 'z: {velocity: -8 mm/s}'"
     if isinstance(node, ScalarNode) and node.value == "hold":
         return r.build(cm.HoldMode, {}, node, path)
+    if isinstance(node, ScalarNode) and node.value == "free":
+        raise r.fail(node, "'free' is not a constraint: an output left free has none; name "
+                     "it in the state's 'free' list instead", path,
+                     f"e.g. 'free: [{output}]' beside 'constraints:'")
     if not isinstance(node, MappingNode):
         near = did_you_mean(str(node.value), ["hold"]) if isinstance(node, ScalarNode) else ""
         raise r.fail(node, f"a constraint is 'hold' or a mapping with a mode "
@@ -248,6 +252,7 @@ _STATE = {
     "run": Key("run", lambda r, n, p: _read_run(r, n, p), required=False),
     # A state that runs an element may leave its constraints to the element.
     "constraints": Key("constraints", _constraints, required=False),
+    "free": Key("free", names_value, required=False),
     "until": Key("transitions", _until, required=False),
     "timeout": Key("timeout", _timeout, required=False),
     "fail_if": Key("fail_if", _fail_if, required=False),

@@ -302,6 +302,8 @@ class _Writer:
                                                   value.src("distance_si"))})
         if field == "stops":
             return [_Quoted(c.to_text()) for c in value]
+        if field == "free":
+            return _FlowList(value)
         if field == "constraints":
             return {o: _constraint(c, self.out_dims.get(o), o) for o, c in value.items()}
         if field == "transitions":

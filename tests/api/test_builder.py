@@ -152,7 +152,9 @@ def test_build_keeps_warnings() -> None:
     a = holding(t, "a", outs)
     a.timeout(2 * s, "failed")
     t.initial(a)
-    t.state("orphan").timeout(1 * s, "done")
+    orphan = t.state("orphan")
+    orphan.free(*outs)  # said to be free: no warning of outputs left out
+    orphan.timeout(1 * s, "done")
     with pytest.warns(TaskWarning, match="state 'orphan' is unreachable"):
         t.build()
     assert [w.message for w in t.warnings] == [

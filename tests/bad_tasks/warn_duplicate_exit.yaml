@@ -35,14 +35,22 @@ final: {done: success, failed: failure}
 states:
   approach:
     constraints:
+      x: hold
+      y: hold
       z: {force: 8 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: {position: 10 deg}
     until:
       - "time_in_state > 1 s -> search"
     timeout: 4 s -> failed
   search:
     constraints:
+      x: hold
+      y: hold
       z: {force: 8 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "time_in_state > 1 s -> press"
@@ -50,7 +58,11 @@ states:
     timeout: 3 s -> failed
   press:
     constraints:
+      x: hold
+      y: hold
       z: {force: 12 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "time_in_state > 1 s -> done"

@@ -34,14 +34,22 @@ final: {done: success, failed: failure}
 states:
   approach:
     constraints:
+      x: hold
+      y: hold
       z: {position: 25 mm}
+      phi: hold
+      theta: hold
       psi: {position: 10 deg}
     until:
       - "abs(error(z)) < 0.5 mm -> search"
     timeout: 4 s -> failed
   search:
     constraints:
+      x: hold
+      y: hold
       z: {force: 80 N}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "Fz > 4 N -> done"

@@ -35,14 +35,22 @@ final: {done: success, failed: failure}
 states:
   approach:
     constraints:
+      x: hold
+      y: hold
       z: {position: 25 mm}
+      phi: hold
+      theta: hold
       psi: {position: 10 deg}
     until:
       - "abs(error(z)) < 0.5 mm -> search"
     timeout: 4 s -> failed
   search:
     constraints:
+      x: hold
+      y: hold
       z: {velocity: -8 mm/s}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "Fz > contact -> done"

@@ -35,21 +35,33 @@ final: {done: success, failed: failure}
 states:
   approach:
     constraints:
+      x: hold
+      y: hold
       z: {force: 8 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: {position: 10 deg}
     until:
       - "time_in_state > 5 s -> search"
     timeout: 4 s -> failed
   search:
     constraints:
+      x: hold
+      y: hold
       z: {force: 8 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "time_in_state > 1 s -> press"
     timeout: 3 s -> failed
   press:
     constraints:
+      x: hold
+      y: hold
       z: {force: 12 N, gain: contact_gain}
+      phi: hold
+      theta: hold
       psi: hold
     until:
       - "time_in_state > 1 s -> done"

@@ -8,6 +8,7 @@ so no run folder is written.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -36,6 +37,14 @@ CASES = {
 }
 
 
+def _errors(err: str, path: Path) -> str:
+    """The error diagnostics of ``err``: run prints the file's warnings as it loads it,
+    before the solver refuses it (e.g. of an extra output no state constrains); check,
+    refusing the file, prints its errors alone."""
+    blocks = re.split(rf"(?m)^(?={re.escape(str(path))}:)", err)
+    return "".join(b for b in blocks if ": warning: " not in b.split("\n", 1)[0])
+
+
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_check_refuses_what_run_refuses_with_the_same_text(
         case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -45,9 +54,9 @@ def test_check_refuses_what_run_refuses_with_the_same_text(
     path = beside_task_models(tmp_path) / f"{case}.task"
     path.write_text(TASK.replace(old, new, 1), encoding="utf-8")
     assert main(["check", str(path)]) == 2
-    checked = capsys.readouterr().err
+    checked = _errors(capsys.readouterr().err, path)
     assert main(["run", str(path), "--out", str(tmp_path / "runs")]) == 2
-    ran = capsys.readouterr().err
+    ran = _errors(capsys.readouterr().err, path)
     assert checked == ran
     assert words in checked
     assert checked.startswith(f"{path}:")  # file:line:col

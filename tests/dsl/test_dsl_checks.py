@@ -38,21 +38,23 @@ def test_the_minimal_task_is_clean() -> None:
 
 def test_theta_setpoint_near_90_deg_warns() -> None:
     """A theta position setpoint within 15 deg of 90 deg warns of the ZYX singularity."""
-    text = _edit(("      psi: {position: 10 deg}", "      theta: {position: 80 deg}"))
+    theta = ("free: [x, y, phi, theta]    #", "free: [x, y, phi, psi]    #")
+    text = _edit(("      psi: {position: 10 deg}", "      theta: {position: 80 deg}"), theta)
     assert _warnings(text) == [
         "the setpoint of 'theta' in state 'approach' is 80 deg, within 15 deg of 90 deg, "
         "where the ZYX angles are singular"]
-    far = _edit(("      psi: {position: 10 deg}", "      theta: {position: 70 deg}"))
+    far = _edit(("      psi: {position: 10 deg}", "      theta: {position: 70 deg}"), theta)
     assert _warnings(far) == []
 
 
 def test_effort_quantities_follow_the_output_kind() -> None:
     """On an angle output, force is N m, stiffness N m/rad and gains deg/s/(N m)."""
+    phi = ("    free: [x, y, phi, theta]\n", "    free: [x, y, theta]\n")  # search's
     ok = _edit(("      psi: hold\n", "      psi: {force: 1 N m, gain: 20 deg/s/(N m)}\n"
-                "      phi: {compliant: {stiffness: 2 N m/rad}}\n"))
+                "      phi: {compliant: {stiffness: 2 N m/rad}}\n"), phi)
     assert _warnings(ok) == []
     bad = _edit(("      psi: hold\n", "      psi: {force: 1 N, gain: 0.5 mm/s/N}\n"
-                 "      phi: {compliant: {stiffness: 2 N/m}}\n"))
+                 "      phi: {compliant: {stiffness: 2 N/m}}\n"), phi)
     assert _errors(bad) == [
         "the force setpoint of 'psi' must be a torque [N m], got a force [N] ('N')",
         "the gain of 'psi' must be a torque gain [deg/s/(N m)], got a force gain [mm/s/N] "

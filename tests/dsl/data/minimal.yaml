@@ -39,6 +39,7 @@ states:
     until:
       - "abs(error(z)) < 0.5 mm -> search"
     timeout: 4 s -> failed
+    free: [x, y, phi, theta]    # only z and psi matter here
   search:
     constraints:
       z: {velocity: -8 mm/s}
@@ -49,3 +50,4 @@ states:
       - "travel(z) < -15 mm"
     on_failure: failed
     timeout: 3 s -> failed
+    free: [x, y, phi, theta]

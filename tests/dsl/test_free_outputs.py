@@ -1,0 +1,109 @@
+"""dsl.free_outputs and the ``free`` statement: an output a state gives no constraint is
+either named free on purpose or warned of; both syntaxes, the writers and the builder agree."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl.errors import TaskFileError, TaskWarning
+from snapfit.api import s
+from tests.api.helpers import holding, small_task
+
+ROOT = Path(__file__).resolve().parents[2]
+BASE = (ROOT / "tests" / "bad_tasks" / "warn_output_left_out_task.task").read_text()
+# The corpus file leaves psi out of 'search'; these are its states with psi said free.
+FREE = BASE.replace("    move z at -8 mm/s\n", "    move z at -8 mm/s\n    free psi\n")
+
+
+def _warnings(text: str, syntax: str = "task") -> list[dsl.Diagnostic]:
+    return dsl.load_with_warnings(text, f"t.{syntax}", syntax)[1]
+
+
+def _errors(text: str, syntax: str = "task") -> list[dsl.Diagnostic]:
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    return e.value.diagnostics
+
+
+def test_an_output_left_out_is_warned_of_and_free_silences_it() -> None:
+    """'search' holds x y phi theta and moves z: psi drifts, a warning at the state with
+    the two ways out; 'free psi' says it is meant, and the warning goes."""
+    [w] = _warnings(BASE)
+    assert w.key_path == "states.search" and w.severity == "warning"
+    assert w.message == ("state 'search' gives 'psi' no constraint: nothing holds it, so it "
+                         "drifts wherever the other outputs' motions take the tool")
+    assert w.hint == ("write 'hold psi' to keep it still, or 'free psi' if that is meant "
+                      "(YAML: free: [psi])")
+    assert _warnings(FREE) == []
+    assert dsl.load_text(FREE, "t.task", "task").states["search"].free == ("psi",)
+
+
+def test_the_writers_round_trip_free_and_yaml_reads_it_alike() -> None:
+    """write_yaml and write_task keep the free list; the YAML reads to the same model."""
+    task = dsl.load_text(FREE, "t.task", "task")
+    yaml_text = dsl.write_yaml(task)
+    assert "    free: [psi]\n" in yaml_text
+    again = dsl.load_text(yaml_text, "t.yaml")
+    assert json.loads(dsl.to_json(again)) == json.loads(dsl.to_json(task))
+    assert "    free psi\n" in dsl.write_task(again)
+    # A state without a free list writes none (the golden JSON of such tasks is unchanged).
+    assert '"free"' not in dsl.to_json(dsl.load_text(BASE, "t.task", "task"))
+
+
+def test_an_output_every_state_leaves_out_is_one_warning_at_the_output() -> None:
+    """Without x in any state, one warning at the output (not one per state)."""
+    text = BASE.replace("    hold x y phi theta\n", "    hold y phi theta\n")
+    warnings = _warnings(text)
+    assert [w.key_path for w in warnings] == ["outputs.x", "states.search"]
+    assert warnings[0].message.startswith("every state gives 'x' no constraint")
+    assert warnings[0].hint.endswith(" in each state, or remove the output")
+
+
+@pytest.mark.parametrize(("edit", "says", "word"), [
+    ("free pssi", "unknown output 'pssi' (did you mean 'psi'?)", "pssi"),
+    ("free psi x", "'x' is both free and constrained in state 'search' (first at line 27)",
+     "x"),
+    ("free psi psi", "'psi' is named free twice in state 'search' (first at line 29)", "psi"),
+])
+def test_bad_free_names_are_errors_at_the_name(edit: str, says: str, word: str) -> None:
+    """A free name that is no output, one the state constrains, or one given twice."""
+    text = FREE.replace("    free psi\n", f"    {edit}\n")
+    [d] = _errors(text)
+    assert d.message.startswith(says), d.message
+    assert d.pos is not None and d.source_line is not None
+    assert d.source_line[d.pos.col - 1:].startswith(word) and d.pos.col > 9
+
+
+def test_yaml_refuses_free_inside_constraints_and_a_constrained_free_name() -> None:
+    """'psi: free' in constraints says where free goes; free: [psi, theta] with theta held
+    is refused at 'theta'."""
+    yaml_text = dsl.write_yaml(dsl.load_text(FREE, "t.task", "task"))
+    [d] = _errors(yaml_text.replace("    free: [psi]\n", "").replace(
+        "      theta: hold\n    until:\n      - \"Fz", "      theta: hold\n      psi: free\n"
+        "    until:\n      - \"Fz"), "yaml")
+    assert d.message.startswith("'free' is not a constraint") and d.hint == (
+        "e.g. 'free: [psi]' beside 'constraints:'")
+    [d] = _errors(yaml_text.replace("free: [psi]", "free: [psi, theta]"), "yaml")
+    assert d.key_path == "states.search.free[1]"
+    assert d.source_line is not None and d.pos is not None
+    assert d.source_line[d.pos.col - 1:].startswith("theta]")
+
+
+def test_the_builder_says_free_as_the_files_do() -> None:
+    """StateBuilder.free(): the model's free list, no warning; without it, the warning."""
+    for say_free in (True, False):
+        t, outs = small_task()
+        a = holding(t, "a", outs[1:])
+        if say_free:
+            a.free(outs[0])
+        a.timeout(2 * s, "failed")
+        t.initial(a)
+        if say_free:
+            assert t.build().states["a"].free == ("x",) and t.warnings == []
+        else:
+            with pytest.warns(TaskWarning, match="state 'a' gives 'x' no constraint"):
+                t.build()
