@@ -23,6 +23,9 @@ from pathlib import Path
 from dsl.errors import SnapfitError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_PIPE_CLOSED = 141
+"""The reader of standard output went away (``... --json | head``): 128 + SIGPIPE, what a
+shell reports for a program the closed pipe stopped. Nothing is printed about it."""
 
 TRACEBACK_FILE = "error.txt"
 """Name of the traceback file in a run folder."""

@@ -3,6 +3,7 @@ or of the program, with one line on stderr and the traceback in the file it name
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -143,3 +144,18 @@ def test_ctrl_c_in_any_command_exits_130_with_one_line(
     monkeypatch.setattr(cli, "_load", interrupted)
     assert main(["check", ESTOP]) == 130
     assert capsys.readouterr().err == "assembly-run: interrupted\n"
+
+
+def test_a_closed_output_pipe_exits_141_silently() -> None:
+    """``assembly-run ... --json | head``: a reader that stops reading made a large output
+    an "internal error", exit 3, with a traceback file. Here the pipe has no reader at all,
+    so the first write fails every time: nothing is printed, the exit is 128 + SIGPIPE."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # no reader: the child's first write gets EPIPE
+    try:
+        proc = subprocess.run([sys.executable, "-m", "snapfit.cli", "schema"], cwd=ROOT,
+                              stdout=write_end, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write_end)
+    assert proc.returncode == 141, proc.stderr
+    assert proc.stderr == ""
