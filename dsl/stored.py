@@ -16,7 +16,8 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_parser import parse_expression
 from dsl.params import ParamTable
 
-_STORE = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*=(.*?)(\s+on\s+exit)?\s*\Z", re.S)
+# One '=' after the name: 'top_z == z' is a comparison, not a store.
+_STORE = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*=(?!=)(.*?)(\s+on\s+exit)?\s*\Z", re.S)
 
 
 def store_text(store: m.Store) -> str:
@@ -31,7 +32,9 @@ def read_store(text: str, pos: SourcePos, path: str, table: ParamTable) -> m.Sto
     if found is None or not found.group(2).strip():
         raise TaskFileError([Diagnostic(
             f"a store is 'NAME = EXPRESSION' or 'NAME = EXPRESSION on exit'; got '{text}'",
-            pos, key_path=path, hint="e.g. 'wall_y = y on exit'")])
+            pos, key_path=path,
+            hint="a store keeps a value with one '=' ('==' compares, in a condition): "
+                 "e.g. 'wall_y = y on exit'" if "==" in text else "e.g. 'wall_y = y on exit'")])
     name, body, on_exit = found.group(1), found.group(2), found.group(3)
     offset = found.start(2)
     at = SourcePos(pos.file, pos.line, pos.col + offset)

@@ -337,6 +337,10 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
         if opened is not None:
             return Diagnostic("'(' is never closed", SourcePos("", line, opened),
                               hint="unbalanced parentheses: add the missing ')'")
+    if (str(tok) == "=" and text[at - 1:at] == "=" and line <= len(lines)
+            and lines[line - 1].lstrip().startswith("store ")):  # store top_z == z
+        return Diagnostic("a store keeps a value with one '=': 'store NAME = EXPRESSION' "
+                          "('==' compares, in a condition)", SourcePos("", line, col - 1))
     if tok.type == "_EQ" and expected & _EXPR_TOKENS:
         return Diagnostic(_FOREIGN["="], pos)
     if tok.type == "_INDENT":

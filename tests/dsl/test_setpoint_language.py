@@ -136,6 +136,30 @@ def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
     assert e.value.diagnostics[0].pos is not None
 
 
+def test_a_yaml_store_written_with_a_comparison_says_a_store_has_one_equals() -> None:
+    """``top_z == z on exit`` in YAML was read as a store of ``= z`` and refused with "write
+    '==' to test equality", which the author had written: now the store's own message."""
+    task = dsl.load_text(HEAD + STORES, "t.task", "task")
+    text = write_yaml(task).replace("start_z = z", "start_z == z", 1)
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "t.yaml", "yaml")
+    [d] = e.value.diagnostics
+    assert d.message == ("a store is 'NAME = EXPRESSION' or 'NAME = EXPRESSION on exit'; got "
+                         "'start_z == z'")
+    assert d.hint.startswith("a store keeps a value with one '=' ('==' compares")
+
+
+def test_a_task_store_written_with_a_comparison_says_a_store_has_one_equals() -> None:
+    """The .task form of the same slip: at the '==', the store's form, not "unexpected '='"."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(HEAD + STORES.replace("store start_z = z", "store start_z == z"),
+                      "t.task", "task")
+    [d] = e.value.diagnostics
+    assert d.message.startswith("a store keeps a value with one '='")
+    assert d.source_line is not None and d.pos is not None
+    assert d.source_line[d.pos.col - 1:].startswith("== z")
+
+
 def test_a_constant_setpoint_may_be_arithmetic_on_quantities() -> None:
     """``move z to 3 mm + 0.5 mm`` folds to 3.5 mm (a constant: nothing per tick) and is
     written back as written, in both syntaxes."""
