@@ -44,7 +44,7 @@ from dsl.expression_tree import (
     walk,
 )
 from dsl.fields import Sourced, q_of
-from dsl.name_suggestions import did_you_mean
+from dsl.name_suggestions import closest, did_you_mean
 from dsl.node import Node
 from dsl.signal_typing import TIME_SIGNALS, signal_dims
 from dsl.units import Dims, Quantity, UnitError, dims_words, format_quantity, parse_quantity
@@ -159,6 +159,11 @@ class ParamTable:
                 raise
             if not self._reads_signal(expr):
                 if not isinstance(e, UnitError):
+                    # A misspelt parameter keeps the parameters' message; another unknown
+                    # name may be a signal or a stored value ("unknown parameter" alone
+                    # misled for a store's name).
+                    if not self._near_a_parameter(expr):
+                        self._unknown_name(expr, path)
                     raise
                 self._unknown_name(expr, path)  # not read as parameters: say which name
                 # A constant expression of quantities (``3 mm + 0.5 mm``), folded.
@@ -181,6 +186,14 @@ class ParamTable:
                 key_path=path)])
         for c in children(e):
             self._unknown_name(c, path)
+
+    def _near_a_parameter(self, e: Expr) -> bool:
+        """Whether the first unknown name of ``e`` is close to a declared parameter."""
+        for node in walk(e):
+            if isinstance(node, Name) and node.id not in self.params and \
+                    node.id not in self.signals and node.id not in TIME_SIGNALS:
+                return closest(node.id, list(self.params)) is not None
+        return False
 
     def _reads_signal(self, e: Expr) -> bool:
         if isinstance(e, Call):

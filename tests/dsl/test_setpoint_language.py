@@ -127,6 +127,10 @@ def test_stores_read_in_both_syntaxes_and_are_signals_of_the_task() -> None:
      "a stored value is a quantity; 'z > 1 mm' is a condition"),
     (("until z < start_z - 1 mm", "until z < start_z - 1 N"),
      "'start_z - 1 N' subtracts a force [N] from a length [mm]"),
+    # A setpoint naming a store that was called otherwise: it may be a signal or a stored
+    # value, not only a parameter (it said "unknown parameter 'top_fz'; parameters are").
+    (("force z touch_fz + 2 N", "force z top_fz + 2 N"),
+     "unknown parameter or signal 'top_fz' (did you mean 'touch_fz'?)"),
 ])
 def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
                                                        message: str) -> None:
