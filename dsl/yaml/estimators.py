@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from yaml.nodes import Node
+from yaml.nodes import MappingNode, Node, ScalarNode
 
 from dsl.estimators import Estimator
 from dsl.yaml.reader import Key, Reader
@@ -33,8 +33,20 @@ ESTIMATOR_KEYS = {
 }
 
 
+# Keys of a state and none of an estimator: an entry with one is a state written below the
+# estimators block (the block ends the shipped file), not a mistyped estimator.
+_STATE_ONLY = ("constraints", "until", "timeout", "fail_if", "on_failure", "run", "store")
+
+
 def read_estimator(r: Reader, node: Node, path: str, name: str) -> Any:
     """One entry of ``estimators``: ``NAME: {coordinate: ..., ...}``."""
+    if isinstance(node, MappingNode):
+        keys = [k.value for k, _ in node.value if isinstance(k, ScalarNode)]
+        if any(k in _STATE_ONLY for k in keys) and "coordinate" not in keys:
+            raise r.fail(node, f"'{name}' has the keys of a state ({', '.join(keys)}), not "
+                         "of an estimator: a state goes under 'states:'", path,
+                         "move it up into the states block; the estimators block holds "
+                         "only estimators (coordinate, process_noise, ...)")
     return r.section(node, path, f"estimator '{name}'", Estimator, ESTIMATOR_KEYS)
 
 

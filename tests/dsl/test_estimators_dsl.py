@@ -127,6 +127,20 @@ def test_a_typo_in_the_chain_is_pointed_at_the_chain(syntax: str, old: str, new:
     assert w.pos is not None and new.split()[-1] in no_estimator.splitlines()[w.pos.line - 1]
 
 
+def test_a_state_written_below_the_estimators_block_is_named_a_state() -> None:
+    """The shipped YAML ends with its estimators block; a state appended after it (as the
+    tutorial adds its states) was 30 errors of unknown estimator keys: now one error, at
+    the entry, that says it is a state and where states go."""
+    extra = ('  y_search:\n    description: Slide.\n    constraints:\n      x: hold\n'
+             '    until:\n      - "Fy > 3 N -> done"\n')
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(YAML + extra, "e.yaml")
+    [d] = e.value.diagnostics
+    assert d.message == ("'y_search' has the keys of a state (description, constraints, "
+                         "until), not of an estimator: a state goes under 'states:'")
+    assert d.key_path == "estimators.y_search"
+
+
 def test_task_line_needs_its_quantities() -> None:
     """A .task estimator without measurement_noise says what to write."""
     bad = TASK.replace(" measurement_noise 2 mm/s,", "")
