@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
 from learn import ModelError, SnapModel
+from learn.sample_size import few_note
 from learn.snap import RunEvaluation, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
@@ -38,10 +40,12 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
             if args.json:
                 print(json.dumps(figures, indent=1))
             else:
+                latency = figures["latency_ms_median"]
                 print(f"detection rate {figures['detection_rate']} ({figures['detected']}/"
                       f"{figures['snaps']} snaps), {figures['false_alarms']} false alarm(s) in "
-                      f"{figures['pushing_minutes']} min watched, latency median "
-                      f"{figures['latency_ms_median']} ms")
+                      f"{figures['pushing_minutes']} min watched, "
+                      + (f"latency median {latency} ms" if latency is not None
+                         else "no latency (no snap detected)"))
             return 0
         if not args.out:
             raise LearnInputError("learn snap: give --out MODEL.json (or --evaluate MODEL)")
@@ -51,6 +55,10 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         model.save(out)
         print(f"wrote {out}: {model.provenance['snaps']} snaps, cov {model.cov}, "
               f"n {model.layout.n}, c {model.c:.4f} (p {model.p})")
+        snaps = int(model.provenance["snaps"])
+        if (note := few_note(snaps, "snaps", f"mu and sigma ({model.layout.n} numbers) are "
+                             "fitted")) is not None:
+            print(note, file=sys.stderr)
         return 0
     except ModelError as e:
         raise LearnInputError(str(e)) from e
