@@ -93,7 +93,7 @@ states:
     constraints:
       x: hold
       y: hold
-      z: {velocity: -40 mm/s}
+      z: {velocity: -28 mm/s}    # under the impact cap for the 80 N raw_force limit
       phi: hold
       theta: hold
       psi: hold

@@ -34,3 +34,14 @@ def test_strict_still_reports_errors_as_errors() -> None:
     bad = str(ROOT / "tests" / "bad_tasks" / "unknown_key.yaml")
     assert main(["check", bad]) == 2
     assert main(["check", "--strict", bad]) == 2
+
+
+SHIPPED = sorted([*(ROOT / "tasks").glob("*.task"), *(ROOT / "tasks").glob("*.yaml")])
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+def test_every_shipped_task_passes_strict(path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """What we ship gives no warning, the checks that need the scene and the solver
+    included (the UR cell's fast search was capped by the impact check at 40 mm/s)."""
+    assert main(["check", "--strict", str(path)]) == 0, capsys.readouterr().err
