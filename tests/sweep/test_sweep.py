@@ -418,18 +418,21 @@ def test_resume_refuses_a_run_path_it_could_not_replace(
     assert sorted(str(p.relative_to(folder)) for p in folder.rglob("*")) == before
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads a file of mode 000")
 def test_resume_refuses_a_summary_it_cannot_read(tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
-    """An unreadable summary may be a finished run: not run again and replaced."""
+    """An unreadable summary may be a finished run: not run again and replaced. (Mode 000
+    does not stop root, who runs CI, so the permission check is made to say no.)"""
+    import snapfit.sweep.folder as folder_module
+
     folder = _hand_made_sweep(tmp_path / "sweep")
     summary = folder / "runs" / "1" / "summary.json"
     summary.parent.mkdir()
     summary.write_text("{}")
-    summary.chmod(0)
-    try:
-        assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 2
-    finally:
-        summary.chmod(0o644)
+    real_access = os.access
+    monkeypatch.setattr(folder_module.os, "access",
+                        lambda p, mode: False if Path(p) == summary else real_access(p, mode))
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 2
     assert "cannot be read (permission denied): it may be a finished run" in \
         capsys.readouterr().err
+    assert summary.read_text() == "{}"
