@@ -17,7 +17,7 @@ combine them are ``dsl.dimension_rules``'; this module applies them to a task's 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from dsl.chains import Chain, coord_is_angle
@@ -300,18 +300,33 @@ def _snap_model(call: Call, keywords: list[Keyword]) -> ExprType:
     return BOOL
 
 
+def _effort_twin(name: str, signals: Mapping[str, ExprType]) -> str:
+    """`` (did you mean 'Mpsi'? ...)`` for ``Fpsi`` when the task has ``Mpsi`` (a moment
+    about an angle output is M..., a force along a length output F...), else ``""``:
+    the closest name by spelling would be the output ``psi``, a position."""
+    if name[:1] in ("F", "M") and name not in signals:
+        other = ("M" if name[0] == "F" else "F") + name[1:]
+        if other in signals:
+            kind = "a moment about an angle output" if other[0] == "M" else \
+                "a force along a length output"
+            return f" (did you mean '{other}'? {kind} is {other[0]}<output>)"
+    return ""
+
+
 def infer(e: Expr, ctx: Context) -> ExprType:
     """The type of ``e``: a dimension, or BOOL for a condition. Raises TypeProblem."""
     if isinstance(e, Num):
         return e.dims
     if isinstance(e, Name):
+        twin = _effort_twin(e.id, ctx.signals)
         if e.id not in ctx.signals and ctx.params:
+            near = twin or did_you_mean(e.id, [*ctx.signals, *ctx.params])
             raise TypeProblem(
-                f"unknown signal or parameter '{e.id}'"
-                f"{did_you_mean(e.id, [*ctx.signals, *ctx.params])}; signals are "
+                f"unknown signal or parameter '{e.id}'{near}; signals are "
                 f"{', '.join(ctx.signals)}; parameters are {', '.join(ctx.params)}", e.pos)
         if e.id not in ctx.signals:
-            raise TypeProblem(unknown("signal", e.id, list(ctx.signals), "signals"), e.pos)
+            message = unknown("signal", e.id, list(ctx.signals), "signals", suggest=not twin)
+            raise TypeProblem(message.replace(f"'{e.id}';", f"'{e.id}'{twin};", 1), e.pos)
         return ctx.signals[e.id]
     if isinstance(e, Neg):
         return _numeric(e.operand, ctx, "'-'")

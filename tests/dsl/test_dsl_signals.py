@@ -60,6 +60,10 @@ def test_expr_dims_types_well_formed_expressions(task: Task, text: str,
     assert expr_dims(parse_expression(text), task) == expected
 
 
+SIGNALS = ("x, y, z, phi, theta, psi, tilt, area, Fx, Fy, Fz, Mphi, Mtheta, Mpsi, Mtilt, "
+           "time_in_state, time")
+
+
 @pytest.mark.parametrize(
     ("text", "message"),
     [
@@ -72,6 +76,11 @@ def test_expr_dims_types_well_formed_expressions(task: Task, text: str,
         ("Fzz > 1 N", "unknown signal 'Fzz' (did you mean 'Fz'?); signals are x, y, z, phi, "
                       "theta, psi, tilt, area, Fx, Fy, Fz, Mphi, Mtheta, Mpsi, Mtilt, "
                       "time_in_state, time"),
+        # The force's twin for an angle output: by spelling the output psi (a position).
+        ("Fpsi > 1 N m", "unknown signal 'Fpsi' (did you mean 'Mpsi'? a moment about an angle "
+                         "output is M<output>); signals are " + SIGNALS),
+        ("Mz > 1 N", "unknown signal 'Mz' (did you mean 'Fz'? a force along a length output "
+                     "is F<output>); signals are " + SIGNALS),
         ("travel(Fz) > 1 mm", "unknown output 'Fz' (did you mean 'z'?); outputs are x, y, z, "
                               "phi, theta, psi, tilt, area"),
         ("travel(z, y) > 1 mm", "travel() takes one output name, e.g. travel(z)"),
