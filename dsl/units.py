@@ -194,12 +194,21 @@ class _UnitParser:
         return scale, dims
 
 
+# Time units a task file does not take, with what it does ("mm/min" read as "did you mean
+# 'm'?", a length): the control loop's clock is in seconds.
+_OTHER_TIME = {"min": "1 min is 60 s", "minute": "1 min is 60 s", "h": "1 h is 3600 s",
+               "hr": "1 h is 3600 s", "hour": "1 h is 3600 s", "sec": "write 's'",
+               "secs": "write 's'", "msec": "write 'ms'", "us": "1 us is 0.001 ms"}
+
+
 def unknown_unit(word: str, offset: int = 0) -> UnitError:
     """The error for a unit symbol that is not in :data:`UNITS`, with a suggestion."""
     # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first.
     close = next((u for u in UNITS if u.lower() == word.lower()), None)
     close = close or closest(word, list(UNITS), cutoff=0.5)
     guess = f" (did you mean '{close}'?)" if close else ""
+    if word in _OTHER_TIME:
+        guess = f" (times are in s or ms: {_OTHER_TIME[word]})"
     return UnitError(
         f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}", offset
     )

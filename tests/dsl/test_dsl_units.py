@@ -9,6 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from dsl import units as u
+from dsl.units import UnitError, parse_quantity
 
 # Each dimension with the spellings of it the task language reads: (text, SI value).
 SPELLINGS: dict[u.Dims, list[tuple[str, float]]] = {
@@ -111,3 +112,14 @@ def test_dims_words_name_the_dimension_and_its_unit() -> None:
     assert u.dims_words(u.FORCE) == "a force [N]"
     assert u.dims_words(u.LENGTH) == "a length [mm]"
     assert u.dims_words(u.DIMENSIONLESS) == "a plain number"
+
+
+@pytest.mark.parametrize(("text", "says"), [
+    ("-12 mm/min", "unknown unit 'min' (times are in s or ms: 1 min is 60 s)"),
+    ("3 sec", "unknown unit 'sec' (times are in s or ms: write 's')"),
+])
+def test_a_time_unit_the_files_do_not_take_says_which_they_do(text: str, says: str) -> None:
+    """'mm/min' suggested 'm' (a length, by spelling): the clock's units instead."""
+    with pytest.raises(UnitError) as e:
+        parse_quantity(text)
+    assert str(e.value).startswith(says)
