@@ -110,6 +110,10 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         raise TaskFileError([Diagnostic(
             f"--until {until}: '{until}' is a final state, where the run ends by itself with "
             f"no snapshot; name a working state to pause in")])
+    if step and not sys.stdin.isatty():
+        print("note: --step reads its answers from standard input, which is not a terminal "
+              "here: each pause takes the next line (q stops), and at its end the run goes "
+              "on without pausing", file=sys.stderr)
     options = RunOptions(stop_at=until,
                          on_transition=step_prompt(sys.stdin, sys.stdout, task) if step else None)
     robot_state = None

@@ -113,8 +113,12 @@ def test_step_quit_pauses_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[
     """--step with 'q' at the first transition pauses the run in the second state."""
     monkeypatch.setattr("sys.stdin", io.StringIO("q\n"))
     assert main(["run", ESTOP, "--step", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    assert "approach -> fast_z_search" in out and "PAUSED" in out
+    captured = capsys.readouterr()
+    assert "approach -> fast_z_search" in captured.out and "PAUSED" in captured.out
+    # The answers came from no terminal: said once, before the run (it ran through before
+    # without a word once its input ended).
+    assert "note: --step reads its answers from standard input, which is not a terminal" \
+        in captured.err
 
 
 def test_a_damaged_snapshot_is_bad_input(tmp_path: Path,
