@@ -175,6 +175,12 @@ def _constraints(r: Reader, node: Node, path: str) -> dict[str, Any]:
 
 def _transition(r: Reader, node: Node, path: str) -> m.Transition:
     if isinstance(node, MappingNode):
+        keys = [k for k, _ in node.value if isinstance(k, ScalarNode)]
+        if len(node.value) == 1 and keys and "->" in str(keys[0].value):
+            # '- Fz > 3 N -> down: now': the ': ' made YAML read a mapping of the line.
+            raise r.fail(node, "this transition holds ': ', so YAML read it as a mapping "
+                         "(the text before it a key); quote the whole transition", path,
+                         "e.g. - \"Fz > 3 N -> down\"")
         pairs = {k: (v, sub) for k, v, sub in r.items(node, path, "a transition")}
         bad = [k for k in pairs if k not in ("when", "goto")]
         for k in bad:

@@ -157,3 +157,15 @@ def test_malformed_input_never_escapes_as_another_exception(text: str) -> None:
     """Whatever the input, load_text raises TaskFileError (or returns a task)."""
     with pytest.raises(TaskFileError):
         dsl.load_text(text, "t.yaml")
+
+
+def test_an_unquoted_transition_with_a_colon_says_to_quote_it() -> None:
+    """``- abs(error(z)) < 0.5 mm -> search: now`` is a one-key mapping to YAML: it gave
+    three errors about the keys when and goto; now one that says to quote the line."""
+    text = MINIMAL.replace('      - "abs(error(z)) < 0.5 mm -> search"',
+                           "      - abs(error(z)) < 0.5 mm -> search: now")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "c.yaml")
+    [d] = e.value.diagnostics
+    assert d.message.startswith("this transition holds ': ', so YAML read it as a mapping")
+    assert d.key_path == "states.approach.until[0]"
