@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -96,6 +97,18 @@ def _plot(a: list[tuple[str, float, float]], b: list[tuple[str, float, float]],
     plt.close(fig)
 
 
+def _pairing_note(sa: list[dict[str, Any]], sb: list[dict[str, Any]]) -> str | None:
+    """A ``note:`` when the two sweeps are not one pair (other seeds: other boxes and
+    grasps, so the ratios mix the designs with the draws), else None."""
+    seeds_a, seeds_b = {s.get("seed") for s in sa}, {s.get("seed") for s in sb}
+    if seeds_a == seeds_b:
+        return None
+    shared = len(seeds_a & seeds_b)
+    return (f"note: the sweeps ran other seeds ({len(seeds_a)} and {len(seeds_b)}, {shared} "
+            "in common): each seed draws its own box pose and grasp, so the ratios mix the "
+            "two designs with the draws; a pair of sweeps of the same seeds compares them")
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     """Print success, verdict agreement, cycle time median and p95, peak filtered and
     true contact force of two sweeps side by side (and the ratios), and draw the mean
@@ -113,6 +126,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
                                  "timeline_a": mean_timeline(sa),
                                  "timeline_b": mean_timeline(sb)}), indent=2))
         return EXIT_OK
+    print(f"A: {a}\nB: {b}")
+    if (note := _pairing_note(sa, sb)) is not None:
+        print(note, file=sys.stderr)
     print(f"{'':<28}{'A':>14}{'B':>14}{'B/A':>8}")
     for key in fa:
         ratio = fb[key] / fa[key] if fa[key] else float("nan")

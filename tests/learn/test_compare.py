@@ -58,6 +58,21 @@ def test_compare_command_prints_both_and_draws(tmp_path: Path,
     assert "not a sweep folder" in capsys.readouterr().err
 
 
+def test_compare_names_the_folders_and_notes_sweeps_of_other_seeds(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The table says which folder is A and which B; a pair of other seeds gets a note
+    (each seed draws its own box and grasp), a pair of the same seeds none."""
+    a = _sweep(tmp_path, "a", [8.0, 9.0, 30.0], 70.0)
+    b = _sweep(tmp_path, "b", [4.0, 4.5, 30.0], 72.0)
+    c = _sweep(tmp_path, "c", [4.0, 4.5], 72.0)
+    assert main(["compare", str(a), str(b)]) == 0
+    both = capsys.readouterr()
+    assert both.out.startswith(f"A: {a}\nB: {b}\n") and both.err == ""
+    assert main(["compare", str(a), str(c)]) == 0
+    assert capsys.readouterr().err.startswith("note: the sweeps ran other seeds (3 and 2, 2 in "
+                                              "common)")
+
+
 @pytest.mark.parametrize(("edit", "says"), [
     (lambda s: [1, 2, 3], "a list, not a JSON object"),
     (lambda s: None, "a NoneType, not a JSON object"),
