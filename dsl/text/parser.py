@@ -344,8 +344,8 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
     if tok.type == "_EQ" and expected & _EXPR_TOKENS:
         return Diagnostic(_FOREIGN["="], pos)
     if tok.type == "_INDENT":
-        return Diagnostic("unexpected indentation: only the lines of a block are indented, "
-                          "under a header that ends with ':'", _indented_line(tok, lines),
+        return Diagnostic("unexpected indentation: a line goes deeper than the line above "
+                          "it only under a header that ends with ':'", _indented_line(tok, lines),
                           hint="indent this line like the line above it")
     if str(tok) in _CMP:
         chained = _chained_comparison(tok, lines)
