@@ -233,7 +233,8 @@ def _read(data: dict[str, Any]) -> SnapModel:
     the first problem: a NaN or infinity anywhere, a value of the wrong type, ``mu`` and
     ``sigma`` that do not fit the window, a sigma that is not a symmetric positive
     definite matrix, ``c`` (the distance threshold) not positive, ``p`` not a probability
-    in (0, 1), a ``c_squared`` that is not ``c`` squared, ``cov`` of no known kind."""
+    in (0, 1), a ``c_squared`` that is not ``c`` squared, ``cov`` of no known kind, or
+    ``diag`` with a number off sigma's diagonal."""
     problem = non_finite(data)
     if problem is not None:
         raise _Refused(problem)
@@ -244,6 +245,12 @@ def _read(data: dict[str, Any]) -> SnapModel:
     cov = _field(data, "cov")
     if cov not in COV_KINDS:
         raise _Refused(f"cov: {json.dumps(cov)[:40]} is none of {', '.join(COV_KINDS)}")
+    off = sigma - np.diag(np.diag(sigma))
+    if cov == "diag" and bool(np.any(off != 0.0)):
+        r, k = (int(x) for x in np.unravel_index(int(np.argmax(np.abs(off))), off.shape))
+        raise _Refused(f"cov: diag, but sigma.{r}.{k} is {sigma[r, k]:.6g} (a diagonal "
+                       "covariance is 0 off its diagonal): the file says another fit than "
+                       "its numbers; remake it with `assembly-run learn snap`")
     c = _number(_field(data, "c"), "c")
     if c <= 0:
         raise _Refused(f"c: {c:g}; the threshold on the distance must be positive and finite")

@@ -164,6 +164,20 @@ def test_a_defect_of_the_model_file_is_named_by_its_key(tmp_path: Path, key: str
     assert str(info.value).startswith("m.json: ")
 
 
+def test_a_diag_model_with_numbers_off_the_diagonal_is_refused(tmp_path: Path) -> None:
+    """``cov: diag`` says only variances were fitted: a symmetric entry off the diagonal
+    (an edited file, or another fit's sigma under the wrong name) was read as it stood."""
+    data = json.loads(json.dumps(_model(tmp_path).to_json()))
+    assert data["cov"] == "diag"
+    data["sigma"][0][1] = data["sigma"][1][0] = 1e-6
+    with pytest.raises(ModelError) as info:
+        SnapModel.from_json(data, "m.json")
+    assert info.value.reason.startswith("cov: diag, but sigma.0.1 is 1e-06 (a diagonal "
+                                        "covariance is 0 off its diagonal)")
+    data["cov"] = "full"  # the same numbers as a full fit: read
+    assert SnapModel.from_json(data, "m.json").cov == "full"
+
+
 def test_a_missing_key_is_named(tmp_path: Path) -> None:
     data = json.loads(json.dumps(_model(tmp_path).to_json()))
     del data["window"]["spacing_s"]
