@@ -10,6 +10,7 @@ each summary as it arrives, then writes the report.
 from __future__ import annotations
 
 import json
+import re
 import sys
 import time
 from pathlib import Path
@@ -54,9 +55,12 @@ def _check_overrides(folder: SweepFolder) -> None:
     try:
         task = load_with_warnings(m.source, m.file, syntax_of(m.file), dict(m.params))[0]
     except ParamError as e:
-        words = "; ".join(d.message for d in e.diagnostics)
-        raise SweepFolderError(f"{where}: params: {words} (the manifest keeps the sweep's "
-                               "--param overrides: undo the edit, or start a new sweep)") from e
+        # dsl.params words an override as the option gave it ("--param NAME=TEXT: why");
+        # here it is the manifest's key params.NAME.
+        words = "; ".join(re.sub(r"^--param (\w+)=[^:]*: ", r"params.\1: ", d.message)
+                          for d in e.diagnostics)
+        raise SweepFolderError(f"{where}: {words} (the manifest keeps the sweep's --param "
+                               "overrides: undo the edit, or start a new sweep)") from e
     vary_of(m.vary, task, str(where))
 
 

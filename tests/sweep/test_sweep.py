@@ -363,8 +363,8 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("vary", {"z_u": " "}, "vary.z_u: no range; write one as --vary takes it"),
     ("vary", {"z_u": 3}, "vary.z_u: not a text (got 3)"),
     ("vary", ["z_u"], "vary: not an object of name: text (got ['z_u'])"),
-    ("params", {"contact_force": "3 mm"}, "params: --param contact_force=3 mm: "
-                                          "'contact_force' is a force [N], got a length [mm]"),
+    ("params", {"contact_force": "3 mm"}, "params.contact_force: 'contact_force' is a "
+                                          "force [N], got a length [mm]"),
     ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
     ("traces", "no", "traces: not true or false (got 'no')"),
     ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
