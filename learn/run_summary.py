@@ -10,6 +10,7 @@ from typing import Any
 
 _NUMBERS = ("cycle_time_s", "peak_force_n")
 _STATE_NUMBERS = ("t_start_s", "t_end_s")
+_TRUTH_PEAKS = ("peak_contact_force_n", "peak_point_contact_force_n")
 
 
 def _number(value: Any) -> bool:
@@ -30,12 +31,19 @@ def summary_problem(data: Any, verdict: bool = True) -> str | None:
         if not isinstance(data.get("success"), bool):
             return "success: not true or false"
         for key in _NUMBERS:
-            if not _number(data.get(key)):
-                return f"{key}: not a finite number (got {data.get(key)!r})"
+            if not _number(data.get(key)) or data[key] < 0:
+                return f"{key}: not a finite number >= 0 (got {data.get(key)!r})"
         if "peak_torque_nm" in data and not _number(data["peak_torque_nm"]):
             return f"peak_torque_nm: not a finite number (got {data['peak_torque_nm']!r})"
-    if not isinstance(data.get("sim_truth", {} if not verdict else None), dict):
+    truth = data.get("sim_truth", {} if not verdict else None)
+    if not isinstance(truth, dict):
         return "sim_truth: not a JSON object"
+    if verdict:
+        if not isinstance(truth.get("goal_reached"), bool):
+            return "sim_truth.goal_reached: not true or false"
+        for key in _TRUTH_PEAKS:  # null: a run that measured none
+            if truth.get(key) is not None and not _number(truth[key]):
+                return f"sim_truth.{key}: not a finite number or null (got {truth[key]!r})"
     states = data.get("states", None if verdict else [])
     if not isinstance(states, list):
         return "states: not a list"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -50,16 +51,17 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     truth = [bool(s["sim_truth"].get("goal_reached")) for s in summaries]
     agree = sum(bool(s["success"]) == t for s, t in zip(summaries, truth, strict=True))
     cycle = np.array([s["cycle_time_s"] for s in ok]) if ok else np.array([np.nan])
+    # A run that measured no true contact force says null (learn.run_summary checks it).
+    contact = [float(s["sim_truth"]["peak_contact_force_n"]) for s in summaries
+               if s["sim_truth"].get("peak_contact_force_n") is not None] or [math.nan]
     return {
         "runs": len(summaries), "success": len(ok),
         "verdict_agrees_with_truth": agree,
         "cycle_time_s_median": float(np.median(cycle)),
         "cycle_time_s_p95": float(np.percentile(cycle, 95)),
         "peak_force_n_max": max(s["peak_force_n"] for s in summaries),
-        "peak_contact_force_n_max": max(s["sim_truth"]["peak_contact_force_n"]
-                                        for s in summaries),
-        "peak_contact_force_n_median": float(np.median(
-            [s["sim_truth"]["peak_contact_force_n"] for s in summaries])),
+        "peak_contact_force_n_max": max(contact),
+        "peak_contact_force_n_median": float(np.median(contact)),
     }
 
 

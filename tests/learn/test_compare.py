@@ -77,7 +77,13 @@ def test_compare_names_the_folders_and_notes_sweeps_of_other_seeds(
     (lambda s: [1, 2, 3], "a list, not a JSON object"),
     (lambda s: None, "a NoneType, not a JSON object"),
     (lambda s: {k: v for k, v in s.items() if k != "sim_truth"}, "sim_truth: not a JSON object"),
-    (lambda s: {**s, "peak_force_n": None}, "peak_force_n: not a finite number (got None)"),
+    (lambda s: {**s, "peak_force_n": None},
+     "peak_force_n: not a finite number >= 0 (got None)"),
+    (lambda s: {**s, "cycle_time_s": -1.0}, "cycle_time_s: not a finite number >= 0 (got -1.0)"),
+    # Inside the truth (compare read it unchecked: KeyError or TypeError, exit 3).
+    (lambda s: {**s, "sim_truth": {"a": 1}}, "sim_truth.goal_reached: not true or false"),
+    (lambda s: {**s, "sim_truth": {**s["sim_truth"], "peak_contact_force_n": [1]}},
+     "sim_truth.peak_contact_force_n: not a finite number or null (got [1])"),
     (lambda s: {**s, "cycle_time_s": "fast"}, "cycle_time_s: not a finite number"),
     (lambda s: {**s, "states": [{"name": "search"}]}, "states[0].t_start_s: not a finite"),
 ])
