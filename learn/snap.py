@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.sampling import periods_words, spacing_words, whole_periods
 from learn.chi2 import threshold_for
 from learn.errors import ModelError
 from learn.snap_model import (
@@ -32,9 +33,15 @@ crossing (a separate run of ticks below the threshold) is a false alarm."""
 
 
 def _step(run: RunTrace, layout: WindowLayout) -> int:
-    """Ticks between two window samples (the trace's period from its first ticks)."""
+    """Ticks between two window samples (the trace's period from its first ticks).
+    Raises ValueError when the spacing is no whole number of them (``check`` refuses such
+    a model in a task; here it had been rounded and evaluated as another detector)."""
     dt = float(np.median(np.diff(run.time_s[:100]))) if len(run.time_s) > 1 else 1.0
-    return max(1, round(layout.spacing_s / dt))
+    every = whole_periods(layout.spacing_s, dt)
+    if every is None:
+        raise ValueError(f"the model's samples are {spacing_words(layout.spacing_s)} apart, "
+                         f"not {periods_words(dt)} in seed {run.seed}'s trace")
+    return every
 
 
 def window_at(run: RunTrace, layout: WindowLayout, end_tick: int) -> FloatArray | None:

@@ -30,11 +30,11 @@ from dsl.errors import Diagnostic, TaskFileError
 from dsl.expression_tree import Call, Expr, Keyword, walk
 from dsl.file_paths import beside_task
 from dsl.model import Task
+from dsl.sampling import periods_words, spacing_words, whole_periods
 from dsl.signal_typing import signal_dims, snap_model_path
 from dsl.units import FORCE, TORQUE
 from learn.errors import ModelError
 from learn.snap_model import SnapModel
-from runtime.sampling import whole_periods
 from runtime.signal_buffer import SignalBuffer
 from runtime.snap_model_detector import ModelSnapDetector
 
@@ -85,9 +85,8 @@ def _fit_problem(model: SnapModel, task: Task, period_s: float) -> str | None:
                     f"(its channels are trace columns f_<signal>; this task's are "
                     f"{', '.join(CHANNEL_PREFIX + n for n in forces)})")
     if whole_periods(model.layout.spacing_s, period_s) is None:
-        return (f"the model's samples are {model.layout.spacing_s * 1e3:g} ms apart, not a "
-                f"whole number of the robot's control periods ({period_s * 1e3:g} ms): "
-                "learn it from runs at this period")
+        return (f"the model's samples are {spacing_words(model.layout.spacing_s)} apart, not "
+                f"{periods_words(period_s)}: learn it from runs at this period")
     return None
 
 

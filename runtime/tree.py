@@ -64,9 +64,9 @@ from dsl.observation_model import (
     predict,
     update_belief,
 )
+from dsl.sampling import whole_periods
 from dsl.tree_lowering import element_of, element_state, final_of
 from dsl.trees import TreeNode
-from runtime.sampling import whole_periods
 from runtime.trace import StateVisit, Trace
 from runtime.tree_cycles import cycling
 from runtime.tree_sensing import CHANNELS, Classifier, PoseSense, channel_column, features

@@ -29,9 +29,9 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.file_paths import beside_task
 from dsl.model import Task
 from dsl.name_suggestions import did_you_mean, listing, unknown
+from dsl.sampling import periods_words, spacing_words, whole_periods
 from dsl.trees import TreeNode
 from learn.tree_design import replan as design_replan
-from runtime.sampling import whole_periods
 from runtime.tree import Replanner, TreeRouter
 from runtime.tree_sensing import Classifier
 from snapfit.pose_sense import pose_sense
@@ -78,9 +78,9 @@ def observation_model(task: Task) -> om.ObservationModel:
                       f"task's elements {', '.join(missing)}")
     if whole_periods(model.sample_period_s, task.robot.control_period_s) is None:
         raise _refuse(task, f"the observation model {path.name} samples its series every "
-                      f"{model.sample_period_s * 1e3:g} ms, not a whole number of the "
-                      f"robot's control periods ({task.robot.control_period_s * 1e3:g} ms): "
-                      "learn it from trials at this period (assembly-run prepare)")
+                      f"{spacing_words(model.sample_period_s)}, not "
+                      f"{periods_words(task.robot.control_period_s)}: learn it from trials "
+                      "at this period (assembly-run prepare)")
     problems = _unfit(task, model, path.name)
     if problems:
         raise TaskFileError(problems)

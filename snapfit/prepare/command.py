@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from dsl.sampling import periods_words, whole_periods
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.outdir import check_out_parent, new_run_dir
 from snapfit.prepare.dataset import write_dataset
@@ -25,9 +26,6 @@ DEFAULT_OUT = "datasets"
 DATASET = "dataset.jsonl"
 
 
-MAX_DECIMATION = 10_000
-"""The longest --sample-period in control periods (a trial of a few seconds then still has
-a sample; 1e308 ms ran a whole preparation of one-sample series)."""
 
 
 class PrepareOptionsError(UsageError):
@@ -104,12 +102,10 @@ def prepare_command(args: argparse.Namespace) -> int:
     _check(args)
     task, header = header_text(Path(args.file))  # a bad file fails here, before anything
     period_s = task.robot.control_period_s
-    ratio = args.sample_period * 1e-3 / period_s
-    decimate = round(ratio) if 1 <= ratio <= MAX_DECIMATION else 0  # NaN and inf: 0
-    if decimate < 1 or abs(decimate * period_s - args.sample_period * 1e-3) > 1e-9:
-        raise PrepareOptionsError(f"--sample-period {args.sample_period:g} ms is not a whole "
-                                  f"number of control periods ({period_s * 1e3:g} ms) from 1 "
-                                  f"to {MAX_DECIMATION:,}")
+    decimate = whole_periods(args.sample_period * 1e-3, period_s)
+    if decimate is None:  # the rule the tree's router applies to the model it makes
+        raise PrepareOptionsError(f"--sample-period {args.sample_period:g} ms is not "
+                                  f"{periods_words(period_s)}")
     out = Path(args.out)
     check_out_parent(out)
     if args.tree_runs and task.tree is None:

@@ -144,5 +144,6 @@ def test_a_model_sampled_at_no_whole_number_of_periods_is_refused(tmp_path: Path
                                               "    period 2 ms\n")])
     assert d.key_path == "tree.observations"
     assert d.message == ("the observation model peg_observation.json samples its series "
-                         "every 5 ms, not a whole number of the robot's control periods "
-                         "(2 ms): learn it from trials at this period (assembly-run prepare)")
+                         "every 5 ms, not a whole number, from 1 to 10,000, of the robot's "
+                         "control periods (2 ms): learn it from trials at this period "
+                         "(assembly-run prepare)")

@@ -23,9 +23,11 @@ from tests.paths import TASKS
     (["sweep", str(TASKS / "estop_button.task"), "--seeds", "99999999999999999999999"],
      "a sweep runs at most 1,000,000 seeds"),
     (["prepare", str(TASKS / "peg_in_hole.task"), "--per-pair", "1", "--sample-period", "nan"],
-     "--sample-period nan ms is not a whole number of control periods"),
+     "--sample-period nan ms is not a whole number, from 1 to 10,000, of the robot's "
+     "control periods"),
     (["prepare", str(TASKS / "peg_in_hole.task"), "--per-pair", "1", "--sample-period", "inf"],
-     "--sample-period inf ms is not a whole number of control periods"),
+     "--sample-period inf ms is not a whole number, from 1 to 10,000, of the robot's "
+     "control periods"),
     (["prepare", str(TASKS / "peg_in_hole.task"), "--per-pair", "1", "--sample-period", "1e308"],
      "from 1 to 10,000"),
 ])

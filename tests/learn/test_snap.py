@@ -13,7 +13,7 @@ from scipy.stats import chi2
 from learn import ModelError, SnapModel, WindowLayout, detection_probability, threshold_for
 from learn.snap import evaluate, evaluate_run, fit, fit_covariance, learn_from_sweep, snap_window
 from learn.snap_model import default_offset_weights
-from tests.learn.synthetic import synthetic_run, write_run
+from tests.learn.synthetic import PERIOD_S, synthetic_run, write_run
 
 LAYOUT = WindowLayout(samples=9, spacing_s=0.002, snap_index=4,
                       offset_weights=default_offset_weights(9, 4))
@@ -203,6 +203,18 @@ def test_learn_and_evaluate_a_sweep_folder(tmp_path: Path) -> None:
     figures, _ = evaluate(model, tmp_path, ("push",))
     assert figures["detection_rate"] == 1.0 and figures["false_alarms"] == 0
     assert figures["pushing_minutes"] == pytest.approx(6 * 1.199 / 60, abs=1e-3)
+
+
+def test_evaluate_refuses_a_spacing_the_traces_cannot_sample(tmp_path: Path) -> None:
+    """1.5 control periods between samples: check refuses such a model in a task, and
+    --evaluate had rounded it to 2 and reported a detection rate of 0 for it."""
+    for s in range(2):
+        write_run(tmp_path, synthetic_run(s, 0.5))
+    data = json.loads(json.dumps(_model(tmp_path).to_json()))
+    data["window"]["spacing_s"] = 1.5 * PERIOD_S
+    with pytest.raises(ValueError, match=r"not a whole number, from 1 to 10,000, of the "
+                       r"robot's control periods \(1 ms\) in seed 0's trace"):
+        evaluate(SnapModel.from_json(data), tmp_path, ("push",))
 
 
 def test_a_folder_without_runs_is_a_model_error(tmp_path: Path) -> None:

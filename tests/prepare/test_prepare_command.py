@@ -123,7 +123,8 @@ def test_read_dataset_refuses_other_files(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("args", "message"), [
     (["--per-pair", "0"], "--per-pair is a whole number >= 1"),
-    (["--per-pair", "2", "--sample-period", "2.5"], "not a whole number of control periods"),
+    (["--per-pair", "2", "--sample-period", "2.5"],
+     "not a whole number, from 1 to 10,000, of the robot's control periods"),
     (["--per-pair", "2", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
      "drop --workers"),
 ])

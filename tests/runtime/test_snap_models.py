@@ -79,6 +79,8 @@ def _bad(mutate: str) -> dict[str, Any] | None:
         data["sigma"][0][1] = 1e-3
     elif mutate == "version_true":
         data["version"] = True
+    elif mutate.startswith("spacing_"):  # finite but huge: an overflow, a 238 GiB buffer
+        data["window"]["spacing_s"] = float(mutate.removeprefix("spacing_"))
     return data
 
 
@@ -86,7 +88,11 @@ def _bad(mutate: str) -> dict[str, Any] | None:
     ("missing", "cannot read the snap model"),
     ("version", "snap model version 99"),
     ("channel", "the model watches 'f_Mchi', which is no force or moment of this task"),
-    ("spacing", "1.5 ms apart, not a whole number of the robot's control periods (1 ms)"),
+    ("spacing", "1.5 ms apart, not a whole number, from 1 to 10,000, of the robot's control "
+                "periods (1 ms)"),
+    # check exited 3 on these: the rounding overflowed, the detector's buffer was 238 GiB
+    ("spacing_1e308", "1e+308 s apart, not a whole number, from 1 to 10,000"),
+    ("spacing_1e6", "1e+06 s apart, not a whole number, from 1 to 10,000"),
     ("sigma", "not positive definite"),
     # check passed each of these and the run watched for a snap it could never detect
     ("mu_nan", "mu.4: NaN is not a finite number"),
