@@ -62,13 +62,16 @@ def free_output_diagnostics(task: m.Task) -> list[Diagnostic]:
     the output for an output every such state leaves out)."""
     found: list[Diagnostic] = []
     left: dict[str, list[str]] = {}
+    held: set[str] = set()  # outputs some state controls, one running an element included
     for sname, state in task.states.items():
         controlled = covered(state)
+        held |= controlled
         found += _free_names(task, sname, state, controlled)
         if state.run is None:  # a state running an element: checked with the element
             left[sname] = [o for o in task.outputs
                            if o not in controlled and o not in state.free]
-    everywhere = [o for o in task.outputs if left and all(o in v for v in left.values())]
+    everywhere = [o for o in task.outputs
+                  if o not in held and left and all(o in v for v in left.values())]
     if len(left) > 1:
         for out in everywhere:
             found.append(_left_out("every state gives", [out], f"outputs.{out}",

@@ -107,3 +107,16 @@ def test_the_builder_says_free_as_the_files_do() -> None:
         else:
             with pytest.warns(TaskWarning, match="state 'a' gives 'x' no constraint"):
                 t.build()
+
+
+def test_an_output_only_an_element_holds_is_warned_of_per_state_not_at_the_output() -> None:
+    """peg_downward's element holds psi in the state that runs it; the other states
+    leaving psi out get their own warnings. "every state gives 'psi' no constraint" was
+    false there (the state running the element holds it)."""
+    text = (ROOT / "tasks" / "peg_downward.task").read_text(encoding="utf-8")
+    text = text.replace("    move psi to 0 deg\n", "").replace(
+        "    hold x y z phi psi theta\n", "    hold x y z phi theta\n")
+    warnings = dsl.load_with_warnings(text, str(ROOT / "tasks" / "e.task"), "task")[1]
+    assert [w.key_path for w in warnings] == ["states.approach", "states.settle",
+                                              "states.rest"]
+    assert all("gives 'psi' no constraint" in w.message for w in warnings)
