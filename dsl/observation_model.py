@@ -228,11 +228,17 @@ def _unusable(model: ObservationModel) -> str | None:
     symmetric positive definite (the Mahalanobis distance solves with it; a singular one
     failed the run, after check passed), label counts that are not one per trial of their
     transition, an initial belief on a state the model does not name (the designer counted
-    it lost, silently) or with no mass. (Every number is finite: :func:`load` refused a
+    it lost, silently) or with no mass, a goal no trial reached (no tree can plan for it).
+    (Every number is finite: :func:`load` refused a
     NaN or an infinity before, and the element's own validator a scale that is not > 0.)"""
     problem = belief_problem(model, model.initial_belief, "initial_belief")
     if problem is not None:
         return problem
+    if not any(r.next_state == model.goal for e in model.elements.values()
+               for r in e.transitions):
+        # check passed such a model (goal "abc"), and the tree's run then failed
+        return (f"goal: no trial reached {model.goal!r}; a tree needs trials that end in it "
+                "(prepare from states nearer the goal, or with a longer step)")
     for name, el in model.elements.items():
         for i, f in enumerate(el.features):
             if f.channel not in model.channels:

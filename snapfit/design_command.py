@@ -190,11 +190,6 @@ def cmd_design(args: argparse.Namespace) -> int:
         model = load(Path(args.observations))
     except ObservationModelError as e:
         raise UsageError(str(e)) from None
-    if not any(r.next_state == model.goal for e in model.elements.values()
-               for r in e.transitions):
-        raise UsageError(f"{args.observations}: no trial reached the goal {model.goal}; a tree "
-                         "needs trials that end in it (prepare from states nearer the goal, "
-                         "or with a longer step)")
     declared = declared_elements(task)
     if declared is not None and not set(model.elements) <= declared:
         missing = sorted(set(model.elements) - declared)

@@ -173,6 +173,8 @@ def test_an_unreadable_observation_model_is_bad_input(tmp_path: Path,
     (lambda m: m["initial_belief"].update(S4=float("nan")),
      "initial_belief.S4: NaN is not a finite number"),
     (lambda m: m.update(version=True), "observation model version true is not supported"),
+    # check said ok, design refused it, and the tree's run failed
+    (lambda m: m.update(goal="abc"), "goal: no trial reached 'abc'; a tree needs trials"),
     (lambda m: m["elements"]["Downward"]["transitions"][0]["label_counts"].update(c3=-13),
      "elements.Downward.transitions.0.label_counts.c3: Input should be greater than or "
      "equal to 0, not -13"),

@@ -229,7 +229,7 @@ def test_a_model_in_which_no_trial_reached_the_goal_is_refused(
     other.write_text(json.dumps(data))
     code = main(["design", str(TASK), "--observations", str(other), "-o",
                  str(tmp_path / "t.json")])
-    assert code == 2 and "no trial reached the goal S99" in capsys.readouterr().err
+    assert code == 2 and "goal: no trial reached 'S99'" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("argv", [["design", "--help"], ["learn", "observation", "--help"]])
