@@ -55,8 +55,17 @@ def store_diagnostics(task: m.Task) -> list[Diagnostic]:
     base = signal_dims(task.model_copy(update={"states": {}}))  # the signals without stores
     taken = set(base) | set(task.params)
     for sname, state in task.states.items():
+        kept: dict[tuple[str, str], int] = {}  # (name, when) -> the store that keeps it
         for i, st in enumerate(state.stores):
             path = f"states.{sname}.store[{i}]"
+            first = kept.setdefault((st.name, st.when), i)
+            if first != i:  # both keep at one moment: the first value is lost
+                at = f"on {st.when}" if st.when == "exit" else "on entry"
+                found.append(Diagnostic(
+                    f"'{st.name}' is stored twice {at} in state '{sname}' (store[{first}] "
+                    "and this one): the second overwrites the first at once; give each "
+                    "value a name of its own", st.pos, key_path=path))
+                continue
             if st.name in taken:
                 what = "a parameter" if st.name in task.params else "a signal"
                 found.append(Diagnostic(f"'{st.name}' is {what} of this task; a stored value "

@@ -186,6 +186,9 @@ def _layout(w: Any) -> WindowLayout:
             or not all(isinstance(c, str) for c in channels)):
         raise _Refused("window.channels: must be a list of trace column names "
                        "(such as \"f_Fz\", \"f_Mpsi\")")
+    twice = next((c for i, c in enumerate(channels) if c in channels[:i]), None)
+    if twice is not None:  # the window would watch one signal twice: it never fired
+        raise _Refused(f"window.channels: {twice!r} is given twice; each channel once")
     samples = _whole(_field(w, "samples", "window."), "window.samples")
     snap_index = _whole(_field(w, "snap_index", "window."), "window.snap_index")
     if samples < 2 or not 0 <= snap_index < samples:

@@ -131,6 +131,10 @@ def test_stores_read_in_both_syntaxes_and_are_signals_of_the_task() -> None:
     # value, not only a parameter (it said "unknown parameter 'top_fz'; parameters are").
     (("force z touch_fz + 2 N", "force z top_fz + 2 N"),
      "unknown parameter or signal 'top_fz' (did you mean 'touch_fz'?)"),
+    # Both kept on exit of one state: the first value was lost without a word.
+    (("store touch_fz = Fz on exit",
+      "store touch_fz = Fz on exit\n    store touch_fz = Fx on exit"),
+     "'touch_fz' is stored twice on exit in state 'approach' (store[1] and this one)"),
 ])
 def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
                                                        message: str) -> None:

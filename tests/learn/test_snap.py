@@ -149,6 +149,8 @@ def _edited(model: SnapModel, key: str, value: object) -> dict[str, object]:
     ("window.offset_weights", [0.5] * 3, "window.offset_weights: has shape (3,); the "
      "window needs (9,)"),
     ("window.channels", ["f_Fz", 2], "window.channels: must be a list of trace column"),
+    # check said ok and the detector never fired (detection rate 0)
+    ("window.channels", ["f_Fz", "f_Fz"], "window.channels: 'f_Fz' is given twice"),
     ("cov", 3, "cov: 3 is none of diag, band, full"),
     ("sigma.2", [1.0], "sigma.2: not a row of 18 numbers"),
     ("provenance", [1], "provenance: must be an object"),
