@@ -21,12 +21,13 @@ from dsl.units import ANGLE, ANGULAR_VELOCITY, TIME, format_quantity
 # A position setpoint this close to +-90 deg makes the ZYX angles ill-conditioned.
 THETA_MARGIN_RAD = math.radians(15.0)
 
-_HINT = ("ZYX angles are singular at theta = +-90 deg; keep theta in position control away "
-         "from it, or turn the chain's frames so the motion uses phi or psi")
-
-
-def _warning(message: str, key_path: str, pos: SourcePos | None) -> Diagnostic:
-    return Diagnostic(message, pos, key_path=key_path, severity="warning", hint=_HINT)
+def _warning(message: str, key_path: str, pos: SourcePos | None, out: str) -> Diagnostic:
+    """The warning with its hint, which names the output on the middle angle (the chain
+    may call it anything: peg_downward's is psi)."""
+    hint = (f"ZYX angles are singular where the middle angle of rotate_zyx ('{out}' here) is "
+            f"+-90 deg; keep '{out}' in position control away from it, or turn the chain's "
+            "frames so the motion uses the first or the third angle")
+    return Diagnostic(message, pos, key_path=key_path, severity="warning", hint=hint)
 
 
 def theta_diagnostics(task: Task) -> list[Diagnostic]:
@@ -53,15 +54,15 @@ def theta_diagnostics(task: Task) -> list[Diagnostic]:
                         f"'{out}' moves at {format_quantity(c.velocity_si, ANGULAR_VELOCITY)} "
                         f"for up to {format_quantity(state.timeout.after_s, TIME)} in state "
                         f"'{sname}' and can come within 15 deg of 90 deg, where the ZYX "
-                        "angles are singular", path, c.pos))
+                        "angles are singular", path, c.pos, out))
             elif isinstance(c, VelocityMode | ForceMode | CompliantMode):
                 found.append(_warning(
                     f"'{out}' is under {c.mode} control in state '{sname}' and can reach "
-                    "+-90 deg, where the ZYX angles are singular", path, c.pos))
+                    "+-90 deg, where the ZYX angles are singular", path, c.pos, out))
             elif isinstance(c, PositionMode) and not c.relative and \
                     abs(abs(c.setpoint_si) - math.pi / 2) < THETA_MARGIN_RAD:
                 found.append(_warning(
                     f"the setpoint of '{out}' in state '{sname}' is "
                     f"{format_quantity(c.setpoint_si, ANGLE)}, within 15 deg of 90 deg, "
-                    "where the ZYX angles are singular", path, c.pos))
+                    "where the ZYX angles are singular", path, c.pos, out))
     return found
