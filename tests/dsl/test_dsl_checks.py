@@ -143,3 +143,17 @@ def test_one_unknown_state_named_by_many_exits_is_one_error() -> None:
     assert unknown[0].pos is not None and unknown[0].pos.line == 100
     assert unknown[0].hint.startswith("20 other exits name 'failed' too (not repeated)")
     assert unknown[1].hint == ""
+
+
+def test_the_singularity_hint_names_the_output_on_the_middle_angle() -> None:
+    """peg_downward's chain is rotate_zyx phi psi theta: psi is the middle angle. Its
+    warning's hint said "keep theta in position control", theta being held there."""
+    path = Path(__file__).resolve().parents[2] / "tasks" / "peg_downward.task"
+    text = path.read_text(encoding="utf-8").replace(
+        "    hold x y z phi psi theta\n    until time_in_state > 0.2 s -> downward\n",
+        "    hold x y z phi theta\n    force psi 0.1 N m\n"
+        "    until time_in_state > 0.2 s -> downward\n")
+    [w] = dsl.load_with_warnings(text, str(path), "task")[1]
+    assert w.message.startswith("'psi' is under force control in state 'settle'")
+    assert w.hint.startswith("ZYX angles are singular where the middle angle of rotate_zyx "
+                             "('psi' here) is +-90 deg; keep 'psi' in position control")
