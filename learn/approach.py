@@ -211,6 +211,11 @@ _IS_A = {
 }
 
 
+MAX_FAST_SPEED_M_S = 5.0
+"""The fastest fast phase a model file may hold [m/s]: above any arm's tool speed (the run's
+impact cap and joint speed limit bound it further); 1e308 overflowed the cap's arithmetic."""
+
+
 def _profile(state: str, data: Any) -> Profile:
     """One stored profile, its fields checked by type (a bad one is an error, not a crash)."""
     fields = {f.name: str(f.type) for f in dataclasses.fields(Profile)}
@@ -225,8 +230,18 @@ def _profile(state: str, data: Any) -> Profile:
     p = Profile(**data)
     if p.state != state:
         raise ValueError(f"the profile stored under '{state}' is that of '{p.state}'")
-    if not all(math.isfinite(v) for v in (p.slow_speed, p.fast_speed, p.edge)):
-        raise ValueError(f"the profile of '{state}' has a speed or edge that is not finite")
+    floats = [n for n, kind in fields.items() if kind == "float"]
+    bad = next((n for n in floats if not math.isfinite(getattr(p, n))), None)
+    if bad is not None:  # 1e999 is read as inf: the cap's arithmetic overflowed
+        raise ValueError(f"the profile of '{state}' has {bad} = {getattr(p, bad)}, not a "
+                         "finite number")
+    if abs(p.fast_speed) > MAX_FAST_SPEED_M_S:
+        raise ValueError(f"the profile of '{state}' has fast_speed {p.fast_speed:g} m/s, "
+                         f"beyond {MAX_FAST_SPEED_M_S:g} m/s (no arm's approach is that fast)")
+    if p.fast_speed * p.slow_speed <= 0.0:
+        raise ValueError(f"the profile of '{state}' has fast_speed {p.fast_speed * 1e3:+g} "
+                         f"mm/s against slow_speed {p.slow_speed * 1e3:+g} mm/s: the fast "
+                         "phase must move the way the search does")
     return p
 
 

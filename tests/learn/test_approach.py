@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
 import shutil
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from learn.approach import (
     fast_speed_m_s,
     learn_approach,
     load_model,
+    load_profiles,
     save_model,
     stopping_distance_m,
 )
@@ -162,6 +164,22 @@ def test_model_round_trip_and_version_refusal(sweep: Path, tmp_path: Path) -> No
     path.write_text(json.dumps({**model, "format": "other"}))
     with pytest.raises(ApproachModelError, match="not an approach model"):
         load_model(path)
+
+
+@pytest.mark.parametrize(("field", "value", "says"), [
+    # check said ok; the run overflowed the impact cap and moved the wrong way
+    ("fast_speed", 1e308, "fast_speed 1e+308 m/s, beyond 5 m/s"),
+    ("fast_speed", 0.05, "fast_speed +50 mm/s against slow_speed -12 mm/s"),
+    ("stiffness_n_m", math.nan, "stiffness_n_m = nan, not a finite number"),
+])
+def test_a_profile_the_run_cannot_drive_is_refused(sweep: Path, tmp_path: Path, field: str,
+                                                   value: float, says: str) -> None:
+    model = learn_approach(sweep, m_eff_kg=4.0)
+    model["profiles"]["y_search"][field] = value
+    path = tmp_path / "approach.json"
+    path.write_text(json.dumps(model))
+    with pytest.raises(ApproachModelError, match=re.escape(says)):
+        load_profiles(path)
 
 
 def test_profiled_task_names_the_profile_in_the_search(sweep: Path) -> None:
