@@ -235,8 +235,14 @@ def _unknown_word(tok: Token, expected: set[str], lines: list[str]) -> Diagnosti
         word = whole.group(0)
     pos = SourcePos("", tok.line or 1, tok.column or 1)
     where = _context(lines, tok.line or 1)
+    hint = _INSTEAD.get(word, "")
+    before = line[:(tok.column or 1) - 1].rstrip()
+    if not hint and before.endswith(",") and where.startswith("state "):
+        # 'hold x, y' / 'free psi, phi': a comma starts a new statement in a state
+        hint = ("a comma starts another statement; the names of one statement are "
+                "separated by spaces: 'hold x y', 'free psi phi'")
     return Diagnostic(f"unknown keyword '{word}' in {where}{did_you_mean(word, words)}; "
-                      f"expected one of {', '.join(words)}", pos, hint=_INSTEAD.get(word, ""))
+                      f"expected one of {', '.join(words)}", pos, hint=hint)
 
 
 def _missing_arrow(tok: Token, lines: list[str]) -> Diagnostic | None:

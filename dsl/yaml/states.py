@@ -258,13 +258,21 @@ _STATE = {
     "run": Key("run", lambda r, n, p: _read_run(r, n, p), required=False),
     # A state that runs an element may leave its constraints to the element.
     "constraints": Key("constraints", _constraints, required=False),
-    "free": Key("free", names_value, required=False),
+    "free": Key("free", lambda r, n, p: _free(r, n, p), required=False),
     "until": Key("transitions", _until, required=False),
     "timeout": Key("timeout", _timeout, required=False),
     "fail_if": Key("fail_if", _fail_if, required=False),
     "on_failure": Key("on_failure", text_value, required=False),
     "store": Key("stores", _stores, required=False),
 }
+
+
+def _free(r: Reader, node: Node, path: str) -> tuple[str, ...]:
+    """The outputs a state leaves free: a list of names, even of one."""
+    if isinstance(node, ScalarNode) and node.value:
+        raise r.fail(node, f"free is a list of outputs, got {node.value!r}", path,
+                     f"write free: [{node.value}]")
+    return tuple(names_value(r, node, path))
 
 
 def _read_run(r: Reader, node: Node, path: str) -> m.ElementRun:

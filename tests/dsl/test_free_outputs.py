@@ -120,3 +120,14 @@ def test_an_output_only_an_element_holds_is_warned_of_per_state_not_at_the_outpu
     assert [w.key_path for w in warnings] == ["states.approach", "states.settle",
                                               "states.rest"]
     assert all("gives 'psi' no constraint" in w.message for w in warnings)
+
+
+def test_the_usual_slips_of_writing_free_say_how_it_is_written() -> None:
+    """'free psi, phi' (a comma starts another statement in .task) and YAML 'free: psi'
+    (a name, not a list): each error's hint shows the form."""
+    [d] = _errors(FREE.replace("    free psi\n", "    free psi, y\n"))
+    assert d.message.startswith("unknown keyword 'y' in state 'search'")
+    assert d.hint.startswith("a comma starts another statement")
+    yaml_text = dsl.write_yaml(dsl.load_text(FREE, "t.task", "task"))
+    [d] = _errors(yaml_text.replace("free: [psi]", "free: psi"), "yaml")
+    assert d.message == "free is a list of outputs, got 'psi'" and d.hint == "write free: [psi]"
