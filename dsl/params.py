@@ -176,24 +176,27 @@ class ParamTable:
         """``output`` is declared: a setpoint may read it, and its force or moment."""
         self.signals.update((output, f"F{output}", f"M{output}"))
 
+    def _first_unknown(self, e: Expr) -> Name | None:
+        """The first name of ``e`` (depth first) that is neither a parameter (one that
+        failed to read included) nor a signal."""
+        return next((n for n in walk(e) if isinstance(n, Name) and n.id not in self.params
+                     and n.id not in self.failed and n.id not in self.signals
+                     and n.id not in TIME_SIGNALS), None)
+
     def _unknown_name(self, e: Expr, path: str) -> None:
-        """Raise for the first name of ``e`` that is neither a parameter nor a signal
-        (``1 mm/s * tiem_in_state``), which would else read as a bad unit."""
-        if isinstance(e, Name) and e.id not in self.params and e.id not in self.failed:
+        """Raise for the first unknown name of ``e`` (``1 mm/s * tiem_in_state``), which
+        would else read as a bad unit."""
+        name = self._first_unknown(e)
+        if name is not None:
             known = [*TIME_SIGNALS, *sorted(self.signals), *self.params]
             raise TaskFileError([Diagnostic(
-                f"unknown parameter or signal '{e.id}'{did_you_mean(e.id, known)}", e.pos,
-                key_path=path)])
-        for c in children(e):
-            self._unknown_name(c, path)
+                f"unknown parameter or signal '{name.id}'{did_you_mean(name.id, known)}",
+                name.pos, key_path=path)])
 
     def _near_a_parameter(self, e: Expr) -> bool:
         """Whether the first unknown name of ``e`` is close to a declared parameter."""
-        for node in walk(e):
-            if isinstance(node, Name) and node.id not in self.params and \
-                    node.id not in self.signals and node.id not in TIME_SIGNALS:
-                return closest(node.id, list(self.params)) is not None
-        return False
+        name = self._first_unknown(e)
+        return name is not None and closest(name.id, list(self.params)) is not None
 
     def _reads_signal(self, e: Expr) -> bool:
         if isinstance(e, Call):
