@@ -25,6 +25,13 @@ class VersionedFileError(SnapfitError):
         self.reason = reason
 
 
+def is_version(got: object, version: int) -> bool:
+    """Whether a file's ``"version"`` value ``got`` is ``version``: the number itself
+    (JSON's true is Python's True, and True == 1: a boolean is no version number). Every
+    reader of a versioned file asks this, its own message around it."""
+    return not isinstance(got, bool) and got == version
+
+
 def check_versioned(data: object, fmt: str, version: int, what: str,
                     remake: str = "") -> dict[str, Any]:
     """``data`` as a dict if it is a ``fmt`` document of ``version``; else VersionedFileError.
@@ -35,8 +42,7 @@ def check_versioned(data: object, fmt: str, version: int, what: str,
     if not isinstance(data, dict) or data.get("format") != fmt:
         raise VersionedFileError(f"not {what} (format must be {fmt!r})")
     got = data.get("version")
-    # JSON's true is Python's True, and True == 1: a boolean is no version number.
-    if isinstance(got, bool) or got != version:
+    if not is_version(got, version):
         hint = f": remake it with `{remake}`" if remake else ""
         raise VersionedFileError(f"{what.split(' ', 1)[-1]} version {json.dumps(got)} is "
                                  f"not supported (this snapfit reads version {version}){hint}")

@@ -24,6 +24,7 @@ import numpy as np
 
 from dsl.json_files import refusal
 from dsl.observation_model import FloatArray
+from dsl.versioned import is_version
 from learn.errors import ModelError
 
 DATASET_FORMAT = "snapfit.peg_dataset"
@@ -126,7 +127,7 @@ def read_dataset(path: Path) -> Dataset:
     where = f"{path}:{number}"
     if head.get("format") != DATASET_FORMAT:
         raise ModelError(where, f"the header's format must be {DATASET_FORMAT!r}")
-    if head.get("version") != DATASET_VERSION:
+    if not is_version(head.get("version"), DATASET_VERSION):
         raise ModelError(where, f"version {head.get('version')!r}; this snapfit reads "
                          f"version {DATASET_VERSION}")
     channels = tuple(_field(head, "channels", list, where))

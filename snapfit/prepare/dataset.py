@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.json_files import JsonFileError, parse_json
+from dsl.versioned import is_version
 from snapfit.errors import UsageError
 
 FORMAT = "snapfit.peg_dataset"
@@ -52,7 +53,7 @@ def read_dataset(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     if not items or not isinstance(items[0], dict) or items[0].get("format") != FORMAT:
         raise DatasetError(f"{path}: the first line is not a {FORMAT} header")
     header = items[0]
-    if header.get("version") != VERSION:
+    if not is_version(header.get("version"), VERSION):
         raise DatasetError(f"{path}: {FORMAT} version {header.get('version')}; this snapfit "
                            f"reads version {VERSION}")
     missing = [k for k in HEADER_KEYS if k not in header]

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.json_files import read_json
+from dsl.versioned import is_version
 from learn.run_summary import summary_problem
 from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
@@ -71,7 +72,8 @@ class Manifest:
         """The manifest in ``data`` (the parsed ``where``); a :class:`SweepFolderError`
         naming ``where`` and the key when a key is missing or of another type (a hand edit:
         ``"seeds": "0"`` ran seed 0 and ``"traces": "no"`` kept traces)."""
-        if data.get("format") != MANIFEST_FORMAT or data.get("version") != MANIFEST_VERSION:
+        if data.get("format") != MANIFEST_FORMAT or \
+                not is_version(data.get("version"), MANIFEST_VERSION):
             raise SweepFolderError(f"{where}: not a {MANIFEST_FORMAT} manifest of version "
                                    f"{MANIFEST_VERSION}")
         seeds = _key(data, "seeds", where, list, "a list of whole numbers")

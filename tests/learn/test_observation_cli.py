@@ -79,6 +79,8 @@ def _broken(tmp_path: Path, line: int, edit: str) -> Path:
         lines[line - 1] = "{not json"
     elif edit == "format":
         lines[0] = json.dumps({**json.loads(lines[0]), "format": "other"})
+    elif edit == "version-true":  # JSON true is Python's True, which equals 1
+        lines[0] = json.dumps({**json.loads(lines[0]), "version": True})
     elif edit == "nan":
         row = json.loads(lines[line - 1])
         row["series"]["Fz"][0] = "x"
@@ -92,6 +94,7 @@ def _broken(tmp_path: Path, line: int, edit: str) -> Path:
     (3, "drop-series", ":3: missing key 'series'"),
     (5, "garbage", ":5: not JSON"),
     (1, "format", ":1: the header's format must be 'snapfit.peg_dataset'"),
+    (1, "version-true", ":1: version True; this snapfit reads version 1"),
     (4, "nan", ":4: series['Fz'] holds a value that is not a number"),
 ])
 def test_a_bad_dataset_exits_2_naming_the_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],

@@ -119,6 +119,10 @@ def test_read_dataset_refuses_other_files(tmp_path: Path) -> None:
     write_dataset(path, {**header, "version": VERSION + 1}, [row])
     with pytest.raises(DatasetError, match=re.escape(f"{FORMAT} version 2")):
         read_dataset(path)
+    path.unlink()
+    write_dataset(path, {**header, "version": True}, [row])  # True == 1 to Python
+    with pytest.raises(DatasetError, match=re.escape(f"{FORMAT} version True")):
+        read_dataset(path)
 
 
 @pytest.mark.parametrize(("args", "message"), [

@@ -368,6 +368,7 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
     ("traces", "no", "traces: not true or false (got 'no')"),
     ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
+    ("version", True, "not a snapfit-sweep manifest of version 1"),  # True == 1 to Python
 ])
 def test_resume_names_the_manifest_key_of_a_hand_edit(
         key: str, value: Any, message: str, tmp_path: Path,
