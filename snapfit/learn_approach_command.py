@@ -96,8 +96,9 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
             and 0 <= args.k_sigma < math.inf):
         raise UsageError("--effective-mass must be > 0, --speed-factor >= 1, --k-sigma >= 0, "
                          "each a finite number")
-    if args.task is not None:
-        _refuse_unfound_snap_models(dsl.load(Path(args.task)), Path(args.write_task))
+    task = dsl.load(Path(args.task)) if args.task is not None else None
+    if task is not None:
+        _refuse_unfound_snap_models(task, Path(args.write_task))
     try:
         model = learn_approach(args.sweep, args.effective_mass, args.k_sigma,
                                args.speed_factor, searches=args.search)
@@ -105,7 +106,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         raise UsageError(str(e)) from None
     # The profiled task is made (and read back) before anything is written: a task the
     # profiles do not fit leaves no model behind.
-    written = _profiled_texts(args, model, out) if args.task is not None else None
+    written = _profiled_texts(args, task, model, out) if task is not None else None
     save_model(model, out)
     for name, p in model["profiles"].items():
         phase = (f"fast {abs(p['fast_speed']) * 1e3:.1f} mm/s until {p['output']} = "
@@ -130,11 +131,10 @@ def _refuse_one_path_twice(*paths: Path | str | None) -> None:
                          "output its own path")
 
 
-def _profiled_texts(args: argparse.Namespace, model: dict[str, object], out: Path
-                    ) -> list[tuple[str, str]]:
-    """(path, text) of the profiled task and its YAML twin, each read back; UsageError if
-    the task does not take the model's profiles."""
-    task = dsl.load(Path(args.task))
+def _profiled_texts(args: argparse.Namespace, task: Task, model: dict[str, object],
+                    out: Path) -> list[tuple[str, str]]:
+    """(path, text) of the profiled ``task`` (``--task``, read once by the caller) and its
+    YAML twin, each read back; UsageError if the task does not take the model's profiles."""
     command = "assembly-run learn approach " + " ".join(
         shlex.quote(a) for a in ["--from", args.sweep, "--out", str(out),
                                  "--k-sigma", f"{args.k_sigma:g}",
