@@ -10,7 +10,7 @@ from typing import Any
 
 _NUMBERS = ("cycle_time_s", "peak_force_n")
 _STATE_NUMBERS = ("t_start_s", "t_end_s")
-_TRUTH_PEAKS = ("peak_contact_force_n", "peak_point_contact_force_n")
+_TRUTH_NUMBERS = ("peak_contact_force_n", "peak_point_contact_force_n", "snap_time_s")
 
 
 def _number(value: Any) -> bool:
@@ -20,8 +20,8 @@ def _number(value: Any) -> bool:
 
 def summary_problem(data: Any, verdict: bool = True) -> str | None:
     """Why ``data`` (a parsed summary.json) is not a run's summary, in words naming the
-    key; None when it is. Always: the seed, and the state visits and the truth where
-    given; with ``verdict`` (a report, a comparison) the verdict, the truth, the visits,
+    key; None when it is. Always: the seed, and the state visits and the truth's numbers
+    (the true peaks, the snap time: finite or null) where given; with ``verdict`` (a report, a comparison) the verdict, the truth, the visits,
     the cycle time and the peaks are required."""
     if not isinstance(data, dict):
         return f"not a run summary: a {type(data).__name__}, not a JSON object"
@@ -38,12 +38,11 @@ def summary_problem(data: Any, verdict: bool = True) -> str | None:
     truth = data.get("sim_truth", {} if not verdict else None)
     if not isinstance(truth, dict):
         return "sim_truth: not a JSON object"
-    if verdict:
-        if not isinstance(truth.get("goal_reached"), bool):
-            return "sim_truth.goal_reached: not true or false"
-        for key in _TRUTH_PEAKS:  # null: a run that measured none
-            if truth.get(key) is not None and not _number(truth[key]):
-                return f"sim_truth.{key}: not a finite number or null (got {truth[key]!r})"
+    if verdict and not isinstance(truth.get("goal_reached"), bool):
+        return "sim_truth.goal_reached: not true or false"
+    for key in _TRUTH_NUMBERS:  # null: a run that measured none (no snap, no contact)
+        if truth.get(key) is not None and not _number(truth[key]):
+            return f"sim_truth.{key}: not a finite number or null (got {truth[key]!r})"
     states = data.get("states", None if verdict else [])
     if not isinstance(states, list):
         return "states: not a list"

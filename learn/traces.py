@@ -76,11 +76,7 @@ def _summary(run_dir: Path) -> tuple[int, float | None, dict[str, Any]]:
     summary = _read(path, "a run summary")
     if (problem := summary_problem(summary, verdict=False)) is not None:
         raise ModelError(path, problem)
-    snap = summary.get("sim_truth", {}).get("snap_time_s")
-    if snap is not None and (not isinstance(snap, int | float) or isinstance(snap, bool)
-                             or not math.isfinite(snap)):
-        raise ModelError(path, f"sim_truth.snap_time_s: not a finite number or null (got "
-                         f"{_short(snap)})")
+    snap = summary.get("sim_truth", {}).get("snap_time_s")  # checked by summary_problem
     return int(summary["seed"]), None if snap is None else float(snap), summary
 
 
