@@ -21,8 +21,9 @@ def _number(value: Any) -> bool:
 def summary_problem(data: Any, verdict: bool = True) -> str | None:
     """Why ``data`` (a parsed summary.json) is not a run's summary, in words naming the
     key; None when it is. Always: the seed, and the state visits and the truth's numbers
-    (the true peaks, the snap time: finite or null) where given; with ``verdict`` (a report, a comparison) the verdict, the truth, the visits,
-    the cycle time and the peaks are required."""
+    (the true peaks, the snap time: finite or null) where given; with ``verdict`` (a
+    report, a comparison) the verdict, the truth, the visits, the cycle time and the peaks
+    are required."""
     if not isinstance(data, dict):
         return f"not a run summary: a {type(data).__name__}, not a JSON object"
     if not isinstance(data.get("seed"), int) or isinstance(data.get("seed"), bool):
