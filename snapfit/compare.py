@@ -16,6 +16,7 @@ from learn.run_summary import summary_problem
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
+from snapfit.sweep.figures import true_peaks, verdict_agrees
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -48,12 +49,9 @@ def _summaries(folder: Path) -> list[dict[str, Any]]:
 def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     """The side-by-side figures of one sweep, from its run summaries."""
     ok = [s for s in summaries if s["success"]]
-    truth = [bool(s["sim_truth"].get("goal_reached")) for s in summaries]
-    agree = sum(bool(s["success"]) == t for s, t in zip(summaries, truth, strict=True))
+    agree = sum(verdict_agrees(s) for s in summaries)
     cycle = np.array([s["cycle_time_s"] for s in ok]) if ok else np.array([np.nan])
-    # A run that measured no true contact force says null (learn.run_summary checks it).
-    contact = [float(s["sim_truth"]["peak_contact_force_n"]) for s in summaries
-               if s["sim_truth"].get("peak_contact_force_n") is not None] or [math.nan]
+    contact = true_peaks(summaries, "peak_contact_force_n") or [math.nan]
     return {
         "runs": len(summaries), "success": len(ok),
         "verdict_agrees_with_truth": agree,

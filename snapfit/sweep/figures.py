@@ -33,6 +33,13 @@ def verdict_agrees(summary: dict[str, Any]) -> bool:
     return bool(summary["success"]) == assembled(summary)
 
 
+def true_peaks(summaries: list[dict[str, Any]], key: str) -> list[float]:
+    """``sim_truth[key]`` of each run that measured it (a run that measured none says
+    null; learn.run_summary refuses anything else)."""
+    return [float(s["sim_truth"][key]) for s in summaries
+            if s["sim_truth"].get(key) is not None]
+
+
 def failure_reason(summary: dict[str, Any]) -> str:
     """What ended a failed run, without the per-run numbers that would split the count."""
     abort = summary.get("abort")
@@ -99,10 +106,8 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     n = len(runs)
     ok = [s for s in runs if s["success"]]
     cycles = [float(s["cycle_time_s"]) for s in ok]
-    contact = [float(s["sim_truth"]["peak_contact_force_n"]) for s in runs
-               if s["sim_truth"].get("peak_contact_force_n") is not None]
-    point = [float(s["sim_truth"]["peak_point_contact_force_n"]) for s in runs
-             if s["sim_truth"].get("peak_point_contact_force_n") is not None]
+    contact = true_peaks(runs, "peak_contact_force_n")
+    point = true_peaks(runs, "peak_point_contact_force_n")
     per_state: dict[str, list[float]] = {}
     for s in runs:
         for name, dt in state_times_s(s).items():
