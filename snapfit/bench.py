@@ -9,6 +9,12 @@ at least 7 pairs), which holds to about 1 %.
   a whole e-stop run (physics excluded: reading the sensors, the fused CasADi tick,
   detectors, guards, transitions, command and trace row).
 - ``realtime_factor``: simulated time over wall time of that run, controller in the loop.
+- ``run_period_us_mean``: wall time of one control period of that run [us], split into
+  ``run_mjstep_us_mean`` (MuJoCo's own timer of ``mj_step``, every physics step of the
+  period), ``run_tick_us_mean`` (the tick, as timed above) and ``run_rest_us_mean`` (the
+  robot's Python around ``mj_step``: servo references, sensor model, readings, truth
+  probes). ``realtime_factor`` is the control period over ``run_period_us_mean``, so
+  these say which part keeps it where it is on this machine.
 - ``realtime_factor_cpu``: simulated time over the CPU time the run's thread got. The same
   run; on an idle core it equals ``realtime_factor``, on a shared machine the wall clock also
   counts the time other processes held the core (``load_average_1min`` says how busy it
@@ -82,6 +88,8 @@ def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
     ex = Executor(compiled, ep.robot, RunOptions(timed=True))
     ex.setup()
     ex.initialise()
+    step_timer = ep.sim.data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)]
+    step0_s = float(step_timer.duration)  # MuJoCo's timers count in seconds
     t0 = time.perf_counter()
     c0 = time.thread_time()
     running = Status.RUNNING  # an Enum member through its class costs ~0.25 us a lookup
@@ -89,9 +97,14 @@ def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
         pass
     wall = time.perf_counter() - t0
     cpu = time.thread_time() - c0
+    mjstep_s = float(step_timer.duration) - step0_s
     result = ex.terminate()
     assert result.tick_s is not None
     ticks_us = result.tick_s * 1e6
+    periods = max(int(ticks_us.size), 1)
+    period_us = 1e6 * wall / periods
+    mjstep_us = 1e6 * mjstep_s / periods
+    tick_us = float(ticks_us.mean())
 
     # Interleaved reference: the same tick body (no physics) vs mj_step on a copy of the
     # episode's physics, frozen in the state the run ended in.
@@ -124,6 +137,10 @@ def bench(path: Path, seed: int = 0, repeats: int = 5) -> dict[str, Any]:
         "tick_us_median": round(float(np.median(ticks_us)), 2),
         "tick_us_p99": round(float(np.percentile(ticks_us, 99)), 2),
         "realtime_factor": round(result.cycle_time_s / wall, 2),
+        "run_period_us_mean": round(period_us, 2),
+        "run_mjstep_us_mean": round(mjstep_us, 2),
+        "run_tick_us_mean": round(tick_us, 2),
+        "run_rest_us_mean": round(period_us - mjstep_us - tick_us, 2),
         "realtime_factor_cpu": round(result.cycle_time_s / cpu, 2),
         "load_average_1min": round(os.getloadavg()[0], 2),
         "run_success": result.success,
