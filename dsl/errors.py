@@ -20,13 +20,24 @@ class SnapfitError(Exception):
 
 @dataclass(frozen=True)
 class SourcePos:
-    """A position in a task file: 1-based line and column."""
+    """A position in a task file: 1-based line and column.
+
+    ``key``: for a task text kept inside another file (a sweep's ``sweep.json`` holds the
+    text its seeds ran at its key ``source``: :mod:`dsl.embedded`), that key of ``file``;
+    ``line`` and ``col`` then count in the text the key holds, not in ``file``. Empty for
+    a task file itself.
+    """
 
     file: str
     line: int
     col: int
+    key: str = ""
 
     def __str__(self) -> str:
+        if self.key:
+            # Words, not file:line:col: an editor would open the host file at a line of
+            # its own (all of a JSON file's text is on one line of it).
+            return f"{self.file}: {self.key}, line {self.line}, column {self.col}"
         return f"{self.file}:{self.line}:{self.col}"
 
 

@@ -6,7 +6,9 @@ whose nodes keep the position of their block (``scene estop_box ...``, ``robot u
 not of each key. :func:`relocated` moves each such diagnostic to the key path it names
 (``scene.params.slot`` -> the ``slot=6`` it is about) with the source map the load kept
 (``dsl.load.loaded``: the task last loaded from the file, :attr:`~dsl.model.Task.source_map`),
-and gives it the source line for the caret, as the load's own errors have.
+and gives it the source line for the caret, as the load's own errors have. :func:`placed`
+does it for a text and its source map given (a task text kept in another file:
+:mod:`dsl.embedded`).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 
 from dsl.errors import Diagnostic
 from dsl.load import loaded
+from dsl.source_map import SourceMap
 
 
 def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
@@ -30,12 +33,19 @@ def relocated(diags: list[Diagnostic], path: str | Path) -> list[Diagnostic]:
         text = Path(path).read_text(encoding="utf-8").removeprefix("\ufeff")
     except (OSError, UnicodeError):
         return diags
-    source = task.source_map
+    return placed(diags, str(path), text, task.source_map)
+
+
+def placed(diags: list[Diagnostic], file: str, text: str,
+           source: SourceMap | None) -> list[Diagnostic]:
+    """``diags`` of the task ``text`` read as ``file``, each one without a source line
+    placed at its key path's position (when ``source`` records it) and given its line of
+    ``text``; a diagnostic about another file (a robot's MJCF file) as it is."""
     lines = text.splitlines()
     out = []
     for d in diags:
         pos = d.pos
-        if d.pos is not None and d.pos.file != str(path):
+        if d.pos is not None and d.pos.file != file:
             out.append(d)  # about another file (a robot's MJCF file)
             continue
         if not d.source_line and d.key_path and source is not None:

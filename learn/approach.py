@@ -161,7 +161,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
                                            f"{', '.join(unknown)} (its searches: "
                                            f"{', '.join(sorted(known))})")
         contacts = [c for c in contacts if c.search.state in searches]
-    source, file = sweep_request(root)
+    request = sweep_request(root)
     timing = GuardTiming(task.robot.control_period_s, task.scene.sensor.filter_window_s,
                          detection_s, max_decel_m_s2)
     max_force = task.robot.limits.max_force_n
@@ -174,7 +174,8 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         raise ApproachModelError(root, "no guarded search made contact in two or more runs")
     return {
         "format": FORMAT, "version": VERSION,
-        "task": task.task, "task_file": file, "task_sha256": task_hash(source),
+        "task": task.task, "task_file": request.file,
+        "task_sha256": task_hash(request.text),
         "sweep": str(root), "seeds": seeds,
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
                      "speed_factor": speed_factor,

@@ -20,9 +20,9 @@ import numpy as np
 
 from dsl import model as m
 from dsl.control_modes import VelocityMode
+from dsl.embedded import EmbeddedTask
 from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.json_files import read_json
-from dsl.load import load_text
 from learn.errors import ApproachDataError
 from learn.traces import load_run
 
@@ -59,8 +59,9 @@ class Contacts:
     starts: list[float] = field(default_factory=list)  # output value on entering [SI]
 
 
-def sweep_request(sweep_dir: Path) -> tuple[str, str]:
-    """(task source text, its file name) of the sweep, from its ``sweep.json``."""
+def sweep_request(sweep_dir: Path) -> EmbeddedTask:
+    """The sweep's task text and its file name, from its ``sweep.json`` (key ``source``,
+    where a refusal of the text is placed: the file it was read from may be fine)."""
     path = sweep_dir / "sweep.json"
     try:
         meta = read_json(path)
@@ -69,7 +70,7 @@ def sweep_request(sweep_dir: Path) -> tuple[str, str]:
         raise ApproachDataError(path, f"not a sweep folder's request file ({e})") from None
     if not isinstance(text, str) or not isinstance(file, str):
         raise ApproachDataError(path, "source and file must be strings")
-    return text, file
+    return EmbeddedTask(text, file, str(path), "source")
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:
@@ -120,8 +121,7 @@ def impact_force(raw: np.ndarray, window: int = IMPACT_WINDOW_TICKS) -> float | 
 def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], list[int]]:
     """The sweep's task, each search's contact points, and the seeds read (sorted)."""
     root = Path(sweep_dir)
-    source, file = sweep_request(root)
-    task = load_text(source, filename=file, syntax="task" if file.endswith(".task") else "yaml")
+    task = sweep_request(root).load()[0]
     searches = searches_of(task)
     if not searches:
         raise ApproachDataError(root, "the sweep's task has no guarded search "

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dsl.embedded import EmbeddedTask
 from dsl.json_files import read_json
 from dsl.versioned import is_version
 from learn.run_summary import summary_problem
@@ -169,6 +170,13 @@ class SweepFolder:
     @property
     def runs_dir(self) -> Path:
         return self.root / "runs"
+
+    @property
+    def task_text(self) -> EmbeddedTask:
+        """The task text the sweep runs, where it is kept: a refusal of it names this
+        folder's manifest and its key ``source``, not the task file it was read from."""
+        return EmbeddedTask(self.manifest.source, self.manifest.file, str(self.manifest_path),
+                            "source")
 
     @classmethod
     def create(cls, parent: Path, manifest: Manifest) -> SweepFolder:

@@ -17,8 +17,9 @@ from pathlib import Path
 from typing import Any
 
 import dsl
+from dsl.errors import TaskFileError
 from dsl.json_files import finite
-from dsl.load import load_with_warnings, syntax_of
+from dsl.model import Task
 from dsl.params import ParamError
 from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
@@ -32,6 +33,7 @@ from snapfit.sweep.progress import Progress
 from snapfit.sweep.report_md import report_markdown
 from snapfit.sweep.vary import describe, parse_range, parse_vary, vary_of, vary_where
 from snapfit.tree_wiring import tree_options_note, tree_router
+from solver.errors import SolverError
 
 
 class ResumeMismatchError(UsageError):
@@ -47,13 +49,15 @@ def _vary_pairs(items: list[str]) -> tuple[tuple[str, str], ...]:
     return tuple(pairs)
 
 
-def _check_overrides(folder: SweepFolder) -> None:
-    """The overrides a sweep folder's manifest holds, checked against its task before a
-    seed runs (a hand-edited ``sweep.json``): a refusal names the manifest and its key,
-    not the ``--vary`` or ``--param`` the resuming command did not give."""
+def _stored_task(folder: SweepFolder) -> Task:
+    """The task a sweep folder's manifest keeps, with its overrides, checked before a seed
+    runs (a hand-edited ``sweep.json``): a refusal of the kept text is placed in the
+    manifest (its key ``source``, the line and column there), never at the task file it
+    was read from; one of an override names the manifest's key, not the ``--vary`` or
+    ``--param`` the resuming command did not give."""
     m, where = folder.manifest, folder.manifest_path
     try:
-        task = load_with_warnings(m.source, m.file, syntax_of(m.file), dict(m.params))[0]
+        task = folder.task_text.load(dict(m.params))[0]
     except ParamError as e:
         # dsl.params words an override as the option gave it ("--param NAME=TEXT: why");
         # here it is the manifest's key params.NAME.
@@ -62,6 +66,22 @@ def _check_overrides(folder: SweepFolder) -> None:
         raise SweepFolderError(f"{where}: {words} (the manifest keeps the sweep's --param "
                                "overrides: undo the edit, or start a new sweep)") from e
     vary_of(m.vary, task, str(where))
+    return task
+
+
+def _check_scene(folder: SweepFolder, task: Task, job: SweepJob) -> None:
+    """What a new sweep checks before it makes its folder (the tree's observation model,
+    the scene, the robot, the compile), checked for the kept text before a seed runs
+    again; a refusal is placed in the manifest, as :func:`_stored_task` places the load's."""
+    text = folder.task_text
+    try:
+        tree_router(task, seed=0)
+        compiled_task(job)
+    except TaskFileError as e:
+        raise type(e)(text.placed(e.diagnostics, task)) from None
+    except SolverError as e:
+        raise SweepFolderError(f"{text.host}: {text.key}: the task the sweep keeps cannot be "
+                               f"compiled: {e}") from e
 
 
 class SweepSession:
@@ -106,7 +126,7 @@ class SweepSession:
     def resume(cls, folder: Path, file: str | None) -> SweepSession:
         """An existing sweep folder; ``file``, if given, must hold the sweep's task text."""
         opened = SweepFolder.open(folder)
-        _check_overrides(opened)
+        task = _stored_task(opened)
         opened.check_resumable()
         if file is not None:
             dsl.load(Path(file))
@@ -115,7 +135,11 @@ class SweepSession:
                 raise ResumeMismatchError(
                     f"{file} is not the task the sweep in {folder} ran (its text differs); "
                     f"resume without FILE to run the sweep's own copy, or start a new sweep")
-        return cls(opened)
+        session = cls(opened)
+        if opened.missing_seeds():
+            # Here, not on a worker: a refusal is then placed in the manifest, once.
+            _check_scene(opened, task, session.job)
+        return session
 
     def run(self, backend: LocalPool | DaskCluster, progress: bool = True) -> dict[str, Any]:
         """Run the seeds that have no summary yet on ``backend``, storing each summary as

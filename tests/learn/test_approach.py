@@ -246,6 +246,28 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     assert "not a sweep folder's request file" in capsys.readouterr().err
 
 
+def test_a_refusal_of_the_sweeps_task_text_names_sweep_json_not_the_task_file(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The task text a sweep keeps in sweep.json, edited into a mistake, was reported at
+    tasks/estop_button.task (the file it was read from, which has none); now at
+    SWEEP/sweep.json, its key source, the line and column in the text: exit 2."""
+    from snapfit.cli import main
+
+    path = sweep / "sweep.json"
+    meta = json.loads(path.read_text())
+    meta["source"] = meta["source"].replace("-> fast_z_search", "-> nowhere", 1)
+    path.write_text(json.dumps(meta))
+    lines = meta["source"].splitlines()
+    line = next(i for i, t in enumerate(lines) if "-> nowhere" in t)
+    assert main(["learn", "approach", "--from", str(sweep), "--out",
+                 str(tmp_path / "a.json")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{path}: source, line {line + 1}, column "
+                          f"{lines[line].index('nowhere') + 1}: error: unknown state "), err
+    assert "tasks/estop_button.task" not in err
+    assert not (tmp_path / "a.json").exists()
+
+
 def test_a_damaged_trace_is_exit_2_naming_its_file_column_and_line(
         sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """learn approach reads the runs as learn snap does (learn.traces): a cell that is no

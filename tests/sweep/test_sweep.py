@@ -437,3 +437,33 @@ def test_resume_refuses_a_summary_it_cannot_read(tmp_path: Path,
     assert "cannot be read (permission denied): it may be a finished run" in \
         capsys.readouterr().err
     assert summary.read_text() == "{}"
+
+
+@pytest.mark.parametrize(("edit", "token", "message"), [
+    (("-> fast_z_search", "-> nowhere"), "nowhere", "unknown state 'nowhere'; states are "),
+    # Found past the load (the scene's check, before any seed runs again), at its key.
+    (("slot=3:", "slot=6:"), "slot=6", "slot must be a whole number from 1 to 5, got 6"),
+])
+def test_resume_places_a_refusal_of_the_kept_task_text_in_the_manifest(
+        edit: tuple[str, str], token: str, message: str, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """A hand edit of sweep.json's source was reported at the task file the text was read
+    from (tasks/estop_button.task:71:126, a file with no such mistake; the scene's at its
+    block, on a worker). Now: exit 2 at DIR/sweep.json, its key source and the line and
+    column in the kept text, with that line; nothing run or written."""
+    text = ESTOP_TASK.read_text(encoding="utf-8")
+    assert text.count(edit[0]) == 1
+    kept = text.replace(*edit)
+    folder = _hand_made_sweep(tmp_path / "sweep", edits={"source": kept})
+    code = main(["sweep", "--resume", str(folder), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = kept.splitlines()
+    line = next(i for i, t in enumerate(lines) if token in t)
+    col = lines[line].index(token)
+    assert err.startswith(f"{folder / 'sweep.json'}: source, line {line + 1}, column "
+                          f"{col + 1}: error: {message}"), err
+    assert lines[line][max(col - 20, 0):col + len(token)] in err  # the line, for the caret
+    assert str(ESTOP_TASK) not in err and "Traceback" not in err
+    assert sorted(p.name for p in folder.iterdir()) == ["runs", "sweep.json"]
+    assert not list((folder / "runs").iterdir())
