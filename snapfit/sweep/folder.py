@@ -5,14 +5,17 @@ Layout::
     <task>-sweep-<UTC time>/
         sweep.json               what was asked: task text, seeds, overrides (versioned JSON)
         runs/<seed>/summary.json each run's summary, written the moment the run finishes
+        runs/<seed>/summary.damaged.json  a damaged summary a resume kept aside (-2, -3, ...)
         runs/<seed>/trace.csv    (+ trace.json) only with --traces
         report.json, report.md   the figures, written when every seed has its summary
         *.png                    the report's plots
 
 A summary is written to a temporary name and renamed into place, so a sweep killed at any
 moment leaves each run either complete or absent, never half written: ``--resume`` runs
-exactly the seeds that have no summary. The report is derived from ``runs/`` and is
-rewritten by a resume; nothing else in the folder is ever overwritten.
+exactly the seeds that have no summary. A summary that is damaged (not JSON, another shape,
+another seed's) is kept aside under a name that says so, never over an earlier one, and its
+seed runs again. The report is derived from ``runs/`` and is rewritten by a resume; nothing
+else in the folder is ever overwritten.
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ TRACE_FILES = ("trace.csv", "trace.json")
 MANIFEST_FORMAT = "snapfit-sweep"
 MANIFEST_VERSION = 1
 SUMMARY = "summary.json"
+DAMAGED = "summary.damaged"
+"""The stem of a damaged summary kept aside: ``summary.damaged.json``, then ``-2``, ``-3``."""
 
 
 class SweepFolderError(UsageError):
@@ -150,6 +155,37 @@ def _unreplaceable(path: Path, readable: bool) -> str | None:
     return None
 
 
+def _read_summary(path: Path, seed: int) -> tuple[dict[str, Any] | None, str | None]:
+    """(the summary, None) of ``seed`` at ``path``; (None, why it is damaged, in words) for
+    a regular file or link that is not one (not JSON, another shape, another seed's);
+    (None, None) where there is none or it cannot be read (``check_resumable`` says why)."""
+    try:
+        if not stat.S_ISREG(path.lstat().st_mode) and not path.is_symlink():
+            return None, None
+        data = read_json(path)
+    except ValueError as e:
+        return None, str(e)
+    except OSError:
+        return None, None
+    problem = summary_problem(data)
+    if problem is None and data.get("seed") != seed:
+        problem = f"the summary of seed {data.get('seed')}, not of seed {seed}"
+    return (data, None) if problem is None else (None, problem)
+
+
+def _damaged_name(n: int) -> str:
+    return f"{DAMAGED}.json" if n == 1 else f"{DAMAGED}-{n}.json"
+
+
+@dataclass(frozen=True)
+class KeptSummary:
+    """A damaged summary kept aside: its seed, where it is now, what is wrong with it."""
+
+    seed: int
+    path: Path
+    problem: str
+
+
 def _write_atomic(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text(text, encoding="utf-8")
@@ -214,13 +250,45 @@ class SweepFolder:
         missing, so a resume runs that seed again)."""
         out: dict[int, dict[str, Any]] = {}
         for seed in self.manifest.seeds:
+            data = _read_summary(self.runs_dir / str(seed) / SUMMARY, seed)[0]
+            if data is not None:
+                out[seed] = data
+        return out
+
+    def keep_damaged(self) -> list[KeptSummary]:
+        """Move each damaged summary of this sweep's seeds aside, to
+        ``runs/<seed>/summary.damaged.json`` (``-2``, ``-3``, ... when an earlier one is
+        kept there), so the rerun of its seed replaces nothing; return what was moved."""
+        kept = []
+        for seed in self.manifest.seeds:
             path = self.runs_dir / str(seed) / SUMMARY
-            try:
-                data = read_json(path)
-            except (OSError, ValueError):
+            problem = _read_summary(path, seed)[1]
+            if problem is None:
                 continue
-            if summary_problem(data) is None and data.get("seed") == seed:
-                out[seed] = data  # else damaged: the seed is missing and runs again
+            n = 1
+            while os.path.lexists(path.with_name(_damaged_name(n))):
+                n += 1
+            aside = path.with_name(_damaged_name(n))
+            try:
+                os.rename(path, aside)
+            except OSError as e:
+                raise SweepFolderError(
+                    f"{path}: damaged ({problem}), and it cannot be kept aside as "
+                    f"{aside.name} ({e.strerror}); no seed was run") from e
+            kept.append(KeptSummary(seed, aside, problem))
+        return kept
+
+    def damaged_kept(self) -> list[KeptSummary]:
+        """Every damaged summary kept aside in this sweep's run folders (by this resume or
+        an earlier one), by seed, as the report lists them."""
+        out = []
+        for seed in self.manifest.seeds:
+            folder = self.runs_dir / str(seed)
+            found = folder.glob(f"{DAMAGED}*.json") if folder.is_dir() else iter(())
+            for path in sorted(found, key=lambda p: (len(p.name), p.name)):
+                problem = _read_summary(path, seed)[1]
+                kept = problem if problem is not None else "(it now reads as a summary)"
+                out.append(KeptSummary(seed, path, kept))
         return out
 
     def check_resumable(self) -> None:
@@ -228,7 +296,8 @@ class SweepFolder:
         runs again, or would replace what the sweep did not write: a ``runs/<seed>`` that
         is no folder, a summary (or, with --traces, a trace file) that is a folder or no
         regular file, a summary that cannot be read. A readable summary that is damaged
-        (not JSON, another shape) is the sweep's own file: it is run again and replaced."""
+        (not JSON, another shape) is the sweep's own file: :meth:`keep_damaged` keeps it
+        aside and its seed runs again."""
         if self.runs_dir.exists() and not self.runs_dir.is_dir():
             raise SweepFolderError(f"{self.runs_dir}: the runs' folder goes here, but this is "
                                    "a file; move it out of the way and resume again (nothing "

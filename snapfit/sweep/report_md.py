@@ -59,6 +59,10 @@ def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
         AGREEMENT_RULE,
         "",
     ]
+    if kept := report.get("damaged_summaries_kept"):
+        lines += ["Damaged summaries kept aside by a resume (each seed then ran again):", ""]
+        lines += [f"- `{k['file']}` (seed {k['seed']}): {k['problem']}" for k in kept]
+        lines.append("")
     if report["varied_uncertainties"]:
         lines += ["Uncertainties overridden for this sweep (`--vary`):", ""]
         lines += [f"- `{k}`: {v}" for k, v in report["varied_uncertainties"].items()]

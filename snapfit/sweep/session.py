@@ -25,7 +25,7 @@ from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
-from snapfit.sweep.folder import Manifest, SweepFolder, SweepFolderError
+from snapfit.sweep.folder import SUMMARY, Manifest, SweepFolder, SweepFolderError
 from snapfit.sweep.job import SweepJob, compiled_task
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
@@ -139,6 +139,11 @@ class SweepSession:
         if opened.missing_seeds():
             # Here, not on a worker: a refusal is then placed in the manifest, once.
             _check_scene(opened, task, session.job)
+        # Last: a refused resume leaves the folder as it was.
+        for kept in opened.keep_damaged():
+            print(f"note: {opened.runs_dir / str(kept.seed) / SUMMARY} was damaged "
+                  f"({kept.problem}): kept as {kept.path}; seed {kept.seed} runs again",
+                  file=sys.stderr)
         return session
 
     def run(self, backend: LocalPool | DaskCluster, progress: bool = True) -> dict[str, Any]:
@@ -181,6 +186,9 @@ class SweepSession:
             "backend": backend, "workers": workers,
             "runs_this_invocation": ran, "wall_s": round(wall_s, 3),
             "episodes_per_min": round(60.0 * ran / wall_s, 2) if ran and wall_s > 0 else None,
+            "damaged_summaries_kept": [
+                {"seed": k.seed, "file": str(k.path.relative_to(self.folder.root)),
+                 "problem": k.problem} for k in self.folder.damaged_kept()],
             **body,
         }
         plots = write_plots(report, self.folder.root)

@@ -467,3 +467,30 @@ def test_resume_places_a_refusal_of_the_kept_task_text_in_the_manifest(
     assert str(ESTOP_TASK) not in err and "Traceback" not in err
     assert sorted(p.name for p in folder.iterdir()) == ["runs", "sweep.json"]
     assert not list((folder / "runs").iterdir())
+
+
+def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A damaged runs/0/summary.json (not JSON) was replaced by the rerun, and lost. Now it
+    is renamed to summary.damaged-2.json (summary.damaged.json, kept by an earlier resume,
+    is not overwritten), the resume says so on stderr and both reports list every kept
+    one; seed 0 runs again into summary.json."""
+    folder = _hand_made_sweep(tmp_path / "sweep", edits={"seeds": [0]})
+    run = folder / "runs" / "0"
+    run.mkdir()
+    (run / "summary.json").write_text("{my notes")
+    (run / "summary.damaged.json").write_text("[]")
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+    err = capsys.readouterr().err
+    assert (f"note: {run / 'summary.json'} was damaged (not JSON (") in err
+    assert f"kept as {run / 'summary.damaged-2.json'}; seed 0 runs again" in err
+    assert (run / "summary.damaged-2.json").read_text() == "{my notes"
+    assert (run / "summary.damaged.json").read_text() == "[]"
+    assert summary_of(folder, 0)["seed"] == 0
+    report = report_of(folder)
+    assert report["runs"] == 1 and report["missing_seeds"] == []
+    assert [(k["file"], k["problem"][:8]) for k in report["damaged_summaries_kept"]] == [
+        ("runs/0/summary.damaged.json", "not a ru"), ("runs/0/summary.damaged-2.json",
+                                                     "not JSON")]
+    md = (folder / "report.md").read_text(encoding="utf-8")
+    assert "- `runs/0/summary.damaged-2.json` (seed 0): not JSON (" in md
