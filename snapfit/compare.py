@@ -16,7 +16,7 @@ from learn.run_summary import summary_problem
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
-from snapfit.sweep.figures import true_peaks, verdict_agrees
+from snapfit.sweep.figures import cycle_time_figures, outcome_figures, peak_figures
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -46,21 +46,19 @@ def _summaries(folder: Path) -> list[dict[str, Any]]:
     return out
 
 
+COMPARED = ("runs", "success", "verdict_agrees_with_truth", "cycle_time_s_median",
+            "cycle_time_s_p95", "peak_force_n_max", "peak_contact_force_n_max",
+            "peak_contact_force_n_median")
+"""The figures of a sweep's report that compare puts side by side, in the table's order."""
+
+
 def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
-    """The side-by-side figures of one sweep, from its run summaries."""
-    ok = [s for s in summaries if s["success"]]
-    agree = sum(verdict_agrees(s) for s in summaries)
-    cycle = np.array([s["cycle_time_s"] for s in ok]) if ok else np.array([np.nan])
-    contact = true_peaks(summaries, "peak_contact_force_n") or [math.nan]
-    return {
-        "runs": len(summaries), "success": len(ok),
-        "verdict_agrees_with_truth": agree,
-        "cycle_time_s_median": float(np.median(cycle)),
-        "cycle_time_s_p95": float(np.percentile(cycle, 95)),
-        "peak_force_n_max": max(s["peak_force_n"] for s in summaries),
-        "peak_contact_force_n_max": max(contact),
-        "peak_contact_force_n_median": float(np.median(contact)),
-    }
+    """The side-by-side figures of one sweep, from its run summaries: those of its report
+    (:mod:`snapfit.sweep.figures`, rounded as there; None where no run gives one, as a
+    cycle time when none succeeded)."""
+    every = {**outcome_figures(summaries), **cycle_time_figures(summaries),
+             **peak_figures(summaries)}
+    return {key: every[key] for key in COMPARED}
 
 
 def mean_timeline(summaries: list[dict[str, Any]]) -> list[tuple[str, float, float]]:
@@ -131,6 +129,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(note, file=sys.stderr)
     print(f"{'':<28}{'A':>14}{'B':>14}{'B/A':>8}")
     for key in fa:
-        ratio = fb[key] / fa[key] if fa[key] else float("nan")
-        print(f"{key:<28}{fa[key]:>14.4g}{fb[key]:>14.4g}{ratio:>8.3f}")
+        va, vb = _shown(fa[key]), _shown(fb[key])
+        ratio = vb / va if va else math.nan
+        print(f"{key:<28}{va:>14.4g}{vb:>14.4g}{ratio:>8.3f}")
     return EXIT_OK
+
+
+def _shown(value: float | None) -> float:
+    """A figure as the table prints it: NaN (``nan``) where the sweep has none."""
+    return math.nan if value is None else float(value)

@@ -100,47 +100,71 @@ def confusion(summaries: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
     return out
 
 
-def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
-    """The aggregate figures of ``summaries`` (one per seed, any order)."""
-    runs = sorted(summaries, key=lambda s: int(s["seed"]))
+def outcome_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The verdicts and the truth of ``runs``: how many succeeded (with the rate and its
+    Wilson interval), were assembled, and agree with the truth (and which do not)."""
     n = len(runs)
-    ok = [s for s in runs if s["success"]]
-    cycles = [float(s["cycle_time_s"]) for s in ok]
-    contact = true_peaks(runs, "peak_contact_force_n")
-    point = true_peaks(runs, "peak_point_contact_force_n")
-    per_state: dict[str, list[float]] = {}
-    for s in runs:
-        for name, dt in state_times_s(s).items():
-            per_state.setdefault(name, []).append(dt)
-    failures = Counter(failure_reason(s) for s in runs if not s["success"])
+    ok = sum(bool(s["success"]) for s in runs)
     disagree = [int(s["seed"]) for s in runs if not verdict_agrees(s)]
-    lo, hi = wilson_ci95(len(ok), n) if n else (0.0, 1.0)
-    # A task sequence tree (runtime.tree): how many elements each run took.
-    trees = [s["tree"] for s in runs if isinstance(s.get("tree"), dict)]
-    tree_figures = {"tree_elements_mean": round(statistics.fmean(
-        int(t["n_elements"]) for t in trees), 3)} if trees else {}
+    lo, hi = wilson_ci95(ok, n) if n else (0.0, 1.0)
     return {
         "runs": n,
-        "success": len(ok),
-        "success_rate": round(len(ok) / n, 4) if n else None,
+        "success": ok,
+        "success_rate": round(ok / n, 4) if n else None,
         "success_ci95": [lo, hi],
         "truth_assembled": sum(assembled(s) for s in runs),
         "verdict_agrees_with_truth": n - len(disagree),
         "disagreeing_seeds": disagree,
         "confusion": confusion(runs),
-        # Over the successful runs: a failed run's time says when it gave up, not how
-        # long an assembly takes.
+    }
+
+
+def cycle_time_figures(runs: list[dict[str, Any]]) -> dict[str, float | None]:
+    """The cycle time's median, p95 and max [s] over the successful runs: a failed run's
+    time says when it gave up, not how long an assembly takes (None: none succeeded)."""
+    cycles = [float(s["cycle_time_s"]) for s in runs if s["success"]]
+    return {
         "cycle_time_s_median": _stat(cycles, None, 3),
         "cycle_time_s_p95": _stat(cycles, 95, 3),
         "cycle_time_s_max": round(max(cycles), 3) if cycles else None,
-        "peak_force_n_median": _stat([float(s["peak_force_n"]) for s in runs], None, 2),
-        "peak_force_n_max": round(max(float(s["peak_force_n"]) for s in runs), 2) if n else None,
-        "peak_torque_nm_max": (round(max(float(s["peak_torque_nm"]) for s in runs), 4)
-                               if n else None),
+    }
+
+
+def peak_figures(runs: list[dict[str, Any]]) -> dict[str, float | None]:
+    """The peak filtered wrist force [N] and torque [N m] the runtime saw, and the true
+    contact forces [N] (net, and of one contact point) over ``runs`` (None: none measured;
+    a summary without ``peak_torque_nm``, which ``learn.run_summary`` allows, has none)."""
+    forces = [float(s["peak_force_n"]) for s in runs]
+    torques = [float(s["peak_torque_nm"]) for s in runs if "peak_torque_nm" in s]
+    contact = true_peaks(runs, "peak_contact_force_n")
+    point = true_peaks(runs, "peak_point_contact_force_n")
+    return {
+        "peak_force_n_median": _stat(forces, None, 2),
+        "peak_force_n_max": round(max(forces), 2) if forces else None,
+        "peak_torque_nm_max": round(max(torques), 4) if torques else None,
         "peak_contact_force_n_median": _stat(contact, None, 2),
         "peak_contact_force_n_max": round(max(contact), 2) if contact else None,
         "peak_point_contact_force_n_median": _stat(point, None, 2),
         "peak_point_contact_force_n_max": round(max(point), 2) if point else None,
+    }
+
+
+def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The aggregate figures of ``summaries`` (one per seed, any order)."""
+    runs = sorted(summaries, key=lambda s: int(s["seed"]))
+    per_state: dict[str, list[float]] = {}
+    for s in runs:
+        for name, dt in state_times_s(s).items():
+            per_state.setdefault(name, []).append(dt)
+    failures = Counter(failure_reason(s) for s in runs if not s["success"])
+    # A task sequence tree (runtime.tree): how many elements each run took.
+    trees = [s["tree"] for s in runs if isinstance(s.get("tree"), dict)]
+    tree_figures = {"tree_elements_mean": round(statistics.fmean(
+        int(t["n_elements"]) for t in trees), 3)} if trees else {}
+    return {
+        **outcome_figures(runs),
+        **cycle_time_figures(runs),
+        **peak_figures(runs),
         # Mean over the runs that entered the state [s].
         "state_time_s_mean": {k: round(statistics.fmean(v), 4) for k, v in per_state.items()},
         "failure_reasons": dict(failures.most_common()),

@@ -40,6 +40,25 @@ def test_figures_and_mean_timeline(tmp_path: Path) -> None:
                                    ("push", pytest.approx(47.0 / 6), pytest.approx(47.0 / 6))]
 
 
+def test_figures_are_the_sweep_reports_with_its_rounding(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """compare computed its own figures, unrounded (a cycle median of 8.5001234 s where the
+    report says 8.5): each is now the report's own (snapfit.sweep.figures), in --json too;
+    a summary without peak_torque_nm (which the summary check allows) is no crash."""
+    from snapfit.sweep.figures import figures as report_figures
+
+    a = _sweep(tmp_path, "a", [8.0001234, 9.0001234, 30.0], 70.123456)
+    rows = [json.loads(p.read_text()) for p in sorted(a.glob("runs/*/summary.json"))]
+    full = [{**r, "status": "succeeded", "reason": "", "peak_torque_nm": 0.5,
+             "sampled_uncertainties": {}} for r in rows]
+    report = report_figures(full)
+    f = figures(rows)
+    assert f == {key: report[key] for key in f}
+    assert f["cycle_time_s_median"] == 8.5 and f["peak_contact_force_n_max"] == 72.12
+    assert main(["compare", str(a), str(a), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["figures_a"] == f
+
+
 def test_compare_command_prints_both_and_draws(tmp_path: Path,
                                                capsys: pytest.CaptureFixture[str]) -> None:
     """Both sweeps' figures and their ratio; the PNG is written; a bad folder is exit 2."""
