@@ -9,6 +9,10 @@ is a :class:`JsonFileError` here, a ``ValueError`` whose message says what is wr
 words, so every reader refuses it as it refuses a file that is not JSON at all. And a
 document that parsed may still hold ``NaN`` or ``Infinity`` (Python's reader takes them):
 :func:`non_finite` names the first, for the model readers that refuse them.
+
+:func:`read_json_file` is the one place that words every refusal of reading a file (an OS
+error or a :class:`JsonFileError`) as the model readers give it; each reader wraps those
+words, with the path, in its own error.
 """
 
 from __future__ import annotations
@@ -40,6 +44,32 @@ def read_json(path: Path | str) -> Any:
         raise JsonFileError(f"{info.st_size:,} bytes, more than the {MAX_JSON_BYTES:,} a "
                             "JSON file may have")
     return parse_json(p.read_bytes())
+
+
+def read_json_file(path: Path | str, what: str, missing: str = "") -> Any:
+    """The JSON document in ``path`` (:func:`read_json`), every refusal a
+    :class:`JsonFileError` whose message is the reason in words, without the path.
+
+    ``what``: the file as a message names it, with its article (``"a snap model"``). A
+    folder is ``a folder, not a snap model``; a file that is not there ``missing`` if
+    given, else, as every other OS error, ``cannot read the snap model (No such file or
+    directory)``; a file that is no regular file, too large, not UTF-8 or not JSON keeps
+    :func:`read_json`'s words (``not JSON (Expecting value: line 1 column 1 (char 0))``).
+    """
+    try:
+        return read_json(path)
+    except IsADirectoryError:
+        raise JsonFileError(f"a folder, not {what}") from None
+    except FileNotFoundError as e:
+        raise JsonFileError(missing or _os_words(e, what)) from None
+    except OSError as e:
+        raise JsonFileError(_os_words(e, what)) from None
+
+
+def _os_words(error: OSError, what: str) -> str:
+    """``cannot read the snap model (Permission denied)``: the OS's reason, not its errno
+    and path (the caller's message names the path)."""
+    return f"cannot read the {what.split(' ', 1)[-1]} ({error.strerror or error})"
 
 
 def parse_json(text: str | bytes) -> Any:
@@ -93,4 +123,4 @@ def finite(data: Any) -> Any:
 
 
 __all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "non_finite", "parse_json", "read_json",
-           "refusal"]
+           "read_json_file", "refusal"]

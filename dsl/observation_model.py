@@ -28,9 +28,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from dsl.errors import SnapfitError, validation_words
 from dsl.goal_check import Count, GoalCheck, Real
-from dsl.json_files import JsonFileError, non_finite, read_json
+from dsl.json_files import non_finite
 from dsl.name_suggestions import unknown as unknown_name
-from dsl.versioned import VersionedFileError, check_versioned
+from dsl.versioned import VersionedFileError, read_versioned
 
 OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
 OBSERVATION_MODEL_VERSION: Literal[1] = 1
@@ -188,14 +188,8 @@ def load(path: Path) -> ObservationModel:
     """Read a model written by :meth:`ObservationModel.save`; every defect is an
     :class:`ObservationModelError` naming the file and, for a bad value, its key path."""
     try:
-        data = read_json(path)
-    except OSError as e:
-        raise ObservationModelError(str(path), f"cannot be read ({e.strerror})") from None
-    except JsonFileError as e:
-        raise ObservationModelError(str(path), str(e)) from None
-    try:
-        data = check_versioned(data, OBSERVATION_MODEL_FORMAT, OBSERVATION_MODEL_VERSION,
-                               "an observation model", "assembly-run learn observation")
+        data = read_versioned(path, OBSERVATION_MODEL_FORMAT, OBSERVATION_MODEL_VERSION,
+                              "an observation model", "assembly-run learn observation")
     except VersionedFileError as e:
         raise ObservationModelError(str(path), e.reason) from None
     problem = non_finite(data)  # pydantic takes NaN and Infinity as floats

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.errors import SnapfitError
-from dsl.json_files import read_json
+from dsl.json_files import JsonFileError, read_json_file
 
 
 class VersionedFileError(SnapfitError):
@@ -51,9 +51,10 @@ def check_versioned(data: object, fmt: str, version: int, what: str,
 
 def read_versioned(path: Path | str, fmt: str, version: int, what: str,
                    remake: str = "") -> dict[str, Any]:
-    """Read and check a versioned JSON file (see :func:`check_versioned`)."""
+    """Read and check a versioned JSON file (see :func:`check_versioned`); a file that
+    cannot be read is refused in :func:`dsl.json_files.read_json_file`'s words."""
     try:
-        data = read_json(path)
-    except (OSError, ValueError) as e:
-        raise VersionedFileError(f"cannot read {what.split(' ', 1)[-1]} ({e})") from None
+        data = read_json_file(path, what)
+    except JsonFileError as e:
+        raise VersionedFileError(str(e)) from None
     return check_versioned(data, fmt, version, what, remake)

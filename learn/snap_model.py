@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dsl.json_files import JsonFileError, non_finite, read_json
+from dsl.json_files import JsonFileError, non_finite, read_json_file
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
 
@@ -120,11 +120,9 @@ class SnapModel:
     @staticmethod
     def load(path: Path) -> SnapModel:
         try:
-            data = read_json(path)
-        except OSError as e:
-            raise ModelError(str(path), f"cannot read the snap model ({e.strerror})") from e
+            data = read_json_file(path, "a snap model")
         except JsonFileError as e:
-            raise ModelError(str(path), str(e)) from e
+            raise ModelError(str(path), str(e)) from None
         return SnapModel.from_json(data, str(path))
 
 

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dsl.json_files import JsonFileError, read_json, refusal
+from dsl.json_files import JsonFileError, read_json_file, refusal
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
 
@@ -54,13 +54,7 @@ def _read(path: Path, what: str, missing: str = "no such file") -> Any:
     file that is not there), a folder, unreadable, not JSON. ``what`` says what the file
     should be (in the message of a folder)."""
     try:
-        return read_json(path)
-    except IsADirectoryError:
-        raise ModelError(path, f"a folder, not {what}") from None
-    except FileNotFoundError:
-        raise ModelError(path, missing) from None
-    except OSError as e:
-        raise ModelError(path, f"cannot be read ({e.strerror})") from None
+        return read_json_file(path, what, missing)
     except JsonFileError as e:
         raise ModelError(path, str(e)) from None
 

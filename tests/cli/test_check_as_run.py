@@ -33,7 +33,8 @@ CASES = {
                            "cannot read the snap model"),
     "approach_profile_missing": ("move y at -12 mm/s\n",
                                  'move y at -12 mm/s profile "models/none.json"\n',
-                                 "cannot read approach model"),
+                                 "cannot read the approach model (No such file or "
+                                 "directory)"),
 }
 
 

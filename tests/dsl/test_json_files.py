@@ -13,7 +13,10 @@ import pytest
 import dsl
 from dsl.errors import TaskFileError
 from dsl.file_paths import beside_task, expanded
-from dsl.json_files import JsonFileError, non_finite, parse_json, read_json
+from dsl.json_files import JsonFileError, non_finite, parse_json, read_json, read_json_file
+from dsl.observation_model import ObservationModelError
+from dsl.observation_model import load as load_observation_model
+from learn.approach import load_profiles
 from learn.snap_model import ModelError, SnapModel
 
 
@@ -92,3 +95,49 @@ def test_non_finite_names_the_first_nan_or_infinity_by_its_key_path(text: str,
     got = non_finite(parse_json(text))
     assert got is not None and got.endswith(says), got
     assert non_finite(parse_json('{"a": [1, 2.5, {"b": true, "c": null}]}')) is None
+
+
+def _unreadable(tmp_path: Path, kind: str) -> Path:
+    """A file that is not there, a folder, or a file that is no JSON."""
+    path = tmp_path / kind / "m.json"
+    path.parent.mkdir()
+    if kind == "folder":
+        path.mkdir()
+    elif kind == "not JSON":
+        path.write_text("{", encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(("kind", "says"), [
+    ("missing", "cannot read the snap model (No such file or directory)"),
+    ("folder", "a folder, not a snap model"),
+    ("not JSON", "not JSON (Expecting property name enclosed in double quotes: line 1 "
+                 "column 2 (char 1))"),
+])
+def test_a_file_that_cannot_be_read_is_refused_in_words(tmp_path: Path, kind: str,
+                                                        says: str) -> None:
+    """The OS's reason without its errno and the path (the caller's message has the path)."""
+    with pytest.raises(JsonFileError) as info:
+        read_json_file(_unreadable(tmp_path, kind), "a snap model")
+    assert str(info.value) == says
+    with pytest.raises(JsonFileError, match=r"^no such file: make it$"):
+        read_json_file(tmp_path / "none.json", "a snap model", missing="no such file: make it")
+
+
+@pytest.mark.parametrize("kind", ["missing", "folder", "not JSON"])
+def test_every_model_reader_refuses_an_unreadable_file_in_the_same_words(
+        tmp_path: Path, kind: str) -> None:
+    """The snap model, the approach profile and the observation model say what
+    read_json_file says of the file (the observation model said "cannot be read", the
+    approach model "[Errno 2] No such file or directory: '<the path again>'")."""
+    path = _unreadable(tmp_path, kind)
+    readers = [("a snap model", SnapModel.load, ModelError),
+               ("an approach model", load_profiles, ModelError),
+               ("an observation model", load_observation_model, ObservationModelError)]
+    for what, read, error in readers:
+        with pytest.raises(JsonFileError) as words:
+            read_json_file(path, what)
+        with pytest.raises(error) as info:
+            read(path)
+        assert info.value.path == str(path)
+        assert info.value.reason == str(words.value), what

@@ -37,9 +37,10 @@ def test_another_format_or_version_is_refused_in_words(data: object, reason: str
 def test_a_file_that_is_not_json_names_why(tmp_path: Path) -> None:
     path = tmp_path / "m.json"
     path.write_text("{", encoding="utf-8")
-    with pytest.raises(VersionedFileError, match=r"^cannot read thing \("):
+    with pytest.raises(VersionedFileError, match=r"^not JSON \(Expecting property name"):
         read_versioned(path, "f", 3, "a thing")
-    with pytest.raises(VersionedFileError, match=r"^cannot read thing \("):
+    with pytest.raises(VersionedFileError,
+                       match=r"^cannot read the thing \(No such file or directory\)$"):
         read_versioned(tmp_path / "missing.json", "f", 3, "a thing")
 
 
