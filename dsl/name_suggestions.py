@@ -1,9 +1,9 @@
 """The words of an unknown name: a "did you mean", and the names there are.
 
 Every refusal of a name (an unknown state, output, signal, function, parameter, scene or
-robot word) says what was meant if a known name is close, and lists the known ones:
-``unknown state 'y_serch' (did you mean 'y_search'?); states are a, b``. The lengths that
-keep this cheap on hostile input are ``dsl.limits``'.
+robot word, a learned model file's key) says what was meant if a known name is close, and
+lists the known ones: ``unknown state 'y_serch' (did you mean 'y_search'?); states are a,
+b``. The lengths that keep this cheap on hostile input are ``dsl.limits``'.
 """
 
 from __future__ import annotations
@@ -57,3 +57,12 @@ def unknown(kind: str, name: str, choices: Sequence[str], plural: str,
     """
     guess = did_you_mean(name, choices) if suggest else ""
     return f"unknown {kind} '{name}'{guess}; {plural} are {listing(choices)}"
+
+
+def unknown_key(key: str, keys: Sequence[str], where: str, of: str) -> str:
+    """``"settings.k_sigam: unknown key 'k_sigam' (did you mean 'k_sigma'?); the keys of
+    the settings are ..."``: a key of a learned model file that is none of ``keys`` (those
+    of ``of``), in the object at the key path ``where`` (``""``: the document itself). The
+    approach model and the observation model refuse an unknown key in these words."""
+    return f"{where}{'.' if where else ''}{key}: " + unknown("key", key, keys,
+                                                             f"the keys of {of}")

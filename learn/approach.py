@@ -26,7 +26,9 @@ press at the known slow speed ``v_s``, whose raw force step ``F_s`` gives
 
 The model is versioned JSON (``FORMAT``, ``VERSION``): the fitted numbers and their
 provenance (sweep folder, seeds, the task's hash). :func:`load_model` refuses another
-format or version.
+format or version, and a key that is none of :data:`MODEL_KEYS` (or, in ``settings``, of
+:data:`SETTINGS_KEYS`; in a profile, of :class:`Profile`'s fields), as the observation
+model refuses one: a misspelt key would otherwise be read as absent, silently.
 """
 
 from __future__ import annotations
@@ -35,12 +37,14 @@ import dataclasses
 import hashlib
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dsl.name_suggestions import unknown_key
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, extract_contacts, sweep_request
@@ -185,18 +189,43 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     }
 
 
+MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "sweep", "seeds",
+              "settings", "profiles")
+"""The keys of a model file, as :func:`learn_approach` writes them; no other is read."""
+SETTINGS_KEYS = ("searches", "k_sigma", "speed_factor", "effective_mass_kg", "max_force_n",
+                 *(f.name for f in dataclasses.fields(GuardTiming)), "delay_s")
+"""The keys of a model's ``settings``: what it was fitted with, and the guard's timing."""
+
+
+def _unknown_key(data: dict[str, Any], keys: Sequence[str], where: str, of: str) -> str | None:
+    """The refusal of the first key of ``data`` (the object at the key path ``where``) that
+    is none of ``keys`` (:func:`dsl.name_suggestions.unknown_key`), else None."""
+    extra = next((k for k in data if k not in keys), None)
+    return None if extra is None else unknown_key(str(extra), keys, where, of)
+
+
 def save_model(model: dict[str, Any], path: Path | str) -> None:
     Path(path).write_text(json.dumps(model, indent=2, sort_keys=False) + "\n",
                           encoding="utf-8")
 
 
 def load_model(path: Path | str) -> dict[str, Any]:
-    """A model written by :func:`save_model`; another format or version is refused."""
+    """A model written by :func:`save_model`; another format or version, or a key that
+    is none of :data:`MODEL_KEYS` or :data:`SETTINGS_KEYS`, is refused."""
     try:
-        return read_versioned(path, FORMAT, VERSION, "an approach model",
-                              "assembly-run learn approach")
+        model = read_versioned(path, FORMAT, VERSION, "an approach model",
+                               "assembly-run learn approach")
     except VersionedFileError as e:
         raise ApproachModelError(path, e.reason) from None
+    settings = model.get("settings", {})
+    if not isinstance(settings, dict):
+        raise ApproachModelError(path, "settings: must be an object (what the model was "
+                                 f"fitted with: {', '.join(SETTINGS_KEYS)})")
+    problem = (_unknown_key(model, MODEL_KEYS, "", "an approach model")
+               or _unknown_key(settings, SETTINGS_KEYS, "settings", "the settings"))
+    if problem is not None:
+        raise ApproachModelError(path, problem)
+    return model
 
 
 def profiles_of(model: dict[str, Any]) -> list[Profile]:
@@ -220,10 +249,16 @@ impact cap and joint speed limit bound it further); 1e308 overflowed the cap's a
 def _profile(state: str, data: Any) -> Profile:
     """One stored profile, its fields checked by type (a bad one is an error, not a crash)."""
     fields = {f.name: str(f.type) for f in dataclasses.fields(Profile)}
-    if not isinstance(data, dict) or set(data) != set(fields):
-        have = sorted(data) if isinstance(data, dict) else type(data).__name__
-        raise ValueError(f"the profile of '{state}' is not one of this format (its fields "
-                         f"{have}, wanted {sorted(fields)})")
+    where = f"profiles.{state}"
+    if not isinstance(data, dict):
+        raise ValueError(f"{where}: must be an object (the profile's {', '.join(fields)})")
+    problem = _unknown_key(data, list(fields), where, "a profile")
+    if problem is not None:
+        raise ValueError(problem)
+    missing = next((name for name in fields if name not in data), None)
+    if missing is not None:
+        raise ValueError(f"{where}.{missing}: missing (`assembly-run learn approach` "
+                         "writes it)")
     for name, kind in fields.items():
         if not _IS_A[kind](data[name]):
             raise ValueError(f"the profile of '{state}' has {name} = {data[name]!r}, "
@@ -260,6 +295,8 @@ def load_profiles(path: Path | str) -> dict[str, Profile]:
 
 __all__ = [
     "FORMAT",
+    "MODEL_KEYS",
+    "SETTINGS_KEYS",
     "VERSION",
     "ApproachModelError",
     "GuardTiming",

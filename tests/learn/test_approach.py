@@ -13,6 +13,7 @@ import math
 import re
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -22,6 +23,8 @@ from dsl.text.writer import write_task
 from dsl.transient_contact import stiffness_from_impact
 from learn.approach import (
     FORMAT,
+    MODEL_KEYS,
+    SETTINGS_KEYS,
     VERSION,
     ApproachModelError,
     GuardTiming,
@@ -164,6 +167,48 @@ def test_model_round_trip_and_version_refusal(sweep: Path, tmp_path: Path) -> No
     path.write_text(json.dumps({**model, "format": "other"}))
     with pytest.raises(ApproachModelError, match="not an approach model"):
         load_model(path)
+
+
+def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
+    """The reader's key tables are the writer's keys, so a model learn approach writes is
+    never refused for a key it wrote."""
+    model = learn_approach(sweep, m_eff_kg=4.0)
+    assert tuple(model) == MODEL_KEYS
+    assert tuple(model["settings"]) == SETTINGS_KEYS
+    assert load_model(TASKS / "models" / "approach.json")["format"] == FORMAT  # the shipped one
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda m: m.update(k_sigma=2.0),
+     "k_sigma: unknown key 'k_sigma'; the keys of an approach model are format, version, "
+     "task, task_file, task_sha256, sweep, seeds, settings, profiles"),
+    (lambda m: m["settings"].update(k_sigam=3.0),
+     "settings.k_sigam: unknown key 'k_sigam' (did you mean 'k_sigma'?); the keys of the "
+     "settings are searches, k_sigma, speed_factor, effective_mass_kg, max_force_n, "
+     "control_period_s, filter_window_s, detection_s, max_decel_m_s2, delay_s"),
+    (lambda m: m["profiles"]["y_search"].update(fats=True),
+     "profiles.y_search.fats: unknown key 'fats' (did you mean 'fast'?); the keys of a "
+     "profile are state, output, guard, runs, contact_mean, contact_std, contact_min, "
+     "contact_max, start_min, start_max, slow_speed, fast_speed, edge, margin, "
+     "stopping_distance_m, stiffness_n_m, impact_force_at_fast_n, fast"),
+    (lambda m: m["profiles"]["y_search"].pop("edge"),
+     "profiles.y_search.edge: missing (`assembly-run learn approach` writes it)"),
+    (lambda m: m.update(settings=[]),
+     "settings: must be an object (what the model was fitted with: searches, k_sigma, "
+     "speed_factor, effective_mass_kg, max_force_n, control_period_s, filter_window_s, "
+     "detection_s, max_decel_m_s2, delay_s)"),
+])
+def test_an_unknown_key_is_refused_by_its_key_path(sweep: Path, tmp_path: Path, edit: Any,
+                                                  says: str) -> None:
+    """A misspelt key was read as absent, silently (the observation model refuses one):
+    refused by its key path, with the keys there are."""
+    model = learn_approach(sweep, m_eff_kg=4.0)
+    edit(model)
+    path = tmp_path / "approach.json"
+    path.write_text(json.dumps(model))
+    with pytest.raises(ApproachModelError) as info:
+        load_profiles(path)
+    assert info.value.reason == says
 
 
 @pytest.mark.parametrize(("field", "value", "says"), [
