@@ -26,10 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from dsl.contact_states import state_key
 from dsl.errors import SnapfitError, validation_words
 from dsl.goal_check import Count, GoalCheck, Real
 from dsl.json_files import non_finite
 from dsl.name_suggestions import unknown as unknown_name
+from dsl.observation_tallies import tally_problem
 from dsl.versioned import VersionedFileError, read_versioned
 
 OBSERVATION_MODEL_FORMAT: Literal["snapfit.observation_model"] = "snapfit.observation_model"
@@ -40,12 +42,6 @@ FloatArray = NDArray[np.float64]
 Belief = dict[str, float]
 Probability = Annotated[float, Field(strict=True, ge=0.0)]
 """A belief's value: a number >= 0 (not a boolean; the designer normalises the sum)."""
-
-
-def state_key(state: str) -> tuple[int, str]:
-    """Order of contact states by number (S2 before S12); other names after them."""
-    digits = state[1:]
-    return (int(digits), state) if state[:1] == "S" and digits.isdigit() else (10**6, state)
 
 
 class ObservationModelError(SnapfitError):
@@ -222,7 +218,8 @@ def _unusable(model: ObservationModel) -> str | None:
     symmetric positive definite (the Mahalanobis distance solves with it; a singular one
     failed the run, after check passed), label counts that are not one per trial of their
     transition, an initial belief on a state the model does not name (the designer counted
-    it lost, silently) or with no mass, a goal no trial reached (no tree can plan for it).
+    it lost, silently) or with no mass, a goal no trial reached (no tree can plan for it),
+    tallies that disagree with the figures they repeat (:mod:`dsl.observation_tallies`).
     (Every number is finite: :func:`load` refused a
     NaN or an infinity before, and the element's own validator a scale that is not > 0.)"""
     problem = belief_problem(model, model.initial_belief, "initial_belief")
@@ -253,6 +250,9 @@ def _unusable(model: ObservationModel) -> str | None:
                 return (f"elements.{name}.transitions.{j}.label_counts: count {counted} "
                         f"labels for {row.trials} trials (each trial's left-out label is "
                         "counted once: they must sum to trials)")
+        problem = tally_problem(name, el)
+        if problem is not None:
+            return problem
     return None
 
 

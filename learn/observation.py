@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dsl.contact_states import state_key
 from dsl.observation_model import (
     STATISTICS,
     Cluster,
@@ -26,7 +27,6 @@ from dsl.observation_model import (
     ObservationModel,
     TransitionRow,
     belief_problem,
-    state_key,
 )
 from learn.errors import ModelError
 from learn.goal_check import fit_goal_check

@@ -8,7 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from dsl.observation_model import ObservationModel, state_key
+from dsl.contact_states import state_key
+from dsl.observation_model import ObservationModel
 from learn.observation import ElementFit
 from learn.tree_design import Node
 

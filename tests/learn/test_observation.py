@@ -24,6 +24,7 @@ from learn.observation import (
 )
 from learn.peg_dataset import read_dataset
 from tests.learn.synthetic_peg import CONCEPT, next_state, trial, write_dataset
+from tests.paths import TASKS
 
 
 def test_every_element_is_classified_right_when_left_out(fitted: om.ObservationModel) -> None:
@@ -164,6 +165,49 @@ def test_a_defect_of_the_model_file_is_refused_by_its_key(
     assert info.value.reason == says
 
 
+def _down(d: dict[str, Any]) -> dict[str, Any]:
+    """Downward: clusters c1 (16 members, S1 and S2 stayed) and c2 (32, into S18), each
+    trial left out labelled right (confusion [[16, 0], [0, 32]], accuracy 1)."""
+    el: dict[str, Any] = d["elements"]["Downward"]
+    assert el["confusion"] == [[16, 0], [0, 32]] and el["loocv_accuracy"] == 1.0
+    return el
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda el: el.update(confusion=[[16, 0], [1, 32]]),
+     "elements.Downward.confusion: holds 49 trials, the transitions 48 (each trial is "
+     "counted once in both): its entries must sum to 48"),
+    (lambda el: el["clusters"][0].update(members=20),
+     "elements.Downward.clusters.0.members: 20, but the trials of cluster c1 in the "
+     "confusion (its row 0) are 16: must be 16"),
+    (lambda el: el.update(confusion=[[15, 1], [0, 32]]),
+     "elements.Downward.confusion: column 0 (the trials labelled c1) holds 15, the "
+     "transitions' label_counts 16: must be 16"),
+    # the router's error rate is 1 - loocv_accuracy
+    (lambda el: el.update(loocv_accuracy=0.5),
+     "elements.Downward.loocv_accuracy: 0.5, but the confusion's diagonal holds 48 of its "
+     "48 trials: must be 1"),
+    (lambda el: el["transitions"][2].update(majority_label="c3"),
+     "elements.Downward.transitions.2.majority_label: unknown label 'c3'; the clusters' "
+     "labels are c1, c2"),
+    (lambda el: el["clusters"][1].update(majority_next_state="s18"),
+     "elements.Downward.clusters.1.majority_next_state: unknown state 's18' (did you mean "
+     "'S18'?); the next states of its transitions are S1, S2, S18"),
+])
+def test_a_tally_that_disagrees_with_what_it_repeats_is_refused(
+        fitted: om.ObservationModel, tmp_path: Path, edit: Any, says: str) -> None:
+    """Members, the confusion's totals, the accuracy and the majorities were read as
+    written, and the report (and the router's error rate) said what the model does not
+    hold: refused by the key path, with the value it must have."""
+    data = json.loads(fitted.model_dump_json())
+    edit(_down(data))
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError) as info:
+        om.load(tmp_path / "bad.json")
+    assert info.value.reason == says
+    assert om.load(TASKS / "models" / "peg_observation.json").elements  # the shipped model
+
+
 def test_an_initial_belief_that_does_not_sum_to_1_is_read_as_weights(
         fitted: om.ObservationModel, tmp_path: Path) -> None:
     """The designer normalises the initial concept (learn.tree_design.design), so weights
@@ -182,7 +226,9 @@ def test_an_initial_belief_on_a_dead_end_the_model_names_is_read(
     recipe) is a dead end the designer counts as lost and reports: the concept measured by
     the preparation may hold one, so it is not refused."""
     data = json.loads(fitted.model_dump_json())
-    _row(data)["next_state"] = "aborted"
+    # S4 -> S18 made S4 -> aborted: the other trials of its cluster still end in S18, the
+    # cluster's majority (S1 -> aborted left cluster c1 no trial ending in its S1)
+    _down(data)["transitions"][2]["next_state"] = "aborted"
     data["initial_belief"] = {"S1": 0.9, "aborted": 0.1}
     (tmp_path / "m.json").write_text(json.dumps(data))
     model = om.load(tmp_path / "m.json")
