@@ -16,7 +16,6 @@ docs/observation.md.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,9 +26,10 @@ from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from dsl.contact_states import state_key
-from dsl.errors import SnapfitError, validation_words
+from dsl.errors import SnapfitError
 from dsl.goal_check import Count, GoalCheck, Real
 from dsl.json_files import non_finite
+from dsl.model_file_words import plain_words
 from dsl.name_suggestions import unknown as unknown_name
 from dsl.observation_tallies import tally_problem
 from dsl.versioned import VersionedFileError, read_versioned
@@ -180,12 +180,17 @@ class ObservationModel(_Frozen):
             f.write(self.model_dump_json(indent=1) + "\n")
 
 
+# The file as the reader's messages name it, and the command that writes one.
+_WHAT = "an observation model"
+_REMAKE = "assembly-run learn observation"
+
+
 def load(path: Path) -> ObservationModel:
     """Read a model written by :meth:`ObservationModel.save`; every defect is an
     :class:`ObservationModelError` naming the file and, for a bad value, its key path."""
     try:
         data = read_versioned(path, OBSERVATION_MODEL_FORMAT, OBSERVATION_MODEL_VERSION,
-                              "an observation model", "assembly-run learn observation")
+                              _WHAT, _REMAKE)
     except VersionedFileError as e:
         raise ObservationModelError(str(path), e.reason) from None
     problem = non_finite(data)  # pydantic takes NaN and Infinity as floats
@@ -194,22 +199,12 @@ def load(path: Path) -> ObservationModel:
     try:
         model = ObservationModel.model_validate(data)
     except ValidationError as e:
-        raise ObservationModelError(str(path), _validation_words(e)) from None
+        raise ObservationModelError(str(path), plain_words(e, ObservationModel, _WHAT,
+                                                           _REMAKE)) from None
     problem = _unusable(model)
     if problem is not None:
         raise ObservationModelError(str(path), problem)
     return model
-
-
-def _validation_words(e: ValidationError) -> str:
-    """``key.path: what pydantic says, not the value written`` for the first error (the
-    value only when it is one number, word or boolean: a missing key has none)."""
-    err = e.errors()[0]
-    where = ".".join(str(p) for p in err["loc"])
-    got = err.get("input")
-    scalar = got is None or isinstance(got, bool | int | float | str)
-    shown = f", not {json.dumps(got)[:40]}" if scalar and err["type"] != "missing" else ""
-    return f"{where}: {validation_words(err)}{shown}"
 
 
 def _unusable(model: ObservationModel) -> str | None:

@@ -176,8 +176,8 @@ def test_an_unreadable_observation_model_is_bad_input(tmp_path: Path,
     # check said ok, design refused it, and the tree's run failed
     (lambda m: m.update(goal="abc"), "goal: no trial reached 'abc'; a tree needs trials"),
     (lambda m: m["elements"]["Downward"]["transitions"][0]["label_counts"].update(c3=-13),
-     "elements.Downward.transitions.0.label_counts.c3: Input should be greater than or "
-     "equal to 0, not -13"),
+     "elements.Downward.transitions.0.label_counts.c3: -13 is less than 0; it must be "
+     ">= 0"),
 ])
 def test_a_model_defect_is_bad_input_with_its_key_path(
         tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: Any, says: str) -> None:

@@ -123,13 +123,13 @@ def _row(d: dict[str, Any]) -> dict[str, Any]:
     (lambda d: d.update(version=True), "observation model version true is not supported "
      "(this snapfit reads version 1): remake it with `assembly-run learn observation`"),
     (lambda d: _row(d).update(trials=True),
-     "elements.Downward.transitions.0.trials: Input should be a valid integer, not true"),
+     "elements.Downward.transitions.0.trials: true is not a whole number"),
     (lambda d: d["elements"]["Downward"].update(center=[True, 0.0]),
-     "elements.Downward.center.0: Input should be a valid number, not true"),
+     "elements.Downward.center.0: true is not a number"),
     # counts are of trials: a negative one made P(label) negative, and the designer and
     # the runtime's belief went on with it
     (lambda d: _row(d)["label_counts"].update(c1=-8), "elements.Downward.transitions.0."
-     "label_counts.c1: Input should be greater than or equal to 0, not -8"),
+     "label_counts.c1: -8 is less than 0; it must be >= 0"),
     (lambda d: _row(d)["label_counts"].update(c1=12), "elements.Downward.transitions.0."
      "label_counts: count 12 labels for 8 trials (each trial's left-out label is counted "
      "once: they must sum to trials)"),
@@ -143,7 +143,7 @@ def _row(d: dict[str, Any]) -> dict[str, Any]:
     (lambda d: d["elements"]["Left"]["scale"].__setitem__(1, float("-inf")),
      "elements.Left.scale.1: -Infinity is not a finite number"),
     (lambda d: d["initial_belief"].update(S1=-0.25),
-     "initial_belief.S1: Input should be greater than or equal to 0, not -0.25"),
+     "initial_belief.S1: -0.25 is less than 0; it must be >= 0"),
     # the designer counted the mass of a state the model does not name as lost, silently
     (lambda d: d["initial_belief"].update(S44=0.25),
      "initial_belief.S44: unknown state 'S44' (did you mean 'S4'?); the states the model "
@@ -206,6 +206,53 @@ def test_a_tally_that_disagrees_with_what_it_repeats_is_refused(
         om.load(tmp_path / "bad.json")
     assert info.value.reason == says
     assert om.load(TASKS / "models" / "peg_observation.json").elements  # the shipped model
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    (lambda d: d.update(sample_period_s=0), "sample_period_s: 0 is not more than 0; it must "
+     "be > 0"),
+    (lambda d: d["elements"]["Downward"].update(distinction_rate=1.5),
+     "elements.Downward.distinction_rate: 1.5 is more than 1; it must be <= 1"),
+    (lambda d: d["elements"]["Downward"]["clusters"][0].update(label=3),
+     "elements.Downward.clusters.0.label: 3 is not a string"),
+    (lambda d: d.update(channels="Fz"), 'channels: "Fz" is not a list'),
+    (lambda d: _row(d).update(label_counts=[]),
+     "elements.Downward.transitions.0.label_counts: a list is not an object"),
+    (lambda d: d["provenance"].update(dataset=[1]),  # str | int | float: none of them
+     "provenance.dataset: a list is not a string, a whole number or a number"),
+    (lambda d: d["elements"]["Downward"]["features"][0].update(stat="median"),
+     "elements.Downward.features.0.stat: \"median\" is not 'mean' or 'std'"),
+    (lambda d: d["elements"]["Downward"].update(center=[1.0]),
+     "elements.Downward.center: has 1 item; it must have 2 items"),
+    (lambda d: d["elements"]["Downward"]["clusters"][0].update(cov=[[1, 0], [0, 1], [0, 0]]),
+     "elements.Downward.clusters.0.cov: has 3 items; it must have 2 items"),
+    (lambda d: d["elements"]["Downward"].update(clusters=[]),
+     "elements.Downward.clusters: has 0 items; it must have at least 1 item"),
+    (lambda d: d["elements"]["Downward"].pop("criterion"),
+     "elements.Downward.criterion: missing (`assembly-run learn observation` writes it)"),
+    (lambda d: d.update(goal_check=3), "goal_check: 3 is not an object"),
+    # unknown keys: as the approach model refuses them (dsl.name_suggestions.unknown_key)
+    (lambda d: d.update(initial_concept={}),
+     "initial_concept: unknown key 'initial_concept' (did you mean 'initial_belief'?); the "
+     "keys of an observation model are "
+     "format, version, task, channels, sample_period_s, goal, initial_belief, elements, "
+     "provenance, goal_check"),
+    (lambda d: d["goal_check"]["terms"][0].update(magnitud=True),
+     "goal_check.terms.0.magnitud: unknown key 'magnitud' (did you mean 'magnitude'?); the "
+     "keys of goal_check.terms.0 are channel, magnitude, center, scale, weight, goal_low, "
+     "goal_high, bounded"),
+])
+def test_a_defect_pydantic_finds_is_said_in_plain_words(
+        fitted: om.ObservationModel, tmp_path: Path, edit: Any, says: str) -> None:
+    """The reasons kept pydantic's wording ("Input should be a valid integer", "Field
+    required", "Extra inputs are not permitted"): now what is wrong and what would be
+    right, as the snap and approach model readers say it."""
+    data = json.loads(fitted.model_dump_json())
+    edit(data)
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError) as info:
+        om.load(tmp_path / "bad.json")
+    assert info.value.reason == says
 
 
 def test_an_initial_belief_that_does_not_sum_to_1_is_read_as_weights(
