@@ -9,7 +9,8 @@ further line is one trial: ``{"element", "seed", "intended_state", "initial_stat
 are ignored. A row whose element never ran (``end_reason`` ``not_run``) or whose start the
 ground truth could not name (``initial_state`` null) is left out; a trial the safety limits
 stopped (``end_reason`` ``abort:...``) ends in :data:`ABORTED`. Every defect is a
-:class:`learn.errors.ModelError` whose path is ``FILE:LINE``.
+:class:`learn.errors.ModelError` whose path is ``FILE:LINE``. :func:`header_problem` is the
+one check of the header's format, version and keys: ``snapfit.prepare.dataset`` asks it too.
 """
 
 from __future__ import annotations
@@ -24,11 +25,13 @@ import numpy as np
 
 from dsl.json_files import refusal
 from dsl.observation_model import FloatArray
-from dsl.versioned import is_version
+from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
 
 DATASET_FORMAT = "snapfit.peg_dataset"
 DATASET_VERSION = 1
+HEADER_KEYS = ("format", "version", "task", "elements", "channels", "sample_period_s")
+"""The keys every header has (docs/peg_dataset.md); ``initial_concept`` where measured."""
 NOT_RUN = "not_run"
 ABORTED = "aborted"
 """The next state of a trial the safety limits stopped (``end_reason`` ``abort:...``): a
@@ -100,6 +103,20 @@ def _concept(raw: Any, where: str) -> dict[str, float]:
     return {s: w / total for s, w in out.items() if w > 0}
 
 
+def header_problem(head: object) -> str | None:
+    """What keeps a dataset's first line from being a header this snapfit reads, or None:
+    not a ``snapfit.peg_dataset`` object, another version (in the words of every versioned
+    file, :func:`dsl.versioned.check_versioned`: ``true`` is no version 1), or one of
+    :data:`HEADER_KEYS` missing. The keys' values are the reader's to check."""
+    try:
+        header = check_versioned(head, DATASET_FORMAT, DATASET_VERSION, "a peg dataset",
+                                 "assembly-run prepare")
+    except VersionedFileError as e:
+        return e.reason
+    missing = [k for k in HEADER_KEYS if k not in header]
+    return f"the header lacks {', '.join(missing)}" if missing else None
+
+
 def read_dataset(path: Path) -> Dataset:
     """The dataset at ``path``, checked line by line."""
     try:
@@ -125,11 +142,8 @@ def read_dataset(path: Path) -> Dataset:
         raise ModelError(str(path), "empty: no header line")
     number, head = rows[0]
     where = f"{path}:{number}"
-    if head.get("format") != DATASET_FORMAT:
-        raise ModelError(where, f"the header's format must be {DATASET_FORMAT!r}")
-    if not is_version(head.get("version"), DATASET_VERSION):
-        raise ModelError(where, f"version {head.get('version')!r}; this snapfit reads "
-                         f"version {DATASET_VERSION}")
+    if (problem := header_problem(head)) is not None:
+        raise ModelError(where, problem)
     channels = tuple(_field(head, "channels", list, where))
     elements = tuple(_field(head, "elements", list, where))
     period = float(_field(head, "sample_period_s", (int, float), where))
@@ -141,7 +155,7 @@ def read_dataset(path: Path) -> Dataset:
               if not _left_out(row)]
     if not trials:
         raise ModelError(str(path), "no trials after the header")
-    return Dataset(str(path), str(head.get("task", "")), tuple(map(str, elements)), channels,
+    return Dataset(str(path), str(head["task"]), tuple(map(str, elements)), channels,
                    period, _concept(head.get("initial_concept"), where), tuple(trials),
                    len(rows) - 1 - len(trials))
 

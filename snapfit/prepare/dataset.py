@@ -2,7 +2,8 @@
 
 The format (``snapfit.peg_dataset``, version 1) is documented in docs/peg_dataset.md; the
 ``learn observation`` command reads exactly these keys, so they do not change within a
-version (keys may be added). :func:`read_dataset` checks a file against it.
+version (keys may be added). :func:`read_dataset` checks a file against it, its header by
+the check ``learn observation``'s reader makes (:func:`learn.peg_dataset.header_problem`).
 """
 
 from __future__ import annotations
@@ -13,15 +14,14 @@ from pathlib import Path
 from typing import Any
 
 from dsl.json_files import JsonFileError, parse_json
-from dsl.versioned import is_version
+from learn.peg_dataset import DATASET_FORMAT as FORMAT
+from learn.peg_dataset import DATASET_VERSION as VERSION
+from learn.peg_dataset import header_problem
 from snapfit.errors import UsageError
 
-FORMAT = "snapfit.peg_dataset"
-VERSION = 1
 ROW_KEYS = ("element", "seed", "intended_state", "initial_state", "next_state", "end_reason",
             "series", "duration_s")
 """Every row has these keys (docs/peg_dataset.md)."""
-HEADER_KEYS = ("format", "version", "task", "elements", "channels", "sample_period_s")
 
 
 class DatasetError(UsageError):
@@ -50,15 +50,12 @@ def read_dataset(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         items = [parse_json(line) for line in lines if line.strip()]
     except JsonFileError as e:
         raise DatasetError(f"{path}: not JSON lines ({e})") from e
-    if not items or not isinstance(items[0], dict) or items[0].get("format") != FORMAT:
-        raise DatasetError(f"{path}: the first line is not a {FORMAT} header")
+    if not items:
+        raise DatasetError(f"{path}: empty: no header line")
     header = items[0]
-    if not is_version(header.get("version"), VERSION):
-        raise DatasetError(f"{path}: {FORMAT} version {header.get('version')}; this snapfit "
-                           f"reads version {VERSION}")
-    missing = [k for k in HEADER_KEYS if k not in header]
-    if missing:
-        raise DatasetError(f"{path}: the header lacks {', '.join(missing)}")
+    if (problem := header_problem(header)) is not None:
+        first = next(n for n, line in enumerate(lines, start=1) if line.strip())
+        raise DatasetError(f"{path}:{first}: {problem}")
     rows = items[1:]
     for n, row in enumerate(rows, start=2):
         if not isinstance(row, dict):

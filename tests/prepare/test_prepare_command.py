@@ -15,11 +15,12 @@ from typing import Any
 
 import pytest
 
+from learn.errors import ModelError
+from learn.peg_dataset import HEADER_KEYS
+from learn.peg_dataset import read_dataset as learned_dataset
 from runtime.run_options import RunOptions
 from snapfit.cli import main
 from snapfit.prepare.dataset import (
-    FORMAT,
-    HEADER_KEYS,
     ROW_KEYS,
     VERSION,
     DatasetError,
@@ -104,9 +105,12 @@ def test_initial_states_are_the_truths(small_run: tuple[int, Path, str]) -> None
 
 
 def test_read_dataset_refuses_other_files(tmp_path: Path) -> None:
+    """The header is checked in learn observation's words (learn.peg_dataset.header_problem),
+    the line named."""
     bad = tmp_path / "bad.jsonl"
     bad.write_text('{"format": "other"}\n', encoding="utf-8")
-    with pytest.raises(DatasetError, match=r"not a snapfit\.peg_dataset header"):
+    with pytest.raises(DatasetError, match=re.escape(
+            "bad.jsonl:1: not a peg dataset (format must be 'snapfit.peg_dataset')")):
         read_dataset(bad)
     header = {"task": "t", "elements": ["Left"], "channels": ["Fy"], "sample_period_s": 0.005}
     row = {"element": "Left", "seed": 1, "intended_state": "S1", "initial_state": "S1",
@@ -117,12 +121,41 @@ def test_read_dataset_refuses_other_files(tmp_path: Path) -> None:
         read_dataset(path)
     row["series"] = {"Fy": [0.0]}
     write_dataset(path, {**header, "version": VERSION + 1}, [row])
-    with pytest.raises(DatasetError, match=re.escape(f"{FORMAT} version 2")):
+    with pytest.raises(DatasetError, match=re.escape(
+            "d.jsonl:1: peg dataset version 2 is not supported (this snapfit reads version 1): "
+            "remake it with `assembly-run prepare`")):
         read_dataset(path)
     path.unlink()
     write_dataset(path, {**header, "version": True}, [row])  # True == 1 to Python
-    with pytest.raises(DatasetError, match=re.escape(f"{FORMAT} version True")):
+    with pytest.raises(DatasetError, match=re.escape("peg dataset version true is not")):
         read_dataset(path)
+
+
+@pytest.mark.parametrize(("edit", "says"), [
+    ({"format": "other"}, "not a peg dataset (format must be 'snapfit.peg_dataset')"),
+    ({"version": True}, "peg dataset version true is not supported (this snapfit reads "
+                        "version 1): remake it with `assembly-run prepare`"),
+    ({"task": None}, "the header lacks task"),
+])
+def test_both_dataset_readers_refuse_a_header_in_the_same_words(
+        tmp_path: Path, edit: dict[str, Any], says: str) -> None:
+    """prepare's reader and learn observation's each had their own check of the header
+    (and its words: "version True" here, "version True;" there); they share one."""
+    header = {"task": "t", "elements": ["Left"], "channels": ["Fy"], "sample_period_s": 0.005}
+    row = {"element": "Left", "seed": 1, "intended_state": "S1", "initial_state": "S1",
+           "next_state": "S1", "end_reason": "step", "duration_s": 1.0,
+           "series": {"Fy": [0.0]}}
+    path = tmp_path / "d.jsonl"
+    write_dataset(path, header, [row])
+    head = {k: v for k, v in {**json.loads(path.read_text().splitlines()[0]), **edit}.items()
+            if v is not None}
+    path.write_text(json.dumps(head) + "\n" + path.read_text().splitlines()[1] + "\n")
+    with pytest.raises(DatasetError) as prepared:
+        read_dataset(path)
+    with pytest.raises(ModelError) as learned:
+        learned_dataset(path)
+    assert str(prepared.value) == f"{path}:1: {says}"
+    assert (learned.value.path, learned.value.reason) == (f"{path}:1", says)
 
 
 @pytest.mark.parametrize(("args", "message"), [
