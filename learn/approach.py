@@ -37,6 +37,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -180,7 +181,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         "format": FORMAT, "version": VERSION,
         "task": task.task, "task_file": request.file,
         "task_sha256": task_hash(request.text),
-        "sweep": str(root), "seeds": seeds,
+        "sweep": os.path.abspath(root), "seeds": seeds,  # found again from any folder
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
                      "speed_factor": speed_factor,
                      "effective_mass_kg": m_eff_kg, "max_force_n": max_force,

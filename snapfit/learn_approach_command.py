@@ -131,24 +131,35 @@ def _refuse_one_path_twice(*paths: Path | str | None) -> None:
                          "output its own path")
 
 
-def _profiled_texts(args: argparse.Namespace, task: Task, model: dict[str, object],
-                    out: Path) -> list[tuple[str, str]]:
-    """(path, text) of the profiled ``task`` (``--task``, read once by the caller) and its
-    YAML twin, each read back; UsageError if the task does not take the model's profiles."""
-    command = "assembly-run learn approach " + " ".join(
-        shlex.quote(a) for a in ["--from", args.sweep, "--out", str(out),
+def _remake_command(args: argparse.Namespace, out: Path) -> str:
+    """The command the written files' headers name: this one, every path in it absolute, so
+    that it remakes them from any folder (a relative ``--from`` named the sweep only from
+    the folder it was typed in)."""
+    def path(p: str | Path) -> str:
+        return os.path.abspath(p)
+
+    return "assembly-run learn approach " + " ".join(
+        shlex.quote(a) for a in ["--from", path(args.sweep), "--out", path(out),
                                  "--k-sigma", f"{args.k_sigma:g}",
                                  "--speed-factor", f"{args.speed_factor:g}",
                                  "--effective-mass", f"{args.effective_mass:g}",
                                  *[x for st in args.search or [] for x in ("--search", st)],
-                                 "--task", args.task, "--write-task", args.write_task,
-                                 *(["--write-yaml", args.write_yaml]
+                                 "--task", path(args.task),
+                                 "--write-task", path(args.write_task),
+                                 *(["--write-yaml", path(args.write_yaml)]
                                    if args.write_yaml else [])])
+
+
+def _profiled_texts(args: argparse.Namespace, task: Task, model: dict[str, object],
+                    out: Path) -> list[tuple[str, str]]:
+    """(path, text) of the profiled ``task`` (``--task``, read once by the caller) and its
+    YAML twin, each read back; UsageError if the task does not take the model's profiles."""
+    command = _remake_command(args, out)
     stem = Path(args.write_task).stem
     # The task names the model relative to its own folder (as it reads it back).
     named = Path(os.path.relpath(out.absolute(), Path(args.write_task).absolute().parent))
     try:
-        text = profiled_task_text(task, model, str(out), command, named.as_posix(),
+        text = profiled_task_text(task, model, os.path.abspath(out), command, named.as_posix(),
                                   name=stem if stem.isidentifier() else None)
     except ModelError as e:  # the sweep's searches are not this task's
         raise UsageError(f"--task {args.task}: {e}; nothing was written") from None

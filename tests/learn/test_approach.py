@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import re
+import shlex
 import shutil
 from pathlib import Path
 from typing import Any
@@ -356,6 +357,37 @@ def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path
     assert "--write-yaml" in twin.read_text().splitlines()[1]
     y = dsl.load(twin).states["y_search"].constraints["y"]
     assert isinstance(y, VelocityMode) and y.profile == "m.json"
+
+
+def test_the_header_names_a_command_that_runs_again_from_any_folder(
+        sweep: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Run with relative paths, the header named them as typed (`--from sweep`), so its
+    command remade the files only from the folder it was run in: its paths are absolute,
+    and run from another folder it writes the same files again."""
+    from snapfit.cli import main
+
+    work = tmp_path / "work"
+    (work / "models").mkdir(parents=True)
+    shutil.copy(TASK.parent / "models" / "snap.json", work / "models" / "snap.json")
+    shutil.copy(TASK, work / "plain.task")
+    shutil.move(sweep, work / "sweep")
+    typed = {"--from": "sweep", "--out": "m.json", "--task": "plain.task",
+             "--write-task": "fast.task", "--write-yaml": "fast.yaml"}
+    monkeypatch.chdir(work)
+    assert main(["learn", "approach", "--search", "y_search",
+                 *[x for option, path in typed.items() for x in (option, path)]]) == 0
+    made = {name: (work / name).read_text() for name in ("m.json", "fast.task", "fast.yaml")}
+    command = made["fast.task"].splitlines()[1].removeprefix("#   ")
+    assert command == made["fast.yaml"].splitlines()[1].removeprefix("#   ")
+    argv = shlex.split(command)
+    assert argv[:3] == ["assembly-run", "learn", "approach"]
+    assert {o: argv[argv.index(o) + 1] for o in typed} == {o: str(work / p)
+                                                            for o, p in typed.items()}
+    for name in made:
+        (work / name).unlink()
+    monkeypatch.chdir(tmp_path)
+    assert main(argv[1:]) == 0
+    assert {name: (work / name).read_text() for name in made} == made
 
 
 def test_learn_approach_never_writes_one_path_twice_nor_a_model_a_task_cannot_take(
