@@ -75,9 +75,11 @@ class Diagnostic:
         path = f" [{self.key_path}]" if self.key_path else ""
         lines = [f"{where}{self.severity}: {self.message}{path}"]
         if self.source_line and self.pos is not None:
-            # Control characters (a NUL, say) would garble the terminal: show them as '?'.
-            shown = "".join(c if c == "\t" or c >= " " else "?" for c in self.source_line)
-            shown, col = _window(shown.rstrip(), self.pos.col)
+            # The window first, then the control characters (a NUL, say, would garble the
+            # terminal: shown as '?'): each of 5,000 errors on one 34 KB line cleaned the
+            # whole line, 170 million characters.
+            shown, col = _window(self.source_line.rstrip(), self.pos.col)
+            shown = "".join(c if c == "\t" or c >= " " else "?" for c in shown)
             lines.append(f"    {shown}")
             lines.append("    " + " " * max(col - 1, 0) + "^")
         if self.hint:

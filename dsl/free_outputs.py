@@ -13,7 +13,8 @@ from __future__ import annotations
 from dsl import model as m
 from dsl.control_modes import SpiralMode
 from dsl.errors import Diagnostic
-from dsl.name_suggestions import unknown
+from dsl.limits import MAX_UNKNOWN_IN_LIST
+from dsl.name_suggestions import listing, unknown
 
 
 def covered(state: m.State) -> set[str]:
@@ -25,15 +26,21 @@ def covered(state: m.State) -> set[str]:
 
 def _free_names(task: m.Task, sname: str, state: m.State,
                 controlled: set[str]) -> list[Diagnostic]:
-    """Errors of ``state``'s ``free`` list: a name that is no output, twice, constrained."""
+    """Errors of ``state``'s ``free`` list: a name that is no output, twice, constrained.
+
+    Past MAX_UNKNOWN_IN_LIST unknown names, one more error counts the rest: a list of
+    5,000 names that are no output is a mistake of another kind than a misspelt one."""
     found: list[Diagnostic] = []
     outputs = list(task.outputs)
     seen: set[str] = set()
+    unknown_names: list[tuple[int, str]] = []
     for i, out in enumerate(state.free):
         at = f"states.{sname}.free[{i}]"  # the name itself, in both syntaxes
         if out not in task.outputs:
-            found.append(Diagnostic(unknown("output", out, outputs, "outputs"), None,
-                                    key_path=at))
+            unknown_names.append((i, out))
+            if len(unknown_names) <= MAX_UNKNOWN_IN_LIST:
+                found.append(Diagnostic(unknown("output", out, outputs, "outputs"), None,
+                                        key_path=at))
         elif out in seen:
             found.append(Diagnostic(f"'{out}' is named free twice in state '{sname}'", None,
                                     key_path=at))
@@ -42,6 +49,13 @@ def _free_names(task: m.Task, sname: str, state: m.State,
                 f"'{out}' is both free and constrained in state '{sname}'; 'free' names the "
                 "outputs the state gives no constraint", None, key_path=at))
         seen.add(out)
+    rest = unknown_names[MAX_UNKNOWN_IN_LIST:]
+    if rest:
+        found.append(Diagnostic(
+            f"{len(rest):,} more names in the free list of state '{sname}' are no output: "
+            f"{listing([repr(n) for _, n in rest])}; outputs are {listing(outputs)}", None,
+            key_path=f"states.{sname}.free[{rest[0][0]}]",
+            hint="'free' names the outputs the state gives no constraint on purpose"))
     return found
 
 

@@ -40,6 +40,10 @@ MAX_LISTED_NAMES = 20
 # ... and a "did you mean" is offered for at most this many unknown names of one file:
 # finding the closest of n names costs O(n), so suggesting for every one of n is O(n^2).
 MAX_SUGGESTIONS = 50
+# A list of names (a state's or an element's ``free``) gets an error of its own at each of
+# its first this many unknown names; one more error, at the next, counts the rest (5,000
+# unknown names on one line were 5,000 errors of three lines each).
+MAX_UNKNOWN_IN_LIST = 10
 
 
 def exceeded(what: str, value: int, limit: int, unit: str = "") -> str:
@@ -49,4 +53,5 @@ def exceeded(what: str, value: int, limit: int, unit: str = "") -> str:
 
 
 __all__ = ["MAX_DIGITS", "MAX_EXPRESSION_DEPTH", "MAX_FILE_BYTES", "MAX_LISTED_NAMES",
-           "MAX_NAME_LENGTH", "MAX_STATES", "MAX_SUGGESTIONS", "MAX_YAML_DEPTH", "exceeded"]
+           "MAX_NAME_LENGTH", "MAX_STATES", "MAX_SUGGESTIONS", "MAX_UNKNOWN_IN_LIST",
+           "MAX_YAML_DEPTH", "exceeded"]

@@ -81,3 +81,21 @@ def test_one_state_more_than_the_limit_is_refused_at_that_state(
         dsl.load_text(states_text(101, "task"), "many.task", "task")
     assert_golden("dsl/hostile/generated_too_many_states.txt", str(e.value) + "\n", request)
     dsl.load_text(states_text(100, "task"), "many.task", "task")
+
+
+def test_many_errors_on_one_long_line_render_in_linear_time() -> None:
+    """'hold a0 ... a4999' in a state, one 34 KB line: 5,000 errors, each with its caret
+    excerpt, found and rendered within the bound. Each excerpt once cleaned the whole
+    line of control characters before cutting it down: 170 million characters, 29 s."""
+    text = SHIPPED[".task"].read_text(encoding="utf-8")
+    hold = "    hold x y phi theta psi\n"
+    assert hold in text
+    names = " ".join(f"a{i}" for i in range(5000))
+    text = text.replace(hold, f"    hold x y phi theta psi {names}\n", 1)
+    start = time.perf_counter()
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "long_line.task", "task")
+    rendered = [d.render() for d in e.value.diagnostics]
+    assert time.perf_counter() - start < 5.0
+    assert len(rendered) == 5000
+    assert all(len(line) < 200 for r in rendered for line in r.splitlines()[1:])

@@ -4,6 +4,7 @@ either named free on purpose or warned of; both syntaxes, the writers and the bu
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -131,3 +132,30 @@ def test_the_usual_slips_of_writing_free_say_how_it_is_written() -> None:
     yaml_text = dsl.write_yaml(dsl.load_text(FREE, "t.task", "task"))
     [d] = _errors(yaml_text.replace("free: [psi]", "free: psi"), "yaml")
     assert d.message == "free is a list of outputs, got 'psi'" and d.hint == "write free: [psi]"
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_a_free_list_of_5000_unknown_names_is_eleven_errors_in_linear_time(syntax: str) -> None:
+    """5,000 names that are no output on one 34 KB line: the first ten each at its name,
+    one more at the eleventh counting the rest, all found and rendered in well under the
+    bound (it took 29 s: each error's excerpt cleaned the whole line)."""
+    names = [f"a{i}" for i in range(5000)]
+    text = FREE.replace("    free psi\n", f"    free psi {' '.join(names)}\n")
+    if syntax == "yaml":
+        text = dsl.write_yaml(dsl.load_text(FREE, "t.task", "task")).replace(
+            "free: [psi]", f"free: [psi, {', '.join(names)}]")
+    start = time.perf_counter()
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    rendered = str(e.value)
+    assert time.perf_counter() - start < 5.0
+    diags = e.value.diagnostics
+    assert [d.key_path for d in diags] == [f"states.search.free[{i}]" for i in range(1, 12)]
+    assert diags[0].message == ("unknown output 'a0'; outputs are x, y, z, phi, theta, psi")
+    assert diags[-1].message == (
+        "4,990 more names in the free list of state 'search' are no output: "
+        + ", ".join(f"'a{i}'" for i in range(10, 30))
+        + " and 4,970 more; outputs are x, y, z, phi, theta, psi")
+    last = diags[-1]
+    assert last.pos is not None and last.source_line[last.pos.col - 1:].startswith("a10")
+    assert len(rendered) < 10_000
