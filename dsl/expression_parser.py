@@ -25,7 +25,7 @@ from lark.tree import Meta
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
 from dsl.limits import MAX_EXPRESSION_DEPTH
-from dsl.units import UnitError, normalize_unit_text, parse_unit
+from dsl.units import UnitError, non_ascii_sign, normalize_unit_text, parse_unit
 
 
 @functools.cache
@@ -242,6 +242,9 @@ def _explain(e: UnexpectedInput, text: str, form: str, loc: _Locator) -> _Fail:
         ch = text[at:at + 1]
         if ch in _FOREIGN and not (ch == "=" and text[at + 1:at + 2] == "="):
             return _Fail(_FOREIGN[ch], pos)
+        sign = non_ascii_sign(text, at)  # 5 µm, 90°
+        if sign is not None:
+            return _Fail(sign.message, pos, sign.hint)
         return _Fail(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}", pos)
     if isinstance(e, UnexpectedToken):
         if e.token.type.endswith("_KW_EQ"):  # '=' outside a keyword argument

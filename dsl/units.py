@@ -137,6 +137,9 @@ class _UnitParser:
             m = _TOKEN.match(text, i)
             if m is None:
                 j = i + len(text[i:]) - len(text[i:].lstrip())
+                sign = non_ascii_sign(text, j, in_unit=True)
+                if sign is not None:
+                    raise UnitError(sign.message, base + j, sign.hint)
                 raise UnitError(f"unexpected {text[j]!r} in unit {text.strip()!r}", base + j)
             kind = m.lastgroup or ""
             start = m.start(kind)
@@ -212,6 +215,46 @@ def unknown_unit(word: str, offset: int = 0) -> UnitError:
     return UnitError(
         f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}", offset
     )
+
+
+# Signs of units that task files write in ASCII letters: U+00B5 MICRO SIGN and U+03BC
+# GREEK SMALL LETTER MU (keyboards give either), U+00B0 DEGREE SIGN and U+00BA (the
+# ordinal indicator typed for it), U+00B7 MIDDLE DOT and U+22C5 DOT OPERATOR.
+_MICRO, _DEGREE, _DOT = "\u00b5\u03bc", "\u00b0\u00ba", "\u00b7\u22c5"
+_LETTERS = re.compile(r"[A-Za-z]*")
+_WORD_BEFORE = re.compile(r"[A-Za-z]+\Z")
+
+
+def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | None:
+    """The error for a unit written with a sign that is not ASCII at ``text[at]`` (``5 µm``,
+    ``90°``, ``1 N·m``), naming the ASCII spelling; None when ``text[at]`` is no such sign,
+    or stands where no unit is (after no number, unit, ``/``, ``*`` or ``(``; ``in_unit``:
+    ``text`` is a unit's text, where every place is). The error's offset is ``at``."""
+    sign = text[at:at + 1]
+    if not sign or sign not in _MICRO + _DEGREE + _DOT:
+        return None
+    before = text[:at].rstrip(" \t")
+    word = _WORD_BEFORE.search(before)
+    unit_before = word is not None and word.group() in UNITS
+    if not (in_unit or unit_before or before[-1:].isdigit()
+            or before.endswith((".", "/", "*", "("))):
+        return None
+    letters = _LETTERS.match(text, at + 1)
+    after = letters.group() if letters is not None else ""
+    if sign in _MICRO:
+        written, ascii_text = sign + after, "u" + after
+        if ascii_text in UNITS:
+            return UnitError(f"'{written}' is written '{ascii_text}': units are ASCII letters, "
+                             "'u' for micro", at)
+        return UnitError(f"'{written}' is '{ascii_text}' in ASCII, which is no unit either: "
+                         f"{unknown_unit(ascii_text).message}", at)
+    if sign in _DEGREE:
+        return UnitError(f"'{sign}' is written 'deg': units are ASCII letters ('90 deg', "
+                         "'2 deg/s')", at)
+    if word is not None and unit_before and after:
+        return UnitError(f"'{word.group()}{sign}{after}' is written '{word.group()} {after}': "
+                         "a product of units is a blank or '*'", at)
+    return None
 
 
 def parse_unit(text: str, offset: int = 0) -> tuple[float, Dims]:

@@ -26,6 +26,7 @@ from dsl.fields import quantity_fields
 from dsl.name_suggestions import did_you_mean
 from dsl.robot_spec import Limits, RobotSpec
 from dsl.scene_spec import SensorSpec
+from dsl.units import non_ascii_sign
 
 
 class LayoutError(Exception):
@@ -329,6 +330,9 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
                               hint="a text in double quotes ends on the line it starts on")
         if ch in _FOREIGN:
             return Diagnostic(_FOREIGN[ch], pos)
+        sign = non_ascii_sign(text, at)  # 5 µm, 90°
+        if sign is not None:
+            return Diagnostic(sign.message, pos, hint=sign.hint)
         return Diagnostic(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}",
                           pos)
     if not isinstance(e, UnexpectedToken):  # pragma: no cover - lark raises no other kind

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import dsl
 from dsl import units as u
+from dsl.errors import TaskFileError
 from dsl.units import UnitError, parse_quantity
+
+ROOT = Path(__file__).resolve().parents[2]
 
 # Each dimension with the spellings of it the task language reads: (text, SI value).
 SPELLINGS: dict[u.Dims, list[tuple[str, float]]] = {
@@ -123,3 +128,63 @@ def test_a_time_unit_the_files_do_not_take_says_which_they_do(text: str, says: s
     with pytest.raises(UnitError) as e:
         parse_quantity(text)
     assert str(e.value).startswith(says)
+
+
+# A unit written with a sign that is not ASCII: what each says (dsl.units.non_ascii_sign).
+_SIGNS = [
+    ("5 µm", "'µm' is written 'um': units are ASCII letters, 'u' for micro"),
+    ("5 μm", "'μm' is written 'um': units are ASCII letters, 'u' for micro"),  # Greek mu
+    ("5°", "'°' is written 'deg': units are ASCII letters ('90 deg', '2 deg/s')"),
+    ("5 mm/°", "'°' is written 'deg': units are ASCII letters ('90 deg', '2 deg/s')"),
+    ("1 N·m", "'N·m' is written 'N m': a product of units is a blank or '*'"),
+    ("2 µs", "'µs' is 'us' in ASCII, which is no unit either: unknown unit 'us' (times are "
+             "in s or ms: 1 us is 0.001 ms); units are m, cm, mm, um, kg, g, s, ms, rad, deg, "
+             "N, mN, kN, Nm, Nmm, Hz"),
+]
+_SIGN_BASE = (ROOT / "tests" / "bad_tasks" / "warn_output_left_out_task.task").read_text()
+
+
+def _sign_texts(quantity: str) -> dict[str, tuple[str, str]]:
+    """The base task with ``quantity`` in a condition and in a quantity of each syntax:
+    name -> (text, syntax)."""
+    yaml_text = dsl.write_yaml(dsl.load_text(_SIGN_BASE, "t.task", "task"))
+    return {
+        "task condition": (_SIGN_BASE.replace("Fz > 4 N", f"travel(z) > {quantity}"), "task"),
+        "task quantity": (_SIGN_BASE.replace("uniform(-5 mm", f"uniform(-{quantity}"), "task"),
+        "yaml condition": (yaml_text.replace("Fz > 4 N", f"travel(z) > {quantity}"), "yaml"),
+        "yaml quantity": (yaml_text.replace("uniform: [-5 mm", f"uniform: [-{quantity}"),
+                          "yaml"),
+    }
+
+
+@pytest.mark.parametrize("where", ["task condition", "task quantity", "yaml condition",
+                                   "yaml quantity"])
+@pytest.mark.parametrize(("quantity", "says"), _SIGNS, ids=[q for q, _ in _SIGNS])
+def test_a_unit_sign_that_is_not_ascii_says_the_ascii_unit_at_the_sign(
+        quantity: str, says: str, where: str) -> None:
+    """'5 µm', '5°', '1 N·m' were "unexpected character 'µ'; expected ..." in .task and
+    "unexpected 'µ' in unit" in YAML: each now names the ASCII spelling, at the sign."""
+    text, syntax = _sign_texts(quantity)[where]
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    [d] = e.value.diagnostics
+    assert d.message == says
+    sign = next(c for c in quantity if not c.isascii())
+    assert d.pos is not None and d.source_line[d.pos.col - 1] == sign
+
+
+def test_a_sign_where_no_unit_is_stays_an_unexpected_character() -> None:
+    """'µ' in a name (after a keyword, no number before it) is no unit: the plain error."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_SIGN_BASE.replace("    move z at -8 mm/s\n",
+                                         "    move z at -8 mm/s\n    free µx\n"),
+                      "t.task", "task")
+    assert e.value.diagnostics[0].message.startswith("unexpected character 'µ'; expected")
+
+
+def test_a_param_on_the_command_line_says_the_ascii_unit_too() -> None:
+    """--param and --vary read their values with parse_quantity: the same message."""
+    with pytest.raises(UnitError) as e:
+        parse_quantity("20 µm")
+    assert (e.value.message, e.value.offset) == (
+        "'µm' is written 'um': units are ASCII letters, 'u' for micro", 3)
