@@ -73,6 +73,9 @@ class ParamTable:
     failed: set[str] = field(default_factory=set)
     # Names a setpoint may read besides the time signals (stored values, dsl.stored).
     signals: set[str] = field(default_factory=set)
+    # The signals of the outputs declared so far (an output, its force or moment): names a
+    # store may not take (dsl.stored.taken).
+    output_signal_names: set[str] = field(default_factory=set)
 
     def declare(self, name: str, text: str, pos: SourcePos,
                 name_pos: SourcePos | None = None) -> m.Param:
@@ -174,7 +177,9 @@ class ParamTable:
 
     def output_signals(self, output: str) -> None:
         """``output`` is declared: a setpoint may read it, and its force or moment."""
-        self.signals.update((output, f"F{output}", f"M{output}"))
+        names = (output, f"F{output}", f"M{output}")
+        self.signals.update(names)
+        self.output_signal_names.update(names)
 
     def _first_unknown(self, e: Expr) -> Name | None:
         """The first name of ``e`` (depth first) that is neither a parameter (one that

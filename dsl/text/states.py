@@ -18,6 +18,7 @@ from dsl import model as m
 from dsl.control_modes import CompliantMode, ForceMode, HoldMode, PositionMode, VelocityMode
 from dsl.elements import Element
 from dsl.fields import q_of
+from dsl.stored import taken_when_read
 from dsl.text.patterns import PATTERNS, read_pattern
 from dsl.text.reader import Builder, Skip, subtrees, tokens
 
@@ -167,6 +168,9 @@ class StateFields:
             b.mark(path, tree)
             name, expr_tree, when = tree.children
             assert isinstance(name, Token)
+            why = taken_when_read(str(name), b.table)
+            if why is not None:
+                raise b.fail(name, why, path)
             expr = b.expr(expr_tree, path)
             b.table.signals.add(str(name))  # later setpoints may read it
             self.stores.append(m.Store(name=str(name), expr=expr,

@@ -144,6 +144,31 @@ def test_a_wrong_store_is_reported_where_it_is_written(edit: tuple[str, str],
     assert e.value.diagnostics[0].pos is not None
 
 
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+@pytest.mark.parametrize(("name", "what"), [("Fz", "a signal"), ("time_in_state", "a signal"),
+                                            ("x", "a signal"), ("push", "a parameter")])
+def test_a_store_named_like_a_signal_is_reported_with_the_files_other_reading_errors(
+        syntax: str, name: str, what: str) -> None:
+    """A store named like a signal or a parameter, in a file with an unknown unit in
+    another state: both errors at once, the store's at its name. The store's was a check
+    of the read task, so the reading error stopped the load first and the operator met it
+    only on the next try."""
+    text = "param push = 2 N\n" + HEAD + STORES.replace(
+        "store start_z = z", f"store {name} = z").replace("force z 3 N", "force z 3 Nn")
+    if syntax == "yaml":  # the same file in YAML, the same two mistakes
+        good = "param push = 2 N\n" + HEAD + STORES
+        text = write_yaml(dsl.load_text(good, "t.task", "task")).replace(
+            '"start_z = z"', f'"{name} = z"').replace("force: 3 N", "force: 3 Nn")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    unit, store = e.value.diagnostics
+    assert unit.message.startswith("unknown unit 'Nn'")
+    assert store.message == f"'{name}' is {what} of this task; a stored value needs a name " \
+                            "of its own"
+    assert store.key_path == "states.approach.store[0]"
+    assert store.pos is not None and store.source_line[store.pos.col - 1:].startswith(name)
+
+
 def test_a_yaml_store_written_with_a_comparison_says_a_store_has_one_equals() -> None:
     """``top_z == z on exit`` in YAML was read as a store of ``= z`` and refused with "write
     '==' to test equality", which the author had written: now the store's own message."""
