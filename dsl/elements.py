@@ -5,7 +5,8 @@ A task element (the task sequence tree method, docs/elements.md) is declared onc
 tree's decision node runs it. An element holds
 
 - ``constraints``: one per output, as a state writes them (position, force, compliant,
-  hold, with gains, stiffness and targets);
+  hold, with gains, stiffness and targets), and ``free``: the outputs it leaves without
+  one on purpose;
 - ``step``: its step size, a signed travel along one output (``step z -5 mm``): the
   element ends when ``travel(z)`` has passed it;
 - ``stops``: its stop thresholds, conditions on the sensed wrench (``Fz > 10 N``,
@@ -27,7 +28,7 @@ element (:func:`element_end`).
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar
 
 from pydantic import field_serializer
 
@@ -49,12 +50,18 @@ class ElementStep(Node):
 
 
 class Element(Node):
-    """A task element: constraints per output, a step, stop thresholds (module docstring)."""
+    """A task element: constraints per output, a step, stop thresholds (module docstring).
+
+    ``free`` names the outputs the element leaves without a constraint on purpose, as a
+    state's does (``dsl.free_outputs``: ``check`` warns of an output left out otherwise)."""
 
     description: str = ""
     constraints: dict[str, Constraint]
+    free: tuple[str, ...] = ()
     step: ElementStep
     stops: tuple[Expr, ...] = ()
+    # Omitted from JSON when empty, so an element without one keeps its golden form.
+    _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "free")
 
     @field_serializer("stops")
     def _stop_text(self, conds: tuple[Expr, ...]) -> list[str]:

@@ -1,32 +1,57 @@
-"""Outputs a state leaves without a constraint: on purpose (``free``) or by mistake.
+"""Outputs a state or a task element leaves without a constraint: on purpose (``free``) or
+by mistake.
 
 An output without a constraint has weight 0 in the joint-rate solution: nothing holds it,
 so it goes wherever the other outputs' motions take it (docs/language.md, "States"). That
 is sometimes meant (a rotation about the tool axis the task does not care about) and
 often a slip (``hold x y phi theta`` with ``psi`` forgotten). ``free OUT...`` (``free:
-[OUT]`` in YAML) says it is meant; ``check`` warns of an output left out without it, and
-refuses a ``free`` name that is no output, or an output that is free and constrained.
+[OUT]`` in YAML) says it is meant, in a state or in an element (docs/elements.md);
+``check`` warns of an output left out without it, and refuses a ``free`` name that is no
+output, or an output that is free and constrained.
+
+A state that runs an element is checked with the element: its outputs are the element's
+(a tree runs an element with no state's constraints added, so the element itself must
+account for every output), and the state's own constraints only replace some of them.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from dsl import model as m
 from dsl.control_modes import SpiralMode
+from dsl.elements import Element
 from dsl.errors import Diagnostic
 from dsl.limits import MAX_UNKNOWN_IN_LIST
 from dsl.name_suggestions import listing, unknown
 
 
-def covered(state: m.State) -> set[str]:
-    """The outputs ``state``'s constraints control (a spiral's partner among them)."""
-    out = set(state.constraints)
-    out |= {c.partner for c in state.constraints.values() if isinstance(c, SpiralMode)}
+def covered(block: m.State | Element) -> set[str]:
+    """The outputs the constraints of ``block`` (a state or an element) control, a spiral's
+    partner among them."""
+    out = set(block.constraints)
+    out |= {c.partner for c in block.constraints.values() if isinstance(c, SpiralMode)}
     return out
 
 
-def _free_names(task: m.Task, sname: str, state: m.State,
-                controlled: set[str]) -> list[Diagnostic]:
-    """Errors of ``state``'s ``free`` list: a name that is no output, twice, constrained.
+@dataclass(frozen=True)
+class _Block:
+    """A state or an element, as this check sees it: what it is (``"state"``, ``"element"``),
+    its name and key path, the outputs it controls and the ones it names free."""
+
+    kind: str
+    name: str
+    base: str
+    controlled: set[str]
+    free: tuple[str, ...]
+
+    @property
+    def title(self) -> str:
+        return f"{self.kind} '{self.name}'"
+
+
+def _free_names(task: m.Task, block: _Block) -> list[Diagnostic]:
+    """Errors of ``block``'s ``free`` list: a name that is no output, twice, constrained.
 
     Past MAX_UNKNOWN_IN_LIST unknown names, one more error counts the rest: a list of
     5,000 names that are no output is a mistake of another kind than a misspelt one."""
@@ -34,28 +59,28 @@ def _free_names(task: m.Task, sname: str, state: m.State,
     outputs = list(task.outputs)
     seen: set[str] = set()
     unknown_names: list[tuple[int, str]] = []
-    for i, out in enumerate(state.free):
-        at = f"states.{sname}.free[{i}]"  # the name itself, in both syntaxes
+    for i, out in enumerate(block.free):
+        at = f"{block.base}.free[{i}]"  # the name itself, in both syntaxes
         if out not in task.outputs:
             unknown_names.append((i, out))
             if len(unknown_names) <= MAX_UNKNOWN_IN_LIST:
                 found.append(Diagnostic(unknown("output", out, outputs, "outputs"), None,
                                         key_path=at))
         elif out in seen:
-            found.append(Diagnostic(f"'{out}' is named free twice in state '{sname}'", None,
+            found.append(Diagnostic(f"'{out}' is named free twice in {block.title}", None,
                                     key_path=at))
-        elif out in controlled:
+        elif out in block.controlled:
             found.append(Diagnostic(
-                f"'{out}' is both free and constrained in state '{sname}'; 'free' names the "
-                "outputs the state gives no constraint", None, key_path=at))
+                f"'{out}' is both free and constrained in {block.title}; 'free' names the "
+                f"outputs the {block.kind} gives no constraint", None, key_path=at))
         seen.add(out)
     rest = unknown_names[MAX_UNKNOWN_IN_LIST:]
     if rest:
         found.append(Diagnostic(
-            f"{len(rest):,} more names in the free list of state '{sname}' are no output: "
+            f"{len(rest):,} more names in the free list of {block.title} are no output: "
             f"{listing([repr(n) for _, n in rest])}; outputs are {listing(outputs)}", None,
-            key_path=f"states.{sname}.free[{rest[0][0]}]",
-            hint="'free' names the outputs the state gives no constraint on purpose"))
+            key_path=f"{block.base}.free[{rest[0][0]}]",
+            hint=f"'free' names the outputs the {block.kind} gives no constraint on purpose"))
     return found
 
 
@@ -70,32 +95,43 @@ def _left_out(what: str, left: list[str], key_path: str, where: str = "") -> Dia
              f"(YAML: free: [{', '.join(left)}]){where}")
 
 
+def _blocks(task: m.Task) -> list[_Block]:
+    """Every state, then every element."""
+    out = [_Block("state", n, f"states.{n}", covered(s), s.free)
+           for n, s in task.states.items()]
+    out += [_Block("element", n, f"elements.{n}", covered(el), el.free)
+            for n, el in task.elements.items()]
+    return out
+
+
 def free_output_diagnostics(task: m.Task) -> list[Diagnostic]:
     """A ``free`` name that is no output, given twice or also constrained (errors); the
-    outputs a state leaves out without naming them free (a warning per state, or one at
-    the output for an output every such state leaves out)."""
+    outputs a state or an element leaves out without naming them free (a warning per state
+    or element, or one at the output for an output every such one leaves out)."""
     found: list[Diagnostic] = []
-    left: dict[str, list[str]] = {}
-    held: set[str] = set()  # outputs some state controls, one running an element included
-    for sname, state in task.states.items():
-        controlled = covered(state)
-        held |= controlled
-        found += _free_names(task, sname, state, controlled)
-        if state.run is None:  # a state running an element: checked with the element
-            left[sname] = [o for o in task.outputs
-                           if o not in controlled and o not in state.free]
+    left: list[tuple[_Block, list[str]]] = []
+    held: set[str] = set()  # outputs some state or element controls
+    for block in _blocks(task):
+        held |= block.controlled
+        found += _free_names(task, block)
+        state = task.states.get(block.name) if block.kind == "state" else None
+        if state is None or state.run is None:  # a state running an element: see above
+            left.append((block, [o for o in task.outputs
+                                 if o not in block.controlled and o not in block.free]))
     everywhere = [o for o in task.outputs
-                  if o not in held and left and all(o in v for v in left.values())]
+                  if o not in held and left and all(o in v for _, v in left)]
     if len(left) > 1:
+        who = "every state" + (" and element" if task.elements else "")
         for out in everywhere:
-            found.append(_left_out("every state gives", [out], f"outputs.{out}",
-                                   " in each state, or remove the output"))
+            found.append(_left_out(f"{who} gives", [out], f"outputs.{out}",
+                                   f" in each {who.removeprefix('every ')}, or remove the "
+                                   "output"))
     else:
         everywhere = []
-    for sname, outs in left.items():
+    for block, outs in left:
         outs = [o for o in outs if o not in everywhere]
         if outs:
-            found.append(_left_out(f"state '{sname}' gives", outs, f"states.{sname}"))
+            found.append(_left_out(f"{block.title} gives", outs, block.base))
     return found
 
 

@@ -23,7 +23,7 @@ from dsl.signal_typing import constraint_dims, output_dims
 from dsl.stored import store_text
 from dsl.units import ANGLE, LENGTH, RATE, TIME, Dims, dims_words, format_quantity
 from dsl.yaml.writer import field_dims
-from snapfit.explain_elements import element_lines, state_run_note
+from snapfit.explain_elements import element_lines, free_lines, state_run_note
 from snapfit.graph import state_graph
 from snapfit.scene_text import scene_lines
 
@@ -165,13 +165,11 @@ def _state_lines(task: m.Task, name: str, state: m.State) -> list[str]:
     rows = [["output", "mode", "setpoint", "gain"]]
     rows += [_constraint_row(task, o, c, dims.get(o)) for o, c in state.constraints.items()]
     lines += _table(rows)
-    controlled = covered(state)
-    free = [o for o in task.outputs if o not in controlled]
-    meant = [o for o in free if o in state.free]
-    if meant:
-        lines.append(f"  free: {', '.join(meant)}")
-    if len(meant) < len(free) and state.run is None:  # check warns of these
-        lines.append(f"  free, not said to be: {', '.join(o for o in free if o not in meant)}")
+    said = set(state.free)
+    if state.run is not None and state.run.element in task.elements:
+        said |= set(task.elements[state.run.element].free)  # what the element leaves free
+    # check warns of the unsaid ones, for a state running an element at the element
+    lines += free_lines(task, covered(state), said, warned=state.run is None)
     for st in state.stores:  # stored values (docs/language.md, "Stored values")
         lines.append(f"  store {store_text(st)}")
     return lines

@@ -12,9 +12,23 @@ from collections.abc import Callable
 from dsl import model as m
 from dsl.control_modes import Constraint
 from dsl.elements import step_condition
+from dsl.free_outputs import covered
 from dsl.signal_typing import output_dims
 from dsl.text.trees import tree_lines
 from dsl.text.writer import INDENT, text
+
+
+def free_lines(task: m.Task, controlled: set[str], said: set[str], warned: bool = True
+               ) -> list[str]:
+    """``  free: psi`` for the outputs a state or an element leaves free on purpose, and
+    (``warned``: where ``check`` warns of them) ``  free, not said to be: x`` for the
+    others without a constraint."""
+    free = [o for o in task.outputs if o not in controlled]
+    meant = [o for o in free if o in said]
+    lines = [f"  free: {', '.join(meant)}"] if meant else []
+    if warned and len(meant) < len(free):
+        lines.append(f"  free, not said to be: {', '.join(o for o in free if o not in meant)}")
+    return lines
 
 
 def element_lines(task: m.Task, table: Callable[[list[list[str]]], list[str]],
@@ -32,6 +46,7 @@ def element_lines(task: m.Task, table: Callable[[list[list[str]]], list[str]],
         rows = [["output", "mode", "setpoint", "gain"]]
         rows += [row(task, o, c) for o, c in el.constraints.items()]
         lines += table(rows)
+        lines += free_lines(task, covered(el), set(el.free))
         angle = dims.get(el.step.output) == (0, 0, 0, 1)
         lines.append(f"  step: ends when {step_condition(el.step, angle).to_text()}")
         for cond in el.stops:
@@ -57,4 +72,4 @@ def state_run_note(state: m.State) -> str:
     return f" (runs {state.run.element} -> {state.run.target})" if state.run else ""
 
 
-__all__ = ["element_lines", "state_run_note"]
+__all__ = ["element_lines", "free_lines", "state_run_note"]

@@ -1,13 +1,15 @@
 """The builder of one task element (``dsl.elements``): ``TaskBuilder.element()`` makes it.
 
 Its constraints are given as a state's (``position``, ``hold``, ``move``, ``force``,
-``compliant``); ``step(out, distance)`` gives its step size and ``stop(condition)`` each
+``compliant``), and ``free(out...)`` the outputs it leaves without one on purpose;
+``step(out, distance)`` gives its step size and ``stop(condition)`` each
 stop threshold. A state runs it with ``StateBuilder.run(element, target)``::
 
     down = t.element("Downward", "5 mm down, compliant")
     down.compliant(y, 0.01 * N / m, gain=0.5 * mm / s / N)
     down.force(z, 12 * N, gain=1 * mm / s / N)
-    down.hold(x, phi, psi, theta)
+    down.hold(x, phi, theta)
+    down.free(psi)
     down.step(z, -5 * mm)
     down.stop(Fz > 10 * N)
     t.state("downward").run(down, rest)
@@ -67,8 +69,8 @@ class ElementBuilder(StateBuilder):
         else:
             step = self._step
         return Element(description=self.description,
-                       constraints=self.constraints_in(output_order), step=step,
-                       stops=tuple(self._stops), pos=self.pos)
+                       constraints=self.constraints_in(output_order), free=tuple(self._free),
+                       step=step, stops=tuple(self._stops), pos=self.pos)
 
 
 __all__ = ["ElementBuilder"]

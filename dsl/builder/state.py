@@ -159,7 +159,7 @@ class StateBuilder:
     def free(self, *outs: Output) -> None:
         """Leave each of ``outs`` without a constraint, on purpose (``free`` in a task
         file): it goes wherever the other outputs' motions take the tool. ``build()`` warns
-        of an output a state leaves out without this."""
+        of an output a state (or an element) leaves out without this."""
         pos = caller_pos()
         for out in outs:
             self._record.at(f"{self._base}.free[{len(self._free)}]", pos)

@@ -74,11 +74,12 @@ def _constraint(b: Builder, tree: Tree[Token], out: str, path: str) -> Any:
 
 
 class StateFields:
-    """The fields of one State, filled statement by statement."""
+    """The fields of one State (or Element: ``kind``), filled statement by statement."""
 
-    def __init__(self, b: Builder, name: str, path: str) -> None:
-        self.b, self.name, self.path = b, name, path
+    def __init__(self, b: Builder, name: str, path: str, kind: str = "state") -> None:
+        self.b, self.name, self.path, self.kind = b, name, path, kind
         self.constraints: dict[str, Any] = {}
+        self.free: list[str] = []
         self.first: dict[str, Any] = {}
         self.transitions: list[m.Transition] = []
         self.fail_if: list[Any] = []
@@ -117,9 +118,14 @@ class StateFields:
             self.b.mark(path, tok)
             self.constraints[out] = _constraint(self.b, tree, out, path)
 
-    def claim_free(self, tok: Token, path: str) -> None:
-        """Output ``tok`` of a ``free`` line: given no constraint elsewhere in the state."""
-        self._claim(tok, path, free=True)
+    def free_line(self, tree: Tree[Token]) -> None:
+        """A ``free OUT...`` line: each output given no constraint elsewhere in the block."""
+        self.b.mark(f"{self.path}.free", tree)
+        for tok in tokens(tree):
+            at = f"{self.path}.free[{len(self.free)}]"  # as YAML records a list's entries
+            self.b.mark_value(at, tok)
+            self._claim(tok, at, free=True)
+            self.free.append(str(tok))
 
     def _claim(self, tok: Token, path: str, free: bool = False) -> None:
         out = str(tok)
@@ -127,14 +133,15 @@ class StateFields:
             first, was_free = self.first[out]
             line = self.b.pos(first).line
             if free and was_free:
-                raise self.b.fail(tok, f"'{out}' is named free twice in state '{self.name}' "
-                                  f"(first at line {line})", path)
+                raise self.b.fail(tok, f"'{out}' is named free twice in {self.kind} "
+                                  f"'{self.name}' (first at line {line})", path)
             if free or was_free:
-                raise self.b.fail(tok, f"'{out}' is both free and constrained in state "
+                raise self.b.fail(tok, f"'{out}' is both free and constrained in {self.kind} "
                                   f"'{self.name}' (first at line {line}); 'free' names the "
-                                  "outputs the state gives no constraint", path)
-            raise self.b.fail(tok, f"'{out}' is constrained twice in state '{self.name}' "
-                              f"(first at line {line}); give each output one constraint", path)
+                                  f"outputs the {self.kind} gives no constraint", path)
+            raise self.b.fail(tok, f"'{out}' is constrained twice in {self.kind} "
+                              f"'{self.name}' (first at line {line}); give each output one "
+                              "constraint", path)
         self.first[out] = (tok, free)
 
     def exit(self, tree: Tree[Token]) -> None:
@@ -188,19 +195,12 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     name = str(tree.children[0])
     s = StateFields(b, name, path)
 
-    free: list[str] = []
-
     def statement(item: Tree[Token]) -> None:
         if item.data == "run":
             b.once(s.seen, "run", item, f"the run of state '{name}'", f"{path}.run")
             s.fields["run"] = run_of(b, item, path)
         elif item.data == "free":
-            b.mark(f"{path}.free", item)
-            for tok in tokens(item):
-                at = f"{path}.free[{len(free)}]"  # as YAML records a list's entries
-                b.mark_value(at, tok)
-                s.claim_free(tok, at)
-                free.append(str(tok))
+            s.free_line(item)
         else:
             s.exit(item)
 
@@ -208,7 +208,7 @@ def read_state(b: Builder, tree: Tree[Token], path: str) -> m.State:
     if failed:
         raise Skip(path)
     fields = {**s.fields, "constraints": s.constraints, "transitions": tuple(s.transitions),
-              "fail_if": tuple(s.fail_if), "stores": tuple(s.stores), "free": tuple(free)}
+              "fail_if": tuple(s.fail_if), "stores": tuple(s.stores), "free": tuple(s.free)}
     return b.build(m.State, fields, tree, path, {"transitions": "until"})
 
 

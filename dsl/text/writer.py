@@ -315,6 +315,8 @@ class _Writer:
         desc = f" {quoted(el.description)}" if el.description else ""
         self.add(f"element {name}{desc}:", anchors=(base,), blank=True)
         self.constraints(base, el.constraints)
+        if el.free:
+            self.add("free " + " ".join(el.free), 1, (f"{base}.free",))
         step = self.q(f"{base}.step", el.step.distance_si,
                       self.dims.get(el.step.output, DIMENSIONLESS), el.step.src("distance_si"))
         self.add(f"step {el.step.output} {step}", 1, (f"{base}.step",))

@@ -9,6 +9,7 @@
         constraints:
           z: {force: 12 N, gain: 1 mm/s/N}
           x: hold
+        free: [psi]                  # left without a constraint on purpose
         step: {z: -5 mm}             # the step size: a travel along one output
         stop: ["Fz > 10 N", "abs(Mtheta) > 1 N m"]   # the stop thresholds
     states:
@@ -34,7 +35,7 @@ from dsl import model as m
 from dsl.elements import Element, ElementStep
 from dsl.trees import MAX_TREE_DEPTH, TaskTree, TreeNode
 from dsl.yaml.reader import Key, Reader, Skip
-from dsl.yaml.states import _constraints, _fail_if, _keep
+from dsl.yaml.states import _constraints, _fail_if, _free, _keep
 from dsl.yaml.values import text_value
 
 
@@ -51,13 +52,15 @@ def _step(r: Reader, node: Node, path: str) -> ElementStep:
 ELEMENT_KEYS = {
     "description": Key("description", text_value, required=False),
     "constraints": Key("constraints", _constraints),
+    "free": Key("free", lambda r, n, p: _free(r, n, p), required=False),
     "step": Key("step", _step),
     "stop": Key("stops", _fail_if, required=False),
 }
 
 
 def read_element(r: Reader, node: Node, path: str, name: str) -> Any:
-    """One entry of ``elements``: ``NAME: {constraints: ..., step: ..., stop: [...]}``."""
+    """One entry of ``elements``: ``NAME: {constraints: ..., free: [...], step: ...,
+    stop: [...]}``."""
     return r.section(node, path, f"element '{name}'", Element, ELEMENT_KEYS)
 
 

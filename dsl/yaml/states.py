@@ -113,8 +113,9 @@ def _constraint(r: Reader, node: Node, path: str, output: str) -> Any:
     if isinstance(node, ScalarNode) and node.value == "hold":
         return r.build(cm.HoldMode, {}, node, path)
     if isinstance(node, ScalarNode) and node.value == "free":
+        block = "element" if path.startswith("elements.") else "state"
         raise r.fail(node, "'free' is not a constraint: an output left free has none; name "
-                     "it in the state's 'free' list instead", path,
+                     f"it in the {block}'s 'free' list instead", path,
                      f"e.g. 'free: [{output}]' beside 'constraints:'")
     if not isinstance(node, MappingNode):
         near = did_you_mean(str(node.value), ["hold"]) if isinstance(node, ScalarNode) else ""
@@ -268,7 +269,7 @@ _STATE = {
 
 
 def _free(r: Reader, node: Node, path: str) -> tuple[str, ...]:
-    """The outputs a state leaves free: a list of names, even of one."""
+    """The outputs a state or an element leaves free: a list of names, even of one."""
     if isinstance(node, ScalarNode) and node.value:
         raise r.fail(node, f"free is a list of outputs, got {node.value!r}", path,
                      f"write free: [{node.value}]")

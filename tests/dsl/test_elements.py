@@ -9,7 +9,7 @@ import pytest
 
 import dsl
 from dsl.elements import element_end, own_parts
-from dsl.errors import TaskFileError
+from dsl.errors import TaskFileError, TaskWarning
 from snapfit.api import Fz, N, mm, s, time_in_state
 from tests.api.helpers import small_task
 
@@ -123,3 +123,123 @@ def test_the_builder_declares_and_runs_an_element() -> None:
                                                                     "Fz > 10 N"]
     assert dsl.load_text(dsl.write_task(task), "b.task", "task") == task
     assert "run Down -> rest" in dsl.write_task(task)
+
+
+# Downward without psi: the element leaves it out; with 'free psi', on purpose.
+_HOLD = "    hold x phi psi\n    step z -down_step\n"
+_LEFT_OUT = _HOLD.replace("hold x phi psi", "hold x phi")
+_FREE = _LEFT_OUT.replace("hold x phi\n", "hold x phi\n    free psi\n")
+
+
+def _downward(body: str) -> str:
+    return _with(DOWNWARD.read_text(encoding="utf-8"), _HOLD, body)
+
+
+def test_an_element_that_leaves_an_output_out_is_warned_of_and_free_silences_it() -> None:
+    """Downward without psi: one warning, at the element, with the two ways out, in both
+    syntaxes (a tree runs the element with nothing of a state's added, so the element must
+    account for every output); 'free psi' says it is meant, and the warning goes."""
+    text = _downward(_LEFT_OUT)
+    yaml_text = dsl.write_yaml(dsl.load_text(text, "t.task", "task"))
+    for src, syntax in ((text, "task"), (yaml_text, "yaml")):
+        [w] = dsl.load_with_warnings(src, f"t.{syntax}", syntax)[1]
+        assert (w.key_path, w.severity) == ("elements.Downward", "warning")
+        assert w.message == ("element 'Downward' gives 'psi' no constraint: nothing holds it, "
+                             "so it drifts wherever the other outputs' motions take the tool")
+        assert w.hint == ("write 'hold psi' to keep it still, or 'free psi' if that is meant "
+                          "(YAML: free: [psi])")
+        assert w.pos is not None and w.pos.line == next(
+            i for i, ln in enumerate(src.splitlines(), 1) if "Downward" in ln
+            and ln.lstrip().startswith(("element Downward", "Downward:")))
+    task, warnings = dsl.load_with_warnings(_downward(_FREE), "t.task", "task")
+    assert warnings == [] and task.elements["Downward"].free == ("psi",)
+
+
+def test_an_elements_free_list_is_written_back_by_both_writers() -> None:
+    """write_task writes 'free psi' in the element, write_yaml 'free: [psi]'; each reads
+    back to the same model, and an element without one writes none (its JSON unchanged)."""
+    task = dsl.load_text(_downward(_FREE), "t.task", "task")
+    assert "    hold x phi\n    free psi\n    step z -down_step\n" in dsl.write_task(task)
+    yaml_text = dsl.write_yaml(task)
+    assert "(N m)}}\n    free: [psi]\n    step: {z: -down_step}\n" in yaml_text
+    for back in (dsl.load_text(dsl.write_task(task), "b.task", "task"),
+                 dsl.load_text(yaml_text, "b.yaml", "yaml")):
+        assert back == task
+    assert '"free"' not in dsl.to_json(dsl.load(DOWNWARD))
+
+
+@pytest.mark.parametrize(("body", "says", "word"), [
+    (_FREE.replace("free psi", "free pssi"), "unknown output 'pssi' (did you mean 'psi'?)",
+     "pssi"),
+    (_FREE.replace("free psi", "free psi x"),
+     "'x' is both free and constrained in element 'Downward'", "x"),
+    (_FREE.replace("free psi", "free psi psi"), "'psi' is named free twice in element "
+     "'Downward'", "psi"),
+])
+def test_bad_free_names_of_an_element_are_errors_at_the_name(body: str, says: str,
+                                                             word: str) -> None:
+    """A free name that is no output, one the element constrains, or one given twice: at
+    the name, in both syntaxes (YAML's message has no 'first at line')."""
+    text = _downward(body)
+    yaml_text = dsl.write_yaml(dsl.load_text(_downward(_FREE), "t.task", "task")).replace(
+        "free: [psi]", "free: [" + body.split("free ")[1].split("\n")[0].replace(" ", ", ")
+        + "]")
+    for src, syntax in ((text, "task"), (yaml_text, "yaml")):
+        with pytest.raises(TaskFileError) as e:
+            dsl.load_text(src, f"t.{syntax}", syntax)
+        [d] = e.value.diagnostics
+        assert d.message.startswith(says), d.message
+        assert d.key_path.startswith("elements.Downward.free[")
+        assert d.pos is not None and d.source_line[d.pos.col - 1:].startswith(word)
+
+
+def test_yaml_free_inside_an_elements_constraints_says_where_free_goes() -> None:
+    """'psi: free' in an element's constraints names the element's 'free' list."""
+    yaml_text = dsl.write_yaml(dsl.load_text(_downward(_FREE), "t.task", "task"))
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(yaml_text.replace("    free: [psi]\n    step",
+                                        "      psi: free\n    step"), "t.yaml", "yaml")
+    [d] = e.value.diagnostics
+    assert d.message == ("'free' is not a constraint: an output left free has none; name it "
+                         "in the element's 'free' list instead")
+
+
+def test_the_builder_says_an_elements_free_as_the_files_do() -> None:
+    """ElementBuilder.free(): the element's free list, no warning; without it, the
+    warning at the element."""
+    for say_free in (True, False):
+        t, (x, y, z, phi, theta, psi) = small_task()
+        down = t.element("Down", "press down")
+        down.force(z, 5 * N)
+        down.hold(x, y, phi, theta)
+        if say_free:
+            down.free(psi)
+        down.step(z, -5 * mm)
+        st = t.state("press")
+        st.run(down, "done")
+        st.timeout(3 * s, "failed")
+        t.initial(st)
+        if say_free:
+            assert t.build().elements["Down"].free == ("psi",) and t.warnings == []
+            assert "    free psi\n" in dsl.write_task(t.build())
+        else:
+            with pytest.warns(TaskWarning, match="element 'Down' gives 'psi' no constraint"):
+                t.build()
+
+
+def test_explain_lists_an_elements_free_outputs_and_the_states_that_run_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """'free: psi' under the element's table and under the state that runs it; an output
+    the element leaves out unsaid is 'free, not said to be' at the element only."""
+    from snapfit.cli import main
+
+    for body, line in ((_FREE, "  free: psi"), (_LEFT_OUT, "  free, not said to be: psi")):
+        path = tmp_path / "d.task"
+        path.write_text(_downward(body), encoding="utf-8")
+        assert main(["explain", str(path)]) == 0
+        out = capsys.readouterr().out
+        element = out.split("element Downward", 1)[1].split("\n\n", 1)[0]
+        state = out.split("state downward", 1)[1].split("\n\n", 1)[0]
+        assert line in element.splitlines()
+        assert ("  free: psi" in state.splitlines()) == (body == _FREE)
+        assert "not said to be" not in state

@@ -123,6 +123,19 @@ def test_an_output_only_an_element_holds_is_warned_of_per_state_not_at_the_outpu
     assert all("gives 'psi' no constraint" in w.message for w in warnings)
 
 
+def test_an_output_every_state_and_element_leaves_out_is_one_warning_at_the_output() -> None:
+    """peg_downward without psi anywhere, its element included: one warning, at the
+    output, naming both kinds of block (not one per state and one at the element)."""
+    text = (ROOT / "tasks" / "peg_downward.task").read_text(encoding="utf-8")
+    text = text.replace("    move psi to 0 deg\n", "").replace(
+        "    hold x y z phi psi theta\n", "    hold x y z phi theta\n").replace(
+        "    hold x phi psi\n", "    hold x phi\n")
+    [w] = dsl.load_with_warnings(text, str(ROOT / "tasks" / "e.task"), "task")[1]
+    assert w.key_path == "outputs.psi"
+    assert w.message.startswith("every state and element gives 'psi' no constraint")
+    assert w.hint.endswith(" in each state and element, or remove the output")
+
+
 def test_the_usual_slips_of_writing_free_say_how_it_is_written() -> None:
     """'free psi, phi' (a comma starts another statement in .task) and YAML 'free: psi'
     (a name, not a list): each error's hint shows the form."""
