@@ -44,6 +44,7 @@ from snapfit.subcommand import (
     param_option,
     parse_count,
     parse_seed,
+    parse_workers,
     refuse_unknown,
 )
 from snapfit.watcher import Watcher
@@ -312,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="task file (.yaml or .task); optional with --resume")
     w.add_argument("--seeds", type=parse_count, default=None, help="number of seeds (default 20)")
     w.add_argument("--first-seed", type=parse_seed, default=None, help="first seed (default 0)")
-    w.add_argument("--workers", type=parse_count, default=None,
+    w.add_argument("--workers", type=parse_workers, default=None,
                    help="local processes (default 2; 1 runs in this process)")
     w.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster whose scheduler is at ADDRESS "

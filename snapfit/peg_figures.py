@@ -27,6 +27,7 @@ import numpy as np
 from sim import PEG_CONTACT_STATES, PegSceneParams
 from sim.peg_poses import Pose, PosingModel, state_poses
 from sim.peg_scene import PART_TOP_NOMINAL_M, PEG_LENGTH_M
+from snapfit.subcommand import parse_workers
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -175,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("figure", choices=("states", "concept", "scene"))
     ap.add_argument("--seeds", type=int, default=100)
-    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--workers", type=parse_workers, default=2)
     ap.add_argument("--out", type=Path, default=None, help="the PNG (default: under docs/)")
     args = ap.parse_args(argv)
     if args.figure == "states":

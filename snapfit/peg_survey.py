@@ -24,6 +24,7 @@ from dsl.errors import Diagnostic, SnapfitError, TaskFileError
 from runtime.run_options import RunOptions
 from sim import PEG_CONTACT_STATES
 from snapfit.runner import compile_for_scene, run_episode
+from snapfit.subcommand import parse_workers
 from solver.compile import CompiledTask
 
 _NAMES = {s.id: s.name for s in PEG_CONTACT_STATES}
@@ -90,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("file", type=Path)
     ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("--first-seed", type=int, default=0)
-    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--workers", type=parse_workers, default=1)
     ap.add_argument("--at", metavar="STATE", default=None,
                     help="read the truth on entering STATE instead of at the end")
     ap.add_argument("--json", action="store_true", help="print the result (rows too) as JSON")

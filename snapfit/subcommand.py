@@ -12,6 +12,8 @@ import inspect
 import math
 from collections.abc import Callable
 
+from snapfit.local_workers import WORKERS_PER_CPU, max_local_workers, usable_cpus
+
 Command = Callable[[argparse.Namespace], int]
 
 TASK_FILE_HELP = "task file (.yaml or .task)"
@@ -78,6 +80,18 @@ def whole_number(minimum: int, what: str) -> Callable[[str], int]:
 # Seeds: numpy's SeedSequence takes no negative seeds.
 parse_seed = whole_number(0, "a seed")
 parse_count = whole_number(1, "a count")
+
+
+def parse_workers(text: str) -> int:
+    """An argparse type: ``--workers``, local processes, 1 .. ``max_local_workers()``."""
+    value = parse_count(text)
+    if value > max_local_workers():
+        raise argparse.ArgumentTypeError(
+            f"'{text}' is more local workers than this machine takes: at most "
+            f"{max_local_workers()} ({WORKERS_PER_CPU} for each of its {usable_cpus()} "
+            f"CPUs; the runs are CPU-bound, one a CPU is fastest, and each worker holds "
+            f"~100 MB); for more, start a Dask cluster and give --scheduler")
+    return value
 
 
 def param_option(p: argparse.ArgumentParser) -> None:

@@ -19,6 +19,7 @@ from snapfit.outdir import check_out_parent, new_run_dir
 from snapfit.prepare.dataset import write_dataset
 from snapfit.prepare.report import figures, report_lines
 from snapfit.prepare.session import MAX_PER_PAIR, Preparation, header_text
+from snapfit.subcommand import parse_workers
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool, SweepPoolError
 
@@ -64,7 +65,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--sample-period", type=float, default=5.0, metavar="MS",
                    help="period of the recorded series [ms], a whole number of control "
                    "periods (default 5)")
-    p.add_argument("--workers", type=int, default=None,
+    p.add_argument("--workers", type=parse_workers, default=None,
                    help="local processes (default 2; 1 runs in this process)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster whose scheduler is at ADDRESS")
@@ -93,8 +94,6 @@ def _check(args: argparse.Namespace) -> None:
     if not 0.0 <= args.tree_misclassify <= 1.0:
         raise PrepareOptionsError(f"--tree-misclassify is a probability, not "
                                   f"{args.tree_misclassify:g}")
-    if args.workers is not None and args.workers < 1:
-        raise PrepareOptionsError(f"--workers is a whole number >= 1, not {args.workers}")
 
 
 def prepare_command(args: argparse.Namespace) -> int:

@@ -17,6 +17,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from dsl.errors import SnapfitError
+from snapfit.local_workers import max_local_workers
 from snapfit.sweep.job import run_seed
 
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
@@ -52,9 +53,13 @@ def _start_worker() -> None:
 
 
 class LocalPool:
-    """``workers`` processes on this machine (1: in this process, no pool at all)."""
+    """``workers`` processes on this machine (1: in this process, no pool at all), never
+    more than there are seeds to run. ``workers``: 1 .. :func:`max_local_workers` (the
+    command line refuses more, exit 2)."""
 
     def __init__(self, workers: int) -> None:
+        if not 1 <= workers <= max_local_workers():
+            raise ValueError(f"workers = {workers}: 1 .. {max_local_workers()} here")
         self.workers = workers
         self.name = "local processes"
 
@@ -63,11 +68,13 @@ class LocalPool:
                 ) -> Iterator[dict[str, Any]]:
         """Run ``work(job, seed)`` for each of ``seeds`` (a sweep's episodes by default;
         ``assembly-run prepare`` passes its trials); yield the results as they finish."""
-        if self.workers <= 1:
+        if self.workers <= 1 or len(seeds) <= 1:
             for seed in seeds:
                 yield work(job, seed)
             return
-        pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_start_worker)
+        # A forking pool starts all its processes at once: no more than the seeds need.
+        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(seeds)),
+                                   initializer=_start_worker)
         try:
             futures: list[Future[dict[str, Any]]] = [pool.submit(work, job, s)
                                                      for s in seeds]
