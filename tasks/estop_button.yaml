@@ -249,9 +249,10 @@ states:
     timeout: 3 s -> failed
 
   # 5 rotate to make contact on the opposite side: level the switch about y while the
-  # forces keep it in the corner of the opening. phi (the yaw about the slot's z) is free,
-  # held at zero torque: as the switch's faces meet the opening's walls, they turn it to the
-  # box's true yaw, which the task does not know (held at 0, a yaw beyond 3 deg jammed it).
+  # forces keep it in the corner of the opening. phi (the yaw about the slot's z) is
+  # torque-controlled to zero ('force phi 0 N m', not 'free phi'): as the switch's faces
+  # meet the opening's walls, they turn it to the box's true yaw, which the task does not
+  # know (held at 0, a yaw beyond 3 deg jammed it).
   rotate_theta:
     description: Level the switch about y, pressed into the slot corner.
     constraints:
@@ -265,7 +266,7 @@ states:
       - "theta < 0.2 deg -> rotate_psi"
     timeout: 3 s -> failed
 
-  # 6 rotate until the switch falls into the slot: level it about x too, phi still free.
+  # 6 rotate until the switch falls into the slot: level it about x too, phi still at zero torque.
   rotate_psi:
     description: Level the switch about x until it drops into the opening.
     constraints:

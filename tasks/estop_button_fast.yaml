@@ -246,7 +246,7 @@ states:
     timeout: 1 s -> failed
 
   drop:
-    description: Down through the opening, the switch free, until it meets the latch.
+    description: Down through the opening, yielding in x, y and phi, until it meets the latch.
     constraints:
       x: {force: 0 N, gain: contact_gain}
       y: {force: 0 N, gain: contact_gain}
