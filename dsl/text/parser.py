@@ -271,6 +271,13 @@ def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic
     if "_ARROW" in expected and first in ("until", "timeout"):
         form = "until CONDITION -> STATE" if first == "until" else "timeout TIME -> STATE"
         return Diagnostic(f"'->' is missing: this must be written '{form}'", pos)
+    code = lines[pos.line - 1].split("#", 1)[0] if 0 < pos.line <= len(lines) else ""
+    if "NAME" in expected and first in ("until", "timeout", "run") \
+            and code.rstrip().endswith("->"):
+        # the YAML reader's words for 'Fy > 3 N ->' (dsl.expression_parser), just after
+        # the arrow (a comment's own position would be the _NL token's)
+        return Diagnostic("the line ends after '->'; name the state to go to",
+                          SourcePos("", pos.line, len(code.rstrip()) + 1))
     return Diagnostic(f"the line ends early; expected {_expected(expected)}", pos)
 
 

@@ -125,3 +125,24 @@ def test_malformed_inputs_raise_task_file_errors_with_positions() -> None:
         with pytest.raises(TaskFileError) as e:
             dsl.load_text(text, "t.task", "task")
         assert all(d.pos is not None for d in e.value.diagnostics), text
+
+
+@pytest.mark.parametrize(("path", "old", "new"), [
+    (SHIPPED, "    until Fx > 3 N -> rotate_theta\n", "    until Fx > 3 N ->\n"),
+    (SHIPPED, "    until Fx > 3 N -> rotate_theta\n", "    until Fx > 3 N ->  # the wall\n"),
+    (SHIPPED, "    timeout 2 s -> failed\n", "    timeout 2 s ->\n"),
+    (ROOT / "tasks" / "peg_elements.task", "    run Downward -> rest_downward\n",
+     "    run Downward ->\n"),
+])
+def test_a_line_that_ends_at_its_arrow_asks_for_the_state(path: Path, old: str,
+                                                          new: str) -> None:
+    """'until Fy > 3 N ->' with nothing after the arrow: the YAML reader's words ("the text
+    ends after '->'; name the state to go to"), not "the line ends early; expected a name",
+    at the end of the line's code."""
+    text = path.read_text(encoding="utf-8")
+    assert old in text
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text.replace(old, new, 1), "e.task", "task")
+    (d,) = e.value.diagnostics
+    assert d.message == "the line ends after '->'; name the state to go to"
+    assert d.pos is not None and d.pos.col == len(new.split("#")[0].rstrip()) + 1
