@@ -21,7 +21,7 @@ from dsl.model import Task
 from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
-from learn.sample_size import few_note
+from learn.sample_size import SHIPPED_APPROACH_MODEL_RUNS, few_note
 from runtime.snap_models import model_path, model_refs
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
@@ -114,7 +114,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         print(f"{name}: contacts {p['contact_mean'] * 1e3:.2f} +- "
               f"{p['contact_std'] * 1e3:.2f} mm over {p['runs']} runs; {phase}")
         if (note := few_note(int(p["runs"]), "contacts", f"{name}'s profile is "
-                             "fitted")) is not None:
+                             "fitted", SHIPPED_APPROACH_MODEL_RUNS)) is not None:
             print(note, file=sys.stderr)
     print(f"wrote {out}")
     for path, text in written or []:

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from learn import ModelError, SnapModel
-from learn.sample_size import few_note
+from learn.sample_size import SHIPPED_SNAP_MODEL_SNAPS, few_note
 from learn.snap import RunEvaluation, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
@@ -57,7 +57,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
               f"n {model.layout.n}, c {model.c:.4f} (p {model.p})")
         snaps = int(model.provenance["snaps"])
         if (note := few_note(snaps, "snaps", f"mu and sigma ({model.layout.n} numbers) are "
-                             "fitted")) is not None:
+                             "fitted", SHIPPED_SNAP_MODEL_SNAPS)) is not None:
             print(note, file=sys.stderr)
         return 0
     except ModelError as e:

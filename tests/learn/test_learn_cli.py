@@ -40,8 +40,8 @@ def test_learn_evaluate_and_plot(traced_sweep: Path, tmp_path: Path,
     data = json.loads(model.read_text())
     assert data["version"] == 1 and len(data["mu"]) == 18 and data["provenance"]["snaps"] == 3
     # 3 snaps for 18 numbers: the model is written, and the command says it is a guess.
-    assert ("note: mu and sigma (18 numbers) are fitted from 3 snaps: too few to trust"
-            in capsys.readouterr().err)
+    assert ("note: mu and sigma (18 numbers) are fitted from 3 snaps: too few to trust (the "
+            "shipped model is fitted on 40 snaps)" in capsys.readouterr().err)
     png = tmp_path / "stat.png"
     assert main(["learn", "snap", "--evaluate", str(model), "--from", str(traced_sweep),
                  "--json", "--plot", str(png)]) == 0
