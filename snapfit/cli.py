@@ -295,7 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--from", dest="from_snapshot", metavar="SNAPSHOT",
                    help="resume from a snapshot saved by --until (same seed, same truth)")
     param_option(r)
-    misclassify_option(r)
+    misclassify_option(r, "the run's seed: --seed, or the snapshot's with --from")
     r.add_argument("--step", action="store_true",
                    help="pause at each transition: Enter goes on, q stops there")
     _watch_options(r)
@@ -331,7 +331,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also keep each run's trace (runs/<seed>/trace.csv, trace.json)")
     json_option(w, "the report")
     param_option(w)
-    misclassify_option(w)
+    misclassify_option(w, "each run's own seed, --first-seed onwards")
 
     f = add_command(sub, "fmt", cmd_fmt,
                     "convert a task file between .task and YAML, or reformat it")

@@ -113,11 +113,13 @@ def _probability(text: str) -> float:
     return p
 
 
-def misclassify_option(p: argparse.ArgumentParser) -> None:
-    """``--misclassify P`` and ``--no-replan`` (``run``, ``sweep``): testing a tree."""
+def misclassify_option(p: argparse.ArgumentParser, seeded_by: str) -> None:
+    """``--misclassify P`` and ``--no-replan`` (``run``, ``sweep``): testing a tree.
+    ``seeded_by``: the command's words for the run's seed, which seeds the swaps
+    (``runtime.tree.TreeRouter``: its own stream drawn from the episode's seed)."""
     p.add_argument("--misclassify", type=_probability, default=0.0, metavar="P",
                    help="for testing a tree: swap each observation's label for another of "
-                        "its node's with probability P (seeded by --seed; default 0)")
+                        f"its node's with probability P (seeded by {seeded_by}; default 0)")
     p.add_argument("--no-replan", dest="replan", action="store_false",
                    help="for comparison: a tree does not re-plan on an unplanned or likely "
                         "wrong label (an unplanned one fails the run)")

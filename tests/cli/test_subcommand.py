@@ -29,7 +29,7 @@ def test_whole_numbers_in_range_are_read() -> None:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(exit_on_error=False)
     param_option(p)
-    misclassify_option(p)
+    misclassify_option(p, "the run's seed")
     return p
 
 

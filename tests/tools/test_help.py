@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from snapfit.cli import build_parser
@@ -28,3 +30,21 @@ def test_check_help_lists_strict(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         build_parser().parse_args(["check", "--help"])
     assert "--strict" in capsys.readouterr().out
+
+
+
+@pytest.mark.parametrize(("command", "seeded_by"), [
+    ("sweep", "seeded by each run's own seed, --first-seed onwards"),
+    ("run", "seeded by the run's seed: --seed, or the snapshot's with --from"),
+])
+def test_misclassify_help_names_what_seeds_it_in_that_command(
+        command: str, seeded_by: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """sweep --help said --misclassify is "seeded by --seed", an option sweep does not
+    have: each command names the seed it has, and every option it names is its own."""
+    with pytest.raises(SystemExit):
+        build_parser().parse_args([command, "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert seeded_by in text
+    usage = text.split(" positional arguments:", 1)[0]
+    for flag in re.findall(r"--[a-z-]+", seeded_by):  # '[--seed' is also '[--seeds N]'
+        assert re.search(rf"\[{flag}[ \]]", usage), flag
