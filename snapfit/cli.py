@@ -101,27 +101,40 @@ def _watch_options(r: argparse.ArgumentParser) -> None:
     r.add_argument("--video", metavar="FILE.mp4",
                    help="record the run offscreen into a NEW MP4 file (needs the extra "
                    "snapfit[video]): the state and the contact force drawn on each frame")
-    r.add_argument("--camera", default="slot",
-                   help="the video's camera: overview, slot (default), side, or a camera "
-                   "of the model")
-    r.add_argument("--fps", type=float, default=30.0,
-                   help="video frames per second of simulated time (30 to 240, default 30)")
+    # None when not given: without --video they are refused, not silently unused
+    r.add_argument("--camera", default=None,
+                   help="with --video, the video's camera: overview, slot (default), side, "
+                   "or a camera of the model")
+    r.add_argument("--fps", type=float, default=None,
+                   help="with --video, frames per second of simulated time (30 to 240, "
+                   "default 30)")
     r.add_argument("--view", action="store_true",
                    help="watch the run in MuJoCo's interactive viewer (needs a display)")
 
 
 def watch_of(args: argparse.Namespace) -> Watcher | None:
-    """The watcher ``run``'s options ask for (a recorder, a viewer), or None."""
+    """The watcher ``run``'s options ask for (a recorder, a viewer), or None. A video
+    option without ``--video`` is refused: the run would go on and record nothing."""
+    given = [flag for flag, value in (("--camera", args.camera), ("--fps", args.fps))
+             if value is not None]
+    if args.video is None and given:
+        they = " and ".join(given)
+        raise UsageError(f"{they} {'needs' if len(given) == 1 else 'need'} --video FILE.mp4: "
+                         f"{'it sets' if len(given) == 1 else 'they set'} up the recording, "
+                         f"and without --video nothing is recorded (give --video, or leave "
+                         f"out {they})")
     if args.video is None and not args.view:
         return None
-    from snapfit.video import VideoRecorder, Viewer, check_video_path
+    from snapfit.video import DEFAULT_CAMERA, DEFAULT_FPS, VideoRecorder, Viewer, check_video_path
 
     if args.video is not None and args.view:
         raise UsageError("--video and --view: give one of them")
     if args.view:
         return Viewer()
-    check_video_path(Path(args.video), args.fps)
-    return VideoRecorder(Path(args.video), args.camera, args.fps)
+    camera = DEFAULT_CAMERA if args.camera is None else args.camera
+    fps = DEFAULT_FPS if args.fps is None else args.fps
+    check_video_path(Path(args.video), fps, camera)
+    return VideoRecorder(Path(args.video), camera, fps)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

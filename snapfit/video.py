@@ -51,14 +51,19 @@ def _ffmpeg() -> Any:
     return imageio_ffmpeg
 
 
-def check_video_path(path: Path, fps: float) -> None:
-    """Refuse, before the run, a video file that exists, a missing folder, a bad fps."""
+def check_video_path(path: Path, fps: float, camera: str = DEFAULT_CAMERA) -> None:
+    """Refuse, before the run, a video file that exists, a missing folder, a bad fps; then
+    a missing ``video`` extra, once ``camera`` is known good: a camera that is not a
+    built-in one may be the model's own, which only :meth:`VideoRecorder.attach` can tell,
+    and it checks the camera before the extra (installing the extra to then hear that
+    the camera is unknown was two tries for one command)."""
     if path.suffix.lower() != ".mp4":
         raise UsageError(f"--video {path}: the file must end in .mp4")
     refuse_existing(path)  # a file there, or no folder for it
     if not (math.isfinite(fps) and MIN_FPS <= fps <= MAX_FPS):
         raise UsageError(f"--fps {fps:g}: give {MIN_FPS:g} to {MAX_FPS:g} frames per second")
-    _ffmpeg()
+    if camera in camera_names():
+        _ffmpeg()
 
 
 def camera_names() -> list[str]:
@@ -117,12 +122,13 @@ class VideoRecorder:
         if self.camera not in builtin and self.camera not in own:
             raise UsageError(f"--camera {self.camera}: cameras are "
                              f"{', '.join([*builtin, *own])}")
+        ffmpeg = _ffmpeg()  # after the camera (check_video_path)
         self._renderer = OffscreenRenderer(model, WIDTH, HEIGHT)
         self.backend = self._renderer.backend
         aim: Camera | str = builtin.get(self.camera, self.camera)
         self._renderer.aim(aim)
         self._font = ImageFont.load_default(size=16)
-        self._writer = _ffmpeg().write_frames(
+        self._writer = ffmpeg.write_frames(
             str(self.path), (WIDTH, HEIGHT), fps=self.fps, codec="libx264",
             pix_fmt_out="yuv420p", macro_block_size=16, quality=None,
             output_params=["-preset", "veryfast", "-crf", "23"],

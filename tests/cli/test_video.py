@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -104,3 +105,40 @@ def test_an_existing_video_file_is_never_overwritten(
     assert main(["run", ESTOP, "--video", str(video), "--out", str(tmp_path / "r")]) == 2
     assert "exists" in capsys.readouterr().err
     assert video.read_bytes() == b"keep"
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--fps", "0"], "--fps needs --video FILE.mp4: it sets up the recording"),
+    (["--camera", "top"], "--camera needs --video FILE.mp4: it sets up the recording"),
+    (["--camera", "side", "--fps", "60"], "--camera and --fps need --video FILE.mp4"),
+    (["--view", "--fps", "60"], "--fps needs --video FILE.mp4"),
+])
+def test_a_video_option_without_video_is_refused_before_the_run(
+        args: list[str], words: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """'run FILE --fps 0' and 'run FILE --camera top' ran the task, recorded nothing and
+    exited 0: exit 2 now, saying they need --video, and nothing ran (no run folder)."""
+    out = tmp_path / "runs"
+    assert main(["run", ESTOP, *args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "nothing is recorded" in err
+    assert not out.exists()
+
+
+def test_the_camera_is_checked_before_the_missing_video_extra(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Without imageio-ffmpeg, '--camera top' said only that the extra is missing; once it
+    was installed, that the camera is unknown. The camera (the model's own are taken too,
+    so it is checked once the scene is built) is reported first, nothing having run; a
+    known camera with the extra missing hears of the extra at once."""
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # the import fails
+    video, out = tmp_path / "v.mp4", tmp_path / "runs"
+    assert main(["run", ESTOP, "--video", str(video), "--camera", "top",
+                 "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--camera top: cameras are overview, slot, side" in err
+    assert "imageio-ffmpeg" not in err
+    assert main(["run", ESTOP, "--video", str(video), "--camera", "side",
+                 "--out", str(out)]) == 2
+    assert "--video needs imageio-ffmpeg" in capsys.readouterr().err
+    assert not video.exists() and (not out.exists() or not any(out.iterdir()))
