@@ -21,7 +21,7 @@ from dsl.builder.caller import caller_pos
 from dsl.builder.quantities import Quantity
 from dsl.builder.record import Record
 from dsl.builder.signal_objects import as_condition
-from dsl.builder.state import Output, StateBuilder, _checked, output_name
+from dsl.builder.state import Output, StateBuilder, _at_line, _checked, output_name
 from dsl.elements import Element, ElementStep
 from dsl.errors import SourcePos
 from dsl.expression_tree import Expr
@@ -45,8 +45,8 @@ class ElementBuilder(StateBuilder):
         pos = caller_pos()
         path = f"{self._base}.step"
         if self._step is not None:
-            self._record.problem(f"element '{self.name}' already has a step; give it one",
-                                 pos, path)
+            self._record.problem(f"element '{self.name}' already has a step"
+                                 f"{_at_line(self._step.pos)}; give it only one", pos, path)
             return
         q = _checked(distance, ElementStep, "distance_si")
         self._step = ElementStep(output=output_name(out), distance_si=q.value_si, pos=pos)

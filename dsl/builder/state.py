@@ -59,6 +59,11 @@ def output_name(out: Output) -> str:
     raise TypeError(f"a constraint acts on an output: its handle or its name, got {out!r}")
 
 
+def _at_line(first: SourcePos | None) -> str:
+    """`` (at line 12)``: where the first of two calls that may be made once was made."""
+    return f" (at line {first.line})" if first is not None else ""
+
+
 def _checked(value: object, model: type[Node], field: str) -> Quantity:
     """``value`` as a quantity for ``model.field``: finite and in its range (dsl.fields)."""
     q = as_quantity(value, q_of(model, field).what)
@@ -94,6 +99,7 @@ class StateBuilder:
         self._transitions: list[m.Transition] = []
         self._fail_if: list[m.Transition] = []
         self._timeout: m.Timeout | None = None
+        self._timeout_pos: SourcePos | None = None
         record.at(self._base, pos)
 
     def __repr__(self) -> str:
@@ -107,9 +113,9 @@ class StateBuilder:
         path = f"{self._base}.constraints.{name}"
         if name in self._constraints or name in self._claimed:
             first, where = self._constraints.get(name) or self._claimed[name]
-            at = f" (at line {where.line})" if where is not None else ""
             self._record.problem(f"output '{name}' already has a {first.mode} constraint in "
-                                 f"state '{self.name}'{at}; give each output one constraint",
+                                 f"state '{self.name}'{_at_line(where)}; give each output "
+                                 "one constraint",
                                  pos, path)
             return
         self._constraints[name] = (mode, pos)
@@ -277,10 +283,12 @@ class StateBuilder:
         timeout = make(m.Timeout, what, after_s=si_of(after, q_of(m.Timeout, "after_s")),
                        target=target_name(target))
         if self._timeout is not None:
-            self._record.problem(f"state '{self.name}' already has a timeout; give it one",
+            self._record.problem(f"state '{self.name}' already has a timeout"
+                                 f"{_at_line(self._timeout_pos)}; give it only one",
                                  pos, f"{self._base}.timeout")
             return
         self._timeout = timeout
+        self._timeout_pos = pos
         self._record.at(f"{self._base}.timeout", pos)
 
     def run(self, element: Named | str, target: Target) -> None:

@@ -32,7 +32,7 @@ from snapfit.api import (
     uniform,
     ur5e,
 )
-from tests.api.helpers import holding, shipped, small_task
+from tests.api.helpers import holding, next_line, shipped, small_task
 
 
 def _messages(build: object) -> list[str]:
@@ -61,6 +61,27 @@ def test_a_second_constraint_on_one_output_is_reported() -> None:
     t.initial(st)
     (msg,) = _messages(t.build)
     assert msg.startswith("output 'z' already has a hold constraint in state 'a'")
+
+
+def test_a_second_timeout_or_step_says_to_give_only_one() -> None:
+    """A second timeout() of a state, or step() of an element: an error at the second call
+    that names the first one's line, worded as the duplicate constraint is. It read "already
+    has a timeout; give it one", as if the state had none."""
+    t, (x, y, z, *rest) = small_task()
+    st = holding(t, "approach", (x, y, z, *rest))
+    first = next_line()
+    st.timeout(2 * s, "failed")
+    st.timeout(3 * s, "failed")
+    down = t.element("Down", "press down")
+    down.force(z, 5 * N)
+    down.hold(x, y, *rest)
+    step = next_line()
+    down.step(z, -5 * mm)
+    down.step(z, -6 * mm)
+    t.initial(st)
+    assert _messages(t.build) == [
+        f"state 'approach' already has a timeout (at line {first}); give it only one",
+        f"element 'Down' already has a step (at line {step}); give it only one"]
 
 
 def test_a_chain_without_a_link_is_reported() -> None:
