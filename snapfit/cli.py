@@ -272,13 +272,16 @@ def cmd_explain(args: argparse.Namespace) -> int:
     from snapfit.preflight import cap_warnings, preflight
 
     warnings = [*warnings, *cap_warnings(task, preflight(task))]
-    print(explain_text(task, warnings, args.file), end="")
+    text = explain_text(task, warnings, args.file)
     if task.robot.mjcf is not None:
         from snapfit.robot_file import drive_lines
 
-        print("\n".join(drive_lines(task)))
-    if picture is not None:
-        written = write_graph(task, picture)
+        text += "\n".join(drive_lines(task)) + "\n"
+    # The picture first: a write that still fails (a full disk) is then the only output,
+    # not an error after the whole explanation.
+    written = write_graph(task, picture) if picture is not None else ()
+    print(text, end="")
+    if written:
         print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return EXIT_OK
 

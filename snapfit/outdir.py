@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,8 +28,9 @@ class OutputPathError(UsageError):
 
 def refuse_existing(*paths: Path | str | None) -> None:
     """Fail, before any work, if one of the files a command will write exists, or has no
-    folder to go in (``None``: an output not asked for). Without this a long fit would end
-    on its write."""
+    folder to go in, or one that takes no new file (``None``: an output not asked for).
+    Without this a long fit would end on its write, and ``explain --graph /proc/x.png``
+    printed the whole explanation before it failed."""
     for path in paths:
         if path is None or not str(path):
             continue
@@ -38,6 +41,21 @@ def refuse_existing(*paths: Path | str | None) -> None:
         if not folder.is_dir():
             raise OutputPathError(str(path), f"No such file or directory (no folder {folder}: "
                                   "make it first, or give another path)")
+        _refuse_unwritable(str(path), folder)
+
+
+def _refuse_unwritable(path: str, folder: Path) -> None:
+    """Make and remove a new file in ``folder``: the one test that holds for root (whom
+    ``os.access`` always lets write), a read-only mount and ``/proc`` alike. The file is
+    new (``mkstemp`` never takes an existing name), so nothing there is touched."""
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".assembly-run-probe-", dir=folder)
+    except OSError as e:
+        raise OutputPathError(path, f"the folder {folder} takes no new file "
+                              f"({e.strerror or e}); give a path in a folder you can "
+                              "write") from e
+    os.close(fd)
+    os.unlink(probe)
 
 
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")

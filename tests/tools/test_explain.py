@@ -90,3 +90,30 @@ def test_graph_with_an_unknown_picture_format_is_refused(tmp_path: Path) -> None
     """--graph x.pdf: exit 2, no file written."""
     assert main(["explain", str(ROOT / ESTOP), "--graph", str(tmp_path / "g.pdf")]) == 2
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="no /proc on this system")
+def test_graph_into_a_folder_that_takes_no_file_prints_nothing(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """--graph /proc/x.png printed the whole explanation, then failed "cannot write
+    /proc/x.png": the folder is tried before anything is printed (exit 2, stdout empty)."""
+    assert main(["explain", str(ROOT / ESTOP), "--graph", "/proc/x.png"]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert "cannot write /proc/x.png: the folder /proc takes no new file" in err
+
+
+def test_a_graph_that_fails_to_be_written_is_the_only_output(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """A write that fails after the checks (a disk filled meanwhile): the error alone, not
+    after the explanation."""
+    import matplotlib.figure
+
+    def full(*args: object, **kwargs: object) -> None:
+        raise OSError(28, "No space left on device", str(tmp_path / "g.png"))
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    assert main(["explain", str(ROOT / ESTOP), "--graph", str(tmp_path / "g.png")]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "No space left on device" in err
