@@ -132,22 +132,24 @@ def _refuse_one_path_twice(*paths: Path | str | None) -> None:
 
 
 def _remake_command(args: argparse.Namespace, out: Path) -> str:
-    """The command the written files' headers name: this one, every path in it absolute, so
-    that it remakes them from any folder (a relative ``--from`` named the sweep only from
-    the folder it was typed in)."""
-    def path(p: str | Path) -> str:
-        return os.path.abspath(p)
-
-    return "assembly-run learn approach " + " ".join(
-        shlex.quote(a) for a in ["--from", path(args.sweep), "--out", path(out),
-                                 "--k-sigma", f"{args.k_sigma:g}",
-                                 "--speed-factor", f"{args.speed_factor:g}",
-                                 "--effective-mass", f"{args.effective_mass:g}",
-                                 *[x for st in args.search or [] for x in ("--search", st)],
-                                 "--task", path(args.task),
-                                 "--write-task", path(args.write_task),
-                                 *(["--write-yaml", path(args.write_yaml)]
-                                   if args.write_yaml else [])])
+    """The command the written files' headers name: this one, its paths as typed (so that
+    in another checkout of the same project it remakes that checkout's files), and where
+    a path is relative, the folder it was typed in as a trailing shell comment (a relative
+    ``--from`` alone named the sweep only from a folder the header did not say)."""
+    paths = [args.sweep, out, args.task, args.write_task,
+             *([args.write_yaml] if args.write_yaml else [])]
+    command = "assembly-run learn approach " + " ".join(
+        shlex.quote(str(a)) for a in ["--from", args.sweep, "--out", out,
+                                      "--k-sigma", f"{args.k_sigma:g}",
+                                      "--speed-factor", f"{args.speed_factor:g}",
+                                      "--effective-mass", f"{args.effective_mass:g}",
+                                      *[x for st in args.search or [] for x in ("--search", st)],
+                                      "--task", args.task, "--write-task", args.write_task,
+                                      *(["--write-yaml", args.write_yaml]
+                                        if args.write_yaml else [])])
+    if any(not os.path.isabs(p) for p in paths):
+        command += f"  # run in {shlex.quote(os.getcwd())}"
+    return command
 
 
 def _profiled_texts(args: argparse.Namespace, task: Task, model: dict[str, object],

@@ -363,11 +363,11 @@ def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path
     assert isinstance(y, VelocityMode) and y.profile == "m.json"
 
 
-def test_the_header_names_a_command_that_runs_again_from_any_folder(
+def test_the_header_names_the_command_as_typed_and_the_folder_it_was_typed_in(
         sweep: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Run with relative paths, the header named them as typed (`--from sweep`), so its
-    command remade the files only from the folder it was run in: its paths are absolute,
-    and run from another folder it writes the same files again."""
+    """Run with relative paths, the header names them as typed (another checkout of the
+    project remakes its own files with it) and the folder they are relative to, as a
+    trailing shell comment; run again from that folder, the command writes the same files."""
     from snapfit.cli import main
 
     work = tmp_path / "work"
@@ -383,15 +383,26 @@ def test_the_header_names_a_command_that_runs_again_from_any_folder(
     made = {name: (work / name).read_text() for name in ("m.json", "fast.task", "fast.yaml")}
     command = made["fast.task"].splitlines()[1].removeprefix("#   ")
     assert command == made["fast.yaml"].splitlines()[1].removeprefix("#   ")
-    argv = shlex.split(command)
+    assert command.endswith(f"  # run in {shlex.quote(str(work))}")
+    argv = shlex.split(command, comments=True)
     assert argv[:3] == ["assembly-run", "learn", "approach"]
-    assert {o: argv[argv.index(o) + 1] for o in typed} == {o: str(work / p)
-                                                            for o, p in typed.items()}
+    assert {o: argv[argv.index(o) + 1] for o in typed} == typed
     for name in made:
         (work / name).unlink()
-    monkeypatch.chdir(tmp_path)
     assert main(argv[1:]) == 0
     assert {name: (work / name).read_text() for name in made} == made
+
+
+def test_a_command_of_absolute_paths_names_no_folder(sweep: Path, tmp_path: Path) -> None:
+    from snapfit.cli import main
+
+    shutil.copytree(TASK.parent / "models", tmp_path / "models")
+    shutil.copy(TASK, tmp_path / "plain.task")
+    assert main(["learn", "approach", "--search", "y_search", "--from", str(sweep),
+                 "--out", str(tmp_path / "m.json"), "--task", str(tmp_path / "plain.task"),
+                 "--write-task", str(tmp_path / "fast.task")]) == 0
+    command = (tmp_path / "fast.task").read_text().splitlines()[1]
+    assert "# run in" not in command and f"--from {sweep}" in command
 
 
 def test_learn_approach_never_writes_one_path_twice_nor_a_model_a_task_cannot_take(
