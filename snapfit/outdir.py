@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 import time
@@ -45,17 +46,28 @@ def refuse_existing(*paths: Path | str | None) -> None:
 
 
 def _refuse_unwritable(path: str, folder: Path) -> None:
-    """Make and remove a new file in ``folder``: the one test that holds for root (whom
-    ``os.access`` always lets write), a read-only mount and ``/proc`` alike. The file is
-    new (``mkstemp`` never takes an existing name), so nothing there is touched."""
+    """Refuse a ``folder`` that takes no new file. For a user other than root,
+    ``os.access`` tells, and nothing is made; root it always lets write, so for root (and
+    where ``geteuid`` is unknown) a new file is made and removed: the one test that holds
+    for root, a read-only mount and ``/proc`` alike. ``mkstemp`` never takes an existing
+    name, so nothing there is touched; in a folder that takes files but lets none be
+    removed (append-only) the empty probe stays, and the command goes on: it can write."""
+    geteuid = getattr(os, "geteuid", None)
+    if geteuid is not None and geteuid() != 0:
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise OutputPathError(path, f"the folder {folder} takes no new file (Permission "
+                                  "denied); give a path in a folder you can write")
+        return
     try:
         fd, probe = tempfile.mkstemp(prefix=".assembly-run-probe-", dir=folder)
     except OSError as e:
         raise OutputPathError(path, f"the folder {folder} takes no new file "
                               f"({e.strerror or e}); give a path in a folder you can "
                               "write") from e
-    os.close(fd)
-    os.unlink(probe)
+    with contextlib.suppress(OSError):
+        os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(probe)
 
 
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
