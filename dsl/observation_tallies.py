@@ -24,8 +24,9 @@ if TYPE_CHECKING:  # the model imports this module: only its type here
     from dsl.observation_model import ElementObservation
 
 ACCURACY_TOLERANCE = 1e-9
-"""How far ``loocv_accuracy`` may be from the diagonal's share (the float of a JSON round
-trip, or a share written to fewer digits) [relative]."""
+"""How far ``loocv_accuracy`` may be from the diagonal's share [relative]: the float of a
+JSON round trip, not a share rounded by hand (the refusal prints the share in full, so the
+value it asks for is one that passes)."""
 
 
 def tally_problem(name: str, el: ElementObservation) -> str | None:
@@ -53,8 +54,9 @@ def tally_problem(name: str, el: ElementObservation) -> str | None:
                     f"{column}, the transitions' label_counts {given}: must be {given}")
     hits = sum(el.confusion[i][i] for i in range(len(labels)))
     if not math.isclose(el.loocv_accuracy, hits / total, rel_tol=ACCURACY_TOLERANCE):
-        return (f"{where}.loocv_accuracy: {el.loocv_accuracy:.6g}, but the confusion's "
-                f"diagonal holds {hits} of its {total} trials: must be {hits / total:.6g}")
+        return (f"{where}.loocv_accuracy: {el.loocv_accuracy!r}, but the confusion's "
+                f"diagonal holds {hits} of its {total} trials: must be {hits / total!r} "
+                f"({hits}/{total})")
     for j, r in enumerate(el.transitions):
         if r.majority_label not in labels:
             return (f"{where}.transitions.{j}.majority_label: "

@@ -173,6 +173,21 @@ def _down(d: dict[str, Any]) -> dict[str, Any]:
     return el
 
 
+def test_the_accuracy_a_refusal_asks_for_is_taken(tmp_path: Path) -> None:
+    """The refusal printed the share to 6 digits (0.981073 for the shipped Left), which the
+    1e-9 tolerance refused again: it prints the share in full, and that value is read."""
+    data = json.loads((TASKS / "models" / "peg_observation.json").read_text())
+    left = data["elements"]["Left"]
+    left["loocv_accuracy"] = round(left["loocv_accuracy"], 6)
+    (tmp_path / "m.json").write_text(json.dumps(data))
+    with pytest.raises(om.ObservationModelError) as info:
+        om.load(tmp_path / "m.json")
+    assert info.value.reason.startswith("elements.Left.loocv_accuracy: ")
+    left["loocv_accuracy"] = float(info.value.reason.split("must be ")[1].split(" ")[0])
+    (tmp_path / "m.json").write_text(json.dumps(data))
+    assert om.load(tmp_path / "m.json").elements["Left"]
+
+
 @pytest.mark.parametrize(("edit", "says"), [
     (lambda el: el.update(confusion=[[16, 0], [1, 32]]),
      "elements.Downward.confusion: holds 49 trials, the transitions 48 (each trial is "
@@ -186,7 +201,7 @@ def _down(d: dict[str, Any]) -> dict[str, Any]:
     # the router's error rate is 1 - loocv_accuracy
     (lambda el: el.update(loocv_accuracy=0.5),
      "elements.Downward.loocv_accuracy: 0.5, but the confusion's diagonal holds 48 of its "
-     "48 trials: must be 1"),
+     "48 trials: must be 1.0 (48/48)"),
     (lambda el: el["transitions"][2].update(majority_label="c3"),
      "elements.Downward.transitions.2.majority_label: unknown label 'c3'; the clusters' "
      "labels are c1, c2"),
