@@ -90,7 +90,7 @@ def parse_workers(text: str) -> int:
             f"'{text}' is more local workers than this machine takes: at most "
             f"{max_local_workers()} ({WORKERS_PER_CPU} for each of its {usable_cpus()} "
             f"CPUs; the runs are CPU-bound, one a CPU is fastest, and each worker holds "
-            f"~100 MB); for more, start a Dask cluster and give --scheduler")
+            f"~100 MB); for more, run on a Dask cluster (sweep and prepare: --scheduler)")
     return value
 
 

@@ -38,7 +38,7 @@ def test_more_workers_than_the_bound_is_refused_before_anything_runs(
     assert e.value.code == 2
     err = capsys.readouterr().err
     assert f"'{too_many}' is more local workers than this machine takes" in err
-    assert f"at most {max_local_workers()}" in err and "--scheduler" in err
+    assert f"at most {max_local_workers()}" in err and "Dask cluster" in err
     assert not (tmp_path / "out").exists()
 
 
