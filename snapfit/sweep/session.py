@@ -10,6 +10,7 @@ each summary as it arrives, then writes the report.
 from __future__ import annotations
 
 import json
+import os
 import re
 import sys
 import time
@@ -108,12 +109,15 @@ class SweepSession:
         if (note := tree_options_note(task, misclassify, replan)) is not None:
             print(note, file=sys.stderr)
         check_out_parent(out)
-        manifest = Manifest(task=task.task, file=file, source=path.read_text(encoding="utf-8"),
+        # The file by its absolute path: a resume from another folder still finds the files
+        # the text names relative to it (a robot's MJCF, a snap or observation model).
+        manifest = Manifest(task=task.task, file=os.path.abspath(file),
+                            source=path.read_text(encoding="utf-8"),
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
                             params=params, misclassify=misclassify, replan=replan)
         # Compile here, once: scene errors show before the folder is made, and the native
         # tick is in the cache (and, forked, in the local workers) before they start.
-        compiled_task(SweepJob(source=manifest.source, file=file, vary=manifest.vary,
+        compiled_task(SweepJob(source=manifest.source, file=manifest.file, vary=manifest.vary,
                                params=params))
         return manifest
 

@@ -494,3 +494,20 @@ def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
                                                      "not JSON")]
     md = (folder / "report.md").read_text(encoding="utf-8")
     assert "- `runs/0/summary.damaged-2.json` (seed 0): not JSON (" in md
+
+
+def test_a_sweep_of_a_relative_task_file_resumes_from_another_folder(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """sweep.json kept the task file as typed (tasks/estop_button.task), so a resume run
+    elsewhere looked for its snap model (models/snap.json, beside the task) in the wrong
+    folder and blamed the kept text: the path is kept absolute."""
+    out = tmp_path / "out"
+    monkeypatch.chdir(ROOT)
+    typed = str(ESTOP_TASK.relative_to(ROOT))
+    assert main(["sweep", typed, "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
+    folder = only_folder(out)
+    assert json.loads((folder / "sweep.json").read_text())["file"] == str(ESTOP_TASK)
+    (folder / "runs" / "0" / "summary.json").unlink()
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+    assert report_of(folder)["runs"] == 1
