@@ -11,8 +11,9 @@ document that parsed may still hold ``NaN`` or ``Infinity`` (Python's reader tak
 :func:`non_finite` names the first, for the model readers that refuse them.
 
 :func:`read_json_file` is the one place that words every refusal of reading a file (an OS
-error or a :class:`JsonFileError`) as the model readers give it; each reader wraps those
-words, with the path, in its own error.
+error or a :class:`JsonFileError`) as every reader of a JSON file gives it (the models, a
+sweep's manifest and run summaries, the files ``compare`` and ``learn`` read from a
+sweep); each reader wraps those words, with the path, in its own error.
 """
 
 from __future__ import annotations
@@ -29,6 +30,12 @@ MAX_JSON_BYTES = 256 * 1024 * 1024
 
 class JsonFileError(ValueError):
     """A JSON file or text that cannot be read; the message says why, without the path."""
+
+
+class UnreadableFileError(JsonFileError):
+    """:func:`read_json_file`'s refusal of a file whose bytes were never read (not there, a
+    folder, an OS error such as no permission): unlike a file that is not JSON, what it
+    holds is unknown, so a reader that would keep a damaged file aside leaves it alone."""
 
 
 def read_json(path: Path | str) -> Any:
@@ -55,15 +62,16 @@ def read_json_file(path: Path | str, what: str, missing: str = "") -> Any:
     given, else, as every other OS error, ``cannot read the snap model (No such file or
     directory)``; a file that is no regular file, too large, not UTF-8 or not JSON keeps
     :func:`read_json`'s words (``not JSON (Expecting value: line 1 column 1 (char 0))``).
+    The OS's refusals are an :class:`UnreadableFileError`.
     """
     try:
         return read_json(path)
     except IsADirectoryError:
-        raise JsonFileError(f"a folder, not {what}") from None
+        raise UnreadableFileError(f"a folder, not {what}") from None
     except FileNotFoundError as e:
-        raise JsonFileError(missing or _os_words(e, what)) from None
+        raise UnreadableFileError(missing or _os_words(e, what)) from None
     except OSError as e:
-        raise JsonFileError(_os_words(e, what)) from None
+        raise UnreadableFileError(_os_words(e, what)) from None
 
 
 def _os_words(error: OSError, what: str) -> str:
@@ -122,5 +130,5 @@ def finite(data: Any) -> Any:
     return data
 
 
-__all__ = ["MAX_JSON_BYTES", "JsonFileError", "finite", "non_finite", "parse_json", "read_json",
-           "read_json_file", "refusal"]
+__all__ = ["MAX_JSON_BYTES", "JsonFileError", "UnreadableFileError", "finite", "non_finite",
+           "parse_json", "read_json", "read_json_file", "refusal"]

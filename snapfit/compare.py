@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from dsl.json_files import finite, read_json
+from dsl.json_files import JsonFileError, finite, read_json_file
 from learn.run_summary import summary_problem
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
@@ -35,9 +35,9 @@ def _summaries(folder: Path) -> list[dict[str, Any]]:
     out = []
     for p in sorted(runs.glob("*/summary.json")):
         try:
-            data = read_json(p)
-        except (OSError, ValueError) as e:
-            raise UsageError(f"{p}: unreadable summary ({e})") from None
+            data = read_json_file(p, "a run summary")
+        except JsonFileError as e:
+            raise UsageError(f"{p}: {e}") from None
         if (problem := summary_problem(data)) is not None:
             raise UsageError(f"{p}: not a run summary as a sweep writes it ({problem})")
         out.append(data)

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.embedded import EmbeddedTask
-from dsl.json_files import read_json
+from dsl.json_files import JsonFileError, UnreadableFileError, read_json_file
 from dsl.versioned import is_version
 from learn.run_summary import summary_problem
 from snapfit.errors import UsageError
@@ -162,11 +162,11 @@ def _read_summary(path: Path, seed: int) -> tuple[dict[str, Any] | None, str | N
     try:
         if not stat.S_ISREG(path.lstat().st_mode) and not path.is_symlink():
             return None, None
-        data = read_json(path)
-    except ValueError as e:
-        return None, str(e)
-    except OSError:
+        data = read_json_file(path, "a run summary")
+    except (OSError, UnreadableFileError):
         return None, None
+    except JsonFileError as e:
+        return None, str(e)
     problem = summary_problem(data)
     if problem is None and data.get("seed") != seed:
         problem = f"the summary of seed {data.get('seed')}, not of seed {seed}"
@@ -230,9 +230,9 @@ class SweepFolder:
             raise SweepFolderError(f"--resume {root}: no {MANIFEST} there; give a folder that "
                                    "'assembly-run sweep' made")
         try:
-            data = read_json(path)
-        except (OSError, ValueError) as e:
-            raise SweepFolderError(f"{path}: cannot read the manifest ({e})") from e
+            data = read_json_file(path, "a sweep manifest")
+        except JsonFileError as e:
+            raise SweepFolderError(f"{path}: {e}") from None
         if not isinstance(data, dict):
             raise SweepFolderError(f"{path}: not a {MANIFEST_FORMAT} manifest")
         return cls(root, Manifest.from_json(data, path))

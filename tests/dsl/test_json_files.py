@@ -13,7 +13,14 @@ import pytest
 import dsl
 from dsl.errors import TaskFileError
 from dsl.file_paths import beside_task, expanded
-from dsl.json_files import JsonFileError, non_finite, parse_json, read_json, read_json_file
+from dsl.json_files import (
+    JsonFileError,
+    UnreadableFileError,
+    non_finite,
+    parse_json,
+    read_json,
+    read_json_file,
+)
 from dsl.observation_model import ObservationModelError
 from dsl.observation_model import load as load_observation_model
 from learn.approach import load_profiles
@@ -120,7 +127,10 @@ def test_a_file_that_cannot_be_read_is_refused_in_words(tmp_path: Path, kind: st
     with pytest.raises(JsonFileError) as info:
         read_json_file(_unreadable(tmp_path, kind), "a snap model")
     assert str(info.value) == says
-    with pytest.raises(JsonFileError, match=r"^no such file: make it$"):
+    # The OS refused: what the file holds is unknown (a sweep leaves it, it keeps a file
+    # that is no JSON aside as damaged).
+    assert isinstance(info.value, UnreadableFileError) == (kind != "not JSON")
+    with pytest.raises(UnreadableFileError, match=r"^no such file: make it$"):
         read_json_file(tmp_path / "none.json", "a snap model", missing="no such file: make it")
 
 

@@ -119,6 +119,26 @@ def test_a_damaged_summary_is_bad_input_naming_the_file_and_key(
     assert f"{path}: not a run summary as a sweep writes it (" in err and says in err
 
 
+@pytest.mark.parametrize(("damage", "says"), [
+    ("not JSON", "not JSON (Expecting property name enclosed in double quotes: line 1 "
+                 "column 2 (char 1))"),
+    ("folder", "a folder, not a run summary"),
+])
+def test_an_unreadable_summary_is_refused_in_read_json_files_words(
+        damage: str, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Its words are dsl.json_files.read_json_file's, as every JSON file's: they were
+    "unreadable summary ([Errno 21] Is a directory: '<the path again>')"."""
+    a = _sweep(tmp_path, "a", [4.0, 5.0], 80.0)
+    path = a / "runs" / "1" / "summary.json"
+    path.unlink()
+    if damage == "folder":
+        path.mkdir()
+    else:
+        path.write_text("{")
+    assert main(["compare", str(a), str(a)]) == 2
+    assert capsys.readouterr().err == f"assembly-run: error: {path}: {says}\n"
+
+
 def test_a_plot_name_with_no_picture_suffix_is_refused_before_any_work(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """--png x.txt was matplotlib's 'Format txt is not supported' (exit 3)."""

@@ -387,6 +387,26 @@ def test_resume_names_the_manifest_key_of_a_hand_edit(
     assert not list((folder / "runs").iterdir())
 
 
+@pytest.mark.parametrize(("content", "message"), [
+    (b"{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2"),
+    (b"\xff{}", "not UTF-8 text (byte 0xff at 0)"),
+])
+def test_resume_refuses_a_manifest_that_is_no_json_in_read_json_files_words(
+        content: bytes, message: str, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The manifest's refusal is dsl.json_files.read_json_file's, as every JSON file's (it
+    was "cannot read the manifest (not JSON (...))", and an OS error repeated its errno and
+    the path): exit 2 naming the file, nothing run or written."""
+    folder = _hand_made_sweep(tmp_path / "sweep")
+    (folder / "sweep.json").write_bytes(content)
+    code = main(["sweep", "--resume", str(folder), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith(f"assembly-run: error: {folder / 'sweep.json'}: {message}"), err
+    assert "Traceback" not in err
+    assert sorted(p.name for p in folder.iterdir()) == ["runs", "sweep.json"]
+
+
 @pytest.mark.parametrize("damage", ["summary a folder", "summary a pipe", "run a file",
                                     "trace a folder"])
 def test_resume_refuses_a_run_path_it_could_not_replace(
