@@ -22,7 +22,7 @@ from dsl import model as m
 from dsl.control_modes import VelocityMode
 from dsl.embedded import EmbeddedTask
 from dsl.expression_tree import Compare, Name, Neg, Num
-from dsl.json_files import read_json
+from dsl.json_files import JsonFileError, read_json_file
 from learn.errors import ApproachDataError
 from learn.traces import load_run
 
@@ -64,13 +64,19 @@ def sweep_request(sweep_dir: Path) -> EmbeddedTask:
     where a refusal of the text is placed: the file it was read from may be fine)."""
     path = sweep_dir / "sweep.json"
     try:
-        meta = read_json(path)
-        text, file = meta["source"], meta["file"]
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        raise ApproachDataError(path, f"not a sweep folder's request file ({e})") from None
-    if not isinstance(text, str) or not isinstance(file, str):
-        raise ApproachDataError(path, "source and file must be strings")
-    return EmbeddedTask(text, file, str(path), "source")
+        meta = read_json_file(path, "a sweep's request file", missing=(
+            "no such file, so not a sweep folder: give a folder that 'assembly-run sweep' made"))
+    except JsonFileError as e:
+        raise ApproachDataError(path, str(e)) from None
+    if not isinstance(meta, dict):
+        raise ApproachDataError(path, f"a {type(meta).__name__}, not a sweep's request file "
+                                "(a JSON object with the keys source and file)")
+    for key in ("source", "file"):
+        if key not in meta:
+            raise ApproachDataError(path, f"no key '{key}' (a sweep's request file has it)")
+        if not isinstance(meta[key], str):
+            raise ApproachDataError(path, f"{key}: not a text (got {type(meta[key]).__name__})")
+    return EmbeddedTask(meta["source"], meta["file"], str(path), "source")
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:

@@ -36,9 +36,9 @@ from learn.approach import (
     save_model,
     stopping_distance_m,
 )
-from learn.approach_data import extract_contacts, impact_force
+from learn.approach_data import extract_contacts, impact_force, sweep_request
 from learn.approach_task import apply_profiles
-from learn.errors import ModelError
+from learn.errors import ApproachDataError, ModelError
 from tests.paths import TASKS
 
 TASK = TASKS / "estop_button.task"
@@ -293,7 +293,26 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     assert "not a guarded search of the task: push" in capsys.readouterr().err
     assert main(["learn", "approach", "--from", str(tmp_path), "--out",
                  str(tmp_path / "b.json")]) == 2
-    assert "not a sweep folder's request file" in capsys.readouterr().err
+    assert (f"{tmp_path / 'sweep.json'}: no such file, so not a sweep folder: give a folder "
+            "that 'assembly-run sweep' made") in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("content", "says"), [
+    ("{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2 "
+          "(char 1))"),
+    ("[]", "a list, not a sweep's request file (a JSON object with the keys source and file)"),
+    ('{"file": "t.task"}', "no key 'source' (a sweep's request file has it)"),
+    ('{"source": "x", "file": 3}', "file: not a text (got int)"),
+])
+def test_a_damaged_sweep_json_is_named_in_words(content: str, says: str, tmp_path: Path) -> None:
+    """The request file's refusal is dsl.json_files.read_json_file's, as every JSON file's,
+    and each defect says what the file should hold: it was "not a sweep folder's request
+    file ([Errno 2] No such file or directory: '<the path again>')", and "('source')" for a
+    missing key."""
+    (tmp_path / "sweep.json").write_text(content)
+    with pytest.raises(ApproachDataError) as info:
+        sweep_request(tmp_path)
+    assert info.value.path == str(tmp_path / "sweep.json") and info.value.reason == says
 
 
 def test_a_refusal_of_the_sweeps_task_text_names_sweep_json_not_the_task_file(
