@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from dsl.json_files import read_json
+from dsl.json_files import read_json_file
 
 _BLOCK_ROWS = 8192
 
@@ -218,11 +218,12 @@ class SafetyStop:
 def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:
     """The numeric rows of the ``trace.csv`` in ``folder`` if it was written with exactly
     ``columns`` and ``state_names`` (the same task); None otherwise (no trace, another
-    layout: a resumed run is then shown from where it resumed)."""
+    layout, a trace.json that cannot be read or is no JSON object: a resumed run is then
+    shown from where it resumed)."""
     meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
     try:
-        meta = read_json(meta_path)
-        if meta.get("columns") != [*columns, "state_name"] or \
+        meta = read_json_file(meta_path, "a trace's metadata")
+        if not isinstance(meta, dict) or meta.get("columns") != [*columns, "state_name"] or \
                 meta.get("states") != list(state_names):
             return None
         with csv_path.open(newline="", encoding="utf-8") as fh:

@@ -1,0 +1,44 @@
+"""runtime.trace's reader of a paused run's trace (``run --from``): the rows of a trace it
+wrote, and None, never an exception, for a trace that is not there or cannot be used."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runtime.trace import Trace, TraceLayout, read_rows
+
+
+def _saved(folder: Path) -> Trace:
+    trace = Trace(TraceLayout(6, ("z",), (False,)), ("down", "up"))
+    for k in range(3):
+        row = trace.next_row()
+        row[:] = k
+        row[trace.slices["state"]] = k % 2
+    trace.save(folder)
+    return trace
+
+
+def test_the_rows_of_a_saved_trace_read_back(tmp_path: Path) -> None:
+    trace = _saved(tmp_path)
+    rows = read_rows(tmp_path, trace.columns, trace.state_names)
+    assert rows is not None and np.array_equal(rows, trace.table())
+    assert read_rows(tmp_path, trace.columns, ("down",)) is None  # another task
+
+
+@pytest.mark.parametrize("damage", ["list", "folder", "not JSON", "missing"])
+def test_a_trace_json_that_cannot_be_used_is_none(tmp_path: Path, damage: str) -> None:
+    """A trace.json holding a JSON list was an AttributeError (list has no .get): run --from
+    failed after the run, with a traceback; now the resumed run is shown from the resume."""
+    trace = _saved(tmp_path)
+    meta = tmp_path / "trace.json"
+    meta.unlink()
+    if damage == "list":
+        meta.write_text("[1, 2]", encoding="utf-8")
+    elif damage == "folder":
+        meta.mkdir()
+    elif damage == "not JSON":
+        meta.write_text("{", encoding="utf-8")
+    assert read_rows(tmp_path, trace.columns, trace.state_names) is None
