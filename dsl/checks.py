@@ -29,7 +29,7 @@ from dsl.errors import Diagnostic, Problem, SourcePos
 from dsl.estimator_checks import estimator_diagnostics
 from dsl.exit_checks import dead_exit_diagnostics, unreachable_diagnostics
 from dsl.expression_tree import Call, Expr
-from dsl.free_outputs import free_output_diagnostics
+from dsl.free_outputs import free_output_diagnostics, unknown_constrained
 from dsl.limits import MAX_NAME_LENGTH, MAX_STATES, MAX_SUGGESTIONS, exceeded
 from dsl.name_suggestions import suggestion, unknown
 from dsl.quantity_schema import NAME
@@ -297,12 +297,9 @@ def _check_targets(task: m.Task, f: _Found) -> None:
 
 def _check_state_signals(task: m.Task, f: _Found) -> None:
     signals, outs = signal_dims(task), output_dims(task)
-    outputs = list(task.outputs)
     for sname, state in task.states.items():
         base = f"states.{sname}"
-        for out in state.constraints:
-            if out not in task.outputs:
-                f.error(unknown("output", out, outputs, "outputs"), f"{base}.constraints.{out}")
+        f.diags.extend(unknown_constrained(task, state, "state", sname))
 
         def hook(call: Call, out: str, state: m.State = state, sname: str = sname) -> None:
             if call.fn != "error":

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dsl import model as m
 from dsl.dimension_rules import TypeProblem
 from dsl.errors import Diagnostic
+from dsl.free_outputs import unknown_constrained
 from dsl.name_suggestions import suggestion
 from dsl.signal_typing import Context, check_condition, output_dims, signal_dims
 from dsl.trees import TREE_STATE
@@ -32,11 +33,7 @@ def element_diagnostics(task: m.Task) -> list[Diagnostic]:
     ctx = Context(signal_dims(task), output_dims(task), None, params=tuple(task.params))
     for name, el in task.elements.items():
         base = f"elements.{name}"
-        for o in el.constraints:
-            if o not in task.outputs:
-                out.append(Diagnostic(f"element '{name}': unknown output '{o}'", None,
-                                      key_path=f"{base}.constraints.{o}",
-                                      hint=suggestion(o, outputs)))
+        out += unknown_constrained(task, el, "element", name)
         if el.step.output not in task.outputs:
             out.append(Diagnostic(f"element '{name}': its step is along '{el.step.output}', "
                                   "not an output", None, key_path=f"{base}.step.output",

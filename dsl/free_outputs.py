@@ -20,10 +20,9 @@ from dataclasses import dataclass
 
 from dsl import model as m
 from dsl.control_modes import SpiralMode
-from dsl.elements import Element
+from dsl.elements import Element, own_parts
 from dsl.errors import Diagnostic
-from dsl.limits import MAX_UNKNOWN_IN_LIST
-from dsl.name_suggestions import listing, unknown
+from dsl.name_suggestions import unknown_in_list
 
 
 def covered(block: m.State | Element) -> set[str]:
@@ -32,6 +31,21 @@ def covered(block: m.State | Element) -> set[str]:
     out = set(block.constraints)
     out |= {c.partner for c in block.constraints.values() if isinstance(c, SpiralMode)}
     return out
+
+
+def unknown_constrained(task: m.Task, block: m.State | Element, kind: str, name: str
+                        ) -> list[Diagnostic]:
+    """Errors of the outputs the constraints of ``block`` (the ``kind`` ``"state"`` or
+    ``"element"`` called ``name``) name that are no output of ``task``, at their key paths
+    (``states.s.constraints.a0``), capped as every list of names: one ``hold`` line may
+    list thousands. A state's constraints are its own: those its element adds are the
+    element's errors (each was reported twice, the second time at the state's first line)."""
+    own = own_parts(task, block)[0] if isinstance(block, m.State) else block.constraints
+    base = f"{kind}s.{name}.constraints"
+    names = [(out, f"{base}.{out}") for out in own if out not in task.outputs]
+    return unknown_in_list(names, list(task.outputs), "output", "outputs",
+                           f"the constraints of {kind} '{name}'",
+                           "constraints are on the outputs the task declares")
 
 
 @dataclass(frozen=True)
@@ -51,21 +65,16 @@ class _Block:
 
 
 def _free_names(task: m.Task, block: _Block) -> list[Diagnostic]:
-    """Errors of ``block``'s ``free`` list: a name that is no output, twice, constrained.
-
-    Past MAX_UNKNOWN_IN_LIST unknown names, one more error counts the rest: a list of
-    5,000 names that are no output is a mistake of another kind than a misspelt one."""
+    """Errors of ``block``'s ``free`` list: a name that is no output (capped as
+    :func:`dsl.name_suggestions.unknown_in_list` caps every list of names), twice,
+    constrained."""
     found: list[Diagnostic] = []
-    outputs = list(task.outputs)
     seen: set[str] = set()
-    unknown_names: list[tuple[int, str]] = []
+    unknown_names: list[tuple[str, str]] = []
     for i, out in enumerate(block.free):
         at = f"{block.base}.free[{i}]"  # the name itself, in both syntaxes
         if out not in task.outputs:
-            unknown_names.append((i, out))
-            if len(unknown_names) <= MAX_UNKNOWN_IN_LIST:
-                found.append(Diagnostic(unknown("output", out, outputs, "outputs"), None,
-                                        key_path=at))
+            unknown_names.append((out, at))
         elif out in seen:
             found.append(Diagnostic(f"'{out}' is named free twice in {block.title}", None,
                                     key_path=at))
@@ -74,14 +83,10 @@ def _free_names(task: m.Task, block: _Block) -> list[Diagnostic]:
                 f"'{out}' is both free and constrained in {block.title}; 'free' names the "
                 f"outputs the {block.kind} gives no constraint", None, key_path=at))
         seen.add(out)
-    rest = unknown_names[MAX_UNKNOWN_IN_LIST:]
-    if rest:
-        found.append(Diagnostic(
-            f"{len(rest):,} more names in the free list of {block.title} are no output: "
-            f"{listing([repr(n) for _, n in rest])}; outputs are {listing(outputs)}", None,
-            key_path=f"{block.base}.free[{rest[0][0]}]",
-            hint=f"'free' names the outputs the {block.kind} gives no constraint on purpose"))
-    return found
+    return found + unknown_in_list(
+        unknown_names, list(task.outputs), "output", "outputs",
+        f"the free list of {block.title}",
+        f"'free' names the outputs the {block.kind} gives no constraint on purpose")
 
 
 def _left_out(what: str, left: list[str], key_path: str, where: str = "") -> Diagnostic:
@@ -135,4 +140,4 @@ def free_output_diagnostics(task: m.Task) -> list[Diagnostic]:
     return found
 
 
-__all__ = ["covered", "free_output_diagnostics"]
+__all__ = ["covered", "free_output_diagnostics", "unknown_constrained"]

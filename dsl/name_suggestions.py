@@ -3,7 +3,8 @@
 Every refusal of a name (an unknown state, output, signal, function, parameter, scene or
 robot word, a learned model file's key) says what was meant if a known name is close, and
 lists the known ones: ``unknown state 'y_serch' (did you mean 'y_search'?); states are a,
-b``. The lengths that keep this cheap on hostile input are ``dsl.limits``'.
+b``. The lengths that keep this cheap on hostile input are ``dsl.limits``'; so is the cap
+on the errors of one list of names (:func:`unknown_in_list`).
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ from __future__ import annotations
 import difflib
 from collections.abc import Sequence
 
-from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH
+from dsl.errors import Diagnostic
+from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH, MAX_UNKNOWN_IN_LIST
 
 
 def closest(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str | None:
@@ -57,6 +59,29 @@ def unknown(kind: str, name: str, choices: Sequence[str], plural: str,
     """
     guess = did_you_mean(name, choices) if suggest else ""
     return f"unknown {kind} '{name}'{guess}; {plural} are {listing(choices)}"
+
+
+def unknown_in_list(names: Sequence[tuple[str, str]], choices: Sequence[str], kind: str,
+                    plural: str, the_list: str, hint: str = "") -> list[Diagnostic]:
+    """The errors of the unknown names of one list (the outputs a state or an element
+    constrains, as a ``hold`` line lists them, or names free). ``names``: each unknown name
+    with its key path, in the list's order; ``choices``: the known names (``plural``, as
+    ``outputs``); ``the_list``: the list in words (``the free list of state 's'``).
+
+    Each of the first MAX_UNKNOWN_IN_LIST names is :func:`unknown`'s error at its key path;
+    one more, at the next name, counts the rest (``4,990 more names in the free list of
+    state 's' are no output: 'a10', ...; outputs are x, y``), with ``hint``: a list of
+    5,000 names that are no output is a mistake of another kind than a misspelt one, and
+    was 5,000 errors."""
+    found = [Diagnostic(unknown(kind, name, choices, plural), None, key_path=at)
+             for name, at in names[:MAX_UNKNOWN_IN_LIST]]
+    rest = names[MAX_UNKNOWN_IN_LIST:]
+    if rest:
+        found.append(Diagnostic(
+            f"{len(rest):,} more names in {the_list} are no {kind}: "
+            f"{listing([repr(name) for name, _ in rest])}; {plural} are {listing(choices)}",
+            None, key_path=rest[0][1], hint=hint))
+    return found
 
 
 def unknown_key(key: str, keys: Sequence[str], where: str, of: str) -> str:

@@ -8,6 +8,7 @@ limits of ``dsl.limits``) are generated here. Rewrite with ``pytest --update-gol
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from pathlib import Path
 
@@ -84,9 +85,11 @@ def test_one_state_more_than_the_limit_is_refused_at_that_state(
 
 
 def test_many_errors_on_one_long_line_render_in_linear_time() -> None:
-    """'hold a0 ... a4999' in a state, one 34 KB line: 5,000 errors, each with its caret
-    excerpt, found and rendered within the bound. Each excerpt once cleaned the whole
-    line of control characters before cutting it down: 170 million characters, 29 s."""
+    """'hold a0 ... a4999' in a state, one 34 KB line: eleven errors (the first ten names,
+    then one counting the rest: dsl.name_suggestions.unknown_in_list), found within the
+    bound; and 5,000 errors along that line, each with its caret excerpt, render within it.
+    Each excerpt once cleaned the whole line of control characters before cutting it
+    down: 170 million characters, 29 s."""
     text = SHIPPED[".task"].read_text(encoding="utf-8")
     hold = "    hold x y phi theta psi\n"
     assert hold in text
@@ -95,7 +98,12 @@ def test_many_errors_on_one_long_line_render_in_linear_time() -> None:
     start = time.perf_counter()
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(text, "long_line.task", "task")
-    rendered = [d.render() for d in e.value.diagnostics]
     assert time.perf_counter() - start < 5.0
-    assert len(rendered) == 5000
+    assert len(e.value.diagnostics) == 11
+    first = e.value.diagnostics[0]
+    assert first.pos is not None
+    start = time.perf_counter()
+    rendered = [dataclasses.replace(first, pos=dataclasses.replace(first.pos, col=col)).render()
+                for col in range(first.pos.col, first.pos.col + 5000)]
+    assert time.perf_counter() - start < 5.0
     assert all(len(line) < 200 for r in rendered for line in r.splitlines()[1:])

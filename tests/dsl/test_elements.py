@@ -243,3 +243,30 @@ def test_explain_lists_an_elements_free_outputs_and_the_states_that_run_it(
         assert line in element.splitlines()
         assert ("  free: psi" in state.splitlines()) == (body == _FREE)
         assert "not said to be" not in state
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_5000_held_names_that_are_no_output_in_an_element_are_eleven_errors(
+        syntax: str) -> None:
+    """'hold x a0 ... a4999 phi psi' in an element (YAML: 5,000 'aN: hold' constraints)
+    was 5,000 errors in words of its own ("element 'Downward': unknown output 'a0'"), and
+    5,000 more at the first line of the state that runs it; now those of a state
+    (dsl.name_suggestions.unknown_in_list), at the element only: the first ten, then one
+    counting the rest."""
+    names = [f"a{i}" for i in range(5000)]
+    text = DOWNWARD.read_text(encoding="utf-8")
+    if syntax == "task":
+        text = text.replace("    hold x phi psi\n", f"    hold x {' '.join(names)} phi psi\n")
+    else:
+        text = dsl.write_yaml(dsl.load_text(text, "t.task", "task"))
+        at = text.index("      x: hold\n", text.index("  Downward:\n"))
+        text = text[:at] + "".join(f"      {n}: hold\n" for n in names) + text[at:]
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    diags = e.value.diagnostics
+    assert [d.key_path for d in diags] == [f"elements.Downward.constraints.a{i}"
+                                           for i in range(11)]
+    assert diags[0].message == "unknown output 'a0'; outputs are x, y, z, phi, psi, theta"
+    assert diags[-1].message.startswith(
+        "4,990 more names in the constraints of element 'Downward' are no output: 'a10', ")
+    assert diags[-1].hint == "constraints are on the outputs the task declares"

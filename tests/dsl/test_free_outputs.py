@@ -172,3 +172,51 @@ def test_a_free_list_of_5000_unknown_names_is_eleven_errors_in_linear_time(synta
     last = diags[-1]
     assert last.pos is not None and last.source_line[last.pos.col - 1:].startswith("a10")
     assert len(rendered) < 10_000
+
+
+def _unknown_held(text: str, syntax: str, state: str, n: int = 5000) -> str:
+    """``text`` with ``n`` names that are no output held in ``state`` (one with 'hold x'):
+    on its hold line in .task, as as many 'aN: hold' keys in YAML."""
+    names = [f"a{i}" for i in range(n)]
+    if syntax == "task":
+        at = text.index("    hold x ", text.index(f"state {state}")) + len("    hold x")
+        return text[:at] + " " + " ".join(names) + text[at:]
+    yaml_text = dsl.write_yaml(dsl.load_text(text, "t.task", "task"))
+    at = yaml_text.index("      x: hold\n", yaml_text.index(f"  {state}:\n"))
+    return yaml_text[:at] + "".join(f"      {n}: hold\n" for n in names) + yaml_text[at:]
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_5000_held_names_that_are_no_output_are_eleven_errors(syntax: str) -> None:
+    """'hold x a0 ... a4999' (YAML: 5,000 'aN: hold' constraints) was 5,000 errors; now, as
+    in a free list (dsl.name_suggestions.unknown_in_list), the first ten at their names,
+    then one at the eleventh counting the rest."""
+    text = _unknown_held(BASE, syntax, "search")
+    start = time.perf_counter()
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    rendered = str(e.value)
+    assert time.perf_counter() - start < 5.0
+    diags = e.value.diagnostics
+    assert [d.key_path for d in diags] == [f"states.search.constraints.a{i}"
+                                           for i in range(11)]
+    assert diags[0].message == ("unknown output 'a0'; outputs are x, y, z, phi, theta, psi")
+    assert diags[-1].message == (
+        "4,990 more names in the constraints of state 'search' are no output: "
+        + ", ".join(f"'a{i}'" for i in range(10, 30))
+        + " and 4,970 more; outputs are x, y, z, phi, theta, psi")
+    assert diags[-1].hint == "constraints are on the outputs the task declares"
+    last = diags[-1]  # at the name in .task, at its constraint in YAML (as any constraint)
+    assert last.pos is not None
+    assert (last.source_line[last.pos.col - 1:] if syntax == "task"
+            else last.source_line.lstrip()).startswith("a10")
+    assert len(rendered) < 10_000
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_ten_held_names_that_are_no_output_are_ten_errors(syntax: str) -> None:
+    """At the cap, every unknown name has its own error and none counts a rest."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_unknown_held(BASE, syntax, "search", 10), f"t.{syntax}", syntax)
+    assert [d.message.split(";")[0] for d in e.value.diagnostics] == [
+        f"unknown output 'a{i}'" for i in range(10)]
