@@ -219,23 +219,32 @@ def unknown_unit(word: str, offset: int = 0) -> UnitError:
 
 # Signs of units that task files write in ASCII letters: U+00B5 MICRO SIGN and U+03BC
 # GREEK SMALL LETTER MU (keyboards give either), U+00B0 DEGREE SIGN and U+00BA (the
-# ordinal indicator typed for it), U+00B7 MIDDLE DOT and U+22C5 DOT OPERATOR.
+# ordinal indicator typed for it), U+00B7 MIDDLE DOT and U+22C5 DOT OPERATOR; and the
+# superscript digits and minus of a power (m/s², s⁻¹), which units write with '^'.
 _MICRO, _DEGREE, _DOT = "\u00b5\u03bc", "\u00b0\u00ba", "\u00b7\u22c5"
+_SUPERSCRIPTS = {"\u2070": "0", "\u00b9": "1", "\u00b2": "2", "\u00b3": "3", "\u2074": "4",
+                 "\u2075": "5", "\u2076": "6", "\u2077": "7", "\u2078": "8", "\u2079": "9",
+                 "\u207b": "-"}
+_POWER = re.compile("[" + "".join(_SUPERSCRIPTS) + "]+")
 _LETTERS = re.compile(r"[A-Za-z]*")
 _WORD_BEFORE = re.compile(r"[A-Za-z]+\Z")
 
 
 def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | None:
     """The error for a unit written with a sign that is not ASCII at ``text[at]`` (``5 µm``,
-    ``90°``, ``1 N·m``), naming the ASCII spelling; None when ``text[at]`` is no such sign,
-    or stands where no unit is (after no number, unit, ``/``, ``*`` or ``(``; ``in_unit``:
-    ``text`` is a unit's text, where every place is). The error's offset is ``at``."""
+    ``90°``, ``1 N·m``, ``9.81 m/s²``), naming the ASCII spelling; None when ``text[at]`` is
+    no such sign, or stands where no unit is (after no number, unit, ``/``, ``*`` or ``(``;
+    a power after no unit or ``)``; ``in_unit``: ``text`` is a unit's text, where every
+    place is). The error's offset is ``at``."""
     sign = text[at:at + 1]
-    if not sign or sign not in _MICRO + _DEGREE + _DOT:
+    if not sign or sign not in _MICRO + _DEGREE + _DOT + "".join(_SUPERSCRIPTS):
         return None
     before = text[:at].rstrip(" \t")
     word = _WORD_BEFORE.search(before)
     unit_before = word is not None and word.group() in UNITS
+    if sign in _SUPERSCRIPTS:
+        return _superscript(text, at, word.group() if word is not None and unit_before else "",
+                            in_unit or unit_before or before.endswith(")"))
     if not (in_unit or unit_before or before[-1:].isdigit()
             or before.endswith((".", "/", "*", "("))):
         return None
@@ -255,6 +264,23 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
         return UnitError(f"'{word.group()}{sign}{after}' is written '{word.group()} {after}': "
                          "a product of units is a blank or '*'", at)
     return None
+
+
+def _superscript(text: str, at: int, unit: str, in_place: bool) -> UnitError | None:
+    """:func:`non_ascii_sign` of the superscripts from ``text[at]`` (``²``, ``⁻¹``) after
+    ``unit`` (the unit symbol just before them, or ``""``); None where no unit is
+    (``in_place`` False: ``x²`` in a condition is no unit)."""
+    if not in_place:
+        return None
+    power = _POWER.match(text, at)
+    assert power is not None  # text[at] is one
+    written = power.group()
+    ascii_power = "".join(_SUPERSCRIPTS[c] for c in written)
+    if not ascii_power.lstrip("-").isdigit():
+        return UnitError(f"'{unit}{written}' is no power: a power of a unit is '^' and a "
+                         "whole number ('m/s^2', 's^-1')", at)
+    return UnitError(f"'{unit}{written}' is written '{unit}^{ascii_power}': units are ASCII "
+                     "letters, and a power is '^' ('m/s^2', 's^-1')", at)
 
 
 def parse_unit(text: str, offset: int = 0) -> tuple[float, Dims]:

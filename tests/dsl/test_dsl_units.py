@@ -140,6 +140,19 @@ _SIGNS = [
     ("2 µs", "'µs' is 'us' in ASCII, which is no unit either: unknown unit 'us' (times are "
              "in s or ms: 1 us is 0.001 ms); units are m, cm, mm, um, kg, g, s, ms, rad, deg, "
              "N, mN, kN, Nm, Nmm, Hz"),
+    # A power in superscript digits: '^' and the digits.
+    ("9.81 m/s²", "'s²' is written 's^2': units are ASCII letters, and a power is '^' "
+                  "('m/s^2', 's^-1')"),
+    ("5 mm/s²", "'s²' is written 's^2': units are ASCII letters, and a power is '^' "
+                "('m/s^2', 's^-1')"),
+    ("2 rad/s²", "'s²' is written 's^2': units are ASCII letters, and a power is '^' "
+                 "('m/s^2', 's^-1')"),
+    ("3 m²", "'m²' is written 'm^2': units are ASCII letters, and a power is '^' "
+             "('m/s^2', 's^-1')"),
+    ("8 s⁻¹", "'s⁻¹' is written 's^-1': units are ASCII letters, and a power is '^' "
+              "('m/s^2', 's^-1')"),
+    ("1 N/(mm s)²", "'²' is written '^2': units are ASCII letters, and a power is '^' "
+                    "('m/s^2', 's^-1')"),
 ]
 _SIGN_BASE = (ROOT / "tests" / "bad_tasks" / "warn_output_left_out_task.task").read_text()
 
@@ -180,6 +193,18 @@ def test_a_sign_where_no_unit_is_stays_an_unexpected_character() -> None:
                                          "    move z at -8 mm/s\n    free µx\n"),
                       "t.task", "task")
     assert e.value.diagnostics[0].message.startswith("unexpected character 'µ'; expected")
+
+
+def test_a_superscript_where_no_unit_is_stays_an_unexpected_character() -> None:
+    """'Fz²' in a condition squares no unit: the plain error, not a unit's spelling; a
+    superscript minus alone is no power, said so."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", "Fz² > 4 N"), "t.task", "task")
+    assert e.value.diagnostics[0].message.startswith("unexpected character '²'")
+    with pytest.raises(UnitError) as u:
+        parse_quantity("8 s⁻")
+    assert (u.value.message, u.value.offset) == (
+        "'s⁻' is no power: a power of a unit is '^' and a whole number ('m/s^2', 's^-1')", 3)
 
 
 def test_a_param_on_the_command_line_says_the_ascii_unit_too() -> None:
