@@ -236,15 +236,16 @@ def _offset_pos(text: str, index: int, loc: _Locator) -> SourcePos:
 
 
 def _explain(e: UnexpectedInput, text: str, form: str, loc: _Locator) -> _Fail:
-    pos = loc.at(e.line if e.line > 0 else 1, e.column if e.column > 0 else 1)
+    line, col = (e.line if e.line > 0 else 1), (e.column if e.column > 0 else 1)
+    pos = loc.at(line, col)
     if isinstance(e, UnexpectedCharacters):
         at = e.pos_in_stream or 0
         ch = text[at:at + 1]
         if ch in _FOREIGN and not (ch == "=" and text[at + 1:at + 2] == "="):
             return _Fail(_FOREIGN[ch], pos)
-        sign = non_ascii_sign(text, at)  # 5 µm, 90°
+        sign = non_ascii_sign(text, at)  # 5 µm, 90°; s^−1 at the sign past the '^'
         if sign is not None:
-            return _Fail(sign.message, pos, sign.hint)
+            return _Fail(sign.message, loc.at(line, col + sign.offset - at), sign.hint)
         return _Fail(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}", pos)
     if isinstance(e, UnexpectedToken):
         if e.token.type.endswith("_KW_EQ"):  # '=' outside a keyword argument

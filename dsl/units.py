@@ -139,7 +139,7 @@ class _UnitParser:
                 j = i + len(text[i:]) - len(text[i:].lstrip())
                 sign = non_ascii_sign(text, j, in_unit=True)
                 if sign is not None:
-                    raise UnitError(sign.message, base + j, sign.hint)
+                    raise UnitError(sign.message, base + sign.offset, sign.hint)
                 raise UnitError(f"unexpected {text[j]!r} in unit {text.strip()!r}", base + j)
             kind = m.lastgroup or ""
             start = m.start(kind)
@@ -219,9 +219,12 @@ def unknown_unit(word: str, offset: int = 0) -> UnitError:
 
 # Signs of units that task files write in ASCII letters: U+00B5 MICRO SIGN and U+03BC
 # GREEK SMALL LETTER MU (keyboards give either), U+00B0 DEGREE SIGN and U+00BA (the
-# ordinal indicator typed for it), U+00B7 MIDDLE DOT and U+22C5 DOT OPERATOR; and the
-# superscript digits and minus of a power (m/s², s⁻¹), which units write with '^'.
-_MICRO, _DEGREE, _DOT = "\u00b5\u03bc", "\u00b0\u00ba", "\u00b7\u22c5"
+# ordinal indicator typed for it), U+00B7 MIDDLE DOT, U+22C5 DOT OPERATOR, U+2219 BULLET
+# OPERATOR and U+00D7 MULTIPLICATION SIGN (a product); the superscript digits and minus of
+# a power (m/s², s⁻¹), which units write with '^'; and U+2212 MINUS SIGN, which a word
+# processor or a data sheet puts for '-' (−5 mm, s^−1).
+_MICRO, _DEGREE, _DOT = "\u00b5\u03bc", "\u00b0\u00ba", "\u00b7\u22c5\u2219\u00d7"
+_MINUS = "\u2212"
 _SUPERSCRIPTS = {"\u2070": "0", "\u00b9": "1", "\u00b2": "2", "\u00b3": "3", "\u2074": "4",
                  "\u2075": "5", "\u2076": "6", "\u2077": "7", "\u2078": "8", "\u2079": "9",
                  "\u207b": "-"}
@@ -232,11 +235,17 @@ _WORD_BEFORE = re.compile(r"[A-Za-z]+\Z")
 
 def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | None:
     """The error for a unit written with a sign that is not ASCII at ``text[at]`` (``5 µm``,
-    ``90°``, ``1 N·m``, ``9.81 m/s²``), naming the ASCII spelling; None when ``text[at]`` is
-    no such sign, or stands where no unit is (after no number, unit, ``/``, ``*`` or ``(``;
-    a power after no unit or ``)``; ``in_unit``: ``text`` is a unit's text, where every
-    place is). The error's offset is ``at``."""
+    ``90°``, ``1 N·m``, ``9.81 m/s²``, ``−5 mm``), naming the ASCII spelling; None when
+    ``text[at]`` is no such sign, or stands where no unit is (after no number, unit, ``/``,
+    ``*`` or ``(``; a power after no unit or ``)``; ``in_unit``: ``text`` is a unit's text,
+    where every place is). The error's offset is the sign's: ``at``, or for a ``^`` at
+    ``text[at]`` the minus sign after it (``s^−1``), where the caller's reader stopped."""
     sign = text[at:at + 1]
+    if sign == "^":  # s^−1: the power's sign, after the caret and any blanks
+        power = at + 1 + len(text[at + 1:]) - len(text[at + 1:].lstrip(" \t"))
+        return _minus_sign(power) if text[power:power + 1] == _MINUS else None
+    if sign == _MINUS:  # no place takes it: a number, a power or an operator
+        return _minus_sign(at)
     if not sign or sign not in _MICRO + _DEGREE + _DOT + "".join(_SUPERSCRIPTS):
         return None
     before = text[:at].rstrip(" \t")
@@ -264,6 +273,11 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
         return UnitError(f"'{word.group()}{sign}{after}' is written '{word.group()} {after}': "
                          "a product of units is a blank or '*'", at)
     return None
+
+
+def _minus_sign(at: int) -> UnitError:
+    return UnitError(f"'{_MINUS}' (a minus sign) is written '-' in ASCII ('-5 mm', 's^-1', "
+                     "'z - 2 mm')", at)
 
 
 def _superscript(text: str, at: int, unit: str, in_place: bool) -> UnitError | None:
@@ -308,6 +322,9 @@ def parse_quantity(text: str) -> Quantity:
     """Read ``"-3 mm"``, ``"0.5 mm/s/N"``, ``"8 /s"`` or a bare number into a Quantity."""
     m = _NUMBER.match(text)
     if m is None:
+        start = len(text) - len(text.lstrip())
+        if text[start:start + 1] == _MINUS:  # −5 mm
+            raise _minus_sign(start)
         raise UnitError(
             f"expected a number with a unit, e.g. '10 mm', got {text.strip()!r}",
             len(text) - len(text.lstrip()),

@@ -337,9 +337,10 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
                               hint="a text in double quotes ends on the line it starts on")
         if ch in _FOREIGN:
             return Diagnostic(_FOREIGN[ch], pos)
-        sign = non_ascii_sign(text, at)  # 5 µm, 90°
+        sign = non_ascii_sign(text, at)  # 5 µm, 90°; s^−1 at the sign past the '^'
         if sign is not None:
-            return Diagnostic(sign.message, pos, hint=sign.hint)
+            return Diagnostic(sign.message, SourcePos("", line, col + sign.offset - at),
+                              hint=sign.hint)
         return Diagnostic(f"unexpected character {ch!r}; expected {_expected(set(e.allowed))}",
                           pos)
     if not isinstance(e, UnexpectedToken):  # pragma: no cover - lark raises no other kind

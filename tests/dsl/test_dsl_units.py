@@ -153,6 +153,10 @@ _SIGNS = [
               "('m/s^2', 's^-1')"),
     ("1 N/(mm s)²", "'²' is written '^2': units are ASCII letters, and a power is '^' "
                     "('m/s^2', 's^-1')"),
+    # The other products, and a minus sign where a power's '-' goes.
+    ("1 N×m", "'N×m' is written 'N m': a product of units is a blank or '*'"),
+    ("1 N∙m", "'N∙m' is written 'N m': a product of units is a blank or '*'"),
+    ("8 s^−1", "'−' (a minus sign) is written '-' in ASCII ('-5 mm', 's^-1', 'z - 2 mm')"),
 ]
 _SIGN_BASE = (ROOT / "tests" / "bad_tasks" / "warn_output_left_out_task.task").read_text()
 
@@ -193,6 +197,26 @@ def test_a_sign_where_no_unit_is_stays_an_unexpected_character() -> None:
                                          "    move z at -8 mm/s\n    free µx\n"),
                       "t.task", "task")
     assert e.value.diagnostics[0].message.startswith("unexpected character 'µ'; expected")
+
+
+@pytest.mark.parametrize("where", ["task condition", "task quantity", "yaml condition",
+                                   "yaml quantity"])
+def test_a_minus_sign_before_a_number_says_the_ascii_minus_at_the_sign(where: str) -> None:
+    """'−5 mm' (U+2212, as a word processor writes it) was "unexpected character '−'" in
+    .task and "expected a number with a unit, e.g. '10 mm', got '−5 mm'" in YAML."""
+    yaml_text = dsl.write_yaml(dsl.load_text(_SIGN_BASE, "t.task", "task"))
+    text, syntax = {
+        "task condition": (_SIGN_BASE.replace("Fz > 4 N", "travel(z) > −5 mm"), "task"),
+        "task quantity": (_SIGN_BASE.replace("uniform(-5 mm", "uniform(−5 mm"), "task"),
+        "yaml condition": (yaml_text.replace("Fz > 4 N", "travel(z) > −5 mm"), "yaml"),
+        "yaml quantity": (yaml_text.replace("uniform: [-5 mm", "uniform: [−5 mm"), "yaml"),
+    }[where]
+    assert "−5 mm" in text
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    [d] = e.value.diagnostics
+    assert d.message == "'−' (a minus sign) is written '-' in ASCII ('-5 mm', 's^-1', 'z - 2 mm')"
+    assert d.pos is not None and d.source_line[d.pos.col - 1] == "−"
 
 
 def test_a_superscript_where_no_unit_is_stays_an_unexpected_character() -> None:
