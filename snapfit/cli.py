@@ -159,7 +159,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     report.json and report.md with plots (success rate and its 95 % Wilson interval,
     verdict versus truth, cycle times, peak forces, time per state, failure reasons).
     --resume DIR runs only the seeds missing there (a damaged summary is kept aside as
-    summary.damaged.json and its seed runs again). Exit 0 only if every run succeeded and
+    summary.damaged.json, its traces as trace.damaged.csv and .json, and its seed runs
+    again). Exit 0 only if every run succeeded and
     every verdict agrees with the simulator's truth (seated and snapped); 1 otherwise; 2 bad
     input; 130 interrupted."""
     from snapfit.sweep.command import sweep_command

@@ -7,15 +7,17 @@ Layout::
         runs/<seed>/summary.json each run's summary, written the moment the run finishes
         runs/<seed>/summary.damaged.json  a damaged summary a resume kept aside (-2, -3, ...)
         runs/<seed>/trace.csv    (+ trace.json) only with --traces
+        runs/<seed>/trace.damaged.csv     (+ .json) the damaged summary's traces, its number
         report.json, report.md   the figures, written when every seed has its summary
         *.png                    the report's plots
 
 A summary is written to a temporary name and renamed into place, so a sweep killed at any
 moment leaves each run either complete or absent, never half written: ``--resume`` runs
 exactly the seeds that have no summary. A summary that is damaged (not JSON, another shape,
-another seed's) is kept aside under a name that says so, never over an earlier one, and its
-seed runs again. The report is derived from ``runs/`` and is rewritten by a resume; nothing
-else in the folder is ever overwritten.
+another seed's) is kept aside under a name that says so, never over an earlier one, with
+its run's trace files under the same number, and its seed runs again. The report is
+derived from ``runs/`` and is rewritten by a resume; nothing else in the folder is ever
+overwritten.
 """
 
 from __future__ import annotations
@@ -40,8 +42,8 @@ TRACE_FILES = ("trace.csv", "trace.json")
 MANIFEST_FORMAT = "snapfit-sweep"
 MANIFEST_VERSION = 1
 SUMMARY = "summary.json"
-DAMAGED = "summary.damaged"
-"""The stem of a damaged summary kept aside: ``summary.damaged.json``, then ``-2``, ``-3``."""
+DAMAGED = "damaged"
+"""The word in the name of a file a resume kept aside (:func:`_damaged_name`)."""
 
 
 class SweepFolderError(UsageError):
@@ -173,17 +175,22 @@ def _read_summary(path: Path, seed: int) -> tuple[dict[str, Any] | None, str | N
     return (data, None) if problem is None else (None, problem)
 
 
-def _damaged_name(n: int) -> str:
-    return f"{DAMAGED}.json" if n == 1 else f"{DAMAGED}-{n}.json"
+def _damaged_name(name: str, n: int) -> str:
+    """``summary.json`` kept aside the ``n``-th time: ``summary.damaged.json``, then
+    ``summary.damaged-2.json``, ...; ``trace.csv``: ``trace.damaged.csv``, ``-2``, ..."""
+    stem, suffix = name.rsplit(".", 1)
+    return f"{stem}.{DAMAGED}{'' if n == 1 else f'-{n}'}.{suffix}"
 
 
 @dataclass(frozen=True)
 class KeptSummary:
-    """A damaged summary kept aside: its seed, where it is now, what is wrong with it."""
+    """A damaged summary kept aside: its seed, where it is now, what is wrong with it, and
+    where its run's trace files (with --traces) were kept beside it, under its number."""
 
     seed: int
     path: Path
     problem: str
+    traces: tuple[Path, ...] = ()
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -258,24 +265,38 @@ class SweepFolder:
     def keep_damaged(self) -> list[KeptSummary]:
         """Move each damaged summary of this sweep's seeds aside, to
         ``runs/<seed>/summary.damaged.json`` (``-2``, ``-3``, ... when an earlier one is
-        kept there), so the rerun of its seed replaces nothing; return what was moved."""
+        kept there), and with --traces its run's ``trace.csv`` and ``trace.json`` to
+        ``trace.damaged.csv`` and ``trace.damaged.json`` under the same number (the first
+        that none of the three has), so the rerun of its seed replaces nothing; return
+        what was moved."""
         kept = []
         for seed in self.manifest.seeds:
             path = self.runs_dir / str(seed) / SUMMARY
             problem = _read_summary(path, seed)[1]
             if problem is None:
                 continue
+            names = (SUMMARY, *(TRACE_FILES if self.manifest.traces else ()))
             n = 1
-            while os.path.lexists(path.with_name(_damaged_name(n))):
+            while any(os.path.lexists(path.with_name(_damaged_name(name, n)))
+                      for name in names):
                 n += 1
-            aside = path.with_name(_damaged_name(n))
-            try:
-                os.rename(path, aside)
-            except OSError as e:
-                raise SweepFolderError(
-                    f"{path}: damaged ({problem}), and it cannot be kept aside as "
-                    f"{aside.name} ({e.strerror}); no seed was run") from e
-            kept.append(KeptSummary(seed, aside, problem))
+            moved: list[Path] = []
+            for name in names:
+                here = path.with_name(name)
+                if name != SUMMARY and not os.path.lexists(here):
+                    continue
+                aside = here.with_name(_damaged_name(name, n))
+                try:
+                    os.rename(here, aside)
+                except OSError as e:
+                    done = (f" ({', '.join(m.name for m in moved)} kept aside already)"
+                            if moved else "")
+                    raise SweepFolderError(
+                        f"{here}: seed {seed}'s summary is damaged ({problem}), and this "
+                        f"cannot be kept aside as {aside.name} ({e.strerror}){done}; no "
+                        "seed was run") from e
+                moved.append(aside)
+            kept.append(KeptSummary(seed, moved[0], problem, tuple(moved[1:])))
         return kept
 
     def damaged_kept(self) -> list[KeptSummary]:
@@ -284,7 +305,8 @@ class SweepFolder:
         out = []
         for seed in self.manifest.seeds:
             folder = self.runs_dir / str(seed)
-            found = folder.glob(f"{DAMAGED}*.json") if folder.is_dir() else iter(())
+            pattern = _damaged_name(SUMMARY, 1).replace(f"{DAMAGED}.", f"{DAMAGED}*.")
+            found = folder.glob(pattern) if folder.is_dir() else iter(())
             for path in sorted(found, key=lambda p: (len(p.name), p.name)):
                 problem = _read_summary(path, seed)[1]
                 kept = problem if problem is not None else "(it now reads as a summary)"

@@ -145,9 +145,11 @@ class SweepSession:
             _check_scene(opened, task, session.job)
         # Last: a refused resume leaves the folder as it was.
         for kept in opened.keep_damaged():
+            traces = (f", its run's traces as {' and '.join(str(t) for t in kept.traces)}"
+                      if kept.traces else "")
             print(f"note: {opened.runs_dir / str(kept.seed) / SUMMARY} was damaged "
-                  f"({kept.problem}): kept as {kept.path}; seed {kept.seed} runs again",
-                  file=sys.stderr)
+                  f"({kept.problem}): kept as {kept.path}{traces}; seed {kept.seed} runs "
+                  "again", file=sys.stderr)
         return session
 
     def run(self, backend: LocalPool | DaskCluster, progress: bool = True) -> dict[str, Any]:

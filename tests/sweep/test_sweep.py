@@ -489,6 +489,63 @@ def test_resume_places_a_refusal_of_the_kept_task_text_in_the_manifest(
     assert not list((folder / "runs").iterdir())
 
 
+def test_resume_keeps_a_damaged_runs_traces_aside_with_its_summary(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """With --traces, the damaged summary's trace.csv and trace.json were overwritten by
+    the rerun. Now they are kept beside it under its number: the first that none of the
+    three kept names has (trace.damaged.csv, kept by an earlier resume, takes 1), and the
+    note says where; seed 0's rerun writes trace.csv and trace.json anew."""
+    folder = _hand_made_sweep(tmp_path / "sweep", traces=True, edits={"seeds": [0]})
+    run = folder / "runs" / "0"
+    run.mkdir()
+    (run / "summary.json").write_text("{my notes")
+    (run / "trace.csv").write_text("the damaged run's rows")
+    (run / "trace.json").write_text("the damaged run's columns")
+    (run / "trace.damaged.csv").write_text("an earlier one")
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+    err = capsys.readouterr().err
+    assert (f"kept as {run / 'summary.damaged-2.json'}, its run's traces as "
+            f"{run / 'trace.damaged-2.csv'} and {run / 'trace.damaged-2.json'}; seed 0 runs "
+            "again") in err
+    assert (run / "summary.damaged-2.json").read_text() == "{my notes"
+    assert (run / "trace.damaged-2.csv").read_text() == "the damaged run's rows"
+    assert (run / "trace.damaged-2.json").read_text() == "the damaged run's columns"
+    assert (run / "trace.damaged.csv").read_text() == "an earlier one"
+    assert not (run / "summary.damaged.json").exists()
+    assert summary_of(folder, 0)["seed"] == 0
+    assert (run / "trace.csv").read_text().startswith("time_s,")
+    assert json.loads((run / "trace.json").read_text())["format"] == "snapfit-trace"
+
+
+def test_a_trace_that_cannot_be_kept_aside_stops_the_resume_before_any_seed_runs(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A rename that fails (here made to, for trace.json) is exit 2 naming the file, what
+    was kept aside already, and that no seed ran: the rerun would overwrite it."""
+    from snapfit.sweep.folder import SweepFolder, SweepFolderError
+
+    folder = _hand_made_sweep(tmp_path / "sweep", traces=True, edits={"seeds": [0]})
+    run = folder / "runs" / "0"
+    run.mkdir()
+    for name in ("summary.json", "trace.csv", "trace.json"):
+        (run / name).write_text("{")
+    real_rename = os.rename
+
+    def rename(src: Any, dst: Any) -> None:
+        if Path(src).name == "trace.json":
+            raise PermissionError(13, "Permission denied")
+        real_rename(src, dst)
+
+    monkeypatch.setattr(os, "rename", rename)
+    with pytest.raises(SweepFolderError) as e:
+        SweepFolder.open(folder).keep_damaged()
+    assert str(e.value) == (
+        f"{run / 'trace.json'}: seed 0's summary is damaged (not JSON (Expecting property "
+        "name enclosed in double quotes: line 1 column 2 (char 1))), and this cannot be kept "
+        "aside as trace.damaged.json (Permission denied) (summary.damaged.json, "
+        "trace.damaged.csv kept aside already); no seed was run")
+    assert (run / "trace.json").read_text() == "{"
+
+
 def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A damaged runs/0/summary.json (not JSON) was replaced by the rerun, and lost. Now it
