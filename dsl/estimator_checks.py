@@ -4,7 +4,8 @@ The model itself refuses noise levels and stds that are not positive and finite 
 the file position); here are the checks that need the rest of the task: the coordinate is
 an uncertainty coordinate of a chain, translated in that chain's ``f2_o2`` link, which does
 not rotate (the measurement model of ``runtime.estimator`` needs both); each coordinate
-has one estimator; the states exist and are not final.
+has one estimator; the states exist (their unknown names capped as every list of names)
+and are not final.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from __future__ import annotations
 from dsl import model as m
 from dsl.chains import Chain, Fixed, RotateZYX, Translate
 from dsl.errors import Diagnostic
-from dsl.name_suggestions import closest, suggestion
+from dsl.name_suggestions import closest, suggestion, unknown_in_list
 
 
 def _link_problem(chain: Chain, coord: str) -> str:
@@ -70,13 +71,18 @@ def estimator_diagnostics(task: m.Task) -> list[Diagnostic]:
                     f"estimator '{name}': '{coord}' is estimated by '{owner[coord]}' already",
                     None, key_path=f"{path}.coordinate"))
             owner.setdefault(coord, name)
-        for st in est.states:
-            if st not in states:
-                what = "a final state" if st in task.final else "not a state"
+        unknown: list[tuple[str, str]] = []
+        for i, st in enumerate(est.states):
+            if st in task.final:
                 out.append(Diagnostic(
-                    f"estimator '{name}': '{st}' is {what}; an estimator runs in states "
-                    "the machine stays in", None, key_path=f"{path}.states",
+                    f"estimator '{name}': '{st}' is a final state; an estimator runs in "
+                    "states the machine stays in", None, key_path=f"{path}.states[{i}]",
                     hint=suggestion(st, states)))
+            elif st not in states:
+                unknown.append((st, f"{path}.states[{i}]"))
+        out += unknown_in_list(unknown, states, "state", "states",
+                               f"the states of estimator '{name}'",
+                               "an estimator runs in states the machine stays in")
     return out
 
 

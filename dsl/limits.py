@@ -40,10 +40,10 @@ MAX_LISTED_NAMES = 20
 # ... and a "did you mean" is offered for at most this many unknown names of one file:
 # finding the closest of n names costs O(n), so suggesting for every one of n is O(n^2).
 MAX_SUGGESTIONS = 50
-# A list of output names (a state's or an element's constraints, as a ``hold`` line lists
-# them, or its ``free``) gets an error of its own at each of its first this many unknown
-# names; one more error, at the next, counts the rest (5,000 unknown names on one line were
-# 5,000 errors of three lines each): dsl.name_suggestions.unknown_in_list.
+# A list of names (a state's or an element's constraints, as a ``hold`` line lists them,
+# its ``free``, an estimator's states) gets an error of its own at each of its first this
+# many unknown names; one more error, at the next, counts the rest (5,000 unknown names on
+# one line were 5,000 errors of three lines each): dsl.name_suggestions.unknown_in_list.
 MAX_UNKNOWN_IN_LIST = 10
 
 

@@ -64,7 +64,8 @@ def unknown(kind: str, name: str, choices: Sequence[str], plural: str,
 def unknown_in_list(names: Sequence[tuple[str, str]], choices: Sequence[str], kind: str,
                     plural: str, the_list: str, hint: str = "") -> list[Diagnostic]:
     """The errors of the unknown names of one list (the outputs a state or an element
-    constrains, as a ``hold`` line lists them, or names free). ``names``: each unknown name
+    constrains, as a ``hold`` line lists them, or names free; the states an estimator runs
+    in). ``names``: each unknown name
     with its key path, in the list's order; ``choices``: the known names (``plural``, as
     ``outputs``); ``the_list``: the list in words (``the free list of state 's'``).
 

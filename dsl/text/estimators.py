@@ -40,6 +40,8 @@ def read_estimator(b: Builder, tree: Tree[Token], path: str) -> Estimator:
                 b.once(seen, "in", item, "'in'", f"{path}.states")
                 b.mark(f"{path}.states", item, anchor=False)
                 fields["states"] = tuple(str(t) for t in tokens(item))
+                for i, tok in enumerate(tokens(item)):  # as YAML records a list's entries
+                    b.mark_value(f"{path}.states[{i}]", tok)
                 continue
             word = str(item.children[0])
             field, q = _QUANTITIES[word]

@@ -79,7 +79,8 @@ def _errors(text: str, syntax: str) -> list[str]:
     (("coordinate: z_u", "coordinate: z_uu"), ("on z_u:", "on z_uu:"),
      "'z_uu' is not an uncertainty coordinate"),
     (("states: [estimate_grasp]", "states: [estimate_grsp]"),
-     ("in estimate_grasp", "in estimate_grsp"), "'estimate_grsp' is not a state"),
+     ("in estimate_grasp", "in estimate_grsp"),
+     "unknown state 'estimate_grsp' (did you mean 'estimate_grasp'?); states are "),
     (("states: [estimate_grasp]", "states: [done]"), ("in estimate_grasp", "in done"),
      "'done' is a final state"),
     (("initial_std: 3 mm ", "initial_std: -3 mm "), ("initial_std 3 mm", "initial_std -3 mm"),
@@ -96,6 +97,32 @@ def test_bad_estimators_are_positioned_errors_in_both_syntaxes(
         line = next(i + 1 for i, ln in enumerate(bad.splitlines()) if new.strip() in ln)
         errors = _errors(bad, syntax)
         assert any(says in e and e.startswith(f"{line}:") for e in errors), errors
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_5000_states_an_estimator_runs_in_that_are_none_are_eleven_errors_at_the_names(
+        syntax: str) -> None:
+    """'in estimate_grasp s0 ... s4999' was 5,000 errors, every one at the start of the
+    list; now, as every list of names (dsl.name_suggestions.unknown_in_list), the first ten
+    each at its name, then one at the eleventh counting the rest."""
+    names = [f"s{i}" for i in range(5000)]
+    if syntax == "task":
+        bad = TASK.replace(LINE, f"{LINE} {' '.join(names)}")
+    else:
+        bad = YAML.replace("states: [estimate_grasp]",
+                           f"states: [estimate_grasp, {', '.join(names)}]")
+    assert bad != {"task": TASK, "yaml": YAML}[syntax]
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(bad, f"bad.{syntax}", syntax=syntax)
+    diags = e.value.diagnostics
+    assert [d.key_path for d in diags] == [f"estimators.grasp.states[{i}]"
+                                           for i in range(1, 12)]
+    assert diags[0].message.startswith("unknown state 's0'; states are approach, ")
+    assert diags[-1].message.startswith(
+        "4,990 more names in the states of estimator 'grasp' are no state: 's10', ")
+    assert diags[-1].hint == "an estimator runs in states the machine stays in"
+    for d, word in ((diags[0], "s0"), (diags[-1], "s10")):
+        assert d.pos is not None and d.source_line[d.pos.col - 1:].startswith(word)
 
 
 @pytest.mark.parametrize(("syntax", "old", "new"), [
