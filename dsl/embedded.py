@@ -12,13 +12,27 @@ original path may be fine, or gone; a hand edit of the kept text is not in it.
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.load import load_with_warnings, syntax_of
 from dsl.model import Task
 from dsl.relocate import placed
+
+
+def kept_task_file(file: str, cwd: str = "") -> str:
+    """The path a kept task text is read under: ``file`` as it was typed, in the folder
+    ``cwd`` it was typed in (absolute) where that folder still holds the file's folder, so the
+    files the text names beside it are found from wherever the reader runs; otherwise
+    ``file`` as typed, from the current folder (a sweep folder copied to another machine
+    or checkout, read from its project folder; or a record with no ``cwd``)."""
+    if os.path.isabs(file) or not cwd:
+        return file
+    there = Path(cwd, file)
+    return str(there) if there.parent.is_dir() else file
 
 
 @dataclass(frozen=True)
@@ -58,4 +72,4 @@ class EmbeddedTask:
                                                     self.key))
 
 
-__all__ = ["EmbeddedTask"]
+__all__ = ["EmbeddedTask", "kept_task_file"]

@@ -20,7 +20,7 @@ import numpy as np
 
 from dsl import model as m
 from dsl.control_modes import VelocityMode
-from dsl.embedded import EmbeddedTask
+from dsl.embedded import EmbeddedTask, kept_task_file
 from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.json_files import JsonFileError, read_json_file
 from learn.errors import ApproachDataError
@@ -76,7 +76,11 @@ def sweep_request(sweep_dir: Path) -> EmbeddedTask:
             raise ApproachDataError(path, f"no key '{key}' (a sweep's request file has it)")
         if not isinstance(meta[key], str):
             raise ApproachDataError(path, f"{key}: not a text (got {type(meta[key]).__name__})")
-    return EmbeddedTask(meta["source"], meta["file"], str(path), "source")
+    cwd = meta.get("cwd", "")
+    if not isinstance(cwd, str):
+        raise ApproachDataError(path, f"cwd: not a text (got {type(cwd).__name__})")
+    return EmbeddedTask(meta["source"], kept_task_file(meta["file"], cwd), str(path),
+                        "source")
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dsl.embedded import EmbeddedTask
+from dsl.embedded import EmbeddedTask, kept_task_file
 from dsl.json_files import JsonFileError, UnreadableFileError, read_json_file
 from dsl.versioned import is_version
 from learn.run_summary import summary_problem
@@ -66,6 +66,13 @@ class Manifest:
     """``--misclassify P``: a tree's label-swap probability (absent in older manifests)."""
     replan: bool = True
     """False with ``--no-replan`` (absent in older manifests: True)."""
+    cwd: str = ""
+    """The working folder ``file`` was typed in, absolute (absent in older manifests)."""
+
+    @property
+    def task_file(self) -> str:
+        """Where the text is read as from (:func:`dsl.embedded.kept_task_file`)."""
+        return kept_task_file(self.file, self.cwd)
 
     def to_json(self) -> dict[str, Any]:
         return {"format": MANIFEST_FORMAT, "version": MANIFEST_VERSION, "task": self.task,
@@ -73,7 +80,7 @@ class Manifest:
                 "vary": {k: v for k, v in self.vary}, "traces": self.traces,
                 "params": {k: v for k, v in self.params},
                 "misclassify": self.misclassify, "replan": self.replan,
-                "source": self.source}
+                "cwd": self.cwd, "source": self.source}
 
     @classmethod
     def from_json(cls, data: dict[str, Any], where: Path) -> Manifest:
@@ -98,7 +105,8 @@ class Manifest:
                    traces=_key(data, "traces", where, bool, "true or false"),
                    params=_texts(data, "params", where, {}),
                    misclassify=float(misclassify),
-                   replan=_key(data, "replan", where, bool, "true or false", True))
+                   replan=_key(data, "replan", where, bool, "true or false", True),
+                   cwd=_key(data, "cwd", where, str, "a text", ""))
 
 
 _MISSING = object()
@@ -218,8 +226,8 @@ class SweepFolder:
     def task_text(self) -> EmbeddedTask:
         """The task text the sweep runs, where it is kept: a refusal of it names this
         folder's manifest and its key ``source``, not the task file it was read from."""
-        return EmbeddedTask(self.manifest.source, self.manifest.file, str(self.manifest_path),
-                            "source")
+        return EmbeddedTask(self.manifest.source, self.manifest.task_file,
+                            str(self.manifest_path), "source")
 
     @classmethod
     def create(cls, parent: Path, manifest: Manifest) -> SweepFolder:

@@ -92,7 +92,7 @@ class SweepSession:
         self.folder = folder
         m = folder.manifest
         trace_dir = str(folder.runs_dir.resolve()) if m.traces else None
-        self.job = SweepJob(source=m.source, file=m.file, vary=m.vary, trace_dir=trace_dir,
+        self.job = SweepJob(source=m.source, file=m.task_file, vary=m.vary, trace_dir=trace_dir,
                             params=m.params, misclassify=m.misclassify,
                             replan=m.replan)
 
@@ -109,15 +109,17 @@ class SweepSession:
         if (note := tree_options_note(task, misclassify, replan)) is not None:
             print(note, file=sys.stderr)
         check_out_parent(out)
-        # The file by its absolute path: a resume from another folder still finds the files
-        # the text names relative to it (a robot's MJCF, a snap or observation model).
-        manifest = Manifest(task=task.task, file=os.path.abspath(file),
-                            source=path.read_text(encoding="utf-8"),
+        # The file as typed and the folder it was typed in: a resume from another folder
+        # still finds the files the text names beside it (a robot's MJCF, a snap or
+        # observation model), and a folder copied to another checkout, from its root.
+        manifest = Manifest(task=task.task, file=file, source=path.read_text(encoding="utf-8"),
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
-                            params=params, misclassify=misclassify, replan=replan)
+                            params=params, misclassify=misclassify, replan=replan,
+                            cwd=os.getcwd())
         # Compile here, once: scene errors show before the folder is made, and the native
         # tick is in the cache (and, forked, in the local workers) before they start.
-        compiled_task(SweepJob(source=manifest.source, file=manifest.file, vary=manifest.vary,
+        compiled_task(SweepJob(source=manifest.source, file=manifest.task_file,
+                               vary=manifest.vary,
                                params=params))
         return manifest
 

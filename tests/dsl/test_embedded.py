@@ -5,9 +5,11 @@ the task file it was read from, which may be fine; a text that loads keeps that 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from dsl.embedded import EmbeddedTask
+from dsl.embedded import EmbeddedTask, kept_task_file
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.params import ParamError
 from tests.paths import TASKS
@@ -69,3 +71,14 @@ def test_an_override_error_stays_a_param_error() -> None:
 def test_a_task_file_position_reads_as_before() -> None:
     assert str(SourcePos("t.task", 3, 7)) == "t.task:3:7"
     assert str(SourcePos(HOST, 3, 7, "source")) == f"{HOST}: source, line 3, column 7"
+
+
+def test_a_kept_file_is_read_as_from_the_folder_it_was_typed_in_where_that_is_here(
+        tmp_path: Path) -> None:
+    """sweep.json keeps the file as typed and the folder it was typed in (cwd)."""
+    (tmp_path / "tasks").mkdir()
+    assert kept_task_file("tasks/a.task", str(tmp_path)) == str(tmp_path / "tasks" / "a.task")
+    # copied elsewhere: that folder is not on this machine, so as typed (from here)
+    assert kept_task_file("tasks/a.task", str(tmp_path / "gone")) == "tasks/a.task"
+    assert kept_task_file("tasks/a.task") == "tasks/a.task"  # an older record: no cwd
+    assert kept_task_file("/abs/a.task", str(tmp_path)) == "/abs/a.task"

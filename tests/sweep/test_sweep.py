@@ -573,18 +573,30 @@ def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
     assert "- `runs/0/summary.damaged-2.json` (seed 0): not JSON (" in md
 
 
-def test_a_sweep_of_a_relative_task_file_resumes_from_another_folder(
+def test_a_sweep_of_a_relative_task_file_resumes_from_another_folder_and_copied(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """sweep.json kept the task file as typed (tasks/estop_button.task), so a resume run
-    elsewhere looked for its snap model (models/snap.json, beside the task) in the wrong
-    folder and blamed the kept text: the path is kept absolute."""
+    """sweep.json kept the task file as typed (tasks/estop_button.task) and nothing else,
+    so a resume run elsewhere looked for its snap model (models/snap.json, beside the task)
+    in the wrong folder and blamed the kept text. It keeps the folder it was typed in too:
+    a resume from another folder reads the text as from there, and a sweep folder copied to
+    another checkout (where that folder is not) resumes from the checkout's root."""
     out = tmp_path / "out"
     monkeypatch.chdir(ROOT)
     typed = str(ESTOP_TASK.relative_to(ROOT))
     assert main(["sweep", typed, "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
     folder = only_folder(out)
-    assert json.loads((folder / "sweep.json").read_text())["file"] == str(ESTOP_TASK)
-    (folder / "runs" / "0" / "summary.json").unlink()
+    manifest = json.loads((folder / "sweep.json").read_text())
+    assert (manifest["file"], manifest["cwd"]) == (typed, str(ROOT))
+    summary = folder / "runs" / "0" / "summary.json"
+    kept = summary.read_text()
+    summary.unlink()
     monkeypatch.chdir(tmp_path)
     assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
     assert report_of(folder)["runs"] == 1
+    assert json.loads(summary.read_text())["cycle_time_s"] == json.loads(kept)["cycle_time_s"]
+    # Copied: the folder it was typed in is not on this machine; from the checkout's root.
+    manifest["cwd"] = str(tmp_path / "elsewhere" / "checkout")
+    (folder / "sweep.json").write_text(json.dumps(manifest))
+    summary.unlink()
+    monkeypatch.chdir(ROOT)
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
