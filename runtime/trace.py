@@ -230,6 +230,7 @@ def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) ->
             reader = csv.reader(fh)
             next(reader)
             rows = [[float(v) for v in row[:-1]] for row in reader]
+        # A row cut short (a run killed as it wrote) makes a ragged table: a ValueError.
+        return np.array(rows, dtype=float).reshape(len(rows), len(columns))
     except (OSError, ValueError, StopIteration):
         return None
-    return np.array(rows, dtype=float).reshape(len(rows), len(columns))

@@ -42,3 +42,12 @@ def test_a_trace_json_that_cannot_be_used_is_none(tmp_path: Path, damage: str) -
     elif damage == "not JSON":
         meta.write_text("{", encoding="utf-8")
     assert read_rows(tmp_path, trace.columns, trace.state_names) is None
+
+
+def test_a_trace_csv_cut_short_is_none(tmp_path: Path) -> None:
+    """A last row cut short (a run killed as it wrote) made a ragged table whose reshape
+    raised outside the reader's guard: run --from ended on an internal error, exit 3."""
+    trace = _saved(tmp_path)
+    csv_path = tmp_path / "trace.csv"
+    csv_path.write_bytes(csv_path.read_bytes()[:-9])
+    assert read_rows(tmp_path, trace.columns, trace.state_names) is None
