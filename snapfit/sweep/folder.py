@@ -283,7 +283,9 @@ class SweepFolder:
             problem = _read_summary(path, seed)[1]
             if problem is None:
                 continue
-            names = (SUMMARY, *(TRACE_FILES if self.manifest.traces else ()))
+            # The summary last: a resume stopped by a rename that fails leaves it, so the
+            # next one keeps aside what is left (its traces were lost to the rerun else).
+            names = (*(TRACE_FILES if self.manifest.traces else ()), SUMMARY)
             n = 1
             while any(os.path.lexists(path.with_name(_damaged_name(name, n)))
                       for name in names):
@@ -304,7 +306,7 @@ class SweepFolder:
                         f"cannot be kept aside as {aside.name} ({e.strerror}){done}; no "
                         "seed was run") from e
                 moved.append(aside)
-            kept.append(KeptSummary(seed, moved[0], problem, tuple(moved[1:])))
+            kept.append(KeptSummary(seed, moved[-1], problem, tuple(moved[:-1])))
         return kept
 
     def damaged_kept(self) -> list[KeptSummary]:

@@ -520,7 +520,10 @@ def test_resume_keeps_a_damaged_runs_traces_aside_with_its_summary(
 def test_a_trace_that_cannot_be_kept_aside_stops_the_resume_before_any_seed_runs(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A rename that fails (here made to, for trace.json) is exit 2 naming the file, what
-    was kept aside already, and that no seed ran: the rerun would overwrite it."""
+    was kept aside already, and that no seed ran: the rerun would overwrite it. The summary
+    is moved last, so it is still there, damaged: the next resume keeps aside what is left
+    (with the summary moved first, that resume saw a plain missing seed, and its rerun
+    overwrote the trace.json that was left)."""
     from snapfit.sweep.folder import SweepFolder, SweepFolderError
 
     folder = _hand_made_sweep(tmp_path / "sweep", traces=True, edits={"seeds": [0]})
@@ -541,9 +544,14 @@ def test_a_trace_that_cannot_be_kept_aside_stops_the_resume_before_any_seed_runs
     assert str(e.value) == (
         f"{run / 'trace.json'}: seed 0's summary is damaged (not JSON (Expecting property "
         "name enclosed in double quotes: line 1 column 2 (char 1))), and this cannot be kept "
-        "aside as trace.damaged.json (Permission denied) (summary.damaged.json, "
-        "trace.damaged.csv kept aside already); no seed was run")
-    assert (run / "trace.json").read_text() == "{"
+        "aside as trace.damaged.json (Permission denied) (trace.damaged.csv kept aside "
+        "already); no seed was run")
+    assert (run / "trace.json").read_text() == "{" and (run / "summary.json").exists()
+    monkeypatch.setattr(os, "rename", real_rename)  # the next resume can rename
+    kept = SweepFolder.open(folder).keep_damaged()
+    assert [(k.path.name, [t.name for t in k.traces]) for k in kept] == [
+        ("summary.damaged-2.json", ["trace.damaged-2.json"])]
+    assert (run / "trace.damaged.csv").read_text() == "{"
 
 
 def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
