@@ -55,8 +55,9 @@ def _refuse_unwritable(path: str, folder: Path) -> None:
     geteuid = getattr(os, "geteuid", None)
     if geteuid is not None and geteuid() != 0:
         if not os.access(folder, os.W_OK | os.X_OK):
-            raise OutputPathError(path, f"the folder {folder} takes no new file (Permission "
-                                  "denied); give a path in a folder you can write")
+            raise OutputPathError(path, f"the folder {folder} takes no new file (not "
+                                  "writable for you: no permission, or a read-only mount); "
+                                  "give a path in a folder you can write")
         return
     try:
         fd, probe = tempfile.mkstemp(prefix=".assembly-run-probe-", dir=folder)
