@@ -253,7 +253,7 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
     unit_before = word is not None and word.group() in UNITS
     if sign in _SUPERSCRIPTS:
         return _superscript(text, at, word.group() if word is not None and unit_before else "",
-                            in_unit or unit_before or before.endswith(")"))
+                            in_unit or unit_before or _unit_group_ends(before))
     if not (in_unit or unit_before or before[-1:].isdigit()
             or before.endswith((".", "/", "*", "("))):
         return None
@@ -273,6 +273,23 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
         return UnitError(f"'{word.group()}{sign}{after}' is written '{word.group()} {after}': "
                          "a product of units is a blank or '*'", at)
     return None
+
+
+def _unit_group_ends(before: str) -> bool:
+    """``before`` ends in a parenthesised group of units (``(N m)``), not a call or an
+    expression (``abs(z)``, ``(z + 1 mm)``): a power after it is a unit's."""
+    if not before.endswith(")"):
+        return False
+    depth = 0
+    for i in range(len(before) - 1, -1, -1):
+        depth += {")": 1, "(": -1}.get(before[i], 0)
+        if depth == 0:
+            inner, ahead = before[i + 1:-1], before[:i].rstrip(" \t")
+            words = re.findall(r"[A-Za-z]+", inner)
+            return (bool(words) and all(w in UNITS for w in words)
+                    and not re.search(r"[^A-Za-z0-9.^/* \t-]", inner)
+                    and not ahead[-1:].isalpha() and not ahead[-1:] == "_")
+    return False
 
 
 def _minus_sign(at: int) -> UnitError:

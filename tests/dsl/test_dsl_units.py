@@ -237,3 +237,12 @@ def test_a_param_on_the_command_line_says_the_ascii_unit_too() -> None:
         parse_quantity("20 µm")
     assert (e.value.message, e.value.offset) == (
         "'µm' is written 'um': units are ASCII letters, 'u' for micro", 3)
+
+
+@pytest.mark.parametrize("condition", ["abs(z)² > 4 mm", "(z + 1 mm)² > 4 mm"])
+def test_a_power_after_a_call_or_an_expression_is_no_unit_hint(condition: str) -> None:
+    """Any ')' counted as the end of a unit group, so 'abs(z)²' was told to write '^2',
+    which a condition refuses after ')': only a group of units ('(mm s)²') gets the hint."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", condition), "t.task", "task")
+    assert e.value.diagnostics[0].message.startswith("unexpected character '²'")
