@@ -172,6 +172,8 @@ def _read_summary(path: Path, seed: int) -> tuple[dict[str, Any] | None, str | N
     try:
         if not stat.S_ISREG(path.lstat().st_mode) and not path.is_symlink():
             return None, None
+        if path.is_symlink() and not path.exists():  # kept aside like a damaged file
+            return None, f"a link to {os.readlink(path)}, which is not there"
         data = read_json_file(path, "a run summary")
     except (OSError, UnreadableFileError):
         return None, None

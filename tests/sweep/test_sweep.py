@@ -608,3 +608,18 @@ def test_a_sweep_of_a_relative_task_file_resumes_from_another_folder_and_copied(
     summary.unlink()
     monkeypatch.chdir(ROOT)
     assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+
+
+def test_a_summary_link_to_nothing_is_kept_aside_not_replaced(tmp_path: Path) -> None:
+    """A runs/<seed>/summary.json that is a link to a file not there was replaced by the
+    rerun without a word: it is kept aside as a damaged one is (the link, named)."""
+    from snapfit.sweep.folder import SweepFolder
+
+    folder = _hand_made_sweep(tmp_path / "sweep", edits={"seeds": [0]})
+    run = folder / "runs" / "0"
+    run.mkdir()
+    (run / "summary.json").symlink_to(tmp_path / "gone.json")
+    [kept] = SweepFolder.open(folder).keep_damaged()
+    assert kept.path == run / "summary.damaged.json" and kept.path.is_symlink()
+    assert kept.problem == f"a link to {tmp_path / 'gone.json'}, which is not there"
+    assert not os.path.lexists(run / "summary.json")
