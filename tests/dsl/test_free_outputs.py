@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl.errors import TaskFileError, TaskWarning
+from dsl.errors import Diagnostic, TaskFileError, TaskWarning
 from snapfit.api import s
 from tests.api.helpers import holding, small_task
 
@@ -147,6 +147,17 @@ def test_the_usual_slips_of_writing_free_say_how_it_is_written() -> None:
     assert d.message == "free is a list of outputs, got 'psi'" and d.hint == "write free: [psi]"
 
 
+def _refused_within_bound(text: str, syntax: str) -> tuple[list[Diagnostic], str]:
+    """The diagnostics of ``text`` refused, and their rendering, found and rendered within
+    a bound far above what they take (a hostile file must not hold the reader for long)."""
+    start = time.perf_counter()
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, f"t.{syntax}", syntax)
+    rendered = str(e.value)
+    assert time.perf_counter() - start < 5.0
+    return e.value.diagnostics, rendered
+
+
 @pytest.mark.parametrize("syntax", ["task", "yaml"])
 def test_a_free_list_of_5000_unknown_names_is_eleven_errors_in_linear_time(syntax: str) -> None:
     """5,000 names that are no output on one 34 KB line: the first ten each at its name,
@@ -157,12 +168,7 @@ def test_a_free_list_of_5000_unknown_names_is_eleven_errors_in_linear_time(synta
     if syntax == "yaml":
         text = dsl.write_yaml(dsl.load_text(FREE, "t.task", "task")).replace(
             "free: [psi]", f"free: [psi, {', '.join(names)}]")
-    start = time.perf_counter()
-    with pytest.raises(TaskFileError) as e:
-        dsl.load_text(text, f"t.{syntax}", syntax)
-    rendered = str(e.value)
-    assert time.perf_counter() - start < 5.0
-    diags = e.value.diagnostics
+    diags, rendered = _refused_within_bound(text, syntax)
     assert [d.key_path for d in diags] == [f"states.search.free[{i}]" for i in range(1, 12)]
     assert diags[0].message == ("unknown output 'a0'; outputs are x, y, z, phi, theta, psi")
     assert diags[-1].message == (
@@ -192,12 +198,7 @@ def test_5000_held_names_that_are_no_output_are_eleven_errors(syntax: str) -> No
     in a free list (dsl.name_suggestions.unknown_in_list), the first ten at their names,
     then one at the eleventh counting the rest."""
     text = _unknown_held(BASE, syntax, "search")
-    start = time.perf_counter()
-    with pytest.raises(TaskFileError) as e:
-        dsl.load_text(text, f"t.{syntax}", syntax)
-    rendered = str(e.value)
-    assert time.perf_counter() - start < 5.0
-    diags = e.value.diagnostics
+    diags, rendered = _refused_within_bound(text, syntax)
     assert [d.key_path for d in diags] == [f"states.search.constraints.a{i}"
                                            for i in range(11)]
     assert diags[0].message == ("unknown output 'a0'; outputs are x, y, z, phi, theta, psi")
