@@ -409,7 +409,7 @@ def parse_yaml(text: str, filename: str, table: ParamTable | None = None
             if isinstance(knode, ScalarNode) and knode.value == "params":
                 r.param_section = _read_params(r, vnode, "params")
     try:
-        task: m.Task = r.section(root, "", "the task file", m.Task, _TASK)
+        task: m.Task = r.section(root, "", "the task file", m.Task, _TASK, table_order=True)
     except Skip:
         raise TaskFileError(r.diags) from None
     if r.diags:

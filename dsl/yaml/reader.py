@@ -173,13 +173,21 @@ class Reader(Collector):
         return close
 
     def section(self, node: Node, path: str, where: str, model: type[BaseModel],
-                keys: Mapping[str, Key], extra: Mapping[str, Any] | None = None) -> Any:
-        """Read a mapping by its key table and build ``model`` from it."""
+                keys: Mapping[str, Key], extra: Mapping[str, Any] | None = None,
+                table_order: bool = False) -> Any:
+        """Read a mapping by its key table and build ``model`` from it. ``table_order``:
+        read its keys in the table's order, not the file's (a mapping has none): the task's
+        sections, so that what a section reads (a parameter, an output's signals) is known
+        wherever the file puts it."""
         fields: dict[str, Any] = dict(extra or {})
         failed = False
         present: set[str] = set()
         unread: set[str] = set()
-        for key, vnode, sub in self.items(node, path, where):
+        items = list(self.items(node, path, where))
+        if table_order:
+            rank = {k: i for i, k in enumerate(keys)}
+            items.sort(key=lambda kv: rank.get(kv[0], len(rank)))  # stable: unknown keys last
+        for key, vnode, sub in items:
             if key not in keys:
                 # A misspelt key is one mistake: its "missing key" is not reported again.
                 meant = self.unknown_key(vnode, key, sub, list(keys), where, model)

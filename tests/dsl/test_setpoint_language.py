@@ -169,6 +169,25 @@ def test_a_store_named_like_a_signal_is_reported_with_the_files_other_reading_er
     assert store.pos is not None and store.source_line[store.pos.col - 1:].startswith(name)
 
 
+def test_a_yaml_file_with_its_outputs_after_its_states_still_knows_them_at_a_store() -> None:
+    """A mapping has no order: with 'outputs:' written after 'states:', the read-time check
+    of a store knew no output yet, and a store named 'Fz' was reported only once the file's
+    other errors were fixed. The task's sections are read in their table's order."""
+    good = write_yaml(dsl.load_text(HEAD + STORES, "t.task", "task"))
+    start = good.index("\noutputs:") + 1
+    end = good.index("\n", good.index("\n", start) + 1)
+    while good[end + 1:end + 3] == "  ":  # the outputs' indented lines
+        end = good.index("\n", end + 1)
+    outputs = good[start:end + 1]
+    moved = good.replace(outputs, "") + outputs
+    assert dsl.load_text(moved, "t.yaml", "yaml") == dsl.load_text(good, "t.yaml", "yaml")
+    text = moved.replace('"start_z = z"', '"Fz = z"').replace("force: 3 N", "force: 3 Nn")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text, "t.yaml", "yaml")
+    assert [d.message[:17] for d in e.value.diagnostics] == ["unknown unit 'Nn'",
+                                                             "'Fz' is a signal "]
+
+
 def test_a_yaml_store_written_with_a_comparison_says_a_store_has_one_equals() -> None:
     """``top_z == z on exit`` in YAML was read as a store of ``= z`` and refused with "write
     '==' to test equality", which the author had written: now the store's own message."""
