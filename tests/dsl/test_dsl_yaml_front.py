@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -17,6 +18,7 @@ from dsl.expression_tree import Compare, ExprNode
 from dsl.node import Node
 from dsl.scene_spec import Distribution
 from dsl.units import ANGLE, LENGTH
+from dsl.yaml.front import _TASK
 from tests.model_walk import model_nodes
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -169,3 +171,12 @@ def test_an_unquoted_transition_with_a_colon_says_to_quote_it() -> None:
     [d] = e.value.diagnostics
     assert d.message.startswith("this transition holds ': ', so YAML read it as a mapping")
     assert d.key_path == "states.approach.until[0]"
+
+
+def test_the_language_reference_names_the_order_the_sections_are_read_in() -> None:
+    """docs/language.md lists the YAML sections in the order the reader takes them (its
+    key table, dsl.yaml.front._TASK): the page must follow the table."""
+    page = " ".join((ROOT / "docs" / "language.md").read_text(encoding="utf-8").split())
+    listed = re.search(r"they are read in one fixed order \(([^)]*)\)", page)
+    assert listed is not None
+    assert re.findall(r"`(\w+)`", listed.group(1)) == list(_TASK)
