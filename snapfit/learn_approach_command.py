@@ -136,18 +136,16 @@ def _remake_command(args: argparse.Namespace, out: Path) -> str:
     in another checkout of the same project it remakes that checkout's files), and where
     a path is relative, the folder it was typed in as a trailing shell comment (a relative
     ``--from`` alone named the sweep only from a folder the header did not say)."""
-    paths = [args.sweep, out, args.task, args.write_task,
-             *([args.write_yaml] if args.write_yaml else [])]
-    command = "assembly-run learn approach " + " ".join(
-        shlex.quote(str(a)) for a in ["--from", args.sweep, "--out", out,
-                                      "--k-sigma", f"{args.k_sigma:g}",
-                                      "--speed-factor", f"{args.speed_factor:g}",
-                                      "--effective-mass", f"{args.effective_mass:g}",
-                                      *[x for st in args.search or [] for x in ("--search", st)],
-                                      "--task", args.task, "--write-task", args.write_task,
-                                      *(["--write-yaml", args.write_yaml]
-                                        if args.write_yaml else [])])
-    if any(not os.path.isabs(p) for p in paths):
+    paths = [("--from", args.sweep), ("--out", out)]
+    settings = ["--k-sigma", f"{args.k_sigma:g}", "--speed-factor", f"{args.speed_factor:g}",
+                "--effective-mass", f"{args.effective_mass:g}",
+                *[x for st in args.search or [] for x in ("--search", st)]]
+    written = [("--task", args.task), ("--write-task", args.write_task),
+               *([("--write-yaml", args.write_yaml)] if args.write_yaml else [])]
+    words = [*(x for pair in paths for x in pair), *settings,
+             *(x for pair in written for x in pair)]
+    command = "assembly-run learn approach " + " ".join(shlex.quote(str(a)) for a in words)
+    if any(not os.path.isabs(path) for _, path in [*paths, *written]):
         command += f"  # run in {shlex.quote(os.getcwd())}"
     return command
 
