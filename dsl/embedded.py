@@ -20,6 +20,7 @@ from pathlib import Path
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.load import load_with_warnings, syntax_of
 from dsl.model import Task
+from dsl.params import ParamError
 from dsl.relocate import placed
 
 
@@ -51,9 +52,10 @@ class EmbeddedTask:
         try:
             task, warnings = load_with_warnings(self.text, self.file, syntax_of(self.file),
                                                 params)
+        except ParamError:  # the override's, placed in no file: a sweep words it as its key
+            raise
         except TaskFileError as e:
-            # type(e): a dsl.params.ParamError stays one (a sweep words it as its key).
-            raise type(e)(self.placed(e.diagnostics)) from None
+            raise TaskFileError(self.placed(e.diagnostics)) from None
         return task, self.placed(warnings)
 
     def placed(self, diags: list[Diagnostic], task: Task | None = None) -> list[Diagnostic]:

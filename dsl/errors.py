@@ -154,9 +154,10 @@ class TaskFileError(SnapfitError):
         self.diagnostics = list(diagnostics)
         super().__init__("\n".join(d.render() for d in self.diagnostics))
 
-    def __reduce__(self) -> tuple[type[TaskFileError], tuple[list[Diagnostic]]]:
+    def __reduce__(self) -> tuple[type[TaskFileError], tuple[Any, ...]]:
         # Rebuilt from its diagnostics, not its message, so the error crosses a process
-        # pool (a sweep's worker) whole.
+        # pool (a sweep's worker) whole. A subclass with fields of its own rebuilds from
+        # them (its constructor's arguments: dsl.params.ParamError).
         return (type(self), (self.diagnostics,))
 
     @property

@@ -21,7 +21,7 @@ from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.limits import MAX_DIGITS, MAX_FILE_BYTES, exceeded
 from dsl.model import Task
 from dsl.param_misuse import collapsed
-from dsl.params import ParamTable, check_params
+from dsl.params import ParamError, ParamTable, check_params
 from dsl.pending import with_pending
 from dsl.source_map import SourceMap
 from dsl.text.front import parse_task
@@ -88,8 +88,11 @@ def load_with_warnings(text: str, filename: str, syntax: str = "yaml",
         else:
             task, reader = parse_yaml(text, filename, table)
             source, quantities = reader.source, reader.quantities
+    except ParamError:  # the run's override, placed in no file: as raised
+        raise
     except TaskFileError as e:
-        raise type(e)(_locate(collapsed(e.diagnostics, table.params), text, None)) from None
+        raise TaskFileError(_locate(collapsed(e.diagnostics, table.params), text,
+                                    None)) from None
     table.check_overrides()
     task = expand(task)  # states that run a task element, written out (dsl.elements)
     if pending is not None:
@@ -214,8 +217,10 @@ def load_file_with_warnings(path: str | Path, params: Mapping[str, str] | None =
     try:
         task, warnings = load_with_warnings(_read(path), str(path), syntax_of(path), params,
                                             pending)
+    except ParamError:  # the run's override, not the file's: as raised
+        raise
     except TaskFileError as e:
-        raise type(e)(_with_suffix_hint(e.diagnostics, path)) from None
+        raise TaskFileError(_with_suffix_hint(e.diagnostics, path)) from None
     _LOADED.pop(_key(path), None)
     _LOADED[_key(path)] = task
     while len(_LOADED) > _KEEP_LOADED:

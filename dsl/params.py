@@ -56,7 +56,50 @@ _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
 class ParamError(TaskFileError):
-    """A ``--param NAME=VALUE`` override that names no parameter or has the wrong unit."""
+    """An override of a parameter for one run (``dsl.load(..., params=...)``: the CLI's
+    ``--param NAME=VALUE``, a sweep manifest's key ``params``) that cannot replace the
+    declared value. Its fields say what is wrong, so that each caller words where the
+    override came from (``--param NAME=TEXT``, ``params.NAME``) without reading a message:
+
+    ``name``, the parameter as given; ``given``, the value text as given, or None where the
+    value was not read (the name is no parameter); ``reason``, what is wrong, in words that
+    do not say where the override came from; ``example``, for a value that does not read,
+    a quantity of the parameter's dimension (its declared value), else empty.
+
+    Its diagnostic is the ``--param`` wording (:meth:`option_words`), as the CLI shows it.
+    """
+
+    def __init__(self, name: str, given: str | None, reason: str, example: str = "") -> None:
+        self.name, self.given, self.reason, self.example = name, given, reason, example
+        hint = (f"a --param value is a quantity, e.g. --param '{name}={example}'" if example
+                else "")
+        super().__init__([Diagnostic(self.option_words(), None, hint=hint)])
+
+    def option_words(self) -> str:
+        """The refusal as ``--param`` gave the override: ``--param NAME=TEXT: reason``
+        (``NAME=...`` where the value was not read)."""
+        shown = "..." if self.given is None else self.given
+        return f"--param {self.name}={shown}: {self.reason}"
+
+    def __reduce__(self) -> tuple[type[ParamError], tuple[str | None, ...]]:
+        # Rebuilt from its fields (TaskFileError's own rebuilds from diagnostics, which
+        # this __init__ does not take), so the error crosses a process pool whole.
+        return (type(self), (self.name, self.given, self.reason, self.example))
+
+
+class OverrideFormError(ParamError):
+    """A ``--param`` text that is not ``NAME=VALUE`` (:func:`parse_overrides`): no
+    parameter or value can be told from it, so ``name`` is the whole text as given and
+    ``given`` None. Only the command line has such a text (a manifest keeps pairs)."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text, None, "not NAME=VALUE")
+
+    def option_words(self) -> str:
+        return f"--param takes NAME=VALUE, e.g. --param push_force=30 N; got '{self.name}'"
+
+    def __reduce__(self) -> tuple[type[OverrideFormError], tuple[str]]:
+        return (type(self), (self.name,))
 
 
 @dataclass
@@ -96,21 +139,18 @@ class ParamTable:
             try:
                 new = parse_quantity(given)  # a plain quantity: the run's value
             except UnitError as e:
-                raise ParamError([Diagnostic(
-                    f"--param {name}={given}: {e.message}", None,
-                    hint=f"a --param value is a quantity, e.g. --param '{name}="
-                         f"{format_quantity(q.value_si, q.dims)}'")]) from e
+                raise ParamError(name, given, e.message,
+                                 example=format_quantity(q.value_si, q.dims)) from e
             if new.dims != q.dims:
-                raise ParamError([Diagnostic(
-                    f"--param {name}={given}: '{name}' is {dims_words(q.dims)}, got "
-                    f"{dims_words(new.dims)}", None)])
+                raise ParamError(name, given, f"'{name}' is {dims_words(q.dims)}, got "
+                                              f"{dims_words(new.dims)}")
             q, text = new, given
         shown = q.value_si.source if isinstance(q.value_si, Sourced) else " ".join(text.split())
         why = q_of(m.Param, "value_si").problem(float(q.value_si), shown)
         if why is not None:  # 1e400 N: no parameter is infinite
             self.failed.add(name)
             if name in self.overrides:
-                raise ParamError([Diagnostic(f"--param {name}={text}: {why}", None)])
+                raise ParamError(name, text, why)
             raise TaskFileError([Diagnostic(why, pos, key_path=f"params.{name}")])
         param = m.Param(text=shown, value_si=float(q.value_si), dims=q.dims,
                         pos=name_pos or pos)
@@ -121,8 +161,7 @@ class ParamTable:
         """Every override names a declared parameter; raises ParamError."""
         for name in self.overrides:
             if name not in self.params:
-                raise ParamError([Diagnostic(
-                    f"--param {name}=...: {self._unknown(name)}", None)])
+                raise ParamError(name, None, self._unknown(name))
 
     def _unknown(self, name: str) -> str:
         if not self.params:
@@ -327,16 +366,15 @@ def _texts(node: object) -> Iterator[str]:
 
 
 def parse_overrides(pairs: list[str]) -> dict[str, str]:
-    """``["push_force=30 N"]`` -> ``{"push_force": "30 N"}``. Raises ParamError."""
+    """``["push_force=30 N"]`` -> ``{"push_force": "30 N"}``. Raises OverrideFormError."""
     out: dict[str, str] = {}
     for pair in pairs:
         name, eq, value = pair.partition("=")
         name = name.strip()
         if not eq or not _WORD.match(name) or not value.strip():
-            raise ParamError([Diagnostic(f"--param takes NAME=VALUE, e.g. "
-                                         f"--param push_force=30 N; got '{pair}'", None)])
+            raise OverrideFormError(pair)
         out[name] = value.strip()
     return out
 
 
-__all__ = ["ParamError", "ParamTable", "check_params", "parse_overrides"]
+__all__ = ["OverrideFormError", "ParamError", "ParamTable", "check_params", "parse_overrides"]

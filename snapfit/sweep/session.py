@@ -79,7 +79,7 @@ def _check_scene(folder: SweepFolder, task: Task, job: SweepJob) -> None:
         tree_router(task, seed=0)
         compiled_task(job)
     except TaskFileError as e:
-        raise type(e)(text.placed(e.diagnostics, task)) from None
+        raise TaskFileError(text.placed(e.diagnostics, task)) from None
     except SolverError as e:
         raise SweepFolderError(f"{text.host}: {text.key}: the task the sweep keeps cannot be "
                                f"compiled: {e}") from e

@@ -13,7 +13,7 @@ from dsl import model as m
 from dsl.control_modes import PositionMode, VelocityMode
 from dsl.errors import TaskFileError, TaskWarning
 from dsl.expression_tree import BinOp, Compare, Num
-from dsl.params import ParamError, parse_overrides
+from dsl.params import OverrideFormError, ParamError, parse_overrides
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -143,6 +143,39 @@ def test_a_bad_override_is_a_param_error(given: dict[str, str], message: str) ->
     with pytest.raises(ParamError) as e:
         dsl.load_with_warnings(PARAMS_TASK, "p", "task", params=given)
     assert e.value.first.message == message
+
+
+@pytest.mark.parametrize(("given", "fields"), [
+    ({"contakt": "2 N"}, ("contakt", None, "unknown parameter 'contakt' (did you mean "
+                          "'contact'?); parameters are contact, speed, above, press, wait", "")),
+    ({"contact": "2 mm"}, ("contact", "2 mm", "'contact' is a force [N], got a length [mm]",
+                           "")),
+    ({"contact": "2 q"}, ("contact", "2 q", "unknown unit 'q'; units are m, cm, mm, um, kg, g, "
+                          "s, ms, rad, deg, N, mN, kN, Nm, Nmm, Hz", "4 N")),
+    ({"wait": "1e400 s"}, ("wait", "1e400 s", "1e400 s is out of range; a parameter value is "
+                           "a finite number", "")),
+])
+def test_a_param_error_carries_the_name_the_value_and_the_reason(
+        given: dict[str, str], fields: tuple[str, str | None, str, str]) -> None:
+    """A caller words the override's place from the fields (a sweep's manifest key
+    params.NAME), never from the --param message, which is made from them."""
+    with pytest.raises(ParamError) as e:
+        dsl.load_with_warnings(PARAMS_TASK, "p", "task", params=given)
+    err = e.value
+    assert (err.name, err.given, err.reason, err.example) == fields
+    shown = "..." if err.given is None else err.given
+    assert err.option_words() == f"--param {err.name}={shown}: {err.reason}"
+    assert [d.message for d in err.diagnostics] == [err.option_words()]
+    assert err.first.hint == ("a --param value is a quantity, e.g. --param 'contact=4 N'"
+                              if err.example else "")
+
+
+def test_a_text_that_is_no_pair_is_an_override_form_error() -> None:
+    with pytest.raises(OverrideFormError) as e:
+        parse_overrides(["contact_force"])
+    assert e.value.first.message == ("--param takes NAME=VALUE, e.g. --param push_force=30 N; "
+                                     "got 'contact_force'")
+    assert (e.value.name, e.value.given) == ("contact_force", None)
 
 
 def test_overrides_are_read_as_name_equals_value() -> None:
