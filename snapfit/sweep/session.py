@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import sys
 import time
 from pathlib import Path
@@ -60,12 +59,11 @@ def _stored_task(folder: SweepFolder) -> Task:
     try:
         task = folder.task_text.load(dict(m.params))[0]
     except ParamError as e:
-        # dsl.params words an override as the option gave it ("--param NAME=TEXT: why");
-        # here it is the manifest's key params.NAME.
-        words = "; ".join(re.sub(r"^--param (\w+)=[^:]*: ", r"params.\1: ", d.message)
-                          for d in e.diagnostics)
-        raise SweepFolderError(f"{where}: {words} (the manifest keeps the sweep's --param "
-                               "overrides: undo the edit, or start a new sweep)") from e
+        # The override as the manifest keeps it, at its key params.NAME (its diagnostic
+        # says "--param NAME=TEXT", which the resuming command did not give).
+        raise SweepFolderError(f"{where}: params.{e.name}: {e.reason} (the manifest keeps "
+                               "the sweep's --param overrides: undo the edit, or start a new "
+                               "sweep)") from e
     vary_of(m.vary, task, str(where))
     return task
 

@@ -387,6 +387,30 @@ def test_resume_names_the_manifest_key_of_a_hand_edit(
     assert not list((folder / "runs").iterdir())
 
 
+@pytest.mark.parametrize(("params", "words"), [
+    ({"contact_forse": "3 N"}, "params.contact_forse: unknown parameter 'contact_forse' (did "
+                               "you mean 'contact_force'?); parameters are contact_force, "
+                               "contact_gain, level_speed, push_force, lean_torque"),
+    # A ':' in the value: the regex that rewrote the --param words missed it, and the
+    # message named '--param contact_force=1:2 N', which the resume was not given.
+    ({"contact_force": "1:2 N"}, "params.contact_force: unexpected ':' in unit ':2 N'"),
+    ({"contact_force": "1e400 N"}, "params.contact_force: 1e400 N is out of range; a "
+                                   "parameter value is a finite number"),
+])
+def test_resume_words_a_kept_override_at_its_key_from_the_error_fields(
+        params: dict[str, str], words: str, tmp_path: Path) -> None:
+    """The refusal of a hand-edited override is worded from ParamError's fields, at the
+    manifest's key params.NAME, with no --param in it."""
+    from snapfit.sweep.folder import SweepFolder, SweepFolderError
+    from snapfit.sweep.session import _stored_task
+
+    folder = SweepFolder.open(_hand_made_sweep(tmp_path / "sweep", edits={"params": params}))
+    with pytest.raises(SweepFolderError) as e:
+        _stored_task(folder)
+    assert str(e.value) == (f"{folder.manifest_path}: {words} (the manifest keeps the sweep's "
+                            "--param overrides: undo the edit, or start a new sweep)")
+
+
 @pytest.mark.parametrize(("content", "message"), [
     (b"{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2"),
     (b"\xff{}", "not UTF-8 text (byte 0xff at 0)"),
