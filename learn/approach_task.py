@@ -60,6 +60,7 @@ def profiled_task_text(task: m.Task, model: dict[str, Any], model_path: str,
                        command: str, profile_path: str, name: str | None = None) -> str:
     """The ``.task`` text of :func:`apply_profiles` with a header naming model and command.
 
+    ``model_path``: the model file as the header's ``command`` names it (as typed);
     ``profile_path``: the model file as the task names it (relative to the new task's
     folder); ``name``: the new task's name (its sweeps and runs are named after it); None
     keeps it.

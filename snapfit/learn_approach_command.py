@@ -159,7 +159,9 @@ def _profiled_texts(args: argparse.Namespace, task: Task, model: dict[str, objec
     # The task names the model relative to its own folder (as it reads it back).
     named = Path(os.path.relpath(out.absolute(), Path(args.write_task).absolute().parent))
     try:
-        text = profiled_task_text(task, model, os.path.abspath(out), command, named.as_posix(),
+        # The header names the model as the command does, as typed (its "run in" comment
+        # says the folder a relative one is from), not by the absolute path of this checkout.
+        text = profiled_task_text(task, model, str(out), command, named.as_posix(),
                                   name=stem if stem.isidentifier() else None)
     except ModelError as e:  # the sweep's searches are not this task's
         raise UsageError(f"--task {args.task}: {e}; nothing was written") from None

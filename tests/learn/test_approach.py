@@ -412,6 +412,22 @@ def test_the_header_names_the_command_as_typed_and_the_folder_it_was_typed_in(
     assert {name: (work / name).read_text() for name in made} == made
 
 
+def test_the_header_names_the_model_as_typed_like_its_command(
+        sweep: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A relative --out: the header's model line named it by its absolute path (this
+    checkout's), while the command above it kept it as typed with the folder it is from."""
+    from snapfit.cli import main
+
+    shutil.copytree(TASK.parent / "models", tmp_path / "models")
+    (tmp_path / "out").mkdir()
+    monkeypatch.chdir(tmp_path)
+    assert main(["learn", "approach", "--search", "y_search", "--from", str(sweep),
+                 "--out", "out/m.json", "--task", str(TASK), "--write-task", "fast.task"]) == 0
+    header = (tmp_path / "fast.task").read_text().splitlines()
+    assert " --out out/m.json " in header[1] and "# run in" in header[1]
+    assert header[2] == "# The guarded searches use the learned speed profiles of out/m.json"
+
+
 def test_a_command_of_absolute_paths_names_no_folder(sweep: Path, tmp_path: Path) -> None:
     from snapfit.cli import main
 
