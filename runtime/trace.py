@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from dsl.json_files import read_json_file
+from dsl.json_files import JsonFileError, read_json_file
 
 _BLOCK_ROWS = 8192
 
@@ -215,17 +216,36 @@ class SafetyStop:
         return out
 
 
+class UnreadableTraceError(ValueError):
+    """:func:`read_rows`'s refusal of a ``trace.json`` that is there but cannot be read
+    (a folder, not JSON, no JSON object): ``path``, and ``problem``, what is wrong with it
+    in :func:`dsl.json_files.read_json_file`'s words."""
+
+    def __init__(self, path: Path, problem: str) -> None:
+        super().__init__(f"{path}: {problem}")
+        self.path = path
+        self.problem = problem
+
+
 def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:
     """The numeric rows of the ``trace.csv`` in ``folder`` if it was written with exactly
-    ``columns`` and ``state_names`` (the same task); None otherwise (no trace, another
-    layout, a trace.json that cannot be read or is no JSON object: a resumed run is then
-    shown from where it resumed)."""
+    ``columns`` and ``state_names`` (the same task); None otherwise (no trace.json, another
+    layout, a trace.csv that cannot be used: a resumed run is then shown from where it
+    resumed). A trace.json that is there but cannot be read is an
+    :class:`UnreadableTraceError`, so that the caller can say why the run is shown so."""
     meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
+    if not os.path.lexists(meta_path):
+        return None
     try:
         meta = read_json_file(meta_path, "a trace's metadata")
-        if not isinstance(meta, dict) or meta.get("columns") != [*columns, "state_name"] or \
-                meta.get("states") != list(state_names):
-            return None
+    except JsonFileError as e:
+        raise UnreadableTraceError(meta_path, str(e)) from None
+    if not isinstance(meta, dict):
+        raise UnreadableTraceError(meta_path, f"not a trace's metadata: a "
+                                   f"{type(meta).__name__}, not a JSON object")
+    if meta.get("columns") != [*columns, "state_name"] or meta.get("states") != list(state_names):
+        return None
+    try:
         with csv_path.open(newline="", encoding="utf-8") as fh:
             reader = csv.reader(fh)
             next(reader)

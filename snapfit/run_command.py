@@ -23,7 +23,7 @@ from dsl.signal_typing import expr_dims
 from dsl.units import ANGLE, LENGTH, format_quantity
 from runtime.run_options import RunOptions
 from runtime.run_result import Status
-from runtime.trace import StateVisit, read_rows
+from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
 from snapfit.errors import InternalError, UsageError
 from snapfit.outdir import check_out_parent
@@ -156,8 +156,14 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
     if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole
-        before = read_rows(Path(from_snapshot).parent, report.result.trace.columns,
-                           report.result.trace.state_names)
+        try:
+            before = read_rows(Path(from_snapshot).parent, report.result.trace.columns,
+                               report.result.trace.state_names)
+        except UnreadableTraceError as e:
+            before = None
+            print(f"note: {e.path}: {e.problem}, so the run before the snapshot is not "
+                  f"shown: the new trace.csv and states.png start where it resumed, in "
+                  f"'{shot.state}'", file=sys.stderr)
         if before is not None:
             report.result.trace.prepend_rows(before)
     try:

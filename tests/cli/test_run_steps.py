@@ -206,3 +206,27 @@ def test_a_snapshot_with_a_bad_index_or_table_is_bad_input(
     assert main(["run", ESTOP, "--from", str(bad), "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert says in err and "Traceback" not in err
+
+
+def test_a_resume_beside_a_trace_json_that_cannot_be_read_says_the_start_is_not_shown(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A damaged trace.json beside the snapshot (not JSON, a folder): the resumed run is
+    shown from the resume, as before, and exits as before (0), but no longer without a
+    word: the note names the file and what is wrong with it."""
+    code, s = _run_json(capsys, "--until", "lift", "--out", str(tmp_path))
+    assert code == 0
+    meta = Path(s["snapshot"]).parent / "trace.json"
+    meta.write_text("{", encoding="utf-8")
+    code = main(["run", ESTOP, "--json", "--from", s["snapshot"], "--out", str(tmp_path)])
+    out, err = capsys.readouterr()
+    r = json.loads(out)
+    assert code == 0 and r["success"]
+    assert (f"note: {meta}: not JSON (Expecting property name enclosed in double quotes: "
+            "line 1 column 2 (char 1)), so the run before the snapshot is not shown: the new "
+            "trace.csv and states.png start where it resumed, in 'lift'\n") in err
+    assert "rows_before_resume" not in json.loads((Path(r["out_dir"]) / "trace.json").read_text())
+    meta.unlink()
+    meta.mkdir()
+    assert main(["run", ESTOP, "--from", s["snapshot"], "--out", str(tmp_path)]) == 0
+    assert (f"note: {meta}: a folder, not a trace's metadata, so the run before the snapshot "
+            "is not shown") in capsys.readouterr().err
