@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import stat
 from dataclasses import dataclass
 from pathlib import Path
@@ -192,6 +193,16 @@ def _damaged_name(name: str, n: int) -> str:
     return f"{stem}.{DAMAGED}{'' if n == 1 else f'-{n}'}.{suffix}"
 
 
+def _damaged_number(name: str, kept: str) -> int | None:
+    """The ``n`` of :func:`_damaged_name` that named ``kept`` after ``name``
+    (``summary.damaged-2.json``: 2); None for a name it never gives."""
+    stem, suffix = name.rsplit(".", 1)
+    found = re.fullmatch(rf"{re.escape(stem)}\.{DAMAGED}(?:-([0-9]+))?\.{re.escape(suffix)}",
+                         kept)
+    n = int(found[1] or 1) if found else None
+    return n if n is not None and _damaged_name(name, n) == kept else None
+
+
 @dataclass(frozen=True)
 class KeptSummary:
     """A damaged summary kept aside: its seed, where it is now, what is wrong with it, and
@@ -313,7 +324,8 @@ class SweepFolder:
 
     def damaged_kept(self) -> list[KeptSummary]:
         """Every damaged summary kept aside in this sweep's run folders (by this resume or
-        an earlier one), by seed, as the report lists them."""
+        an earlier one), by seed, as the report lists them, each with its run's trace files
+        kept beside it under its number (those of them that are there)."""
         out = []
         for seed in self.manifest.seeds:
             folder = self.runs_dir / str(seed)
@@ -322,7 +334,11 @@ class SweepFolder:
             for path in sorted(found, key=lambda p: (len(p.name), p.name)):
                 problem = _read_summary(path, seed)[1]
                 kept = problem if problem is not None else "(it now reads as a summary)"
-                out.append(KeptSummary(seed, path, kept))
+                n = _damaged_number(SUMMARY, path.name)
+                traces = () if n is None else tuple(
+                    t for t in (folder / _damaged_name(name, n) for name in TRACE_FILES)
+                    if os.path.lexists(t))
+                out.append(KeptSummary(seed, path, kept, traces))
         return out
 
     def check_resumable(self) -> None:

@@ -61,7 +61,10 @@ def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
     ]
     if kept := report.get("damaged_summaries_kept"):
         lines += ["Damaged summaries kept aside by a resume (each seed then ran again):", ""]
-        lines += [f"- `{k['file']}` (seed {k['seed']}): {k['problem']}" for k in kept]
+        lines += [f"- `{k['file']}` (seed {k['seed']}): {k['problem']}"
+                  + (f"; its run's traces beside it: "
+                     f"{', '.join(f'`{t}`' for t in k['traces'])}" if k.get("traces") else "")
+                  for k in kept]
         lines.append("")
     if report["varied_uncertainties"]:
         lines += ["Uncertainties overridden for this sweep (`--vary`):", ""]

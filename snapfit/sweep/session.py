@@ -194,7 +194,9 @@ class SweepSession:
             "episodes_per_min": round(60.0 * ran / wall_s, 2) if ran and wall_s > 0 else None,
             "damaged_summaries_kept": [
                 {"seed": k.seed, "file": str(k.path.relative_to(self.folder.root)),
-                 "problem": k.problem} for k in self.folder.damaged_kept()],
+                 "problem": k.problem,
+                 "traces": [str(t.relative_to(self.folder.root)) for t in k.traces]}
+                for k in self.folder.damaged_kept()],
             **body,
         }
         plots = write_plots(report, self.folder.root)

@@ -539,6 +539,36 @@ def test_resume_keeps_a_damaged_runs_traces_aside_with_its_summary(
     assert summary_of(folder, 0)["seed"] == 0
     assert (run / "trace.csv").read_text().startswith("time_s,")
     assert json.loads((run / "trace.json").read_text())["format"] == "snapfit-trace"
+    # Both reports listed the kept summary but not its kept traces: now beside it (a new
+    # key, traces; the lone trace.damaged.csv is no kept summary's).
+    [kept] = report_of(folder)["damaged_summaries_kept"]
+    assert kept["file"] == "runs/0/summary.damaged-2.json"
+    assert kept["traces"] == ["runs/0/trace.damaged-2.csv", "runs/0/trace.damaged-2.json"]
+    md = (folder / "report.md").read_text(encoding="utf-8")
+    assert ("- `runs/0/summary.damaged-2.json` (seed 0): not JSON (Expecting property name "
+            "enclosed in double quotes: line 1 column 2 (char 1)); its run's traces beside "
+            "it: `runs/0/trace.damaged-2.csv`, `runs/0/trace.damaged-2.json`\n") in md
+
+
+def test_the_kept_traces_listed_are_those_under_their_summarys_number(
+        tmp_path: Path) -> None:
+    """damaged_kept pairs a kept summary with the kept trace files of its number that are
+    there (summary.damaged.json has only trace.damaged.json; -2 both); a name a resume never
+    gives (summary.damaged-old.json, a hand's) is listed with none."""
+    from snapfit.sweep.folder import SweepFolder
+
+    folder = _hand_made_sweep(tmp_path / "sweep", traces=True, edits={"seeds": [0]})
+    run = folder / "runs" / "0"
+    run.mkdir()
+    for name in ("summary.damaged.json", "trace.damaged.json", "summary.damaged-2.json",
+                 "trace.damaged-2.csv", "trace.damaged-2.json", "summary.damaged-old.json",
+                 "trace.damaged-old.csv", "trace.damaged-3.csv"):
+        (run / name).write_text("{")
+    kept = SweepFolder.open(folder).damaged_kept()
+    assert [(k.path.name, [t.name for t in k.traces]) for k in kept] == [
+        ("summary.damaged.json", ["trace.damaged.json"]),
+        ("summary.damaged-2.json", ["trace.damaged-2.csv", "trace.damaged-2.json"]),
+        ("summary.damaged-old.json", [])]
 
 
 def test_a_trace_that_cannot_be_kept_aside_stops_the_resume_before_any_seed_runs(
@@ -598,11 +628,13 @@ def test_resume_keeps_a_damaged_summary_aside_and_runs_its_seed_again(
     assert summary_of(folder, 0)["seed"] == 0
     report = report_of(folder)
     assert report["runs"] == 1 and report["missing_seeds"] == []
-    assert [(k["file"], k["problem"][:8]) for k in report["damaged_summaries_kept"]] == [
-        ("runs/0/summary.damaged.json", "not a ru"), ("runs/0/summary.damaged-2.json",
-                                                     "not JSON")]
+    assert [(k["file"], k["problem"][:8], k["traces"])
+            for k in report["damaged_summaries_kept"]] == [
+        ("runs/0/summary.damaged.json", "not a ru", []),
+        ("runs/0/summary.damaged-2.json", "not JSON", [])]
     md = (folder / "report.md").read_text(encoding="utf-8")
     assert "- `runs/0/summary.damaged-2.json` (seed 0): not JSON (" in md
+    assert "traces beside it" not in md  # a sweep without --traces kept none
 
 
 def test_a_sweep_of_a_relative_task_file_resumes_from_another_folder_and_copied(
