@@ -239,26 +239,38 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
     ``text[at]`` is no such sign, or stands where no unit is (after no number, unit, ``/``,
     ``*`` or ``(``; a power after no unit or ``)``; ``in_unit``: ``text`` is a unit's text,
     where every place is). The error's offset is the sign's: ``at``, or for a ``^`` at
-    ``text[at]`` the minus sign after it (``s^−1``), where the caller's reader stopped."""
+    ``text[at]`` the sign of the power after it (``s^−1``, ``m^²``), where the caller's
+    reader stopped. Blanks may stand on either side of a product's sign (``N × m``)."""
     sign = text[at:at + 1]
-    if sign == "^":  # s^−1: the power's sign, after the caret and any blanks
-        power = at + 1 + len(text[at + 1:]) - len(text[at + 1:].lstrip(" \t"))
-        return _minus_sign(power) if text[power:power + 1] == _MINUS else None
+    before = text[:at].rstrip(" \t")
+    word = _WORD_BEFORE.search(before)
+    unit_before = word is not None and word.group() in UNITS
+    unit = word.group() if word is not None and unit_before else ""
+    if sign == "^":  # s^−1, m^²: the power's sign, after the caret and any blanks
+        power = _past_blanks(text, at + 1)
+        if text[power:power + 1] == _MINUS:
+            return _minus_sign(power)
+        if text[power:power + 1] in _SUPERSCRIPTS:
+            return _superscript(text, power, unit + "^",
+                                in_unit or unit_before or _unit_group_ends(before))
+        return None
     if sign == _MINUS:  # no place takes it: a number, a power or an operator
         return _minus_sign(at)
     if not sign or sign not in _MICRO + _DEGREE + _DOT + "".join(_SUPERSCRIPTS):
         return None
-    before = text[:at].rstrip(" \t")
-    word = _WORD_BEFORE.search(before)
-    unit_before = word is not None and word.group() in UNITS
     if sign in _SUPERSCRIPTS:
-        return _superscript(text, at, word.group() if word is not None and unit_before else "",
-                            in_unit or unit_before or _unit_group_ends(before))
+        return _superscript(text, at, unit, in_unit or unit_before or _unit_group_ends(before))
     if not (in_unit or unit_before or before[-1:].isdigit()
             or before.endswith((".", "/", "*", "("))):
         return None
-    letters = _LETTERS.match(text, at + 1)
+    # N × m: the unit after a product's sign and any blanks (after blanks only a unit: in
+    # 'N × gain' the sign may be meant as '*' between a quantity and a name); µm: the micro
+    # sign is the unit's first letter.
+    start = _past_blanks(text, at + 1) if sign in _DOT else at + 1
+    letters = _LETTERS.match(text, start)
     after = letters.group() if letters is not None else ""
+    if start > at + 1 and after not in UNITS:
+        after = ""
     if sign in _MICRO:
         written, ascii_text = sign + after, "u" + after
         if ascii_text in UNITS:
@@ -273,6 +285,11 @@ def non_ascii_sign(text: str, at: int, in_unit: bool = False) -> UnitError | Non
         return UnitError(f"'{word.group()}{sign}{after}' is written '{word.group()} {after}': "
                          "a product of units is a blank or '*'", at)
     return None
+
+
+def _past_blanks(text: str, at: int) -> int:
+    """The index of the first character at or after ``at`` that is no blank."""
+    return at + len(text[at:]) - len(text[at:].lstrip(" \t"))
 
 
 def _unit_group_ends(before: str) -> bool:
@@ -299,8 +316,9 @@ def _minus_sign(at: int) -> UnitError:
 
 def _superscript(text: str, at: int, unit: str, in_place: bool) -> UnitError | None:
     """:func:`non_ascii_sign` of the superscripts from ``text[at]`` (``²``, ``⁻¹``) after
-    ``unit`` (the unit symbol just before them, or ``""``); None where no unit is
-    (``in_place`` False: ``x²`` in a condition is no unit)."""
+    ``unit`` (the unit symbol just before them, with the ``^`` when one was written before
+    them, ``m^²``; or ``""``); None where no unit is (``in_place`` False: ``x²`` in a
+    condition is no unit)."""
     if not in_place:
         return None
     power = _POWER.match(text, at)
@@ -310,8 +328,8 @@ def _superscript(text: str, at: int, unit: str, in_place: bool) -> UnitError | N
     if not ascii_power.lstrip("-").isdigit():
         return UnitError(f"'{unit}{written}' is no power: a power of a unit is '^' and a "
                          "whole number ('m/s^2', 's^-1')", at)
-    return UnitError(f"'{unit}{written}' is written '{unit}^{ascii_power}': units are ASCII "
-                     "letters, and a power is '^' ('m/s^2', 's^-1')", at)
+    return UnitError(f"'{unit}{written}' is written '{unit.removesuffix('^')}^{ascii_power}': "
+                     "units are ASCII letters, and a power is '^' ('m/s^2', 's^-1')", at)
 
 
 def parse_unit(text: str, offset: int = 0) -> tuple[float, Dims]:

@@ -153,9 +153,21 @@ _SIGNS = [
               "('m/s^2', 's^-1')"),
     ("1 N/(mm s)²", "'²' is written '^2': units are ASCII letters, and a power is '^' "
                     "('m/s^2', 's^-1')"),
+    # The superscript after a '^' was "unexpected '^'": now at the superscript.
+    ("5 m^²", "'m^²' is written 'm^2': units are ASCII letters, and a power is '^' "
+              "('m/s^2', 's^-1')"),
+    ("5 mm/s ^ ²", "'s^²' is written 's^2': units are ASCII letters, and a power is '^' "
+                   "('m/s^2', 's^-1')"),
+    ("8 s^⁻¹", "'s^⁻¹' is written 's^-1': units are ASCII letters, and a power is '^' "
+               "('m/s^2', 's^-1')"),
+    ("1 N/(mm s)^²", "'^²' is written '^2': units are ASCII letters, and a power is '^' "
+                     "('m/s^2', 's^-1')"),
     # The other products, and a minus sign where a power's '-' goes.
     ("1 N×m", "'N×m' is written 'N m': a product of units is a blank or '*'"),
     ("1 N∙m", "'N∙m' is written 'N m': a product of units is a blank or '*'"),
+    # Blanks around the sign were "unexpected character '×'" after it: the same message.
+    ("1 N × m", "'N×m' is written 'N m': a product of units is a blank or '*'"),
+    ("1 N· m", "'N·m' is written 'N m': a product of units is a blank or '*'"),
     ("8 s^−1", "'−' (a minus sign) is written '-' in ASCII ('-5 mm', 's^-1', 'z - 2 mm')"),
 ]
 _SIGN_BASE = (ROOT / "tests" / "bad_tasks" / "warn_output_left_out_task.task").read_text()
@@ -197,6 +209,11 @@ def test_a_sign_where_no_unit_is_stays_an_unexpected_character() -> None:
                                          "    move z at -8 mm/s\n    free µx\n"),
                       "t.task", "task")
     assert e.value.diagnostics[0].message.startswith("unexpected character 'µ'; expected")
+    # '×' with blanks after it and a name, no unit, next: perhaps a '*' of a quantity and
+    # a name, not a product of units; the plain error, not "'N×Fz' is written 'N Fz'".
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", "Fz > 4 N × Fz"), "t.task", "task")
+    assert e.value.diagnostics[0].message.startswith("unexpected character '×'; expected")
 
 
 @pytest.mark.parametrize("where", ["task condition", "task quantity", "yaml condition",
@@ -225,18 +242,32 @@ def test_a_superscript_where_no_unit_is_stays_an_unexpected_character() -> None:
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", "Fz² > 4 N"), "t.task", "task")
     assert e.value.diagnostics[0].message.startswith("unexpected character '²'")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", "Fz^² > 4 N"), "t.task", "task")
+    assert e.value.diagnostics[0].message.startswith("unexpected character '^'")
     with pytest.raises(UnitError) as u:
         parse_quantity("8 s⁻")
     assert (u.value.message, u.value.offset) == (
         "'s⁻' is no power: a power of a unit is '^' and a whole number ('m/s^2', 's^-1')", 3)
 
 
-def test_a_param_on_the_command_line_says_the_ascii_unit_too() -> None:
-    """--param and --vary read their values with parse_quantity: the same message."""
+@pytest.mark.parametrize(("quantity", "says", "offset"), [
+    ("20 µm", "'µm' is written 'um': units are ASCII letters, 'u' for micro", 3),
+    ("20 N×m", "'N×m' is written 'N m': a product of units is a blank or '*'", 4),
+    ("20 N × m", "'N×m' is written 'N m': a product of units is a blank or '*'", 5),
+    ("20 m/s²", "'s²' is written 's^2': units are ASCII letters, and a power is '^' "
+                "('m/s^2', 's^-1')", 6),
+    ("20 m^²", "'m^²' is written 'm^2': units are ASCII letters, and a power is '^' "
+               "('m/s^2', 's^-1')", 5),
+])
+def test_a_param_on_the_command_line_says_the_ascii_unit_too(quantity: str, says: str,
+                                                              offset: int) -> None:
+    """--param and --vary read their values with parse_quantity: the same message, at the
+    sign ('20 m^²' and '20 N × m' were "unexpected '^' in unit" and "unexpected '×'")."""
     with pytest.raises(UnitError) as e:
-        parse_quantity("20 µm")
-    assert (e.value.message, e.value.offset) == (
-        "'µm' is written 'um': units are ASCII letters, 'u' for micro", 3)
+        parse_quantity(quantity)
+    assert (e.value.message, e.value.offset) == (says, offset)
+    assert not quantity[offset].isascii()
 
 
 @pytest.mark.parametrize("condition", ["abs(z)² > 4 mm", "(z + 1 mm)² > 4 mm"])
