@@ -11,20 +11,24 @@ from pathlib import Path
 import pytest
 
 import dsl
+import dsl.json_files
 from dsl.errors import TaskFileError
 from dsl.file_paths import beside_task, expanded
 from dsl.json_files import (
     JsonFileError,
+    JsonLineError,
     UnreadableFileError,
     non_finite,
     parse_json,
     read_json,
     read_json_file,
+    read_json_lines,
 )
 from dsl.observation_model import ObservationModelError
 from dsl.observation_model import load as load_observation_model
 from learn.approach import load_profiles
 from learn.snap_model import ModelError, SnapModel
+from tests.no_hang import within
 
 
 @pytest.mark.parametrize(("content", "says"), [
@@ -48,7 +52,7 @@ def test_a_pipe_or_a_device_is_never_read(tmp_path: Path) -> None:
     fifo = tmp_path / "m.json"
     os.mkfifo(fifo)
     for path in (fifo, Path("/dev/zero")):
-        with pytest.raises(JsonFileError, match="not a regular file"):
+        with within(10), pytest.raises(JsonFileError, match="not a regular file"):
             read_json(path)
     with pytest.raises(IsADirectoryError):
         read_json(tmp_path)
@@ -151,3 +155,54 @@ def test_every_model_reader_refuses_an_unreadable_file_in_the_same_words(
             read(path)
         assert info.value.path == str(path)
         assert info.value.reason == str(words.value), what
+
+
+def test_json_lines_refuse_a_file_as_a_json_file_is_refused(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """read_json_lines's file checks are read_json_file's, in its words: a pipe (refused
+    before it is opened, or the open would block for ever), a file larger than
+    MAX_JSON_BYTES, a folder, a file not there."""
+    fifo = tmp_path / "d.jsonl"
+    os.mkfifo(fifo)
+    big = tmp_path / "big.jsonl"
+    big.write_text('{"a": 1}\n' * 4)
+    monkeypatch.setattr(dsl.json_files, "MAX_JSON_BYTES", 20)
+    cases = [(fifo, "not a regular file (a pipe or a device is never read)"),
+             (big, "36 bytes, more than the 20 a JSON file may have"),
+             (tmp_path, "a folder, not a peg dataset"),
+             (tmp_path / "none.jsonl", "cannot read the peg dataset (No such file or directory)")]
+    for path, says in cases:
+        with within(10), pytest.raises(JsonFileError) as lines:
+            read_json_lines(path, "a peg dataset")
+        with within(10), pytest.raises(JsonFileError) as whole:
+            read_json_file(path, "a peg dataset")
+        assert str(lines.value) == str(whole.value) == says
+        assert type(lines.value) is type(whole.value)
+    with pytest.raises(UnreadableFileError, match=r"^make it first$"):
+        read_json_lines(tmp_path / "none.jsonl", "a peg dataset", missing="make it first")
+
+
+@pytest.mark.parametrize(("content", "line", "says"), [
+    (b'{"a": 1}\n\n{"b": \n', 3, "not JSON (Expecting value, column 7)"),
+    (b'{"a": 1}\n[1]\n{"b": 2}\n\xff{}\n', 4, "not UTF-8 text (byte 0xff at 0)"),
+    (b'{"a": 1}\n' + b"[" * 100_000 + b"]" * 100_000, 2,
+     "not JSON a reader can take: nested too deeply"),
+])
+def test_a_bad_json_line_is_named_by_its_number(content: bytes, line: int, says: str,
+                                                tmp_path: Path) -> None:
+    path = tmp_path / "d.jsonl"
+    path.write_bytes(content)
+    with pytest.raises(JsonLineError) as info:
+        read_json_lines(path, "a peg dataset")
+    assert (info.value.line, info.value.reason) == (line, says)
+    assert str(info.value) == f"line {line}: {says}"
+
+
+def test_json_lines_are_ended_by_a_newline_only(tmp_path: Path) -> None:
+    """Blank lines are skipped but counted; a CR is whitespace, before the newline or
+    between two tokens; U+2028 or U+0085 in a string does not end the line (str.splitlines
+    split there, and at a lone CR, and numbered every later line wrong)."""
+    path = tmp_path / "d.jsonl"
+    path.write_bytes('{"a": "x\u2028y\x85z"}\r\n\n  \n{"b":\r2}\n'.encode())
+    assert read_json_lines(path, "a peg dataset") == [(1, {"a": "x\u2028y\x85z"}),
+                                                      (4, {"b": 2})]
