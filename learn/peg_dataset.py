@@ -9,13 +9,14 @@ further line is one trial: ``{"element", "seed", "intended_state", "initial_stat
 are ignored. A row whose element never ran (``end_reason`` ``not_run``) or whose start the
 ground truth could not name (``initial_state`` null) is left out; a trial the safety limits
 stopped (``end_reason`` ``abort:...``) ends in :data:`ABORTED`. Every defect is a
-:class:`learn.errors.ModelError` whose path is ``FILE:LINE``. :func:`header_problem` is the
-one check of the header's format, version and keys: ``snapfit.prepare.dataset`` asks it too.
+:class:`learn.errors.ModelError` whose path is ``FILE:LINE``. :func:`read_lines` is the one
+reading of the file (a pipe, a file too large, a line that is not JSON refused as every
+JSON file's are: :mod:`dsl.json_files`) and of its header (:func:`header_problem`, the one
+check of its format, version and keys): ``snapfit.prepare.dataset`` reads through it too.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from dsl.json_files import refusal
+from dsl.json_files import JsonFileError, JsonLineError, read_json_lines
 from dsl.observation_model import FloatArray
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
@@ -117,30 +118,41 @@ def header_problem(head: object) -> str | None:
     return f"the header lacks {', '.join(missing)}" if missing else None
 
 
-def read_dataset(path: Path) -> Dataset:
-    """The dataset at ``path``, checked line by line."""
+@dataclass(frozen=True)
+class DatasetLines:
+    """A dataset file as :func:`read_lines` reads it: the header, checked, and each further
+    line's object with its line number, as written (a reader checks the rows it needs)."""
+
+    path: str
+    header: dict[str, Any]
+    header_line: int
+    channels: tuple[str, ...]
+    elements: tuple[Any, ...]
+    sample_period_s: float
+    rows: tuple[tuple[int, dict[str, Any]], ...]
+
+    def at(self, line: int) -> str:
+        """``FILE:LINE``, the place a refusal of a line names."""
+        return f"{self.path}:{line}"
+
+
+def read_lines(path: Path) -> DatasetLines:
+    """The one reading of a dataset file, for both its readers (:func:`read_dataset` and
+    ``snapfit.prepare.dataset``'s check of a file it wrote): the file refused as every JSON
+    file is (:func:`dsl.json_files.read_json_lines`: a folder, a pipe, a file too large, a
+    line that is not UTF-8 or not JSON, that line named), then the header
+    (:func:`header_problem`, and its channels, elements and sample period), then every row
+    that is not a JSON object. A :class:`ModelError` whose path is ``FILE:LINE`` where a
+    line is at fault."""
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as e:
-        raise ModelError(str(path), f"cannot be read ({e.strerror})") from None
-    except UnicodeDecodeError:
-        raise ModelError(str(path), "not UTF-8 text") from None
-    rows: list[tuple[int, dict[str, Any]]] = []
-    for number, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError as e:
-            raise ModelError(f"{path}:{number}", f"not JSON ({e.msg}, column {e.colno})") from None
-        except (ValueError, RecursionError) as e:  # 5,000 digits; nested too deeply
-            raise ModelError(f"{path}:{number}", str(refusal(e))) from None
-        if not isinstance(row, dict):
-            raise ModelError(f"{path}:{number}", "a line must be a JSON object")
-        rows.append((number, row))
-    if not rows:
+        lines = read_json_lines(path, "a peg dataset")
+    except JsonLineError as e:
+        raise ModelError(f"{path}:{e.line}", e.reason) from None
+    except JsonFileError as e:
+        raise ModelError(str(path), str(e)) from None
+    if not lines:
         raise ModelError(str(path), "empty: no header line")
-    number, head = rows[0]
+    number, head = lines[0]
     where = f"{path}:{number}"
     if (problem := header_problem(head)) is not None:
         raise ModelError(where, problem)
@@ -151,13 +163,26 @@ def read_dataset(path: Path) -> Dataset:
         raise ModelError(where, "'channels' must be a non-empty list of names")
     if not 0 < period < math.inf:  # NaN fails this too
         raise ModelError(where, "'sample_period_s' must be a finite number > 0")
-    trials = [_trial(row, f"{path}:{n}", channels, elements) for n, row in rows[1:]
+    for n, row in lines[1:]:
+        if not isinstance(row, dict):
+            raise ModelError(f"{path}:{n}", "a line must be a JSON object (a trial)")
+    return DatasetLines(str(path), head, number, channels, elements, period,
+                        tuple(lines[1:]))
+
+
+def read_dataset(path: Path) -> Dataset:
+    """The dataset at ``path`` (:func:`read_lines`), its trials checked line by line."""
+    lines = read_lines(path)
+    rows = lines.rows
+    trials = [_trial(row, lines.at(n), lines.channels, lines.elements) for n, row in rows
               if not _left_out(row)]
     if not trials:
         raise ModelError(str(path), "no trials after the header")
-    return Dataset(str(path), str(head["task"]), tuple(map(str, elements)), channels,
-                   period, _concept(head.get("initial_concept"), where), tuple(trials),
-                   len(rows) - 1 - len(trials))
+    head = lines.header
+    return Dataset(str(path), str(head["task"]), tuple(map(str, lines.elements)),
+                   lines.channels, lines.sample_period_s,
+                   _concept(head.get("initial_concept"), lines.at(lines.header_line)),
+                   tuple(trials), len(rows) - len(trials))
 
 
 def _left_out(row: dict[str, Any]) -> bool:

@@ -2,8 +2,9 @@
 
 The format (``snapfit.peg_dataset``, version 1) is documented in docs/peg_dataset.md; the
 ``learn observation`` command reads exactly these keys, so they do not change within a
-version (keys may be added). :func:`read_dataset` checks a file against it, its header by
-the check ``learn observation``'s reader makes (:func:`learn.peg_dataset.header_problem`).
+version (keys may be added). :func:`read_dataset` checks a file against it, read by the
+reader ``learn observation`` reads it with (:func:`learn.peg_dataset.read_lines`: the
+file, its lines and its header refused in the same words).
 """
 
 from __future__ import annotations
@@ -13,10 +14,10 @@ import os
 from pathlib import Path
 from typing import Any
 
-from dsl.json_files import JsonFileError, parse_json
+from learn.errors import ModelError
 from learn.peg_dataset import DATASET_FORMAT as FORMAT
 from learn.peg_dataset import DATASET_VERSION as VERSION
-from learn.peg_dataset import header_problem
+from learn.peg_dataset import read_lines
 from snapfit.errors import UsageError
 
 ROW_KEYS = ("element", "seed", "intended_state", "initial_state", "next_state", "end_reason",
@@ -41,29 +42,21 @@ def write_dataset(path: Path, header: dict[str, Any], rows: list[dict[str, Any]]
 
 
 def read_dataset(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-    """The header and the rows of a dataset file, checked against the format."""
+    """The header and the rows of a dataset file, checked against the format: read as
+    ``learn observation`` reads it (:func:`learn.peg_dataset.read_lines`: the same refusals
+    of the file, its lines and its header, in the same words), every row then holding
+    :data:`ROW_KEYS` and a series of each of the header's channels."""
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError) as e:
-        raise DatasetError(f"{path}: cannot read the dataset ({e})") from e
-    try:
-        items = [parse_json(line) for line in lines if line.strip()]
-    except JsonFileError as e:
-        raise DatasetError(f"{path}: not JSON lines ({e})") from e
-    if not items:
-        raise DatasetError(f"{path}: empty: no header line")
-    header = items[0]
-    if (problem := header_problem(header)) is not None:
-        first = next(n for n, line in enumerate(lines, start=1) if line.strip())
-        raise DatasetError(f"{path}:{first}: {problem}")
-    rows = items[1:]
-    for n, row in enumerate(rows, start=2):
-        if not isinstance(row, dict):
-            raise DatasetError(f"{path}:{n}: a row is a JSON object")
+        lines = read_lines(path)
+    except ModelError as e:
+        raise DatasetError(str(e)) from None
+    for n, row in lines.rows:
         lacks = [k for k in ROW_KEYS if k not in row]
         if lacks:
-            raise DatasetError(f"{path}:{n}: the row lacks {', '.join(lacks)}")
-        if set(row["series"]) != set(header["channels"]):
-            raise DatasetError(f"{path}:{n}: the series are {sorted(row['series'])}, the "
-                               f"header's channels {header['channels']}")
-    return header, rows
+            raise DatasetError(f"{lines.at(n)}: the row lacks {', '.join(lacks)}")
+        series = row["series"]
+        if not isinstance(series, dict) or set(series) != set(lines.channels):
+            shown = sorted(series) if isinstance(series, dict) else repr(series)[:60]
+            raise DatasetError(f"{lines.at(n)}: the series are {shown}, the header's "
+                               f"channels {list(lines.channels)}")
+    return lines.header, [row for _, row in lines.rows]

@@ -16,6 +16,7 @@ import dsl
 from dsl.observation_model import load
 from snapfit.cli import main
 from snapfit.design_command import tree_span
+from tests.no_hang import within
 
 DATA = Path(__file__).parent / "data" / "synthetic_peg_dataset.jsonl"
 TASK = Path(__file__).parents[2] / "tasks" / "peg_elements.task"  # declares all five
@@ -105,6 +106,19 @@ def test_a_bad_dataset_exits_2_naming_the_line(tmp_path: Path, capsys: pytest.Ca
     err = capsys.readouterr().err
     assert code == 2 and f"{bad}{says}" in err and "Traceback" not in err
     assert not (tmp_path / "m.json").exists()
+
+
+def test_a_dataset_that_is_a_pipe_exits_2_before_it_is_opened(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A FIFO given as the dataset blocked the read for ever (no writer comes)."""
+    fifo = tmp_path / "d.jsonl"
+    os.mkfifo(fifo)
+    with within(10):
+        code = main(["learn", "observation", "--from", str(fifo), "--out",
+                     str(tmp_path / "m.json")])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err
+    assert f"{fifo}: not a regular file (a pipe or a device is never read)" in err
 
 
 def test_learning_never_overwrites(model_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

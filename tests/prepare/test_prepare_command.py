@@ -9,12 +9,14 @@ runner's own truth summary read there.
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 from typing import Any
 
 import pytest
 
+import dsl.json_files
 from learn.errors import ModelError
 from learn.peg_dataset import HEADER_KEYS
 from learn.peg_dataset import read_dataset as learned_dataset
@@ -31,6 +33,7 @@ from snapfit.prepare.recipes import TRIAL_STATE
 from snapfit.prepare.session import header_text
 from snapfit.prepare.trial import TrialJob
 from snapfit.runner import compile_for_scene, run_episode
+from tests.no_hang import within
 from tests.paths import ROOT
 from tests.prepare.test_elements import PEG_TASK
 
@@ -156,6 +159,53 @@ def test_both_dataset_readers_refuse_a_header_in_the_same_words(
         learned_dataset(path)
     assert str(prepared.value) == f"{path}:1: {says}"
     assert (learned.value.path, learned.value.reason) == (f"{path}:1", says)
+
+
+def _dataset_file(tmp_path: Path, kind: str, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, str]:
+    """A dataset path of ``kind`` and the place (FILE or FILE:LINE) a refusal names."""
+    header = {"task": "t", "elements": ["Left"], "channels": ["Fy"], "sample_period_s": 0.005}
+    row = {"element": "Left", "seed": 1, "intended_state": "S1", "initial_state": "S1",
+           "next_state": "S1", "end_reason": "step", "duration_s": 1.0,
+           "series": {"Fy": [0.0]}}
+    path = write_dataset(tmp_path / "d.jsonl", header, [row, row])
+    if kind == "a pipe":
+        path.unlink()
+        os.mkfifo(path)
+    elif kind == "too large":
+        monkeypatch.setattr(dsl.json_files, "MAX_JSON_BYTES", path.stat().st_size - 1)
+    elif kind in ("a bad line", "not UTF-8", "a list"):
+        lines = path.read_bytes().split(b"\n")
+        lines.insert(1, b"")  # a blank line is counted: the bad one is line 4
+        lines[3] = {"a bad line": lines[3][:-1], "not UTF-8": b"\xff" + lines[3],
+                    "a list": b"[1, 2]"}[kind]
+        path.write_bytes(b"\n".join(lines))
+        return path, f"{path}:4"
+    return path, str(path)
+
+
+@pytest.mark.parametrize(("kind", "says"), [
+    ("a pipe", "not a regular file (a pipe or a device is never read)"),
+    ("too large", "{size:,} bytes, more than the {limit:,} a JSON file may have"),
+    ("a bad line", "not JSON (Expecting ',' delimiter, column "),
+    ("not UTF-8", "not UTF-8 text (byte 0xff at 0)"),
+    ("a list", "a line must be a JSON object (a trial)"),
+])
+def test_both_dataset_readers_refuse_a_file_as_every_json_file_is_refused(
+        tmp_path: Path, kind: str, says: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """prepare's reader neither refused a pipe (its read blocked for ever) nor a file too
+    large, and said "not JSON lines (...)" of a bad line without its number; both readers
+    now read the file through learn.peg_dataset.read_lines, whose file checks are
+    dsl.json_files.read_json_file's, and name the line at fault."""
+    path, where = _dataset_file(tmp_path, kind, monkeypatch)
+    if kind == "too large":
+        says = says.format(size=path.stat().st_size, limit=dsl.json_files.MAX_JSON_BYTES)
+    with within(10), pytest.raises(DatasetError) as prepared:
+        read_dataset(path)
+    with within(10), pytest.raises(ModelError) as learned:
+        learned_dataset(path)
+    assert str(prepared.value).startswith(f"{where}: {says}"), prepared.value
+    assert learned.value.path == where and learned.value.reason.startswith(says)
+    assert str(prepared.value) == str(learned.value)
 
 
 @pytest.mark.parametrize(("args", "message"), [
