@@ -20,10 +20,10 @@ import numpy as np
 
 from dsl import model as m
 from dsl.control_modes import VelocityMode
-from dsl.embedded import EmbeddedTask, kept_task_file
+from dsl.embedded import EmbeddedTask
 from dsl.expression_tree import Compare, Name, Neg, Num
-from dsl.json_files import JsonFileError, read_json_file
-from learn.errors import ApproachDataError
+from learn.errors import ApproachDataError, SweepManifestError
+from learn.sweep_manifest import MANIFEST, read_manifest
 from learn.traces import load_run
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
@@ -60,27 +60,15 @@ class Contacts:
 
 
 def sweep_request(sweep_dir: Path) -> EmbeddedTask:
-    """The sweep's task text and its file name, from its ``sweep.json`` (key ``source``,
-    where a refusal of the text is placed: the file it was read from may be fine)."""
-    path = sweep_dir / "sweep.json"
+    """The sweep's task text and its file name, from its ``sweep.json`` read by the one
+    reader of it (:func:`learn.sweep_manifest.read_manifest`, as ``sweep --resume`` reads
+    it: the same refusals in the same words); a refusal of the text is placed at the key
+    ``source`` (the file it was read from may be fine)."""
     try:
-        meta = read_json_file(path, "a sweep's request file", missing=(
-            "no such file, so not a sweep folder: give a folder that 'assembly-run sweep' made"))
-    except JsonFileError as e:
-        raise ApproachDataError(path, str(e)) from None
-    if not isinstance(meta, dict):
-        raise ApproachDataError(path, f"a {type(meta).__name__}, not a sweep's request file "
-                                "(a JSON object with the keys source and file)")
-    for key in ("source", "file"):
-        if key not in meta:
-            raise ApproachDataError(path, f"no key '{key}' (a sweep's request file has it)")
-        if not isinstance(meta[key], str):
-            raise ApproachDataError(path, f"{key}: not a text (got {type(meta[key]).__name__})")
-    cwd = meta.get("cwd", "")
-    if not isinstance(cwd, str):
-        raise ApproachDataError(path, f"cwd: not a text (got {type(cwd).__name__})")
-    return EmbeddedTask(meta["source"], kept_task_file(meta["file"], cwd), str(path),
-                        "source")
+        manifest = read_manifest(sweep_dir)
+    except SweepManifestError as e:
+        raise ApproachDataError(e.path, e.reason) from None
+    return manifest.task_text(sweep_dir / MANIFEST)
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:

@@ -23,3 +23,8 @@ class ApproachDataError(ModelError):
 
 class ApproachModelError(ModelError):
     """An approach model file cannot be used (unreadable, other format or version)."""
+
+
+class SweepManifestError(ModelError):
+    """A sweep folder's ``sweep.json`` cannot be read as its manifest (not there, not JSON,
+    another format or version, a key missing or of another type)."""

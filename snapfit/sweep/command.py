@@ -16,9 +16,9 @@ from typing import Any
 
 from dsl.json_files import finite
 from dsl.params import parse_overrides
+from learn.sweep_manifest import Manifest
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
-from snapfit.sweep.folder import Manifest
 from snapfit.sweep.pool import LocalPool, SweepPoolError
 from snapfit.sweep.report_md import disagreements, headline
 from snapfit.sweep.session import SweepSession

@@ -3,7 +3,8 @@
 Layout::
 
     <task>-sweep-<UTC time>/
-        sweep.json               what was asked: task text, seeds, overrides (versioned JSON)
+        sweep.json               what was asked: task text, seeds, overrides (versioned JSON;
+                                 read by learn.sweep_manifest, the one reader of it)
         runs/<seed>/summary.json each run's summary, written the moment the run finishes
         runs/<seed>/summary.damaged.json  a damaged summary a resume kept aside (-2, -3, ...)
         runs/<seed>/trace.csv    (+ trace.json) only with --traces
@@ -30,18 +31,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dsl.embedded import EmbeddedTask, kept_task_file
+from dsl.embedded import EmbeddedTask
 from dsl.json_files import JsonFileError, UnreadableFileError, read_json_file
-from dsl.versioned import is_version
+from learn.errors import SweepManifestError
 from learn.run_summary import summary_problem
+from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
 from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
 
-MANIFEST = "sweep.json"
 TRACE_FILES = ("trace.csv", "trace.json")
 """What a run of a sweep with ``--traces`` writes beside its summary."""
-MANIFEST_FORMAT = "snapfit-sweep"
-MANIFEST_VERSION = 1
 SUMMARY = "summary.json"
 DAMAGED = "damaged"
 """The word in the name of a file a resume kept aside (:func:`_damaged_name`)."""
@@ -49,100 +48,6 @@ DAMAGED = "damaged"
 
 class SweepFolderError(UsageError):
     """``--resume DIR`` is not a sweep folder, or its manifest cannot be read."""
-
-
-@dataclass(frozen=True)
-class Manifest:
-    """What a sweep was asked to do: enough to resume it without the original command."""
-
-    task: str
-    file: str
-    source: str
-    seeds: tuple[int, ...]
-    vary: tuple[tuple[str, str], ...]
-    traces: bool
-    params: tuple[tuple[str, str], ...] = ()
-    """``--param NAME=VALUE`` overrides, as (name, value text) pairs."""
-    misclassify: float = 0.0
-    """``--misclassify P``: a tree's label-swap probability (absent in older manifests)."""
-    replan: bool = True
-    """False with ``--no-replan`` (absent in older manifests: True)."""
-    cwd: str = ""
-    """The working folder ``file`` was typed in, absolute (absent in older manifests)."""
-
-    @property
-    def task_file(self) -> str:
-        """Where the text is read as from (:func:`dsl.embedded.kept_task_file`)."""
-        return kept_task_file(self.file, self.cwd)
-
-    def to_json(self) -> dict[str, Any]:
-        return {"format": MANIFEST_FORMAT, "version": MANIFEST_VERSION, "task": self.task,
-                "file": self.file, "seeds": list(self.seeds),
-                "vary": {k: v for k, v in self.vary}, "traces": self.traces,
-                "params": {k: v for k, v in self.params},
-                "misclassify": self.misclassify, "replan": self.replan,
-                "cwd": self.cwd, "source": self.source}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any], where: Path) -> Manifest:
-        """The manifest in ``data`` (the parsed ``where``); a :class:`SweepFolderError`
-        naming ``where`` and the key when a key is missing or of another type (a hand edit:
-        ``"seeds": "0"`` ran seed 0 and ``"traces": "no"`` kept traces)."""
-        if data.get("format") != MANIFEST_FORMAT or \
-                not is_version(data.get("version"), MANIFEST_VERSION):
-            raise SweepFolderError(f"{where}: not a {MANIFEST_FORMAT} manifest of version "
-                                   f"{MANIFEST_VERSION}")
-        seeds = _key(data, "seeds", where, list, "a list of whole numbers")
-        if not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
-            raise _bad_key(where, "seeds", "a list of whole numbers", seeds)
-        misclassify = _key(data, "misclassify", where, int | float, "a probability from 0 to 1",
-                           0.0)
-        if isinstance(misclassify, bool) or not 0.0 <= misclassify <= 1.0:
-            raise _bad_key(where, "misclassify", "a probability from 0 to 1", misclassify)
-        return cls(task=_key(data, "task", where, str, "a text"),
-                   file=_key(data, "file", where, str, "a text"),
-                   source=_key(data, "source", where, str, "a text"),
-                   seeds=tuple(seeds), vary=_texts(data, "vary", where),
-                   traces=_key(data, "traces", where, bool, "true or false"),
-                   params=_texts(data, "params", where, {}),
-                   misclassify=float(misclassify),
-                   replan=_key(data, "replan", where, bool, "true or false", True),
-                   cwd=_key(data, "cwd", where, str, "a text", ""))
-
-
-_MISSING = object()
-
-
-def _bad_key(where: Path, key: str, wanted: str, value: Any) -> SweepFolderError:
-    shown = repr(value)
-    shown = shown if len(shown) <= 60 else shown[:57] + "..."
-    return SweepFolderError(f"{where}: {key}: not {wanted} (got {shown}); the manifest is "
-                            "the sweep's own record: undo the edit, or start a new sweep")
-
-
-def _key(data: dict[str, Any], key: str, where: Path, kind: Any, wanted: str,
-         default: Any = _MISSING) -> Any:
-    """``data[key]`` if it is a ``kind`` (``default`` where the key is absent and a default
-    is given: a key older manifests lack)."""
-    if key not in data:
-        if default is _MISSING:
-            raise SweepFolderError(f"{where}: no key '{key}' (a sweep's manifest has it); "
-                                   "give a folder that 'assembly-run sweep' made")
-        return default
-    value = data[key]
-    if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
-        raise _bad_key(where, key, wanted, value)
-    return value
-
-
-def _texts(data: dict[str, Any], key: str, where: Path,
-           default: Any = _MISSING) -> tuple[tuple[str, str], ...]:
-    """``data[key]``: an object of texts (``vary``, ``params``) as (name, text) pairs."""
-    value = _key(data, key, where, dict, "an object of name: text", default)
-    for name, text in value.items():
-        if not isinstance(text, str):
-            raise _bad_key(where, f"{key}.{name}", "a text", text)
-    return tuple(value.items())
 
 
 def _unreplaceable(path: Path, readable: bool) -> str | None:
@@ -239,8 +144,7 @@ class SweepFolder:
     def task_text(self) -> EmbeddedTask:
         """The task text the sweep runs, where it is kept: a refusal of it names this
         folder's manifest and its key ``source``, not the task file it was read from."""
-        return EmbeddedTask(self.manifest.source, self.manifest.task_file,
-                            str(self.manifest_path), "source")
+        return self.manifest.task_text(self.manifest_path)
 
     @classmethod
     def create(cls, parent: Path, manifest: Manifest) -> SweepFolder:
@@ -252,18 +156,12 @@ class SweepFolder:
 
     @classmethod
     def open(cls, root: Path) -> SweepFolder:
-        """An existing sweep folder (``--resume``)."""
-        path = root / MANIFEST
-        if not path.is_file():
-            raise SweepFolderError(f"--resume {root}: no {MANIFEST} there; give a folder that "
-                                   "'assembly-run sweep' made")
+        """An existing sweep folder (``--resume``): its manifest read by the one reader of
+        it (:func:`learn.sweep_manifest.read_manifest`), a refusal in its words."""
         try:
-            data = read_json_file(path, "a sweep manifest")
-        except JsonFileError as e:
-            raise SweepFolderError(f"{path}: {e}") from None
-        if not isinstance(data, dict):
-            raise SweepFolderError(f"{path}: not a {MANIFEST_FORMAT} manifest")
-        return cls(root, Manifest.from_json(data, path))
+            return cls(root, read_manifest(root))
+        except SweepManifestError as e:
+            raise SweepFolderError(str(e)) from None
 
     def write_summary(self, summary: dict[str, Any]) -> Path:
         """Store one finished run's summary (atomically) and return its path."""

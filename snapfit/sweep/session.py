@@ -21,11 +21,12 @@ from dsl.errors import TaskFileError
 from dsl.json_files import finite
 from dsl.model import Task
 from dsl.params import ParamError
+from learn.sweep_manifest import Manifest
 from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
-from snapfit.sweep.folder import SUMMARY, Manifest, SweepFolder, SweepFolderError
+from snapfit.sweep.folder import SUMMARY, SweepFolder, SweepFolderError
 from snapfit.sweep.job import SweepJob, compiled_task
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool

@@ -39,6 +39,7 @@ from learn.approach import (
 from learn.approach_data import extract_contacts, impact_force, sweep_request
 from learn.approach_task import apply_profiles
 from learn.errors import ApproachDataError, ModelError
+from learn.sweep_manifest import Manifest
 from tests.paths import TASKS
 
 TASK = TASKS / "estop_button.task"
@@ -86,9 +87,11 @@ def _write_run(folder: Path, seed: int, y_contact: float, step_n: float) -> None
 def sweep(tmp_path: Path) -> Path:
     folder = tmp_path / "estop_button-sweep-x"
     folder.mkdir()
-    meta = {"format": "snapfit-sweep", "version": 1, "task": "estop_button",
-            "file": "tasks/estop_button.task", "seeds": [r[0] for r in RUNS],
-            "source": TASK.read_text()}
+    # As `sweep` writes it (it lacked vary and traces, which the one reader of sweep.json,
+    # learn.sweep_manifest, requires as `sweep --resume` always did).
+    meta = Manifest(task="estop_button", file="tasks/estop_button.task",
+                    source=TASK.read_text(), seeds=tuple(r[0] for r in RUNS), vary=(),
+                    traces=True).to_json()
     (folder / "sweep.json").write_text(json.dumps(meta))
     for seed, y, step in RUNS:
         _write_run(folder, seed, y, step)
@@ -297,22 +300,33 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
             "that 'assembly-run sweep' made") in capsys.readouterr().err
 
 
-@pytest.mark.parametrize(("content", "says"), [
+@pytest.mark.parametrize(("edit", "says"), [
     ("{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2 "
           "(char 1))"),
-    ("[]", "a list, not a sweep's request file (a JSON object with the keys source and file)"),
-    ('{"file": "t.task"}', "no key 'source' (a sweep's request file has it)"),
-    ('{"source": "x", "file": 3}', "file: not a text (got int)"),
+    ("[]", "not a snapfit-sweep manifest"),
+    ('{"file": "t.task"}', "not a snapfit-sweep manifest of version 1"),
+    ({"source": None}, "no key 'source' (a sweep's manifest has it); give a folder that "
+                       "'assembly-run sweep' made"),
+    ({"file": 3}, "file: not a text (got 3); the manifest is the sweep's own record: undo "
+                  "the edit, or start a new sweep"),
 ])
-def test_a_damaged_sweep_json_is_named_in_words(content: str, says: str, tmp_path: Path) -> None:
+def test_a_damaged_sweep_json_is_named_in_words(edit: str | dict[str, Any], says: str,
+                                                sweep: Path) -> None:
     """The request file's refusal is dsl.json_files.read_json_file's, as every JSON file's,
     and each defect says what the file should hold: it was "not a sweep folder's request
     file ([Errno 2] No such file or directory: '<the path again>')", and "('source')" for a
-    missing key."""
-    (tmp_path / "sweep.json").write_text(content)
+    missing key. It is read by learn.sweep_manifest, as `sweep --resume` reads it, in its
+    words (it said "a list, not a sweep's request file" where the resume said "not a
+    snapfit-sweep manifest", and took a file of another format)."""
+    path = sweep / "sweep.json"
+    if isinstance(edit, str):
+        path.write_text(edit)
+    else:
+        meta = {**json.loads(path.read_text()), **edit}
+        path.write_text(json.dumps({k: v for k, v in meta.items() if v is not None}))
     with pytest.raises(ApproachDataError) as info:
-        sweep_request(tmp_path)
-    assert info.value.path == str(tmp_path / "sweep.json") and info.value.reason == says
+        sweep_request(sweep)
+    assert info.value.path == str(path) and info.value.reason == says
 
 
 def test_a_refusal_of_the_sweeps_task_text_names_sweep_json_not_the_task_file(
