@@ -16,6 +16,7 @@ from typing import Any
 
 from dsl.embedded import EmbeddedTask, kept_task_file
 from dsl.json_files import JsonFileError, read_json_file
+from dsl.key_paths import key_path
 from dsl.versioned import is_version
 from learn.errors import SweepManifestError
 
@@ -140,7 +141,7 @@ def _texts(data: dict[str, Any], key: str, where: Path | str,
     value = _key(data, key, where, dict, "an object of name: text", default)
     for name, text in value.items():
         if not isinstance(text, str):
-            raise _bad_key(where, f"{key}.{name}", "a text", text)
+            raise _bad_key(where, key_path(key, name), "a text", text)
     return tuple(value.items())
 
 

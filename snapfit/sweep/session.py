@@ -19,6 +19,7 @@ from typing import Any
 import dsl
 from dsl.errors import TaskFileError
 from dsl.json_files import finite
+from dsl.key_paths import key_path
 from dsl.model import Task
 from dsl.params import ParamError
 from learn.sweep_manifest import Manifest
@@ -62,9 +63,9 @@ def _stored_task(folder: SweepFolder) -> Task:
     except ParamError as e:
         # The override as the manifest keeps it, at its key params.NAME (its diagnostic
         # says "--param NAME=TEXT", which the resuming command did not give).
-        raise SweepFolderError(f"{where}: params.{e.name}: {e.reason} (the manifest keeps "
-                               "the sweep's --param overrides: undo the edit, or start a new "
-                               "sweep)") from e
+        raise SweepFolderError(f"{where}: {key_path('params', e.name)}: {e.reason} (the "
+                               "manifest keeps the sweep's --param overrides: undo the edit, "
+                               "or start a new sweep)") from e
     vary_of(m.vary, task, str(where))
     return task
 

@@ -16,6 +16,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from dsl.errors import validation_words
+from dsl.key_paths import key_path
 from dsl.model import Task
 from dsl.name_suggestions import did_you_mean
 from dsl.scene_spec import Distribution
@@ -85,10 +86,11 @@ def parse_vary(items: list[str], task: Task) -> dict[str, Distribution]:
 
 def vary_where(name: str, manifest: str | None = None) -> str:
     """Where an override came from, as messages name it: ``--vary NAME`` on the command
-    line, ``MANIFEST: vary.NAME`` for the one a sweep folder's ``sweep.json`` holds."""
+    line, ``MANIFEST: vary.NAME`` for the one a sweep folder's ``sweep.json`` holds (its
+    key path, :func:`dsl.key_paths.key_path`: ``vary['a b']``)."""
     if manifest is None:
         return f"--vary {name}"
-    return f"{manifest}: vary.{name}" if name.isidentifier() else f"{manifest}: vary[{name!r}]"
+    return f"{manifest}: {key_path('vary', name)}"
 
 
 def vary_of(pairs: tuple[tuple[str, str], ...], task: Task,

@@ -365,6 +365,12 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("vary", ["z_u"], "vary: not an object of name: text (got ['z_u'])"),
     ("params", {"contact_force": "3 mm"}, "params.contact_force: 'contact_force' is a "
                                           "force [N], got a length [mm]"),
+    # A key that is no plain word, as dsl.key_paths words it (it read "params.a b", and
+    # "vary[\"it's\"]" in the vary section's own quoting).
+    ("vary", {"a b": "3 mm"}, "vary['a b']: the task declares no uncertainty 'a b'; "),
+    ("vary", {"it's": 3}, "vary['it\\'s']: not a text (got 3)"),
+    ("params", {"a b": 3}, "params['a b']: not a text (got 3)"),
+    ("params", {"a.b": "3 N"}, "params['a.b']: unknown parameter 'a.b'; "),
     ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
     ("traces", "no", "traces: not true or false (got 'no')"),
     ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
@@ -396,6 +402,9 @@ def test_resume_names_the_manifest_key_of_a_hand_edit(
     ({"contact_force": "1:2 N"}, "params.contact_force: unexpected ':' in unit ':2 N'"),
     ({"contact_force": "1e400 N"}, "params.contact_force: 1e400 N is out of range; a "
                                    "parameter value is a finite number"),
+    # Not a plain word: quoted, as dsl.key_paths words a key path (it read "params.a b").
+    ({"a b": "3 N"}, "params['a b']: unknown parameter 'a b'; parameters are contact_force, "
+                     "contact_gain, level_speed, push_force, lean_torque"),
 ])
 def test_resume_words_a_kept_override_at_its_key_from_the_error_fields(
         params: dict[str, str], words: str, tmp_path: Path) -> None:
