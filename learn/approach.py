@@ -25,7 +25,8 @@ press at the known slow speed ``v_s``, whose raw force step ``F_s`` gives
 ``k = (F_s / v_s)^2 / m_eff`` (the largest step seen is used, the stiffest contact).
 
 The model is versioned JSON (``FORMAT``, ``VERSION``): the fitted numbers and their
-provenance (sweep folder, seeds, the task's hash). :func:`load_model` refuses another
+provenance (sweep folder, seeds, the task's hash, the sweep's ``--param`` overrides).
+:func:`load_model` refuses another
 format or version, and a key that is none of :data:`MODEL_KEYS` (or, in ``settings``, of
 :data:`SETTINGS_KEYS`; in a profile, of :class:`Profile`'s fields), as the observation
 model refuses one: a misspelt key would otherwise be read as absent, silently.
@@ -48,7 +49,7 @@ import numpy as np
 from dsl.name_suggestions import unknown_key
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
-from learn.approach_data import Contacts, extract_contacts, sweep_request
+from learn.approach_data import Contacts, extract_contacts
 from learn.errors import ApproachModelError
 
 FORMAT = "snapfit-approach-model"
@@ -157,7 +158,8 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     is a velocity move ending on a force too, but it starts in contact and is no approach.
     """
     root = Path(sweep_dir)
-    task, contacts, seeds = extract_contacts(root)
+    ran, contacts, seeds = extract_contacts(root)
+    task = ran.task
     if searches is not None:
         known = {c.search.state for c in contacts}
         unknown = [s for s in searches if s not in known]
@@ -166,7 +168,6 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
                                            f"{', '.join(unknown)} (its searches: "
                                            f"{', '.join(sorted(known))})")
         contacts = [c for c in contacts if c.search.state in searches]
-    request = sweep_request(root)
     timing = GuardTiming(task.robot.control_period_s, task.scene.sensor.filter_window_s,
                          detection_s, max_decel_m_s2)
     max_force = task.robot.limits.max_force_n
@@ -179,9 +180,10 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         raise ApproachModelError(root, "no guarded search made contact in two or more runs")
     return {
         "format": FORMAT, "version": VERSION,
-        "task": task.task, "task_file": request.file,
-        "task_sha256": task_hash(request.text),
+        "task": task.task, "task_file": ran.text.file,
+        "task_sha256": task_hash(ran.text.text),
         "sweep": os.path.abspath(root), "seeds": seeds,  # found again from any folder
+        "params": ran.params,  # the runs' --param overrides, which the fit used
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
                      "speed_factor": speed_factor,
                      "effective_mass_kg": m_eff_kg, "max_force_n": max_force,
@@ -191,8 +193,9 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
 
 
 MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "sweep", "seeds",
-              "settings", "profiles")
-"""The keys of a model file, as :func:`learn_approach` writes them; no other is read."""
+              "params", "settings", "profiles")
+"""The keys of a model file, as :func:`learn_approach` writes them; no other is read
+(``params``, the training sweep's ``--param`` overrides, is absent in older models: none)."""
 SETTINGS_KEYS = ("searches", "k_sigma", "speed_factor", "effective_mass_kg", "max_force_n",
                  *(f.name for f in dataclasses.fields(GuardTiming)), "delay_s")
 """The keys of a model's ``settings``: what it was fitted with, and the guard's timing."""
@@ -222,6 +225,10 @@ def load_model(path: Path | str) -> dict[str, Any]:
     if not isinstance(settings, dict):
         raise ApproachModelError(path, "settings: must be an object (what the model was "
                                  f"fitted with: {', '.join(SETTINGS_KEYS)})")
+    params = model.get("params", {})
+    if not isinstance(params, dict) or not all(isinstance(v, str) for v in params.values()):
+        raise ApproachModelError(path, "params: must be an object of name: value text (the "
+                                 "training sweep's --param overrides; {} for none)")
     problem = (_unknown_key(model, MODEL_KEYS, "", "an approach model")
                or _unknown_key(settings, SETTINGS_KEYS, "settings", "the settings"))
     if problem is not None:

@@ -22,8 +22,10 @@ from dsl import model as m
 from dsl.control_modes import VelocityMode
 from dsl.embedded import EmbeddedTask
 from dsl.expression_tree import Compare, Name, Neg, Num
+from dsl.key_paths import key_path
+from dsl.params import ParamError
 from learn.errors import ApproachDataError, SweepManifestError
-from learn.sweep_manifest import MANIFEST, read_manifest
+from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
 from learn.traces import load_run
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
@@ -64,11 +66,40 @@ def sweep_request(sweep_dir: Path) -> EmbeddedTask:
     reader of it (:func:`learn.sweep_manifest.read_manifest`, as ``sweep --resume`` reads
     it: the same refusals in the same words); a refusal of the text is placed at the key
     ``source`` (the file it was read from may be fine)."""
+    return _manifest(sweep_dir).task_text(sweep_dir / MANIFEST)
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    """The task a sweep's runs ran: its kept text, the sweep's ``--param`` overrides
+    (name -> value text, as ``sweep.json`` keeps them) and the task read with them."""
+
+    text: EmbeddedTask
+    params: dict[str, str]
+    task: m.Task
+
+
+def sweep_task(sweep_dir: Path) -> SweepTask:
+    """The task the sweep's runs ran, its ``--param`` overrides applied: a speed or a force
+    limit the runs were given is the one a fit of them must use, not the text's declared
+    one. An override the task refuses (a hand edit) names ``sweep.json``'s key, as
+    ``sweep --resume`` does."""
+    manifest = _manifest(sweep_dir)
+    where = sweep_dir / MANIFEST
+    text, params = manifest.task_text(where), dict(manifest.params)
     try:
-        manifest = read_manifest(sweep_dir)
+        task = text.load(params)[0]
+    except ParamError as e:
+        raise ApproachDataError(where, f"{key_path('params', e.name)}: {e.reason} (the "
+                                       "manifest keeps the sweep's --param overrides)") from None
+    return SweepTask(text, params, task)
+
+
+def _manifest(sweep_dir: Path) -> Manifest:
+    try:
+        return read_manifest(sweep_dir)
     except SweepManifestError as e:
         raise ApproachDataError(e.path, e.reason) from None
-    return manifest.task_text(sweep_dir / MANIFEST)
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:
@@ -116,10 +147,12 @@ def impact_force(raw: np.ndarray, window: int = IMPACT_WINDOW_TICKS) -> float | 
     return float(dev[i:i + window].max())
 
 
-def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], list[int]]:
-    """The sweep's task, each search's contact points, and the seeds read (sorted)."""
+def extract_contacts(sweep_dir: Path | str) -> tuple[SweepTask, list[Contacts], list[int]]:
+    """The sweep's task (:func:`sweep_task`), each search's contact points, and the seeds
+    read (sorted)."""
     root = Path(sweep_dir)
-    task = sweep_request(root).load()[0]
+    ran = sweep_task(root)
+    task = ran.task
     searches = searches_of(task)
     if not searches:
         raise ApproachDataError(root, "the sweep's task has no guarded search "
@@ -161,15 +194,17 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[m.Task, list[Contacts], lis
                     c.impacts.append(f)
     if not seeds:
         raise ApproachDataError(root, "no run summaries under runs/")
-    return task, [contacts[s.state] for s in searches], seeds
+    return ran, [contacts[s.state] for s in searches], seeds
 
 
 __all__ = [
     "ApproachDataError",
     "Contacts",
     "Search",
+    "SweepTask",
     "extract_contacts",
     "impact_force",
     "searches_of",
     "sweep_request",
+    "sweep_task",
 ]

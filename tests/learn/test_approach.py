@@ -37,7 +37,7 @@ from learn.approach import (
     stopping_distance_m,
 )
 from learn.approach_data import extract_contacts, impact_force, sweep_request
-from learn.approach_task import apply_profiles
+from learn.approach_task import apply_profiles, header
 from learn.errors import ApproachDataError, ModelError
 from learn.sweep_manifest import Manifest
 from tests.paths import TASKS
@@ -185,7 +185,7 @@ def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
 @pytest.mark.parametrize(("edit", "says"), [
     (lambda m: m.update(k_sigma=2.0),
      "k_sigma: unknown key 'k_sigma'; the keys of an approach model are format, version, "
-     "task, task_file, task_sha256, sweep, seeds, settings, profiles"),
+     "task, task_file, task_sha256, sweep, seeds, params, settings, profiles"),
     (lambda m: m["settings"].update(k_sigam=3.0),
      "settings.k_sigam: unknown key 'k_sigam' (did you mean 'k_sigma'?); the keys of the "
      "settings are searches, k_sigma, speed_factor, effective_mass_kg, max_force_n, "
@@ -475,3 +475,50 @@ def test_learn_approach_never_writes_one_path_twice_nor_a_model_a_task_cannot_ta
     err = capsys.readouterr().err
     assert f"--task {peg}: " in err and "nothing was written" in err
     assert not out.exists() and not task.exists()
+
+
+def _sweep_with_params(sweep: Path, params: dict[str, str]) -> Path:
+    """``sweep`` with its task's y_search speed a parameter, run with ``params``."""
+    source = TASK.read_text().replace(
+        "param level_speed", "param y_speed = -12 mm/s\nparam level_speed", 1).replace(
+        "    move y at -12 mm/s\n", "    move y at y_speed\n", 1)
+    meta = Manifest(task="estop_button", file="tasks/estop_button.task", source=source,
+                    seeds=tuple(r[0] for r in RUNS), vary=(), traces=True,
+                    params=tuple(params.items())).to_json()
+    (sweep / "sweep.json").write_text(json.dumps(meta))
+    return sweep
+
+
+def test_the_fit_uses_the_sweeps_param_overrides_and_the_model_records_them(
+        sweep: Path) -> None:
+    """A sweep run with --param y_speed=-10 mm/s ran its y search at 10 mm/s: the fit's slow
+    speed is that one, not the text's declared 12 mm/s, and the model and the task header
+    name the override (the declared text alone would not make the runs again)."""
+    _sweep_with_params(sweep, {"y_speed": "-10 mm/s"})
+    ran, contacts, _ = extract_contacts(sweep)
+    assert ran.params == {"y_speed": "-10 mm/s"}
+    y = next(c for c in contacts if c.search.state == "y_search")
+    assert y.search.speed_m_s == pytest.approx(-0.010)
+    model = learn_approach(sweep, m_eff_kg=4.0, searches=["y_search"])
+    assert model["params"] == {"y_speed": "-10 mm/s"}
+    assert model["profiles"]["y_search"]["slow_speed"] == pytest.approx(-0.010)
+    assert "--param 'y_speed=-10 mm/s')." in header("m.json", "cmd", model)
+    assert "--param" not in header("m.json", "cmd", {**model, "params": {}})
+
+
+def test_an_override_the_task_refuses_names_the_manifests_key(sweep: Path) -> None:
+    _sweep_with_params(sweep, {"y_speed": "3 N"})
+    with pytest.raises(ApproachDataError, match=r"sweep\.json: params\.y_speed: 'y_speed' is "
+                                                r"a velocity"):
+        extract_contacts(sweep)
+
+
+def test_a_model_of_bad_params_is_refused(sweep: Path, tmp_path: Path) -> None:
+    path = tmp_path / "approach.json"
+    save_model({**learn_approach(sweep, m_eff_kg=4.0), "params": {"y_speed": 3}}, path)
+    with pytest.raises(ApproachModelError, match="params: must be an object of name: value"):
+        load_model(path)
+    older = learn_approach(sweep, m_eff_kg=4.0)
+    del older["params"]  # a model from before the key: no overrides
+    save_model(older, path)
+    assert "params" not in load_model(path)
