@@ -25,7 +25,7 @@ from dsl.expression_tree import Compare, Name, Neg, Num
 from dsl.key_paths import key_path
 from dsl.params import ParamError
 from learn.errors import ApproachDataError, SweepManifestError
-from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
+from learn.sweep_manifest import MANIFEST, read_manifest
 from learn.traces import load_run
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
@@ -61,14 +61,6 @@ class Contacts:
     starts: list[float] = field(default_factory=list)  # output value on entering [SI]
 
 
-def sweep_request(sweep_dir: Path) -> EmbeddedTask:
-    """The sweep's task text and its file name, from its ``sweep.json`` read by the one
-    reader of it (:func:`learn.sweep_manifest.read_manifest`, as ``sweep --resume`` reads
-    it: the same refusals in the same words); a refusal of the text is placed at the key
-    ``source`` (the file it was read from may be fine)."""
-    return _manifest(sweep_dir).task_text(sweep_dir / MANIFEST)
-
-
 @dataclass(frozen=True)
 class SweepTask:
     """The task a sweep's runs ran: its kept text, the sweep's ``--param`` overrides
@@ -80,11 +72,17 @@ class SweepTask:
 
 
 def sweep_task(sweep_dir: Path) -> SweepTask:
-    """The task the sweep's runs ran, its ``--param`` overrides applied: a speed or a force
+    """The task the sweep's runs ran, from its ``sweep.json`` read by the one reader of it
+    (:func:`learn.sweep_manifest.read_manifest`, as ``sweep --resume`` reads it: the same
+    refusals in the same words; a refusal of the text is placed at the key ``source``, the
+    file it was read from may be fine), its ``--param`` overrides applied: a speed or a force
     limit the runs were given is the one a fit of them must use, not the text's declared
     one. An override the task refuses (a hand edit) names ``sweep.json``'s key, as
     ``sweep --resume`` does."""
-    manifest = _manifest(sweep_dir)
+    try:
+        manifest = read_manifest(sweep_dir)
+    except SweepManifestError as e:
+        raise ApproachDataError(e.path, e.reason) from None
     where = sweep_dir / MANIFEST
     text, params = manifest.task_text(where), dict(manifest.params)
     try:
@@ -93,13 +91,6 @@ def sweep_task(sweep_dir: Path) -> SweepTask:
         raise ApproachDataError(where, f"{key_path('params', e.name)}: {e.reason} (the "
                                        "manifest keeps the sweep's --param overrides)") from None
     return SweepTask(text, params, task)
-
-
-def _manifest(sweep_dir: Path) -> Manifest:
-    try:
-        return read_manifest(sweep_dir)
-    except SweepManifestError as e:
-        raise ApproachDataError(e.path, e.reason) from None
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:
@@ -205,6 +196,5 @@ __all__ = [
     "extract_contacts",
     "impact_force",
     "searches_of",
-    "sweep_request",
     "sweep_task",
 ]

@@ -36,7 +36,7 @@ from learn.approach import (
     save_model,
     stopping_distance_m,
 )
-from learn.approach_data import extract_contacts, impact_force, sweep_request
+from learn.approach_data import extract_contacts, impact_force, sweep_task
 from learn.approach_task import apply_profiles, header
 from learn.errors import ApproachDataError, ModelError
 from learn.sweep_manifest import Manifest
@@ -325,7 +325,7 @@ def test_a_damaged_sweep_json_is_named_in_words(edit: str | dict[str, Any], says
         meta = {**json.loads(path.read_text()), **edit}
         path.write_text(json.dumps({k: v for k, v in meta.items() if v is not None}))
     with pytest.raises(ApproachDataError) as info:
-        sweep_request(sweep)
+        sweep_task(sweep)
     assert info.value.path == str(path) and info.value.reason == says
 
 

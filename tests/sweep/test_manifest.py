@@ -1,6 +1,6 @@
 """learn.sweep_manifest: a sweep folder's sweep.json has one reader, which `sweep --resume`
 (snapfit.sweep.folder.SweepFolder.open) and `learn approach` (learn.approach_data.
-sweep_request) both read it with: each refusal of the file is the same words from both,
+sweep_task) both read it with: each refusal of the file is the same words from both,
 and what they take from it (the task text, where it was read from, where a refusal of it
 is placed) is the same. They had a reader each: learn approach took a file of another
 format and a manifest without its seeds, and worded every defect its own way."""
@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 
 import dsl.json_files
-from learn.approach_data import sweep_request
+from learn.approach_data import sweep_task
 from learn.errors import ApproachDataError, SweepManifestError
 from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
 from snapfit.cli import main
@@ -81,7 +81,7 @@ def test_resume_and_learn_approach_refuse_a_manifest_in_the_same_words(
     with within(10), pytest.raises(SweepFolderError) as resumed:
         SweepFolder.open(root)
     with within(10), pytest.raises(ApproachDataError) as learned:
-        sweep_request(root)
+        sweep_task(root)
     assert (read.value.path, read.value.reason) == (str(path), says)
     assert (learned.value.path, learned.value.reason) == (str(path), says)
     assert str(resumed.value) == str(learned.value) == f"{path}: {says}"
@@ -96,7 +96,7 @@ def test_a_manifest_too_large_is_refused_by_both(tmp_path: Path,
     with pytest.raises(SweepFolderError) as resumed:
         SweepFolder.open(root)
     with pytest.raises(ApproachDataError) as learned:
-        sweep_request(root)
+        sweep_task(root)
     assert str(resumed.value) == str(learned.value) == says
 
 
@@ -107,7 +107,7 @@ def test_both_take_the_same_task_text_from_it(tmp_path: Path) -> None:
     root = _sweep(tmp_path)
     folder = SweepFolder.open(root)
     assert folder.manifest == read_manifest(root) == _manifest()
-    assert sweep_request(root) == folder.task_text
+    assert sweep_task(root).text == folder.task_text
     assert (folder.task_text.host, folder.task_text.key) == (str(root / MANIFEST), "source")
 
 
