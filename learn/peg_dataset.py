@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from dsl.json_files import JsonFileError, JsonLineError, read_json_lines
+from dsl.key_paths import key_path
 from dsl.observation_model import FloatArray
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import ModelError
@@ -96,7 +97,7 @@ def _concept(raw: Any, where: str) -> dict[str, float]:
     out: dict[str, float] = {}
     for state, w in raw.items():
         if isinstance(w, bool) or not isinstance(w, int | float) or not w >= 0:
-            raise ModelError(where, f"initial_concept[{state!r}] must be a number >= 0")
+            raise ModelError(where, f"{key_path('initial_concept', state)} must be a number >= 0")
         out[str(state)] = float(w)
     total = sum(out.values())
     if total <= 0:
@@ -202,13 +203,14 @@ def _trial(row: dict[str, Any], where: str, channels: tuple[str, ...],
     for c in channels:
         values = raw.get(c)
         if not isinstance(values, list) or not values:
-            raise ModelError(where, f"series[{c!r}] must be a non-empty list of numbers")
+            raise ModelError(where, f"{key_path('series', c)} must be a non-empty list of numbers")
         try:
             arr = np.asarray(values, dtype=float)
         except (TypeError, ValueError):
-            raise ModelError(where, f"series[{c!r}] holds a value that is not a number") from None
+            raise ModelError(where, f"{key_path('series', c)} holds a value that is not a "
+                                    "number") from None
         if arr.ndim != 1 or not np.all(np.isfinite(arr)):
-            raise ModelError(where, f"series[{c!r}] must be finite numbers")
+            raise ModelError(where, f"{key_path('series', c)} must be finite numbers")
         series[c] = arr
     reason = str(row.get("end_reason", ""))
     nxt = _field(row, "next_state", str, where)

@@ -97,7 +97,7 @@ def _broken(tmp_path: Path, line: int, edit: str) -> Path:
     (1, "format", ":1: not a peg dataset (format must be 'snapfit.peg_dataset')"),
     (1, "version-true", ":1: peg dataset version true is not supported (this snapfit reads "
                         "version 1)"),
-    (4, "nan", ":4: series['Fz'] holds a value that is not a number"),
+    (4, "nan", ":4: series.Fz holds a value that is not a number"),
 ])
 def test_a_bad_dataset_exits_2_naming_the_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                line: int, edit: str, says: str) -> None:
