@@ -1,5 +1,6 @@
 """Reading the JSON files snapfit is given back (models, snapshots, sweep summaries,
-dataset lines): the one place that bounds what such a file may be; and :func:`finite`,
+dataset lines): the one place that bounds what such a JSON file may be (its size limit,
+:data:`MAX_JSON_BYTES`; the checks of :mod:`dsl.bounded_files`); and :func:`finite`,
 which keeps NaN out of the JSON snapfit prints.
 
 A JSON file a user points snapfit at may be anything: a FIFO or ``/dev/zero`` (a read that
@@ -10,11 +11,12 @@ words, so every reader refuses it as it refuses a file that is not JSON at all. 
 document that parsed may still hold ``NaN`` or ``Infinity`` (Python's reader takes them):
 :func:`non_finite` names the first, for the model readers that refuse them.
 
-:func:`file_bytes` is the one check of what such a file may be (a regular file, at most
-:data:`MAX_JSON_BYTES`), made before it is opened; :func:`read_file` is the one place that
-words every refusal of reading a file (an OS error or a :class:`JsonFileError`) as every
-reader of a JSON file gives it (the models, a sweep's manifest and run summaries, the files
-``compare`` and ``learn`` read from a sweep, the peg dataset's JSON lines), through
+:func:`file_bytes` is the check of what such a file may be (a regular file, at most
+:data:`MAX_JSON_BYTES`: :mod:`dsl.bounded_files`'s check, on the open descriptor);
+:func:`read_file` words every refusal of reading a file (:mod:`dsl.bounded_files`'s words,
+as a :class:`JsonFileError`) as every reader of a JSON file gives it (the models, a
+sweep's manifest and run summaries, the files ``compare`` and ``learn`` read from a sweep,
+the peg dataset's JSON lines), through
 :func:`read_json_file` (one document) and :func:`read_json_lines` (one a line, a bad line a
 :class:`JsonLineError` with its number); each reader wraps those words, with the path, in
 its own error.
@@ -24,12 +26,16 @@ from __future__ import annotations
 
 import json
 import math
-import stat
 from pathlib import Path
 from typing import Any
 
+from dsl import bounded_files
+from dsl.bounded_files import OsRefusedFileError, RefusedFileError, regular_bytes
+
 MAX_JSON_BYTES = 256 * 1024 * 1024
 """The largest JSON file read [bytes] (a sweep summary with its trace is a few MB)."""
+_KIND = "a JSON file"
+"""A JSON file as the message of one too large names it."""
 
 
 class JsonFileError(ValueError):
@@ -55,21 +61,14 @@ class JsonLineError(JsonFileError):
 
 
 def file_bytes(path: Path | str) -> bytes:
-    """The bytes of the regular file ``path``: the one check of what a JSON file (or a file
-    of JSON lines) may be, made on the file's ``stat`` before it is opened (a FIFO would
-    block the open itself). ``OSError`` if it cannot be read (``IsADirectoryError`` for a
-    folder), :class:`JsonFileError` if it is no regular file or more than
-    :data:`MAX_JSON_BYTES`."""
-    p = Path(path)
-    info = p.stat()
-    if stat.S_ISDIR(info.st_mode):
-        raise IsADirectoryError(21, "Is a directory", str(p))
-    if not stat.S_ISREG(info.st_mode):
-        raise JsonFileError("not a regular file (a pipe or a device is never read)")
-    if info.st_size > MAX_JSON_BYTES:
-        raise JsonFileError(f"{info.st_size:,} bytes, more than the {MAX_JSON_BYTES:,} a "
-                            "JSON file may have")
-    return p.read_bytes()
+    """The bytes of the regular file ``path``: :func:`dsl.bounded_files.regular_bytes` within
+    :data:`MAX_JSON_BYTES` (checked on the open descriptor: a pipe is refused, never waited
+    on). ``OSError`` if it cannot be read (``IsADirectoryError`` for a folder),
+    :class:`JsonFileError` if it is no regular file or more than :data:`MAX_JSON_BYTES`."""
+    try:
+        return regular_bytes(path, MAX_JSON_BYTES, _KIND)
+    except RefusedFileError as e:
+        raise JsonFileError(str(e)) from None
 
 
 def read_json(path: Path | str) -> Any:
@@ -79,24 +78,19 @@ def read_json(path: Path | str) -> Any:
 
 
 def read_file(path: Path | str, what: str, missing: str = "") -> bytes:
-    """The bytes of ``path`` (:func:`file_bytes`), every refusal a :class:`JsonFileError`
-    whose message is the reason in words, without the path: the one wording of a file that
-    cannot be read, for :func:`read_json_file` and :func:`read_json_lines`.
-
-    ``what``: the file as a message names it, with its article (``"a snap model"``). A
-    folder is ``a folder, not a snap model``; a file that is not there ``missing`` if
-    given, else, as every other OS error, ``cannot read the snap model (No such file or
-    directory)``; a file that is no regular file or too large keeps :func:`file_bytes`'s
-    words. The OS's refusals are an :class:`UnreadableFileError`.
+    """The bytes of ``path`` within :data:`MAX_JSON_BYTES`, every refusal a
+    :class:`JsonFileError` in :func:`dsl.bounded_files.read_file`'s words (``a folder, not a
+    snap model``, ``cannot read the snap model (No such file or directory)`` or ``missing``
+    if given, ``not a regular file (...)``): the one wording of a file that cannot be read,
+    for :func:`read_json_file` and :func:`read_json_lines`. The OS's refusals are an
+    :class:`UnreadableFileError`.
     """
     try:
-        return file_bytes(path)
-    except IsADirectoryError:
-        raise UnreadableFileError(f"a folder, not {what}") from None
-    except FileNotFoundError as e:
-        raise UnreadableFileError(missing or _os_words(e, what)) from None
-    except OSError as e:
-        raise UnreadableFileError(_os_words(e, what)) from None
+        return bounded_files.read_file(path, what, MAX_JSON_BYTES, _KIND, missing)
+    except OsRefusedFileError as e:
+        raise UnreadableFileError(str(e)) from None
+    except RefusedFileError as e:
+        raise JsonFileError(str(e)) from None
 
 
 def read_json_file(path: Path | str, what: str, missing: str = "") -> Any:
@@ -130,12 +124,6 @@ def read_json_lines(path: Path | str, what: str, missing: str = "") -> list[tupl
         except (ValueError, RecursionError) as e:
             raise JsonLineError(number, str(refusal(e))) from None
     return found
-
-
-def _os_words(error: OSError, what: str) -> str:
-    """``cannot read the snap model (Permission denied)``: the OS's reason, not its errno
-    and path (the caller's message names the path)."""
-    return f"cannot read the {what.split(' ', 1)[-1]} ({error.strerror or error})"
 
 
 def parse_json(text: str | bytes) -> Any:
