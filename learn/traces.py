@@ -2,12 +2,15 @@
 
 Reads ``runs/<seed>/summary.json``, ``trace.json`` (the column names) and ``trace.csv`` (the
 numbers) that ``assembly-run sweep --traces`` writes; never the simulator. Every refusal is
-a :class:`ModelError` naming the one file at fault (and its key, or its column and line).
+a :class:`ModelError` naming the one file at fault (and its key, or its column and line);
+a trace.csv is read as every one is (:mod:`dsl.trace_csv`: a pipe refused, never waited
+on, nothing over its size limit).
 """
 
 from __future__ import annotations
 
 import csv
+import io
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -17,7 +20,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dsl.json_files import JsonFileError, read_json_file, refusal
+from dsl.bounded_files import RefusedFileError
+from dsl.json_files import JsonFileError, read_json_file
+from dsl.trace_csv import read_trace_text
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
 
@@ -82,44 +87,41 @@ def _names(meta: dict[str, Any], key: str, path: Path) -> list[str]:
     return value
 
 
-def _header(path: Path) -> list[str]:
-    """The first row of a trace.csv (its column names)."""
+def _text(path: Path) -> str:
+    """The text of a trace.csv, as every trace.csv is read (:mod:`dsl.trace_csv`: a regular
+    file within its size limit, UTF-8), or a ModelError naming it."""
     try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            return next(csv.reader(fh), [])
-    except IsADirectoryError:
-        raise ModelError(path, "a folder, not a trace") from None
-    except FileNotFoundError:
-        raise ModelError(path, "no such file, though trace.json is there; a sweep with "
-                         "--traces writes both") from None
-    except OSError as e:
-        raise ModelError(path, f"cannot be read ({e.strerror})") from None
-    except UnicodeDecodeError as e:
-        raise ModelError(path, str(refusal(e))) from None
+        return read_trace_text(path, "no such file, though trace.json is there; a sweep "
+                               "with --traces writes both")
+    except RefusedFileError as e:
+        raise ModelError(path, str(e)) from None
+
+
+def _header(path: Path, text: str) -> list[str]:
+    """The first row of the trace.csv ``path`` read as ``text`` (its column names)."""
+    try:
+        return next(csv.reader(io.StringIO(text, newline="")), [])
     except csv.Error as e:
         raise ModelError(path, f"not a trace as a sweep writes it ({e})") from None
 
 
-def _row_problem(path: Path, columns: list[str], wanted: tuple[str, ...]) -> str:
-    """Where and why ``np.loadtxt`` refused ``path``, found again row by row (only on a
-    refusal: this is slow): a row with too few cells, a cell that is no number."""
+def _row_problem(text: str, columns: list[str], wanted: tuple[str, ...]) -> str:
+    """Where and why ``np.loadtxt`` refused the trace ``text``, found again row by row (only
+    on a refusal: this is slow): a row with too few cells, a cell that is no number."""
     try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            next(reader, None)
-            for line, row in enumerate(reader, start=2):
-                if len(row) < len(columns):
-                    return (f"line {line} has {len(row)} cells where the header has "
-                            f"{len(columns)}")
-                for name in wanted:
-                    cell = row[columns.index(name)]
-                    try:
-                        float(cell)
-                    except ValueError:
-                        return f"column {name}, line {line}: {_short(cell)} is not a number"
-    except UnicodeDecodeError as e:
-        return str(refusal(e))
-    except (OSError, csv.Error) as e:
+        reader = csv.reader(io.StringIO(text, newline=""))
+        next(reader, None)
+        for line, row in enumerate(reader, start=2):
+            if len(row) < len(columns):
+                return (f"line {line} has {len(row)} cells where the header has "
+                        f"{len(columns)}")
+            for name in wanted:
+                cell = row[columns.index(name)]
+                try:
+                    float(cell)
+                except ValueError:
+                    return f"column {name}, line {line}: {_short(cell)} is not a number"
+    except csv.Error as e:
         return f"not a trace as a sweep writes it ({e})"
     return "not a trace as a sweep writes it"
 
@@ -183,14 +185,16 @@ def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
         raise ModelError(meta_path, f"columns: no {', '.join(missing)} (a sweep's trace "
                          f"has them; this one has {', '.join(columns[:12]) or 'none'}"
                          f"{', ...' if len(columns) > 12 else ''})")
-    _check_header(csv_path, _header(csv_path), columns)
+    text = _text(csv_path)
+    _check_header(csv_path, _header(csv_path, text), columns)
     idx = [columns.index(c) for c in wanted]
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "input contained no data": refused below
-            data = np.loadtxt(csv_path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
-    except (OSError, ValueError):  # a cell that is no number, a row too short, not UTF-8
-        raise ModelError(csv_path, _row_problem(csv_path, columns, wanted)) from None
+            data = np.loadtxt(io.StringIO(text, newline=""), delimiter=",", skiprows=1,
+                              usecols=idx, ndmin=2)
+    except ValueError:  # a cell that is no number, a row too short
+        raise ModelError(csv_path, _row_problem(text, columns, wanted)) from None
     if data.shape[0] == 0:
         raise ModelError(csv_path, "no rows under the header (a sweep's trace has one a tick)")
     for j, name in enumerate(wanted):

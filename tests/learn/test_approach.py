@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import re
 import shlex
 import shutil
@@ -19,6 +20,7 @@ from typing import Any
 import pytest
 
 import dsl
+import dsl.trace_csv
 from dsl.control_modes import VelocityMode
 from dsl.text.writer import write_task
 from dsl.transient_contact import stiffness_from_impact
@@ -40,6 +42,7 @@ from learn.approach_data import extract_contacts, impact_force, sweep_task
 from learn.approach_task import apply_profiles, header
 from learn.errors import ApproachDataError, ModelError
 from learn.sweep_manifest import Manifest
+from tests.no_hang import within
 from tests.paths import TASKS
 
 TASK = TASKS / "estop_button.task"
@@ -373,6 +376,31 @@ def test_a_damaged_trace_is_exit_2_naming_its_file_column_and_line(
     (sweep / "runs" / "2" / "trace.json").unlink()
     with pytest.raises(ModelError, match=r"trace\.json: no such file, though trace\.csv is"):
         extract_contacts(sweep)
+
+
+@pytest.mark.parametrize("kind", ["pipe", "too large"])
+def test_a_trace_csv_that_is_a_pipe_or_too_large_is_exit_2_naming_it(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch, kind: str) -> None:
+    """learn approach reads a run's trace.csv as learn snap does (dsl.trace_csv): a FIFO
+    blocked it for ever and a file of any size was read; now each is refused in the JSON
+    files' words, exit 2 naming the file, no model written."""
+    from snapfit.cli import main
+
+    path = sweep / "runs" / "0" / "trace.csv"  # the first read
+    if kind == "pipe":
+        path.unlink()
+        os.mkfifo(path)
+        says = "not a regular file (a pipe or a device is never read)"
+    else:
+        size = path.stat().st_size
+        monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", size - 1)
+        says = f"{size:,} bytes, more than the {size - 1:,} a trace may have"
+    with within(20):
+        assert main(["learn", "approach", "--from", str(sweep), "--out",
+                     str(tmp_path / "a.json")]) == 2
+    assert capsys.readouterr().err == f"assembly-run: error: {path}: {says}\n"
+    assert not (tmp_path / "a.json").exists()
 
 
 def test_learn_approach_command_writes_the_yaml_twin(sweep: Path, tmp_path: Path,

@@ -5,11 +5,14 @@ exits 2."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
 
+import dsl.trace_csv
 from snapfit.cli import main
+from tests.no_hang import within
 from tests.sweep.helpers import ESTOP_TASK, only_folder
 
 
@@ -85,3 +88,31 @@ def test_a_damaged_run_file_is_named_and_exits_2(tmp_path: Path,
     err = capsys.readouterr().err
     assert err.startswith(f"assembly-run: error: {summary}: not JSON (Expecting property name")
     assert "Traceback" not in err and not out.exists()
+
+
+@pytest.mark.parametrize("kind", ["pipe", "too large"])
+def test_a_trace_csv_that_is_a_pipe_or_too_large_is_exit_2_naming_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch,
+        kind: str) -> None:
+    """A run's trace.csv was opened as it was: a FIFO blocked learn snap for ever, and a
+    file of any size was read. Now it is refused as a JSON file is (dsl.trace_csv), in its
+    words: exit 2 naming the file, no model written."""
+    from tests.learn.synthetic import synthetic_run, write_run
+
+    for s in range(3):
+        write_run(tmp_path, synthetic_run(s, 0.4 + 0.05 * s))
+    trace = tmp_path / "runs" / "0" / "trace.csv"  # the first read (all are of one size)
+    if kind == "pipe":
+        trace.unlink()
+        os.mkfifo(trace)
+        says = "not a regular file (a pipe or a device is never read)"
+    else:
+        size = trace.stat().st_size
+        monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", size - 1)
+        says = f"{size:,} bytes, more than the {size - 1:,} a trace may have"
+    out = tmp_path / "m.json"
+    with within(20):
+        assert main(["learn", "snap", "--from", str(tmp_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"assembly-run: error: {trace}: {says}\n"
+    assert not out.exists()
