@@ -9,6 +9,7 @@ run's seed and task, so the file is self-describing and machine-readable).
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 from dataclasses import dataclass, field
@@ -17,7 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from dsl.bounded_files import RefusedFileError
 from dsl.json_files import JsonFileError, read_json_file
+from dsl.trace_csv import read_trace_text
 
 _BLOCK_ROWS = 8192
 
@@ -217,9 +220,10 @@ class SafetyStop:
 
 
 class UnreadableTraceError(ValueError):
-    """:func:`read_rows`'s refusal of a ``trace.json`` that is there but cannot be read
-    (a folder, not JSON, no JSON object): ``path``, and ``problem``, what is wrong with it
-    in :func:`dsl.json_files.read_json_file`'s words."""
+    """:func:`read_rows`'s refusal of a ``trace.json`` or ``trace.csv`` that is there but
+    cannot be read (a folder, a pipe, too large, not JSON, no JSON object, a row cut short):
+    ``path``, and ``problem``, what is wrong with it in words (a refusal of the file itself
+    in :mod:`dsl.bounded_files`'s words, as every file snapfit is given is refused)."""
 
     def __init__(self, path: Path, problem: str) -> None:
         super().__init__(f"{path}: {problem}")
@@ -230,9 +234,11 @@ class UnreadableTraceError(ValueError):
 def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) -> np.ndarray | None:
     """The numeric rows of the ``trace.csv`` in ``folder`` if it was written with exactly
     ``columns`` and ``state_names`` (the same task); None otherwise (no trace.json, another
-    layout, a trace.csv that cannot be used: a resumed run is then shown from where it
-    resumed). A trace.json that is there but cannot be read is an
-    :class:`UnreadableTraceError`, so that the caller can say why the run is shown so."""
+    layout: a resumed run is then shown from where it resumed). A trace.json or trace.csv
+    that is there but cannot be read (the trace.csv as every one is read,
+    :func:`dsl.trace_csv.read_trace_text`: a pipe refused, never waited on, nothing over
+    its size limit) or holds no rows of that layout is an :class:`UnreadableTraceError`,
+    so that the caller can say why the run is shown so."""
     meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
     if not os.path.lexists(meta_path):
         return None
@@ -246,11 +252,36 @@ def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) ->
     if meta.get("columns") != [*columns, "state_name"] or meta.get("states") != list(state_names):
         return None
     try:
-        with csv_path.open(newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            next(reader)
-            rows = [[float(v) for v in row[:-1]] for row in reader]
-        # A row cut short (a run killed as it wrote) makes a ragged table: a ValueError.
-        return np.array(rows, dtype=float).reshape(len(rows), len(columns))
-    except (OSError, ValueError, StopIteration):
-        return None
+        text = read_trace_text(csv_path, "no such file, though trace.json is there (a run "
+                                         "writes both)")
+    except RefusedFileError as e:
+        raise UnreadableTraceError(csv_path, str(e)) from None
+    return _rows(csv_path, text, columns)
+
+
+def _rows(path: Path, text: str, columns: list[str]) -> np.ndarray:
+    """The numeric rows of the trace ``text`` read from ``path`` (one header row, then
+    ``columns`` and the state's name a row); an :class:`UnreadableTraceError` saying what is
+    wrong: a row cut short (a run killed as it wrote), a cell that is no number, no header
+    row."""
+    reader = csv.reader(io.StringIO(text, newline=""))
+    rows: list[list[float]] = []
+    try:
+        if next(reader, None) is None:
+            raise UnreadableTraceError(path, "empty: no header row (a run's trace starts "
+                                             "with one naming its columns)")
+        for line, row in enumerate(reader, start=2):
+            if len(row) != len(columns) + 1:
+                raise UnreadableTraceError(path, f"line {line} has {len(row)} cells where "
+                                           f"the header has {len(columns) + 1}")
+            values = []
+            for name, cell in zip(columns, row, strict=False):
+                try:
+                    values.append(float(cell))
+                except ValueError:
+                    raise UnreadableTraceError(path, f"column {name}, line {line}: "
+                                               f"{cell[:40]!r} is not a number") from None
+            rows.append(values)
+    except csv.Error as e:
+        raise UnreadableTraceError(path, f"not a trace as a run writes it ({e})") from None
+    return np.array(rows, dtype=float).reshape(len(rows), len(columns))

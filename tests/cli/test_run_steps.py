@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import itertools
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,7 @@ import pytest
 from runtime.trace import StateVisit
 from snapfit.cli import main
 from snapfit.run_command import step_prompt
+from tests.no_hang import within
 
 ROOT = Path(__file__).resolve().parents[2]
 ESTOP = str(ROOT / "tasks" / "estop_button.yaml")
@@ -230,3 +232,21 @@ def test_a_resume_beside_a_trace_json_that_cannot_be_read_says_the_start_is_not_
     assert main(["run", ESTOP, "--from", s["snapshot"], "--out", str(tmp_path)]) == 0
     assert (f"note: {meta}: a folder, not a trace's metadata, so the run before the snapshot "
             "is not shown") in capsys.readouterr().err
+
+
+def test_a_resume_beside_a_trace_csv_that_is_a_pipe_says_the_start_is_not_shown(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A FIFO in place of the trace.csv beside the snapshot blocked run --from for ever,
+    after the run; now it is refused as every trace.csv is read (dsl.trace_csv), and the
+    note names it as it names a trace.json that cannot be read: exit 0, shown from the
+    resume."""
+    code, s = _run_json(capsys, "--until", "lift", "--out", str(tmp_path))
+    assert code == 0
+    trace = Path(s["snapshot"]).parent / "trace.csv"
+    trace.unlink()
+    os.mkfifo(trace)
+    with within(300):
+        assert main(["run", ESTOP, "--from", s["snapshot"], "--out", str(tmp_path)]) == 0
+    assert (f"note: {trace}: not a regular file (a pipe or a device is never read), so the "
+            "run before the snapshot is not shown: the new trace.csv and states.png start "
+            "where it resumed, in 'lift'\n") in capsys.readouterr().err

@@ -1,15 +1,18 @@
 """runtime.trace's reader of a paused run's trace (``run --from``): the rows of a trace it
 wrote; None, never an exception, for a trace that is not there or of another task; and a
-refusal that says why for a trace.json that is there but cannot be read."""
+refusal that says why for a trace.json or trace.csv that is there but cannot be read."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import dsl.trace_csv
 from runtime.trace import Trace, TraceLayout, UnreadableTraceError, read_rows
+from tests.no_hang import within
 
 
 def _saved(folder: Path) -> Trace:
@@ -65,10 +68,46 @@ def test_no_trace_json_is_none(tmp_path: Path) -> None:
     assert read_rows(tmp_path, trace.columns, trace.state_names) is None
 
 
-def test_a_trace_csv_cut_short_is_none(tmp_path: Path) -> None:
-    """A last row cut short (a run killed as it wrote) made a ragged table whose reshape
-    raised outside the reader's guard: run --from ended on an internal error, exit 3."""
+@pytest.mark.parametrize(("damage", "problem"), [
+    ("cut short", "line 4 has {cells} cells where the header has 41"),
+    ("no number", "column state, line 3: 'x' is not a number"),
+    ("empty", "empty: no header row (a run's trace starts with one naming its columns)"),
+    ("not UTF-8", "not UTF-8 text (byte 0xff at 0)"),
+    ("missing", "no such file, though trace.json is there (a run writes both)"),
+    ("folder", "a folder, not a trace"),
+    ("pipe", "not a regular file (a pipe or a device is never read)"),
+    ("too large", "{size:,} bytes, more than the {limit:,} a trace may have"),
+])
+def test_a_trace_csv_that_cannot_be_read_says_why(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch,
+                                                  damage: str, problem: str) -> None:
+    """A trace.csv beside the snapshot that is no trace of this layout was None without a
+    word (a last row cut short by a run killed as it wrote had been exit 3: a ragged table);
+    a FIFO there blocked run --from for ever, and a file of any size was read. Now each is
+    refused as every trace.csv is read (dsl.trace_csv: as a JSON file is), for run --from's
+    note, as a trace.json that cannot be read is."""
     trace = _saved(tmp_path)
     csv_path = tmp_path / "trace.csv"
-    csv_path.write_bytes(csv_path.read_bytes()[:-9])
-    assert read_rows(tmp_path, trace.columns, trace.state_names) is None
+    data = csv_path.read_bytes()
+    if damage == "cut short":
+        csv_path.write_bytes(data[:-9])
+        cells = len(data[:-9].split(b"\n")[3].split(b","))
+        problem = problem.format(cells=cells)
+    elif damage == "no number":
+        lines = data.split(b"\n")
+        lines[2] = b"0,x" + lines[2][lines[2].index(b",", 2):]
+        csv_path.write_bytes(b"\n".join(lines))
+    elif damage in ("empty", "not UTF-8"):
+        csv_path.write_bytes(b"" if damage == "empty" else b"\xff" + data)
+    elif damage in ("missing", "folder", "pipe"):
+        csv_path.unlink()
+        if damage == "folder":
+            csv_path.mkdir()
+        elif damage == "pipe":
+            os.mkfifo(csv_path)
+    else:
+        monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", len(data) - 1)
+        problem = problem.format(size=len(data), limit=len(data) - 1)
+    with within(10), pytest.raises(UnreadableTraceError) as info:
+        read_rows(tmp_path, trace.columns, trace.state_names)
+    assert (info.value.path, info.value.problem) == (csv_path, problem)
