@@ -17,12 +17,14 @@ from typing import Any
 from dsl.embedded import EmbeddedTask, kept_task_file
 from dsl.json_files import JsonFileError, read_json_file
 from dsl.key_paths import key_path
-from dsl.versioned import is_version
+from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import SweepManifestError
 
 MANIFEST = "sweep.json"
 MANIFEST_FORMAT = "snapfit-sweep"
 MANIFEST_VERSION = 1
+WHAT = "a sweep manifest"
+"""sweep.json as a refusal names it (``a folder, not a sweep manifest``)."""
 NOT_A_SWEEP = "give a folder that 'assembly-run sweep' made"
 """What a refusal of a folder that is no sweep's asks for."""
 
@@ -68,14 +70,15 @@ class Manifest:
     @classmethod
     def from_json(cls, data: Any, where: Path | str) -> Manifest:
         """The manifest in ``data`` (the parsed ``where``); a :class:`SweepManifestError`
-        at ``where`` naming the key when a key is missing or of another type (a hand
-        edit: ``"seeds": "0"`` ran seed 0 and ``"traces": "no"`` kept traces)."""
-        if not isinstance(data, dict):
-            raise SweepManifestError(where, f"not a {MANIFEST_FORMAT} manifest")
-        if data.get("format") != MANIFEST_FORMAT or \
-                not is_version(data.get("version"), MANIFEST_VERSION):
-            raise SweepManifestError(where, f"not a {MANIFEST_FORMAT} manifest of version "
-                                            f"{MANIFEST_VERSION}")
+        at ``where``: of another format or version in the words of every versioned file
+        (:func:`dsl.versioned.check_versioned`), naming the key when a key is missing or of
+        another type (a hand edit: ``"seeds": "0"`` ran seed 0 and ``"traces": "no"`` kept
+        traces)."""
+        try:  # the words of every versioned file: which of the two is wrong
+            data = check_versioned(data, MANIFEST_FORMAT, MANIFEST_VERSION, WHAT,
+                                   "assembly-run sweep")
+        except VersionedFileError as e:
+            raise SweepManifestError(where, e.reason) from None
         seeds = _key(data, "seeds", where, list, "a list of whole numbers")
         if not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
             raise _bad_key(where, "seeds", "a list of whole numbers", seeds)
@@ -102,7 +105,7 @@ def read_manifest(sweep_dir: Path) -> Manifest:
     its own error (``sweep --resume``'s, ``learn approach``'s), the reason unchanged."""
     path = sweep_dir / MANIFEST
     try:
-        data = read_json_file(path, "a sweep manifest",
+        data = read_json_file(path, WHAT,
                               missing=f"no such file, so not a sweep folder: {NOT_A_SWEEP}")
     except JsonFileError as e:
         raise SweepManifestError(path, str(e)) from None

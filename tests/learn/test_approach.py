@@ -306,8 +306,10 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
 @pytest.mark.parametrize(("edit", "says"), [
     ("{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2 "
           "(char 1))"),
-    ("[]", "not a snapfit-sweep manifest"),
-    ('{"file": "t.task"}', "not a snapfit-sweep manifest of version 1"),
+    ("[]", "not a sweep manifest (format must be 'snapfit-sweep')"),
+    ('{"file": "t.task"}', "not a sweep manifest (format must be 'snapfit-sweep')"),
+    ({"version": 2}, "sweep manifest version 2 is not supported (this snapfit reads version "
+                     "1): remake it with `assembly-run sweep`"),
     ({"source": None}, "no key 'source' (a sweep's manifest has it); give a folder that "
                        "'assembly-run sweep' made"),
     ({"file": 3}, "file: not a text (got 3); the manifest is the sweep's own record: undo "

@@ -24,6 +24,11 @@ from tests.no_hang import within
 from tests.sweep.helpers import ESTOP_TASK
 
 AGAIN = "the manifest is the sweep's own record: undo the edit, or start a new sweep"
+# Which of the two is wrong, as every versioned file says it (dsl.versioned): both were "not
+# a snapfit-sweep manifest of version 1".
+NOT_THIS_FORMAT = "not a sweep manifest (format must be 'snapfit-sweep')"
+NOT_THIS_VERSION = ("sweep manifest version {} is not supported (this snapfit reads version "
+                    "1): remake it with `assembly-run sweep`")
 
 
 def _manifest() -> Manifest:
@@ -61,9 +66,11 @@ def _sweep(tmp_path: Path, damage: str | dict[str, Any] | None = None) -> Path:
     ("a pipe", "not a regular file (a pipe or a device is never read)"),
     ("{", "not JSON (Expecting property name enclosed in double quotes: line 1 column 2 "
           "(char 1))"),
-    ("[1]", "not a snapfit-sweep manifest"),
-    ({"format": "snapfit-trace"}, "not a snapfit-sweep manifest of version 1"),
-    ({"version": 2}, "not a snapfit-sweep manifest of version 1"),
+    ("[1]", NOT_THIS_FORMAT),
+    ({"format": "snapfit-trace"}, NOT_THIS_FORMAT),
+    ({"version": 2}, NOT_THIS_VERSION.format(2)),
+    ({"version": True}, NOT_THIS_VERSION.format("true")),  # True == 1 to Python
+    ({"version": None}, NOT_THIS_VERSION.format("null")),
     ({"seeds": None}, "no key 'seeds' (a sweep's manifest has it); give a folder that "
                       "'assembly-run sweep' made"),
     ({"source": None}, "no key 'source' (a sweep's manifest has it); give a folder that "

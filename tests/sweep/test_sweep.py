@@ -374,7 +374,9 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
     ("traces", "no", "traces: not true or false (got 'no')"),
     ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
-    ("version", True, "not a snapfit-sweep manifest of version 1"),  # True == 1 to Python
+    ("version", True, "sweep manifest version true is not supported (this snapfit reads "
+                      "version 1): remake it with `assembly-run sweep`"),  # True == 1 to Python
+    ("format", "snapfit-trace", "not a sweep manifest (format must be 'snapfit-sweep')"),
 ])
 def test_resume_names_the_manifest_key_of_a_hand_edit(
         key: str, value: Any, message: str, tmp_path: Path,
