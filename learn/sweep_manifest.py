@@ -10,6 +10,7 @@ text as training data; as :mod:`learn.run_summary` is the one check of a run's s
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -80,8 +81,10 @@ class Manifest:
         except VersionedFileError as e:
             raise SweepManifestError(where, e.reason) from None
         seeds = _key(data, "seeds", where, list, "a list of whole numbers")
-        if not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
-            raise _bad_key(where, "seeds", "a list of whole numbers", seeds)
+        bad = next((i for i, s in enumerate(seeds)
+                    if not isinstance(s, int) or isinstance(s, bool)), None)
+        if bad is not None:  # the entry, not the list: a list of 1000 hides which one
+            raise _bad_key(where, key_path("seeds", bad), "a whole number", seeds[bad])
         misclassify = _key(data, "misclassify", where, int | float, "a probability from 0 to 1",
                            0.0)
         if isinstance(misclassify, bool) or not 0.0 <= misclassify <= 1.0:
@@ -116,7 +119,7 @@ _MISSING = object()
 
 
 def _bad_key(where: Path | str, key: str, wanted: str, value: Any) -> SweepManifestError:
-    shown = repr(value)
+    shown = json.dumps(value, ensure_ascii=False)  # as the file writes it: "0", true, null
     shown = shown if len(shown) <= 60 else shown[:57] + "..."
     return SweepManifestError(where, f"{key}: not {wanted} (got {shown}); the manifest is "
                                      "the sweep's own record: undo the edit, or start a new "

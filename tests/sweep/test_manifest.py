@@ -77,7 +77,7 @@ def _sweep(tmp_path: Path, damage: str | dict[str, Any] | None = None) -> Path:
                        "'assembly-run sweep' made"),
     ({"file": 3}, f"file: not a text (got 3); {AGAIN}"),
     ({"cwd": []}, f"cwd: not a text (got []); {AGAIN}"),
-    ({"seeds": "0"}, f"seeds: not a list of whole numbers (got '0'); {AGAIN}"),
+    ({"seeds": "0"}, f'seeds: not a list of whole numbers (got "0"); {AGAIN}'),
 ])
 def test_resume_and_learn_approach_refuse_a_manifest_in_the_same_words(
         tmp_path: Path, damage: str | dict[str, Any], says: str) -> None:

@@ -362,7 +362,7 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("vary", {"z_u": "3 deg"}, "vary.z_u: 'z_u' is a length [mm], not an angle [deg]"),
     ("vary", {"z_u": " "}, "vary.z_u: no range; write one as --vary takes it"),
     ("vary", {"z_u": 3}, "vary.z_u: not a text (got 3)"),
-    ("vary", ["z_u"], "vary: not an object of name: text (got ['z_u'])"),
+    ("vary", ["z_u"], 'vary: not an object of name: text (got ["z_u"])'),
     ("params", {"contact_force": "3 mm"}, "params.contact_force: 'contact_force' is a "
                                           "force [N], got a length [mm]"),
     # A key that is no plain word, as dsl.key_paths words it (it read "params.a b", and
@@ -371,8 +371,10 @@ def _hand_made_sweep(root: Path, traces: bool = False,
     ("vary", {"it's": 3}, "vary['it\\'s']: not a text (got 3)"),
     ("params", {"a b": 3}, "params['a b']: not a text (got 3)"),
     ("params", {"a.b": "3 N"}, "params['a.b']: unknown parameter 'a.b'; "),
-    ("seeds", "0", "seeds: not a list of whole numbers (got '0')"),
-    ("traces", "no", "traces: not true or false (got 'no')"),
+    ("seeds", "0", 'seeds: not a list of whole numbers (got "0")'),
+    ("seeds", [0, 1, "2", 3], 'seeds[2]: not a whole number (got "2")'),  # the entry
+    ("seeds", [0, True], "seeds[1]: not a whole number (got true)"),
+    ("traces", "no", 'traces: not true or false (got "no")'),
     ("misclassify", 7, "misclassify: not a probability from 0 to 1 (got 7)"),
     ("version", True, "sweep manifest version true is not supported (this snapfit reads "
                       "version 1): remake it with `assembly-run sweep`"),  # True == 1 to Python
