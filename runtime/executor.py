@@ -205,7 +205,8 @@ class Executor:
         if self._profiling:
             self.profile.enter()
         if self.impact.active:  # once per entry: the impact-speed caps (runtime.impact)
-            self.impact.apply(st, tick.in_ff, tick.in_kf, tick.in_fd)
+            self.impact.apply(st, tick.in_ff, tick.in_kf, tick.in_fd,
+                              self.profile.fast_now() if self._profiling else None)
         exits = self.exits[st.index]
         exits.enter()
         self._fire = exits.fire  # bound once per state: one call a tick (runtime.transitions)

@@ -12,7 +12,9 @@ once (nothing here runs per tick), two speeds of a translation output are held t
   speed at which it meets what it searches for. Its guard ends the motion at the contact:
   a *transient* contact, held to the task's limit for the unfiltered force (``limits
   raw_force``, twice the quasi-static one in the shipped tasks, as the standard allows;
-  the quasi-static ``force`` where none is declared);
+  the quasi-static ``force`` where none is declared). A velocity with a learned approach
+  profile enters at the profile's fast speed (runtime.profiles): that speed is the one
+  capped, and the cap names the profile;
 - a *force* loop's free-space speed ``kf |F_d|``: where the contact it presses on gives way
   (a latch's snap), the speed at which it meets the next one, and then it goes on pressing
   there: a *quasi-static* contact, held to ``limits force``. The gain ``kf`` is lowered.
@@ -26,7 +28,7 @@ the caps do on the shipped tasks.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -58,24 +60,33 @@ class SpeedCap:
     mass_kg: float
     stiffness_n_m: float
     force_limit_n: float
+    profile: str | None = None
+    """A move's learned approach profile (its model file, as written), when the speed is
+    that profile's fast phase (runtime.profiles), not the declared velocity."""
 
     def text(self) -> str:
         what, limit = (("its approach speed", "transient (raw_force)") if self.kind == "move"
                        else ("its force loop's free-space speed", "quasi-static (force)"))
+        whose = "" if self.profile is None else (
+            f" (the fast phase of its profile \"{self.profile}\")")
         predicted = impact_force_n(self.declared_m_s, self.mass_kg, self.stiffness_n_m)
         return (f"state '{self.state}': {what} on {self.output}, "
-                f"{self.declared_m_s * 1e3:.3g} mm/s, is capped to "
+                f"{self.declared_m_s * 1e3:.3g} mm/s{whose}, is capped to "
                 f"{self.capped_m_s * 1e3:.3g} mm/s: effective mass {self.mass_kg:.2f} kg "
                 f"along the motion, contact stiffness {self.stiffness_n_m:.3g} N/m, an impact "
                 f"of {predicted:.0f} N predicted against the {self.force_limit_n:g} N "
                 f"{limit} limit (F = v sqrt(m k))")
 
     def to_json(self) -> dict[str, Any]:
-        return {"state": self.state, "output": self.output, "kind": self.kind,
-                "declared_m_s": round(self.declared_m_s, 6),
-                "capped_m_s": round(self.capped_m_s, 6),
-                "mass_kg": round(self.mass_kg, 4), "stiffness_n_m": self.stiffness_n_m,
-                "force_limit_n": self.force_limit_n}
+        out: dict[str, Any] = {
+            "state": self.state, "output": self.output, "kind": self.kind,
+            "declared_m_s": round(self.declared_m_s, 6),
+            "capped_m_s": round(self.capped_m_s, 6),
+            "mass_kg": round(self.mass_kg, 4), "stiffness_n_m": self.stiffness_n_m,
+            "force_limit_n": self.force_limit_n}
+        if self.profile is not None:
+            out["profile"] = self.profile
+        return out
 
 
 def _reads_force(st: CompiledState, force_names: frozenset[str]) -> bool:
@@ -128,9 +139,12 @@ class ImpactCaps:
         """False where the scene's stiffness is not known: nothing is capped."""
         return math.isfinite(self.stiffness_n_m) and self.stiffness_n_m > 0.0
 
-    def caps_for(self, st: CompiledState, ff: FloatArray, kf: FloatArray,
-                 f_d: FloatArray) -> list[tuple[int, SpeedCap]]:
-        """The caps ``st`` needs at the current pose, with the law ``ff``, ``kf``, ``f_d``."""
+    def caps_for(self, st: CompiledState, ff: FloatArray, kf: FloatArray, f_d: FloatArray,
+                 profiles: Mapping[int, str] | None = None) -> list[tuple[int, SpeedCap]]:
+        """The caps ``st`` needs at the current pose, with the law ``ff``, ``kf``, ``f_d``;
+        ``profiles``: the outputs (by place) whose ``ff`` is a profile's fast phase, each
+        with its model file (:meth:`runtime.profiles.ProfileDriver.fast_now`)."""
+        profiles = profiles or {}
         out: list[tuple[int, SpeedCap]] = []
         if not self.active:
             return out
@@ -147,13 +161,14 @@ class ImpactCaps:
             limit = capped_speed_m_s(force, mass, self.stiffness_n_m) / ratio
             if declared > limit:
                 out.append((i, SpeedCap(st.name, self._names[i], kind, declared, limit, mass,
-                                        self.stiffness_n_m, force)))
+                                        self.stiffness_n_m, force,
+                                        profiles.get(i) if kind == "move" else None)))
         return out
 
-    def apply(self, st: CompiledState, ff: FloatArray, kf: FloatArray,
-              f_d: FloatArray) -> None:
+    def apply(self, st: CompiledState, ff: FloatArray, kf: FloatArray, f_d: FloatArray,
+              profiles: Mapping[int, str] | None = None) -> None:
         """Lower ``ff`` (a move) or ``kf`` (a force loop) in place where ``st`` needs it."""
-        for i, cap in self.caps_for(st, ff, kf, f_d):
+        for i, cap in self.caps_for(st, ff, kf, f_d, profiles):
             if cap.kind == "move":
                 ff[i] = math.copysign(cap.capped_m_s, ff[i])
             else:

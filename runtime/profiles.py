@@ -61,6 +61,7 @@ class SpeedProfile:
     slow: float  # the state's own velocity
     edge: float
     has_fast_phase: bool
+    model: str = ""  # the approach model file, as the task writes it
 
     def passed(self, y: float) -> bool:
         """Whether ``y`` is at or past the edge, coming from where the search starts."""
@@ -128,7 +129,7 @@ def load_speed_profiles(task: m.Task) -> dict[str, tuple[SpeedProfile, ...]]:
         slow = ref.mode.velocity_si
         fast = slow if abs(p.fast_speed) < abs(slow) else p.fast_speed
         out.setdefault(ref.state, []).append(
-            SpeedProfile(ref.output, fast, slow, p.edge, p.fast and fast != slow))
+            SpeedProfile(ref.output, fast, slow, p.edge, p.fast and fast != slow, written))
     if problems:
         raise TaskFileError(problems)
     return {k: tuple(v) for k, v in out.items()}
@@ -166,6 +167,19 @@ class ProfileDriver:
     def fast(self) -> bool:
         """Whether any profile of the state is in its fast phase."""
         return any(self._fast)
+
+    def fast_now(self) -> dict[int, str]:
+        """The outputs in their fast phase now: place in ``ff`` -> the model file."""
+        return {i: p.model for k, (p, i) in enumerate(self._profiles) if self._fast[k]}
+
+    def fast_phase_ff(self, ff: np.ndarray) -> tuple[np.ndarray, dict[int, str]]:
+        """``ff`` (a state's law) as :meth:`enter` writes it where no output is past its
+        edge yet: each fast phase's speed in its output's place (a copy); and those places,
+        each with its model file. What ``check`` predicts the impact-speed cap of."""
+        out = ff.copy()
+        for p, i in self._profiles:
+            out[i] = p.fast
+        return out, {i: p.model for p, i in self._profiles}
 
 
 __all__ = ["ProfileDriver", "ProfileRef", "SpeedProfile", "load_speed_profiles", "mismatch",

@@ -272,8 +272,9 @@ def cmd_explain(args: argparse.Namespace) -> int:
     task, warnings = _load(args.file)
     from snapfit.preflight import cap_warnings, preflight
 
-    warnings = [*warnings, *cap_warnings(task, preflight(task))]
-    text = explain_text(task, warnings, args.file)
+    caps = preflight(task)
+    warnings = [*warnings, *cap_warnings(task, caps)]
+    text = explain_text(task, warnings, args.file, caps)
     if task.robot.mjcf is not None:
         from snapfit.robot_file import drive_lines
 

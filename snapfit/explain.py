@@ -10,6 +10,7 @@ warnings with their positions. Only :func:`explain_text` formats; nothing here d
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from dsl import control_modes as cm
 from dsl import model as m
@@ -26,6 +27,9 @@ from dsl.yaml.writer import field_dims
 from snapfit.explain_elements import element_lines, free_lines, state_run_note
 from snapfit.graph import state_graph
 from snapfit.scene_text import scene_lines
+
+if TYPE_CHECKING:  # the caps come from the preflight, which has imported the runtime
+    from runtime.impact import SpeedCap
 
 
 def _quantity(value_si: float, dims: Dims | None) -> str:
@@ -215,8 +219,10 @@ def _snap_model_lines(task: m.Task) -> list[str]:
     return [*lines, ""]
 
 
-def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> str:
-    """The operator's reading of ``task`` (loaded from ``source``) and its warnings."""
+def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str,
+                 caps: Sequence[SpeedCap] = ()) -> str:
+    """The operator's reading of ``task`` (loaded from ``source``) and its warnings;
+    ``caps``: the speeds the impact-speed cap lowers at home (``snapfit.preflight``)."""
     lines = [f"task {task.task} (version {task.version}), from {source}"]
     if task.description:
         lines.append(f"  {task.description}")
@@ -242,7 +248,7 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str) -> s
     lines += [*_graph_lines(task), ""]
     lines += _snap_model_lines(task)
     from snapfit.explain_profiles import profile_lines  # as the snap models: lazily
-    lines += profile_lines(task)
+    lines += profile_lines(task, caps)
     lines.append(f"warnings: {len(warnings) or 'none'}")
     lines += ["  " + line for w in warnings for line in w.render().splitlines()]
     return "\n".join(lines) + "\n"

@@ -14,15 +14,19 @@ so the messages and positions are ``run``'s own:
 - a tree: its observation model and the classifier that reads it (``snapfit.tree_wiring``).
 
 It returns the speeds the impact-speed cap would lower (``runtime.impact``), predicted at
-the home pose of seed 0's episode: ``check`` and ``explain`` warn of them.
+the home pose of seed 0's episode: ``check`` and ``explain`` warn of them. A velocity with
+a learned approach profile is predicted at its fast phase (``runtime.profiles``), the
+speed the state's entry writes and the run caps.
 """
 
 from __future__ import annotations
 
+from dsl.control_modes import VelocityMode
 from dsl.errors import Diagnostic
 from dsl.model import Task
 from runtime.executor import Executor
 from runtime.impact import SpeedCap
+from runtime.profiles import ProfileRef
 from runtime.run_options import RunOptions
 from snapfit.episode import build_episode
 from snapfit.runner import compile_for_scene
@@ -40,8 +44,13 @@ def preflight(task: Task) -> list[SpeedCap]:
     ex.setup()
     tree_router(compiled.task, seed=0)
     ex.initialise()  # the robot read and the coordinates converged, still no tick
-    return [cap for st in compiled.states
-            for _, cap in ex.impact.caps_for(st, st.law.ff, st.law.kf, st.law.f_d)]
+    caps = []
+    for st in compiled.states:
+        # A learned profile's fast phase is the speed the state's entry writes, and caps.
+        ff, profiled = ex.profiles[st.index].fast_phase_ff(st.law.ff)
+        caps += [cap for _, cap in ex.impact.caps_for(st, ff, st.law.kf, st.law.f_d,
+                                                      profiled)]
+    return caps
 
 
 def cap_warnings(task: Task, caps: list[SpeedCap]) -> list[Diagnostic]:
@@ -49,9 +58,12 @@ def cap_warnings(task: Task, caps: list[SpeedCap]) -> list[Diagnostic]:
     out = []
     for cap in caps:
         c = task.states[cap.state].constraints.get(cap.output)
+        pos = c.pos if c is not None else task.states[cap.state].pos
+        key_path = f"states.{cap.state}.{cap.output}"
+        if cap.profile is not None and isinstance(c, VelocityMode):  # at the model's path
+            pos, key_path = c.profile_pos or pos, ProfileRef(cap.state, cap.output, c).key_path
         out.append(Diagnostic(f"{cap.text()}; at home, it is recomputed at the state's "
-                              "entry", c.pos if c is not None else task.states[cap.state].pos,
-                              key_path=f"states.{cap.state}.{cap.output}", severity="warning"))
+                              "entry", pos, key_path=key_path, severity="warning"))
     return out
 
 

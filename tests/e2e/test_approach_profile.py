@@ -64,3 +64,19 @@ def test_the_output_moves_fast_before_the_edge_and_slow_after(pair) -> None:  # 
     assert before.sum() > 50 and after.sum() > 20
     assert np.median(rate[before]) == pytest.approx(p.fast, rel=0.1)
     assert np.median(rate[after]) == pytest.approx(p.slow, rel=0.15)
+
+
+def test_the_run_caps_drops_fast_phase_as_check_predicts(pair) -> None:  # type: ignore[no-untyped-def]
+    """drop's learned 90 mm/s is capped at the state's entry, and the run names the
+    profile; check's prediction at home is within a few percent of it."""
+    from snapfit.preflight import preflight
+
+    fast, _ = pair
+    caps = {(c.state, c.output): c for c in fast.result.speed_caps}
+    run_cap = caps[("drop", "z")]
+    assert run_cap.profile == "models/approach.json"
+    assert run_cap.declared_m_s == pytest.approx(0.09)
+    assert '90 mm/s (the fast phase of its profile "models/approach.json")' in run_cap.text()
+    [home] = [c for c in preflight(dsl.load(FAST)) if (c.state, c.output) == ("drop", "z")]
+    assert home.profile == run_cap.profile
+    assert home.capped_m_s == pytest.approx(run_cap.capped_m_s, rel=0.05)

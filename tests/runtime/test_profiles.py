@@ -143,3 +143,24 @@ def test_the_driver_mirrors_for_an_upward_search_and_starts_slow_past_the_edge()
     d, y, ff = _driver(edge=0.003, slow=-0.012, fast=-0.024, y0=0.001)
     d.enter()  # already inside the region: slow from the start
     assert ff[1] == -0.012 and not d.fast
+
+
+def test_the_fast_phase_the_impact_cap_is_predicted_at() -> None:
+    """What check caps: the law's ff with the fast speed in the profiled output's place (a
+    copy), and that place with its model file; at run time, the places fast right now."""
+    y, ff = np.array([0.0, 0.019]), np.array([7.0, -0.012])
+    d = ProfileDriver((SpeedProfile("y", -0.024, -0.012, 0.003, True, "m.json"),),
+                      {"x": 0, "y": 1}, y, ff)
+    law = np.array([7.0, -0.012])
+    fast, places = d.fast_phase_ff(law)
+    assert fast.tolist() == [7.0, -0.024] and law.tolist() == [7.0, -0.012]
+    assert places == {1: "m.json"}
+    assert d.fast_now() == {}
+    d.enter()
+    assert d.fast_now() == {1: "m.json"}
+    y[1] = 0.0
+    d.update()
+    assert d.fast_now() == {}
+    slow_only = ProfileDriver((SpeedProfile("y", -0.012, -0.012, 0.003, False, "m.json"),),
+                              {"x": 0, "y": 1}, y, ff)
+    assert slow_only.fast_phase_ff(law)[1] == {}
