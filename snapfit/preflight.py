@@ -10,6 +10,8 @@ so the messages and positions are ``run``'s own:
 - the simulated robot: joint, flange and sensor names in the model, the control period
   and the sensor filter window against the physics timestep (``sim.MujocoRobot``),
   the home pose (the episode of seed 0 is built and reset; no control tick is taken);
+- the model files the task names (snap models, approach profiles, a tree's observation
+  model), every problem of every file at once (``snapfit.model_files``);
 - the runtime: every condition compiled for the executor (``runtime.executor.Executor``);
 - a tree: its observation model and the classifier that reads it (``snapfit.tree_wiring``).
 
@@ -29,6 +31,7 @@ from runtime.impact import SpeedCap
 from runtime.profiles import ProfileRef
 from runtime.run_options import RunOptions
 from snapfit.episode import build_episode
+from snapfit.model_files import check_model_files
 from snapfit.runner import compile_for_scene
 from snapfit.tree_wiring import tree_router
 
@@ -39,6 +42,8 @@ def preflight(task: Task) -> list[SpeedCap]:
     impact-speed cap would lower, at home."""
     compiled = compile_for_scene(task, tick_backend="vm")
     episode = build_episode(task, seed=0)
+    # Every model file at once (the executor's setup stops at the first kind that fails).
+    check_model_files(compiled.task)
     # The executor's setup: buffers and every condition compiled (no tick, no motion).
     ex = Executor(compiled, episode.robot, RunOptions())
     ex.setup()
