@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from dsl.name_suggestions import did_you_mean, listing
 from dsl.sampling import periods_words, spacing_words, whole_periods
 from learn.chi2 import threshold_for
 from learn.errors import ModelError
@@ -164,11 +165,37 @@ def evaluate_run(model: SnapModel, run: RunTrace, states: tuple[str, ...]) -> Ru
     return RunEvaluation(run.seed, t, d2, run.snap_time_s, detected, alarms)
 
 
+class UnknownStateError(ValueError):
+    """A watched state that is no state of the sweep's task (the runs' ``trace.json``)."""
+
+
+def task_states(runs: list[RunTrace]) -> tuple[str, ...]:
+    """The states of the sweep's task, as its runs' traces name them (in their order)."""
+    return tuple(dict.fromkeys(s for r in runs for s in r.states))
+
+
+def unknown_states(states: tuple[str, ...], known: tuple[str, ...]) -> str | None:
+    """``"unknown state 'sead' (did you mean 'seat'?); the task's states are ..."`` for the
+    names of ``states`` that are none of ``known``, else None (a misspelt state was
+    watched for no tick: a detection rate of 0)."""
+    bad = [s for s in states if s not in known]
+    if not bad:
+        return None
+    names = ", ".join(f"'{s}'{did_you_mean(s, known)}" for s in bad)
+    return (f"unknown state{'s' if len(bad) > 1 else ''} {names}; the task's states are "
+            f"{listing(known)}")
+
+
 def evaluate(model: SnapModel, sweep_dir: Path,
              states: tuple[str, ...] = ("push", "seat", "lift")) -> tuple[dict[str, Any],
                                                                          list[RunEvaluation]]:
-    """The figures of ``learn snap --evaluate`` and the per-run curves (for the plot)."""
-    evals = [evaluate_run(model, r, states) for r in load_sweep(sweep_dir, model.layout.channels)]
+    """The figures of ``learn snap --evaluate`` and the per-run curves (for the plot).
+    Raises :class:`UnknownStateError` when a watched state is none of the task's."""
+    runs = load_sweep(sweep_dir, model.layout.channels)
+    problem = unknown_states(states, task_states(runs))
+    if problem is not None:
+        raise UnknownStateError(problem)
+    evals = [evaluate_run(model, r, states) for r in runs]
     snaps = [e for e in evals if e.snap_time_s is not None]
     hits = [e for e in snaps if e.detected_at_s is not None]
     lat = [1000.0 * (float(e.detected_at_s) - float(e.snap_time_s)) for e in hits

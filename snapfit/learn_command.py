@@ -15,7 +15,7 @@ from typing import Any
 
 from learn import ModelError, SnapModel
 from learn.sample_size import SHIPPED_SNAP_MODEL_SNAPS, few_note
-from learn.snap import RunEvaluation, evaluate, learn_from_sweep
+from learn.snap import RunEvaluation, UnknownStateError, evaluate, learn_from_sweep
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -33,7 +33,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         if args.evaluate:
             refuse_existing(args.plot)
             model = SnapModel.load(Path(args.evaluate))
-            figures, evals = evaluate(model, sweep, tuple(args.states.split(",")))
+            figures, evals = evaluate(model, sweep, args.states)
             if args.plot:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
@@ -62,6 +62,8 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         return 0
     except ModelError as e:
         raise LearnInputError(str(e)) from e
+    except UnknownStateError as e:
+        raise LearnInputError(f"learn snap --states: {e}") from e
     except ValueError as e:
         raise LearnInputError(f"learn snap: {e}") from e
 
@@ -101,6 +103,15 @@ def _probability(text: str) -> float:
     return v
 
 
+def _state_names(text: str) -> tuple[str, ...]:
+    """``--states``: names separated by commas, blanks around each stripped."""
+    names = tuple(name.strip() for name in text.split(","))
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"{text!r} has an empty name; give state names "
+                                         "separated by commas, such as push,seat,lift")
+    return names
+
+
 def add_learn_parser(sub: Any) -> Any:
     """Add ``learn`` to the CLI's subcommands with its ``snap`` learner; return the learners'
     subparsers, so another learner (``learn approach``) adds itself with ``add_parser``."""
@@ -121,7 +132,8 @@ def add_snap_parser(learners: Any) -> None:
     s.add_argument("--p", type=_probability, default=0.99,
                    help="wanted detection probability (default 0.99)")
     s.add_argument("--evaluate", metavar="MODEL", help="measure MODEL on the sweep's runs")
-    s.add_argument("--states", default="push,seat,lift",
-                   help="states whose ticks are watched when evaluating (comma separated)")
+    s.add_argument("--states", type=_state_names, default=("push", "seat", "lift"),
+                   help="states whose ticks are watched when evaluating (comma separated; "
+                   "default push,seat,lift)")
     s.add_argument("--plot", metavar="PNG", help="with --evaluate: the test value around snaps")
     json_option(s, "the evaluation (with --evaluate)")

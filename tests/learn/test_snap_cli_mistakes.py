@@ -1,0 +1,64 @@
+"""``assembly-run learn snap`` given what it cannot use (on synthetic sweep folders): each is
+exit 2 with what is wrong and what would be right, never a figure of nothing."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from learn.snap import learn_from_sweep
+from snapfit.cli import main
+from tests.learn.synthetic import synthetic_run, write_run
+
+
+@pytest.fixture
+def sweep(tmp_path: Path) -> Path:
+    """Four runs, each with a true snap, in the states push and done."""
+    folder = tmp_path / "sweep"
+    for s in range(4):
+        write_run(folder, synthetic_run(s, 0.4 + 0.05 * s))
+    return folder
+
+
+@pytest.fixture
+def model(sweep: Path, tmp_path: Path) -> Path:
+    path = tmp_path / "snap.json"
+    learn_from_sweep(sweep).save(path)
+    return path
+
+
+def _evaluate(model: Path, sweep: Path, *more: str) -> list[str]:
+    return ["learn", "snap", "--evaluate", str(model), "--from", str(sweep), *more]
+
+
+@pytest.mark.parametrize(("states", "says"), [
+    # Each reported "detection rate 0.0 (0/4 snaps)", exit 0: the state was watched for no tick.
+    ("push,dnoe", "unknown state 'dnoe' (did you mean 'done'?); the task's states are push, "
+                  "done"),
+    ("foo", "unknown state 'foo'; the task's states are push, done"),
+    ("pusj,foo", "unknown states 'pusj' (did you mean 'push'?), 'foo'; the task's states"),
+])
+def test_an_unknown_watched_state_is_refused_with_the_tasks_states(
+        model: Path, sweep: Path, capsys: pytest.CaptureFixture[str], states: str,
+        says: str) -> None:
+    assert main(_evaluate(model, sweep, "--states", states)) == 2
+    err = capsys.readouterr().err
+    assert f"learn snap --states: {says}" in err, err
+    assert "Traceback" not in err
+
+
+def test_blanks_around_a_comma_are_stripped(model: Path, sweep: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """``"push, done"`` watched ' done', no state, and said nothing."""
+    assert main(_evaluate(model, sweep, "--states", " push , done", "--json")) == 0
+    assert '"watched_states": [\n  "push",\n  "done"\n ]' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("states", ["push,,done", "", "push,"])
+def test_an_empty_state_name_is_refused(model: Path, sweep: Path,
+                                        capsys: pytest.CaptureFixture[str], states: str) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(_evaluate(model, sweep, "--states", states))
+    assert info.value.code == 2
+    assert "has an empty name; give state names separated by commas" in capsys.readouterr().err
