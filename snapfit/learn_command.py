@@ -37,15 +37,9 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
             if args.plot:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
-            if args.json:
-                print(json.dumps(figures, indent=1))
-            else:
-                latency = figures["latency_ms_median"]
-                print(f"detection rate {figures['detection_rate']} ({figures['detected']}/"
-                      f"{figures['snaps']} snaps), {figures['false_alarms']} false alarm(s) in "
-                      f"{figures['pushing_minutes']} min watched, "
-                      + (f"latency median {latency} ms" if latency is not None
-                         else "no latency (no snap detected)"))
+            print(json.dumps(figures, indent=1) if args.json else evaluation_text(figures))
+            for why in evaluation_notes(figures, sweep):
+                print(why, file=sys.stderr)
             return 0
         if not args.out:
             raise LearnInputError("learn snap: give --out MODEL.json (or --evaluate MODEL)")
@@ -66,6 +60,31 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         raise LearnInputError(f"learn snap --states: {e}") from e
     except ValueError as e:
         raise LearnInputError(f"learn snap: {e}") from e
+
+
+def evaluation_text(figures: dict[str, Any]) -> str:
+    """The evaluation in one line; a figure of no snap is ``n/a`` (``--json``: null)."""
+    rate, latency = figures["detection_rate"], figures["latency_ms_median"]
+    return (f"detection rate {'n/a' if rate is None else rate} ({figures['detected']}/"
+            f"{figures['snaps']} snaps), {figures['false_alarms']} false alarm(s) in "
+            f"{figures['pushing_minutes']} min watched, "
+            + (f"latency median {latency} ms" if latency is not None
+               else "no latency (no snap detected)"))
+
+
+def evaluation_notes(figures: dict[str, Any], sweep: Path) -> list[str]:
+    """Why a figure of the evaluation is none: no true snap, no tick watched."""
+    notes = []
+    if figures["snaps"] == 0:
+        notes.append(f"note: no run of {sweep} has a true snap (each summary's "
+                     "sim_truth.snap_time_s is null: a task without a snap, or runs that "
+                     "never snapped), so there is no detection rate; only false alarms are "
+                     "counted")
+    if figures["watched_ticks"] == 0:
+        notes.append(f"note: no run of {sweep} spent a tick in the watched states "
+                     f"({', '.join(figures['watched_states'])}), so nothing was tested; "
+                     "name the states in which the snap happens with --states")
+    return notes
 
 
 def plot_statistic(evals: list[RunEvaluation], model: SnapModel, path: Path) -> None:

@@ -62,3 +62,28 @@ def test_an_empty_state_name_is_refused(model: Path, sweep: Path,
         main(_evaluate(model, sweep, "--states", states))
     assert info.value.code == 2
     assert "has an empty name; give state names separated by commas" in capsys.readouterr().err
+
+
+def test_a_sweep_with_no_true_snap_has_no_detection_rate_and_says_why(
+        model: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A peg-in-hole sweep has no snap: the text said 'detection rate None (0/0 snaps)'."""
+    quiet = tmp_path / "quiet"
+    for s in range(2):
+        write_run(quiet, synthetic_run(s, None))
+    assert main(_evaluate(model, quiet, "--states", "push")) == 0
+    out, err = capsys.readouterr()
+    assert out.startswith("detection rate n/a (0/0 snaps), 0 false alarm(s) in ")
+    assert "None" not in out
+    assert f"note: no run of {quiet} has a true snap" in err
+    assert main(_evaluate(model, quiet, "--states", "push", "--json")) == 0
+    assert '"detection_rate": null' in capsys.readouterr().out
+
+
+def test_watched_states_the_runs_never_entered_are_named(
+        model: Path, sweep: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """'done' is a state of the task, but no run spent a tick in it: 0.0 min watched."""
+    assert main(_evaluate(model, sweep, "--states", "done")) == 0
+    out, err = capsys.readouterr()
+    assert out.startswith("detection rate 0.0 (0/4 snaps), 0 false alarm(s) in 0.0 min")
+    assert (f"note: no run of {sweep} spent a tick in the watched states (done), so nothing "
+            "was tested" in err)
