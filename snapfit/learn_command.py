@@ -16,6 +16,7 @@ from typing import Any
 from learn import ModelError, SnapModel
 from learn.sample_size import SHIPPED_SNAP_MODEL_SNAPS, few_note
 from learn.snap import RunEvaluation, UnknownStateError, evaluate, learn_from_sweep
+from learn.snap_model import COV_KINDS
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -25,15 +26,47 @@ class LearnInputError(UsageError):
     """A training folder or model that cannot be used (the user's to fix: exit 2)."""
 
 
+DEFAULT_COV = "diag"
+DEFAULT_P = 0.99
+DEFAULT_STATES = ("push", "seat", "lift")
+
+FIT_OPTIONS = {"--out": "out", "--cov": "cov", "--p": "p"}
+"""The options only fitting reads (``--flag``: its ``args`` attribute)."""
+EVALUATE_OPTIONS = {"--states": "states", "--plot": "plot", "--json": "json"}
+"""The options only ``--evaluate`` reads."""
+
+
+def refuse_other_modes_options(args: argparse.Namespace) -> None:
+    """Refuse an option of the other mode: it was read by nothing, and said nothing
+    (``--evaluate ... --out X`` wrote no X; a fit with ``--json`` printed no JSON)."""
+    evaluating = bool(args.evaluate)
+    wrong = EVALUATE_OPTIONS if not evaluating else FIT_OPTIONS
+    given = [flag for flag, attr in wrong.items() if getattr(args, attr) not in (None, False)]
+    if not given:
+        return
+    they = " and ".join(given)
+    one = len(given) == 1
+    if evaluating:
+        raise LearnInputError(
+            f"learn snap: {they} {'is an option' if one else 'are options'} of fitting "
+            "(learn snap --from SWEEP --out MODEL.json), not of --evaluate, which measures "
+            f"MODEL and writes no model: leave out {they}, or leave out --evaluate to fit")
+    raise LearnInputError(
+        f"learn snap: {they} {'is an option' if one else 'are options'} of --evaluate "
+        "(learn snap --evaluate MODEL --from SWEEP), not of fitting, which writes MODEL.json "
+        f"and prints no evaluation: give --evaluate MODEL, or leave out {they}")
+
+
 def cmd_learn_snap(args: argparse.Namespace) -> int:
     """Fit (or, with --evaluate, measure) the snap detector."""
     sweep = Path(args.sweep)
+    refuse_other_modes_options(args)
     check_plot_path("--plot", args.plot)
     try:
         if args.evaluate:
             refuse_existing(args.plot)
             model = SnapModel.load(Path(args.evaluate))
-            figures, evals = evaluate(model, sweep, args.states)
+            figures, evals = evaluate(model, sweep, args.states or DEFAULT_STATES)
             if args.plot:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
@@ -45,7 +78,8 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
             raise LearnInputError("learn snap: give --out MODEL.json (or --evaluate MODEL)")
         out = Path(args.out)
         refuse_existing(out)
-        model = learn_from_sweep(sweep, cov=args.cov, p=args.p)
+        model = learn_from_sweep(sweep, cov=args.cov or DEFAULT_COV,
+                                 p=DEFAULT_P if args.p is None else args.p)
         model.save(out)
         print(f"wrote {out}: {model.provenance['snaps']} snaps, cov {model.cov}, "
               f"n {model.layout.n}, c {model.c:.4f} (p {model.p})")
@@ -145,14 +179,14 @@ def add_snap_parser(learners: Any) -> None:
     """``learn snap``: fit or evaluate the snap detector."""
     s = add_command(learners, "snap", cmd_learn_snap, "the snap detector: windows of Fz and Mpsi")
     s.add_argument("--from", dest="sweep", required=True, help="a sweep folder made with --traces")
-    s.add_argument("--out", help="the model JSON to write (must not exist)")
-    s.add_argument("--cov", choices=("diag", "band", "full"), default="diag",
-                   help="covariance structure (default diag)")
-    s.add_argument("--p", type=_probability, default=0.99,
-                   help="wanted detection probability (default 0.99)")
+    s.add_argument("--out", help="fitting: the model JSON to write (must not exist)")
+    s.add_argument("--cov", choices=COV_KINDS, default=None,
+                   help=f"fitting: covariance structure (default {DEFAULT_COV})")
+    s.add_argument("--p", type=_probability, default=None,
+                   help=f"fitting: wanted detection probability (default {DEFAULT_P})")
     s.add_argument("--evaluate", metavar="MODEL", help="measure MODEL on the sweep's runs")
-    s.add_argument("--states", type=_state_names, default=("push", "seat", "lift"),
-                   help="states whose ticks are watched when evaluating (comma separated; "
-                   "default push,seat,lift)")
+    s.add_argument("--states", type=_state_names, default=None,
+                   help="with --evaluate: states whose ticks are watched (comma separated; "
+                   f"default {','.join(DEFAULT_STATES)})")
     s.add_argument("--plot", metavar="PNG", help="with --evaluate: the test value around snaps")
     json_option(s, "the evaluation (with --evaluate)")

@@ -87,3 +87,43 @@ def test_watched_states_the_runs_never_entered_are_named(
     assert out.startswith("detection rate 0.0 (0/4 snaps), 0 false alarm(s) in 0.0 min")
     assert (f"note: no run of {sweep} spent a tick in the watched states (done), so nothing "
             "was tested" in err)
+
+
+@pytest.mark.parametrize(("more", "says"), [
+    # --evaluate wrote no X, and a fit with --json printed no JSON: each said nothing.
+    (["--out", "x.json"], "learn snap: --out is an option of fitting (learn snap --from SWEEP "
+     "--out MODEL.json), not of --evaluate, which measures MODEL and writes no model: leave "
+     "out --out, or leave out --evaluate to fit"),
+    (["--cov", "full", "--p", "0.9"], "learn snap: --cov and --p are options of fitting"),
+])
+def test_a_fitting_option_with_evaluate_is_refused(model: Path, sweep: Path,
+                                                   capsys: pytest.CaptureFixture[str],
+                                                   more: list[str], says: str) -> None:
+    assert main(_evaluate(model, sweep, *more)) == 2
+    assert says in capsys.readouterr().err
+    assert not (Path.cwd() / "x.json").exists()
+
+
+@pytest.mark.parametrize(("more", "says"), [
+    (["--json"], "learn snap: --json is an option of --evaluate (learn snap --evaluate MODEL "
+     "--from SWEEP), not of fitting, which writes MODEL.json and prints no evaluation: give "
+     "--evaluate MODEL, or leave out --json"),
+    (["--plot", "p.png", "--states", "push"], "learn snap: --states and --plot are options "
+     "of --evaluate"),
+])
+def test_an_evaluating_option_when_fitting_is_refused(sweep: Path, tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str],
+                                                     more: list[str], says: str) -> None:
+    out = tmp_path / "new.json"
+    assert main(["learn", "snap", "--from", str(sweep), "--out", str(out), *more]) == 2
+    assert says in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_each_mode_runs_with_its_own_options(model: Path, sweep: Path, tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "new.json"
+    assert main(["learn", "snap", "--from", str(sweep), "--out", str(out), "--cov", "band",
+                 "--p", "0.999"]) == 0
+    assert main(_evaluate(out, sweep, "--states", "push", "--json")) == 0
+    assert '"detection_rate": 1.0' in capsys.readouterr().out
