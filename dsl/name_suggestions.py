@@ -10,7 +10,8 @@ on the errors of one list of names (:func:`unknown_in_list`).
 from __future__ import annotations
 
 import difflib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 from dsl.errors import Diagnostic
 from dsl.limits import MAX_LISTED_NAMES, MAX_NAME_LENGTH, MAX_UNKNOWN_IN_LIST
@@ -92,3 +93,11 @@ def unknown_key(key: str, keys: Sequence[str], where: str, of: str) -> str:
     approach model and the observation model refuse an unknown key in these words."""
     return f"{where}{'.' if where else ''}{key}: " + unknown("key", key, keys,
                                                              f"the keys of {of}")
+
+
+def first_unknown_key(data: Mapping[Any, Any], keys: Sequence[str], where: str,
+                      of: str) -> str | None:
+    """:func:`unknown_key`'s refusal of the first key of ``data`` (the object at the key
+    path ``where``) that is none of ``keys``, else None."""
+    extra = next((k for k in data if k not in keys), None)
+    return None if extra is None else unknown_key(str(extra), keys, where, of)

@@ -13,6 +13,7 @@ freedom. The test ``d2 < c^2`` catches a true snap with probability, for even ``
 from __future__ import annotations
 
 import math
+import sys
 
 
 def detection_probability(c: float, n: int) -> float:
@@ -41,3 +42,13 @@ def threshold_for(p: float, n: int) -> float:
     while detection_probability(hi, n) < p:
         hi *= 2.0
     return float(brentq(lambda c: detection_probability(c, n) - p, 0.0, hi, xtol=1e-12))
+
+
+def threshold_agrees(p: float, c: float, n: int, rel_tol: float = 1e-9) -> bool:
+    """Whether :func:`threshold_for` of ``p`` is ``c`` within ``rel_tol`` (relative), without
+    solving for it (no scipy: a model's reader checks this): ``p`` lies between the
+    probabilities of the thresholds ``c (1 -+ rel_tol)``, as the CDF rises monotonically
+    (a few units of float rounding of ``p`` either side allowed)."""
+    slack = 4 * sys.float_info.epsilon
+    return (detection_probability(c * (1.0 - rel_tol), n) - slack <= p
+            <= detection_probability(c * (1.0 + rel_tol), n) + slack)

@@ -20,12 +20,21 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dsl.json_files import JsonFileError, non_finite, read_json_file
+from dsl.name_suggestions import first_unknown_key
 from dsl.versioned import VersionedFileError, check_versioned
+from learn.chi2 import detection_probability, threshold_agrees
 from learn.errors import ModelError
 
 SNAP_MODEL_FORMAT = "snapfit-snap-model"
 SNAP_MODEL_VERSION = 1
 COV_KINDS = ("diag", "band", "full")
+MODEL_KEYS = ("format", "version", "window", "cov", "mu", "sigma", "p", "c", "c_squared",
+              "provenance")
+"""The keys of a model file, as :meth:`SnapModel.to_json` writes them; no other is read."""
+WINDOW_KEYS = ("channels", "samples", "spacing_s", "snap_index", "offset_weights")
+"""The keys of its ``window``."""
+PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label")
+"""The keys of its ``provenance`` (what it was learned from; each may be absent)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -130,6 +139,8 @@ class SnapModel:
 _WEIGHT_SUM_TOLERANCE = 1e-6
 # How far from symmetric sigma may be, as a share of its largest entry (float noise).
 _SYMMETRY_TOLERANCE = 1e-9
+# How far the stored c may be from the threshold of p, relative (float noise of the solve).
+THRESHOLD_TOLERANCE = 1e-9
 
 
 class _Refused(ValueError):
@@ -177,8 +188,8 @@ def _layout(w: Any) -> WindowLayout:
     """The ``window`` object: channels, samples (>= 2), spacing_s (> 0, finite),
     snap_index (a sample), offset_weights (one per sample, >= 0, summing to 1)."""
     if not isinstance(w, dict):
-        raise _Refused("window: must be an object (channels, samples, spacing_s, "
-                       "snap_index, offset_weights)")
+        raise _Refused(f"window: must be an object ({', '.join(WINDOW_KEYS)})")
+    _refuse_unknown_key(w, WINDOW_KEYS, "window", "the window")
     channels = _field(w, "channels", "window.")
     if (not isinstance(channels, list) or not channels
             or not all(isinstance(c, str) for c in channels)):
@@ -203,6 +214,30 @@ def _layout(w: Any) -> WindowLayout:
                        "their weighted average, so they must be >= 0 and sum to 1")
     return WindowLayout(channels=tuple(channels), samples=samples, spacing_s=spacing,
                         snap_index=snap_index, offset_weights=tuple(float(v) for v in ws))
+
+
+def _refuse_unknown_key(data: dict[str, Any], keys: tuple[str, ...], where: str,
+                        of: str) -> None:
+    """A key none of ``keys`` (a hand edit, a misspelt key read as absent) is refused."""
+    problem = first_unknown_key(data, keys, where, of)
+    if problem is not None:
+        raise _Refused(problem)
+
+
+def _check_threshold(p: float, c: float, n: int) -> None:
+    """``c`` must be the threshold of ``p`` (:func:`learn.chi2.threshold_for`): the run tests
+    against ``c``, so a ``p`` edited alone claimed a detection probability the test has
+    not. (The closed form needs an even ``n``; an odd one is not checked.)"""
+    if n % 2 or threshold_agrees(p, c, n, THRESHOLD_TOLERANCE):
+        return
+    from learn.chi2 import threshold_for  # imports scipy: only to word the refusal
+
+    raise _Refused(f"p: {p:.10g} disagrees with the stored threshold c = {c:.10g}, which is "
+                   f"that of p = {detection_probability(c, n):.10g} (the chi-square closed "
+                   f"form for n = {n}; p = {p:.10g} gives c = {threshold_for(p, n):.10g}). "
+                   "The run tests against c: to keep the model's test, set p back; for the "
+                   f"test of p = {p:.10g}, remake the model with `assembly-run learn snap "
+                   f"--p {p:.10g}` (c and c_squared are computed from p)")
 
 
 def _sigma(value: Any, n: int) -> FloatArray:
@@ -234,11 +269,13 @@ def _read(data: dict[str, Any]) -> SnapModel:
     the first problem: a NaN or infinity anywhere, a value of the wrong type, ``mu`` and
     ``sigma`` that do not fit the window, a sigma that is not a symmetric positive
     definite matrix, ``c`` (the distance threshold) not positive, ``p`` not a probability
-    in (0, 1), a ``c_squared`` that is not ``c`` squared, ``cov`` of no known kind, or
-    ``diag`` with a number off sigma's diagonal."""
+    in (0, 1) or not the one ``c`` is the threshold of, a ``c_squared`` that is not ``c``
+    squared, ``cov`` of no known kind, ``diag`` with a number off sigma's diagonal, or a key
+    of no model (named by its key path, with a did-you-mean)."""
     problem = non_finite(data)
     if problem is not None:
         raise _Refused(problem)
+    _refuse_unknown_key(data, MODEL_KEYS, "", "a snap model")
     layout = _layout(_field(data, "window"))
     n = layout.n
     mu = _numbers(_field(data, "mu"), "mu", n)
@@ -263,8 +300,10 @@ def _read(data: dict[str, Any]) -> SnapModel:
         if not math.isclose(c2, c * c, rel_tol=1e-9):
             raise _Refused(f"c_squared: {c2:g} is not c squared ({c * c:g}); the run tests "
                            "the distance against c: change c, and c_squared with it")
+    _check_threshold(p, c, n)
     provenance = data.get("provenance", {})
     if not isinstance(provenance, dict):
         raise _Refused("provenance: must be an object (what the model was learned from)")
+    _refuse_unknown_key(provenance, PROVENANCE_KEYS, "provenance", "the provenance")
     return SnapModel(layout=layout, mu=mu, sigma=sigma, cov=str(cov), c=c, p=p,
                      provenance=provenance)

@@ -154,6 +154,20 @@ def _edited(model: SnapModel, key: str, value: object) -> dict[str, object]:
     ("cov", 3, "cov: 3 is none of diag, band, full"),
     ("sigma.2", [1.0], "sigma.2: not a row of 18 numbers"),
     ("provenance", [1], "provenance: must be an object"),
+    # A key of no model was read as absent, silently (a misspelt c_squared went unchecked).
+    ("c_sqared", 1.0, "c_sqared: unknown key 'c_sqared' (did you mean 'c_squared'?); the "
+     "keys of a snap model are format, version, window, cov, mu, sigma, p, c, c_squared, "
+     "provenance"),
+    ("window.spacing", 0.001, "window.spacing: unknown key 'spacing' (did you mean "
+     "'spacing_s'?); the keys of the window are channels, samples, spacing_s, snap_index, "
+     "offset_weights"),
+    ("provenance.sweeps", "x", "provenance.sweeps: unknown key 'sweeps' (did you mean "
+     "'sweep'?); the keys of the provenance are sweep, seeds, snaps, label"),
+    # p edited alone: the run tests against c, which is the threshold of another p.
+    ("p", 0.999, "p: 0.999 disagrees with the stored threshold c = 5.899602167, which is "
+     "that of p = 0.99 (the chi-square closed form for n = 18; p = 0.999 gives c = "
+     "6.504797947). The run tests against c: to keep the model's test, set p back; for the "
+     "test of p = 0.999, remake the model with `assembly-run learn snap --p 0.999`"),
 ])
 def test_a_defect_of_the_model_file_is_named_by_its_key(tmp_path: Path, key: str,
                                                         value: object, says: str) -> None:
@@ -164,6 +178,36 @@ def test_a_defect_of_the_model_file_is_named_by_its_key(tmp_path: Path, key: str
         SnapModel.from_json(data, "m.json")
     assert info.value.reason.startswith(says), info.value.reason
     assert str(info.value).startswith("m.json: ")
+
+
+def test_the_threshold_tolerance_is_float_noise_not_a_second_p(tmp_path: Path) -> None:
+    """c within 1e-9 (relative) of the threshold of p is read; beyond it, p is refused."""
+    data = json.loads(json.dumps(_model(tmp_path).to_json()))
+    for scale, ok in ((1 + 3e-10, True), (1 - 3e-10, True), (1 + 3e-9, False),
+                      (1 - 3e-9, False)):
+        data["c"] = threshold_for(0.99, 18) * scale
+        data["c_squared"] = data["c"] ** 2
+        if ok:
+            assert SnapModel.from_json(data).c == data["c"]
+        else:
+            with pytest.raises(ModelError, match=r"p: 0\.99 disagrees with the stored threshold"):
+                SnapModel.from_json(data)
+
+
+def test_the_keys_read_are_the_keys_written(tmp_path: Path) -> None:
+    from learn.snap_model import MODEL_KEYS, WINDOW_KEYS
+
+    data = _model(tmp_path).to_json()
+    assert tuple(data) == MODEL_KEYS and tuple(data["window"]) == WINDOW_KEYS
+
+
+def test_the_shipped_model_loads() -> None:
+    """tasks/models/snap.json: no key of no model, and its c is the threshold of its p."""
+    from tests.paths import TASK_MODELS
+
+    model = SnapModel.load(TASK_MODELS / "snap.json")
+    assert model.p == 0.999999 and model.c == pytest.approx(threshold_for(0.999999, 18),
+                                                            rel=1e-12)
 
 
 def test_a_diag_model_with_numbers_off_the_diagonal_is_refused(tmp_path: Path) -> None:
