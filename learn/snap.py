@@ -26,6 +26,7 @@ from learn.snap_model import (
     default_offset_weights,
     remove_offset,
 )
+from learn.sweep_manifest import read_manifest
 from learn.traces import RunTrace, load_sweep
 
 DETECTION_SPAN_S = 0.05
@@ -111,8 +112,10 @@ def learn_from_sweep(sweep_dir: Path, cov: str = "diag", p: float = 0.99,
     picked = [(r.seed, w) for r in runs if (w := snap_window(r, lay)) is not None]
     if len(picked) < 2:
         raise ModelError(str(sweep_dir), f"{len(picked)} run(s) with a true snap; need 2")
+    manifest = read_manifest(sweep_dir)
     provenance = {"sweep": sweep_dir.name, "seeds": [s for s, _ in picked],
-                  "snaps": len(picked), "label": "simulator ground-truth snap_time_s"}
+                  "snaps": len(picked), "label": "simulator ground-truth snap_time_s",
+                  "task": manifest.task, "task_sha256": manifest.source_sha256}
     return fit(np.array([w for _, w in picked]), lay, cov, p, provenance)
 
 
@@ -131,6 +134,24 @@ def statistic(model: SnapModel, run: RunTrace, ticks: range) -> FloatArray:
     x = np.transpose(windows, (1, 0, 2)).reshape(len(idx), -1) - model.mu
     out[ok] = np.einsum("ij,jk,ik->i", x, model.sigma_inverse(), x)
     return out
+
+
+def other_task_note(model: SnapModel, sweep_dir: Path) -> str | None:
+    """What differs between the task ``model`` was learned on (its provenance's ``task`` and
+    ``task_sha256``) and the one the sweep ``sweep_dir`` ran, in words; None if nothing
+    does, or the model does not say (older models)."""
+    learned, digest = model.provenance.get("task"), model.provenance.get("task_sha256")
+    if learned is None and digest is None:
+        return None
+    manifest = read_manifest(sweep_dir)
+    if learned is not None and learned != manifest.task:
+        return (f"the model was learned on the task '{learned}', the sweep ran "
+                f"'{manifest.task}': these figures measure it on another task's runs")
+    if digest is not None and digest != manifest.source_sha256:
+        return (f"the model was learned on another text of the task '{manifest.task}' "
+                f"(sha256 {digest[:12]}, the sweep's {manifest.source_sha256[:12]}): these "
+                "figures measure it on the runs of an edited task")
+    return None
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,10 @@ MODEL_KEYS = ("format", "version", "window", "cov", "mu", "sigma", "p", "c", "c_
 """The keys of a model file, as :meth:`SnapModel.to_json` writes them; no other is read."""
 WINDOW_KEYS = ("channels", "samples", "spacing_s", "snap_index", "offset_weights")
 """The keys of its ``window``."""
-PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label")
-"""The keys of its ``provenance`` (what it was learned from; each may be absent)."""
+PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label", "task", "task_sha256")
+"""The keys of its ``provenance`` (what it was learned from; each may be absent: ``task``,
+the name of the task the sweep ran, and ``task_sha256``, the sha256 of its text, are absent
+in older models)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -224,6 +226,21 @@ def _refuse_unknown_key(data: dict[str, Any], keys: tuple[str, ...], where: str,
         raise _Refused(problem)
 
 
+def _check_task(provenance: dict[str, Any]) -> None:
+    """``provenance.task`` a name, ``provenance.task_sha256`` 64 hexadecimal digits (if
+    there: ``learn snap --evaluate`` compares them with the evaluated sweep's task)."""
+    task = provenance.get("task", "")
+    if not isinstance(task, str) or ("task" in provenance and not task):
+        raise _Refused(f"provenance.task: {json.dumps(task)[:40]} is not a task's name (the "
+                       "task the model was learned on, as its sweep.json names it)")
+    digest = provenance.get("task_sha256", "0" * 64)
+    if not (isinstance(digest, str) and len(digest) == 64
+            and all(ch in "0123456789abcdef" for ch in digest)):
+        raise _Refused(f"provenance.task_sha256: {json.dumps(digest)[:40]} is not a sha256 "
+                       "(64 hexadecimal digits, lower case: of the text of the task the "
+                       "model was learned on)")
+
+
 def _check_threshold(p: float, c: float, n: int) -> None:
     """``c`` must be the threshold of ``p`` (:func:`learn.chi2.threshold_for`): the run tests
     against ``c``, so a ``p`` edited alone claimed a detection probability the test has
@@ -305,5 +322,6 @@ def _read(data: dict[str, Any]) -> SnapModel:
     if not isinstance(provenance, dict):
         raise _Refused("provenance: must be an object (what the model was learned from)")
     _refuse_unknown_key(provenance, PROVENANCE_KEYS, "provenance", "the provenance")
+    _check_task(provenance)
     return SnapModel(layout=layout, mu=mu, sigma=sigma, cov=str(cov), c=c, p=p,
                      provenance=provenance)

@@ -10,6 +10,7 @@ text as training data; as :mod:`learn.run_summary` is the one check of a run's s
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +49,11 @@ class Manifest:
     """False with ``--no-replan`` (absent in older manifests: True)."""
     cwd: str = ""
     """The working folder ``file`` was typed in, absolute (absent in older manifests)."""
+
+    @property
+    def source_sha256(self) -> str:
+        """sha256 of the task text the sweep ran (a model learned on it records it)."""
+        return hashlib.sha256(self.source.encode("utf-8")).hexdigest()
 
     @property
     def task_file(self) -> str:

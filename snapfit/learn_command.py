@@ -15,7 +15,13 @@ from typing import Any
 
 from learn import ModelError, SnapModel
 from learn.sample_size import SHIPPED_SNAP_MODEL_SNAPS, few_note
-from learn.snap import RunEvaluation, UnknownStateError, evaluate, learn_from_sweep
+from learn.snap import (
+    RunEvaluation,
+    UnknownStateError,
+    evaluate,
+    learn_from_sweep,
+    other_task_note,
+)
 from learn.snap_model import COV_KINDS
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
@@ -71,7 +77,9 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
             print(json.dumps(figures, indent=1) if args.json else evaluation_text(figures))
-            for why in evaluation_notes(figures, sweep):
+            other = other_task_note(model, sweep)
+            for why in [*evaluation_notes(figures, sweep),
+                        *([f"note: {other}"] if other is not None else [])]:
                 print(why, file=sys.stderr)
             return 0
         if not args.out:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from learn.sweep_manifest import MANIFEST, Manifest
 from learn.traces import RunTrace
 
 PERIOD_S = 0.001
@@ -32,8 +33,24 @@ def synthetic_run(seed: int, snap_time_s: float | None, n: int = 1200,
                     state_index=np.zeros(n, dtype=np.int64), snap_time_s=snap_time_s)
 
 
+TASK = "synthetic"
+TASK_SOURCE = "task synthetic\n"
+"""The name and text of the task the synthetic sweep folder's manifest says it ran."""
+
+
+def write_manifest(folder: Path, task: str = TASK, source: str = TASK_SOURCE) -> None:
+    """The folder's ``sweep.json`` (a sweep writes it first): only what learn reads of it."""
+    folder.mkdir(parents=True, exist_ok=True)
+    manifest = Manifest(task=task, file=f"{task}.task", source=source, seeds=(), vary=(),
+                        traces=True)
+    (folder / MANIFEST).write_text(json.dumps(manifest.to_json()))
+
+
 def write_run(folder: Path, run: RunTrace) -> None:
-    """``runs/<seed>/`` as ``sweep --traces`` writes it (only the columns learn reads)."""
+    """``runs/<seed>/`` as ``sweep --traces`` writes it (only the columns learn reads), and
+    the folder's ``sweep.json`` if it has none yet."""
+    if not (folder / MANIFEST).exists():
+        write_manifest(folder)
     d = folder / "runs" / str(run.seed)
     d.mkdir(parents=True)
     cols = ["time_s", "state", "f_Fx", "f_Fz", "f_Mpsi"]

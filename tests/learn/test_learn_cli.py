@@ -4,6 +4,7 @@ exits 2."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -42,6 +43,11 @@ def test_learn_evaluate_and_plot(traced_sweep: Path, tmp_path: Path,
     assert main(["learn", "snap", "--from", str(traced_sweep), "--out", str(model)]) == 0
     data = json.loads(model.read_text())
     assert data["version"] == 1 and len(data["mu"]) == 18 and data["provenance"]["snaps"] == 3
+    # the task it was learned on: the name and the text the sweep ran (its sweep.json)
+    text = json.loads((traced_sweep / "sweep.json").read_text())["source"]
+    assert text == ESTOP_TASK.read_text(encoding="utf-8")
+    assert data["provenance"]["task"] == "estop_button"
+    assert data["provenance"]["task_sha256"] == hashlib.sha256(text.encode()).hexdigest()
     # 3 snaps for 18 numbers: the model is written, and the command says it is a guess.
     assert ("note: mu and sigma (18 numbers) are fitted from 3 snaps: too few to trust (the "
             "shipped model is fitted on 40 snaps)" in capsys.readouterr().err)

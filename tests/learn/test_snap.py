@@ -164,6 +164,8 @@ def _edited(model: SnapModel, key: str, value: object) -> dict[str, object]:
     ("provenance.sweeps", "x", "provenance.sweeps: unknown key 'sweeps' (did you mean "
      "'sweep'?); the keys of the provenance are sweep, seeds, snaps, label"),
     # p edited alone: the run tests against c, which is the threshold of another p.
+    ("provenance.task", 3, "provenance.task: 3 is not a task's name"),
+    ("provenance.task_sha256", "abc", 'provenance.task_sha256: "abc" is not a sha256'),
     ("p", 0.999, "p: 0.999 disagrees with the stored threshold c = 5.899602167, which is "
      "that of p = 0.99 (the chi-square closed form for n = 18; p = 0.999 gives c = "
      "6.504797947). The run tests against c: to keep the model's test, set p back; for the "
@@ -249,6 +251,40 @@ def test_learn_and_evaluate_a_sweep_folder(tmp_path: Path) -> None:
     figures, _ = evaluate(model, tmp_path, ("push",))
     assert figures["detection_rate"] == 1.0 and figures["false_alarms"] == 0
     assert figures["pushing_minutes"] == pytest.approx(6 * 1.199 / 60, abs=1e-3)
+
+
+def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
+    """The provenance named only the sweep folder: now the task's name and the sha256 of
+    the text the sweep ran (its sweep.json), which --evaluate compares with its sweep's."""
+    import hashlib
+
+    from learn.snap import other_task_note
+    from tests.learn.synthetic import TASK, TASK_SOURCE, write_manifest
+
+    train = tmp_path / "train"
+    for s in range(3):
+        write_run(train, synthetic_run(s, 0.4 + 0.05 * s))
+    model = learn_from_sweep(train, layout=LAYOUT)
+    assert model.provenance["task"] == TASK
+    assert model.provenance["task_sha256"] == hashlib.sha256(TASK_SOURCE.encode()).hexdigest()
+    back = SnapModel.from_json(model.to_json())
+    assert back.provenance == model.provenance
+    assert other_task_note(model, train) is None
+    other = tmp_path / "other"
+    write_manifest(other, task="peg_in_hole", source="task peg_in_hole\n")
+    assert other_task_note(model, other) == (
+        "the model was learned on the task 'synthetic', the sweep ran 'peg_in_hole': these "
+        "figures measure it on another task's runs")
+    edited = tmp_path / "edited"
+    write_manifest(edited, source=TASK_SOURCE + "# edited\n")
+    note = other_task_note(model, edited)
+    assert note is not None and note.startswith(
+        f"the model was learned on another text of the task 'synthetic' (sha256 "
+        f"{model.provenance['task_sha256'][:12]}, the sweep's ")
+    # An older model records no task: nothing to compare, no note.
+    data = json.loads(json.dumps(model.to_json()))
+    del data["provenance"]["task"], data["provenance"]["task_sha256"]
+    assert other_task_note(SnapModel.from_json(data), other) is None
 
 
 def test_evaluate_refuses_a_spacing_the_traces_cannot_sample(tmp_path: Path) -> None:

@@ -9,7 +9,7 @@ import pytest
 
 from learn.snap import learn_from_sweep
 from snapfit.cli import main
-from tests.learn.synthetic import synthetic_run, write_run
+from tests.learn.synthetic import synthetic_run, write_manifest, write_run
 
 
 @pytest.fixture
@@ -127,3 +127,15 @@ def test_each_mode_runs_with_its_own_options(model: Path, sweep: Path, tmp_path:
                  "--p", "0.999"]) == 0
     assert main(_evaluate(out, sweep, "--states", "push", "--json")) == 0
     assert '"detection_rate": 1.0' in capsys.readouterr().out
+
+
+def test_evaluating_on_another_tasks_sweep_says_so(model: Path, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    other = tmp_path / "other"
+    write_manifest(other, task="estop_button", source="task estop_button\n")
+    for s in range(2):
+        write_run(other, synthetic_run(s, 0.5))
+    assert main(_evaluate(model, other, "--states", "push")) == 0
+    assert ("note: the model was learned on the task 'synthetic', the sweep ran "
+            "'estop_button': these figures measure it on another task's runs"
+            in capsys.readouterr().err)
