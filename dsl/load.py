@@ -196,9 +196,13 @@ def _read(path: str | Path) -> str:
     return _decode(data, str(path))
 
 
+SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
+"""The suffixes of a task file in each syntax (a file of another suffix is read as YAML)."""
+
+
 def syntax_of(path: str | Path) -> str:
     """The syntax of a task file by its extension: ``"task"`` for ``.task``, else ``"yaml"``."""
-    return "task" if Path(path).suffix == ".task" else "yaml"
+    return "task" if Path(path).suffix in SYNTAX_SUFFIXES["task"] else "yaml"
 
 
 def load(path: str | Path, params: Mapping[str, str] | None = None) -> Task:
@@ -248,7 +252,8 @@ def _with_suffix_hint(diags: list[Diagnostic], path: str | Path) -> list[Diagnos
     """A file that is not YAML read as YAML because of its suffix (a ``.task`` text saved
     as ``r.txt``): say that the suffix picks the syntax."""
     suffix = Path(path).suffix
-    if suffix in (".yaml", ".yml", ".task") or not diags[0].message.startswith("invalid YAML"):
+    known = (*SYNTAX_SUFFIXES["yaml"], *SYNTAX_SUFFIXES["task"])
+    if suffix in known or not diags[0].message.startswith("invalid YAML"):
         return diags
     note = (f"the suffix picks the syntax: '{suffix or '(none)'}' is read as YAML; a file in "
             "the .task syntax must end in .task")

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import dsl
 from dsl.errors import TaskFileError
+from dsl.load import SYNTAX_SUFFIXES
 from dsl.params import parse_overrides
 from dsl.relocate import relocated
 from dsl.yaml.writer import NotWritableError
@@ -170,7 +171,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 # --- operator tools: fmt, schema, explain -----------------------------------------------------
 
-SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
 
 
 def _write_new(path: str | None, text: str) -> None:
