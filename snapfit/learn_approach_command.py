@@ -17,6 +17,7 @@ from pathlib import Path
 
 import dsl
 from dsl.file_paths import expanded
+from dsl.load import SYNTAX_SUFFIXES
 from dsl.model import Task
 from learn.approach import learn_approach, save_model
 from learn.approach_task import profiled_task_text
@@ -57,23 +58,47 @@ def add_parser(learn_sub: argparse._SubParsersAction) -> None:
     a.add_argument("--write-task", default=None, metavar="PATH",
                    help="write the profiled task here (.task; must not exist)")
     a.add_argument("--write-yaml", default=None, metavar="PATH",
-                   help="also write the profiled task's YAML twin here (.yaml; must not "
-                   "exist; needs --write-task)")
+                   help="also write the profiled task's YAML twin here (.yaml or .yml, in "
+                   "--write-task's folder; must not exist; needs --write-task)")
 
 
-def _refuse_unfound_snap_models(task: Task, write_task: Path) -> None:
-    """The profiled task keeps the source's ``snap(model="...")`` as written, so a relative
-    model path is then read from ``write_task``'s folder: refuse, before any work, a folder
-    where the source's models are not (the task would not pass ``check``)."""
-    folder = write_task.absolute().parent
+def _refuse_other_suffixes(args: argparse.Namespace) -> None:
+    """The written files' syntax is fixed, and a task file's suffix picks the syntax it is
+    read in (:data:`dsl.load.SYNTAX_SUFFIXES`): ``.task`` text in ``w.yaml`` was written,
+    and ``check`` then refused it as YAML."""
+    for option, path, syntax in (("--write-task", args.write_task, "task"),
+                                 ("--write-yaml", args.write_yaml, "yaml")):
+        suffixes = SYNTAX_SUFFIXES[syntax]
+        if path is not None and Path(path).suffix not in suffixes:
+            raise UsageError(f"{option} {path}: it is written in the "
+                             f"{'.task syntax' if syntax == 'task' else 'YAML syntax'}, and a "
+                             "task file is read in the syntax its suffix picks; give a path "
+                             f"ending in {' or '.join(suffixes)}")
+
+
+def _refuse_unfound_models(task: Task, option: str, written: Path, write_task: Path,
+                           out: Path) -> None:
+    """The profiled task (and its YAML twin, the same task) keeps the source's
+    ``snap(model="...")`` as written and names the approach model relative to
+    ``write_task``'s folder, so the files it names are read from the folder of the file
+    ``written`` (``option``'s): refuse, before any work, a folder where the source's snap
+    models are not, or, for the twin, one other than ``write_task``'s (the approach model
+    would not be found): the file would not pass ``check``."""
+    folder = written.absolute().parent
     lost = sorted({r.keyword.value for r in model_refs(task)
                    if model_path(task, r.keyword.value).is_file()
                    and not (folder / expanded(r.keyword.value)).is_file()})
     if lost:
-        raise UsageError(f"--write-task {write_task}: the task names snap model "
+        raise UsageError(f"{option} {written}: the task names snap model "
                          f"{', '.join(lost)} relative to its own folder, and {folder} has "
                          "none; write the profiled task beside the source task, or copy the "
                          "model files there first")
+    if folder != write_task.absolute().parent:
+        named = os.path.relpath(out.absolute(), write_task.absolute().parent)
+        raise UsageError(f"{option} {written}: the YAML twin names the approach model as "
+                         f"the task does ({Path(named).as_posix()}, relative to its own "
+                         f"folder), which from {folder} is not --out {out}; write it in "
+                         f"--write-task's folder, {write_task.absolute().parent}")
 
 
 def cmd_learn_approach(args: argparse.Namespace) -> int:
@@ -87,6 +112,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         raise UsageError("--task and --write-task go together")
     if args.write_yaml is not None and args.write_task is None:
         raise UsageError("--write-yaml needs --write-task (the YAML is that task's twin)")
+    _refuse_other_suffixes(args)
     refuse_existing(out, args.write_task, args.write_yaml)
     _refuse_one_path_twice(out, args.write_task, args.write_yaml)
     if not Path(args.sweep).is_dir():
@@ -98,7 +124,10 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
                          "each a finite number")
     task = dsl.load(Path(args.task)) if args.task is not None else None
     if task is not None:
-        _refuse_unfound_snap_models(task, Path(args.write_task))
+        for option, path in (("--write-task", args.write_task),
+                             ("--write-yaml", args.write_yaml)):
+            if path is not None:
+                _refuse_unfound_models(task, option, Path(path), Path(args.write_task), out)
     try:
         model = learn_approach(args.sweep, args.effective_mass, args.k_sigma,
                                args.speed_factor, searches=args.search)

@@ -552,3 +552,73 @@ def test_a_model_of_bad_params_is_refused(sweep: Path, tmp_path: Path) -> None:
     del older["params"]  # a model from before the key: no overrides
     save_model(older, path)
     assert "params" not in load_model(path)
+
+
+def _with_models(folder: Path) -> Path:
+    """``folder`` with the e-stop task's snap model beside it (as the written task needs)."""
+    (folder / "models").mkdir(parents=True, exist_ok=True)
+    shutil.copy(TASK.parent / "models" / "snap.json", folder / "models" / "snap.json")
+    return folder
+
+
+@pytest.mark.parametrize(("option", "name", "says"), [
+    ("--write-task", "fast.yaml", "--write-task {}: it is written in the .task syntax, and a "
+                                  "task file is read in the syntax its suffix picks; give a "
+                                  "path ending in .task"),
+    ("--write-yaml", "fast.task", "--write-yaml {}: it is written in the YAML syntax, and a "
+                                  "task file is read in the syntax its suffix picks; give a "
+                                  "path ending in .yaml or .yml"),
+    ("--write-yaml", "fast.json", None),
+])
+def test_a_written_file_must_end_as_its_syntax(option: str, name: str, says: str | None,
+                                               sweep: Path, tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str]) -> None:
+    """--write-task w3.yaml wrote .task text that `check` then read as YAML and refused."""
+    from snapfit.cli import main
+
+    work = _with_models(tmp_path)
+    paths = {"--write-task": work / "fast.task", "--write-yaml": work / "fast.yaml"}
+    paths[option] = work / name
+    argv = ["learn", "approach", "--from", str(sweep), "--search", "y_search", "--out",
+            str(work / "m.json"), "--task", str(TASK),
+            *[x for o, p in paths.items() for x in (o, str(p))]]
+    assert main(argv) == 2
+    if says is not None:
+        assert capsys.readouterr().err.endswith(says.format(paths[option]) + "\n")
+    assert not any(p.exists() for p in [work / "m.json", *paths.values()])
+
+
+def test_a_yml_twin_is_written(sweep: Path, tmp_path: Path) -> None:
+    from snapfit.cli import main
+
+    work = _with_models(tmp_path)
+    assert main(["learn", "approach", "--from", str(sweep), "--search", "y_search", "--out",
+                 str(work / "m.json"), "--task", str(TASK), "--write-task",
+                 str(work / "fast.task"), "--write-yaml", str(work / "fast.yml")]) == 0
+    assert dsl.load(work / "fast.yml") == dsl.load(work / "fast.task")
+
+
+def test_the_yaml_twin_is_refused_where_its_files_are_not(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--write-yaml into a folder without the task's models/ was written, and `check` then
+    failed on the snap model; refused as --write-task is. A folder with them but not
+    --write-task's is refused too: the twin names the approach model as the task does."""
+    from snapfit.cli import main
+
+    work = _with_models(tmp_path / "w")
+    twin = tmp_path / "elsewhere" / "fast.yaml"
+    twin.parent.mkdir()
+    argv = ["learn", "approach", "--from", str(sweep), "--search", "y_search", "--out",
+            str(work / "m.json"), "--task", str(TASK), "--write-task",
+            str(work / "fast.task"), "--write-yaml", str(twin)]
+    assert main(argv) == 2
+    assert (f"--write-yaml {twin}: the task names snap model models/snap.json relative to "
+            f"its own folder, and {twin.parent} has none;") in capsys.readouterr().err
+    _with_models(twin.parent)
+    assert main(argv) == 2
+    assert (f"--write-yaml {twin}: the YAML twin names the approach model as the task does "
+            f"(m.json, relative to its own folder), which from {twin.parent} is not --out "
+            f"{work / 'm.json'}; write it in --write-task's folder, {work}") \
+        in capsys.readouterr().err
+    assert not any(p.exists() for p in (work / "m.json", work / "fast.task", twin))
+
