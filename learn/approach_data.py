@@ -26,7 +26,7 @@ from dsl.key_paths import key_path
 from dsl.params import ParamError
 from learn.errors import ApproachDataError, SweepManifestError
 from learn.sweep_manifest import MANIFEST, read_manifest
-from learn.traces import load_run
+from learn.traces import load_sweep
 
 FORCE_SIGNALS = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
 # First contact shows as a step in the raw (unfiltered) wrist force: above this departure
@@ -149,19 +149,16 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[SweepTask, list[Contacts], 
         raise ApproachDataError(root, "the sweep's task has no guarded search "
                                       "(a velocity move that ends on a force condition)")
     contacts = {s.state: Contacts(s) for s in searches}
-    run_dirs = sorted((p for p in (root / "runs").glob("*") if p.is_dir()),
-                      key=lambda p: int(p.name) if p.name.isdigit() else -1)
     # The columns the contacts are read from: each search's output, its raw force axis.
     channels = tuple(dict.fromkeys(
         [f"y_{s.output}" for s in searches]
         + [_RAW_AXIS[s.output] for s in searches if s.output in _RAW_AXIS]))
     seeds: list[int] = []
-    for run in run_dirs:
-        if not (run / "summary.json").exists():
-            continue  # a run a killed sweep never finished
-        # learn.traces reads every run file the way learn snap does: a defect is a
-        # ModelError naming the file, and the key, or the column and line.
-        rt = load_run(run, channels)
+    # learn.traces reads the run folders as learn snap does, in its words: a sweep without
+    # a trace in any run, a run with a trace but no summary (one a killed sweep did not
+    # finish: finish it with --resume), any defect of a file (naming it, and the key, or
+    # the column and line); a seed folder holding none of a run's files is skipped.
+    for rt in load_sweep(root, channels):
         trace = dict(zip(channels, rt.channels, strict=True))
         time_s = rt.time_s
         seeds.append(rt.seed)
@@ -183,9 +180,7 @@ def extract_contacts(sweep_dir: Path | str) -> tuple[SweepTask, list[Contacts], 
                 f = impact_force(trace[axis][in_state])
                 if f is not None:
                     c.impacts.append(f)
-    if not seeds:
-        raise ApproachDataError(root, "no run summaries under runs/")
-    return ran, [contacts[s.state] for s in searches], seeds
+    return ran, [contacts[s.state] for s in searches], sorted(seeds)
 
 
 __all__ = [

@@ -622,3 +622,38 @@ def test_the_yaml_twin_is_refused_where_its_files_are_not(
         in capsys.readouterr().err
     assert not any(p.exists() for p in (work / "m.json", work / "fast.task", twin))
 
+
+def test_a_sweep_without_traces_says_so(sweep: Path, tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    """No run with a trace was refused as "...no trace, though other runs of the sweep have
+    one"; it is now refused in learn snap's words. One run without: the message as before."""
+    from snapfit.cli import main
+
+    args = ["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "m.json")]
+    for name in ("trace.csv", "trace.json"):
+        (sweep / "runs" / "0" / name).unlink()
+    assert main(args) == 2
+    assert "this run has a summary but no trace, though other runs of the sweep have one" \
+        in capsys.readouterr().err
+    for seed in (1, 2):
+        for name in ("trace.csv", "trace.json"):
+            (sweep / "runs" / str(seed) / name).unlink()
+    assert main(args) == 2
+    assert capsys.readouterr().err.endswith(
+        f"{sweep}: no run has a trace; sweep with --traces\n")
+    assert not (tmp_path / "m.json").exists()
+
+
+def test_a_run_a_killed_sweep_did_not_finish_is_refused_as_learn_snap_refuses_it(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A run with its trace but no summary (a killed sweep's) was skipped, where learn snap
+    refuses it: refused in its words, naming `sweep --resume`."""
+    from snapfit.cli import main
+
+    summary = sweep / "runs" / "2" / "summary.json"
+    summary.unlink()
+    assert main(["learn", "approach", "--from", str(sweep), "--out",
+                 str(tmp_path / "m.json")]) == 2
+    assert capsys.readouterr().err.endswith(
+        f"{summary}: no such file: the run has a trace but no summary, so it did not finish; "
+        f"finish the sweep with 'assembly-run sweep --resume {sweep}'\n")
