@@ -49,7 +49,7 @@ import numpy as np
 from dsl.name_suggestions import unknown_key
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
-from learn.approach_data import Contacts, extract_contacts
+from learn.approach_data import Contacts, SweepTask, extract_contacts
 from learn.errors import ApproachModelError
 
 FORMAT = "snapfit-approach-model"
@@ -148,11 +148,36 @@ def task_hash(source: str) -> str:
     return hashlib.sha256(source.encode("utf-8")).hexdigest()
 
 
+MIN_CONTACTS = 2
+"""A search is fitted from at least this many contacts (a spread needs two points)."""
+
+
+def ended_on_guard(c: Contacts, runs: int) -> str:
+    """How often ``c``'s guard ended its search, in words (``runs``: the runs read):
+    ``Fz > 3 N ended it in 0 of 8 runs``."""
+    return f"{c.search.guard} ended it in {len(c.points)} of {runs} runs"
+
+
+@dataclass(frozen=True)
+class ApproachFit:
+    """What :func:`learn_approach` made of a sweep: the model (a JSON dict), the task the
+    sweep ran, the searches it could not fit and the seeds it had no run of."""
+
+    model: dict[str, Any]
+    ran: SweepTask
+    skipped: tuple[Contacts, ...]
+    """The searches given no profile: fewer than :data:`MIN_CONTACTS` runs ended them on
+    their guard."""
+    unrun: tuple[int, ...]
+    """The seeds of ``sweep.json`` with no run under ``runs/`` (not run yet, or moved out)."""
+
+
 def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
                    speed_factor: float = 4.0, detection_s: float = 0.001,
                    max_decel_m_s2: float = 2.0,
-                   searches: list[str] | None = None) -> dict[str, Any]:
-    """Fit the sweep's guarded searches (those named, or all); the model as a JSON dict.
+                   searches: list[str] | None = None) -> ApproachFit:
+    """Fit the sweep's guarded searches (those named, or all): the model as a JSON dict,
+    with what the fit left out.
 
     ``searches`` names the states to fit: a pull test such as the e-stop task's ``lift``
     is a velocity move ending on a force too, but it starts in contact and is no approach.
@@ -171,14 +196,18 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     timing = GuardTiming(task.robot.control_period_s, task.scene.sensor.filter_window_s,
                          detection_s, max_decel_m_s2)
     max_force = task.robot.limits.max_force_n
+    fitted = [c for c in contacts if len(c.points) >= MIN_CONTACTS]
+    skipped = tuple(c for c in contacts if len(c.points) < MIN_CONTACTS)
+    if not fitted:
+        why = "; ".join(f"{c.search.state}: {ended_on_guard(c, len(seeds))}" for c in skipped)
+        raise ApproachModelError(root, f"no guarded search made contact in {MIN_CONTACTS} or "
+                                       f"more runs ({why})")
     # Each search's own contact (box top, a slot wall): its stiffest first contact seen.
     profiles = [fit_profile(c, timing, m_eff_kg, max_force, k_sigma, speed_factor,
                             stiffness_from_impact(max(c.impacts), c.search.speed_m_s, m_eff_kg)
                             if c.impacts else 0.0)
-                for c in contacts if len(c.points) >= 2]
-    if not profiles:
-        raise ApproachModelError(root, "no guarded search made contact in two or more runs")
-    return {
+                for c in fitted]
+    model = {
         "format": FORMAT, "version": VERSION,
         "task": task.task, "task_file": ran.text.file,
         "task_sha256": task_hash(ran.text.text),
@@ -190,6 +219,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
                      **asdict(timing), "delay_s": timing.delay_s},
         "profiles": {p.state: asdict(p) for p in profiles},
     }
+    return ApproachFit(model, ran, skipped, tuple(sorted(set(ran.seeds) - set(seeds))))
 
 
 MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "sweep", "seeds",
@@ -303,12 +333,15 @@ def load_profiles(path: Path | str) -> dict[str, Profile]:
 
 __all__ = [
     "FORMAT",
+    "MIN_CONTACTS",
     "MODEL_KEYS",
     "SETTINGS_KEYS",
     "VERSION",
+    "ApproachFit",
     "ApproachModelError",
     "GuardTiming",
     "Profile",
+    "ended_on_guard",
     "fast_speed_m_s",
     "fit_profile",
     "learn_approach",

@@ -64,11 +64,14 @@ class Contacts:
 @dataclass(frozen=True)
 class SweepTask:
     """The task a sweep's runs ran: its kept text, the sweep's ``--param`` overrides
-    (name -> value text, as ``sweep.json`` keeps them) and the task read with them."""
+    (name -> value text, as ``sweep.json`` keeps them), the task read with them, and the
+    seeds the sweep was asked to run."""
 
     text: EmbeddedTask
     params: dict[str, str]
     task: m.Task
+    seeds: tuple[int, ...] = ()
+
 
 
 def sweep_task(sweep_dir: Path) -> SweepTask:
@@ -90,7 +93,7 @@ def sweep_task(sweep_dir: Path) -> SweepTask:
     except ParamError as e:
         raise ApproachDataError(where, f"{key_path('params', e.name)}: {e.reason} (the "
                                        "manifest keeps the sweep's --param overrides)") from None
-    return SweepTask(text, params, task)
+    return SweepTask(text, params, task, manifest.seeds)
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:

@@ -19,7 +19,13 @@ import dsl
 from dsl.file_paths import expanded
 from dsl.load import SYNTAX_SUFFIXES
 from dsl.model import Task
-from learn.approach import learn_approach, save_model
+from learn.approach import (
+    MIN_CONTACTS,
+    ApproachFit,
+    ended_on_guard,
+    learn_approach,
+    save_model,
+)
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
 from learn.sample_size import SHIPPED_APPROACH_MODEL_RUNS, few_note
@@ -129,10 +135,13 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
             if path is not None:
                 _refuse_unfound_models(task, option, Path(path), Path(args.write_task), out)
     try:
-        model = learn_approach(args.sweep, args.effective_mass, args.k_sigma,
-                               args.speed_factor, searches=args.search)
+        fit = learn_approach(args.sweep, args.effective_mass, args.k_sigma,
+                             args.speed_factor, searches=args.search)
     except ModelError as e:  # the sweep folder cannot be read as training data
         raise UsageError(str(e)) from None
+    model = fit.model
+    for line in _fit_notes(fit, args.sweep):
+        print(line, file=sys.stderr)
     # The profiled task is made (and read back) before anything is written: a task the
     # profiles do not fit leaves no model behind.
     written = _profiled_texts(args, task, model, out) if task is not None else None
@@ -150,6 +159,24 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
         Path(path).write_text(text, encoding="utf-8")
         print(f"wrote {path}")
     return EXIT_OK
+
+
+def _fit_notes(fit: ApproachFit, sweep: str) -> list[str]:
+    """The notes on what the fit left out: the seeds of the sweep with no run (an
+    interrupted sweep: the runs it stored are used, as ``learn snap`` uses them), and each
+    search fitted on no profile, with why."""
+    runs = len(fit.model["seeds"])
+    notes = []
+    if fit.unrun:
+        asked = len(set(fit.ran.seeds))
+        notes.append(f"note: {len(fit.unrun)} of the sweep's {asked} seeds have no run under "
+                     f"runs/ (the sweep was stopped before them, or their folders were moved "
+                     f"out): the profiles are fitted on the other {runs}; to fit them on "
+                     f"all, finish the sweep with 'assembly-run sweep --resume {sweep}' and "
+                     "learn again")
+    notes += [f"note: {c.search.state} is not fitted: fewer than {MIN_CONTACTS} contacts on "
+              f"its guard ({ended_on_guard(c, runs)})" for c in fit.skipped]
+    return notes
 
 
 def _refuse_one_path_twice(*paths: Path | str | None) -> None:

@@ -143,7 +143,7 @@ def test_stopping_distance_and_impact_arithmetic() -> None:
 
 def test_profile_edge_is_spread_plus_stopping_distance(sweep: Path) -> None:
     """edge = max(mean + k sigma, max) + d(v_fast); its impact within the force limit."""
-    model = learn_approach(sweep, m_eff_kg=4.0, k_sigma=2.0, speed_factor=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0, k_sigma=2.0, speed_factor=4.0).model
     p = model["profiles"]["y_search"]
     pts = [r[1] for r in RUNS]
     mean = sum(pts) / 3
@@ -163,7 +163,7 @@ def test_profile_edge_is_spread_plus_stopping_distance(sweep: Path) -> None:
 
 def test_model_round_trip_and_version_refusal(sweep: Path, tmp_path: Path) -> None:
     """save -> load gives the same dict; another version or format is refused by name."""
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     path = tmp_path / "approach.json"
     save_model(model, path)
     assert load_model(path) == model
@@ -179,7 +179,7 @@ def test_model_round_trip_and_version_refusal(sweep: Path, tmp_path: Path) -> No
 def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
     """The reader's key tables are the writer's keys, so a model learn approach writes is
     never refused for a key it wrote."""
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     assert tuple(model) == MODEL_KEYS
     assert tuple(model["settings"]) == SETTINGS_KEYS
     assert load_model(TASKS / "models" / "approach.json")["format"] == FORMAT  # the shipped one
@@ -209,7 +209,7 @@ def test_an_unknown_key_is_refused_by_its_key_path(sweep: Path, tmp_path: Path, 
                                                   says: str) -> None:
     """A misspelt key was read as absent, silently (the observation model refuses one):
     refused by its key path, with the keys there are."""
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     edit(model)
     path = tmp_path / "approach.json"
     path.write_text(json.dumps(model))
@@ -226,7 +226,7 @@ def test_an_unknown_key_is_refused_by_its_key_path(sweep: Path, tmp_path: Path, 
 ])
 def test_a_profile_the_run_cannot_drive_is_refused(sweep: Path, tmp_path: Path, field: str,
                                                    value: float, says: str) -> None:
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     model["profiles"]["y_search"][field] = value
     path = tmp_path / "approach.json"
     path.write_text(json.dumps(model))
@@ -237,7 +237,7 @@ def test_a_profile_the_run_cannot_drive_is_refused(sweep: Path, tmp_path: Path, 
 def test_profiled_task_names_the_profile_in_the_search(sweep: Path) -> None:
     """The written task's y_search names the model on its y velocity; nothing else changes:
     no state is added, and every other state and constraint is the task's own."""
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     base = dsl.load(TASK)
     task = apply_profiles(base, model, "models/m.json")
     again = dsl.load_text(write_task(task), "fast.task", syntax="task")
@@ -254,7 +254,7 @@ def test_profiled_task_names_the_profile_in_the_search(sweep: Path) -> None:
 
 def test_profiled_task_refuses_a_model_of_another_task(sweep: Path) -> None:
     """A profile for a state the task does not have (or moves otherwise) is refused."""
-    model = learn_approach(sweep, m_eff_kg=4.0)
+    model = learn_approach(sweep, m_eff_kg=4.0).model
     base = dsl.load(TASK)
     renamed = {("y_find" if n == "y_search" else n): s for n, s in base.states.items()}
     with pytest.raises(ApproachModelError, match="no state 'y_search' moving 'y'"):
@@ -529,7 +529,7 @@ def test_the_fit_uses_the_sweeps_param_overrides_and_the_model_records_them(
     assert ran.params == {"y_speed": "-10 mm/s"}
     y = next(c for c in contacts if c.search.state == "y_search")
     assert y.search.speed_m_s == pytest.approx(-0.010)
-    model = learn_approach(sweep, m_eff_kg=4.0, searches=["y_search"])
+    model = learn_approach(sweep, m_eff_kg=4.0, searches=["y_search"]).model
     assert model["params"] == {"y_speed": "-10 mm/s"}
     assert model["profiles"]["y_search"]["slow_speed"] == pytest.approx(-0.010)
     assert "--param 'y_speed=-10 mm/s')." in header("m.json", "cmd", model)
@@ -545,10 +545,10 @@ def test_an_override_the_task_refuses_names_the_manifests_key(sweep: Path) -> No
 
 def test_a_model_of_bad_params_is_refused(sweep: Path, tmp_path: Path) -> None:
     path = tmp_path / "approach.json"
-    save_model({**learn_approach(sweep, m_eff_kg=4.0), "params": {"y_speed": 3}}, path)
+    save_model({**learn_approach(sweep, m_eff_kg=4.0).model, "params": {"y_speed": 3}}, path)
     with pytest.raises(ApproachModelError, match="params: must be an object of name: value"):
         load_model(path)
-    older = learn_approach(sweep, m_eff_kg=4.0)
+    older = learn_approach(sweep, m_eff_kg=4.0).model
     del older["params"]  # a model from before the key: no overrides
     save_model(older, path)
     assert "params" not in load_model(path)
@@ -559,6 +559,58 @@ def _with_models(folder: Path) -> Path:
     (folder / "models").mkdir(parents=True, exist_ok=True)
     shutil.copy(TASK.parent / "models" / "snap.json", folder / "models" / "snap.json")
     return folder
+
+
+def test_a_sweep_without_traces_says_so(sweep: Path, tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    """No run with a trace was refused as "...no trace, though other runs of the sweep have
+    one"; it is now refused in learn snap's words. One run without: the message as before."""
+    from snapfit.cli import main
+
+    args = ["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "m.json")]
+    for name in ("trace.csv", "trace.json"):
+        (sweep / "runs" / "0" / name).unlink()
+    assert main(args) == 2
+    assert "this run has a summary but no trace, though other runs of the sweep have one" \
+        in capsys.readouterr().err
+    for seed in (1, 2):
+        for name in ("trace.csv", "trace.json"):
+            (sweep / "runs" / str(seed) / name).unlink()
+    assert main(args) == 2
+    assert capsys.readouterr().err.endswith(
+        f"{sweep}: no run has a trace; sweep with --traces\n")
+    assert not (tmp_path / "m.json").exists()
+
+
+def test_an_interrupted_sweep_is_read_as_learn_snap_reads_it(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A run with its trace but no summary (a killed sweep's) was skipped, where learn snap
+    refuses it: refused in its words, naming `sweep --resume`. Seeds of sweep.json that
+    have no run (a sweep stopped before them) are learned without, with a note saying
+    how many, as learn snap learns without them."""
+    from snapfit.cli import main
+
+    args = ["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "m.json"),
+            "--search", "y_search"]
+    summary = sweep / "runs" / "2" / "summary.json"
+    kept = summary.read_text()
+    summary.unlink()
+    assert main(args) == 2
+    assert capsys.readouterr().err.endswith(
+        f"{summary}: no such file: the run has a trace but no summary, so it did not finish; "
+        f"finish the sweep with 'assembly-run sweep --resume {sweep}'\n")
+    summary.write_text(kept)
+    meta = json.loads((sweep / "sweep.json").read_text())
+    (sweep / "sweep.json").write_text(json.dumps({**meta, "seeds": [0, 1, 2, 3, 4, 5]}))
+    assert main(args) == 0
+    assert ("note: 3 of the sweep's 6 seeds have no run under runs/ (the sweep was stopped "
+            "before them, or their folders were moved out): the profiles are fitted on the "
+            f"other 3; to fit them on all, finish the sweep with 'assembly-run sweep --resume "
+            f"{sweep}' and learn again") in capsys.readouterr().err
+    (tmp_path / "m.json").unlink()
+    (sweep / "sweep.json").write_text(json.dumps(meta))
+    assert main(args) == 0
+    assert "have no run" not in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(("option", "name", "says"), [
@@ -623,37 +675,25 @@ def test_the_yaml_twin_is_refused_where_its_files_are_not(
     assert not any(p.exists() for p in (work / "m.json", work / "fast.task", twin))
 
 
-def test_a_sweep_without_traces_says_so(sweep: Path, tmp_path: Path,
-                                        capsys: pytest.CaptureFixture[str]) -> None:
-    """No run with a trace was refused as "...no trace, though other runs of the sweep have
-    one"; it is now refused in learn snap's words. One run without: the message as before."""
-    from snapfit.cli import main
-
-    args = ["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "m.json")]
-    for name in ("trace.csv", "trace.json"):
-        (sweep / "runs" / "0" / name).unlink()
-    assert main(args) == 2
-    assert "this run has a summary but no trace, though other runs of the sweep have one" \
-        in capsys.readouterr().err
-    for seed in (1, 2):
-        for name in ("trace.csv", "trace.json"):
-            (sweep / "runs" / str(seed) / name).unlink()
-    assert main(args) == 2
-    assert capsys.readouterr().err.endswith(
-        f"{sweep}: no run has a trace; sweep with --traces\n")
-    assert not (tmp_path / "m.json").exists()
-
-
-def test_a_run_a_killed_sweep_did_not_finish_is_refused_as_learn_snap_refuses_it(
+def test_each_search_left_unfitted_is_named_with_why(
         sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """A run with its trace but no summary (a killed sweep's) was skipped, where learn snap
-    refuses it: refused in its words, naming `sweep --resume`."""
+    """With the default searches, one whose guard never fired (the e-stop's fast_z_search)
+    was left out without a word; each gets a note. One that --search named, too."""
     from snapfit.cli import main
 
-    summary = sweep / "runs" / "2" / "summary.json"
-    summary.unlink()
     assert main(["learn", "approach", "--from", str(sweep), "--out",
-                 str(tmp_path / "m.json")]) == 2
-    assert capsys.readouterr().err.endswith(
-        f"{summary}: no such file: the run has a trace but no summary, so it did not finish; "
-        f"finish the sweep with 'assembly-run sweep --resume {sweep}'\n")
+                 str(tmp_path / "m.json")]) == 0
+    err = capsys.readouterr().err
+    for state, guard in [("fast_z_search", "Fz > 5 N"), ("slow_z_search", "Fz > 3 N"),
+                         ("x_search", "Fx > 3 N"), ("lift", "Fz < -5 N")]:
+        assert (f"note: {state} is not fitted: fewer than 2 contacts on its guard ({guard} "
+                "ended it in 0 of 3 runs)\n") in err
+    assert "y_search is not fitted" not in err
+    assert main(["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "n.json"),
+                 "--search", "y_search", "--search", "x_search"]) == 0
+    err = capsys.readouterr().err
+    assert "note: x_search is not fitted" in err and "fast_z_search" not in err
+    with pytest.raises(ApproachModelError, match=r"no guarded search made contact in 2 or "
+                                                 r"more runs \(x_search: Fx > 3 N ended it in "
+                                                 r"0 of 3 runs\)"):
+        learn_approach(sweep, m_eff_kg=4.0, searches=["x_search"])
