@@ -72,6 +72,13 @@ class SweepTask:
     task: m.Task
     seeds: tuple[int, ...] = ()
 
+    def reads_as(self, task: m.Task) -> bool:
+        """Whether ``task`` (a task file read without overrides, as ``--task`` is) is the
+        text the sweep ran: compared as loaded tasks, so comments and layout do not count
+        (a source position is no part of a task's ``==``); with the sweep's overrides, the
+        text read without them (the file as written, before its ``--param``)."""
+        declared = self.task if not self.params else self.text.load()[0]
+        return task == declared
 
 
 def sweep_task(sweep_dir: Path) -> SweepTask:

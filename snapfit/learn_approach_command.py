@@ -29,6 +29,7 @@ from learn.approach import (
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
 from learn.sample_size import SHIPPED_APPROACH_MODEL_RUNS, few_note
+from learn.sweep_manifest import MANIFEST
 from runtime.snap_models import model_path, model_refs
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
@@ -142,6 +143,12 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     model = fit.model
     for line in _fit_notes(fit, args.sweep):
         print(line, file=sys.stderr)
+    if task is not None and not fit.ran.reads_as(task):
+        print(f"warning: --task {args.task} is not the task the sweep ran (the text of "
+              f"{fit.ran.text.file} that {Path(args.sweep) / MANIFEST} keeps): the profiles "
+              "are learned on that design, not this one; give --task the file the sweep "
+              f"ran, or sweep {args.task} with --traces and learn from that sweep",
+              file=sys.stderr)
     # The profiled task is made (and read back) before anything is written: a task the
     # profiles do not fit leaves no model behind.
     written = _profiled_texts(args, task, model, out) if task is not None else None

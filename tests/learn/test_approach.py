@@ -561,6 +561,49 @@ def _with_models(folder: Path) -> Path:
     return folder
 
 
+def test_a_task_other_than_the_one_the_sweep_ran_is_warned_of(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A --task of another design took the profiles learned on the sweep's task without a
+    word (exit 0). It is written still (a search may be shared on purpose), with a warning
+    naming both files; the sweep's own task, even with other comments, is no other task."""
+    from snapfit.cli import main
+
+    work = _with_models(tmp_path / "w")
+    other = work / "other.task"
+    other.write_text(TASK.read_text().replace("    move y at -12 mm/s\n",
+                                              "    move y at -10 mm/s\n", 1))
+    commented = work / "commented.task"
+    commented.write_text("# my own copy\n" + TASK.read_text())
+    base = ["learn", "approach", "--from", str(sweep), "--search", "y_search"]
+    for n, given in enumerate((TASK, commented)):
+        assert main([*base, "--out", str(work / f"m{n}.json"), "--task", str(given),
+                     "--write-task", str(work / f"fast{n}.task")]) == 0
+        assert "warning" not in capsys.readouterr().err
+    assert main([*base, "--out", str(work / "m.json"), "--task", str(other),
+                 "--write-task", str(work / "fast.task")]) == 0
+    err = capsys.readouterr().err
+    assert (f"warning: --task {other} is not the task the sweep ran (the text of "
+            f"tasks/estop_button.task that {sweep / 'sweep.json'} keeps): the profiles are "
+            "learned on that design, not this one;") in err
+    assert (work / "fast.task").is_file()
+
+
+def test_the_sweeps_own_task_is_no_other_task_under_its_param_overrides(
+        sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The --task file is read without the sweep's --param overrides, so it is compared
+    with the sweep's text read without them: the same file is no other task."""
+    from snapfit.cli import main
+
+    _sweep_with_params(sweep, {"y_speed": "-10 mm/s"})
+    work = _with_models(tmp_path / "w")
+    own = work / "own.task"
+    own.write_text(json.loads((sweep / "sweep.json").read_text())["source"])
+    assert main(["learn", "approach", "--from", str(sweep), "--search", "y_search",
+                 "--out", str(work / "m.json"), "--task", str(own),
+                 "--write-task", str(work / "fast.task")]) == 0
+    assert "warning" not in capsys.readouterr().err
+
+
 def test_a_sweep_without_traces_says_so(sweep: Path, tmp_path: Path,
                                         capsys: pytest.CaptureFixture[str]) -> None:
     """No run with a trace was refused as "...no trace, though other runs of the sweep have
