@@ -23,6 +23,11 @@ contact the region missed) stays under the task's force limit: ``F(v_fast) <= F_
 ``k`` is measured from the training runs themselves: each slow search's first contact is a
 press at the known slow speed ``v_s``, whose raw force step ``F_s`` gives
 ``k = (F_s / v_s)^2 / m_eff`` (the largest step seen is used, the stiffest contact).
+The fast speed also stays under the run's own impact cap (:class:`RunCap`, as
+runtime.impact caps a guarded move): ``F_raw / sqrt(m_eff k_max)``, ``k_max`` the
+stiffest contact of the searches fitted (a contact the region missed may be any of the
+scene's) and ``F_raw`` the task's limit for the unfiltered force (``limits raw_force``),
+so that the run never lowers a fast speed the model holds.
 
 The model is versioned JSON (``FORMAT``, ``VERSION``): the fitted numbers and their
 provenance (sweep folder, seeds, the task's hash, the sweep's ``--param`` overrides).
@@ -113,14 +118,33 @@ class Profile:
     fast: bool
 
 
+@dataclass(frozen=True)
+class RunCap:
+    """The impact cap a run applies to a guarded move (runtime.impact, docs/impact.md): the
+    scene's stiffest contact [N/m] (the fit's stiffest measured: a contact the region missed
+    may be any of them) held to the task's limit for the unfiltered force [N]."""
+
+    stiffest_contact_n_m: float
+    raw_force_limit_n: float
+
+    def speed_m_s(self, m_eff_kg: float) -> float:
+        """The fastest speed [m/s] the cap lets a move meet a contact at."""
+        return capped_speed_m_s(self.raw_force_limit_n, m_eff_kg, self.stiffest_contact_n_m)
+
+
 def fit_profile(c: Contacts, timing: GuardTiming, m_eff_kg: float, max_force_n: float,
-                k_sigma: float, speed_factor: float, k_n_m: float) -> Profile:
-    """The profile of one search from its contact points (at least two runs)."""
+                k_sigma: float, speed_factor: float, k_n_m: float,
+                run_cap: RunCap | None = None) -> Profile:
+    """The profile of one search from its contact points (at least two runs). ``k_n_m``
+    [N/m]: the stiffness measured at this search's contact; ``run_cap``: the run's impact
+    cap, which the fast speed stays under (:func:`learn_approach` gives it)."""
     pts = np.asarray(c.points)
     mean, std = float(pts.mean()), float(pts.std(ddof=1))
     v_slow = c.search.speed_m_s
     sign = 1.0 if v_slow > 0 else -1.0
     v_fast = fast_speed_m_s(v_slow, speed_factor, max_force_n, m_eff_kg, k_n_m)
+    if run_cap is not None:  # never below the slow speed, as fast_speed_m_s
+        v_fast = max(abs(v_slow), min(v_fast, run_cap.speed_m_s(m_eff_kg)))
     d_stop = stopping_distance_m(v_fast, timing)
     if sign < 0:  # moving to lower values: the region's upper edge is met first
         extreme = max(mean + k_sigma * std, float(pts.max()))
@@ -203,10 +227,14 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         raise ApproachModelError(root, f"no guarded search made contact in {MIN_CONTACTS} or "
                                        f"more runs ({why})")
     # Each search's own contact (box top, a slot wall): its stiffest first contact seen.
-    profiles = [fit_profile(c, timing, m_eff_kg, max_force, k_sigma, speed_factor,
-                            stiffness_from_impact(max(c.impacts), c.search.speed_m_s, m_eff_kg)
-                            if c.impacts else 0.0)
-                for c in fitted]
+    measured = [stiffness_from_impact(max(c.impacts), c.search.speed_m_s, m_eff_kg)
+                if c.impacts else 0.0 for c in fitted]
+    # And the run's cap, with the stiffest of them: with its own contact's alone, the fast
+    # task's drop (the soft latch, 4.6e2 N/m) was fitted at 90 mm/s, which the run capped
+    # to 42 (and check --strict of the task refused).
+    cap = RunCap(max(measured), task.robot.limits.raw_force_limit_n)
+    profiles = [fit_profile(c, timing, m_eff_kg, max_force, k_sigma, speed_factor, k, cap)
+                for c, k in zip(fitted, measured, strict=True)]
     model = {
         "format": FORMAT, "version": VERSION,
         "task": task.task, "task_file": ran.text.file,
@@ -216,7 +244,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
                      "speed_factor": speed_factor,
                      "effective_mass_kg": m_eff_kg, "max_force_n": max_force,
-                     **asdict(timing), "delay_s": timing.delay_s},
+                     **asdict(cap), **asdict(timing), "delay_s": timing.delay_s},
         "profiles": {p.state: asdict(p) for p in profiles},
     }
     return ApproachFit(model, ran, skipped, tuple(sorted(set(ran.seeds) - set(seeds))))
@@ -227,8 +255,11 @@ MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "sweep", 
 """The keys of a model file, as :func:`learn_approach` writes them; no other is read
 (``params``, the training sweep's ``--param`` overrides, is absent in older models: none)."""
 SETTINGS_KEYS = ("searches", "k_sigma", "speed_factor", "effective_mass_kg", "max_force_n",
+                 *(f.name for f in dataclasses.fields(RunCap)),
                  *(f.name for f in dataclasses.fields(GuardTiming)), "delay_s")
-"""The keys of a model's ``settings``: what it was fitted with, and the guard's timing."""
+"""The keys of a model's ``settings``: what it was fitted with (the run's cap,
+``stiffest_contact_n_m`` and ``raw_force_limit_n``, absent in older models), and the guard's
+timing."""
 
 
 def _unknown_key(data: dict[str, Any], keys: Sequence[str], where: str, of: str) -> str | None:

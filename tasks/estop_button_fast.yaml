@@ -1,5 +1,5 @@
 # The YAML twin of estop_button_fast.task, GENERATED with it by
-#   assembly-run learn approach --from /tmp/estop_plain/estop_button_fast_plain-sweep-20261215-223852 --out tasks/models/approach.json --k-sigma 2 --speed-factor 3 --effective-mass 4 --search slow_z_search --search y_search --search x_search --search drop --task /tmp/estop_plain/estop_button_fast_plain.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml
+#   assembly-run learn approach --from /tmp/estop_plain/estop_button_fast_plain-sweep-20261225-085212 --out tasks/models/approach.json --k-sigma 2 --speed-factor 3 --effective-mass 4 --search slow_z_search --search y_search --search x_search --search drop --task /tmp/estop_plain/estop_button_fast_plain.task --write-task tasks/estop_button_fast.task --write-yaml tasks/estop_button_fast.yaml  # run in /work/main
 # do not edit; remake both together.
 task: estop_button_fast
 version: 1

@@ -13,8 +13,6 @@ from pathlib import Path
 
 import pytest
 
-import dsl
-from dsl.control_modes import VelocityMode
 from snapfit.cli import main
 from tests.golden import assert_golden
 from tests.paths import ROOT, TASK_MODELS, beside_task_models
@@ -24,19 +22,16 @@ DROP = 'move z at -30 mm/s profile "models/approach.json"'
 WHOSE = ' (the fast phase of its profile "{}")'
 
 
-def test_check_of_the_shipped_fast_task_warns_of_the_drop_cap(
+def test_check_of_the_shipped_fast_task_predicts_no_cap(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
         request: pytest.FixtureRequest) -> None:
-    """drop's learned 90 mm/s, which run caps at the state's entry: a warning at the
-    profile's path, with the cap and why (golden)."""
+    """learn approach keeps every fast speed under the run's cap, so check of the shipped
+    fast task warns of none (its drop was learned at 90 mm/s, which run capped to 42.8 and
+    check, once it knew profiles, warned of; golden)."""
     monkeypatch.chdir(ROOT)
     assert main(["check", "tasks/estop_button_fast.task"]) == 0
     out = capsys.readouterr()
-    drop = dsl.load(FAST).states["drop"].constraints["z"]
-    assert isinstance(drop, VelocityMode) and drop.profile_pos is not None
-    assert (f"tasks/estop_button_fast.task:{drop.profile_pos.line}:{drop.profile_pos.col}: "
-            "warning: state 'drop': its approach speed on z, 90 mm/s" + WHOSE.format(
-                "models/approach.json") + ", is capped to ") in out.err
+    assert "capped" not in out.err
     assert_golden("tools/check_estop_button_fast.txt", out.err + out.out, request)
 
 

@@ -66,17 +66,42 @@ def test_the_output_moves_fast_before_the_edge_and_slow_after(pair) -> None:  # 
     assert np.median(rate[after]) == pytest.approx(p.slow, rel=0.15)
 
 
-def test_the_run_caps_drops_fast_phase_as_check_predicts(pair) -> None:  # type: ignore[no-untyped-def]
-    """drop's learned 90 mm/s is capped at the state's entry, and the run names the
-    profile; check's prediction at home is within a few percent of it."""
+def test_the_learned_fast_speeds_are_under_the_runs_cap(pair) -> None:  # type: ignore[no-untyped-def]
+    """learn approach keeps every fast speed under the run's impact cap (the scene's
+    stiffest contact at the raw force limit): the run lowers none of them, and check
+    predicts none at home (a model of drop at 90 mm/s was capped to 42 by the run)."""
     from snapfit.preflight import preflight
 
     fast, _ = pair
-    caps = {(c.state, c.output): c for c in fast.result.speed_caps}
+    assert [c for c in fast.result.speed_caps if c.profile is not None] == []
+    assert [c for c in preflight(dsl.load(FAST)) if c.profile is not None] == []
+
+
+def test_the_run_caps_a_fast_phase_as_check_predicts(tmp_path: Path) -> None:
+    """A model whose drop goes at 90 mm/s (the learner's speed before it knew the run's
+    cap) is capped at the state's entry, and the run names the profile; check's
+    prediction at home is within a few percent of it."""
+    import json
+
+    from snapfit.preflight import preflight
+    from tests.paths import TASK_MODELS, beside_task_models
+
+    model = json.loads((TASK_MODELS / "approach.json").read_text(encoding="utf-8"))
+    model["profiles"]["drop"]["fast_speed"] = -0.09
+    (tmp_path / "edited.json").write_text(json.dumps(model), encoding="utf-8")
+    drop = 'move z at -30 mm/s profile "models/approach.json"'
+    text = FAST.read_text(encoding="utf-8")
+    assert text.count(drop) == 1
+    path = beside_task_models(tmp_path) / "t.task"
+    path.write_text(text.replace(drop, 'move z at -30 mm/s profile "edited.json"'),
+                    encoding="utf-8")
+    task = dsl.load(path)
+    run = run_episode(compile_for_scene(task), SEED, RunOptions())
+    caps = {(c.state, c.output): c for c in run.result.speed_caps}
     run_cap = caps[("drop", "z")]
-    assert run_cap.profile == "models/approach.json"
+    assert run_cap.profile == "edited.json"
     assert run_cap.declared_m_s == pytest.approx(0.09)
-    assert '90 mm/s (the fast phase of its profile "models/approach.json")' in run_cap.text()
-    [home] = [c for c in preflight(dsl.load(FAST)) if (c.state, c.output) == ("drop", "z")]
+    assert '90 mm/s (the fast phase of its profile "edited.json")' in run_cap.text()
+    [home] = [c for c in preflight(task) if (c.state, c.output) == ("drop", "z")]
     assert home.profile == run_cap.profile
     assert home.capped_m_s == pytest.approx(run_cap.capped_m_s, rel=0.05)

@@ -31,7 +31,9 @@ from learn.approach import (
     VERSION,
     ApproachModelError,
     GuardTiming,
+    RunCap,
     fast_speed_m_s,
+    fit_profile,
     learn_approach,
     load_model,
     load_profiles,
@@ -141,6 +143,26 @@ def test_stopping_distance_and_impact_arithmetic() -> None:
     assert fast_speed_m_s(-0.015, 4.0, 1.0, 4.0, 1e6) == pytest.approx(0.015)
 
 
+def test_a_fast_speed_stays_under_the_runs_own_impact_cap(sweep: Path) -> None:
+    """A search whose own contact is soft (the fast task's drop onto the latch) goes no
+    faster than the run's cap allows: the runtime caps a guarded move with the scene's
+    stiffest contact at the raw force limit, so a faster profile was only capped at run
+    time (and the shipped fast task failed its check --strict). Its own stiffness stays in
+    the profile, and a cap above its own bound changes nothing."""
+    y = next(c for c in extract_contacts(sweep)[1] if c.search.state == "y_search")
+    timing = GuardTiming(0.001, 0.010, 0.001, 2.0)
+    soft = fit_profile(y, timing, 4.0, 60.0, 2.0, 4.0, 500.0)
+    capped = fit_profile(y, timing, 4.0, 60.0, 2.0, 4.0, 500.0, RunCap(2.2e6, 120.0))
+    assert abs(soft.fast_speed) == pytest.approx(0.048)  # 4 x 12 mm/s: no bound at 500 N/m
+    assert abs(capped.fast_speed) == pytest.approx(120.0 / math.sqrt(4.0 * 2.2e6))
+    assert capped.stiffness_n_m == 500.0
+    assert fit_profile(y, timing, 4.0, 60.0, 2.0, 4.0, 500.0, RunCap(1.0, 120.0)) == soft
+    model = learn_approach(sweep, m_eff_kg=4.0).model
+    assert model["settings"]["stiffest_contact_n_m"] == max(
+        p["stiffness_n_m"] for p in model["profiles"].values())
+    assert model["settings"]["raw_force_limit_n"] == 120.0  # limits raw_force 120 N
+
+
 def test_profile_edge_is_spread_plus_stopping_distance(sweep: Path) -> None:
     """edge = max(mean + k sigma, max) + d(v_fast); its impact within the force limit."""
     model = learn_approach(sweep, m_eff_kg=4.0, k_sigma=2.0, speed_factor=4.0).model
@@ -192,7 +214,8 @@ def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
     (lambda m: m["settings"].update(k_sigam=3.0),
      "settings.k_sigam: unknown key 'k_sigam' (did you mean 'k_sigma'?); the keys of the "
      "settings are searches, k_sigma, speed_factor, effective_mass_kg, max_force_n, "
-     "control_period_s, filter_window_s, detection_s, max_decel_m_s2, delay_s"),
+     "stiffest_contact_n_m, raw_force_limit_n, control_period_s, filter_window_s, "
+     "detection_s, max_decel_m_s2, delay_s"),
     (lambda m: m["profiles"]["y_search"].update(fats=True),
      "profiles.y_search.fats: unknown key 'fats' (did you mean 'fast'?); the keys of a "
      "profile are state, output, guard, runs, contact_mean, contact_std, contact_min, "
@@ -202,8 +225,9 @@ def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
      "profiles.y_search.edge: missing (`assembly-run learn approach` writes it)"),
     (lambda m: m.update(settings=[]),
      "settings: must be an object (what the model was fitted with: searches, k_sigma, "
-     "speed_factor, effective_mass_kg, max_force_n, control_period_s, filter_window_s, "
-     "detection_s, max_decel_m_s2, delay_s)"),
+     "speed_factor, effective_mass_kg, max_force_n, stiffest_contact_n_m, "
+     "raw_force_limit_n, control_period_s, filter_window_s, detection_s, max_decel_m_s2, "
+     "delay_s)"),
 ])
 def test_an_unknown_key_is_refused_by_its_key_path(sweep: Path, tmp_path: Path, edit: Any,
                                                   says: str) -> None:
