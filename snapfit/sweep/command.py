@@ -93,10 +93,15 @@ def sweep_command(args: argparse.Namespace) -> int:
     manifest = _manifest(args) if args.resume is None else None
     with _backend(args) as backend:
         if manifest is None:
-            session = SweepSession.resume(Path(args.resume), args.file)
-        else:
-            session = SweepSession.start(manifest, Path(args.out or DEFAULT_OUT))
-        return _run(args, session, backend)
+            return _run(args, SweepSession.resume(Path(args.resume), args.file), backend)
+        session = SweepSession.start(manifest, Path(args.out or DEFAULT_OUT))
+        try:
+            return _run(args, session, backend)
+        except Exception:
+            # A refusal the checks before the folder did not foresee, raised by the first
+            # run: the folder this command made, with no run in it, goes with the error.
+            session.folder.remove_unrun()
+            raise
 
 
 def _backend(args: argparse.Namespace) -> LocalPool | DaskCluster:

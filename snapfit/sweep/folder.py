@@ -154,6 +154,22 @@ class SweepFolder:
         _write_atomic(root / MANIFEST, json.dumps(manifest.to_json(), indent=2) + "\n")
         return cls(root, manifest)
 
+    def remove_unrun(self) -> bool:
+        """Remove this folder if it holds only what :meth:`create` made (the manifest and
+        an empty ``runs/``): a new sweep that failed before any run was stored leaves no
+        folder that looks like a sweep. Return whether it was removed; a folder holding
+        anything else is left as it is."""
+        try:
+            if {p.name for p in self.root.iterdir()} != {MANIFEST, "runs"} or any(
+                    self.runs_dir.iterdir()):
+                return False
+            self.manifest_path.unlink()
+            self.runs_dir.rmdir()
+            self.root.rmdir()
+        except OSError:
+            return False
+        return True
+
     @classmethod
     def open(cls, root: Path) -> SweepFolder:
         """An existing sweep folder (``--resume``): its manifest read by the one reader of

@@ -19,6 +19,7 @@ from typing import Any
 import dsl
 from dsl.load import load_with_warnings, syntax_of
 from runtime.run_options import RunOptions
+from snapfit.model_files import check_model_files
 from snapfit.runner import compile_for_scene, run_episode
 from snapfit.sweep.vary import apply_vary, vary_of
 from solver.compile import CompiledTask
@@ -59,6 +60,16 @@ class SweepJob:
 def compiled_task(job: SweepJob) -> CompiledTask:
     """The task compiled once per worker process, not once per seed."""
     return compile_for_scene(job.task())
+
+
+def checked_compile(job: SweepJob) -> CompiledTask:
+    """What a sweep checks of its job before a folder is made or a seed runs again: every
+    model file the task names (snap models, approach profiles, the tree's observation
+    model: :func:`snapfit.model_files.check_model_files`, ``run``'s readers and messages),
+    then the compile. A worker reads the models only as its first episode sets up, so a
+    missing one was found after the folder was made and the progress bar had started."""
+    check_model_files(job.task())
+    return compiled_task(job)
 
 
 def run_seed(job: SweepJob, seed: int) -> dict[str, Any]:

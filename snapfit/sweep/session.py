@@ -28,7 +28,7 @@ from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
 from snapfit.sweep.folder import SUMMARY, SweepFolder, SweepFolderError
-from snapfit.sweep.job import SweepJob, compiled_task
+from snapfit.sweep.job import SweepJob, checked_compile
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
@@ -72,12 +72,13 @@ def _stored_task(folder: SweepFolder) -> Task:
 
 def _check_scene(folder: SweepFolder, task: Task, job: SweepJob) -> None:
     """What a new sweep checks before it makes its folder (the tree's observation model,
-    the scene, the robot, the compile), checked for the kept text before a seed runs
-    again; a refusal is placed in the manifest, as :func:`_stored_task` places the load's."""
+    the model files, the scene, the robot, the compile), checked for the kept text before
+    a seed runs again; a refusal is placed in the manifest, as :func:`_stored_task` places
+    the load's."""
     text = folder.task_text
     try:
         tree_router(task, seed=0)
-        compiled_task(job)
+        checked_compile(job)
     except TaskFileError as e:
         raise TaskFileError(text.placed(e.diagnostics, task)) from None
     except SolverError as e:
@@ -101,7 +102,8 @@ class SweepSession:
               out: Path, params: tuple[tuple[str, str], ...] = (),
               misclassify: float = 0.0, replan: bool = True) -> Manifest:
         """Everything that can be wrong with a new sweep's request, found before anything
-        is made: the task file, ``--vary``, ``--out``, the scene. Returns the manifest."""
+        is made: the task file, ``--vary``, ``--out``, the model files the task names, the
+        scene. Returns the manifest."""
         path = Path(file)
         task = dsl.load(path, dict(params))  # a bad file or --param fails here, once
         parse_vary(vary, task)  # so does a bad --vary, listing the declared names
@@ -116,9 +118,10 @@ class SweepSession:
                             seeds=tuple(seeds), vary=_vary_pairs(vary), traces=traces,
                             params=params, misclassify=misclassify, replan=replan,
                             cwd=os.getcwd())
-        # Compile here, once: scene errors show before the folder is made, and the native
-        # tick is in the cache (and, forked, in the local workers) before they start.
-        compiled_task(SweepJob(source=manifest.source, file=manifest.task_file,
+        # The model files and the compile here, once: their errors show before the folder
+        # is made, and the native tick is in the cache (and, forked, in the local workers)
+        # before they start.
+        checked_compile(SweepJob(source=manifest.source, file=manifest.task_file,
                                vary=manifest.vary,
                                params=params))
         return manifest
