@@ -20,7 +20,7 @@ from learn.sweep_manifest import Manifest
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool, SweepPoolError
-from snapfit.sweep.report_md import disagreements, headline
+from snapfit.sweep.report_md import disagreements, headline, throughput
 from snapfit.sweep.session import SweepSession
 
 DEFAULT_SEEDS = 20
@@ -81,9 +81,24 @@ def _print_text(report: dict[str, Any]) -> None:
     for line in disagreements(report):
         print(f"DISAGREES: {line}")
     print(headline(report))
-    print(f"{report['episodes_per_min']} episodes/min on {report['workers']} worker(s) "
-          f"({report['backend']})")
+    print(throughput(report))
     print(f"wrote {report['folder']}/ (report.md, report.json, runs/<seed>/summary.json)")
+
+
+def _print_finished(report: dict[str, Any], root: Path, written: tuple[str, ...]) -> None:
+    """A resume with nothing to run: said so, what it wrote, and the report's headline."""
+    if not written:
+        kept = "report.md and report.json are as they were"
+    elif len(written) == 1:
+        kept = f"{written[0]} was missing: written again from report.json, as it was"
+    else:
+        kept = ("report.md and report.json written from them (no run was timed, so they give "
+                "no throughput)")
+    print(f"nothing to resume: every seed has a summary ({report['runs']} of "
+          f"{len(report['seeds'])} in {root}); {kept}")
+    for line in disagreements(report):
+        print(f"DISAGREES: {line}")
+    print(headline(report))
 
 
 def sweep_command(args: argparse.Namespace) -> int:
@@ -113,6 +128,13 @@ def _backend(args: argparse.Namespace) -> LocalPool | DaskCluster:
 def _run(args: argparse.Namespace, session: SweepSession,
          backend: LocalPool | DaskCluster) -> int:
     root = session.folder.root
+    if args.resume is not None and not session.folder.missing_seeds():
+        report, written = session.report_of_finished(backend.name, backend.workers)
+        if args.json:
+            print(json.dumps(finite(report), indent=2))
+        else:
+            _print_finished(report, root, written)
+        return _exit_code(report)
     hint = f"go on with: assembly-run sweep --resume {root}"
     try:
         report = session.run(backend)
@@ -130,6 +152,12 @@ def _run(args: argparse.Namespace, session: SweepSession,
         print(json.dumps(finite(report), indent=2))
     else:
         _print_text(report)
+    return _exit_code(report)
+
+
+def _exit_code(report: dict[str, Any]) -> int:
+    """0 when every seed has its summary, every run succeeded and every verdict agrees
+    with the truth; else 1 (the module docstring)."""
     n = report["runs"]
     clean = (not report["missing_seeds"] and report["success"] == n
              and report["verdict_agrees_with_truth"] == n)

@@ -38,10 +38,12 @@ from learn.run_summary import summary_problem
 from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
 from snapfit.errors import UsageError
 from snapfit.outdir import new_run_dir
+from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION
 
 TRACE_FILES = ("trace.csv", "trace.json")
 """What a run of a sweep with ``--traces`` writes beside its summary."""
 SUMMARY = "summary.json"
+REPORT_JSON, REPORT_MD = "report.json", "report.md"
 DAMAGED = "damaged"
 """The word in the name of a file a resume kept aside (:func:`_damaged_name`)."""
 
@@ -287,6 +289,18 @@ class SweepFolder:
     def missing_seeds(self) -> list[int]:
         done = self.summaries()
         return [s for s in self.manifest.seeds if s not in done]
+
+    def read_report(self) -> dict[str, Any] | None:
+        """The report.json written last, as stored; None if there is none or it cannot be
+        read as a report of this version (a resume then writes it again)."""
+        try:
+            data = read_json_file(self.root / REPORT_JSON, "a sweep's report")
+        except (JsonFileError, UnreadableFileError, OSError):
+            return None
+        if (not isinstance(data, dict) or data.get("format") != REPORT_FORMAT
+                or data.get("version") != REPORT_VERSION):
+            return None
+        return data
 
     def write_text(self, name: str, text: str) -> Path:
         """Write a report file (derived data, rewritten by a resume)."""

@@ -33,6 +33,15 @@ def headline(report: dict[str, Any]) -> str:
             f"contact force max {_fmt(report['peak_contact_force_n_max'], 'N')}")
 
 
+def throughput(report: dict[str, Any]) -> str:
+    """``12.3 episodes/min on 2 worker(s) (local processes) in the last invocation``, or,
+    when it ran none (a resume with nothing left to run), that there is no such figure."""
+    if report["episodes_per_min"] is None:
+        return "no episode ran in the last invocation, so no throughput was measured"
+    return (f"{_fmt(report['episodes_per_min'])} episodes/min on {report['workers']} "
+            f"worker(s) ({report['backend']}) in the last invocation")
+
+
 def disagreements(report: dict[str, Any]) -> list[str]:
     """One line per seed whose verdict disagrees with the truth."""
     out = []
@@ -51,8 +60,7 @@ def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
     lines = [
         f"# Sweep of `{report['task']}` ({report['file']})",
         "",
-        f"{report['runs']} seeds ({span}) on {report['backend']} with {report['workers']} "
-        f"worker(s); {_fmt(report['episodes_per_min'])} episodes/min in the last invocation.",
+        f"{report['runs']} seeds ({span}); {throughput(report)}.",
         "",
         headline(report) + ".",
         "",

@@ -27,7 +27,7 @@ from snapfit.errors import UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
-from snapfit.sweep.folder import SUMMARY, SweepFolder, SweepFolderError
+from snapfit.sweep.folder import REPORT_JSON, REPORT_MD, SUMMARY, SweepFolder, SweepFolderError
 from snapfit.sweep.job import SweepJob, checked_compile
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
@@ -204,7 +204,27 @@ class SweepSession:
                 for k in self.folder.damaged_kept()],
             **body,
         }
-        plots = write_plots(report, self.folder.root)
-        self.folder.write_text("report.md", report_markdown(report, [p.name for p in plots]))
-        self.folder.write_text("report.json", json.dumps(finite(report), indent=2) + "\n")
+        self._write_markdown(report)
+        self.folder.write_text(REPORT_JSON, json.dumps(finite(report), indent=2) + "\n")
         return report
+
+    def _write_markdown(self, report: dict[str, Any]) -> None:
+        plots = write_plots(report, self.folder.root)
+        self.folder.write_text(REPORT_MD, report_markdown(report, [p.name for p in plots]))
+
+    def report_of_finished(self, backend: str, workers: int
+                           ) -> tuple[dict[str, Any], tuple[str, ...]]:
+        """A resume with nothing to run (every seed has its summary): the report and the
+        names of the report files written. The report is report.json's, with the
+        throughput measured when the seeds ran, if it is that of the stored summaries
+        (its rows theirs): nothing is written but a missing report.md (from it). Else it
+        is written anew from the summaries, as no run was timed with no throughput
+        (``episodes_per_min`` null), never one made up."""
+        stored = self.folder.read_report()
+        rows = figures(list(self.folder.summaries().values()))["rows"]
+        if stored is None or stored.get("rows") != json.loads(json.dumps(finite(rows))):
+            return self.write_report(backend, workers, 0, 0.0), (REPORT_MD, REPORT_JSON)
+        if (self.folder.root / REPORT_MD).is_file():
+            return stored, ()
+        self._write_markdown(stored)
+        return stored, (REPORT_MD,)
