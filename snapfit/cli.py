@@ -300,7 +300,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--strict", action="store_true",
                    help="treat warnings as errors: exit 2 if there is any warning")
 
-    r = add_command(sub, "run", cmd_run, "run a task in simulation")
+    r = add_command(sub, "run", cmd_run, "run a task in simulation",
+                    hints={"--vary": _vary_in_run})
     r.add_argument("file", help=TASK_FILE_HELP)
     r.add_argument("--seed", type=parse_seed, default=None,
                    help="seed of the sampled uncertainties and the sensor noise (default 0; "
@@ -384,6 +385,20 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _vary_in_run(value: str | None) -> str:
+    """``run --vary``: it was "did you mean --param?", which cannot set an uncertainty.
+    Says whose option it is and what fixes an uncertainty's value for one run."""
+    name, _, text = (value or "").partition("=")
+    name, text = name.strip() or "NAME", text.strip()
+    quantity = text if text and "(" not in text else "VALUE"
+    typed = f"{name}={text}" if text else f"{name}=RANGE"
+    return (f"--vary is an option of sweep, which draws an uncertainty from another range "
+            f"for every seed; run samples each uncertainty by its --seed: to run with "
+            f"{name} at one value, write `uncertain {name} fixed({quantity})` in the task "
+            f"(docs/language.md), or run one seed of a sweep: assembly-run sweep FILE "
+            f"--seeds 1 --vary '{typed}'")
+
+
 def _show_warning(message: Warning | str, category: type[Warning], filename: str,
                   lineno: int, file: object = None, line: str | None = None) -> None:
     """Warnings (the native tick falling back to the VM) as one plain line on stderr."""
@@ -393,7 +408,7 @@ def _show_warning(message: Warning | str, category: type[Warning], filename: str
 def main(argv: Sequence[str] | None = None) -> int:
     args, unknown = build_parser().parse_known_args(argv)
     if unknown:
-        refuse_unknown(args.command_parser, unknown)
+        refuse_unknown(args.command_parser, unknown, args.option_hints)
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning

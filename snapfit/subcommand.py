@@ -10,37 +10,53 @@ from __future__ import annotations
 import argparse
 import inspect
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 from snapfit.local_workers import WORKERS_PER_CPU, max_local_workers, usable_cpus
 
 Command = Callable[[argparse.Namespace], int]
+OptionHint = Callable[[str | None], str]
+"""What to say of an option a command lacks but another has (``run --vary``), given the
+value typed after it (None: none): the near option by spelling would mislead there."""
 
 TASK_FILE_HELP = "task file (.yaml or .task)"
 
 
 def add_command(sub: argparse._SubParsersAction, name: str, fn: Command,
-                summary: str) -> argparse.ArgumentParser:
+                summary: str, hints: Mapping[str, OptionHint] | None = None
+                ) -> argparse.ArgumentParser:
     """Add subcommand ``name`` to ``sub``: ``summary`` in the command list, ``fn``'s
-    docstring as its description, ``fn`` what it runs."""
+    docstring as its description, ``fn`` what it runs; ``hints``: what to say of an
+    option it lacks that another command has (:data:`OptionHint`)."""
     parser: argparse.ArgumentParser = sub.add_parser(
         name, help=summary, description=inspect.getdoc(fn) or summary)
     # command_parser: the parser an unknown option is reported by (its usage, not the top's)
-    parser.set_defaults(fn=fn, command_parser=parser)
+    parser.set_defaults(fn=fn, command_parser=parser, option_hints=dict(hints or {}))
     return parser
 
 
-def refuse_unknown(parser: argparse.ArgumentParser, unknown: list[str]) -> None:
-    """Exit 2 with ``parser``'s usage for options it does not have, each with the near
-    option where there is one (argparse itself reports them with the top usage and no
-    hint)."""
+def refuse_unknown(parser: argparse.ArgumentParser, unknown: list[str],
+                   hints: Mapping[str, OptionHint] | None = None) -> None:
+    """Exit 2 with ``parser``'s usage for options it does not have, each with its hint
+    (``hints``, by option) or else the near option where there is one (argparse itself
+    reports them with the top usage and no hint)."""
     from dsl.name_suggestions import closest
 
     # argparse has no public list of a parser's options; _actions is what its help reads.
     options = [o for a in parser._actions for o in a.option_strings if o.startswith("--")]
     shown = []
-    for arg in unknown:
-        near = closest(arg.split("=", 1)[0], options) if arg.startswith("--") else None
+    rest = list(unknown)
+    while rest:
+        arg = rest.pop(0)
+        option, eq, value = arg.partition("=")
+        hint = (hints or {}).get(option)
+        if hint is not None:
+            if not eq and rest and not rest[0].startswith("-"):  # its value, typed apart
+                value = rest.pop(0)
+                arg = f"{arg} {value}"
+            shown.append(f"{arg} ({hint(value or None)})")
+            continue
+        near = closest(option, options) if arg.startswith("--") else None
         shown.append(f"{arg} (did you mean {near}?)" if near else arg)
     parser.error(f"unrecognized arguments: {' '.join(shown)}")
 

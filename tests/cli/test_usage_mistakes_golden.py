@@ -2,6 +2,7 @@
 right (tests/golden/cli/usage_mistakes/).
 
 - ``sweep --vary`` of a misspelt uncertainty gets a "did you mean", as ``--param`` does;
+- ``run --vary`` says it is ``sweep``'s option, and what fixes an uncertainty for one run;
 - ``run --from`` a task file (the arguments swapped) says what ``--from`` takes;
 - a ``.task`` text saved under another suffix is read as YAML: the error says that the
   suffix picks the syntax.
@@ -62,6 +63,8 @@ def test_task_text_under_another_suffix_names_the_suffix(
     (["run", "FILE", "--sede", "3"], "option_misspelt_run"),
     (["learn", "snap", "--from", "x", "--out", "y.json", "--evalute", "m.json"],
      "option_misspelt_learn_snap"),
+    # "did you mean --param?" misled: --param sets no uncertainty; --vary is sweep's.
+    (["run", "FILE", "--vary", "z_u=8 mm"], "vary_in_run"),
 ])
 def test_an_unknown_option_gets_its_command_usage_and_the_near_option(
         args: list[str], golden: str, monkeypatch: pytest.MonkeyPatch,
