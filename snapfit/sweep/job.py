@@ -63,13 +63,15 @@ def compiled_task(job: SweepJob) -> CompiledTask:
 
 
 def checked_compile(job: SweepJob) -> CompiledTask:
-    """What a sweep checks of its job before a folder is made or a seed runs again: every
-    model file the task names (snap models, approach profiles, the tree's observation
-    model: :func:`snapfit.model_files.check_model_files`, ``run``'s readers and messages),
-    then the compile. A worker reads the models only as its first episode sets up, so a
-    missing one was found after the folder was made and the progress bar had started."""
+    """What a sweep checks of its job before a folder is made or a seed runs again, in
+    ``run``'s order: the compile, then every model file the task names (snap models,
+    approach profiles, the tree's observation model:
+    :func:`snapfit.model_files.check_model_files`, ``run``'s readers and messages). A
+    worker reads the models only as its first episode sets up, so a missing one was found
+    after the folder was made and the progress bar had started."""
+    compiled = compiled_task(job)
     check_model_files(job.task())
-    return compiled_task(job)
+    return compiled
 
 
 def run_seed(job: SweepJob, seed: int) -> dict[str, Any]:
