@@ -25,7 +25,7 @@ from runtime.run_options import RunOptions
 from runtime.run_result import Status
 from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
-from snapfit.errors import InternalError, UsageError
+from snapfit.errors import EXIT_INTERRUPTED, InternalError, UsageError
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
@@ -34,11 +34,14 @@ from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
 
 
-def _drop_unfinished(folder: Path, what: str) -> None:
+def _drop_unfinished(folder: Path, when: str) -> int:
     """Ctrl-C before a run's outputs were all written: remove its folder (this command made
-    it, new, and a part of the files would pass for a finished run) and say so."""
+    it, new, and a part of the files would pass for a finished run) and say so, in the one
+    line an interruption prints (``interrupted`` ``when``: what was removed); return the
+    exit code of an interruption."""
     shutil.rmtree(folder, ignore_errors=True)
-    print(f"\ninterrupted: {what}; nothing was kept ({folder} removed)", file=sys.stderr)
+    print(f"\ninterrupted {when}; nothing was kept ({folder} removed)", file=sys.stderr)
+    return EXIT_INTERRUPTED
 
 
 def tripping_values(visit: StateVisit, task: Task | None) -> str:
@@ -82,7 +85,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
                 from_snapshot: str | None, step: bool,
                 params: Mapping[str, str] | None = None, watch: Watcher | None = None,
                 misclassify: float = 0.0, replan: bool = True) -> int:
-    """Run the command; returns the exit code (0 success or paused as asked, 1 failed).
+    """Run the command; returns the exit code (0 success or paused as asked, 1 failed, 130
+    interrupted: the run's folder removed).
 
     ``params``: parameter overrides (``--param NAME=VALUE``), name -> value text.
     ``seed``: None for the default (0, or the snapshot's with ``from_snapshot``)."""
@@ -151,8 +155,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         folder.rmdir()
         raise
     except KeyboardInterrupt:
-        _drop_unfinished(folder, f"the run of {file}, seed {seed}, was interrupted")
-        raise
+        return _drop_unfinished(folder, f"during the run of {file}, seed {seed}")
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
     if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole
@@ -173,9 +176,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
             shot_path = snap.save(snap.take(report.result, task, path, seed,
                                             report.robot_state), folder / "snapshot.json")
     except KeyboardInterrupt:
-        _drop_unfinished(folder, f"the outputs of {file}, seed {seed}, were interrupted "
-                                 f"while being written")
-        raise
+        return _drop_unfinished(folder, f"while the outputs of the run of {file}, seed "
+                                        f"{seed}, were written")
     if as_json:
         summary = report.summary()
         summary["out_dir"] = str(folder)

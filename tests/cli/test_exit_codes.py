@@ -128,8 +128,13 @@ def test_ctrl_c_during_a_run_exits_130_with_no_traceback_and_no_half_folder(
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "Traceback" not in err, err
-    assert "interrupted: the run of " in err and "nothing was kept" in err, err
-    assert err.rstrip().endswith("assembly-run: interrupted")
+    folder = str(out / "estop_button-seed0-")
+    lines = err.strip().splitlines()
+    # One line, as the README says (it was this one, then "assembly-run: interrupted").
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"interrupted during the run of {ESTOP}, seed 0; nothing was "
+                               f"kept ({folder}"), err
+    assert lines[0].endswith(" removed)"), err
     assert not any(out.iterdir())
 
 
