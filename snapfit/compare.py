@@ -17,6 +17,7 @@ from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
 from snapfit.sweep.figures import cycle_time_figures, outcome_figures, peak_figures
+from snapfit.sweep.given_folder import check_given_sweep
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -29,6 +30,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _summaries(folder: Path) -> list[dict[str, Any]]:
+    check_given_sweep(folder, str(folder))
     runs = folder / "runs"
     if not runs.is_dir():
         raise UsageError(f"{folder}: not a sweep folder (no runs/)")

@@ -34,6 +34,7 @@ from runtime.snap_models import model_path, model_refs
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
 from snapfit.subcommand import add_command, new_model_option
+from snapfit.sweep.given_folder import check_given_sweep
 
 EFFECTIVE_MASS_KG = 4.0
 
@@ -122,6 +123,7 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     _refuse_other_suffixes(args)
     refuse_existing(out, args.write_task, args.write_yaml)
     _refuse_one_path_twice(out, args.write_task, args.write_yaml)
+    check_given_sweep(Path(args.sweep), f"--from {args.sweep}")
     if not Path(args.sweep).is_dir():
         raise UsageError(f"{args.sweep}: no such sweep folder")
     # Written so that NaN fails each (it passed 'not <= 0' and made a model of NaNs).

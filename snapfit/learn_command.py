@@ -26,6 +26,7 @@ from learn.snap_model import COV_KINDS
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
+from snapfit.sweep.given_folder import check_given_sweep
 
 
 class LearnInputError(UsageError):
@@ -67,6 +68,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
     """Fit (or, with --evaluate, measure) the snap detector."""
     sweep = Path(args.sweep)
     refuse_other_modes_options(args)
+    check_given_sweep(sweep, f"--from {args.sweep}")
     check_plot_path("--plot", args.plot)
     try:
         if args.evaluate:

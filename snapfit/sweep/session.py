@@ -28,6 +28,7 @@ from snapfit.outdir import check_out_parent
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
 from snapfit.sweep.folder import REPORT_JSON, REPORT_MD, SUMMARY, SweepFolder, SweepFolderError
+from snapfit.sweep.given_folder import check_given_sweep
 from snapfit.sweep.job import SweepJob, checked_compile
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
@@ -134,6 +135,7 @@ class SweepSession:
     @classmethod
     def resume(cls, folder: Path, file: str | None) -> SweepSession:
         """An existing sweep folder; ``file``, if given, must hold the sweep's task text."""
+        check_given_sweep(folder, f"--resume {folder}")
         opened = SweepFolder.open(folder)
         task = _stored_task(opened)
         opened.check_resumable()
