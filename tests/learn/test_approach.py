@@ -323,7 +323,14 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     assert "not a guarded search of the task: push" in capsys.readouterr().err
     assert main(["learn", "approach", "--from", str(tmp_path), "--out",
                  str(tmp_path / "b.json")]) == 2
-    assert (f"{tmp_path / 'sweep.json'}: no such file, so not a sweep folder: give a folder "
+    # tmp_path holds the sweep folder: the one it holds is named as what was meant.
+    assert (f"--from {tmp_path}: not a sweep folder, but the folder a sweep was made in "
+            f"(sweep --out); did you mean {sweep}?") in capsys.readouterr().err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main(["learn", "approach", "--from", str(empty), "--out",
+                 str(tmp_path / "b.json")]) == 2
+    assert (f"{empty / 'sweep.json'}: no such file, so not a sweep folder: give a folder "
             "that 'assembly-run sweep' made") in capsys.readouterr().err
 
 
