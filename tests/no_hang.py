@@ -3,10 +3,16 @@ waits for a writer that never comes): the test then fails instead of hanging the
 
 from __future__ import annotations
 
+import os
 import signal
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from types import FrameType
+
+import pytest
+
+import dsl.trace_csv
 
 
 class Hung(AssertionError):
@@ -28,3 +34,16 @@ def within(seconds: int) -> Iterator[None]:
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
+
+
+def spoiled_trace(path: Path, kind: str, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Make the ``trace.csv`` at ``path`` a FIFO (``kind`` "pipe") or, by lowering
+    ``dsl.trace_csv.MAX_TRACE_BYTES`` under its size, too large; the words its refusal
+    must say."""
+    if kind == "pipe":
+        path.unlink()
+        os.mkfifo(path)
+        return "not a regular file (a pipe or a device is never read)"
+    size = path.stat().st_size
+    monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", size - 1)
+    return f"{size:,} bytes, more than the {size - 1:,} a trace may have"

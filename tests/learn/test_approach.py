@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import re
 import shlex
 import shutil
@@ -44,7 +43,7 @@ from learn.approach_data import extract_contacts, impact_force, sweep_task
 from learn.approach_task import apply_profiles, header
 from learn.errors import ApproachDataError, ModelError
 from learn.sweep_manifest import Manifest
-from tests.no_hang import within
+from tests.no_hang import spoiled_trace, within
 from tests.paths import TASKS
 
 TASK = TASKS / "estop_button.task"
@@ -421,14 +420,7 @@ def test_a_trace_csv_that_is_a_pipe_or_too_large_is_exit_2_naming_it(
     from snapfit.cli import main
 
     path = sweep / "runs" / "0" / "trace.csv"  # the first read
-    if kind == "pipe":
-        path.unlink()
-        os.mkfifo(path)
-        says = "not a regular file (a pipe or a device is never read)"
-    else:
-        size = path.stat().st_size
-        monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", size - 1)
-        says = f"{size:,} bytes, more than the {size - 1:,} a trace may have"
+    says = spoiled_trace(path, kind, monkeypatch)
     with within(20):
         assert main(["learn", "approach", "--from", str(sweep), "--out",
                      str(tmp_path / "a.json")]) == 2

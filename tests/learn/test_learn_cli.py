@@ -6,14 +6,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from pathlib import Path
 
 import pytest
 
-import dsl.trace_csv
 from snapfit.cli import main
-from tests.no_hang import within
+from tests.no_hang import spoiled_trace, within
 from tests.sweep.helpers import ESTOP_TASK, only_folder
 
 
@@ -108,14 +106,7 @@ def test_a_trace_csv_that_is_a_pipe_or_too_large_is_exit_2_naming_it(
     for s in range(3):
         write_run(tmp_path, synthetic_run(s, 0.4 + 0.05 * s))
     trace = tmp_path / "runs" / "0" / "trace.csv"  # the first read (all are of one size)
-    if kind == "pipe":
-        trace.unlink()
-        os.mkfifo(trace)
-        says = "not a regular file (a pipe or a device is never read)"
-    else:
-        size = trace.stat().st_size
-        monkeypatch.setattr(dsl.trace_csv, "MAX_TRACE_BYTES", size - 1)
-        says = f"{size:,} bytes, more than the {size - 1:,} a trace may have"
+    says = spoiled_trace(trace, kind, monkeypatch)
     out = tmp_path / "m.json"
     with within(20):
         assert main(["learn", "snap", "--from", str(tmp_path), "--out", str(out)]) == 2
