@@ -40,18 +40,16 @@ model refuses one: a misspelt key would otherwise be read as absent, silently.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import os
-from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from dsl.name_suggestions import unknown_key
+from dsl.name_suggestions import first_unknown_key
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, SweepTask, extract_contacts
@@ -167,11 +165,6 @@ def fit_profile(c: Contacts, timing: GuardTiming, m_eff_kg: float, max_force_n: 
         impact_force_at_fast_n=impact_force_n(v_fast, m_eff_kg, k_n_m), fast=fast)
 
 
-def task_hash(source: str) -> str:
-    """sha256 of the task text the sweep ran."""
-    return hashlib.sha256(source.encode("utf-8")).hexdigest()
-
-
 MIN_CONTACTS = 2
 """A search is fitted from at least this many contacts (a spread needs two points)."""
 
@@ -238,7 +231,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     model = {
         "format": FORMAT, "version": VERSION,
         "task": task.task, "task_file": ran.text.file,
-        "task_sha256": task_hash(ran.text.text),
+        "task_sha256": ran.sha256,
         "sweep": os.path.abspath(root), "seeds": seeds,  # found again from any folder
         "params": ran.params,  # the runs' --param overrides, which the fit used
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
@@ -262,13 +255,6 @@ SETTINGS_KEYS = ("searches", "k_sigma", "speed_factor", "effective_mass_kg", "ma
 timing."""
 
 
-def _unknown_key(data: dict[str, Any], keys: Sequence[str], where: str, of: str) -> str | None:
-    """The refusal of the first key of ``data`` (the object at the key path ``where``) that
-    is none of ``keys`` (:func:`dsl.name_suggestions.unknown_key`), else None."""
-    extra = next((k for k in data if k not in keys), None)
-    return None if extra is None else unknown_key(str(extra), keys, where, of)
-
-
 def save_model(model: dict[str, Any], path: Path | str) -> None:
     Path(path).write_text(json.dumps(model, indent=2, sort_keys=False) + "\n",
                           encoding="utf-8")
@@ -290,8 +276,8 @@ def load_model(path: Path | str) -> dict[str, Any]:
     if not isinstance(params, dict) or not all(isinstance(v, str) for v in params.values()):
         raise ApproachModelError(path, "params: must be an object of name: value text (the "
                                  "training sweep's --param overrides; {} for none)")
-    problem = (_unknown_key(model, MODEL_KEYS, "", "an approach model")
-               or _unknown_key(settings, SETTINGS_KEYS, "settings", "the settings"))
+    problem = (first_unknown_key(model, MODEL_KEYS, "", "an approach model")
+               or first_unknown_key(settings, SETTINGS_KEYS, "settings", "the settings"))
     if problem is not None:
         raise ApproachModelError(path, problem)
     return model
@@ -321,7 +307,7 @@ def _profile(state: str, data: Any) -> Profile:
     where = f"profiles.{state}"
     if not isinstance(data, dict):
         raise ValueError(f"{where}: must be an object (the profile's {', '.join(fields)})")
-    problem = _unknown_key(data, list(fields), where, "a profile")
+    problem = first_unknown_key(data, list(fields), where, "a profile")
     if problem is not None:
         raise ValueError(problem)
     missing = next((name for name in fields if name not in data), None)
@@ -381,5 +367,4 @@ __all__ = [
     "profiles_of",
     "save_model",
     "stopping_distance_m",
-    "task_hash",
 ]

@@ -71,6 +71,8 @@ class SweepTask:
     params: dict[str, str]
     task: m.Task
     seeds: tuple[int, ...] = ()
+    sha256: str = ""
+    """Of the text (:attr:`learn.sweep_manifest.Manifest.source_sha256`)."""
 
     def reads_as(self, task: m.Task) -> bool:
         """Whether ``task`` (a task file read without overrides, as ``--task`` is) is the
@@ -100,7 +102,7 @@ def sweep_task(sweep_dir: Path) -> SweepTask:
     except ParamError as e:
         raise ApproachDataError(where, f"{key_path('params', e.name)}: {e.reason} (the "
                                        "manifest keeps the sweep's --param overrides)") from None
-    return SweepTask(text, params, task, manifest.seeds)
+    return SweepTask(text, params, task, manifest.seeds, manifest.source_sha256)
 
 
 def _guard_of(t: m.Transition) -> tuple[str, float] | None:
