@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shlex
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -157,4 +158,11 @@ def _texts(data: dict[str, Any], key: str, where: Path | str,
     return tuple(value.items())
 
 
-__all__ = ["MANIFEST", "MANIFEST_FORMAT", "MANIFEST_VERSION", "Manifest", "read_manifest"]
+def resume_command(sweep_dir: Path | str) -> str:
+    """The command that finishes the sweep in ``sweep_dir``, as a shell takes it (a folder
+    with a blank quoted): the one every message that names it gives."""
+    return f"assembly-run sweep --resume {shlex.quote(str(sweep_dir))}"
+
+
+__all__ = ["MANIFEST", "MANIFEST_FORMAT", "MANIFEST_VERSION", "Manifest", "read_manifest",
+           "resume_command"]

@@ -25,6 +25,7 @@ from dsl.json_files import JsonFileError, read_json_file
 from dsl.trace_csv import read_trace_text
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
+from learn.sweep_manifest import resume_command
 
 FloatArray = NDArray[np.float64]
 
@@ -70,8 +71,8 @@ def _summary(run_dir: Path) -> tuple[int, float | None, dict[str, Any]]:
     path = run_dir / "summary.json"
     if not path.exists() and not path.is_symlink():
         raise ModelError(path, "no such file: the run has a trace but no summary, so it did "
-                         "not finish; finish the sweep with 'assembly-run sweep --resume "
-                         f"{run_dir.parent.parent}'")
+                         "not finish; finish the sweep with "
+                         f"'{resume_command(run_dir.parent.parent)}'")
     summary = _read(path, "a run summary")
     if (problem := summary_problem(summary, verdict=False)) is not None:
         raise ModelError(path, problem)

@@ -16,7 +16,7 @@ from typing import Any
 
 from dsl.json_files import finite
 from dsl.params import parse_overrides
-from learn.sweep_manifest import Manifest
+from learn.sweep_manifest import Manifest, resume_command
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool, SweepPoolError
@@ -135,7 +135,7 @@ def _run(args: argparse.Namespace, session: SweepSession,
         else:
             _print_finished(report, root, written)
         return _exit_code(report)
-    hint = f"go on with: assembly-run sweep --resume {root}"
+    hint = f"go on with: {resume_command(root)}"
     try:
         report = session.run(backend)
     except KeyboardInterrupt:

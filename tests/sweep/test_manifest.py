@@ -136,3 +136,15 @@ def test_both_commands_exit_2_with_the_same_message(
     assert resumed_err.startswith(f"assembly-run: error: {root / MANIFEST}: ")
     assert "Traceback" not in resumed_err
     assert not (tmp_path / "a.json").exists() and not list((root / "runs").iterdir())
+
+
+def test_the_resume_command_a_message_gives_pastes_as_one_argument() -> None:
+    """A sweep folder whose path has a blank (or a quote) is quoted, so the command the
+    interrupted sweep, learn snap and learn approach print can be pasted as it is."""
+    import shlex
+
+    from learn.sweep_manifest import resume_command
+
+    assert resume_command("sweeps/a-sweep") == "assembly-run sweep --resume sweeps/a-sweep"
+    for folder in ("my sweeps/a-sweep", "it's/a-sweep"):
+        assert shlex.split(resume_command(folder))[-1] == folder
