@@ -87,6 +87,27 @@ def _check_scene(folder: SweepFolder, task: Task, job: SweepJob) -> None:
                                f"compiled: {e}") from e
 
 
+# The keys of a report that say how and where its runs ran, not what they gave: a resume
+# with nothing to run keeps report.json's (the throughput measured when the seeds ran).
+_THROUGHPUT_KEYS = ("folder", "backend", "workers", "runs_this_invocation", "wall_s",
+                    "episodes_per_min")
+
+
+def _same_figures(stored: dict[str, Any], fresh: dict[str, Any]) -> bool:
+    """Whether report.json (``stored``) is the report of the stored summaries (``fresh``):
+    every key but the throughput's the same, as JSON, and the throughput numbers."""
+    def figures_of(report: dict[str, Any]) -> Any:
+        return json.loads(json.dumps(finite(
+            {k: v for k, v in report.items() if k not in _THROUGHPUT_KEYS})))
+
+    def number(v: Any) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool)
+
+    return figures_of(stored) == figures_of(fresh) and all(
+        number(stored.get(k)) for k in ("workers", "runs_this_invocation", "wall_s")) and (
+        stored.get("episodes_per_min") is None or number(stored["episodes_per_min"]))
+
+
 class SweepSession:
     """A sweep folder with the job its seeds run."""
 
@@ -182,6 +203,14 @@ class SweepSession:
     def write_report(self, backend: str, workers: int, ran: int, wall_s: float
                      ) -> dict[str, Any]:
         """Compute the figures from every stored summary; write report.json, .md, plots."""
+        report = self._report(backend, workers, ran, wall_s)
+        self._write_markdown(report)
+        self.folder.write_text(REPORT_JSON, json.dumps(finite(report), indent=2) + "\n")
+        return report
+
+    def _report(self, backend: str, workers: int, ran: int, wall_s: float) -> dict[str, Any]:
+        """The report of every stored summary (``ran`` runs of this invocation in ``wall_s``
+        [s] give its throughput)."""
         m = self.folder.manifest
         done = self.folder.summaries()
         body = figures(list(done.values()))
@@ -206,8 +235,6 @@ class SweepSession:
                 for k in self.folder.damaged_kept()],
             **body,
         }
-        self._write_markdown(report)
-        self.folder.write_text(REPORT_JSON, json.dumps(finite(report), indent=2) + "\n")
         return report
 
     def _write_markdown(self, report: dict[str, Any]) -> None:
@@ -221,10 +248,11 @@ class SweepSession:
         throughput measured when the seeds ran, if it is that of the stored summaries
         (its rows theirs): nothing is written but a missing report.md (from it). Else it
         is written anew from the summaries, as no run was timed with no throughput
-        (``episodes_per_min`` null), never one made up."""
+        (``episodes_per_min`` null), never one made up: so is a report.json whose figures are
+        not those of the summaries, or whose throughput is no number (a hand edit; the
+        report.md made from it would fail)."""
         stored = self.folder.read_report()
-        rows = figures(list(self.folder.summaries().values()))["rows"]
-        if stored is None or stored.get("rows") != json.loads(json.dumps(finite(rows))):
+        if stored is None or not _same_figures(stored, self._report(backend, workers, 0, 0.0)):
             return self.write_report(backend, workers, 0, 0.0), (REPORT_MD, REPORT_JSON)
         if (self.folder.root / REPORT_MD).is_file():
             return stored, ()

@@ -6,8 +6,10 @@ losing the throughput measured when the seeds ran.
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -79,6 +81,30 @@ def test_a_missing_report_is_written_with_no_made_up_throughput(
     text = (folder / "report.md").read_text(encoding="utf-8")
     assert "no episode ran in the last invocation, so no throughput was measured" in text
     assert "None" not in text
+
+
+@pytest.mark.parametrize("edit", [
+    lambda r: r.pop("cycle_time_s_median"),  # a figure gone: report.md could not be made
+    lambda r: r.update(success="all"),  # a figure not the summaries'
+    lambda r: r.update(episodes_per_min="fast"),  # a throughput that is no number
+])
+def test_a_hand_edited_report_json_is_written_anew_not_trusted(
+        finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: Any) -> None:
+    """report.md missing and report.json edited by hand: the report is written anew from
+    the summaries (no made-up throughput), not made from the edit (an internal error)."""
+    folder = _copy(finished, tmp_path)
+    (folder / "report.md").unlink()
+    report = report_of(folder)
+    edit(report)
+    (folder / "report.json").write_text(json.dumps(report), encoding="utf-8")
+    capsys.readouterr()
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "no run was timed, so they give no throughput" in out, out
+    again = report_of(folder)
+    assert again["success"] == 2 and again["cycle_time_s_median"] > 0
+    assert again["episodes_per_min"] is None
+    assert (folder / "report.md").is_file()
 
 
 def test_nothing_to_resume_of_a_disagreeing_sweep_exits_1(
