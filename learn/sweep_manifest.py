@@ -164,5 +164,13 @@ def resume_command(sweep_dir: Path | str) -> str:
     return f"assembly-run sweep --resume {shlex.quote(str(sweep_dir))}"
 
 
+def unrun_note(sweep_dir: Path | str, unrun: int, asked: int, used: str) -> str:
+    """The note on a sweep whose ``unrun`` of ``asked`` seeds have no run (``used``: what was
+    made of the other runs, "the profiles are fitted on the other 10")."""
+    return (f"note: {unrun} of the sweep's {asked} seeds have no run under runs/ (the sweep "
+            f"was stopped before them, or their folders were moved out): {used}; for all of "
+            f"them, finish the sweep with '{resume_command(sweep_dir)}' and learn again")
+
+
 __all__ = ["MANIFEST", "MANIFEST_FORMAT", "MANIFEST_VERSION", "Manifest", "read_manifest",
-           "resume_command"]
+           "resume_command", "unrun_note"]

@@ -25,7 +25,7 @@ from dsl.json_files import JsonFileError, read_json_file
 from dsl.trace_csv import read_trace_text
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
-from learn.sweep_manifest import resume_command
+from learn.sweep_manifest import read_manifest, resume_command
 
 FloatArray = NDArray[np.float64]
 
@@ -211,13 +211,26 @@ def _is_run(folder: Path) -> bool:
     return any((folder / name).exists() or (folder / name).is_symlink() for name in RUN_FILES)
 
 
-def load_sweep(sweep_dir: Path, channels: tuple[str, ...]) -> list[RunTrace]:
-    """Every run of a sweep folder, by seed; each must have its trace."""
+def _run_dirs(sweep_dir: Path) -> list[Path]:
+    """The run folders of a sweep folder, by seed."""
     runs = sweep_dir / "runs"
     if not runs.is_dir():
         raise ModelError(str(sweep_dir), "not a sweep folder (no runs/)")
-    dirs = sorted((d for d in runs.iterdir() if d.is_dir() and _is_run(d)),
+    return sorted((d for d in runs.iterdir() if d.is_dir() and _is_run(d)),
                   key=lambda d: (len(d.name), d.name))
+
+
+def unrun_seeds(sweep_dir: Path) -> tuple[tuple[int, ...], int]:
+    """The seeds the sweep's ``sweep.json`` asks for that have no run under ``runs/`` (a
+    sweep stopped before them, or their folders moved out), and how many it asks for."""
+    asked = read_manifest(sweep_dir).seeds
+    stored = {d.name for d in _run_dirs(sweep_dir)}
+    return tuple(s for s in dict.fromkeys(asked) if str(s) not in stored), len(set(asked))
+
+
+def load_sweep(sweep_dir: Path, channels: tuple[str, ...]) -> list[RunTrace]:
+    """Every run of a sweep folder, by seed; each must have its trace."""
+    dirs = _run_dirs(sweep_dir)
     if not any((d / "trace.json").exists() or (d / "trace.csv").exists() for d in dirs):
         raise ModelError(str(sweep_dir), "no run has a trace; sweep with --traces")
     return [load_run(d, channels) for d in dirs]

@@ -29,7 +29,7 @@ from learn.approach import (
 from learn.approach_task import profiled_task_text
 from learn.errors import ModelError
 from learn.sample_size import SHIPPED_APPROACH_MODEL_RUNS, few_note
-from learn.sweep_manifest import MANIFEST, resume_command
+from learn.sweep_manifest import MANIFEST, unrun_note
 from runtime.snap_models import model_path, model_refs
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import refuse_existing
@@ -178,11 +178,8 @@ def _fit_notes(fit: ApproachFit, sweep: str) -> list[str]:
     notes = []
     if fit.unrun:
         asked = len(set(fit.ran.seeds))
-        notes.append(f"note: {len(fit.unrun)} of the sweep's {asked} seeds have no run under "
-                     f"runs/ (the sweep was stopped before them, or their folders were moved "
-                     f"out): the profiles are fitted on the other {runs}; to fit them on "
-                     f"all, finish the sweep with '{resume_command(sweep)}' and "
-                     "learn again")
+        notes.append(unrun_note(sweep, len(fit.unrun), asked,
+                                f"the profiles are fitted on the other {runs}"))
     notes += [f"note: {c.search.state} is not fitted: fewer than {MIN_CONTACTS} contacts on "
               f"its guard ({ended_on_guard(c, runs)})" for c in fit.skipped]
     return notes

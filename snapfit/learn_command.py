@@ -23,6 +23,8 @@ from learn.snap import (
     other_task_note,
 )
 from learn.snap_model import COV_KINDS
+from learn.sweep_manifest import unrun_note
+from learn.traces import unrun_seeds
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -81,7 +83,8 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
             print(json.dumps(figures, indent=1) if args.json else evaluation_text(figures))
             other = other_task_note(model, sweep)
             for why in [*evaluation_notes(figures, sweep),
-                        *([f"note: {other}"] if other is not None else [])]:
+                        *([f"note: {other}"] if other is not None else []),
+                        *_unrun(sweep, f"the figures are of the other {figures['runs']} runs")]:
                 print(why, file=sys.stderr)
             return 0
         if not args.out:
@@ -93,6 +96,8 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         model.save(out)
         print(f"wrote {out}: {model.provenance['snaps']} snaps, cov {model.cov}, "
               f"n {model.layout.n}, c {model.c:.4f} (p {model.p})")
+        for why in _unrun(sweep, "the model is fitted on the runs there are"):
+            print(why, file=sys.stderr)
         snaps = int(model.provenance["snaps"])
         if (note := few_note(snaps, "snaps", f"mu and sigma ({model.layout.n} numbers) are "
                              "fitted", SHIPPED_SNAP_MODEL_SNAPS)) is not None:
@@ -114,6 +119,13 @@ def evaluation_text(figures: dict[str, Any]) -> str:
             f"{figures['pushing_minutes']} min watched, "
             + (f"latency median {latency} ms" if latency is not None
                else "no latency (no snap detected)"))
+
+
+def _unrun(sweep: Path, used: str) -> list[str]:
+    """The note on the seeds of the sweep with no run (an interrupted sweep: learned from,
+    or measured on, the runs it stored, as ``learn approach`` does), if there are any."""
+    unrun, asked = unrun_seeds(sweep)
+    return [unrun_note(sweep, len(unrun), asked, used)] if unrun else []
 
 
 def evaluation_notes(figures: dict[str, Any], sweep: Path) -> list[str]:

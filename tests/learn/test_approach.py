@@ -671,7 +671,7 @@ def test_an_interrupted_sweep_is_read_as_learn_snap_reads_it(
     assert main(args) == 0
     assert ("note: 3 of the sweep's 6 seeds have no run under runs/ (the sweep was stopped "
             "before them, or their folders were moved out): the profiles are fitted on the "
-            f"other 3; to fit them on all, finish the sweep with 'assembly-run sweep --resume "
+            f"other 3; for all of them, finish the sweep with 'assembly-run sweep --resume "
             f"{sweep}' and learn again") in capsys.readouterr().err
     (tmp_path / "m.json").unlink()
     (sweep / "sweep.json").write_text(json.dumps(meta))

@@ -139,3 +139,27 @@ def test_evaluating_on_another_tasks_sweep_says_so(model: Path, tmp_path: Path,
     assert ("note: the model was learned on the task 'synthetic', the sweep ran "
             "'estop_button': these figures measure it on another task's runs"
             in capsys.readouterr().err)
+
+
+def test_the_seeds_of_an_interrupted_sweep_with_no_run_are_named(
+        model: Path, sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """sweep.json asks for 8 seeds, 4 have a run (a sweep stopped before the rest): the fit
+    and the evaluation use the 4, and a note says so with the command that finishes the
+    sweep, as learn approach's does (learn snap said nothing); all 8 there: no note."""
+    import json
+
+    from learn.sweep_manifest import MANIFEST
+
+    meta = json.loads((sweep / MANIFEST).read_text())
+    (sweep / MANIFEST).write_text(json.dumps({**meta, "seeds": list(range(8))}))
+    note = ("note: 4 of the sweep's 8 seeds have no run under runs/ (the sweep was stopped "
+            "before them, or their folders were moved out): {}; for all of them, finish the "
+            f"sweep with 'assembly-run sweep --resume {sweep}' and learn again")
+    capsys.readouterr()
+    assert main(["learn", "snap", "--from", str(sweep), "--out", str(tmp_path / "m.json")]) == 0
+    assert note.format("the model is fitted on the runs there are") in capsys.readouterr().err
+    assert main(_evaluate(model, sweep, "--states", "push")) == 0
+    assert note.format("the figures are of the other 4 runs") in capsys.readouterr().err
+    (sweep / MANIFEST).write_text(json.dumps({**meta, "seeds": list(range(4))}))
+    assert main(_evaluate(model, sweep, "--states", "push")) == 0
+    assert "have no run" not in capsys.readouterr().err
