@@ -20,6 +20,7 @@ from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.limits import MAX_DIGITS, MAX_FILE_BYTES, exceeded
 from dsl.model import Task
+from dsl.name_suggestions import closest
 from dsl.param_misuse import collapsed
 from dsl.params import ParamError, ParamTable, check_params
 from dsl.pending import with_pending
@@ -190,6 +191,8 @@ def _read(path: str | Path) -> str:
         data = p.read_bytes()
     except OSError as e:
         reason = e.strerror or str(e)
+        if isinstance(e, FileNotFoundError):
+            reason += _sibling_hint(Path(path))
         # No line of a file that was not read: the message names the file instead.
         raise TaskFileError([Diagnostic(f"cannot read the task file {path}: {reason}",
                                         None)]) from e
@@ -198,6 +201,19 @@ def _read(path: str | Path) -> str:
 
 SYNTAX_SUFFIXES = {"yaml": (".yaml", ".yml"), "task": (".task",)}
 """The suffixes of a task file in each syntax (a file of another suffix is read as YAML)."""
+
+
+def _sibling_hint(path: Path) -> str:
+    """`` (did you mean 'tasks/estop_button.task'?)`` for a task file beside a missing
+    ``path`` whose name is close to its (a typo), else ``""``."""
+    suffixes = tuple(x for xs in SYNTAX_SUFFIXES.values() for x in xs)
+    try:
+        names = sorted(p.name for p in path.parent.iterdir()
+                       if p.suffix in suffixes and p.is_file())
+    except OSError:  # the folder is missing too, or cannot be listed
+        return ""
+    near = closest(path.name, names)
+    return "" if near is None else f" (did you mean '{path.with_name(near)}'?)"
 
 
 def syntax_of(path: str | Path) -> str:

@@ -146,6 +146,22 @@ def test_a_missing_file_is_a_task_file_error(tmp_path: Path) -> None:
     assert e.value.first.pos is None
 
 
+def test_a_missing_file_names_the_task_file_beside_it_it_was_likely_meant(
+        tmp_path: Path) -> None:
+    """A typo in the file's name (`estop_buton.task`) names the task file beside it whose
+    name is close; a name close to none, or another kind of file, names none."""
+    (tmp_path / "estop_button.task").write_text("")
+    (tmp_path / "estop_button.yaml").write_text("")
+    (tmp_path / "estop_buttons.txt").write_text("")
+    for typed, meant in (("estop_buton.task", "estop_button.task"),
+                         ("estop_button.yml", "estop_button.yaml"), ("zzz.task", None)):
+        with pytest.raises(TaskFileError) as e:
+            dsl.load(tmp_path / typed)
+        hint = "" if meant is None else f" (did you mean '{tmp_path / meant}'?)"
+        assert e.value.first.message == (f"cannot read the task file {tmp_path / typed}: "
+                                         f"No such file or directory{hint}")
+
+
 def test_an_unknown_syntax_is_refused() -> None:
     """load_text names the syntaxes it knows."""
     with pytest.raises(TaskFileError) as e:
