@@ -14,9 +14,13 @@ is then not even opened (opening some devices acts: a serial line, a tape drive)
 from __future__ import annotations
 
 import errno
+import math
 import os
 import stat
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import BinaryIO
 
 _OPEN_FLAGS = os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC
 """A read-only open that never waits (a FIFO without a writer) and never makes a terminal
@@ -32,7 +36,7 @@ class OsRefusedFileError(RefusedFileError):
     permission): its bytes were never read, so what it holds is unknown."""
 
 
-def _check(info: os.stat_result, path: str, limit: int, kind: str) -> None:
+def _check(info: os.stat_result, path: str, limit: float, kind: str) -> None:
     """Refuse what ``info`` (a ``stat`` of ``path``) shows is no file to read: a folder
     (``IsADirectoryError``, as ``open`` says it), a pipe or a device, more than ``limit``
     bytes (:class:`RefusedFileError`, ``kind`` the file as the size message names it)."""
@@ -45,6 +49,22 @@ def _check(info: os.stat_result, path: str, limit: int, kind: str) -> None:
                                "have")
 
 
+@contextmanager
+def opened_regular(path: Path | str, limit: float = math.inf,
+                   kind: str = "a file") -> Iterator[BinaryIO]:
+    """``path`` opened for reading in binary, if it is a regular file of at most ``limit``
+    bytes: the checks of :func:`regular_bytes` (on a ``stat`` before the open and on the
+    open descriptor after it), for a reader that reads the file its own way (a task file,
+    whose refusal of a large one names the line where its limit is passed)."""
+    name = os.fspath(path)
+    _check(os.stat(name), name, limit, kind)
+    fd = os.open(name, _OPEN_FLAGS)
+    with open(fd, "rb", closefd=True) as f:
+        _check(os.fstat(fd), name, limit, kind)
+        os.set_blocking(fd, True)  # a regular file: reads never wait anyway
+        yield f
+
+
 def regular_bytes(path: Path | str, limit: int, kind: str) -> bytes:
     """The bytes of the regular file ``path``, at most ``limit`` of them: ``OSError`` if it
     cannot be opened (``IsADirectoryError`` for a folder), :class:`RefusedFileError` if it is
@@ -52,15 +72,10 @@ def regular_bytes(path: Path | str, limit: int, kind: str) -> bytes:
     it, ``a JSON file``). Checked on a ``stat`` before the open and on the open descriptor
     after it (the file opened may not be the file stated); a file that grew past the limit
     since is refused as one that was larger."""
-    name = os.fspath(path)
-    _check(os.stat(name), name, limit, kind)
-    fd = os.open(name, _OPEN_FLAGS)
-    with open(fd, "rb", closefd=True) as f:
-        _check(os.fstat(fd), name, limit, kind)
-        os.set_blocking(fd, True)  # a regular file: reads never wait anyway
+    with opened_regular(path, limit, kind) as f:
         data = f.read(limit + 1)
         if len(data) > limit:
-            _check(os.fstat(fd), name, limit, kind)
+            _check(os.fstat(f.fileno()), os.fspath(path), limit, kind)
             raise RefusedFileError(f"more than the {limit:,} bytes {kind} may have")
     return data
 
@@ -92,4 +107,5 @@ def _os_words(error: OSError, what: str) -> str:
     return f"cannot read the {what.split(' ', 1)[-1]} ({error.strerror or error})"
 
 
-__all__ = ["OsRefusedFileError", "RefusedFileError", "read_file", "regular_bytes"]
+__all__ = ["OsRefusedFileError", "RefusedFileError", "opened_regular", "read_file",
+           "regular_bytes"]

@@ -11,10 +11,10 @@ import dataclasses
 import json
 import os
 import re
-import stat
 from collections.abc import Mapping
 from pathlib import Path
 
+from dsl.bounded_files import RefusedFileError, opened_regular
 from dsl.checks import check_task, setpoint_units
 from dsl.elements import expand
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
@@ -176,19 +176,18 @@ def _decode(data: bytes, filename: str) -> str:
 
 def _read(path: str | Path) -> str:
     try:
-        p = Path(path)
-        info = p.stat()
-        if not stat.S_ISREG(info.st_mode) and not stat.S_ISDIR(info.st_mode):
-            # A pipe or a device: a read that may never end (st_size says 0 for them).
-            raise TaskFileError([Diagnostic(f"cannot read the task file {path}: not a regular "
-                                            "file (a pipe or a device is never read)", None)])
-        size = info.st_size
-        if size > MAX_FILE_BYTES:
-            # Read no more than a little past the limit: enough to say where it is passed.
-            with p.open("rb") as f:
+        # A pipe or a device is refused before it is opened, and a file swapped for one
+        # after that check on the descriptor opened (dsl.bounded_files): a read that may
+        # never end (st_size says 0 for them).
+        with opened_regular(path) as f:
+            size = os.fstat(f.fileno()).st_size
+            if size > MAX_FILE_BYTES:
+                # Read no more than a little past the limit: enough to say where it is passed.
                 head = f.read(MAX_FILE_BYTES + 1)
-            _check_size(size, head.decode("utf-8", "replace"), str(path))
-        data = p.read_bytes()
+                _check_size(size, head.decode("utf-8", "replace"), str(path))
+            data = f.read()
+    except RefusedFileError as e:
+        raise TaskFileError([Diagnostic(f"cannot read the task file {path}: {e}", None)]) from None
     except OSError as e:
         reason = e.strerror or str(e)
         if isinstance(e, FileNotFoundError):

@@ -82,3 +82,20 @@ def test_a_regular_file_reads_whole_and_blocking(tmp_path: Path) -> None:
     for device in (Path("/dev/zero"), Path("/dev/null")):
         with within(10), pytest.raises(RefusedFileError, match="not a regular file"):
             regular_bytes(device, 8, "a trace")
+
+
+def test_a_task_file_swapped_for_a_pipe_after_its_stat_is_refused_not_waited_on(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """dsl.load reads a task file through the same checks (it had its own stat, then a
+    blocking read of whatever the path was by then): a pipe is a task-file error."""
+    import dsl
+    from dsl.errors import TaskFileError
+
+    path = tmp_path / "t.task"
+    path.write_text("task t\n")
+    _swap_after_stat(monkeypatch, path, _fifo)
+    with within(10), pytest.raises(TaskFileError) as info:
+        dsl.load(path)
+    assert info.value.first.message == (f"cannot read the task file {path}: not a regular "
+                                        "file (a pipe or a device is never read)")
+    assert path.is_fifo()
