@@ -12,7 +12,9 @@ from typing import Any
 import numpy as np
 
 from dsl.json_files import JsonFileError, finite, read_json_file
+from learn.errors import SweepManifestError
 from learn.run_summary import summary_problem
+from learn.sweep_manifest import read_manifest
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -109,6 +111,42 @@ def _pairing_note(sa: list[dict[str, Any]], sb: list[dict[str, Any]]) -> str | N
             "two designs with the draws; a pair of sweeps of the same seeds compares them")
 
 
+def _task_note(sa: list[dict[str, Any]], sb: list[dict[str, Any]]) -> str | None:
+    """A ``note:`` when the two sweeps ran other tasks (their summaries' ``task``): the
+    figures are of other assemblies, so the ratios compare no two designs of one."""
+    tasks_a, tasks_b = ({str(s["task"]) for s in runs if "task" in s} for runs in (sa, sb))
+    if not tasks_a or not tasks_b or tasks_a == tasks_b:
+        return None
+    return (f"note: the sweeps are of other tasks ({', '.join(sorted(tasks_a))} and "
+            f"{', '.join(sorted(tasks_b))}): their figures are of other assemblies, so the "
+            "ratios compare no two designs of one task")
+
+
+def _unfinished_note(label: str, folder: Path, runs: list[dict[str, Any]]) -> str | None:
+    """A ``note:`` when the sweep in ``folder`` has seeds of its manifest with no summary
+    yet (stopped, or still running): its figures are of the runs so far. None when it is
+    finished, or has no manifest that can be read (a folder of summaries alone)."""
+    try:
+        seeds = read_manifest(folder).seeds
+    except SweepManifestError:
+        return None
+    done = len({s.get("seed") for s in runs} & set(seeds))
+    if done >= len(seeds):
+        return None
+    return (f"note: {label} is unfinished: {done} of its {len(seeds)} seeds have a summary, "
+            f"so its figures are of those {done} (go on with: assembly-run sweep --resume "
+            f"{folder})")
+
+
+def _notes(a: Path, sa: list[dict[str, Any]], b: Path, sb: list[dict[str, Any]]
+           ) -> list[str]:
+    """What makes the two sweeps' figures other than a pair of finished sweeps of one task
+    and the same seeds: a ``note:`` line each (stderr)."""
+    found = [_unfinished_note("A", a, sa), _unfinished_note("B", b, sb),
+             _task_note(sa, sb), _pairing_note(sa, sb)]
+    return [n for n in found if n is not None]
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     """Print success, verdict agreement, cycle time median and p95, peak filtered and
     true contact force of two sweeps side by side (and the ratios), and draw the mean
@@ -121,13 +159,14 @@ def cmd_compare(args: argparse.Namespace) -> int:
         png = Path(args.png)
         refuse_existing(png)
         _plot(mean_timeline(sa), mean_timeline(sb), (a.name, b.name), png)
+    notes = _notes(a, sa, b, sb)
     if args.json:
         print(json.dumps(finite({"a": str(a), "b": str(b), "figures_a": fa, "figures_b": fb,
                                  "timeline_a": mean_timeline(sa),
-                                 "timeline_b": mean_timeline(sb)}), indent=2))
+                                 "timeline_b": mean_timeline(sb), "notes": notes}), indent=2))
         return EXIT_OK
     print(f"A: {a}\nB: {b}")
-    if (note := _pairing_note(sa, sb)) is not None:
+    for note in notes:
         print(note, file=sys.stderr)
     print(f"{'':<28}{'A':>14}{'B':>14}{'B/A':>8}")
     for key in fa:

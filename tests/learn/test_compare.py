@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from learn.sweep_manifest import Manifest
 from snapfit.cli import main
 from snapfit.compare import figures, mean_timeline
 
@@ -90,6 +91,42 @@ def test_compare_names_the_folders_and_notes_sweeps_of_other_seeds(
     assert main(["compare", str(a), str(c)]) == 0
     assert capsys.readouterr().err.startswith("note: the sweeps ran other seeds (3 and 2, 2 in "
                                               "common)")
+
+
+def _with_manifest(folder: Path, task: str, seeds: int) -> Path:
+    """``folder`` with the sweep.json of a sweep of ``seeds`` seeds of ``task``, and
+    ``task`` in each of its summaries, as a sweep writes them."""
+    manifest = Manifest(task=task, file=f"{task}.task", source="", seeds=tuple(range(seeds)),
+                        vary=(), traces=False)
+    (folder / "sweep.json").write_text(json.dumps(manifest.to_json()))
+    for path in folder.glob("runs/*/summary.json"):
+        path.write_text(json.dumps({**json.loads(path.read_text()), "task": task}))
+    return folder
+
+
+def test_compare_notes_an_unfinished_sweep(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    """A sweep with seeds of its manifest still without a summary (4 of 20): a note says
+    its figures are of those runs and how to go on; in --json too, under notes."""
+    a = _with_manifest(_sweep(tmp_path, "a", [8.0, 9.0, 30.0, 9.5], 70.0), "estop", 20)
+    b = _with_manifest(_sweep(tmp_path, "b", [4.0, 4.5, 30.0, 4.2], 72.0), "estop", 4)
+    assert main(["compare", str(a), str(b)]) == 0
+    err = capsys.readouterr().err
+    note = (f"note: A is unfinished: 4 of its 20 seeds have a summary, so its figures are of "
+            f"those 4 (go on with: assembly-run sweep --resume {a})")
+    assert err == note + "\n", err
+    assert main(["compare", str(a), str(b), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["notes"] == [note]
+
+
+def test_compare_notes_sweeps_of_other_tasks(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    a = _with_manifest(_sweep(tmp_path, "a", [8.0, 9.0], 70.0), "estop_button", 2)
+    b = _with_manifest(_sweep(tmp_path, "b", [4.0, 4.5], 72.0), "peg_in_hole", 2)
+    assert main(["compare", str(a), str(b)]) == 0
+    assert capsys.readouterr().err == (
+        "note: the sweeps are of other tasks (estop_button and peg_in_hole): their figures "
+        "are of other assemblies, so the ratios compare no two designs of one task\n")
 
 
 @pytest.mark.parametrize(("edit", "says"), [
