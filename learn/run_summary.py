@@ -20,10 +20,10 @@ def _number(value: Any) -> bool:
 
 def summary_problem(data: Any, verdict: bool = True) -> str | None:
     """Why ``data`` (a parsed summary.json) is not a run's summary, in words naming the
-    key; None when it is. Always: the seed, and the state visits and the truth's numbers
-    (the true peaks, the snap time: finite or null) where given; with ``verdict`` (a
-    report, a comparison) the verdict, the truth, the visits, the cycle time and the peaks
-    are required."""
+    key; None when it is. Always: the seed, and the state visits (each a name, finite times
+    and the exit's text) and the truth's numbers (the true peaks, the snap time: finite or
+    null) where given; with ``verdict`` (a report, a comparison) the verdict, the truth,
+    the visits, the cycle time and the peaks are required."""
     if not isinstance(data, dict):
         return f"not a run summary: a {type(data).__name__}, not a JSON object"
     if not isinstance(data.get("seed"), int) or isinstance(data.get("seed"), bool):
@@ -53,6 +53,8 @@ def summary_problem(data: Any, verdict: bool = True) -> str | None:
         for key in _STATE_NUMBERS:
             if not _number(st.get(key)):
                 return f"states[{i}].{key}: not a finite number (got {st.get(key)!r})"
+        if not isinstance(st.get("exit"), str):
+            return f"states[{i}].exit: not a text (got {st.get('exit')!r})"
     return None
 
 

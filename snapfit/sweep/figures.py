@@ -56,6 +56,19 @@ def state_times_s(summary: dict[str, Any]) -> dict[str, float]:
     return {k: round(v, 6) for k, v in out.items()}
 
 
+def state_exits(runs: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
+    """How often each state was left by each exit over ``runs`` (the visit's ``exit``: the
+    condition that fired, ``timeout 2 s``, ``final``, ``safety stop: max_force``, ...).
+    Every visit counts, so a state re-tried in a loop counts once per visit. States in the
+    order the runs (as given) first entered them; exits most frequent first, a tie in the
+    order first taken."""
+    out: dict[str, Counter[str]] = {}
+    for s in runs:
+        for v in s["states"]:
+            out.setdefault(v["name"], Counter())[str(v["exit"])] += 1
+    return {name: dict(c.most_common()) for name, c in out.items()}
+
+
 def row_of(summary: dict[str, Any]) -> dict[str, Any]:
     """One seed's line in ``report.json``'s ``rows``."""
     t = summary["sim_truth"]
@@ -167,6 +180,7 @@ def figures(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         **peak_figures(runs),
         # Mean over the runs that entered the state [s].
         "state_time_s_mean": {k: round(statistics.fmean(v), 4) for k, v in per_state.items()},
+        "state_exits": state_exits(runs),
         "failure_reasons": dict(failures.most_common()),
         **tree_figures,
         "rows": [row_of(s) for s in runs],

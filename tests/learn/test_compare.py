@@ -142,6 +142,9 @@ def test_compare_notes_sweeps_of_other_tasks(tmp_path: Path,
      "sim_truth.peak_contact_force_n: not a finite number or null (got [1])"),
     (lambda s: {**s, "cycle_time_s": "fast"}, "cycle_time_s: not a finite number"),
     (lambda s: {**s, "states": [{"name": "search"}]}, "states[0].t_start_s: not a finite"),
+    # The exits are counted (state_exits): a visit without one would be a KeyError.
+    (lambda s: {**s, "states": [{**s["states"][0], "exit": None}]},
+     "states[0].exit: not a text (got None)"),
 ])
 def test_a_damaged_summary_is_bad_input_naming_the_file_and_key(
         edit: object, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

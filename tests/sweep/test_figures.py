@@ -63,6 +63,44 @@ def test_figures_count_verdicts_against_truth() -> None:
     assert f["success_ci95"][0] < 0.6 < f["success_ci95"][1]
 
 
+def _visits(*exits: tuple[str, str]) -> list[dict[str, Any]]:
+    """State visits of 1 s each, one per (state, exit), in order."""
+    return [{"name": n, "t_start_s": float(i), "t_end_s": i + 1.0, "exit": e}
+            for i, (n, e) in enumerate(exits)]
+
+
+SNAP = "Fz > 30 N and snap(model=\"m.json\") > 0.5"
+PUSH_RUNS = [  # seed 1 and 3: the push ended on its fallback; seed 2 pushed twice (a re-try)
+    dict(_summary(0, True, True, True, 3.0),
+         states=_visits(("approach", "Fz > 5 N"), ("push", SNAP), ("done", "final"))),
+    dict(_summary(1, True, True, True, 3.0),
+         states=_visits(("approach", "Fz > 5 N"), ("push", "timeout 2 s"), ("done", "final"))),
+    dict(_summary(2, True, True, True, 5.0),
+         states=_visits(("approach", "Fz > 5 N"), ("push", "timeout 2 s"), ("back_off", "z > 1 mm"),
+                        ("push", SNAP), ("done", "final"))),
+    dict(_summary(3, False, False, False, 3.0, reason="max_force 61 N > 60 N in 'push'",
+                  abort={"limit": "max_force", "state": "push"}),
+         states=_visits(("approach", "Fz > 5 N"), ("push", "safety stop: max_force"))),
+]
+
+
+def test_figures_count_each_states_exits_over_every_visit() -> None:
+    """state_exits counts, per state, the exit each visit took: a state re-tried in a loop
+    counts every visit (the counts of a state add up to its visits); states in order of
+    first entry, exits most frequent first (a tie in the order first taken)."""
+    f = figures(list(reversed(PUSH_RUNS)))  # rows are put in seed order first
+    assert f["state_exits"] == {
+        "approach": {"Fz > 5 N": 4},
+        "push": {SNAP: 2, "timeout 2 s": 2, "safety stop: max_force": 1},
+        "done": {"final": 3},
+        "back_off": {"z > 1 mm": 1},
+    }
+    assert list(f["state_exits"]["push"]) == [SNAP, "timeout 2 s", "safety stop: max_force"]
+    visits = sum(len(s["states"]) for s in PUSH_RUNS)
+    assert sum(n for c in f["state_exits"].values() for n in c.values()) == visits
+    assert figures(SUMMARIES)["state_exits"] == {"a": {"x": 5, "z": 5}, "b": {"y": 5}}
+
+
 def test_report_markdown_and_plots_with_failures(tmp_path: Path) -> None:
     """With failed and disagreeing runs the markdown lists each disagreeing seed and the
     failure reasons, links every plot, and every plot is drawn."""
