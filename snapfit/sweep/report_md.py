@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 AGREEMENT_RULE = (
@@ -51,6 +52,42 @@ def disagreements(report: dict[str, Any]) -> list[str]:
             out.append(f"seed {r['seed']}: verdict {verdict} but truth: {r['truth']} "
                        f"({r['reason']})")
     return out
+
+
+def code(text: str) -> str:
+    """``text`` as a markdown code span: fenced by one backtick more than its longest run
+    of them (a condition's text names a file, which may hold one)."""
+    fence = "`" * (max(map(len, re.findall("`+", text)), default=0) + 1)
+    pad = " " if text.startswith("`") or text.endswith("`") else ""
+    return f"{fence}{pad}{text}{pad}{fence}"
+
+
+def exit_counts(counts: dict[str, int]) -> str:
+    """A state's exits, each with how often it was taken, as report.md and ``compare`` put
+    them: ``Fz > 30 N`` 7, ``timeout 2 s`` 3 (each exit a code span)."""
+    return ", ".join(f"{code(e)} {n}" for e, n in counts.items())
+
+
+def exits_section(report: dict[str, Any]) -> list[str]:
+    """The lines of ``## Exits per state``: each state that took more than one exit over
+    the runs, with its counts; the states that always took the same one in one line, by
+    name (their exit is in ``report.json``'s ``state_exits``)."""
+    exits: dict[str, dict[str, int]] = report["state_exits"]
+    varied = {k: c for k, c in exits.items() if len(c) > 1}
+    single = [k for k, c in exits.items() if len(c) == 1]
+    lines = ["## Exits per state", ""]
+    if varied:
+        lines += ["States left by more than one exit over the runs (every visit counts, a "
+                  "re-try each time), with how often each was taken:", ""]
+        lines += [f"- {k} ({sum(c.values())} visits): {exit_counts(c)}"
+                  for k, c in varied.items()]
+        lines.append("")
+    if single:
+        lines.append(f"{'Every other' if varied else 'Every'} state took the same exit on every "
+                     f"visit: {', '.join(single)} (`state_exits` in `report.json` names it).")
+    elif not varied:
+        lines.append("No state was entered.")
+    return lines
 
 
 def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
@@ -107,7 +144,7 @@ def report_markdown(report: dict[str, Any], plots: list[str]) -> str:
         "## Time per state", "", "| state | mean time [s] |", "| --- | ---: |",
     ]
     lines += [f"| {k} | {v:.3f} |" for k, v in report["state_time_s_mean"].items()]
-    lines += ["", "## Failure reasons", ""]
+    lines += ["", *exits_section(report), "", "## Failure reasons", ""]
     if report["failure_reasons"]:
         lines += ["| runs | reason |", "| ---: | --- |"]
         lines += [f"| {n} | {k} |" for k, n in report["failure_reasons"].items()]

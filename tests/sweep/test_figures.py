@@ -101,6 +101,30 @@ def test_figures_count_each_states_exits_over_every_visit() -> None:
     assert figures(SUMMARIES)["state_exits"] == {"a": {"x": 5, "z": 5}, "b": {"y": 5}}
 
 
+def _report(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    return {"task": "t", "file": "t.task", "backend": "local processes", "workers": 2,
+            "episodes_per_min": 10.0, "varied_uncertainties": {}, **figures(runs)}
+
+
+def test_report_markdown_lists_the_states_with_more_than_one_exit() -> None:
+    """report.md's exits section follows the time per state: a line per state that took
+    more than one exit, with its visits and the counts (most frequent first); the states
+    that always took the same exit by name in one line; with none that varied, only that."""
+    md = report_markdown(_report(PUSH_RUNS), [])
+    section = md[md.index("## Exits per state"):md.index("## Failure reasons")].splitlines()
+    assert md.index("## Time per state") < md.index("## Exits per state")
+    assert section == [
+        "## Exits per state", "",
+        "States left by more than one exit over the runs (every visit counts, a re-try each "
+        "time), with how often each was taken:", "",
+        f"- push (5 visits): `{SNAP}` 2, `timeout 2 s` 2, `safety stop: max_force` 1", "",
+        "Every other state took the same exit on every visit: approach, done, back_off "
+        "(`state_exits` in `report.json` names it).", ""]
+    one_each = report_markdown(_report(PUSH_RUNS[:1]), [])
+    assert ("## Exits per state\n\nEvery state took the same exit on every visit: approach, "
+            "push, done (`state_exits` in `report.json` names it).\n") in one_each
+
+
 def test_report_markdown_and_plots_with_failures(tmp_path: Path) -> None:
     """With failed and disagreeing runs the markdown lists each disagreeing seed and the
     failure reasons, links every plot, and every plot is drawn."""
