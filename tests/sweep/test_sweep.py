@@ -26,7 +26,7 @@ REPORT_KEYS = ("runs", "success", "success_rate", "success_ci95", "verdict_agree
                "confusion", "cycle_time_s_median", "cycle_time_s_p95", "peak_force_n_max",
                "peak_contact_force_n_max", "episodes_per_min", "workers", "rows",
                "varied_uncertainties", "disagreeing_seeds", "failure_reasons",
-               "state_time_s_mean")
+               "state_time_s_mean", "state_exits")
 
 
 @pytest.fixture(scope="module")
@@ -105,6 +105,28 @@ def test_progress_bar_on_stderr(local_sweep: tuple[int, dict[str, Any], Path]) -
     """The bar goes to stderr (stdout is the JSON): runs done of total, successes so far."""
     _, printed, _ = local_sweep
     assert "2/2" in printed["stderr"] and "success 2/2" in printed["stderr"]
+
+
+def test_a_sweeps_exit_counts_add_up_to_its_visits(tmp_path: Path) -> None:
+    """Three seeds of the shipped task: report.json's state_exits counts, per state, the
+    exit of every visit the summaries hold (each exit as the summary words it), and
+    report.md has the exits section after the time per state."""
+    assert main(["sweep", str(ESTOP_TASK), "--seeds", "3", "--workers", "2",
+                 "--out", str(tmp_path)]) == 0
+    folder = only_folder(tmp_path)
+    exits = report_of(folder)["state_exits"]
+    visits: dict[str, list[str]] = {}
+    for seed in (0, 1, 2):
+        for v in summary_of(folder, seed)["states"]:
+            visits.setdefault(v["name"], []).append(v["exit"])
+    assert list(exits) == list(visits)
+    for state, taken in visits.items():
+        assert sum(exits[state].values()) == len(taken), state
+        assert exits[state] == {e: taken.count(e) for e in set(taken)}, state
+    assert exits["done"] == {"final": 3}
+    md = (folder / "report.md").read_text()
+    assert md.index("## Time per state") < md.index("## Exits per state") < md.index(
+        "## Failure reasons")
 
 
 def test_wilson_interval_matches_the_closed_form() -> None:
