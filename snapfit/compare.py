@@ -14,12 +14,13 @@ import numpy as np
 from dsl.json_files import JsonFileError, finite, read_json_file
 from learn.errors import SweepManifestError
 from learn.run_summary import summary_problem
-from learn.sweep_manifest import read_manifest
+from learn.sweep_manifest import read_manifest, resume_command
 from snapfit.errors import EXIT_OK, UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
-from snapfit.sweep.figures import cycle_time_figures, outcome_figures, peak_figures
+from snapfit.sweep.figures import cycle_time_figures, outcome_figures, peak_figures, state_exits
 from snapfit.sweep.given_folder import check_given_sweep
+from snapfit.sweep.report_md import exit_counts
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -75,6 +76,17 @@ def mean_timeline(summaries: list[dict[str, Any]]) -> list[tuple[str, float, flo
             durs.setdefault(st["name"], []).append(st["t_end_s"] - st["t_start_s"])
     rows = [(n, float(np.mean(starts[n])), float(np.mean(durs[n]))) for n in starts]
     return sorted(rows, key=lambda r: r[1])
+
+
+def exits_differ(a: dict[str, dict[str, int]], b: dict[str, dict[str, int]]) -> list[str]:
+    """The states (of ``state_exits`` ``a`` and ``b``, in order of first entry) whose exits
+    took other shares of their visits in the two sweeps, or that one of them never
+    entered: sweeps of other sizes, or a re-try that adds visits, differ in counts alone."""
+    def differ(ca: dict[str, int], cb: dict[str, int]) -> bool:
+        na, nb = sum(ca.values()), sum(cb.values())
+        return not (na and nb) or any(ca.get(e, 0) * nb != cb.get(e, 0) * na
+                                      for e in {*ca, *cb})
+    return [k for k in dict.fromkeys([*a, *b]) if differ(a.get(k, {}), b.get(k, {}))]
 
 
 def _plot(a: list[tuple[str, float, float]], b: list[tuple[str, float, float]],
@@ -134,8 +146,7 @@ def _unfinished_note(label: str, folder: Path, runs: list[dict[str, Any]]) -> st
     if done >= len(seeds):
         return None
     return (f"note: {label} is unfinished: {done} of its {len(seeds)} seeds have a summary, "
-            f"so its figures are of those {done} (go on with: assembly-run sweep --resume "
-            f"{folder})")
+            f"so its figures are of those {done} (go on with: {resume_command(folder)})")
 
 
 def _notes(a: Path, sa: list[dict[str, Any]], b: Path, sb: list[dict[str, Any]]
@@ -147,10 +158,15 @@ def _notes(a: Path, sa: list[dict[str, Any]], b: Path, sb: list[dict[str, Any]]
     return [n for n in found if n is not None]
 
 
+def _seed(summary: dict[str, Any]) -> int:
+    return int(summary["seed"])
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     """Print success, verdict agreement, cycle time median and p95, peak filtered and
-    true contact force of two sweeps side by side (and the ratios), and draw the mean
-    state timelines of both (a bar per state: mean start, mean duration) into a PNG."""
+    true contact force of two sweeps side by side (and the ratios), then each state whose
+    exits differ (:func:`exits_differ`) with both sweeps' counts, and draw the mean state
+    timelines of both (a bar per state: mean start, mean duration) into a PNG."""
     a, b = Path(args.sweep_a), Path(args.sweep_b)
     check_plot_path("--png", args.png)
     sa, sb = _summaries(a), _summaries(b)
@@ -160,10 +176,14 @@ def cmd_compare(args: argparse.Namespace) -> int:
         refuse_existing(png)
         _plot(mean_timeline(sa), mean_timeline(sb), (a.name, b.name), png)
     notes = _notes(a, sa, b, sb)
+    ea, eb = state_exits(sorted(sa, key=_seed)), state_exits(sorted(sb, key=_seed))
+    differ = exits_differ(ea, eb)
     if args.json:
         print(json.dumps(finite({"a": str(a), "b": str(b), "figures_a": fa, "figures_b": fb,
                                  "timeline_a": mean_timeline(sa),
-                                 "timeline_b": mean_timeline(sb), "notes": notes}), indent=2))
+                                 "timeline_b": mean_timeline(sb), "notes": notes,
+                                 "state_exits_a": ea, "state_exits_b": eb,
+                                 "exits_differ": differ}), indent=2))
         return EXIT_OK
     print(f"A: {a}\nB: {b}")
     for note in notes:
@@ -173,6 +193,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
         va, vb = _shown(fa[key]), _shown(fb[key])
         ratio = vb / va if va else math.nan
         print(f"{key:<28}{va:>14.4g}{vb:>14.4g}{ratio:>8.3f}")
+    if differ:
+        print("states whose exits differ (each exit and how often it was taken):")
+    for k in differ:
+        print(f"  {k}: A {exit_counts(ea[k]) if k in ea else 'not entered'}; "
+              f"B {exit_counts(eb[k]) if k in eb else 'not entered'}")
     return EXIT_OK
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from learn.sweep_manifest import Manifest
 from snapfit.cli import main
-from snapfit.compare import figures, mean_timeline
+from snapfit.compare import exits_differ, figures, mean_timeline
 
 
 def _sweep(root: Path, name: str, cycles: list[float], true_peak: float) -> Path:
@@ -76,6 +76,40 @@ def test_compare_command_prints_both_and_draws(tmp_path: Path,
     assert line.split()[-1] == "0.500"
     assert main(["compare", str(a), str(tmp_path / "nowhere")]) == 2
     assert "not a sweep folder" in capsys.readouterr().err
+
+
+def test_compare_lists_the_states_whose_exits_differ(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """B's push ended twice on its fallback (a, below, on every run of A): compare lists the
+    push with both sweeps' counts, after the table, and in --json; the search, the same
+    exit in both, is not listed."""
+    a = _sweep(tmp_path, "a", [8.0, 9.0, 30.0], 70.0)
+    b = _sweep(tmp_path, "b", [8.0, 9.0, 30.0], 70.0)
+    for seed in (0, 2):
+        path = b / "runs" / str(seed) / "summary.json"
+        s = json.loads(path.read_text())
+        s["states"][1]["exit"] = "timeout 2 s"
+        path.write_text(json.dumps(s))
+    assert main(["compare", str(a), str(b)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2:] == ["states whose exits differ (each exit and how often it was taken):",
+                        "  push: A `b` 3; B `timeout 2 s` 2, `b` 1"]
+    assert main(["compare", str(a), str(b), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["exits_differ"] == ["push"]
+    assert printed["state_exits_b"] == {"search": {"a": 3}, "push": {"timeout 2 s": 2, "b": 1}}
+    assert main(["compare", str(a), str(a)]) == 0
+    assert "exits differ" not in capsys.readouterr().out
+
+
+def test_exits_differ_by_share_of_the_visits_not_by_count() -> None:
+    """A sweep twice the size, or a re-try adding visits to the one exit, is no difference;
+    a state only one sweep entered is."""
+    a = {"push": {"x": 2, "t": 1}, "seat": {"y": 3}}
+    assert exits_differ(a, {"push": {"x": 4, "t": 2}, "seat": {"y": 5}}) == []
+    assert exits_differ(a, {"push": {"x": 2, "t": 2}, "retry": {"z": 1}, "seat": {"y": 3}}) == [
+        "push", "retry"]
+    assert exits_differ(a, {"push": {"x": 3}}) == ["push", "seat"]
 
 
 def test_compare_names_the_folders_and_notes_sweeps_of_other_seeds(
