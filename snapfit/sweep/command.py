@@ -92,8 +92,10 @@ def _print_finished(report: dict[str, Any], root: Path, written: tuple[str, ...]
     elif len(written) == 1:
         kept = f"{written[0]} was missing: written again from report.json, as it was"
     else:
-        kept = ("report.md and report.json written from them (no run was timed, so they give "
-                "no throughput)")
+        kept = "report.md and report.json written from them" + (
+            " (no run was timed, so they give no throughput)"
+            if report.get("episodes_per_min") is None else
+            ", with the throughput measured when they ran")
     print(f"nothing to resume: every seed has a summary ({report['runs']} of "
           f"{len(report['seeds'])} in {root}); {kept}")
     for line in disagreements(report):

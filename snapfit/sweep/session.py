@@ -93,19 +93,30 @@ _THROUGHPUT_KEYS = ("folder", "backend", "workers", "runs_this_invocation", "wal
                     "episodes_per_min")
 
 
-def _same_figures(stored: dict[str, Any], fresh: dict[str, Any]) -> bool:
-    """Whether report.json (``stored``) is the report of the stored summaries (``fresh``):
-    every key but the throughput's the same, as JSON, and the throughput numbers."""
-    def figures_of(report: dict[str, Any]) -> Any:
-        return json.loads(json.dumps(finite(
-            {k: v for k, v in report.items() if k not in _THROUGHPUT_KEYS})))
+def _as_json(value: Any) -> Any:
+    return json.loads(json.dumps(finite(value)))
 
+
+def _figures_of(report: dict[str, Any]) -> Any:
+    """A report's keys but its throughput's, as JSON."""
+    return _as_json({k: v for k, v in report.items() if k not in _THROUGHPUT_KEYS})
+
+
+def _measured_throughput(stored: dict[str, Any], fresh: dict[str, Any]
+                         ) -> dict[str, Any] | None:
+    """The throughput keys of report.json (``stored``) if they are numbers and its rows are
+    those of the stored summaries (``fresh``'s): the throughput measured when those runs
+    ran, kept by a resume that runs none; else None (a hand edit, or no report)."""
     def number(v: Any) -> bool:
         return isinstance(v, int | float) and not isinstance(v, bool)
 
-    return figures_of(stored) == figures_of(fresh) and all(
-        number(stored.get(k)) for k in ("workers", "runs_this_invocation", "wall_s")) and (
-        stored.get("episodes_per_min") is None or number(stored["episodes_per_min"]))
+    if _as_json(stored.get("rows")) != _as_json(fresh["rows"]):
+        return None
+    if not all(number(stored.get(k)) for k in ("workers", "runs_this_invocation", "wall_s")):
+        return None
+    if stored.get("episodes_per_min") is not None and not number(stored["episodes_per_min"]):
+        return None
+    return {k: stored[k] for k in _THROUGHPUT_KEYS if k in stored and k != "folder"}
 
 
 class SweepSession:
@@ -203,7 +214,9 @@ class SweepSession:
     def write_report(self, backend: str, workers: int, ran: int, wall_s: float
                      ) -> dict[str, Any]:
         """Compute the figures from every stored summary; write report.json, .md, plots."""
-        report = self._report(backend, workers, ran, wall_s)
+        return self._write(self._report(backend, workers, ran, wall_s))
+
+    def _write(self, report: dict[str, Any]) -> dict[str, Any]:
         self._write_markdown(report)
         self.folder.write_text(REPORT_JSON, json.dumps(finite(report), indent=2) + "\n")
         return report
@@ -246,15 +259,20 @@ class SweepSession:
         """A resume with nothing to run (every seed has its summary): the report and the
         names of the report files written. The report is report.json's, with the
         throughput measured when the seeds ran, if it is that of the stored summaries
-        (its rows theirs): nothing is written but a missing report.md (from it). Else it
-        is written anew from the summaries, as no run was timed with no throughput
-        (``episodes_per_min`` null), never one made up: so is a report.json whose figures are
-        not those of the summaries, or whose throughput is no number (a hand edit; the
-        report.md made from it would fail)."""
+        (every figure theirs): nothing is written but a missing report.md (from it). Else it
+        is written anew from the summaries (a report of an older snapfit that lacks a
+        figure, a hand edit of one: the report.md made from it would fail), keeping the
+        throughput measured if its rows are the summaries' and its throughput numbers; else
+        with no throughput (``episodes_per_min`` null, as no run was timed), never one made
+        up."""
         stored = self.folder.read_report()
-        if stored is None or not _same_figures(stored, self._report(backend, workers, 0, 0.0)):
-            return self.write_report(backend, workers, 0, 0.0), (REPORT_MD, REPORT_JSON)
-        if (self.folder.root / REPORT_MD).is_file():
-            return stored, ()
-        self._write_markdown(stored)
-        return stored, (REPORT_MD,)
+        fresh = self._report(backend, workers, 0, 0.0)
+        kept = None if stored is None else _measured_throughput(stored, fresh)
+        if stored is not None and kept is not None and _figures_of(stored) == _figures_of(fresh):
+            if (self.folder.root / REPORT_MD).is_file():
+                return stored, ()
+            self._write_markdown(stored)
+            return stored, (REPORT_MD,)
+        # Written anew: an older report (a figure it lacks, state_exits), a hand edit of a
+        # figure, no report; the throughput measured when its runs ran kept if there is one.
+        return self._write(fresh | (kept or {})), (REPORT_MD, REPORT_JSON)

@@ -83,16 +83,22 @@ def test_a_missing_report_is_written_with_no_made_up_throughput(
     assert "None" not in text
 
 
-@pytest.mark.parametrize("edit", [
-    lambda r: r.pop("cycle_time_s_median"),  # a figure gone: report.md could not be made
-    lambda r: r.update(success="all"),  # a figure not the summaries'
-    lambda r: r.update(episodes_per_min="fast"),  # a throughput that is no number
+@pytest.mark.parametrize(("edit", "timed"), [
+    (lambda r: r.pop("cycle_time_s_median"), True),  # a figure gone: report.md failed
+    (lambda r: r.pop("state_exits"), True),  # a report of before state_exits
+    (lambda r: r.update(success="all"), True),  # a figure not the summaries'
+    (lambda r: r.update(episodes_per_min="fast"), False),  # a throughput that is no number
+    (lambda r: r.update(rows=r["rows"][:1]), False),  # the report of other runs
 ])
-def test_a_hand_edited_report_json_is_written_anew_not_trusted(
-        finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: Any) -> None:
-    """report.md missing and report.json edited by hand: the report is written anew from
-    the summaries (no made-up throughput), not made from the edit (an internal error)."""
+def test_a_report_json_not_the_summaries_is_written_anew(
+        finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: Any,
+        timed: bool) -> None:
+    """report.md missing and report.json not the summaries' (an older snapfit's, a hand
+    edit): the report is written anew from the summaries, not made from it (an internal
+    error), keeping the throughput measured when its runs ran if its rows are theirs and
+    its throughput numbers; else with none (no run was timed), never one made up."""
     folder = _copy(finished, tmp_path)
+    measured = report_of(folder)["episodes_per_min"]
     (folder / "report.md").unlink()
     report = report_of(folder)
     edit(report)
@@ -100,10 +106,13 @@ def test_a_hand_edited_report_json_is_written_anew_not_trusted(
     capsys.readouterr()
     assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
     out = capsys.readouterr().out
-    assert "no run was timed, so they give no throughput" in out, out
     again = report_of(folder)
     assert again["success"] == 2 and again["cycle_time_s_median"] > 0
-    assert again["episodes_per_min"] is None
+    assert "state_exits" in again and len(again["rows"]) == 2
+    assert again["episodes_per_min"] == (measured if timed else None)
+    assert ("no run was timed, so they give no throughput" in out) is not timed, out
+    assert ("with the throughput measured when they ran" in out) is timed, out
+    assert "None" not in out
     assert (folder / "report.md").is_file()
 
 
