@@ -12,12 +12,13 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from dsl.errors import SnapfitError
 from snapfit.local_workers import max_local_workers
+from snapfit.sweep.interruption import Interruption
 from snapfit.sweep.job import run_seed
 
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
@@ -67,25 +68,47 @@ class LocalPool:
                 work: Callable[[Any, int], dict[str, Any]] = run_seed
                 ) -> Iterator[dict[str, Any]]:
         """Run ``work(job, seed)`` for each of ``seeds`` (a sweep's episodes by default;
-        ``assembly-run prepare`` passes its trials); yield the results as they finish."""
-        if self.workers <= 1 or len(seeds) <= 1:
-            for seed in seeds:
-                yield work(job, seed)
-            return
+        ``assembly-run prepare`` passes its trials); yield the results as they finish.
+
+        Ctrl-C (:class:`~snapfit.sweep.interruption.Interruption`): no new seed starts;
+        the runs in progress finish and are yielded; then KeyboardInterrupt."""
+        with Interruption() as stop:
+            if self.workers <= 1 or len(seeds) <= 1:
+                for seed in seeds:
+                    stop.check()
+                    yield work(job, seed)
+            else:
+                yield from self._pooled(job, seeds, work, stop)
+            stop.check()
+
+    def _pooled(self, job: Any, seeds: list[int], work: Callable[[Any, int], dict[str, Any]],
+                stop: Interruption) -> Iterator[dict[str, Any]]:
+        """The seeds on a process pool, handed to it one per free worker (not all at once:
+        the pool queues what it is given, and a seed once queued starts even after
+        Ctrl-C, as ``cancel_futures`` cancels only what has not reached its queue)."""
         # A forking pool starts all its processes at once: no more than the seeds need.
-        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(seeds)),
-                                   initializer=_start_worker)
+        size = min(self.workers, len(seeds))
+        pool = ProcessPoolExecutor(max_workers=size, initializer=_start_worker)
+        todo = iter(seeds)
+        running: set[Future[dict[str, Any]]] = set()
         try:
-            futures: list[Future[dict[str, Any]]] = [pool.submit(work, job, s)
-                                                     for s in seeds]
-            for fut in as_completed(futures):
-                try:
+            while True:
+                while len(running) < size and not stop.requested:
+                    seed = next(todo, None)
+                    if seed is None:
+                        break
+                    running.add(pool.submit(work, job, seed))
+                if not running:
+                    return
+                finished, running = wait(running, return_when=FIRST_COMPLETED)
+                for fut in finished:
                     yield fut.result()
-                except BrokenProcessPool as e:
-                    raise SweepPoolError("a worker process died (killed, or out of memory); "
-                                         "the runs finished so far are stored") from e
+        except BrokenProcessPool as e:  # from a result, or from a submit after it
+            raise SweepPoolError("a worker process died (killed, or out of memory); the "
+                                 "runs finished so far are stored") from e
         finally:
-            # On an interruption, do not wait for the queued seeds: drop them and go.
+            # Nothing is queued; an error or a consumer that stops leaves the runs in
+            # progress to end on their own (the workers end with the pool).
             pool.shutdown(wait=False, cancel_futures=True)
 
     def __enter__(self) -> LocalPool:

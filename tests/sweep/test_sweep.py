@@ -296,6 +296,34 @@ def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: P
     assert f"assembly-run sweep --resume {folder}" in err
 
 
+def test_ctrl_c_with_traces_starts_no_seed_and_leaves_no_trace_without_its_summary(
+        tmp_path: Path) -> None:
+    """SIGINT as ``timeout -s INT`` sends it (to the sweep, then to its whole group) once a
+    run is stored: no seed starts after it (the pool had queued seeds, which then ran to
+    the end, their traces written and no summary stored), the runs in progress finish and
+    are stored, so every runs/<seed>/ holding a trace has its summary.json; --resume then
+    runs the rest."""
+    out = tmp_path / "out"
+    proc = _sweep_with_a_run_stored(out, "--seeds", "4", "--workers", "2", "--traces",
+                                    new_session=True)
+    stored_before = len(list(out.glob("*/runs/*/summary.json")))
+    os.kill(proc.pid, signal.SIGINT)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    folder = only_folder(out)
+    time.sleep(1.0)  # a worker that went on would write its traces within a run's time
+    runs = {int(p.name): sorted(f.name for f in p.iterdir()) for p in folder.glob("runs/*")}
+    assert all(files == ["summary.json", "trace.csv", "trace.json"] for files in runs.values()
+               ), runs
+    assert len(runs) <= stored_before + 2, runs  # the two in progress, no other
+    assert f"interrupted: {len(runs)} of 4 runs stored in {folder}" in err
+    assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
+    assert [r["seed"] for r in report_of(folder)["rows"]] == [0, 1, 2, 3]
+    assert all(sorted(f.name for f in (folder / "runs" / str(s)).iterdir())
+               == ["summary.json", "trace.csv", "trace.json"] for s in range(4))
+
+
 def test_a_scheduler_that_is_not_there_is_bad_input(tmp_path: Path,
                                                     capsys: pytest.CaptureFixture[str]) -> None:
     """--scheduler at an address where no scheduler listens: exit 2 within the connect
