@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 from snapfit.errors import UsageError
+from snapfit.sweep.interruption import Interruption
 from snapfit.sweep.job import run_seed
 
 
@@ -55,16 +56,36 @@ class DaskCluster:
                 work: Callable[[Any, int], dict[str, Any]] = run_seed
                 ) -> Iterator[dict[str, Any]]:
         """Run ``work(job, seed)`` for ``seeds`` on the cluster (a sweep's episodes by
-        default); yield the results as they finish."""
+        default); yield the results as they finish.
+
+        Seeds are submitted one per worker thread the cluster has (not all at once: a
+        task the scheduler has handed to a worker may start after Ctrl-C): on Ctrl-C
+        (:class:`~snapfit.sweep.interruption.Interruption`) no new seed starts, the runs
+        in progress finish and are yielded, then KeyboardInterrupt."""
         from distributed import as_completed
 
         shared = self._client.scatter(job, broadcast=True)
-        futures = self._client.map(work, [shared] * len(seeds), seeds, pure=False)
-        try:
-            for _, result in as_completed(futures, with_results=True):
-                yield result
-        finally:
-            self._client.cancel(futures)
+        todo = iter(seeds)
+        running = as_completed(with_results=True)
+        submitted: list[Any] = []
+        with Interruption() as stop:
+
+            def feed() -> None:
+                while not stop.requested and running.count() < max(1, self.workers):
+                    seed = next(todo, None)
+                    if seed is None:
+                        return
+                    submitted.append(self._client.submit(work, shared, seed, pure=False))
+                    running.add(submitted[-1])
+
+            try:
+                feed()
+                for _, result in running:
+                    yield result
+                    feed()
+            finally:
+                self._client.cancel(submitted)
+            stop.check()
 
     def __enter__(self) -> DaskCluster:
         return self
