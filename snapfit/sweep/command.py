@@ -20,7 +20,7 @@ from learn.sweep_manifest import Manifest, resume_command
 from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool, SweepPoolError
-from snapfit.sweep.report_md import disagreements, headline, throughput
+from snapfit.sweep.report_md import disagreements, exits_lines, headline, throughput
 from snapfit.sweep.session import SweepSession
 
 DEFAULT_SEEDS = 20
@@ -81,6 +81,8 @@ def _print_text(report: dict[str, Any]) -> None:
     for line in disagreements(report):
         print(f"DISAGREES: {line}")
     print(headline(report))
+    for line in exits_lines(report):
+        print(line)
     print(throughput(report))
     print(f"wrote {report['folder']}/ (report.md, report.json, runs/<seed>/summary.json)")
 

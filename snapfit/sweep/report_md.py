@@ -68,12 +68,26 @@ def exit_counts(counts: dict[str, int]) -> str:
     return ", ".join(f"{code(e)} {n}" for e, n in counts.items())
 
 
+def varied_exits(report: dict[str, Any]) -> dict[str, dict[str, int]]:
+    """The states that took more than one exit over the runs, with their counts."""
+    exits: dict[str, dict[str, int]] = report["state_exits"]
+    return {k: c for k, c in exits.items() if len(c) > 1}
+
+
+def exits_lines(report: dict[str, Any]) -> list[str]:
+    """The terminal's lines of the states left by more than one exit (a run that succeeded
+    on a slower fallback shows there, not only in the cycle time)."""
+    return [f"exits of {k} over {sum(c.values())} visits: "
+            + ", ".join(f"'{e}' {n}" for e, n in c.items())
+            for k, c in varied_exits(report).items()]
+
+
 def exits_section(report: dict[str, Any]) -> list[str]:
     """The lines of ``## Exits per state``: each state that took more than one exit over
     the runs, with its counts; the states that always took the same one in one line, by
     name (their exit is in ``report.json``'s ``state_exits``)."""
     exits: dict[str, dict[str, int]] = report["state_exits"]
-    varied = {k: c for k, c in exits.items() if len(c) > 1}
+    varied = varied_exits(report)
     single = [k for k, c in exits.items() if len(c) == 1]
     lines = ["## Exits per state", ""]
     if varied:

@@ -9,7 +9,7 @@ from typing import Any
 import dsl
 from snapfit.sweep.figures import figures
 from snapfit.sweep.plots import PLOTS, write_plots
-from snapfit.sweep.report_md import report_markdown
+from snapfit.sweep.report_md import exits_lines, report_markdown
 from snapfit.sweep.vary import apply_vary, describe, parse_vary
 from tests.sweep.helpers import ESTOP_TASK
 
@@ -123,6 +123,16 @@ def test_report_markdown_lists_the_states_with_more_than_one_exit() -> None:
     one_each = report_markdown(_report(PUSH_RUNS[:1]), [])
     assert ("## Exits per state\n\nEvery state took the same exit on every visit: approach, "
             "push, done (`state_exits` in `report.json` names it).\n") in one_each
+
+
+def test_the_terminal_names_the_states_left_by_more_than_one_exit() -> None:
+    """The sweep's output after its headline: a line per state that took more than one
+    exit (a run that succeeded on a slower fallback showed only as a longer cycle time);
+    none when every state took one exit."""
+    assert exits_lines(_report(PUSH_RUNS)) == [
+        f"exits of push over 5 visits: '{SNAP}' 2, 'timeout 2 s' 2, "
+        "'safety stop: max_force' 1"]
+    assert exits_lines(_report(PUSH_RUNS[:1])) == []
 
 
 def test_report_markdown_and_plots_with_failures(tmp_path: Path) -> None:
