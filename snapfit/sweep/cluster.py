@@ -15,6 +15,7 @@ from typing import Any
 from snapfit.errors import UsageError
 from snapfit.sweep.interruption import Interruption
 from snapfit.sweep.job import run_seed
+from snapfit.sweep.pool import SweepPoolError
 
 
 class SchedulerError(UsageError):
@@ -31,6 +32,10 @@ next (one a thread: 2 workers ran 1.53-1.89x the episodes of 1, median 1.62x, ag
 1.82x with every seed submitted at once). After Ctrl-C a thread runs at most the one
 waiting, which is stored."""
 
+
+MAX_CANCELS_PER_SEED = 3
+"""Times a seed whose task the cluster cancelled (a lost worker, data lost with it) is run
+again before the sweep gives up on the cluster."""
 
 def _client(address: str) -> Any:
     try:
@@ -74,11 +79,19 @@ class DaskCluster:
         worker, which start anyway) finishes and is yielded, then KeyboardInterrupt."""
         from distributed import as_completed
 
-        shared = self._client.scatter(job, broadcast=True)
         todo = iter(seeds)
         running = as_completed(with_results=True)
-        submitted: list[Any] = []
+        seed_of: dict[Any, int] = {}
+        cancels: dict[int, int] = {}
         with Interruption() as stop:
+
+            def submit(seed: int) -> None:
+                # The job with each seed, not scattered once: a task of a seed submitted
+                # after a worker was lost depended on the scattered copy, which the
+                # scheduler could count among the lost data and cancel the task with it.
+                future = self._client.submit(work, job, seed, pure=False)
+                seed_of[future] = seed
+                running.add(future)
 
             def feed() -> None:
                 while not stop.requested and running.count() < max(
@@ -86,16 +99,26 @@ class DaskCluster:
                     seed = next(todo, None)
                     if seed is None:
                         return
-                    submitted.append(self._client.submit(work, shared, seed, pure=False))
-                    running.add(submitted[-1])
+                    submit(seed)
 
             try:
                 feed()
-                for _, result in running:
+                for future, result in running:
+                    seed = seed_of[future]
+                    if isinstance(result, BaseException):
+                        # as_completed gives a cancelled task's error as its result (an
+                        # error of the task itself it raises): run the seed again.
+                        cancels[seed] = cancels.get(seed, 0) + 1
+                        if cancels[seed] > MAX_CANCELS_PER_SEED:
+                            raise SweepPoolError(
+                                f"the cluster cancelled seed {seed} "
+                                f"{cancels[seed]} times ({result!r})")
+                        submit(seed)
+                        continue
                     yield result
                     feed()
             finally:
-                self._client.cancel(submitted)
+                self._client.cancel(list(seed_of))
             stop.check()
 
     def __enter__(self) -> DaskCluster:

@@ -1,0 +1,104 @@
+"""snapfit.sweep.cluster.DaskCluster.results on a stand-in client (no cluster): how many
+seeds are in flight, and what a task the cluster cancelled becomes.
+
+A real cluster once cancelled a seed's task after a worker was killed, and
+``distributed.as_completed`` gives a cancelled task's error as its *result*: the sweep then
+tried to store a ``FutureCancelledError`` as a summary (an internal error). The seed is
+now run again, and a seed cancelled again and again is a :class:`SweepPoolError`.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterator
+from typing import Any, ClassVar
+
+import distributed
+import pytest
+
+from snapfit.sweep import cluster
+from snapfit.sweep.cluster import IN_FLIGHT_PER_THREAD, MAX_CANCELS_PER_SEED, DaskCluster
+from snapfit.sweep.pool import SweepPoolError
+
+
+class _Future:
+    def __init__(self, seed: int, result: Any) -> None:
+        self.seed, self.result = seed, result
+
+
+class _Client:
+    """Runs ``work`` at submit; ``cancel_first[seed]`` times the task of ``seed`` comes back
+    cancelled instead."""
+
+    def __init__(self, threads: int, cancel_first: dict[int, int]) -> None:
+        self.threads, self.cancel_first = threads, dict(cancel_first)
+        self.submitted: list[int] = []
+
+    def nthreads(self) -> dict[str, int]:
+        return {f"w{i}": 1 for i in range(self.threads)}
+
+    def submit(self, work: Any, job: Any, seed: int, pure: bool) -> _Future:
+        self.submitted.append(seed)
+        if self.cancel_first.get(seed, 0) > 0:
+            self.cancel_first[seed] -= 1
+            return _Future(seed, distributed.client.FutureCancelledError(str(seed), "lost"))
+        return _Future(seed, work(job, seed))
+
+    def cancel(self, futures: list[Any]) -> None:
+        pass
+
+
+class _AsCompleted:
+    """``distributed.as_completed(with_results=True)``: futures in the order added."""
+
+    in_flight_seen: ClassVar[list[int]] = []
+
+    def __init__(self, with_results: bool) -> None:
+        self.queue: deque[_Future] = deque()
+
+    def add(self, future: _Future) -> None:
+        self.queue.append(future)
+        _AsCompleted.in_flight_seen.append(len(self.queue))
+
+    def count(self) -> int:
+        return len(self.queue)
+
+    def __iter__(self) -> Iterator[tuple[_Future, Any]]:
+        while self.queue:
+            f = self.queue.popleft()
+            yield f, f.result
+
+
+def _cluster(monkeypatch: pytest.MonkeyPatch, client: _Client) -> DaskCluster:
+    monkeypatch.setattr(cluster, "_client", lambda address: client)
+    monkeypatch.setattr(distributed, "as_completed", _AsCompleted)
+    _AsCompleted.in_flight_seen = []
+    return DaskCluster("tcp://stand-in:1")
+
+
+def _work(job: Any, seed: int) -> dict[str, Any]:
+    return {"seed": seed}
+
+
+def test_two_seeds_a_thread_are_in_flight_never_more(monkeypatch: pytest.MonkeyPatch) -> None:
+    client = _Client(threads=2, cancel_first={})
+    rows = list(_cluster(monkeypatch, client).results("job", list(range(9)), _work))
+    assert [r["seed"] for r in rows] == list(range(9))
+    assert max(_AsCompleted.in_flight_seen) == IN_FLIGHT_PER_THREAD * 2
+
+
+def test_a_cancelled_seed_is_run_again_not_stored_as_its_error(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    client = _Client(threads=1, cancel_first={2: 2})
+    rows = list(_cluster(monkeypatch, client).results("job", [0, 1, 2, 3], _work))
+    assert sorted(r["seed"] for r in rows) == [0, 1, 2, 3]
+    assert all(isinstance(r, dict) for r in rows)
+    assert client.submitted.count(2) == 3
+
+
+def test_a_seed_cancelled_again_and_again_is_a_pool_error(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    client = _Client(threads=1, cancel_first={1: MAX_CANCELS_PER_SEED + 1})
+    with pytest.raises(SweepPoolError, match=f"cancelled seed 1 {MAX_CANCELS_PER_SEED + 1} "
+                                             "times"):
+        list(_cluster(monkeypatch, client).results("job", [0, 1, 2], _work))
