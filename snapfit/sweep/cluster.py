@@ -94,8 +94,10 @@ class DaskCluster:
                 running.add(future)
 
             def feed() -> None:
-                while not stop.requested and running.count() < max(
-                        1, IN_FLIGHT_PER_THREAD * self.workers):
+                # The cluster's threads asked once a call (a round trip to the scheduler),
+                # not once a seed submitted: a lost worker still lowers the next call's.
+                limit = max(1, IN_FLIGHT_PER_THREAD * self.workers)
+                while not stop.requested and running.count() < limit:
                     seed = next(todo, None)
                     if seed is None:
                         return
