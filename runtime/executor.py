@@ -37,7 +37,7 @@ from runtime.impact import ImpactCaps
 from runtime.joint_shaping import JointShaping
 from runtime.motion import RateTracker, reads_rate
 from runtime.profiles import ProfileDriver, load_speed_profiles
-from runtime.robot import Robot
+from runtime.robot import Robot, WritesReadings
 from runtime.run_options import RunOptions
 from runtime.run_result import RunResult, Status
 from runtime.safety import SafetyMonitor
@@ -85,6 +85,11 @@ class Executor:
         # The robot's joint limits are kept and, if it is redundant, a posture towards
         # where it starts (runtime.joint_shaping); an arm without either needs no shaping.
         robot = self.robot
+        # A robot that writes its readings into the tick's inputs needs no copy a tick
+        # (runtime.robot.WritesReadings); the others are read by the copies of the tick.
+        self._copy_readings = not isinstance(robot, WritesReadings)
+        if isinstance(robot, WritesReadings):
+            robot.write_readings_into(self.in_p, self._in_r33, self._in_jq6, self.in_w)
         lo, hi = robot.joint_limits()
         self._shaping: JointShaping | None = JointShaping(
             lo, hi, robot.joint_positions().copy(), robot.control_period_s)
@@ -279,11 +284,11 @@ class Executor:
         """
         r = self.robot
         t_s = r.time_s
-        # TickBuffers.read, inline: a call a tick saved
-        self.in_p[:] = r.flange_position()
-        self._in_r33[:] = r.flange_rotation()
-        self._in_jq6[:] = r.flange_jacobian()
-        self.in_w[:] = r.wrench()
+        if self._copy_readings:  # TickBuffers.read, inline: a call a tick saved
+            self.in_p[:] = r.flange_position()
+            self._in_r33[:] = r.flange_rotation()
+            self._in_jq6[:] = r.flange_jacobian()
+            self.in_w[:] = r.wrench()
         if self._estimating:
             self._estimate()
         clock = self.signals.clock

@@ -17,6 +17,12 @@ Conventions (every implementation must keep them):
   dual to the twist of the Jacobian above: power = wrench . twist.
 - The returned arrays are buffers the robot owns and overwrites at the next ``step``:
   read them, do not keep or modify them. Nothing here allocates per tick.
+
+A robot may also be a :class:`WritesReadings`: it then writes the flange pose, Jacobian and
+filtered wrench straight into the controller's input buffers at each ``step`` (as a
+hardware interface writes its state into a controller's state handles), so that the tick
+reads them where they are written instead of copying them in. A robot that is not one is
+read by copies, with the same result.
 """
 
 from __future__ import annotations
@@ -110,4 +116,17 @@ class Robot(Protocol):
 
     def stop(self) -> None:
         """Stop the robot now: zero the velocity command and hold the current position."""
+        ...
+
+
+@runtime_checkable
+class WritesReadings(Protocol):
+    """A robot that can write its readings into buffers the controller owns."""
+
+    def write_readings_into(self, position: FloatArray, rotation: FloatArray,
+                            jacobian: FloatArray, wrench: FloatArray) -> None:
+        """From now on (each ``step``, ``reset``, restore) write the flange position (3,)
+        [m], rotation (3, 3), Jacobian (6, n) and filtered wrench (6,) into these arrays,
+        their values now copied in, and return these arrays from ``flange_position``,
+        ``flange_rotation``, ``flange_jacobian`` and ``wrench``."""
         ...

@@ -158,6 +158,15 @@ class FtSensor:
                 return int(m.sensor_adr[s])
         raise SimError(f"site '{site_name}' has no {str(kind).rsplit('_', 1)[-1].lower()} sensor")
 
+    def filter_into(self, out: FloatArray) -> None:
+        """Keep the moving average in ``out`` (shape (6,)) from now on, its value now copied
+        in: a controller's input buffer, so that it reads the wrench where it is written
+        (:meth:`sim.robot.MujocoRobot.write_readings_into`)."""
+        if out.shape != (6,):
+            raise ValueError(f"the filtered wrench needs shape (6,), not {out.shape}")
+        out[:] = self.filtered
+        self.filtered = out
+
     def clear_tare(self) -> None:
         """No tare: the output is the plain reading until :meth:`tare` (a new episode)."""
         self._tare[:] = 0.0

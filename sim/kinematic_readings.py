@@ -5,8 +5,12 @@ pose and geometric Jacobian, refreshed once per control period.
 period, so the readings match the measured joint positions. Nothing allocates: the joint
 positions and the flange position are live views of ``qpos`` and ``site_xpos`` where they
 can be (they hold them from one refresh to the next step: no copy); the rotation, the joint
-rates and the Jacobian stay arrays of their own, since numpy's BLAS calls on them (the
-estimator's products) must see the same memory as always. Copies are slice assignments
+rates and the Jacobian are arrays of their own. :meth:`KinematicReadings.write_into` makes
+the flange position, rotation and Jacobian arrays of the caller's (the controller's input
+buffers: the tick then copies nothing; the position is then copied from its live view at
+each refresh). The estimator's numpy products on them give the same bits either way
+(checked on the traces of docs/speed.md's cases: a memory change can change a BLAS sum's
+rounding, so any such change is checked that way). Copies are slice assignments
 (the same copy as ``np.copyto`` or ``take``, at a third of the cost), gathers the array
 methods (``ndarray.take``: a third of the cost of ``np.take``).
 """
@@ -53,12 +57,27 @@ class KinematicReadings:
         # Views into MjData, made once (MjData's arrays never move).
         self._rot_view = data.site_xmat[flange].reshape(3, 3)
         self._qpos, self._qvel = data.qpos, data.qvel
-        self.pos = data.site_xpos[flange]
+        self._pos_view = data.site_xpos[flange]
+        self.pos = self._pos_view
+        self._pos_live = True  # False once written into a buffer of the caller's
         q_run, v_run = _run_of(qadr), _run_of(vadr)
         self._q_live = q_run is not None
         self.q = data.qpos[q_run] if q_run is not None else np.zeros(n)
         self._qd_view = data.qvel[v_run] if v_run is not None else None
         self._jac_view = self._jac_all[:, v_run] if v_run is not None else None
+
+    def write_into(self, pos: FloatArray, rot: FloatArray, jac: FloatArray) -> None:
+        """From now on refresh the flange position, rotation and Jacobian into ``pos`` (3,),
+        ``rot`` (3, 3) and ``jac`` (6, n), their values now copied in: a controller's input
+        buffers, which then need no copy of their own (the position is copied from its live
+        view at each refresh)."""
+        for name, given, now in (("pos", pos, self.pos), ("rot", rot, self.rot),
+                                 ("jac", jac, self.jac)):
+            if given.shape != now.shape:
+                raise ValueError(f"{name} needs shape {now.shape}, not {given.shape}")
+            given[:] = now
+        self.pos, self.rot, self.jac = pos, rot, jac
+        self._pos_live = False
 
     def refresh(self) -> None:
         """Recompute the kinematics from ``qpos`` and read them (after a period's last step,
@@ -75,6 +94,8 @@ class KinematicReadings:
             self.qd[:] = self._qd_view
         else:
             self._qvel.take(self._vadr, out=self.qd)
+        if not self._pos_live:
+            self.pos[:] = self._pos_view
         self.rot[:] = self._rot_view
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._flange)
         if self._jac_view is not None:

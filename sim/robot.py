@@ -147,6 +147,7 @@ class MujocoRobot:
         d = self._d
         self._ctrl = d.ctrl
         readings = KinematicReadings(m, d, self._qadr, self._vadr, self._flange)
+        self._readings = readings
         self._refresh_kinematics = readings.refresh  # bound once: a call a period
         self._q, self._qd, self._pos = readings.q, readings.qd, readings.pos
         self._rot, self._jac = readings.rot, readings.jac
@@ -212,6 +213,24 @@ class MujocoRobot:
     def wrench_raw(self) -> FloatArray:
         """The wrench before the moving average (tared, noise included), shape (6,)."""
         return self._raw
+
+    def write_readings_into(self, position: FloatArray, rotation: FloatArray,
+                            jacobian: FloatArray, wrench: FloatArray) -> None:
+        """From now on write the flange position (3,) [m], rotation (3, 3), Jacobian (6, n)
+        and filtered wrench (6,) into these arrays, the controller's input buffers (the
+        protocol's ``WritesReadings``), and return them from the readings above: the
+        controller then reads them where they are written, with no copy a tick.
+        ValueError, and nothing rebound, if an array's shape is not the reading's."""
+        for name, given, now in (("position", position, self._pos),
+                                 ("rotation", rotation, self._rot),
+                                 ("jacobian", jacobian, self._jac),
+                                 ("filtered wrench", wrench, self._filtered)):
+            if given.shape != now.shape:
+                raise ValueError(f"the {name} needs shape {now.shape}, not {given.shape}")
+        self._readings.write_into(position, rotation, jacobian)
+        self._ft_sensor.filter_into(wrench)
+        self._pos, self._rot, self._jac = position, rotation, jacobian
+        self._filtered = wrench
 
     def command_joint_velocities(self, qdot_rad_s: FloatArray) -> None:
         """Set the joint velocity command [rad/s], clamped to the joint speed limit. Under

@@ -6,8 +6,10 @@ tick this reports the tick as a ratio to an interleaved ``mj_step`` reference (b
 at least 7 pairs), which holds to about 1 %.
 
 - ``tick_us_median`` / ``tick_us_p99``: the controller and the conditions of every tick of
-  a whole e-stop run (physics excluded: reading the sensors, the fused CasADi tick,
-  detectors, guards, transitions, command and trace row).
+  a whole e-stop run (physics excluded: the fused CasADi tick, detectors, guards,
+  transitions, command and trace row; the simulated robot writes its readings into the
+  tick's inputs at its step, ``runtime.robot.WritesReadings``, so that copy is the
+  robot's: a robot read by copies pays them in the tick).
 - ``realtime_factor``: simulated time over wall time of that run, controller in the loop.
 - ``run_period_us_mean``: wall time of one control period of that run [us], split into
   ``run_mjstep_us_mean`` (MuJoCo's own timer of ``mj_step``, every physics step of the

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 
 from sim import ESTOP_HOME_Q, MujocoSim
 from sim.kinematic_readings import KinematicReadings
@@ -57,3 +58,33 @@ def test_the_arrays_stay_the_same_from_one_refresh_to_the_next() -> None:
                                                readings.rot, readings.jac], strict=True))
     assert not np.array_equal(before[0], readings.q)  # the arm moved: new values, same arrays
     assert not np.array_equal(before[4], readings.jac)
+
+
+def test_written_into_given_arrays_the_readings_are_the_same_numbers() -> None:
+    """write_into: the caller's arrays (a controller's input buffers) get the values now and
+    at every refresh, bit for bit those of readings kept in arrays of their own."""
+    sim, qadr, vadr, flange = _arm()
+    m, d = sim.model, sim.data
+    own = KinematicReadings(m, d, qadr, vadr, flange)
+    given = KinematicReadings(m, d, qadr, vadr, flange)
+    own.refresh()
+    given.refresh()
+    frame = np.zeros(3 + 9 + 36 + 1)[1:]  # views at an odd offset, as a frame's parts are
+    pos, rot, jac = frame[:3], frame[3:12].reshape(3, 3), frame[12:].reshape(6, 6)
+    given.write_into(pos, rot, jac)
+    assert given.pos is pos and given.rot is rot and given.jac is jac
+    assert np.array_equal(pos, own.pos) and np.array_equal(jac, own.jac)
+    for _ in range(3):
+        mujoco.mj_step(m, d)
+        own.refresh()
+        given.refresh()
+        assert np.array_equal(pos, own.pos) and np.array_equal(rot, own.rot)
+        assert np.array_equal(jac, own.jac)
+    assert not np.shares_memory(pos, d.site_xpos)  # a copy: the live view would move on
+
+
+def test_arrays_of_another_shape_are_refused() -> None:
+    sim, qadr, vadr, flange = _arm()
+    readings = KinematicReadings(sim.model, sim.data, qadr, vadr, flange)
+    with pytest.raises(ValueError, match=r"jac needs shape \(6, 6\), not \(6, 5\)"):
+        readings.write_into(np.zeros(3), np.zeros((3, 3)), np.zeros((6, 5)))

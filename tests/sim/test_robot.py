@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from runtime.robot import Robot
+from runtime.robot import Robot, WritesReadings
 from sim import (
     ESTOP_HOME_Q,
     TOOL_LENGTH_NOMINAL_M,
@@ -171,3 +171,40 @@ def test_unknown_names_list_the_valid_choices() -> None:
     sim = _robot()._sim  # a scene's model and data, to build a second robot on
     with pytest.raises(SimError, match=r"unknown site 'nope'; sites are .*flange"):
         MujocoRobot(sim, UR5E_JOINT_NAMES, "nope", UR5E_FT_SITE, 0.001, FtSensorParams())
+
+
+def test_readings_written_into_the_callers_arrays_are_the_robots_own_bit_for_bit() -> None:
+    """write_readings_into (runtime.robot.WritesReadings): the getters return the given
+    arrays, and through steps, a snapshot's restore and a reset they hold exactly what a
+    robot keeping its own arrays reads."""
+    assert isinstance(_robot(), WritesReadings)
+    spec = FtSensorParams(noise_force_n=0.3, noise_torque_nm=0.01, seed=3)
+    own, given = _robot(spec), _robot(spec)
+    frame = np.zeros(1 + 3 + 9 + 36 + 6)[1:]  # views at an odd offset, as a frame's parts
+    p, r, j, w = frame[:3], frame[3:12].reshape(3, 3), frame[12:48].reshape(6, 6), frame[48:]
+    given.write_readings_into(p, r, j, w)
+    assert (given.flange_position() is p and given.flange_rotation() is r
+            and given.flange_jacobian() is j and given.wrench() is w)
+    qdot = np.array([0.05, -0.1, 0.08, 0.02, -0.03, 0.1])
+
+    def same() -> bool:
+        return all(np.array_equal(a, b) for a, b in (
+            (p, own.flange_position()), (r, own.flange_rotation()),
+            (j, own.flange_jacobian()), (w, own.wrench())))
+
+    assert same()
+    snapshot = own.save_state()
+    for _ in range(300):
+        for robot in (own, given):
+            robot.command_joint_velocities(qdot)
+            robot.step()
+        assert same()
+    own.restore_state(snapshot)
+    given.restore_state(snapshot)
+    assert same()
+    own.reset(ESTOP_HOME_Q)
+    given.reset(ESTOP_HOME_Q)
+    assert same()
+    with pytest.raises(ValueError, match=r"the filtered wrench needs shape \(6,\), not \(3,\)"):
+        given.write_readings_into(np.zeros(3), r, j, np.zeros(3))
+    assert given.flange_position() is p  # refused: nothing rebound
