@@ -56,9 +56,10 @@ class WrongDims:
 class Diagnostic:
     """One problem found in a task file.
 
-    ``severity`` is ``"error"`` or ``"warning"``; ``key_path`` is the dotted path of the
-    offending key (``states.find_floor.until[0]``) where one applies; ``source_line`` is the
-    text of the line, for the caret excerpt.
+    ``severity`` is ``"error"``, ``"warning"`` or ``"note"`` (no fault, but worth knowing:
+    ``check --strict`` does not count it); ``key_path`` is the dotted path of the offending
+    key (``states.find_floor.until[0]``) where one applies; ``source_line`` is the text of
+    the line, for the caret excerpt.
     """
 
     message: str

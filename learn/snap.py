@@ -18,6 +18,7 @@ from dsl.name_suggestions import did_you_mean, listing
 from dsl.sampling import periods_words, spacing_words, whole_periods
 from learn.chi2 import threshold_for
 from learn.errors import ModelError
+from learn.provenance import Difference, LearnedOn
 from learn.snap_model import (
     COV_KINDS,
     FloatArray,
@@ -115,7 +116,8 @@ def learn_from_sweep(sweep_dir: Path, cov: str = "diag", p: float = 0.99,
     manifest = read_manifest(sweep_dir)
     provenance = {"sweep": sweep_dir.name, "seeds": [s for s, _ in picked],
                   "snaps": len(picked), "label": "simulator ground-truth snap_time_s",
-                  "task": manifest.task, "task_sha256": manifest.source_sha256}
+                  "task": manifest.task, "task_file": manifest.task_file,
+                  "task_sha256": manifest.source_sha256}
     return fit(np.array([w for _, w in picked]), lay, cov, p, provenance)
 
 
@@ -140,17 +142,19 @@ def other_task_note(model: SnapModel, sweep_dir: Path) -> str | None:
     """What differs between the task ``model`` was learned on (its provenance's ``task`` and
     ``task_sha256``) and the one the sweep ``sweep_dir`` ran, in words; None if nothing
     does, or the model does not say (older models)."""
-    learned, digest = model.provenance.get("task"), model.provenance.get("task_sha256")
-    if learned is None and digest is None:
+    learned = LearnedOn.of(model.provenance)
+    if learned is None:
         return None
     manifest = read_manifest(sweep_dir)
-    if learned is not None and learned != manifest.task:
-        return (f"the model was learned on the task '{learned}', the sweep ran "
+    how = learned.difference(manifest.task, manifest.source_sha256)
+    if how is Difference.OTHER_TASK:
+        return (f"the model was learned on the task '{learned.task}', the sweep ran "
                 f"'{manifest.task}': these figures measure it on another task's runs")
-    if digest is not None and digest != manifest.source_sha256:
+    if how is Difference.OTHER_TEXT:
         return (f"the model was learned on another text of the task '{manifest.task}' "
-                f"(sha256 {digest[:12]}, the sweep's {manifest.source_sha256[:12]}): these "
-                "figures measure it on the runs of an edited task")
+                f"(sha256 {str(learned.sha256)[:12]}, the sweep's "
+                f"{manifest.source_sha256[:12]}): these figures measure it on the runs of an "
+                "edited task")
     return None
 
 

@@ -33,10 +33,11 @@ MODEL_KEYS = ("format", "version", "window", "cov", "mu", "sigma", "p", "c", "c_
 """The keys of a model file, as :meth:`SnapModel.to_json` writes them; no other is read."""
 WINDOW_KEYS = ("channels", "samples", "spacing_s", "snap_index", "offset_weights")
 """The keys of its ``window``."""
-PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label", "task", "task_sha256")
+PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label", "task", "task_file", "task_sha256")
 """The keys of its ``provenance`` (what it was learned from; each may be absent: ``task``,
-the name of the task the sweep ran, and ``task_sha256``, the sha256 of its text, are absent
-in older models)."""
+the name of the task the sweep ran, ``task_file``, the file it read it from, and
+``task_sha256``, the sha256 of its text, are absent in older models: :mod:`learn.provenance`
+compares them with a task's)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -227,12 +228,17 @@ def _refuse_unknown_key(data: dict[str, Any], keys: tuple[str, ...], where: str,
 
 
 def _check_task(provenance: dict[str, Any]) -> None:
-    """``provenance.task`` a name, ``provenance.task_sha256`` 64 hexadecimal digits (if
-    there: ``learn snap --evaluate`` compares them with the evaluated sweep's task)."""
+    """``provenance.task`` a name, ``provenance.task_file`` a path, ``provenance.task_sha256``
+    64 hexadecimal digits (if there: ``learn snap --evaluate``, ``check`` and ``run``
+    compare them with the task of the sweep or of the file, :mod:`learn.provenance`)."""
     task = provenance.get("task", "")
     if not isinstance(task, str) or ("task" in provenance and not task):
         raise _Refused(f"provenance.task: {json.dumps(task)[:40]} is not a task's name (the "
                        "task the model was learned on, as its sweep.json names it)")
+    file = provenance.get("task_file", "")
+    if not isinstance(file, str) or ("task_file" in provenance and not file):
+        raise _Refused(f"provenance.task_file: {json.dumps(file)[:40]} is not a path (of the "
+                       "task file the model's sweep read, as its sweep.json names it)")
     digest = provenance.get("task_sha256", "0" * 64)
     if not (isinstance(digest, str) and len(digest) == 64
             and all(ch in "0123456789abcdef" for ch in digest)):

@@ -10,7 +10,6 @@ text as training data; as :mod:`learn.run_summary` is the one check of a run's s
 
 from __future__ import annotations
 
-import hashlib
 import json
 import shlex
 from dataclasses import dataclass
@@ -22,6 +21,7 @@ from dsl.json_files import JsonFileError, read_json_file
 from dsl.key_paths import key_path
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.errors import SweepManifestError
+from learn.provenance import text_sha256
 
 MANIFEST = "sweep.json"
 MANIFEST_FORMAT = "snapfit-sweep"
@@ -53,8 +53,9 @@ class Manifest:
 
     @property
     def source_sha256(self) -> str:
-        """sha256 of the task text the sweep ran (a model learned on it records it)."""
-        return hashlib.sha256(self.source.encode("utf-8")).hexdigest()
+        """sha256 of the task text the sweep ran (a model learned on it records it:
+        :func:`learn.provenance.text_sha256`)."""
+        return text_sha256(self.source)
 
     @property
     def task_file(self) -> str:

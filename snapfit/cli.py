@@ -68,11 +68,14 @@ def cmd_check(args: argparse.Namespace) -> int:
     """Validate a task file: syntax, names, units, 6-DOF accounting, modes, reachability.
     Exit 0 if valid, 2 if not."""
     task, warnings = _load(args.file)
+    from snapfit.model_notes import provenance_notes
     from snapfit.preflight import cap_warnings, preflight
 
     # What run would refuse, refused here (no physics is run); the speeds it would cap.
     warnings = [*warnings, *cap_warnings(task, preflight(task))]
-    _print_diagnostics(warnings)
+    # Models learned on another task: notes, which --strict does not count (no fault).
+    notes = provenance_notes(task)
+    _print_diagnostics([*warnings, *notes])
     if args.strict and warnings:
         print(f"{args.file}: error: {len(warnings)} warning(s), treated as errors (--strict)",
               file=sys.stderr)
@@ -80,7 +83,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     if args.json:
         print(dsl.to_json(task))
     else:
-        print(check_text(task, args.file, len(warnings)))
+        print(check_text(task, args.file, len(warnings), len(notes)))
     return EXIT_OK
 
 
@@ -250,7 +253,8 @@ def cmd_schema(args: argparse.Namespace) -> int:
 def cmd_explain(args: argparse.Namespace) -> int:
     """Print a task in words: each chain's frames, links and coordinates (feature or
     uncertain), each state's constraint table (output, mode, setpoint, gain, with units),
-    every transition, timeout and failure edge, and the warnings with their positions."""
+    every transition, timeout and failure edge, and the warnings and notes with their
+    positions."""
     from snapfit.explain import explain_text
     from snapfit.graph import PICTURE_SUFFIXES, GraphError, write_graph
 
@@ -270,11 +274,12 @@ def cmd_explain(args: argparse.Namespace) -> int:
                     f"nothing is ever overwritten (give the picture another name, or "
                     f"remove {side})")
     task, warnings = _load(args.file)
+    from snapfit.model_notes import provenance_notes
     from snapfit.preflight import cap_warnings, preflight
 
     caps = preflight(task)
     warnings = [*warnings, *cap_warnings(task, caps)]
-    text = explain_text(task, warnings, args.file, caps)
+    text = explain_text(task, warnings, args.file, caps, provenance_notes(task))
     if task.robot.mjcf is not None:
         from snapfit.robot_file import drive_lines
 

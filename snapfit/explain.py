@@ -196,6 +196,7 @@ def _graph_lines(task: m.Task) -> list[str]:
 def _snap_model_lines(task: m.Task) -> list[str]:
     """Each model file of ``snap(model="...")``: where it is, its window and threshold."""
     from learn.errors import ModelError
+    from learn.provenance import LearnedOn
     from learn.snap_model import SnapModel
     from runtime.snap_models import model_path, model_refs
 
@@ -212,17 +213,20 @@ def _snap_model_lines(task: m.Task) -> list[str]:
             continue
         lay = sm.layout
         snaps = sm.provenance.get("snaps", "?")
+        learned = LearnedOn.of(sm.provenance)
         lines.append(f"  {written}: {' '.join(lay.channels)}, {lay.samples} samples "
                      f"{lay.spacing_s * 1e3:g} ms apart (snap at sample {lay.snap_index}), "
                      f"cov {sm.cov}, p {sm.p:g}, c^2 {sm.c * sm.c:.1f}; fitted on {snaps} "
-                     "snaps")
+                     "snaps " + (f"of {learned.words()}" if learned is not None
+                                 else "(of a task it does not record: an older model)"))
     return [*lines, ""]
 
 
 def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str,
-                 caps: Sequence[SpeedCap] = ()) -> str:
-    """The operator's reading of ``task`` (loaded from ``source``) and its warnings;
-    ``caps``: the speeds the impact-speed cap lowers at home (``snapfit.preflight``)."""
+                 caps: Sequence[SpeedCap] = (), notes: Sequence[Diagnostic] = ()) -> str:
+    """The operator's reading of ``task`` (loaded from ``source``), its warnings and its
+    notes (``snapfit.model_notes``: listed only where there are any); ``caps``: the
+    speeds the impact-speed cap lowers at home (``snapfit.preflight``)."""
     lines = [f"task {task.task} (version {task.version}), from {source}"]
     if task.description:
         lines.append(f"  {task.description}")
@@ -251,6 +255,9 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str,
     lines += profile_lines(task, caps)
     lines.append(f"warnings: {len(warnings) or 'none'}")
     lines += ["  " + line for w in warnings for line in w.render().splitlines()]
+    if notes:
+        lines.append(f"notes: {len(notes)}")
+        lines += ["  " + line for n in notes for line in n.render().splitlines()]
     return "\n".join(lines) + "\n"
 
 

@@ -105,8 +105,9 @@ def counted(n: int, noun: str, plural: str | None = None) -> str:
     return f"{n} {noun if n == 1 else (plural or noun + 's')}"
 
 
-def check_text(task: Task, source: str, n_warnings: int) -> str:
-    """The short summary ``assembly-run check`` prints for a valid task."""
+def check_text(task: Task, source: str, n_warnings: int, n_notes: int = 0) -> str:
+    """The short summary ``assembly-run check`` prints for a valid task (the notes counted
+    where there are any: ``snapfit.model_notes``)."""
     n_coords = sum(len(c.feature_coords()) for c in task.chains.values())
     n_unc = sum(len(c.uncertainty_coords()) for c in task.chains.values())
     return (f"{source}: ok: task '{task.task}', {counted(len(task.chains), 'chain')}, "
@@ -114,4 +115,5 @@ def check_text(task: Task, source: str, n_warnings: int) -> str:
             f"{counted(n_unc, 'uncertainty coordinate')}, "
             f"{counted(len(task.outputs), 'output')}, {counted(len(task.states), 'state')} "
             f"(initial '{task.initial}', final {', '.join(task.final)}), "
-            f"{counted(n_warnings, 'warning')}")
+            f"{counted(n_warnings, 'warning')}"
+            + (f", {counted(n_notes, 'note')}" if n_notes else ""))

@@ -26,6 +26,7 @@ from runtime.run_result import Status
 from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
 from snapfit.errors import EXIT_INTERRUPTED, InternalError, UsageError
+from snapfit.model_notes import provenance_notes
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
@@ -93,7 +94,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
     task, warnings = dsl.load_file_with_warnings(path, params, pending=until)
-    for w in warnings:
+    for w in [*warnings, *provenance_notes(task)]:  # models learned on another task: notes
         print(w.render(), file=sys.stderr)
     if until is not None and is_pending(task, until):
         print(f"note: '{until}' is not written yet; the run pauses when the machine would "

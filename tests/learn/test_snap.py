@@ -166,6 +166,7 @@ def _edited(model: SnapModel, key: str, value: object) -> dict[str, object]:
     # p edited alone: the run tests against c, which is the threshold of another p.
     ("provenance.task", 3, "provenance.task: 3 is not a task's name"),
     ("provenance.task_sha256", "abc", 'provenance.task_sha256: "abc" is not a sha256'),
+    ("provenance.task_file", "", 'provenance.task_file: "" is not a path'),
     ("p", 0.999, "p: 0.999 disagrees with the stored threshold c = 5.899602167, which is "
      "that of p = 0.99 (the chi-square closed form for n = 18; p = 0.999 gives c = "
      "6.504797947). The run tests against c: to keep the model's test, set p back; for the "
@@ -254,8 +255,9 @@ def test_learn_and_evaluate_a_sweep_folder(tmp_path: Path) -> None:
 
 
 def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
-    """The provenance named only the sweep folder: now the task's name and the sha256 of
-    the text the sweep ran (its sweep.json), which --evaluate compares with its sweep's."""
+    """The provenance named only the sweep folder: now the task's name, its file and the
+    sha256 of the text the sweep ran (its sweep.json), which --evaluate compares with its
+    sweep's."""
     import hashlib
 
     from learn.snap import other_task_note
@@ -267,6 +269,8 @@ def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
     model = learn_from_sweep(train, layout=LAYOUT)
     assert model.provenance["task"] == TASK
     assert model.provenance["task_sha256"] == hashlib.sha256(TASK_SOURCE.encode()).hexdigest()
+    # and the file it ran (check and run compare a task with it: tests/cli/test_model_notes.py)
+    assert model.provenance["task_file"] == f"{TASK}.task"
     back = SnapModel.from_json(model.to_json())
     assert back.provenance == model.provenance
     assert other_task_note(model, train) is None

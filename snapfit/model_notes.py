@@ -1,0 +1,114 @@
+"""Notes on the learned model files a task names that were learned on another task.
+
+A snap model (``snap(model="...")``) records the task of the sweep it was learned from
+(:mod:`learn.provenance`). A task that names a model learned on another task, or on
+another text of itself, may be right to (a faster design of the task, an edit that left
+the snap alone), so this is no refusal and no warning (``check --strict`` passes): a note,
+at the model's path in the task file, naming the model, the task it was learned on and this
+one, and what has to hold for the model to fit. Another text that reads as the same task
+(its twin in the other syntax, other comments: :func:`_reads_as_this`) gets none.
+``check``, ``explain`` and ``run`` print them. A model that records no task (an older one,
+such as the shipped ``tasks/models/snap.json``) gets none: there is nothing to compare, and
+a note on every run of such a model would say nothing the operator can act on.
+
+A model file that cannot be read gets no note either: ``check`` and ``run`` refuse it
+with its own error (:mod:`snapfit.model_files`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import dsl
+from dsl.builder.caller import source_line
+from dsl.errors import Diagnostic, SnapfitError, SourcePos
+from dsl.model import Task
+from learn.errors import ModelError
+from learn.provenance import Difference, LearnedOn, text_sha256
+from learn.snap_model import SnapModel
+from runtime.snap_models import model_path, model_refs
+
+SEVERITY = "note"
+"""The severity the notes are rendered with (``file:line:col: note: ...``)."""
+
+
+def task_text_sha256(task: Task) -> str | None:
+    """The sha256 of the text of the file ``task`` was read from, as a model records it
+    (:func:`learn.provenance.text_sha256`); None for a task without a file, or one that
+    can no longer be read."""
+    if task.pos is None or not task.pos.file:
+        return None
+    try:
+        return text_sha256(Path(task.pos.file).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def _reads_as_this(learned: LearnedOn, task: Task) -> bool:
+    """Whether the file the model was learned on is still the text it was learned on and
+    reads as ``task``'s file (both read without ``--param`` overrides; compared as loaded
+    tasks, so comments, layout and the syntax do not count): the task's twin in the other
+    syntax, or its copy with other comments, is the task the model was learned on."""
+    if learned.file is None or task.pos is None or not task.pos.file:
+        return False
+    try:
+        there = Path(learned.file)
+        if text_sha256(there.read_text(encoding="utf-8")) != learned.sha256:
+            return False  # edited since the model was learned: its text is not the record
+        return dsl.load(there) == dsl.load(Path(task.pos.file))
+    except (OSError, UnicodeDecodeError, SnapfitError):
+        return False  # gone, unreadable, or no longer a task: not known to be this one
+
+
+def _texts(learned: LearnedOn, sha256: str | None) -> str:
+    """``sha256 c2e6a3af3774, this file's 1f0c33a0b2d9``: the two texts' digests."""
+    return f"sha256 {str(learned.sha256)[:12]}, this file's {str(sha256)[:12]}"
+
+
+def _snap_note(task: Task, written: str, learned: LearnedOn, how: Difference,
+               sha256: str | None) -> tuple[str, str]:
+    """The message and hint of a snap model learned on another task (or text)."""
+    hint = (f"measure it on this task's runs: `assembly-run learn snap --evaluate "
+            f"{model_path(task, written)} --from SWEEP`, SWEEP a sweep of this task made "
+            "with --traces (docs/learning.md)")
+    if how is Difference.OTHER_TASK:
+        return (f"snap model '{written}' was learned on {learned.words()}, another task "
+                f"than '{task.task}': it holds here if this task's snaps look like that "
+                "task's", hint)
+    return (f"snap model '{written}' was learned on another text of this task "
+            f"({learned.words()}, {_texts(learned, sha256)}): an edit since, or the task "
+            "in the other syntax; it holds if the snaps are unchanged", hint)
+
+
+def _note(message: str, pos: SourcePos | None, key_path: str, hint: str = "") -> Diagnostic:
+    return Diagnostic(message, pos, key_path, severity=SEVERITY,
+                      source_line=source_line(pos), hint=hint)
+
+
+def provenance_notes(task: Task) -> list[Diagnostic]:
+    """A note per model file ``task`` names that was learned on another task or another
+    text of this one, at the first place the task names it; in file order, the snap
+    models first."""
+    sha256 = task_text_sha256(task)
+    notes: list[Diagnostic] = []
+    seen: set[str] = set()
+    for ref in model_refs(task):
+        written = ref.keyword.value
+        if written in seen:
+            continue
+        seen.add(written)
+        try:
+            learned = LearnedOn.of(SnapModel.load(model_path(task, written)).provenance)
+        except ModelError:
+            continue
+        how = learned.difference(task.task, sha256) if learned is not None else None
+        if how is Difference.OTHER_TEXT and learned is not None and _reads_as_this(learned,
+                                                                                 task):
+            continue
+        if learned is not None and how is not None:
+            message, hint = _snap_note(task, written, learned, how, sha256)
+            notes.append(_note(message, ref.keyword.pos, ref.key_path, hint))
+    return notes
+
+
+__all__ = ["SEVERITY", "provenance_notes", "task_text_sha256"]

@@ -1,0 +1,105 @@
+"""``check``, ``explain`` and ``run`` note a snap model learned on another task.
+
+A snap model records the task its sweep ran (``provenance.task``, ``task_file``,
+``task_sha256``: learn/provenance.py). Naming one learned on another task, or on another
+text of this task, is no fault (a faster design of a task may use its snap model), so it is
+a note at the model's path, which ``check --strict`` does not count; another text that
+reads as the same task (the twin in the other syntax) and a model that records no task
+(the shipped one) get none.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from learn.provenance import text_sha256
+from snapfit.cli import main
+from tests.paths import TASK_MODELS, TASKS
+
+NOTE = "note: snap model 'models/snap.json' was learned on "
+
+
+def _folder(tmp_path: Path, **provenance: str) -> Path:
+    """``tmp_path`` with the shipped e-stop task in both syntaxes and ``models/snap.json``:
+    the shipped model, its provenance given ``provenance``."""
+    (tmp_path / "models").mkdir(parents=True)
+    model = json.loads((TASK_MODELS / "snap.json").read_text(encoding="utf-8"))
+    model["provenance"].update(provenance)
+    (tmp_path / "models" / "snap.json").write_text(json.dumps(model), encoding="utf-8")
+    for name in ("estop_button.task", "estop_button.yaml"):
+        shutil.copy(TASKS / name, tmp_path / name)
+    return tmp_path
+
+
+def _check(path: Path, capsys: pytest.CaptureFixture[str]) -> tuple[str, str]:
+    assert main(["check", "--strict", str(path)]) == 0  # a note is no warning
+    out = capsys.readouterr()
+    return out.out, out.err
+
+
+def test_a_model_of_another_task_is_noted_at_its_path(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Learned on 'estop_other': check names the model, that task and this one, at the
+    quoted path, and counts the note in its summary; --strict still passes."""
+    folder = _folder(tmp_path, task="estop_other", task_file="cell/estop_other.task",
+                     task_sha256="0" * 64)
+    task = folder / "estop_button.task"
+    out, err = _check(task, capsys)
+    assert err.startswith(f"{task}:213:22: {NOTE}the task 'estop_other' "
+                          "(cell/estop_other.task), another task than 'estop_button': it holds "
+                          "here if this task's snaps look like that task's "
+                          "[states.push.until[0]]\n")
+    assert "hint: measure it on this task's runs: `assembly-run learn snap --evaluate " in err
+    assert out.rstrip().endswith("0 warnings, 1 note")
+
+
+def test_another_text_of_the_task_is_noted_unless_it_reads_as_the_same(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Learned on the .task file's text: the .yaml twin reads as the same task (no note);
+    once the .task file is edited, the model's text is no file's, and both get a note."""
+    first = _folder(tmp_path / "a")
+    text = (first / "estop_button.task").read_text(encoding="utf-8")
+    folder = _folder(tmp_path / "b", task="estop_button",
+                     task_file=str(first / "estop_button.task"),
+                     task_sha256=text_sha256(text))
+    for name in ("estop_button.task", "estop_button.yaml"):  # the very text; its twin
+        out, err = _check(folder / name, capsys)
+        assert "note" not in err and out.rstrip().endswith("0 warnings"), name
+    (first / "estop_button.task").write_text(text + "# edited\n", encoding="utf-8")
+    _, err = _check(folder / "estop_button.yaml", capsys)
+    assert (f"{NOTE}another text of this task (the task 'estop_button' "
+            f"({first / 'estop_button.task'}), sha256 {text_sha256(text)[:12]}, this file's "
+            in err)
+    assert "an edit since, or the task in the other syntax; it holds if the snaps are " \
+           "unchanged" in err
+
+
+def test_a_model_that_records_no_task_gets_no_note(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The shipped model records no task: nothing to compare, nothing said; explain says
+    its task is not recorded."""
+    out, err = _check(TASKS / "estop_button.task", capsys)
+    assert "note" not in err and "note" not in out
+    assert main(["explain", str(TASKS / "estop_button.task")]) == 0
+    out = capsys.readouterr().out
+    assert "fitted on 40 snaps (of a task it does not record: an older model)" in out
+    assert "notes:" not in out
+
+
+def test_explain_and_run_say_it_too(tmp_path: Path,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """explain lists the note after the warnings and names the model's task beside its
+    window; run prints it before it starts (paused at the first search: a short run)."""
+    folder = _folder(tmp_path, task="estop_other", task_sha256="0" * 64)
+    task = folder / "estop_button.task"
+    assert main(["explain", str(task)]) == 0
+    out = capsys.readouterr().out
+    assert "fitted on 40 snaps of the task 'estop_other'\n" in out
+    assert f"notes: 1\n  {task}:213:22: {NOTE}the task 'estop_other', another task " in out
+    assert main(["run", str(task), "--until", "fast_z_search",
+                 "--out", str(tmp_path / "runs")]) == 0
+    assert f"{task}:213:22: {NOTE}the task 'estop_other', another" in capsys.readouterr().err
