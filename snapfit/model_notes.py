@@ -1,12 +1,14 @@
 """Notes on the learned model files a task names that were learned on another task.
 
-A snap model (``snap(model="...")``) records the task of the sweep it was learned from
-(:mod:`learn.provenance`). A task that names a model learned on another task, or on
-another text of itself, may be right to (a faster design of the task, an edit that left
-the snap alone), so this is no refusal and no warning (``check --strict`` passes): a note,
-at the model's path in the task file, naming the model, the task it was learned on and this
-one, and what has to hold for the model to fit. Another text that reads as the same task
-(its twin in the other syntax, other comments: :func:`_reads_as_this`) gets none.
+A snap model (``snap(model="...")``) and an approach model (``move ... profile "..."``)
+record the task of the sweep they were learned from (:mod:`learn.provenance`). A task that
+names a model learned on another task, or on another text of itself, may be right to: the
+shipped ``tasks/estop_button_fast.task`` uses profiles learned on its twin without them
+(``estop_button_fast_plain``, docs/approach.md), on purpose, and a faster design of a task
+may keep its snap model. So this is no refusal and no warning (``check --strict`` passes):
+a note, at the model's path in the task file, naming the model, the task it was learned on
+and this one, and what has to hold for the model to fit. Another text that reads as the
+same task (its twin in the other syntax, other comments: :func:`_reads_as_this`) gets none.
 ``check``, ``explain`` and ``run`` print them. A model that records no task (an older one,
 such as the shipped ``tasks/models/snap.json``) gets none: there is nothing to compare, and
 a note on every run of such a model would say nothing the operator can act on.
@@ -23,9 +25,11 @@ import dsl
 from dsl.builder.caller import source_line
 from dsl.errors import Diagnostic, SnapfitError, SourcePos
 from dsl.model import Task
+from learn.approach import load_model
 from learn.errors import ModelError
 from learn.provenance import Difference, LearnedOn, text_sha256
 from learn.snap_model import SnapModel
+from runtime.profiles import ProfileRef, profile_refs
 from runtime.snap_models import model_path, model_refs
 
 SEVERITY = "note"
@@ -60,6 +64,17 @@ def _reads_as_this(learned: LearnedOn, task: Task) -> bool:
         return False  # gone, unreadable, or no longer a task: not known to be this one
 
 
+def _difference(learned: LearnedOn | None, task: Task, sha256: str | None
+                ) -> Difference | None:
+    """How ``task`` (its text's ``sha256``) differs from the task ``learned`` records, where
+    it is worth a note: not for a model that records none, nor for another text that
+    reads as the same task."""
+    how = learned.difference(task.task, sha256) if learned is not None else None
+    if how is Difference.OTHER_TEXT and learned is not None and _reads_as_this(learned, task):
+        return None
+    return how
+
+
 def _texts(learned: LearnedOn, sha256: str | None) -> str:
     """``sha256 c2e6a3af3774, this file's 1f0c33a0b2d9``: the two texts' digests."""
     return f"sha256 {str(learned.sha256)[:12]}, this file's {str(sha256)[:12]}"
@@ -78,6 +93,19 @@ def _snap_note(task: Task, written: str, learned: LearnedOn, how: Difference,
     return (f"snap model '{written}' was learned on another text of this task "
             f"({learned.words()}, {_texts(learned, sha256)}): an edit since, or the task "
             "in the other syntax; it holds if the snaps are unchanged", hint)
+
+
+def _approach_note(task: Task, written: str, learned: LearnedOn, how: Difference,
+                   sha256: str | None, states: list[str]) -> str:
+    """The message of an approach model learned on another task (or text)."""
+    searches = ", ".join(states)
+    if how is Difference.OTHER_TASK:
+        return (f"approach model '{written}' was learned on {learned.words()}, another "
+                f"task than '{task.task}': its contact positions hold if that task's "
+                f"searches are the same as this one's ({searches})")
+    return (f"approach model '{written}' was learned on another text of this task "
+            f"({learned.words()}, {_texts(learned, sha256)}): its contact positions hold "
+            f"if the searches ({searches}) are unchanged since")
 
 
 def _note(message: str, pos: SourcePos | None, key_path: str, hint: str = "") -> Diagnostic:
@@ -101,13 +129,27 @@ def provenance_notes(task: Task) -> list[Diagnostic]:
             learned = LearnedOn.of(SnapModel.load(model_path(task, written)).provenance)
         except ModelError:
             continue
-        how = learned.difference(task.task, sha256) if learned is not None else None
-        if how is Difference.OTHER_TEXT and learned is not None and _reads_as_this(learned,
-                                                                                 task):
-            continue
+        how = _difference(learned, task, sha256)
         if learned is not None and how is not None:
             message, hint = _snap_note(task, written, learned, how, sha256)
             notes.append(_note(message, ref.keyword.pos, ref.key_path, hint))
+    profiled: dict[str, list[str]] = {}
+    first: dict[str, ProfileRef] = {}
+    for pref in profile_refs(task):
+        named = pref.mode.profile
+        assert named is not None
+        profiled.setdefault(named, []).append(pref.state)
+        first.setdefault(named, pref)
+    for written, states in profiled.items():
+        try:
+            learned = LearnedOn.of(load_model(model_path(task, written)))
+        except ModelError:
+            continue
+        how = _difference(learned, task, sha256)
+        if learned is not None and how is not None:
+            pref = first[written]
+            notes.append(_note(_approach_note(task, written, learned, how, sha256, states),
+                               pref.mode.profile_pos or pref.mode.pos, pref.key_path))
     return notes
 
 

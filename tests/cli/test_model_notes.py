@@ -103,3 +103,57 @@ def test_explain_and_run_say_it_too(tmp_path: Path,
     assert main(["run", str(task), "--until", "fast_z_search",
                  "--out", str(tmp_path / "runs")]) == 0
     assert f"{task}:213:22: {NOTE}the task 'estop_other', another" in capsys.readouterr().err
+
+
+APPROACH_NOTE = "note: approach model 'models/approach.json' was learned on "
+
+
+def test_the_shipped_fast_task_notes_the_twin_its_profiles_were_learned_on(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The fast task's profiles were learned on its twin without them (docs/approach.md),
+    on purpose: one note for the model (named by three searches), at its first path, in
+    words that hold for that case; check --strict passes."""
+    out, err = _check(TASKS / "estop_button_fast.task", capsys)
+    assert err.count("note:") == 1
+    assert err.startswith(
+        f"{TASKS / 'estop_button_fast.task'}:57:32: {APPROACH_NOTE}the task "
+        "'estop_button_fast_plain' (/tmp/estop_plain/estop_button_fast_plain.task), another "
+        "task than 'estop_button_fast': its contact positions hold if that task's searches "
+        "are the same as this one's (slow_z_search, y_search, drop) "
+        "[states.slow_z_search.constraints.z.profile]\n")
+    assert out.rstrip().endswith("0 warnings, 1 note")
+
+
+def _fast(tmp_path: Path, **record: str | None) -> Path:
+    """The fast task in ``tmp_path`` with the shipped models, the approach model's ``task``,
+    ``task_file`` and ``task_sha256`` set to ``record`` (None: the key removed)."""
+    (tmp_path / "models").mkdir(parents=True)
+    shutil.copy(TASK_MODELS / "snap.json", tmp_path / "models" / "snap.json")
+    model = json.loads((TASK_MODELS / "approach.json").read_text(encoding="utf-8"))
+    for key, value in record.items():
+        if value is None:
+            del model[key]
+        else:
+            model[key] = value
+    (tmp_path / "models" / "approach.json").write_text(json.dumps(model), encoding="utf-8")
+    shutil.copy(TASKS / "estop_button_fast.task", tmp_path / "t.task")
+    return tmp_path / "t.task"
+
+
+def test_an_approach_model_of_this_text_or_of_no_recorded_task_gets_no_note(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Learned on this very text: nothing to say; another text of this task: a note; a
+    model that records no task: none."""
+    text = (TASKS / "estop_button_fast.task").read_text(encoding="utf-8")
+    same = _fast(tmp_path / "same", task="estop_button_fast", task_sha256=text_sha256(text))
+    _, err = _check(same, capsys)
+    assert "note" not in err
+    edited = _fast(tmp_path / "edited", task="estop_button_fast", task_sha256="0" * 64)
+    _, err = _check(edited, capsys)
+    assert (f"{APPROACH_NOTE}another text of this task (the task 'estop_button_fast' "
+            "(/tmp/estop_plain/estop_button_fast_plain.task), sha256 000000000000, this "
+            f"file's {text_sha256(text)[:12]}): its contact positions hold if the searches "
+            "(slow_z_search, y_search, drop) are unchanged since") in err
+    older = _fast(tmp_path / "older", task=None, task_file=None, task_sha256=None)
+    _, err = _check(older, capsys)
+    assert "note" not in err
