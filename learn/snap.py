@@ -27,8 +27,8 @@ from learn.snap_model import (
     default_offset_weights,
     remove_offset,
 )
-from learn.sweep_manifest import read_manifest
-from learn.traces import RunTrace, load_sweep
+from learn.sweep_manifest import Manifest
+from learn.traces import RunTrace, SweepRuns, load_sweep, read_sweep
 
 DETECTION_SPAN_S = 0.05
 """A test crossing from the true snap to this long after it detects the snap [s]; any other
@@ -102,19 +102,33 @@ def fit(windows: FloatArray, layout: WindowLayout, cov: str, p: float,
                      c=threshold_for(p, layout.n), p=p, provenance=provenance)
 
 
-def learn_from_sweep(sweep_dir: Path, cov: str = "diag", p: float = 0.99,
-                     layout: WindowLayout | None = None) -> SnapModel:
-    """Fit a model on every run of ``sweep_dir`` whose truth has a snap."""
+def fit_layout(layout: WindowLayout | None = None) -> WindowLayout:
+    """The window a fit uses: ``layout`` (default :class:`WindowLayout`'s), with the default
+    offset weights where it has none."""
     lay = layout or WindowLayout()
     if not lay.offset_weights:
         lay = WindowLayout(lay.channels, lay.samples, lay.spacing_s, lay.snap_index,
                            default_offset_weights(lay.samples, lay.snap_index))
-    runs = load_sweep(sweep_dir, lay.channels)
-    picked = [(r.seed, w) for r in runs if (w := snap_window(r, lay)) is not None]
+    return lay
+
+
+def learn_from_sweep(sweep_dir: Path, cov: str = "diag", p: float = 0.99,
+                     layout: WindowLayout | None = None) -> SnapModel:
+    """Fit a model on every run of ``sweep_dir`` whose truth has a snap."""
+    lay = fit_layout(layout)
+    return learn_from_runs(read_sweep(sweep_dir, lay.channels), cov, p, lay)
+
+
+def learn_from_runs(sweep: SweepRuns, cov: str = "diag", p: float = 0.99,
+                    layout: WindowLayout | None = None) -> SnapModel:
+    """Fit a model on every run of the sweep read as ``sweep`` (:func:`learn.traces.read_sweep`,
+    with ``layout``'s channels) whose truth has a snap."""
+    lay = fit_layout(layout)
+    picked = [(r.seed, w) for r in sweep.runs if (w := snap_window(r, lay)) is not None]
     if len(picked) < 2:
-        raise ModelError(str(sweep_dir), f"{len(picked)} run(s) with a true snap; need 2")
-    manifest = read_manifest(sweep_dir)
-    provenance = {"sweep": sweep_dir.name, "seeds": [s for s, _ in picked],
+        raise ModelError(str(sweep.folder), f"{len(picked)} run(s) with a true snap; need 2")
+    manifest = sweep.manifest
+    provenance = {"sweep": sweep.folder.name, "seeds": [s for s, _ in picked],
                   "snaps": len(picked), "label": "simulator ground-truth snap_time_s",
                   "task": manifest.task, "task_file": manifest.task_file,
                   "task_sha256": manifest.source_sha256}
@@ -138,14 +152,13 @@ def statistic(model: SnapModel, run: RunTrace, ticks: range) -> FloatArray:
     return out
 
 
-def other_task_note(model: SnapModel, sweep_dir: Path) -> str | None:
+def other_task_note(model: SnapModel, manifest: Manifest) -> str | None:
     """What differs between the task ``model`` was learned on (its provenance's ``task`` and
-    ``task_sha256``) and the one the sweep ``sweep_dir`` ran, in words; None if nothing
+    ``task_sha256``) and the one the sweep of ``manifest`` ran, in words; None if nothing
     does, or the model does not say (older models)."""
     learned = LearnedOn.of(model.provenance)
     if learned is None:
         return None
-    manifest = read_manifest(sweep_dir)
     how = learned.difference(manifest.task, manifest.source_sha256)
     if how is Difference.OTHER_TASK:
         return (f"the model was learned on the task '{learned.task}', the sweep ran "
@@ -211,12 +224,15 @@ def unknown_states(states: tuple[str, ...], known: tuple[str, ...]) -> str | Non
             f"{listing(known)}")
 
 
-def evaluate(model: SnapModel, sweep_dir: Path,
+def evaluate(model: SnapModel, sweep: Path | SweepRuns,
              states: tuple[str, ...] = ("push", "seat", "lift")) -> tuple[dict[str, Any],
                                                                          list[RunEvaluation]]:
-    """The figures of ``learn snap --evaluate`` and the per-run curves (for the plot).
-    Raises :class:`UnknownStateError` when a watched state is none of the task's."""
-    runs = load_sweep(sweep_dir, model.layout.channels)
+    """The figures of ``learn snap --evaluate`` and the per-run curves (for the plot), on the
+    runs of the sweep folder ``sweep`` or of the sweep read as it (with the model's
+    channels). Raises :class:`UnknownStateError` when a watched state is none of the
+    task's."""
+    runs = (sweep.runs if isinstance(sweep, SweepRuns)
+            else load_sweep(sweep, model.layout.channels))
     problem = unknown_states(states, task_states(runs))
     if problem is not None:
         raise UnknownStateError(problem)

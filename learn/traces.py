@@ -25,7 +25,7 @@ from dsl.json_files import JsonFileError, read_json_file
 from dsl.trace_csv import read_trace_text
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
-from learn.sweep_manifest import read_manifest, resume_command
+from learn.sweep_manifest import Manifest, read_manifest, resume_command
 
 FloatArray = NDArray[np.float64]
 
@@ -220,17 +220,41 @@ def _run_dirs(sweep_dir: Path) -> list[Path]:
                   key=lambda d: (len(d.name), d.name))
 
 
-def unrun_seeds(sweep_dir: Path) -> tuple[tuple[int, ...], int]:
-    """The seeds the sweep's ``sweep.json`` asks for that have no run under ``runs/`` (a
-    sweep stopped before them, or their folders moved out), and how many it asks for."""
-    asked = read_manifest(sweep_dir).seeds
-    stored = {d.name for d in _run_dirs(sweep_dir)}
-    return tuple(s for s in dict.fromkeys(asked) if str(s) not in stored), len(set(asked))
+def _load_runs(sweep_dir: Path, dirs: list[Path], channels: tuple[str, ...]) -> list[RunTrace]:
+    """The runs of the run folders ``dirs`` of ``sweep_dir``; each must have its trace."""
+    if not any((d / "trace.json").exists() or (d / "trace.csv").exists() for d in dirs):
+        raise ModelError(str(sweep_dir), "no run has a trace; sweep with --traces")
+    return [load_run(d, channels) for d in dirs]
 
 
 def load_sweep(sweep_dir: Path, channels: tuple[str, ...]) -> list[RunTrace]:
     """Every run of a sweep folder, by seed; each must have its trace."""
+    return _load_runs(sweep_dir, _run_dirs(sweep_dir), channels)
+
+
+@dataclass(frozen=True)
+class SweepRuns:
+    """A sweep folder as ``learn snap`` reads it, once: its ``sweep.json`` (what the sweep
+    ran: the task a model is learned on or measured on), its runs by seed, and the seeds
+    the manifest asks for that have no run under ``runs/`` (a sweep stopped before them,
+    or their folders moved out: learned from, or measured on, the runs there are)."""
+
+    folder: Path
+    manifest: Manifest
+    runs: list[RunTrace]
+    unrun: tuple[int, ...]
+    asked: int
+    """How many seeds the manifest asks for."""
+
+
+def read_sweep(sweep_dir: Path, channels: tuple[str, ...]) -> SweepRuns:
+    """The runs of ``sweep_dir`` (the ``channels`` of their traces, as :func:`load_sweep`
+    reads them), then its manifest (:func:`learn.sweep_manifest.read_manifest`): ``runs/``
+    listed once and ``sweep.json`` read once, for the model's provenance, the note on
+    another task and the note on the seeds with no run alike."""
     dirs = _run_dirs(sweep_dir)
-    if not any((d / "trace.json").exists() or (d / "trace.csv").exists() for d in dirs):
-        raise ModelError(str(sweep_dir), "no run has a trace; sweep with --traces")
-    return [load_run(d, channels) for d in dirs]
+    runs = _load_runs(sweep_dir, dirs, channels)
+    manifest = read_manifest(sweep_dir)
+    stored = {d.name for d in dirs}
+    unrun = tuple(s for s in dict.fromkeys(manifest.seeds) if str(s) not in stored)
+    return SweepRuns(sweep_dir, manifest, runs, unrun, len(set(manifest.seeds)))

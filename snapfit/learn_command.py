@@ -19,12 +19,13 @@ from learn.snap import (
     RunEvaluation,
     UnknownStateError,
     evaluate,
-    learn_from_sweep,
+    fit_layout,
+    learn_from_runs,
     other_task_note,
 )
 from learn.snap_model import COV_KINDS
 from learn.sweep_manifest import unrun_note
-from learn.traces import unrun_seeds
+from learn.traces import SweepRuns, read_sweep
 from snapfit.errors import UsageError
 from snapfit.outdir import check_plot_path, refuse_existing
 from snapfit.subcommand import add_command, json_option
@@ -76,27 +77,31 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
         if args.evaluate:
             refuse_existing(args.plot)
             model = SnapModel.load(Path(args.evaluate))
-            figures, evals = evaluate(model, sweep, args.states or DEFAULT_STATES)
+            # sweep.json read and runs/ listed once, for the figures and both notes
+            runs = read_sweep(sweep, model.layout.channels)
+            figures, evals = evaluate(model, runs, args.states or DEFAULT_STATES)
             if args.plot:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
             print(json.dumps(figures, indent=1) if args.json else evaluation_text(figures))
-            other = other_task_note(model, sweep)
+            other = other_task_note(model, runs.manifest)
             for why in [*evaluation_notes(figures, sweep),
                         *([f"note: {other}"] if other is not None else []),
-                        *_unrun(sweep, f"the figures are of the other {figures['runs']} runs")]:
+                        *_unrun(runs, f"the figures are of the other {figures['runs']} runs")]:
                 print(why, file=sys.stderr)
             return 0
         if not args.out:
             raise LearnInputError("learn snap: give --out MODEL.json (or --evaluate MODEL)")
         out = Path(args.out)
         refuse_existing(out)
-        model = learn_from_sweep(sweep, cov=args.cov or DEFAULT_COV,
-                                 p=DEFAULT_P if args.p is None else args.p)
+        layout = fit_layout()
+        runs = read_sweep(sweep, layout.channels)  # for the model and the note on unrun seeds
+        model = learn_from_runs(runs, cov=args.cov or DEFAULT_COV,
+                                p=DEFAULT_P if args.p is None else args.p, layout=layout)
         model.save(out)
         print(f"wrote {out}: {model.provenance['snaps']} snaps, cov {model.cov}, "
               f"n {model.layout.n}, c {model.c:.4f} (p {model.p})")
-        for why in _unrun(sweep, "the model is fitted on the runs there are"):
+        for why in _unrun(runs, "the model is fitted on the runs there are"):
             print(why, file=sys.stderr)
         snaps = int(model.provenance["snaps"])
         if (note := few_note(snaps, "snaps", f"mu and sigma ({model.layout.n} numbers) are "
@@ -121,11 +126,11 @@ def evaluation_text(figures: dict[str, Any]) -> str:
                else "no latency (no snap detected)"))
 
 
-def _unrun(sweep: Path, used: str) -> list[str]:
+def _unrun(runs: SweepRuns, used: str) -> list[str]:
     """The note on the seeds of the sweep with no run (an interrupted sweep: learned from,
     or measured on, the runs it stored, as ``learn approach`` does), if there are any."""
-    unrun, asked = unrun_seeds(sweep)
-    return [unrun_note(sweep, len(unrun), asked, used)] if unrun else []
+    return ([unrun_note(runs.folder, len(runs.unrun), runs.asked, used)] if runs.unrun
+            else [])
 
 
 def evaluation_notes(figures: dict[str, Any], sweep: Path) -> list[str]:

@@ -261,6 +261,7 @@ def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
     import hashlib
 
     from learn.snap import other_task_note
+    from learn.sweep_manifest import read_manifest
     from tests.learn.synthetic import TASK, TASK_SOURCE, write_manifest
 
     train = tmp_path / "train"
@@ -273,22 +274,22 @@ def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
     assert model.provenance["task_file"] == f"{TASK}.task"
     back = SnapModel.from_json(model.to_json())
     assert back.provenance == model.provenance
-    assert other_task_note(model, train) is None
+    assert other_task_note(model, read_manifest(train)) is None
     other = tmp_path / "other"
     write_manifest(other, task="peg_in_hole", source="task peg_in_hole\n")
-    assert other_task_note(model, other) == (
+    assert other_task_note(model, read_manifest(other)) == (
         "the model was learned on the task 'synthetic', the sweep ran 'peg_in_hole': these "
         "figures measure it on another task's runs")
     edited = tmp_path / "edited"
     write_manifest(edited, source=TASK_SOURCE + "# edited\n")
-    note = other_task_note(model, edited)
+    note = other_task_note(model, read_manifest(edited))
     assert note is not None and note.startswith(
         f"the model was learned on another text of the task 'synthetic' (sha256 "
         f"{model.provenance['task_sha256'][:12]}, the sweep's ")
     # An older model records no task: nothing to compare, no note.
     data = json.loads(json.dumps(model.to_json()))
     del data["provenance"]["task"], data["provenance"]["task_sha256"]
-    assert other_task_note(SnapModel.from_json(data), other) is None
+    assert other_task_note(SnapModel.from_json(data), read_manifest(other)) is None
 
 
 def test_evaluate_refuses_a_spacing_the_traces_cannot_sample(tmp_path: Path) -> None:
