@@ -9,10 +9,7 @@ on, nothing over its size limit).
 
 from __future__ import annotations
 
-import csv
-import io
 import math
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,7 +19,7 @@ from numpy.typing import NDArray
 
 from dsl.bounded_files import RefusedFileError
 from dsl.json_files import JsonFileError, read_json_file
-from dsl.trace_csv import read_trace_text
+from dsl.trace_csv import read_trace_text, trace_numbers
 from learn.errors import ModelError
 from learn.run_summary import summary_problem
 from learn.sweep_manifest import Manifest, read_manifest, resume_command
@@ -88,65 +85,16 @@ def _names(meta: dict[str, Any], key: str, path: Path) -> list[str]:
     return value
 
 
-def _text(path: Path) -> str:
-    """The text of a trace.csv, as every trace.csv is read (:mod:`dsl.trace_csv`: a regular
-    file within its size limit, UTF-8), or a ModelError naming it."""
+def _numbers(path: Path, columns: list[str], wanted: tuple[str, ...]) -> FloatArray:
+    """The ``wanted`` columns of the trace.csv ``path``, read and parsed as every trace.csv is
+    (:mod:`dsl.trace_csv`: a regular file within its size limit, UTF-8, its header row
+    trace.json's ``columns``), or a ModelError naming it."""
     try:
-        return read_trace_text(path, "no such file, though trace.json is there; a sweep "
+        text = read_trace_text(path, "no such file, though trace.json is there; a sweep "
                                "with --traces writes both")
+        return trace_numbers(text, columns, wanted)
     except RefusedFileError as e:
         raise ModelError(path, str(e)) from None
-
-
-def _header(path: Path, text: str) -> list[str]:
-    """The first row of the trace.csv ``path`` read as ``text`` (its column names)."""
-    try:
-        return next(csv.reader(io.StringIO(text, newline="")), [])
-    except csv.Error as e:
-        raise ModelError(path, f"not a trace as a sweep writes it ({e})") from None
-
-
-def _row_problem(text: str, columns: list[str], wanted: tuple[str, ...]) -> str:
-    """Where and why ``np.loadtxt`` refused the trace ``text``, found again row by row (only
-    on a refusal: this is slow): a row with too few cells, a cell that is no number."""
-    try:
-        reader = csv.reader(io.StringIO(text, newline=""))
-        next(reader, None)
-        for line, row in enumerate(reader, start=2):
-            if len(row) < len(columns):
-                return (f"line {line} has {len(row)} cells where the header has "
-                        f"{len(columns)}")
-            for name in wanted:
-                cell = row[columns.index(name)]
-                try:
-                    float(cell)
-                except ValueError:
-                    return f"column {name}, line {line}: {_short(cell)} is not a number"
-    except csv.Error as e:
-        return f"not a trace as a sweep writes it ({e})"
-    return "not a trace as a sweep writes it"
-
-
-def _check_header(path: Path, header: list[str], columns: list[str]) -> None:
-    """Refuse a trace.csv whose header row is not trace.json's ``columns``: the numbers
-    would be read under the wrong names."""
-    if header == columns:
-        return
-    if not header:
-        raise ModelError(path, "empty: no header row (a sweep's trace starts with one naming "
-                         "its columns)")
-    at = next((i for i, (a, b) in enumerate(zip(header, columns, strict=False)) if a != b),
-              None)
-    if at is not None:
-        raise ModelError(path, f"column {at + 1} of the header row is {header[at]!r} where "
-                         f"trace.json's columns have {columns[at]!r}: the two files are not "
-                         "of one trace")
-    extra = (f"from column {len(header) + 1}: {', '.join(columns[len(header):][:4])}"
-             if len(header) < len(columns) else
-             f"column {len(columns) + 1} is {header[len(columns)]!r}")
-    raise ModelError(path, f"the header row has {len(header)} columns where trace.json's "
-                     f"columns have {len(columns)} ({extra}): the two files are not of one "
-                     "trace")
 
 
 def _check_column(path: Path, name: str, values: FloatArray, states: int) -> None:
@@ -186,16 +134,7 @@ def load_run(run_dir: Path, channels: tuple[str, ...]) -> RunTrace:
         raise ModelError(meta_path, f"columns: no {', '.join(missing)} (a sweep's trace "
                          f"has them; this one has {', '.join(columns[:12]) or 'none'}"
                          f"{', ...' if len(columns) > 12 else ''})")
-    text = _text(csv_path)
-    _check_header(csv_path, _header(csv_path, text), columns)
-    idx = [columns.index(c) for c in wanted]
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # "input contained no data": refused below
-            data = np.loadtxt(io.StringIO(text, newline=""), delimiter=",", skiprows=1,
-                              usecols=idx, ndmin=2)
-    except ValueError:  # a cell that is no number, a row too short
-        raise ModelError(csv_path, _row_problem(text, columns, wanted)) from None
+    data = _numbers(csv_path, columns, wanted)
     if data.shape[0] == 0:
         raise ModelError(csv_path, "no rows under the header (a sweep's trace has one a tick)")
     for j, name in enumerate(wanted):

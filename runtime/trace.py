@@ -9,7 +9,6 @@ run's seed and task, so the file is self-describing and machine-readable).
 from __future__ import annotations
 
 import csv
-import io
 import json
 import os
 from dataclasses import dataclass, field
@@ -20,7 +19,7 @@ import numpy as np
 
 from dsl.bounded_files import RefusedFileError
 from dsl.json_files import JsonFileError, read_json_file
-from dsl.trace_csv import read_trace_text
+from dsl.trace_csv import read_trace_text, trace_numbers
 
 _BLOCK_ROWS = 8192
 
@@ -235,10 +234,10 @@ def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) ->
     """The numeric rows of the ``trace.csv`` in ``folder`` if it was written with exactly
     ``columns`` and ``state_names`` (the same task); None otherwise (no trace.json, another
     layout: a resumed run is then shown from where it resumed). A trace.json or trace.csv
-    that is there but cannot be read (the trace.csv as every one is read,
-    :func:`dsl.trace_csv.read_trace_text`: a pipe refused, never waited on, nothing over
-    its size limit) or holds no rows of that layout is an :class:`UnreadableTraceError`,
-    so that the caller can say why the run is shown so."""
+    that is there but cannot be read (the trace.csv as every one is read and parsed,
+    :mod:`dsl.trace_csv`: a pipe refused, never waited on, nothing over its size limit, a
+    header of other columns, a row cut short, a cell that is no number) is an
+    :class:`UnreadableTraceError`, so that the caller can say why the run is shown so."""
     meta_path, csv_path = folder / "trace.json", folder / "trace.csv"
     if not os.path.lexists(meta_path):
         return None
@@ -251,37 +250,9 @@ def read_rows(folder: Path, columns: list[str], state_names: tuple[str, ...]) ->
                                    f"{type(meta).__name__}, not a JSON object")
     if meta.get("columns") != [*columns, "state_name"] or meta.get("states") != list(state_names):
         return None
-    try:
+    try:  # read and parsed as every trace.csv is (learn's sweeps too): dsl.trace_csv
         text = read_trace_text(csv_path, "no such file, though trace.json is there (a run "
                                          "writes both)")
+        return trace_numbers(text, [*columns, "state_name"], columns)
     except RefusedFileError as e:
         raise UnreadableTraceError(csv_path, str(e)) from None
-    return _rows(csv_path, text, columns)
-
-
-def _rows(path: Path, text: str, columns: list[str]) -> np.ndarray:
-    """The numeric rows of the trace ``text`` read from ``path`` (one header row, then
-    ``columns`` and the state's name a row); an :class:`UnreadableTraceError` saying what is
-    wrong: a row cut short (a run killed as it wrote), a cell that is no number, no header
-    row."""
-    reader = csv.reader(io.StringIO(text, newline=""))
-    rows: list[list[float]] = []
-    try:
-        if next(reader, None) is None:
-            raise UnreadableTraceError(path, "empty: no header row (a run's trace starts "
-                                             "with one naming its columns)")
-        for line, row in enumerate(reader, start=2):
-            if len(row) != len(columns) + 1:
-                raise UnreadableTraceError(path, f"line {line} has {len(row)} cells where "
-                                           f"the header has {len(columns) + 1}")
-            values = []
-            for name, cell in zip(columns, row, strict=False):
-                try:
-                    values.append(float(cell))
-                except ValueError:
-                    raise UnreadableTraceError(path, f"column {name}, line {line}: "
-                                               f"{cell[:40]!r} is not a number") from None
-            rows.append(values)
-    except csv.Error as e:
-        raise UnreadableTraceError(path, f"not a trace as a run writes it ({e})") from None
-    return np.array(rows, dtype=float).reshape(len(rows), len(columns))
