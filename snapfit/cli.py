@@ -25,12 +25,13 @@ from dsl.yaml.writer import NotWritableError
 from snapfit.errors import (
     EXIT_BAD_INPUT,
     EXIT_INTERNAL,
-    EXIT_INTERRUPTED,
     EXIT_OK,
     EXIT_PIPE_CLOSED,
+    PROG,
     InternalError,
     UsageError,
     one_line,
+    report_interrupted,
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
@@ -295,7 +296,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="assembly-run",
+        prog=PROG,
         description="Check, run and benchmark snapfit task files (force-controlled assembly).")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -407,7 +408,7 @@ def _vary_in_run(value: str | None) -> str:
 def _show_warning(message: Warning | str, category: type[Warning], filename: str,
                   lineno: int, file: object = None, line: str | None = None) -> None:
     """Warnings (the native tick falling back to the VM) as one plain line on stderr."""
-    print(f"assembly-run: warning: {message}", file=sys.stderr)
+    print(f"{PROG}: warning: {message}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -438,12 +439,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{args.file}: error: cannot be written as YAML: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except UsageError as e:
-        print(f"assembly-run: error: {e}", file=sys.stderr)
+        print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        # Ctrl-C: no traceback. A command that keeps something has said what already.
-        print("assembly-run: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        # Ctrl-C: no traceback. A command that keeps something says what in its own line
+        # (report_interrupted, the same words) and returns; this is the line of the others.
+        return report_interrupted()
     except Exception as e:
         # Everything else is not the user's to fix: one line here, the traceback in a file.
         return _failed(e)
@@ -458,7 +459,7 @@ def _failed(error: Exception) -> int:
     cause = error.__cause__ if isinstance(error, InternalError) and error.__cause__ else error
     kind = "simulator error" if isinstance(cause, SimError) else "internal error"
     path = write_traceback(error, run_dir)
-    print(f"assembly-run: {kind}: {one_line(error)} (traceback in {path}; please report it)",
+    print(f"{PROG}: {kind}: {one_line(error)} (traceback in {path}; please report it)",
           file=sys.stderr)
     return EXIT_INTERNAL
 

@@ -16,6 +16,7 @@ Every error raised on purpose still derives from the one root
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import traceback
 from pathlib import Path
@@ -29,6 +30,10 @@ shell reports for a program the closed pipe stopped. Nothing is printed about it
 
 TRACEBACK_FILE = "error.txt"
 """Name of the traceback file in a run folder."""
+
+PROG = "assembly-run"
+"""The command's name: the prefix of every line it prints about itself (an error, a warning,
+an interruption), so that such a line says which program it comes from."""
 
 
 class UsageError(SnapfitError):
@@ -72,3 +77,12 @@ def one_line(error: BaseException) -> str:
     """The first line of an error's message, with its type where the message is empty."""
     text = str(error).strip()
     return text.splitlines()[0] if text else type(error).__name__
+
+
+def report_interrupted(detail: str | None = None) -> int:
+    """Say on stderr that the command was interrupted, in the one line every command prints
+    for it: ``assembly-run: interrupted``, then ``: detail`` (what was kept or removed, how
+    to go on) when there is one. The line starts on a line of its own (after the
+    terminal's ``^C`` or a progress bar). Return the exit code of an interruption."""
+    print(f"\n{PROG}: interrupted" + ("" if detail is None else f": {detail}"), file=sys.stderr)
+    return EXIT_INTERRUPTED

@@ -25,7 +25,7 @@ from runtime.run_options import RunOptions
 from runtime.run_result import Status
 from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
-from snapfit.errors import EXIT_INTERRUPTED, InternalError, UsageError
+from snapfit.errors import InternalError, UsageError, report_interrupted
 from snapfit.model_notes import provenance_notes
 from snapfit.outdir import check_out_parent
 from snapfit.report import timeline_text
@@ -35,14 +35,13 @@ from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
 
 
-def _drop_unfinished(folder: Path, when: str) -> int:
+def _drop_unfinished(folder: Path, what: str) -> int:
     """Ctrl-C before a run's outputs were all written: remove its folder (this command made
     it, new, and a part of the files would pass for a finished run) and say so, in the one
-    line an interruption prints (``interrupted`` ``when``: what was removed); return the
+    line an interruption prints (``what`` was cut short, and what was removed); return the
     exit code of an interruption."""
     shutil.rmtree(folder, ignore_errors=True)
-    print(f"\ninterrupted {when}; nothing was kept ({folder} removed)", file=sys.stderr)
-    return EXIT_INTERRUPTED
+    return report_interrupted(f"{what}; nothing was kept ({folder} removed)")
 
 
 def tripping_values(visit: StateVisit, task: Task | None) -> str:
@@ -156,7 +155,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         folder.rmdir()
         raise
     except KeyboardInterrupt:
-        return _drop_unfinished(folder, f"during the run of {file}, seed {seed}")
+        return _drop_unfinished(folder, f"the run of {file}, seed {seed}, did not finish")
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
     if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole
@@ -177,8 +176,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
             shot_path = snap.save(snap.take(report.result, task, path, seed,
                                             report.robot_state), folder / "snapshot.json")
     except KeyboardInterrupt:
-        return _drop_unfinished(folder, f"while the outputs of the run of {file}, seed "
-                                        f"{seed}, were written")
+        return _drop_unfinished(folder, f"the outputs of the run of {file}, seed {seed}, "
+                                        "were not all written")
     if as_json:
         summary = report.summary()
         summary["out_dir"] = str(folder)

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from dsl.sampling import periods_words, whole_periods
-from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
+from snapfit.errors import EXIT_FAILED, EXIT_OK, PROG, UsageError, report_interrupted
 from snapfit.outdir import check_out_parent, new_run_dir
 from snapfit.prepare.dataset import write_dataset
 from snapfit.prepare.report import figures, report_lines
@@ -120,11 +120,10 @@ def prepare_command(args: argparse.Namespace) -> int:
         try:
             prep.run(backend, header)
         except KeyboardInterrupt:
-            print("\ninterrupted: nothing written (prepare remakes the dataset from its "
-                  "seeds)", file=sys.stderr)
-            return EXIT_INTERRUPTED
+            return report_interrupted("nothing written (prepare remakes the dataset from "
+                                      "its seeds)")
         except SweepPoolError as e:
-            print(f"assembly-run: error: {e}; nothing written", file=sys.stderr)
+            print(f"{PROG}: error: {e}; nothing written", file=sys.stderr)
             return EXIT_FAILED
         workers = backend.workers
     folder = new_run_dir(out, f"{task.task}-prepare")

@@ -17,7 +17,7 @@ from typing import Any
 from dsl.json_files import finite
 from dsl.params import parse_overrides
 from learn.sweep_manifest import Manifest, resume_command
-from snapfit.errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
+from snapfit.errors import EXIT_FAILED, EXIT_OK, PROG, UsageError, report_interrupted
 from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.pool import LocalPool, SweepPoolError
 from snapfit.sweep.report_md import disagreements, exits_lines, headline, throughput
@@ -144,12 +144,11 @@ def _run(args: argparse.Namespace, session: SweepSession,
         report = session.run(backend)
     except KeyboardInterrupt:
         done = len(session.folder.summaries())
-        print(f"\ninterrupted: {done} of {len(session.folder.manifest.seeds)} runs stored in "
-              f"{root}; {hint}", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return report_interrupted(f"{done} of {len(session.folder.manifest.seeds)} runs "
+                                  f"stored in {root}; {hint}")
     except SweepPoolError as e:
         done = len(session.folder.summaries())
-        print(f"assembly-run: error: {e}: {done} of {len(session.folder.manifest.seeds)} runs "
+        print(f"{PROG}: error: {e}: {done} of {len(session.folder.manifest.seeds)} runs "
               f"stored in {root}; {hint}", file=sys.stderr)
         return EXIT_FAILED
     if args.json:

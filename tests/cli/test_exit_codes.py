@@ -130,10 +130,11 @@ def test_ctrl_c_during_a_run_exits_130_with_no_traceback_and_no_half_folder(
     assert "Traceback" not in err, err
     folder = str(out / "estop_button-seed0-")
     lines = err.strip().splitlines()
-    # One line, as the README says (it was this one, then "assembly-run: interrupted").
+    # One line, as the README says (it was this one, then "assembly-run: interrupted"),
+    # with the prefix of every other line the command prints about itself (it had none).
     assert len(lines) == 1, err
-    assert lines[0].startswith(f"interrupted during the run of {ESTOP}, seed 0; nothing was "
-                               f"kept ({folder}"), err
+    assert lines[0].startswith(f"assembly-run: interrupted: the run of {ESTOP}, seed 0, did "
+                               f"not finish; nothing was kept ({folder}"), err
     assert lines[0].endswith(" removed)"), err
     assert not any(out.iterdir())
 
@@ -148,7 +149,33 @@ def test_ctrl_c_in_any_command_exits_130_with_one_line(
 
     monkeypatch.setattr(cli, "_load", interrupted)
     assert main(["check", ESTOP]) == 130
-    assert capsys.readouterr().err == "assembly-run: interrupted\n"
+    assert capsys.readouterr().err == "\nassembly-run: interrupted\n"
+
+
+def test_sweep_and_prepare_say_they_were_interrupted_as_every_command_does(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """A KeyboardInterrupt while a sweep's or prepare's runs go on: the one line says what
+    was kept, prefixed as every other command's (they printed a bare 'interrupted: ...')."""
+    from snapfit.prepare.session import Preparation
+    from snapfit.sweep.session import SweepSession
+    from tests.prepare.test_elements import PEG_TASK
+
+    def interrupted(*_: object, **__: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(SweepSession, "run", interrupted)
+    monkeypatch.setattr(Preparation, "run", interrupted)
+    out = tmp_path / "sweeps"
+    assert main(["sweep", ESTOP, "--seeds", "2", "--workers", "1", "--out", str(out)]) == 130
+    (folder,) = out.iterdir()
+    assert capsys.readouterr().err == (
+        f"\nassembly-run: interrupted: 0 of 2 runs stored in {folder}; go on with: "
+        f"assembly-run sweep --resume {folder}\n")
+    assert main(["prepare", str(PEG_TASK), "--per-pair", "1", "--workers", "1", "--out",
+                 str(tmp_path / "datasets")]) == 130
+    assert capsys.readouterr().err == ("\nassembly-run: interrupted: nothing written (prepare "
+                                       "remakes the dataset from its seeds)\n")
 
 
 def test_a_closed_output_pipe_exits_141_silently() -> None:

@@ -292,7 +292,7 @@ def test_ctrl_c_exits_130_keeps_finished_runs_and_says_how_to_resume(tmp_path: P
     assert "Traceback" not in err, err
     folder = only_folder(out)
     stored = len(list(folder.glob("runs/*/summary.json")))
-    assert f"interrupted: {stored} of 6 runs stored in {folder}" in err
+    assert f"assembly-run: interrupted: {stored} of 6 runs stored in {folder}" in err
     assert f"assembly-run sweep --resume {folder}" in err
 
 
@@ -317,7 +317,7 @@ def test_ctrl_c_with_traces_starts_no_seed_and_leaves_no_trace_without_its_summa
     assert all(files == ["summary.json", "trace.csv", "trace.json"] for files in runs.values()
                ), runs
     assert len(runs) <= stored_before + 2, runs  # the two in progress, no other
-    assert f"interrupted: {len(runs)} of 4 runs stored in {folder}" in err
+    assert f"assembly-run: interrupted: {len(runs)} of 4 runs stored in {folder}" in err
     assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
     assert [r["seed"] for r in report_of(folder)["rows"]] == [0, 1, 2, 3]
     assert all(sorted(f.name for f in (folder / "runs" / str(s)).iterdir())
