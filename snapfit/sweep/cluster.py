@@ -73,7 +73,8 @@ class DaskCluster:
 
         Seeds are submitted ``IN_FLIGHT_PER_THREAD`` per worker thread the cluster has,
         not all at once: a task the scheduler has handed to a worker may start after
-        Ctrl-C, and its ``--traces`` files would then be written with no summary stored. On
+        Ctrl-C, and it runs to its end (a run wasted; its ``--traces`` files left in their
+        ``.unstored-*`` folder, which a resume removes) if it is cancelled. On
         Ctrl-C (:class:`~snapfit.sweep.interruption.Interruption`) no new seed is
         submitted; every seed submitted (the runs in progress and the ones waiting at a
         worker, which start anyway) finishes and is yielded, then KeyboardInterrupt."""

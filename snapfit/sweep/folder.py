@@ -8,17 +8,24 @@ Layout::
         runs/<seed>/summary.json each run's summary, written the moment the run finishes
         runs/<seed>/summary.damaged.json  a damaged summary a resume kept aside (-2, -3, ...)
         runs/<seed>/trace.csv    (+ trace.json) only with --traces
+        runs/<seed>/.unstored-*/ a run's trace files until its summary is stored (below)
         runs/<seed>/trace.damaged.csv     (+ .json) the damaged summary's traces, its number
         report.json, report.md   the figures, written when every seed has its summary
         *.png                    the report's plots
 
-A summary is written to a temporary name and renamed into place, so a sweep killed at any
-moment leaves each run either complete or absent, never half written: ``--resume`` runs
-exactly the seeds that have no summary. A summary that is damaged (not JSON, another shape,
-another seed's) is kept aside under a name that says so, never over an earlier one, with
-its run's trace files under the same number, and its seed runs again. The report is
-derived from ``runs/`` and is rewritten by a resume; nothing else in the folder is ever
-overwritten.
+A run is stored when its summary is: the summary is written last, to a temporary name and
+renamed into place, so a sweep killed at any moment leaves each run either complete or
+absent, never half written, and ``--resume`` runs exactly the seeds that have no summary.
+With ``--traces`` a worker writes its run's trace files into a new ``.unstored-*`` folder
+of ``runs/<seed>/``; the sweep's process renames them into place just before the summary
+(:meth:`SweepFolder.store_run`). A run cut off or abandoned before it was stored so leaves
+its traces only there, and a kill between those renames (or a folder from an older
+snapfit, whose workers wrote the traces in place) leaves trace files with no summary: a
+resume removes both, saying so for the second (:meth:`SweepFolder.clear_unstored`), and
+runs the seed again. A summary that is damaged (not JSON, another shape, another seed's) is
+kept aside under a name that says so, never over an earlier one, with its run's trace
+files under the same number, and its seed runs again. The report is derived from ``runs/``
+and is rewritten by a resume; nothing else in the folder is ever overwritten.
 """
 
 from __future__ import annotations
@@ -26,7 +33,9 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import stat
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -46,6 +55,17 @@ SUMMARY = "summary.json"
 REPORT_JSON, REPORT_MD = "report.json", "report.md"
 DAMAGED = "damaged"
 """The word in the name of a file a resume kept aside (:func:`_damaged_name`)."""
+UNSTORED = ".unstored-"
+"""The start of the name of a folder in ``runs/<seed>/`` holding a run's trace files until
+the run is stored (hidden: no reader of a run's files looks at it)."""
+
+
+def new_unstored_dir(runs_dir: Path, seed: int) -> Path:
+    """A NEW folder in ``runs_dir/<seed>/`` for one run's trace files until it is stored
+    (its own name: a run abandoned on a cluster that finishes late writes into its own)."""
+    folder = runs_dir / str(seed)
+    folder.mkdir(parents=True, exist_ok=True)
+    return Path(tempfile.mkdtemp(prefix=UNSTORED, dir=folder))
 
 
 class SweepFolderError(UsageError):
@@ -108,6 +128,15 @@ def _damaged_number(name: str, kept: str) -> int | None:
                          kept)
     n = int(found[1] or 1) if found else None
     return n if n is not None and _damaged_name(name, n) == kept else None
+
+
+@dataclass(frozen=True)
+class RemovedTraces:
+    """Trace files a resume removed from a run folder with no summary: its seed and the
+    files (the run was cut off between its traces and its summary; it runs again)."""
+
+    seed: int
+    files: tuple[Path, ...]
 
 
 @dataclass(frozen=True)
@@ -181,10 +210,17 @@ class SweepFolder:
         except SweepManifestError as e:
             raise SweepFolderError(str(e)) from None
 
-    def write_summary(self, summary: dict[str, Any]) -> Path:
-        """Store one finished run's summary (atomically) and return its path."""
+    def store_run(self, summary: dict[str, Any], traces: Path | None = None) -> Path:
+        """Store one finished run and return its summary's path: the trace files waiting in
+        ``traces`` (a folder of :func:`new_unstored_dir`; None without ``--traces``)
+        renamed into place, then the summary, written atomically, last: the run is stored
+        when its summary is."""
         folder = self.runs_dir / str(int(summary["seed"]))
         folder.mkdir(parents=True, exist_ok=True)
+        if traces is not None:
+            for name in TRACE_FILES:
+                os.replace(traces / name, folder / name)
+            traces.rmdir()
         path = folder / SUMMARY
         _write_atomic(path, json.dumps(summary, indent=2) + "\n")
         return path
@@ -237,6 +273,35 @@ class SweepFolder:
                 moved.append(aside)
             kept.append(KeptSummary(seed, moved[-1], problem, tuple(moved[:-1])))
         return kept
+
+    def clear_unstored(self) -> list[RemovedTraces]:
+        """Remove what runs that were never stored left in ``runs/``: every
+        ``.unstored-*`` folder, and with --traces the trace files of each seed that has no
+        summary (a run cut off between its traces and its summary, or the traces an older
+        snapfit's worker wrote in place); return the trace files removed, by seed. Called
+        by a resume after :meth:`keep_damaged` (which keeps a damaged summary's traces)."""
+        removed = []
+        done = self.summaries()
+        for seed in self.manifest.seeds:
+            folder = self.runs_dir / str(seed)
+            if not folder.is_dir():
+                continue
+            for left in folder.glob(f"{UNSTORED}*"):
+                shutil.rmtree(left, ignore_errors=True)
+            if not self.manifest.traces or seed in done or os.path.lexists(folder / SUMMARY):
+                continue
+            files = tuple(folder / n for n in TRACE_FILES if os.path.lexists(folder / n))
+            for path in files:
+                try:
+                    path.unlink()
+                except OSError as e:
+                    raise SweepFolderError(
+                        f"{path}: seed {seed}'s run was cut off before its summary was "
+                        f"stored, and this trace of it cannot be removed ({e.strerror}); no "
+                        "seed was run") from e
+            if files:
+                removed.append(RemovedTraces(seed, files))
+        return removed
 
     def damaged_kept(self) -> list[KeptSummary]:
         """Every damaged summary kept aside in this sweep's run folders (by this resume or

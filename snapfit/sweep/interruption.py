@@ -1,4 +1,4 @@
-"""Ctrl-C during a sweep's runs, taken between runs rather than in one.
+"""Ctrl-C (or SIGTERM) during a sweep's runs, taken between runs rather than in one.
 
 A KeyboardInterrupt raised wherever the main thread happens to be loses the runs in
 progress: their workers go on (they ignore SIGINT) and write their traces, but no summary
@@ -6,8 +6,10 @@ of theirs is stored, and the seeds the pool had queued start after the signal. S
 the runs go on, SIGINT only asks to stop: the pool starts no new run, the runs in
 progress finish (at most one episode's time) and their results are handed on as any
 other (the sweep stores their summaries), and only then is KeyboardInterrupt raised, at a
-point of the pool's choosing. A second SIGINT changes nothing (``timeout -s INT`` sends
-two: to the command and to its group).
+point of the pool's choosing. SIGTERM (``kill``, ``timeout``, a batch system ending the
+job) asks the same: its default, dying at once, lost the runs whose results were on their
+way. A second signal changes nothing (``timeout -s INT`` sends two: to the command and to
+its group).
 """
 
 from __future__ import annotations
@@ -15,25 +17,34 @@ from __future__ import annotations
 import signal
 import threading
 from types import FrameType, TracebackType
+from typing import Any
+
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""The signals that ask a sweep to stop."""
+
+_DEFAULTS: dict[int, Any] = {signal.SIGINT: signal.default_int_handler,
+                             signal.SIGTERM: signal.SIG_DFL}
+"""Each signal's handler as Python starts: only that one is replaced (an ignored SIGINT,
+as in a background job, or another handler stays as it is)."""
 
 
 class Interruption:
-    """Within ``with Interruption() as stop:``, SIGINT sets :attr:`requested` instead of
-    raising KeyboardInterrupt; :meth:`check` raises it then. Outside the main thread, or
-    where SIGINT is not Python's default (ignored, as in a background job, or another
-    handler), the handler is left as it is."""
+    """Within ``with Interruption() as stop:``, SIGINT and SIGTERM set :attr:`requested`
+    instead of ending the command; :meth:`check` raises KeyboardInterrupt then. Outside the
+    main thread, or for a signal whose handler is not Python's default (ignored, as SIGINT
+    in a background job, or another handler), the handler is left as it is."""
 
     def __init__(self) -> None:
         self._requested = threading.Event()
-        self._installed = False
+        self._installed: list[int] = []
 
     @property
     def requested(self) -> bool:
-        """Whether SIGINT came since the ``with`` began."""
+        """Whether SIGINT or SIGTERM came since the ``with`` began."""
         return self._requested.is_set()
 
     def check(self) -> None:
-        """Raise KeyboardInterrupt if SIGINT came (the runs in progress are done)."""
+        """Raise KeyboardInterrupt if a signal came (the runs in progress are done)."""
         if self.requested:
             raise KeyboardInterrupt
 
@@ -41,14 +52,15 @@ class Interruption:
         self._requested.set()
 
     def __enter__(self) -> Interruption:
-        if (threading.current_thread() is threading.main_thread()
-                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
-            signal.signal(signal.SIGINT, self._note)
-            self._installed = True
+        if threading.current_thread() is threading.main_thread():
+            for signum in SIGNALS:
+                if signal.getsignal(signum) is _DEFAULTS[signum]:
+                    signal.signal(signum, self._note)
+                    self._installed.append(signum)
         return self
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
-        if self._installed:
-            signal.signal(signal.SIGINT, signal.default_int_handler)
-            self._installed = False
+        for signum in self._installed:
+            signal.signal(signum, _DEFAULTS[signum])
+        self._installed = []

@@ -11,6 +11,7 @@ it runs (apart from the timing fields in :data:`TIMING_FIELDS`).
 from __future__ import annotations
 
 import functools
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ from dsl.load import load_with_warnings, syntax_of
 from runtime.run_options import RunOptions
 from snapfit.model_files import check_model_files
 from snapfit.runner import compile_for_scene, run_episode
+from snapfit.sweep.folder import new_unstored_dir
 from snapfit.sweep.vary import apply_vary, vary_of
 from solver.compile import CompiledTask
 
@@ -36,7 +38,8 @@ class SweepJob:
     relative robot files); ``vary``: ``(name, range text)`` overrides; ``params``:
     ``(name, value text)`` parameter overrides (``--param``); ``trace_dir``: the
     sweep's ``runs/`` folder when traces are kept (``--traces``), else None. Traces are
-    written by the worker, so with remote workers that folder must be on a shared disk.
+    written by the worker (into a folder of their own until the run is stored,
+    :func:`run_seed`), so with remote workers that folder must be on a shared disk.
     """
 
     source: str
@@ -74,17 +77,39 @@ def checked_compile(job: SweepJob) -> CompiledTask:
     return compiled
 
 
+UNSTORED_TRACES = "unstored_traces"
+"""The key of :func:`run_seed`'s result that names the folder holding the run's trace files
+(``--traces``) until the sweep stores the run (:func:`stored_parts`): never in a stored
+summary."""
+
+
 def run_seed(job: SweepJob, seed: int) -> dict[str, Any]:
-    """Run one seeded episode; return its summary (``summary.json``'s content)."""
+    """Run one seeded episode; return its summary (``summary.json``'s content), with
+    ``--traces`` also naming (:data:`UNSTORED_TRACES`) the folder of ``runs/<seed>/`` the
+    trace files were written into: the sweep's process moves them into place as it stores
+    the summary (:meth:`~snapfit.sweep.folder.SweepFolder.store_run`), so a run that is
+    never stored (cut off, abandoned) leaves no trace under a run's names."""
     t0 = time.perf_counter()
     report = run_episode(compiled_task(job), seed, RunOptions(), misclassify=job.misclassify,
                          replan=job.replan)
     summary = report.summary()
     if job.trace_dir is not None:
-        folder = Path(job.trace_dir) / str(seed)
-        folder.mkdir(parents=True, exist_ok=True)
+        folder = new_unstored_dir(Path(job.trace_dir), seed)
         report.result.trace.meta.update({"task": report.task.task, "source": job.file,
                                          "seed": seed})
-        report.result.trace.save(folder)
+        try:
+            report.result.trace.save(folder)
+        except BaseException:
+            shutil.rmtree(folder, ignore_errors=True)
+            raise
+        summary[UNSTORED_TRACES] = str(folder)
     summary["wall_s"] = round(time.perf_counter() - t0, 3)
     return summary
+
+
+def stored_parts(result: dict[str, Any]) -> tuple[dict[str, Any], Path | None]:
+    """A result of :func:`run_seed` as the sweep stores it: the summary, and the folder its
+    trace files wait in (None without ``--traces``)."""
+    summary = dict(result)
+    traces = summary.pop(UNSTORED_TRACES, None)
+    return summary, None if traces is None else Path(traces)

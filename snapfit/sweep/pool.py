@@ -41,8 +41,12 @@ def _start_worker() -> None:
     their own: one share each. Out of the caller's session they no longer get its
     hang-up, so on Linux each asks the kernel for SIGTERM when the parent dies
     (``PR_SET_PDEATHSIG``): a killed sweep leaves no worker behind. Ctrl-C never reached
-    them anyway (ignored above)."""
+    them anyway (ignored above). SIGTERM ends a worker, as Python's default: a forked
+    worker would else keep the handler the parent's
+    :class:`~snapfit.sweep.interruption.Interruption` put there, and neither that request
+    nor its parent's death would end it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     parent = os.getppid()
     with contextlib.suppress(OSError):  # already a session leader: nothing to do
         os.setsid()
@@ -108,8 +112,11 @@ class LocalPool:
                                  "runs finished so far are stored") from e
         finally:
             # Nothing is queued; an error or a consumer that stops leaves the runs in
-            # progress to end on their own (the workers end with the pool).
-            pool.shutdown(wait=False, cancel_futures=True)
+            # progress to end on their own (the workers end with the pool). With none in
+            # progress the idle workers are waited for here: left to the interpreter's exit,
+            # its hook could wake the pool's manager thread as that closed its pipe, and
+            # print a traceback ("handle is closed") after the command's last line.
+            pool.shutdown(wait=not running, cancel_futures=True)
 
     def __enter__(self) -> LocalPool:
         return self

@@ -29,7 +29,7 @@ from snapfit.sweep.cluster import DaskCluster
 from snapfit.sweep.figures import REPORT_FORMAT, REPORT_VERSION, figures
 from snapfit.sweep.folder import REPORT_JSON, REPORT_MD, SUMMARY, SweepFolder, SweepFolderError
 from snapfit.sweep.given_folder import check_given_sweep
-from snapfit.sweep.job import SweepJob, checked_compile
+from snapfit.sweep.job import SweepJob, checked_compile, stored_parts
 from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
@@ -189,6 +189,11 @@ class SweepSession:
             print(f"note: {opened.runs_dir / str(kept.seed) / SUMMARY} was damaged "
                   f"({kept.problem}): kept as {kept.path}{traces}; seed {kept.seed} runs "
                   "again", file=sys.stderr)
+        for removed in opened.clear_unstored():
+            names = " and ".join(p.name for p in removed.files)
+            print(f"note: {removed.files[0].parent} held {names} but no {SUMMARY} (the run "
+                  f"was cut off before it was stored): removed; seed {removed.seed} runs "
+                  "again", file=sys.stderr)
         return session
 
     def run(self, backend: LocalPool | DaskCluster, progress: bool = True) -> dict[str, Any]:
@@ -201,8 +206,9 @@ class SweepSession:
         workers = backend.workers  # at the start: a cluster may lose or gain workers
         t0 = time.perf_counter()
         try:
-            for summary in backend.results(self.job, missing):
-                self.folder.write_summary(summary)
+            for result in backend.results(self.job, missing):
+                summary, traces = stored_parts(result)
+                self.folder.store_run(summary, traces)
                 if bar is not None:
                     bar.add(summary)
         finally:

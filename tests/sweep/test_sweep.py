@@ -324,6 +324,27 @@ def test_ctrl_c_with_traces_starts_no_seed_and_leaves_no_trace_without_its_summa
                == ["summary.json", "trace.csv", "trace.json"] for s in range(4))
 
 
+def test_sigterm_stops_a_sweep_as_ctrl_c_does(tmp_path: Path) -> None:
+    """SIGTERM as ``timeout`` sends it (to the sweep, then to its group) once a run is
+    stored: as Ctrl-C, no seed starts after it, the runs in progress finish and are stored
+    with their traces, exit 130 with the line that says how to resume. (SIGTERM killed the
+    sweep where it was: the runs whose results were on their way were lost, and their
+    traces left with no summary.)"""
+    out = tmp_path / "out"
+    proc = _sweep_with_a_run_stored(out, "--seeds", "4", "--workers", "2", "--traces",
+                                    new_session=True, why="terminated")
+    os.kill(proc.pid, signal.SIGTERM)
+    os.killpg(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err, err
+    folder = only_folder(out)
+    runs = {int(p.name): sorted(f.name for f in p.iterdir()) for p in folder.glob("runs/*")}
+    assert all(files == ["summary.json", "trace.csv", "trace.json"] for files in runs.values()
+               ), runs
+    assert f"assembly-run: interrupted: {len(runs)} of 4 runs stored in {folder}" in err
+
+
 def test_a_scheduler_that_is_not_there_is_bad_input(tmp_path: Path,
                                                     capsys: pytest.CaptureFixture[str]) -> None:
     """--scheduler at an address where no scheduler listens: exit 2 within the connect
