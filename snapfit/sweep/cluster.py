@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 from snapfit.errors import UsageError
-from snapfit.sweep.interruption import Interruption
+from snapfit.sweep.interruption import Interruption, RunsAbandoned
 from snapfit.sweep.job import run_seed
 from snapfit.sweep.pool import SweepPoolError
 
@@ -77,7 +77,11 @@ class DaskCluster:
         ``.unstored-*`` folder, which a resume removes) if it is cancelled. On
         Ctrl-C (:class:`~snapfit.sweep.interruption.Interruption`) no new seed is
         submitted; every seed submitted (the runs in progress and the ones waiting at a
-        worker, which start anyway) finishes and is yielded, then KeyboardInterrupt."""
+        worker, which start anyway) finishes and is yielded, then KeyboardInterrupt. A
+        second Ctrl-C abandons them at once: every result already received is yielded, the
+        others are cancelled (a task running on a worker cannot be stopped: it runs to its
+        end, and its result is dropped), then
+        :class:`~snapfit.sweep.interruption.RunsAbandoned`, naming their seeds."""
         from distributed import as_completed
 
         todo = iter(seeds)
@@ -104,22 +108,31 @@ class DaskCluster:
                         return
                     submit(seed)
 
+            stored: set[Any] = set()
             try:
                 feed()
-                for future, result in running:
-                    seed = seed_of[future]
-                    if isinstance(result, BaseException):
-                        # as_completed gives a cancelled task's error as its result (an
-                        # error of the task itself it raises): run the seed again.
-                        cancels[seed] = cancels.get(seed, 0) + 1
-                        if cancels[seed] > MAX_CANCELS_PER_SEED:
-                            raise SweepPoolError(
-                                f"the cluster cancelled seed {seed} "
-                                f"{cancels[seed]} times ({result!r})")
-                        submit(seed)
-                        continue
-                    yield result
-                    feed()
+                while not running.is_empty():
+                    batch = running.next_batch(block=True)  # a second Ctrl-C raises here
+                    with stop.shielded():  # and waits while results are in hand
+                        for future, result in batch:
+                            seed = seed_of[future]
+                            if isinstance(result, BaseException):
+                                # as_completed gives a cancelled task's error as its result
+                                # (an error of the task itself it raises): run it again.
+                                cancels[seed] = cancels.get(seed, 0) + 1
+                                if cancels[seed] > MAX_CANCELS_PER_SEED:
+                                    raise SweepPoolError(
+                                        f"the cluster cancelled seed {seed} "
+                                        f"{cancels[seed]} times ({result!r})")
+                                submit(seed)
+                                continue
+                            stored.add(future)
+                            yield result
+                        feed()
+            except RunsAbandoned as e:
+                e.seeds = sorted({seed_of[f] for f in seed_of if f not in stored
+                                  and not f.cancelled()})
+                raise
             finally:
                 self._client.cancel(list(seed_of))
             stop.check()

@@ -3,7 +3,8 @@
 Exit codes: 0 only when every run succeeded AND every verdict agrees with the truth; 1
 otherwise (a failed run, a disagreeing verdict, a worker that died, a missing seed); 2 bad
 input (the task file, ``--vary``, options that do not go together); 130 interrupted (the
-runs finished so far are stored: ``--resume`` goes on).
+runs finished so far are stored, a second Ctrl-C abandons the runs in progress:
+``--resume`` goes on).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from dsl.params import parse_overrides
 from learn.sweep_manifest import Manifest, resume_command
 from snapfit.errors import EXIT_FAILED, EXIT_OK, PROG, UsageError, report_interrupted
 from snapfit.sweep.cluster import DaskCluster
+from snapfit.sweep.interruption import RunsAbandoned
 from snapfit.sweep.pool import LocalPool, SweepPoolError
 from snapfit.sweep.report_md import disagreements, exits_lines, headline, throughput
 from snapfit.sweep.session import SweepSession
@@ -142,10 +144,11 @@ def _run(args: argparse.Namespace, session: SweepSession,
     hint = f"go on with: {resume_command(root)}"
     try:
         report = session.run(backend)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         done = len(session.folder.summaries())
-        return report_interrupted(f"{done} of {len(session.folder.manifest.seeds)} runs "
-                                  f"stored in {root}; {hint}")
+        return report_interrupted(f"{_abandoned(e)}{done} of "
+                                  f"{len(session.folder.manifest.seeds)} runs stored in "
+                                  f"{root}; {hint}")
     except SweepPoolError as e:
         done = len(session.folder.summaries())
         print(f"{PROG}: error: {e}: {done} of {len(session.folder.manifest.seeds)} runs "
@@ -156,6 +159,17 @@ def _run(args: argparse.Namespace, session: SweepSession,
     else:
         _print_text(report)
     return _exit_code(report)
+
+
+def _abandoned(interrupt: KeyboardInterrupt) -> str:
+    """What a second Ctrl-C abandoned, as the interruption line says it first: ``the 2
+    runs in progress were abandoned (seeds 4, 5); `` (nothing after a first Ctrl-C alone)."""
+    if not isinstance(interrupt, RunsAbandoned) or not interrupt.seeds:
+        return ""
+    seeds = ", ".join(str(s) for s in interrupt.seeds)
+    if len(interrupt.seeds) == 1:
+        return f"the run in progress was abandoned (seed {seeds}); "
+    return f"the {len(interrupt.seeds)} runs in progress were abandoned (seeds {seeds}); "
 
 
 def _exit_code(report: dict[str, Any]) -> int:

@@ -18,7 +18,7 @@ from typing import Any
 
 from dsl.errors import SnapfitError
 from snapfit.local_workers import max_local_workers
-from snapfit.sweep.interruption import Interruption
+from snapfit.sweep.interruption import Interruption, RunsAbandoned
 from snapfit.sweep.job import run_seed
 
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
@@ -57,6 +57,18 @@ def _start_worker() -> None:
             os._exit(1)
 
 
+def _kill_workers(pool: ProcessPoolExecutor) -> None:
+    """End every worker process of ``pool`` at once (SIGKILL: a run cut off writes nothing
+    more, and its trace files, in their ``.unstored-*`` folder, are never a run's)."""
+    kill = getattr(pool, "kill_workers", None)  # Python 3.14; the processes before it
+    if kill is not None:
+        kill()
+        return
+    for process in list((pool._processes or {}).values()):
+        with contextlib.suppress(OSError, ValueError):  # gone already, or closed
+            process.kill()
+
+
 class LocalPool:
     """``workers`` processes on this machine (1: in this process, no pool at all), never
     more than there are seeds to run. ``workers``: 1 .. :func:`max_local_workers` (the
@@ -75,12 +87,21 @@ class LocalPool:
         ``assembly-run prepare`` passes its trials); yield the results as they finish.
 
         Ctrl-C (:class:`~snapfit.sweep.interruption.Interruption`): no new seed starts;
-        the runs in progress finish and are yielded; then KeyboardInterrupt."""
+        the runs in progress finish and are yielded; then KeyboardInterrupt. A second
+        Ctrl-C: the runs in progress are abandoned at once (their workers killed, or the
+        run in this process cut off) and
+        :class:`~snapfit.sweep.interruption.RunsAbandoned` raised, naming their seeds."""
         with Interruption() as stop:
             if self.workers <= 1 or len(seeds) <= 1:
                 for seed in seeds:
                     stop.check()
-                    yield work(job, seed)
+                    try:
+                        result = work(job, seed)
+                    except RunsAbandoned as e:
+                        e.seeds = [seed]
+                        raise
+                    with stop.shielded():
+                        yield result
             else:
                 yield from self._pooled(job, seeds, work, stop)
             stop.check()
@@ -95,28 +116,37 @@ class LocalPool:
         pool = ProcessPoolExecutor(max_workers=size, initializer=_start_worker)
         todo = iter(seeds)
         running: set[Future[dict[str, Any]]] = set()
+        seed_of: dict[Future[dict[str, Any]], int] = {}
         try:
             while True:
                 while len(running) < size and not stop.requested:
                     seed = next(todo, None)
                     if seed is None:
                         break
-                    running.add(pool.submit(work, job, seed))
+                    future = pool.submit(work, job, seed)
+                    seed_of[future] = seed
+                    running.add(future)
                 if not running:
                     return
                 finished, running = wait(running, return_when=FIRST_COMPLETED)
-                for fut in finished:
-                    yield fut.result()
+                with stop.shielded():  # every finished run is handed on, a second Ctrl-C or not
+                    for fut in finished:
+                        yield fut.result()
+        except RunsAbandoned as e:
+            e.seeds = sorted(seed_of[f] for f in running)
+            raise
         except BrokenProcessPool as e:  # from a result, or from a submit after it
             raise SweepPoolError("a worker process died (killed, or out of memory); the "
                                  "runs finished so far are stored") from e
         finally:
-            # Nothing is queued; an error or a consumer that stops leaves the runs in
-            # progress to end on their own (the workers end with the pool). With none in
-            # progress the idle workers are waited for here: left to the interpreter's exit,
-            # its hook could wake the pool's manager thread as that closed its pipe, and
-            # print a traceback ("handle is closed") after the command's last line.
-            pool.shutdown(wait=not running, cancel_futures=True)
+            # Nothing is queued. Runs still in progress (abandoned, an error, a consumer
+            # that stops) are of no use: nothing would store them, so their workers are
+            # killed, not left to run on. Then the pool is waited for here: left to the
+            # interpreter's exit, its hook could wake the pool's manager thread as that
+            # closed its pipe, and print a traceback after the command's last line.
+            if running:
+                _kill_workers(pool)
+            pool.shutdown(wait=True, cancel_futures=True)
 
     def __enter__(self) -> LocalPool:
         return self

@@ -25,6 +25,21 @@ def lying_task(folder: Path) -> Path:
     return path
 
 
+APPROACH_UNTIL = "until abs(error(y)) < 0.3 mm"
+
+
+def slow_task(folder: Path) -> Path:
+    """The e-stop task holding its approach for 110 s (its exit never true, its timeout
+    110 s): every run goes on for a long time, for a test that interrupts runs in progress."""
+    text = ESTOP_TASK.read_text(encoding="utf-8")
+    assert text.count(APPROACH_UNTIL) == 1 and text.count("timeout 4 s -> failed") >= 1
+    text = text.replace(APPROACH_UNTIL, "until abs(error(y)) < -1 mm")
+    text = text.replace("timeout 4 s -> failed", "timeout 110 s -> failed", 1)
+    path = beside_task_models(folder) / "slow.task"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
 def only_folder(parent: Path) -> Path:
     """The one sweep folder a command made under ``parent``."""
     found = [p for p in parent.iterdir() if p.is_dir()]

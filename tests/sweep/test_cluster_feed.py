@@ -10,7 +10,6 @@ now run again, and a seed cancelled again and again is a :class:`SweepPoolError`
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterator
 from typing import Any, ClassVar
 
 import distributed
@@ -25,6 +24,9 @@ class _Future:
     def __init__(self, seed: int, result: Any) -> None:
         self.seed, self.result = seed, result
 
+    def cancelled(self) -> bool:
+        return isinstance(self.result, distributed.client.FutureCancelledError)
+
 
 class _Client:
     """Runs ``work`` at submit; ``cancel_first[seed]`` times the task of ``seed`` comes back
@@ -33,6 +35,7 @@ class _Client:
     def __init__(self, threads: int, cancel_first: dict[int, int]) -> None:
         self.threads, self.cancel_first = threads, dict(cancel_first)
         self.submitted: list[int] = []
+        self.cancelled: list[int] = []
 
     def nthreads(self) -> dict[str, int]:
         return {f"w{i}": 1 for i in range(self.threads)}
@@ -45,7 +48,7 @@ class _Client:
         return _Future(seed, work(job, seed))
 
     def cancel(self, futures: list[Any]) -> None:
-        pass
+        self.cancelled = [f.seed for f in futures]
 
 
 class _AsCompleted:
@@ -63,10 +66,14 @@ class _AsCompleted:
     def count(self) -> int:
         return len(self.queue)
 
-    def __iter__(self) -> Iterator[tuple[_Future, Any]]:
-        while self.queue:
-            f = self.queue.popleft()
-            yield f, f.result
+    def is_empty(self) -> bool:
+        return not self.queue
+
+    def next_batch(self, block: bool) -> list[tuple[_Future, Any]]:
+        """The next finished future (one a call: the feed after each, as a real cluster's
+        results come)."""
+        f = self.queue.popleft()
+        return [(f, f.result)]
 
 
 def _cluster(monkeypatch: pytest.MonkeyPatch, client: _Client) -> DaskCluster:
@@ -102,3 +109,34 @@ def test_a_seed_cancelled_again_and_again_is_a_pool_error(
     with pytest.raises(SweepPoolError, match=f"cancelled seed 1 {MAX_CANCELS_PER_SEED + 1} "
                                              "times"):
         list(_cluster(monkeypatch, client).results("job", [0, 1, 2], _work))
+
+
+def test_a_second_ctrl_c_keeps_the_results_in_hand_and_abandons_the_rest(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A second Ctrl-C while the client waits (RunsAbandoned raised in the wait, as the
+    signal handler raises it) with one result received in the same batch as another: both
+    received results are yielded (a second Ctrl-C while they are handed on waits for them),
+    the exception names the seeds still in flight, and their tasks are cancelled."""
+    from snapfit.sweep.interruption import RunsAbandoned
+
+    client = _Client(threads=2, cancel_first={})
+    calls = 0
+
+    def next_batch(self: _AsCompleted, block: bool) -> list[tuple[_Future, Any]]:
+        nonlocal calls
+        calls += 1
+        if calls == 2:
+            raise RunsAbandoned
+        batch = [(f, f.result) for f in (self.queue.popleft(), self.queue.popleft())]
+        return batch
+
+    monkeypatch.setattr(_AsCompleted, "next_batch", next_batch)
+    got: list[int] = []
+    with pytest.raises(RunsAbandoned) as raised:
+        for row in _cluster(monkeypatch, client).results("job", list(range(9)), _work):
+            got.append(row["seed"])
+    assert got == [0, 1]
+    # Four seeds were in flight at first (two a thread); the two results fed two more, so
+    # seeds 2 to 5 were in flight when the second Ctrl-C came: all abandoned, all cancelled.
+    assert raised.value.seeds == [2, 3, 4, 5]
+    assert client.cancelled == [0, 1, 2, 3, 4, 5]
