@@ -34,7 +34,14 @@ from snapfit.sweep.plots import write_plots
 from snapfit.sweep.pool import LocalPool
 from snapfit.sweep.progress import Progress
 from snapfit.sweep.report_md import report_markdown
-from snapfit.sweep.vary import describe, parse_range, parse_vary, vary_of, vary_where
+from snapfit.sweep.vary import (
+    describe,
+    far_beyond_notes,
+    parse_range,
+    parse_vary,
+    vary_of,
+    vary_where,
+)
 from snapfit.tree_wiring import tree_options_note, tree_router
 from solver.errors import SolverError
 
@@ -139,7 +146,9 @@ class SweepSession:
         scene. Returns the manifest."""
         path = Path(file)
         task = dsl.load(path, dict(params))  # a bad file or --param fails here, once
-        parse_vary(vary, task)  # so does a bad --vary, listing the declared names
+        overrides = parse_vary(vary, task)  # so does a bad --vary, listing the names
+        for far in far_beyond_notes(overrides, task):
+            print(far, file=sys.stderr)
         tree_router(task, seed=0)  # and a tree without its observation model
         if (note := tree_options_note(task, misclassify, replan)) is not None:
             print(note, file=sys.stderr)

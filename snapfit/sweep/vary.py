@@ -6,6 +6,12 @@ own units and dimensions), and the override is applied by building a modified ta
 (``model_copy`` of the frozen model), never by editing a file. Only a declared uncertainty
 can be overridden, with a quantity of its declared dimension: a sweep must not silently vary
 something the task does not model.
+
+A range that reaches more than :data:`FAR_BEYOND` times as far from the declared range's
+centre as the declared range itself (``z_u=uniform(-50 mm, 50 mm)`` for a declared
+``uniform(-5 mm, 5 mm)``: a slip of a digit or a unit, more often than a study) is run as
+given, with a note on stderr first (:func:`far_beyond_notes`): a robustness study a little
+beyond the declared ranges (the README's: twice as far) gets none.
 """
 
 from __future__ import annotations
@@ -25,6 +31,13 @@ from snapfit.errors import UsageError
 
 _CALL = re.compile(r"^\s*(?P<kind>[A-Za-z_]+)\s*\((?P<args>.*)\)\s*$", re.DOTALL)
 _ARITY = {"uniform": ("low", "high"), "normal": ("mean", "std")}
+
+FAR_BEYOND = 5.0
+"""An override reaching more than this many times the declared range's reach (both from
+the declared centre) gets a note (module docstring)."""
+
+NORMAL_REACH_STDS = 3.0
+"""How far a normal distribution reaches, in standard deviations, for that comparison."""
 
 
 class VaryError(UsageError):
@@ -128,6 +141,41 @@ def apply_vary(task: Task, overrides: dict[str, Distribution]) -> Task:
     uncertainties = {k: overrides.get(k, d) for k, d in scene.uncertainties.items()}
     return task.model_copy(update={
         "scene": scene.model_copy(update={"uncertainties": uncertainties})})
+
+
+def _centre_si(dist: Distribution) -> float:
+    """The middle of a distribution's values (SI): the mean, the middle of the interval."""
+    if dist.kind == "uniform":
+        return 0.5 * (dist.params_si[0] + dist.params_si[1])
+    return dist.params_si[0]
+
+
+def _reach_si(dist: Distribution, centre_si: float) -> float:
+    """How far from ``centre_si`` a distribution's values go (SI): a uniform's farther end,
+    a normal's mean and :data:`NORMAL_REACH_STDS` standard deviations, a fixed value."""
+    if dist.kind == "uniform":
+        return max(abs(dist.params_si[0] - centre_si), abs(dist.params_si[1] - centre_si))
+    if dist.kind == "normal":
+        return abs(dist.params_si[0] - centre_si) + NORMAL_REACH_STDS * dist.params_si[1]
+    return abs(dist.params_si[0] - centre_si)
+
+
+def far_beyond_notes(overrides: dict[str, Distribution], task: Task) -> list[str]:
+    """A note for each override that reaches more than :data:`FAR_BEYOND` times as far
+    from its declared range's centre as the declared range (none where the declared one is
+    a fixed value: it reaches nowhere, so any study is beyond it)."""
+    notes = []
+    for name, dist in overrides.items():
+        declared = task.scene.uncertainties[name]
+        centre = _centre_si(declared)
+        reach, limit = _reach_si(dist, centre), _reach_si(declared, centre)
+        if limit > 0.0 and reach > FAR_BEYOND * limit:
+            notes.append(
+                f"note: --vary {name}: {describe(dist)} reaches "
+                f"{format_quantity(reach, dist.dims)} from the declared range's centre, "
+                f"{reach / limit:.0f} times as far as the declared {describe(declared)}; "
+                "it runs as given (if that was not meant, check the unit and the digits)")
+    return notes
 
 
 def describe(dist: Distribution) -> str:

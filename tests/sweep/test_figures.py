@@ -6,11 +6,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 import dsl
 from snapfit.sweep.figures import figures
 from snapfit.sweep.plots import PLOTS, write_plots
 from snapfit.sweep.report_md import exits_lines, report_markdown
-from snapfit.sweep.vary import apply_vary, describe, parse_vary
+from snapfit.sweep.vary import apply_vary, describe, far_beyond_notes, parse_vary
 from tests.sweep.helpers import ESTOP_TASK
 
 
@@ -174,3 +176,25 @@ def test_figures_of_a_tree_give_the_mean_number_of_elements() -> None:
             for s, n in ((0, 3), (1, 1), (2, 2))]
     assert figures(runs)["tree_elements_mean"] == 2.0
     assert "tree_elements_mean" not in figures(SUMMARIES)
+
+
+@pytest.mark.parametrize(("vary", "noted"), [
+    # The README's robustness and estimator studies: twice the declared reach, no note.
+    (["box_x=uniform(-5 mm, 5 mm)", "box_yaw=uniform(-4 deg, 4 deg)",
+      "z_u=uniform(-10 mm, 10 mm)"], []),
+    (["z_u=normal(0 mm, 8 mm)"], []),  # 24 mm, 4.8x the declared 5 mm
+    (["z_u=uniform(-50 mm, 50 mm)"], ["z_u"]),  # 10x: a digit off
+    (["z_u=normal(0 mm, 9 mm)", "box_x=3 cm"], ["z_u", "box_x"]),  # 27 mm; 30 mm, 10x
+])
+def test_a_range_far_beyond_the_declared_one_gets_a_note(vary: list[str],
+                                                         noted: list[str]) -> None:
+    """far_beyond_notes: a note for each override reaching more than FAR_BEYOND times the
+    declared range's reach from its centre, naming the override and the declared range."""
+    task = dsl.load(ESTOP_TASK)
+    notes = far_beyond_notes(parse_vary(vary, task), task)
+    assert [n.split(":")[1].split()[-1] for n in notes] == noted
+    if "z_u" in noted and vary == ["z_u=uniform(-50 mm, 50 mm)"]:
+        assert notes == ["note: --vary z_u: uniform(-50 mm, 50 mm) reaches 50 mm from the "
+                         "declared range's centre, 10 times as far as the declared "
+                         "uniform(-5 mm, 5 mm); it runs as given (if that was not meant, "
+                         "check the unit and the digits)"]
