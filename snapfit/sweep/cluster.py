@@ -85,7 +85,9 @@ class DaskCluster:
         from distributed import as_completed
 
         todo = iter(seeds)
-        running = as_completed(with_results=True)
+        # Errors handled below, the same for every result of a batch: as_completed raises
+        # only for the first of one (next_batch takes the others off its queue as they are).
+        running = as_completed(with_results=True, raise_errors=False)
         seed_of: dict[Any, int] = {}
         cancels: dict[int, int] = {}
         with Interruption() as stop:
@@ -116,9 +118,12 @@ class DaskCluster:
                     with stop.shielded():  # and waits while results are in hand
                         for future, result in batch:
                             seed = seed_of[future]
+                            if future.status == "error":  # the task raised: as before
+                                _, error, traceback = result
+                                raise error.with_traceback(traceback)
                             if isinstance(result, BaseException):
-                                # as_completed gives a cancelled task's error as its result
-                                # (an error of the task itself it raises): run it again.
+                                # as_completed gives a cancelled task's CancelledError as
+                                # its result: run the seed again.
                                 cancels[seed] = cancels.get(seed, 0) + 1
                                 if cancels[seed] > MAX_CANCELS_PER_SEED:
                                     raise SweepPoolError(

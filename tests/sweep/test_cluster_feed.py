@@ -21,8 +21,9 @@ from snapfit.sweep.pool import SweepPoolError
 
 
 class _Future:
-    def __init__(self, seed: int, result: Any) -> None:
+    def __init__(self, seed: int, result: Any, status: str = "finished") -> None:
         self.seed, self.result = seed, result
+        self.status = "cancelled" if self.cancelled() else status
 
     def cancelled(self) -> bool:
         return isinstance(self.result, distributed.client.FutureCancelledError)
@@ -32,8 +33,9 @@ class _Client:
     """Runs ``work`` at submit; ``cancel_first[seed]`` times the task of ``seed`` comes back
     cancelled instead."""
 
-    def __init__(self, threads: int, cancel_first: dict[int, int]) -> None:
-        self.threads, self.cancel_first = threads, dict(cancel_first)
+    def __init__(self, threads: int, cancel_first: dict[int, int],
+                 raises: frozenset[int] = frozenset()) -> None:
+        self.threads, self.cancel_first, self.raises = threads, dict(cancel_first), raises
         self.submitted: list[int] = []
         self.cancelled: list[int] = []
 
@@ -45,6 +47,9 @@ class _Client:
         if self.cancel_first.get(seed, 0) > 0:
             self.cancel_first[seed] -= 1
             return _Future(seed, distributed.client.FutureCancelledError(str(seed), "lost"))
+        if seed in self.raises:  # as distributed gives a task's error: (type, error, tb)
+            error = ValueError(f"seed {seed} raised")
+            return _Future(seed, (ValueError, error, None), status="error")
         return _Future(seed, work(job, seed))
 
     def cancel(self, futures: list[Any]) -> None:
@@ -56,7 +61,8 @@ class _AsCompleted:
 
     in_flight_seen: ClassVar[list[int]] = []
 
-    def __init__(self, with_results: bool) -> None:
+    def __init__(self, with_results: bool, raise_errors: bool = True) -> None:
+        assert with_results and not raise_errors  # the errors are the caller's to handle
         self.queue: deque[_Future] = deque()
 
     def add(self, future: _Future) -> None:
@@ -140,3 +146,22 @@ def test_a_second_ctrl_c_keeps_the_results_in_hand_and_abandons_the_rest(
     # seeds 2 to 5 were in flight when the second Ctrl-C came: all abandoned, all cancelled.
     assert raised.value.seeds == [2, 3, 4, 5]
     assert client.cancelled == [0, 1, 2, 3, 4, 5]
+
+
+def test_a_task_that_raised_is_raised_wherever_it_is_in_a_batch(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A task whose run raised (an error of the program, not of the cluster) ends the
+    sweep with that error, also when it is not the first result of a batch (as_completed
+    raises for the first alone), not yielded as a summary nor run again as a cancelled one."""
+    client = _Client(threads=2, cancel_first={}, raises=frozenset({1}))
+
+    def next_batch(self: _AsCompleted, block: bool) -> list[tuple[_Future, Any]]:
+        return [(f, f.result) for f in (self.queue.popleft(), self.queue.popleft())]
+
+    monkeypatch.setattr(_AsCompleted, "next_batch", next_batch)
+    got: list[int] = []
+    with pytest.raises(ValueError, match="seed 1 raised"):
+        for row in _cluster(monkeypatch, client).results("job", list(range(6)), _work):
+            got.append(row["seed"])
+    assert got == [0]
+    assert client.submitted.count(1) == 1
