@@ -35,7 +35,7 @@ from snapfit.errors import (
     write_traceback,
 )
 from snapfit.learn_command import add_learn_parser
-from snapfit.outdir import OutputExistsError, OutputPathError, refuse_existing
+from snapfit.outdir import RUN_OUT, OutputExistsError, OutputPathError, refuse_existing
 from snapfit.report import check_text
 from snapfit.subcommand import (
     TASK_FILE_HELP,
@@ -52,7 +52,7 @@ from snapfit.subcommand import (
 from snapfit.watcher import Watcher
 from solver.errors import SolverError
 
-DEFAULT_OUT = Path("runs")
+DEFAULT_OUT = Path(RUN_OUT)
 
 
 def _load(path: str) -> tuple[dsl.Task, list[dsl.Diagnostic]]:

@@ -10,6 +10,9 @@ from pathlib import Path
 
 from snapfit.errors import UsageError
 
+RUN_OUT = "runs"
+"""The folder ``assembly-run run`` makes its run folders in without ``--out``."""
+
 
 class OutDirError(UsageError):
     """``--out`` cannot hold run folders (it is a file, or cannot be created)."""

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import shlex
 import shutil
 import sys
 from collections.abc import Callable, Mapping
@@ -27,12 +28,44 @@ from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
 from snapfit.errors import InternalError, UsageError, report_interrupted
 from snapfit.model_notes import provenance_notes
-from snapfit.outdir import check_out_parent
+from snapfit.outdir import RUN_OUT, check_out_parent
 from snapfit.report import timeline_text
 from snapfit.runner import compile_for_scene, run_episode, run_folder, write_outputs
 from snapfit.tree_wiring import tree_options_note, tree_router
 from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
+from solver.compile import CompiledTask
+
+
+def go_on_command(file: str, snapshot: Path, params: Mapping[str, str] | None,
+                  out: str) -> str:
+    """The command that resumes a run from its ``snapshot`` as it was run: the same task
+    file, ``--param`` overrides and ``--out`` (shell-quoted)."""
+    words = ["assembly-run", "run", file, "--from", str(snapshot)]
+    for name, value in (params or {}).items():
+        words += ["--param", f"{name}={value}"]
+    if out != RUN_OUT:
+        words += ["--out", out]
+    return shlex.join(words)
+
+
+def _first_after(compiled: CompiledTask, name: str) -> str:
+    """The working states a transition of state ``name`` leads to, as a message lists
+    them (``y_search``; ``a or b``), or ``none`` when every exit is a final state."""
+    states = compiled.states
+    st = next(s for s in states if s.name == name)
+    targets = [i for _, i in st.transitions]
+    if st.timeout_target is not None:
+        targets.append(st.timeout_target)
+    names = list(dict.fromkeys(states[i].name for i in targets if states[i].final is None))
+    return " or ".join(f"'{n}'" for n in names) if names else "none"
+
+
+def _params_words(params: Mapping[str, str]) -> str:
+    """``--param a=1 mm --param b=2 N``, or ``no --param``."""
+    if not params:
+        return "no --param"
+    return " ".join(f"--param {shlex.quote(f'{n}={v}')}" for n, v in params.items())
 
 
 def _drop_unfinished(folder: Path, what: str) -> int:
@@ -108,6 +141,12 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         raise TaskFileError([Diagnostic(f"--until: unknown state '{until}'"
                                         f"{did_you_mean(until, names)}; states are "
                                         f"{', '.join(names)}")])
+    if until is not None and from_snapshot is None and until == task.initial:
+        # A pause is taken on entering a state by a transition; the run starts in this one.
+        raise TaskFileError([Diagnostic(
+            f"--until {until}: '{until}' is the initial state, where the run starts, so "
+            f"there is nothing to pause before; name a later state (the first after it: "
+            f"{_first_after(compiled, until)})")])
     finals = [st.name for st in compiled.states if st.final is not None]
     if until in finals:
         # A pause is taken on entering a state; a final one ends the run instead.
@@ -133,6 +172,10 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
             raise TaskFileError([Diagnostic(
                 f"--until {until}: the snapshot resumes in '{until}' itself, and a pause is "
                 f"taken on entering a state; name a state after it")])
+        if dict(params or {}) != shot.params:
+            print(f"note: the snapshot's run had {_params_words(shot.params)}, this one "
+                  f"has {_params_words(dict(params or {}))}; resuming in '{shot.state}' "
+                  "with this run's values", file=sys.stderr)
         seed = shot.seed
         robot_state = shot.robot
         options.resume = shot.resume()
@@ -174,10 +217,14 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         shot_path = None
         if report.robot_state is not None:
             shot_path = snap.save(snap.take(report.result, task, path, seed,
-                                            report.robot_state), folder / "snapshot.json")
+                                            report.robot_state, params),
+                                  folder / "snapshot.json")
     except KeyboardInterrupt:
         return _drop_unfinished(folder, f"the outputs of the run of {file}, seed {seed}, "
                                         "were not all written")
+    except Exception as e:  # the traceback into the run folder, as for the run itself
+        raise InternalError(f"the outputs of the run of {file}, seed {seed}, could not be "
+                            f"written: {e}", folder) from e
     if as_json:
         summary = report.summary()
         summary["out_dir"] = str(folder)
@@ -189,8 +236,8 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         print(timeline_text(report))
         print(f"wrote {folder}/ ({', '.join(p.name for p in report.files)})")
         if shot_path is not None:
-            print(f"snapshot: {shot_path}  (go on with: assembly-run run {file} "
-                  f"--from {shot_path})")
+            print(f"snapshot: {shot_path}  (go on with: "
+                  f"{go_on_command(file, shot_path, params, out)})")
         if isinstance(watch, VideoRecorder):
             print(f"video: {watch.path} ({watch.frames} frames at {watch.fps:g} per simulated "
                   f"second, camera {watch.camera}, rendered with {watch.backend})")

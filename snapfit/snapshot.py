@@ -2,16 +2,18 @@
 
 A snapshot is JSON data (never pickle): the run's seed (so the resumed episode samples the
 same truth), the state that was entered, the visits before it and the peaks so far, the
-robot's full simulator state (``MujocoRobot.save_state``), and the hash of the task file it
-was taken with. The task file may change between the two runs: that is the point (add the
-next state, try only that), so a changed file is reported, not refused; a snapshot whose
-state the task no longer has is refused.
+robot's full simulator state (``MujocoRobot.save_state``), the hash of the task file it
+was taken with and the ``--param`` overrides it ran with. The task file may change between
+the two runs: that is the point (add the next state, try only that), so a changed file, or
+other ``--param`` overrides, are reported, not refused; a snapshot whose state the task no
+longer has is refused.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -50,6 +52,9 @@ class Snapshot:
     peak_raw_torque_nm: float = 0.0
     source_file: str = ""
     """The task file it was taken with, absolute ("" in older snapshots)."""
+    params: dict[str, str] = field(default_factory=dict)
+    """The ``--param`` overrides the paused run was given, name -> value as typed (none in
+    older snapshots)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -62,6 +67,7 @@ class Snapshot:
             "peak_raw_force_n": self.peak_raw_force_n,
             "peak_raw_torque_nm": self.peak_raw_torque_nm,
             "source_file": self.source_file,
+            "params": dict(self.params),
         }
 
     def resume(self) -> Resume:
@@ -72,8 +78,9 @@ class Snapshot:
 
 
 def take(result: RunResult, task: Task, source: Path, seed: int,
-         robot_state: dict[str, Any]) -> Snapshot:
-    """The snapshot of a run that paused on entering a state."""
+         robot_state: dict[str, Any], params: Mapping[str, str] | None = None) -> Snapshot:
+    """The snapshot of a run that paused on entering a state (``params``: its ``--param``
+    overrides)."""
     paused = result.states[-1]
     return Snapshot(task=task.task, source_sha256=file_sha256(source), seed=seed,
                     state=paused.name, time_s=paused.t_start_s, visits=result.states[:-1],
@@ -81,7 +88,7 @@ def take(result: RunResult, task: Task, source: Path, seed: int,
                     robot=robot_state, estimates=dict(result.estimates),
                     peak_raw_force_n=result.peak_raw_force_n,
                     peak_raw_torque_nm=result.peak_raw_torque_nm,
-                    source_file=str(source.absolute()))
+                    source_file=str(source.absolute()), params=dict(params or {}))
 
 
 def save(snapshot: Snapshot, path: Path) -> Path:
@@ -123,6 +130,10 @@ def load(path: Path, task: Task) -> Snapshot:
             raise TypeError("estimates is not a JSON object")
         estimates = {str(n): (float(e["value_m"]), float(e["std_m"]))
                      for n, e in raw_estimates.items()}
+        raw_params = data.get("params", {})
+        if not isinstance(raw_params, dict) or not all(
+                isinstance(v, str) for v in raw_params.values()):
+            raise TypeError("params is not a JSON object of strings")
         if seed < 0 or not isinstance(data["robot"], dict):
             raise ValueError("bad seed or robot state")
         return Snapshot(task=data["task"], source_sha256=str(data["source_sha256"]), seed=seed,
@@ -133,7 +144,8 @@ def load(path: Path, task: Task) -> Snapshot:
                         # Snapshots from before the raw peaks were kept have none.
                         peak_raw_force_n=float(data.get("peak_raw_force_n", 0.0)),
                         peak_raw_torque_nm=float(data.get("peak_raw_torque_nm", 0.0)),
-                        source_file=str(data.get("source_file", "")))
+                        source_file=str(data.get("source_file", "")),
+                        params={str(n): v for n, v in raw_params.items()})
     except (KeyError, TypeError, ValueError) as e:
         raise _bad(path, f"snapshot {path} is damaged ({type(e).__name__}: {e}); take a new "
                    "one with --until") from e
