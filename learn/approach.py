@@ -54,6 +54,7 @@ from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_fr
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, SweepTask, extract_contacts
 from learn.errors import ApproachModelError
+from learn.provenance import record_problem, task_sha256
 
 FORMAT = "snapfit-approach-model"
 VERSION = 1
@@ -231,7 +232,7 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     model = {
         "format": FORMAT, "version": VERSION,
         "task": task.task, "task_file": ran.text.file,
-        "task_sha256": ran.sha256,
+        "task_sha256": ran.sha256, "task_model_sha256": task_sha256(task),
         "sweep": os.path.abspath(root), "seeds": seeds,  # found again from any folder
         "params": ran.params,  # the runs' --param overrides, which the fit used
         "settings": {"searches": [c.search.state for c in contacts], "k_sigma": k_sigma,
@@ -243,8 +244,8 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
     return ApproachFit(model, ran, skipped, tuple(sorted(set(ran.seeds) - set(seeds))))
 
 
-MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "sweep", "seeds",
-              "params", "settings", "profiles")
+MODEL_KEYS = ("format", "version", "task", "task_file", "task_sha256", "task_model_sha256",
+              "sweep", "seeds", "params", "settings", "profiles")
 """The keys of a model file, as :func:`learn_approach` writes them; no other is read
 (``params``, the training sweep's ``--param`` overrides, is absent in older models: none)."""
 SETTINGS_KEYS = ("searches", "k_sigma", "speed_factor", "effective_mass_kg", "max_force_n",
@@ -277,7 +278,8 @@ def load_model(path: Path | str) -> dict[str, Any]:
         raise ApproachModelError(path, "params: must be an object of name: value text (the "
                                  "training sweep's --param overrides; {} for none)")
     problem = (first_unknown_key(model, MODEL_KEYS, "", "an approach model")
-               or first_unknown_key(settings, SETTINGS_KEYS, "settings", "the settings"))
+               or first_unknown_key(settings, SETTINGS_KEYS, "settings", "the settings")
+               or record_problem(model, ""))
     if problem is not None:
         raise ApproachModelError(path, problem)
     return model

@@ -14,11 +14,12 @@ from typing import Any
 
 import numpy as np
 
+from dsl.errors import SnapfitError
 from dsl.name_suggestions import did_you_mean, listing
 from dsl.sampling import periods_words, spacing_words, whole_periods
 from learn.chi2 import threshold_for
 from learn.errors import ModelError
-from learn.provenance import Difference, LearnedOn
+from learn.provenance import Difference, LearnedOn, task_sha256
 from learn.snap_model import (
     COV_KINDS,
     FloatArray,
@@ -27,7 +28,7 @@ from learn.snap_model import (
     default_offset_weights,
     remove_offset,
 )
-from learn.sweep_manifest import Manifest
+from learn.sweep_manifest import MANIFEST, Manifest
 from learn.traces import RunTrace, SweepRuns, load_sweep, read_sweep
 
 DETECTION_SPAN_S = 0.05
@@ -128,11 +129,26 @@ def learn_from_runs(sweep: SweepRuns, cov: str = "diag", p: float = 0.99,
     if len(picked) < 2:
         raise ModelError(str(sweep.folder), f"{len(picked)} run(s) with a true snap; need 2")
     manifest = sweep.manifest
-    provenance = {"sweep": sweep.folder.name, "seeds": [s for s, _ in picked],
-                  "snaps": len(picked), "label": "simulator ground-truth snap_time_s",
-                  "task": manifest.task, "task_file": manifest.task_file,
-                  "task_sha256": manifest.source_sha256}
+    provenance: dict[str, Any] = {
+        "sweep": sweep.folder.name, "seeds": [s for s, _ in picked], "snaps": len(picked),
+        "label": "simulator ground-truth snap_time_s", "task": manifest.task,
+        "task_file": manifest.task_file, "task_sha256": manifest.source_sha256}
+    read = _task_as_read(sweep)
+    if read is not None:
+        provenance["task_model_sha256"] = read
     return fit(np.array([w for _, w in picked]), lay, cov, p, provenance)
+
+
+def _task_as_read(sweep: SweepRuns) -> str | None:
+    """The sha256 of the sweep's task as read (:func:`learn.provenance.task_sha256`, with
+    its ``--param`` overrides); None if its text no longer reads as a task (the model
+    then records its text's sha256 alone)."""
+    manifest = sweep.manifest
+    try:
+        task = manifest.task_text(sweep.folder / MANIFEST).load(dict(manifest.params))[0]
+    except SnapfitError:
+        return None
+    return task_sha256(task)
 
 
 def statistic(model: SnapModel, run: RunTrace, ticks: range) -> FloatArray:

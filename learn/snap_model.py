@@ -24,6 +24,7 @@ from dsl.name_suggestions import first_unknown_key
 from dsl.versioned import VersionedFileError, check_versioned
 from learn.chi2 import detection_probability, threshold_agrees
 from learn.errors import ModelError
+from learn.provenance import record_problem
 
 SNAP_MODEL_FORMAT = "snapfit-snap-model"
 SNAP_MODEL_VERSION = 1
@@ -33,11 +34,12 @@ MODEL_KEYS = ("format", "version", "window", "cov", "mu", "sigma", "p", "c", "c_
 """The keys of a model file, as :meth:`SnapModel.to_json` writes them; no other is read."""
 WINDOW_KEYS = ("channels", "samples", "spacing_s", "snap_index", "offset_weights")
 """The keys of its ``window``."""
-PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label", "task", "task_file", "task_sha256")
+PROVENANCE_KEYS = ("sweep", "seeds", "snaps", "label", "task", "task_file", "task_sha256",
+                   "task_model_sha256")
 """The keys of its ``provenance`` (what it was learned from; each may be absent: ``task``,
-the name of the task the sweep ran, ``task_file``, the file it read it from, and
-``task_sha256``, the sha256 of its text, are absent in older models: :mod:`learn.provenance`
-compares them with a task's)."""
+the name of the task the sweep ran, ``task_file``, the file it read it from,
+``task_sha256``, the sha256 of its text, and ``task_model_sha256``, of the task as read, are
+absent in older models: :mod:`learn.provenance` compares them with a task's)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -228,23 +230,11 @@ def _refuse_unknown_key(data: dict[str, Any], keys: tuple[str, ...], where: str,
 
 
 def _check_task(provenance: dict[str, Any]) -> None:
-    """``provenance.task`` a name, ``provenance.task_file`` a path, ``provenance.task_sha256``
-    64 hexadecimal digits (if there: ``learn snap --evaluate``, ``check`` and ``run``
-    compare them with the task of the sweep or of the file, :mod:`learn.provenance`)."""
-    task = provenance.get("task", "")
-    if not isinstance(task, str) or ("task" in provenance and not task):
-        raise _Refused(f"provenance.task: {json.dumps(task)[:40]} is not a task's name (the "
-                       "task the model was learned on, as its sweep.json names it)")
-    file = provenance.get("task_file", "")
-    if not isinstance(file, str) or ("task_file" in provenance and not file):
-        raise _Refused(f"provenance.task_file: {json.dumps(file)[:40]} is not a path (of the "
-                       "task file the model's sweep read, as its sweep.json names it)")
-    digest = provenance.get("task_sha256", "0" * 64)
-    if not (isinstance(digest, str) and len(digest) == 64
-            and all(ch in "0123456789abcdef" for ch in digest)):
-        raise _Refused(f"provenance.task_sha256: {json.dumps(digest)[:40]} is not a sha256 "
-                       "(64 hexadecimal digits, lower case: of the text of the task the "
-                       "model was learned on)")
+    """The task the model was learned on, as far as its provenance records it
+    (:func:`learn.provenance.record_problem`)."""
+    problem = record_problem(provenance, "provenance.")
+    if problem is not None:
+        raise _Refused(problem)
 
 
 def _check_threshold(p: float, c: float, n: int) -> None:

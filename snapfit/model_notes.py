@@ -8,7 +8,9 @@ shipped ``tasks/estop_button_fast.task`` uses profiles learned on its twin witho
 may keep its snap model. So this is no refusal and no warning (``check --strict`` passes):
 a note, at the model's path in the task file, naming the model, the task it was learned on
 and this one, and what has to hold for the model to fit. Another text that reads as the
-same task (its twin in the other syntax, other comments: :func:`_reads_as_this`) gets none.
+same task (its twin in the other syntax, other comments: the model's record of the task as
+read, :func:`learn.provenance.task_sha256`, or for an older model :func:`_reads_as_this`)
+gets none, from any folder or checkout.
 ``check``, ``explain`` and ``run`` print them. A model that records no task (an older one,
 such as the shipped ``tasks/models/snap.json``) gets none: there is nothing to compare, and
 a note on every run of such a model would say nothing the operator can act on.
@@ -22,12 +24,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import dsl
+from dsl.bounded_files import RefusedFileError, read_file
 from dsl.builder.caller import source_line
 from dsl.errors import Diagnostic, SnapfitError, SourcePos
+from dsl.limits import MAX_FILE_BYTES
 from dsl.model import Task
 from learn.approach import load_model
 from learn.errors import ModelError
-from learn.provenance import Difference, LearnedOn, text_sha256
+from learn.provenance import Difference, LearnedOn, task_sha256, text_sha256
 from learn.snap_model import SnapModel
 from runtime.profiles import ProfileRef, profile_refs
 from runtime.snap_models import model_path, model_refs
@@ -36,41 +40,54 @@ SEVERITY = "note"
 """The severity the notes are rendered with (``file:line:col: note: ...``)."""
 
 
+def _text(path: Path | str) -> str | None:
+    """The text of the task file ``path``, read within bounds (never a pipe or a device:
+    :func:`dsl.bounded_files.read_file`); None if it cannot be read."""
+    try:
+        return read_file(path, "a task file", MAX_FILE_BYTES, "a task file").decode("utf-8")
+    except (RefusedFileError, UnicodeDecodeError):
+        return None
+
+
 def task_text_sha256(task: Task) -> str | None:
     """The sha256 of the text of the file ``task`` was read from, as a model records it
     (:func:`learn.provenance.text_sha256`); None for a task without a file, or one that
     can no longer be read."""
     if task.pos is None or not task.pos.file:
         return None
-    try:
-        return text_sha256(Path(task.pos.file).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError):
-        return None
+    text = _text(task.pos.file)
+    return None if text is None else text_sha256(text)
 
 
 def _reads_as_this(learned: LearnedOn, task: Task) -> bool:
-    """Whether the file the model was learned on is still the text it was learned on and
-    reads as ``task``'s file (both read without ``--param`` overrides; compared as loaded
-    tasks, so comments, layout and the syntax do not count): the task's twin in the other
-    syntax, or its copy with other comments, is the task the model was learned on."""
+    """For a model that records no digest of its task as read (older ones): whether the
+    file the model was learned on is still the text it was learned on and reads as
+    ``task``'s file (both read without ``--param`` overrides; compared as loaded tasks, so
+    comments, layout and the syntax do not count). A relative ``task_file`` is taken from
+    the working folder, as it was recorded: found from elsewhere, the task is not known to
+    be this one (a note follows, which a model recording the digest never needs)."""
     if learned.file is None or task.pos is None or not task.pos.file:
         return False
+    text = _text(learned.file)
+    if text is None or text_sha256(text) != learned.sha256:
+        return False  # gone, unreadable, or edited since: its text is not the record
     try:
-        there = Path(learned.file)
-        if text_sha256(there.read_text(encoding="utf-8")) != learned.sha256:
-            return False  # edited since the model was learned: its text is not the record
-        return dsl.load(there) == dsl.load(Path(task.pos.file))
-    except (OSError, UnicodeDecodeError, SnapfitError):
-        return False  # gone, unreadable, or no longer a task: not known to be this one
+        return dsl.load(learned.file) == dsl.load(Path(task.pos.file))
+    except SnapfitError:
+        return False  # no longer a task: not known to be this one
 
 
 def _difference(learned: LearnedOn | None, task: Task, sha256: str | None
                 ) -> Difference | None:
     """How ``task`` (its text's ``sha256``) differs from the task ``learned`` records, where
     it is worth a note: not for a model that records none, nor for another text that
-    reads as the same task."""
-    how = learned.difference(task.task, sha256) if learned is not None else None
-    if how is Difference.OTHER_TEXT and learned is not None and _reads_as_this(learned, task):
+    reads as the same task (by the recorded digest of the task as read, or for an older
+    model by reading the file it was learned on again)."""
+    if learned is None:
+        return None
+    how = learned.difference(task.task, sha256, task_sha256(task))
+    if (how is Difference.OTHER_TEXT and learned.model_sha256 is None
+            and _reads_as_this(learned, task)):
         return None
     return how
 

@@ -157,3 +157,47 @@ def test_an_approach_model_of_this_text_or_of_no_recorded_task_gets_no_note(
     older = _fast(tmp_path / "older", task=None, task_file=None, task_sha256=None)
     _, err = _check(older, capsys)
     assert "note" not in err
+
+
+def test_a_model_recording_the_task_as_read_needs_no_file_to_know_its_twin(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A model recording ``task_model_sha256`` (the task as read, learn/provenance.py) of the
+    .task file, whose ``task_file`` is gone (learned in another checkout): the .yaml twin,
+    checked from another folder, reads as the same task (no note); an edit that changes the
+    task (not its comments) is noted."""
+    import dsl
+    from learn.provenance import task_sha256
+
+    text = (TASKS / "estop_button.task").read_text(encoding="utf-8")
+    folder = _folder(tmp_path / "b", task="estop_button",
+                     task_file="/elsewhere/tasks/estop_button.task",
+                     task_sha256=text_sha256(text),
+                     task_model_sha256=task_sha256(dsl.load(TASKS / "estop_button.task")))
+    monkeypatch.chdir(tmp_path)
+    yaml = folder / "estop_button.yaml"
+    out, err = _check(yaml, capsys)
+    assert "note" not in err and out.rstrip().endswith("0 warnings"), err
+    task = folder / "estop_button.task"
+    task.write_text(text + "# only a comment more\n", encoding="utf-8")
+    out, err = _check(task, capsys)
+    assert "note" not in err, err
+    task.write_text(text.replace("param contact_force = 3 N", "param contact_force = 4 N"),
+                    encoding="utf-8")
+    _, err = _check(task, capsys)
+    assert f"{NOTE}another text of this task" in err, err
+
+
+def test_a_task_file_that_is_a_pipe_is_not_waited_on(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An older model (no digest of the task as read) whose ``task_file`` is a named pipe:
+    it is refused unread, never waited on (check would hang), and the twin gets a note."""
+    import os
+
+    pipe = tmp_path / "fifo.task"
+    os.mkfifo(pipe)
+    text = (TASKS / "estop_button.task").read_text(encoding="utf-8")
+    folder = _folder(tmp_path / "b", task="estop_button", task_file=str(pipe),
+                     task_sha256=text_sha256(text))
+    _, err = _check(folder / "estop_button.yaml", capsys)
+    assert f"{NOTE}another text of this task" in err, err

@@ -209,7 +209,7 @@ def test_the_keys_read_are_the_keys_written(sweep: Path) -> None:
 @pytest.mark.parametrize(("edit", "says"), [
     (lambda m: m.update(k_sigma=2.0),
      "k_sigma: unknown key 'k_sigma'; the keys of an approach model are format, version, "
-     "task, task_file, task_sha256, sweep, seeds, params, settings, profiles"),
+     "task, task_file, task_sha256, task_model_sha256, sweep, seeds, params, settings, profiles"),
     (lambda m: m["settings"].update(k_sigam=3.0),
      "settings.k_sigam: unknown key 'k_sigam' (did you mean 'k_sigma'?); the keys of the "
      "settings are searches, k_sigma, speed_factor, effective_mass_kg, max_force_n, "
