@@ -101,6 +101,15 @@ def _distribution(r: Reader, node: Node, path: str, name: str) -> Distribution:
         q = r.field_value(node, path, params)
         return r.build(Distribution, {"kind": "fixed", "params_si": (q.value_si,),
                                       "dims": q.dims}, node, path)
+    if (isinstance(node, MappingNode) and len(node.value) == 1
+            and isinstance(node.value[0][0], ScalarNode) and node.value[0][0].value == "fixed"):
+        # The .task syntax's fixed(8 mm): in YAML a fixed value is the bare quantity.
+        given = node.value[0][1]
+        value = given.value if isinstance(given, ScalarNode) and given.value else "8 mm"
+        raise r.fail(node.value[0][0], f"uncertainty '{name}': a fixed value is written as "
+                     f"the bare quantity in YAML, '{name}: {value}' (the .task syntax writes "
+                     f"'fixed({value})'); a range as {{uniform: [low, high]}} or {{normal: "
+                     "[mean, std]}", join(path, "fixed"))
     kind, vnode = one_key(r, node, path, ["uniform", "normal"], f"uncertainty '{name}'")
     sub = join(path, kind)
     qs = [r.field_value(item, isub, params) for _, item, isub in r.elements(vnode, sub, kind)]

@@ -43,9 +43,13 @@ def _made_at(folder: Path) -> float:
 
 
 def sweeps_in(parent: Path) -> list[Path]:
-    """The sweep folders directly in ``parent``, the newest first (none: not readable)."""
+    """The sweep folders directly in ``parent``, the newest first (none: not readable):
+    those with a manifest. A folder with a ``runs/`` but none is taken for a sweep when it
+    is given (its own checks say what is missing), but not listed as one: ``run`` makes a
+    ``runs/`` too, in a checkout's root, say."""
     try:
-        found = [p for p in parent.iterdir() if p.is_dir() and _is_sweep(p)]
+        found = [p for p in parent.iterdir()
+                 if p.is_dir() and os.path.lexists(p / MANIFEST)]
     except OSError:
         return []
     return sorted(found, key=lambda p: (_made_at(p), p.name), reverse=True)

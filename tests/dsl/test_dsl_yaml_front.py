@@ -126,6 +126,21 @@ def test_independent_errors_are_all_reported() -> None:
                     "states.approach.constraints.z.speed"]
 
 
+def test_the_task_syntax_fixed_in_yaml_says_how_yaml_writes_it() -> None:
+    """``z_u: {fixed: 8 mm}`` (the .task syntax's ``fixed(8 mm)`` carried over): refused at
+    the key, saying that YAML writes a fixed value as the bare quantity, with the value
+    given; the bare quantity reads as a fixed distribution."""
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(_edit("z_u: {uniform: [-5 mm, 5 mm]}", "z_u: {fixed: 8 mm}"), "t.yaml")
+    (d,) = e.value.diagnostics
+    assert d.key_path == "scene.uncertainties.z_u.fixed"
+    assert d.message.startswith("uncertainty 'z_u': a fixed value is written as the bare "
+                                "quantity in YAML, 'z_u: 8 mm' (the .task syntax writes "
+                                "'fixed(8 mm)')"), d.message
+    task = dsl.load_text(_edit("z_u: {uniform: [-5 mm, 5 mm]}", "z_u: 8 mm"), "t.yaml")
+    assert task.scene.uncertainties["z_u"].kind == "fixed"
+
+
 def test_load_reads_a_file_and_dumps_json_in_model_order(tmp_path: Path) -> None:
     """load() reads a path; to_json keeps the model's field order, without positions."""
     path = tmp_path / "t.yaml"

@@ -74,3 +74,14 @@ def test_a_folder_with_no_sweep_inside_keeps_each_commands_words(
     assert "not a sweep folder (no runs/)" in err, err
     err = _run(["sweep", "--resume", str(tmp_path / "empty")], tmp_path, tmp_path, capsys)
     assert "no such file, so not a sweep folder" in err, err
+
+
+def test_a_folder_with_runs_but_no_manifest_is_not_listed_as_a_sweep(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A checkout's root, with the runs/ that `run` makes there, is not named among the
+    sweeps of the folder that holds it: only a folder with a sweep.json is."""
+    parent = tmp_path / "work"
+    (parent / "checkout" / "runs" / "estop_button-seed0-1").mkdir(parents=True)
+    (sweep,) = _sweeps(parent, ["t-sweep-1"])
+    err = _run(["sweep", "--resume", str(parent)], parent, tmp_path, capsys)
+    assert f"did you mean {sweep}?" in err and "checkout" not in err, err
