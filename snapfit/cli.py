@@ -209,10 +209,23 @@ def cmd_fmt(args: argparse.Namespace) -> int:
             raise InternalError(f"{args.file}: the YAML written would not read back to the "
                                 "same task; nothing was written")
     _write_new(args.output, text)
+    if not (args.to == "task" and source.suffix in SYNTAX_SUFFIXES["task"]):
+        comments = _comment_lines(source.read_text(encoding="utf-8"))
+        if comments:
+            print(f"note: {args.file}'s comments ({comments} comment line"
+                  f"{'s' if comments != 1 else ''}) are not in the {args.to} text written: "
+                  "fmt keeps comments only from a .task file to the .task syntax",
+                  file=sys.stderr)
     if args.output is not None and \
             Path(args.output).absolute().parent != source.absolute().parent:
         _warn_unfound_files(task, Path(args.output))
     return EXIT_OK
+
+
+def _comment_lines(text: str) -> int:
+    """How many lines of a task file's ``text`` are comments alone (``# ...``, in either
+    syntax): what a conversion that writes from the parsed task drops."""
+    return sum(1 for line in text.splitlines() if line.lstrip().startswith("#"))
 
 
 def _warn_unfound_files(source_task: dsl.Task, written: Path) -> None:

@@ -85,7 +85,7 @@ states:
   # 1 start: above the box, beside the slot on its +y side, the switch tilted so that one
   # corner (towards -y and -x) hangs lowest. That corner goes into the slot first. It
   # searches towards the -y wall: the +y edge has the keyway for the switch's ridge, whose
-  # notch would catch the corner. x = 5.5 mm puts that corner 4.5 mm inside the opening's -x
+  # notch would catch the corner. x = 5.5 mm puts that corner 6.5 mm inside the opening's -x
   # edge, so it still drops in with the box 5 mm further in +x than declared.
   approach:
     description: Go above the box, beside the slot, the switch tilted corner-first.

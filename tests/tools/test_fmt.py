@@ -84,6 +84,22 @@ def test_fmt_task_to_task_keeps_comments(tmp_path: Path) -> None:
     assert dsl.to_json(dsl.load(out)) == dsl.to_json(dsl.load(ESTOP))
 
 
+def test_a_conversion_that_drops_comments_says_so(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """--to yaml (and a YAML file --to task) writes from the parsed task: a note counts the
+    comment lines not written; .task --to task keeps them and says nothing; a file with no
+    comment gets no note."""
+    src = tmp_path / "t.task"
+    src.write_text("# one\n  # two\n" + dsl.write_task(dsl.load(ESTOP)))
+    _convert(src, "yaml", tmp_path / "u.yaml")
+    assert (f"note: {src}'s comments (2 comment lines) are not in the yaml text written: fmt "
+            "keeps comments only from a .task file to the .task syntax") in capsys.readouterr().err
+    _convert(src, "task", tmp_path / "v.task")
+    assert "note" not in capsys.readouterr().err
+    _convert(tmp_path / "u.yaml", "task", tmp_path / "w.task")
+    assert "note" not in capsys.readouterr().err  # the YAML written has no comment
+
+
 def test_fmt_to_yaml_and_back_keeps_every_parameter_name(tmp_path: Path,
                                                          request: pytest.FixtureRequest) -> None:
     """estop_button.task -> YAML -> .task: both texts pinned, every parameter declared and
