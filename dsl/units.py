@@ -204,16 +204,30 @@ _OTHER_TIME = {"min": "1 min is 60 s", "minute": "1 min is 60 s", "h": "1 h is 3
                "secs": "write 's'", "msec": "write 'ms'", "us": "1 us is 0.001 ms"}
 
 
+COMPOUND_UNITS = ("mm/s", "m/s", "deg/s", "rad/s", "mm/s^2", "m/s^2", "deg/s^2", "N/mm",
+                  "N/m", "N m", "N mm", "N/s", "N m/s", "mm/s/N", "deg/s/(N m)", "N m/deg",
+                  "N m/rad", "kg m^2")
+"""Units of more than one symbol that task files write often: a word that is one of them
+with its '/', '^' and blanks left out (``mms``, ``degs``) is taken for it first."""
+
+
+def _squeezed(unit: str) -> str:
+    return "".join(ch for ch in unit if ch not in "/^ *()").lower()
+
+
 def unknown_unit(word: str, offset: int = 0) -> UnitError:
     """The error for a unit symbol that is not in :data:`UNITS`, with a suggestion."""
-    # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first.
+    # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first; then a
+    # compound unit whose separators were left out ("mms" for "mm/s", not "ms").
     close = next((u for u in UNITS if u.lower() == word.lower()), None)
+    close = close or next((u for u in COMPOUND_UNITS if _squeezed(u) == word.lower()), None)
     close = close or closest(word, list(UNITS), cutoff=0.5)
     guess = f" (did you mean '{close}'?)" if close else ""
     if word in _OTHER_TIME:
         guess = f" (times are in s or ms: {_OTHER_TIME[word]})"
     return UnitError(
-        f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}", offset
+        f"unknown unit '{word}'{guess}; units are {', '.join(UNITS)}, and their products "
+        "and quotients (N m, mm/s, mm/s^2)", offset
     )
 
 

@@ -121,7 +121,8 @@ def test_literals_are_not_dimension_checked_by_the_parser() -> None:
         ("z < 1 mm)", "<text>:1:9: error: ')' has no matching '('"),
         ("x < < 3", "<text>:1:5: error: unexpected '<'; expected '(', '-', a name, a number"),
         ("Fz > 3 mM", "<text>:1:8: error: unknown unit 'mM' (did you mean 'mm'?); units are "
-                      "m, cm, mm, um, kg, g, s, ms, rad, deg, N, mN, kN, Nm, Nmm, Hz"),
+                      "m, cm, mm, um, kg, g, s, ms, rad, deg, N, mN, kN, Nm, Nmm, Hz, and their "
+                      "products and quotients (N m, mm/s, mm/s^2)"),
         ("", "<text>:1:1: error: empty text; expected an expression"),
     ],
 )

@@ -62,7 +62,8 @@ def test_unknown_unit_suggests_the_closest_and_lists_the_valid_ones() -> None:
         u.parse_quantity("3 mmm")
     assert e.value.message == (
         "unknown unit 'mmm' (did you mean 'mm'?); units are m, cm, mm, um, kg, g, s, ms, "
-        "rad, deg, N, mN, kN, Nm, Nmm, Hz")
+        "rad, deg, N, mN, kN, Nm, Nmm, Hz, and their products and quotients "
+        "(N m, mm/s, mm/s^2)")
     assert e.value.offset == 2
 
 
@@ -139,7 +140,7 @@ _SIGNS = [
     ("1 N·m", "'N·m' is written 'N m': a product of units is a blank or '*'"),
     ("2 µs", "'µs' is 'us' in ASCII, which is no unit either: unknown unit 'us' (times are "
              "in s or ms: 1 us is 0.001 ms); units are m, cm, mm, um, kg, g, s, ms, rad, deg, "
-             "N, mN, kN, Nm, Nmm, Hz"),
+             "N, mN, kN, Nm, Nmm, Hz, and their products and quotients (N m, mm/s, mm/s^2)"),
     # A power in superscript digits: '^' and the digits.
     ("9.81 m/s²", "'s²' is written 's^2': units are ASCII letters, and a power is '^' "
                   "('m/s^2', 's^-1')"),
@@ -277,3 +278,20 @@ def test_a_power_after_a_call_or_an_expression_is_no_unit_hint(condition: str) -
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(_SIGN_BASE.replace("Fz > 4 N", condition), "t.task", "task")
     assert e.value.diagnostics[0].message.startswith("unexpected character '²'")
+
+
+@pytest.mark.parametrize(("word", "meant"), [("mms", "mm/s"), ("degs", "deg/s"),
+                                            ("Nms", "N m/s"), ("NM", "Nm"), ("mmm", "mm")])
+def test_a_compound_unit_written_without_its_separators_is_suggested(word: str,
+                                                                     meant: str) -> None:
+    """'-40 mms' meant mm/s, not ms (the closest symbol): a word that is a common compound
+    unit with its '/', '^' and blanks left out is suggested as that unit first, after a
+    slip of the shift key."""
+    with pytest.raises(u.UnitError) as e:
+        u.parse_quantity(f"3 {word}")
+    assert e.value.message.startswith(f"unknown unit '{word}' (did you mean '{meant}'?)")
+
+
+@pytest.mark.parametrize("unit", u.COMPOUND_UNITS)
+def test_every_compound_unit_suggested_reads(unit: str) -> None:
+    u.parse_quantity(f"1 {unit}")

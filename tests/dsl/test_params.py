@@ -151,7 +151,8 @@ def test_a_bad_override_is_a_param_error(given: dict[str, str], message: str) ->
     ({"contact": "2 mm"}, ("contact", "2 mm", "'contact' is a force [N], got a length [mm]",
                            "")),
     ({"contact": "2 q"}, ("contact", "2 q", "unknown unit 'q'; units are m, cm, mm, um, kg, g, "
-                          "s, ms, rad, deg, N, mN, kN, Nm, Nmm, Hz", "4 N")),
+                          "s, ms, rad, deg, N, mN, kN, Nm, Nmm, Hz, and their products and "
+                          "quotients (N m, mm/s, mm/s^2)", "4 N")),
     ({"wait": "1e400 s"}, ("wait", "1e400 s", "1e400 s is out of range; a parameter value is "
                            "a finite number", "")),
 ])
