@@ -264,7 +264,13 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
                                f"gives is at line {pos.line if pos else '?'}: {problem})")
     if mark is not None and "expected <block end>" in problem and context_mark is not None:
         # PyYAML's words for a line that is indented less than its block but more than the
-        # block's parent: name the two indentations instead.
+        # block's parent: name the two indentations instead, or the mapping's first key
+        # when it alone is out of line with the keys after it.
+        key_above = next((i for i in range(mark.line - 1, -1, -1) if lines[i].strip()
+                          and not lines[i].lstrip().startswith("#")), None)
+        if (key_above is not None and _indent(lines[key_above]) < mark.column
+                and _first_key_alone(lines, key_above, mark.line, mark.column)):
+            return _first_key_out_of_line(filename, lines, key_above, mark.line)
         above = [ln for ln in text.split("\n")[context_mark.line:mark.line]
                  if ln.strip() and not ln.lstrip().startswith("#")]
         inner = len(above[-1]) - len(above[-1].lstrip(" ")) if above else context_mark.column
@@ -290,6 +296,8 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
         deeper = _deeper_than_the_key_above(lines, mark.line)
         if deeper is not None:
             key_above, width, above_width = deeper
+            if _first_key_alone(lines, key_above, mark.line, width):
+                return _first_key_out_of_line(filename, lines, key_above, mark.line)
             return Diagnostic(
                 f"bad indentation: this line is indented by {width} spaces, deeper than "
                 f"the key on line {key_above + 1} ({above_width}), so YAML reads it as more of "
@@ -332,6 +340,31 @@ def _deeper_than_the_key_above(lines: list[str], at: int) -> tuple[int, int, int
         return None
     width, above_width = _indent(lines[at]), _indent(lines[above])
     return (above, width, above_width) if width > above_width else None
+
+
+def _first_key_out_of_line(filename: str, lines: list[str], key: int, at: int) -> Diagnostic:
+    """The error at a mapping's first key (line ``key``, 0-based) indented otherwise than
+    the keys after it, from line ``at`` on: it is the one to move."""
+    width, first = _indent(lines[at]), _indent(lines[key])
+    return Diagnostic(f"bad indentation: this key is indented by {first} spaces, the keys "
+                      f"after it (from line {at + 1}) by {width}, so YAML cannot read them "
+                      f"as one mapping", SourcePos(filename, key + 1, first + 1),
+                      hint=f"indent it by {width}, as the keys after it (every key of a "
+                           "mapping by the same amount)")
+
+
+def _first_key_alone(lines: list[str], key: int, at: int, width: int) -> bool:
+    """Whether line ``key`` (0-based) is the first key of its mapping (the line above it,
+    blanks and comments aside, is indented less: its parent) and line ``at`` is followed by
+    another key indented by ``width`` as it is: two keys after agree against the first."""
+    def meant(i: int) -> bool:
+        return bool(lines[i].strip()) and not lines[i].lstrip().startswith("#")
+
+    parent = next((i for i in range(key - 1, -1, -1) if meant(i)), None)
+    if parent is not None and _indent(lines[parent]) >= _indent(lines[key]):
+        return False
+    after = next((i for i in range(at + 1, len(lines)) if meant(i)), None)
+    return after is not None and _indent(lines[after]) == width
 
 
 _KEY_WITH_VALUE = re.compile(r"^\s*[\w-]+:\s+[^\s#]")
