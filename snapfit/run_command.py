@@ -61,6 +61,24 @@ def _first_after(compiled: CompiledTask, name: str) -> str:
     return " or ".join(f"'{n}'" for n in names) if names else "none"
 
 
+def _entered_after(compiled: CompiledTask, start: str) -> set[str]:
+    """The states a run in state ``start`` may enter after it (by a transition, a timeout
+    or ``on_failure``, one after another; ``start`` itself only if an exit leads back)."""
+    states = compiled.states
+    by_name = {s.name: s for s in states}
+    seen: set[str] = set()
+    todo = [by_name[start]] if start in by_name else []
+    while todo:
+        st = todo.pop()
+        nxt = [i for _, i in st.transitions]
+        nxt += [i for i in (st.timeout_target, st.on_failure) if i is not None]
+        for i in nxt:
+            if states[i].name not in seen:
+                seen.add(states[i].name)
+                todo.append(states[i])
+    return seen
+
+
 def _params_words(params: Mapping[str, str]) -> str:
     """``--param a=1 mm --param b=2 N``, or ``no --param``."""
     if not params:
@@ -176,6 +194,11 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
             print(f"note: the snapshot's run had {_params_words(shot.params)}, this one "
                   f"has {_params_words(dict(params or {}))}; resuming in '{shot.state}' "
                   "with this run's values", file=sys.stderr)
+        if (until is not None and task.tree is None
+                and until not in _entered_after(compiled, shot.state)):
+            print(f"note: --until {until}: no exit leads from '{shot.state}', where the "
+                  f"snapshot resumes, to '{until}', so the run will not pause there; it "
+                  "runs to its end", file=sys.stderr)
         seed = shot.seed
         robot_state = shot.robot
         options.resume = shot.resume()

@@ -63,3 +63,23 @@ def test_a_resume_with_other_params_than_the_snapshot_says_so(
     assert ("note: the snapshot's run had --param 'level_speed=1 deg/s', this one has no "
             "--param; resuming in 'slow_z_search' with this run's values"
             ) in capsys.readouterr().err
+
+
+def test_a_pause_no_exit_leads_to_from_the_snapshot_is_noted(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Resumed in slow_z_search, --until approach (the initial state, which no exit enters
+    again) cannot pause: a note says so and the run goes on to its end; a state ahead gets
+    no note."""
+    out = tmp_path / "runs"
+    assert main(["run", ESTOP, "--until", "slow_z_search", "--json", "--out", str(out)]) == 0
+    shot = json.loads(capsys.readouterr().out)["snapshot"]
+    assert main(["run", ESTOP, "--from", shot, "--until", "approach", "--json",
+                 "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert ("note: --until approach: no exit leads from 'slow_z_search', where the snapshot "
+            "resumes, to 'approach', so the run will not pause there; it runs to its end"
+            ) in captured.err
+    assert json.loads(captured.out)["status"] == "succeeded"
+    assert main(["run", ESTOP, "--from", shot, "--until", "level_on_top", "--out",
+                 str(out)]) == 0
+    assert "will not pause" not in capsys.readouterr().err
