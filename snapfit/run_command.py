@@ -222,6 +222,11 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         raise
     except KeyboardInterrupt:
         return _drop_unfinished(folder, f"the run of {file}, seed {seed}, did not finish")
+    except BrokenPipeError:
+        # The reader of --step's prompts went away (| head): the run is cut off, not failed;
+        # its folder goes as an interrupted run's, and nothing more is printed (exit 141).
+        shutil.rmtree(folder, ignore_errors=True)
+        raise
     except Exception as e:
         raise InternalError(f"the run of {file}, seed {seed}, failed: {e}", folder) from e
     if from_snapshot is not None:  # the run before the snapshot, so the outputs show it whole

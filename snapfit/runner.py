@@ -114,7 +114,8 @@ def run_episode(compiled: CompiledTask, seed: int, options: RunOptions | None = 
                 f"the snapshot's robot state does not fit this scene ({type(e).__name__}: "
                 f"{e}); take a new snapshot with --until")]) from e
     saved: list[dict[str, Any]] = []
-    if options.stop_at is not None:  # the state a pause saves is the one before the stop
+    if options.stop_at is not None or options.on_transition is not None:
+        # A pause (--until, or q at a --step prompt) saves the state before the stop.
         options = dataclasses.replace(
             options, before_stop=lambda: saved.append(ep.robot.save_state()))
     t0 = time.perf_counter()

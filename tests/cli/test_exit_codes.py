@@ -191,3 +191,25 @@ def test_a_closed_output_pipe_exits_141_silently() -> None:
         os.close(write_end)
     assert proc.returncode == 141, proc.stderr
     assert proc.stderr == ""
+
+
+def test_a_closed_pipe_during_step_prompts_exits_141_and_keeps_no_folder(
+        tmp_path: Path) -> None:
+    """``run --step ... | head``: the prompts are written while the run goes on, so the
+    closed pipe came up inside the run and was reported as the run's internal error (exit
+    3, a traceback file). Now it is 141 as anywhere else, and the cut-off run's folder is
+    removed, as an interrupted run's."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    out = tmp_path / "runs"
+    try:
+        proc = subprocess.run([sys.executable, "-m", "snapfit.cli", "run",
+                               str(ROOT / "tasks" / "peg_downward.task"), "--step", "--out",
+                               str(out)], cwd=ROOT, stdin=subprocess.DEVNULL,
+                              stdout=write_end, stderr=subprocess.PIPE, text=True,
+                              timeout=300)
+    finally:
+        os.close(write_end)
+    assert proc.returncode == 141, proc.stderr
+    assert "internal error" not in proc.stderr and "Traceback" not in proc.stderr
+    assert not out.exists() or not any(out.iterdir())

@@ -112,11 +112,16 @@ def test_step_prompt_goes_on_and_stops() -> None:
 
 def test_step_quit_pauses_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                   monkeypatch: pytest.MonkeyPatch) -> None:
-    """--step with 'q' at the first transition pauses the run in the second state."""
+    """--step with 'q' at the first transition pauses the run in the second state, and
+    saves a snapshot there as --until does (it saved none), with the command that goes on."""
     monkeypatch.setattr("sys.stdin", io.StringIO("q\n"))
     assert main(["run", ESTOP, "--step", "--out", str(tmp_path)]) == 0
     captured = capsys.readouterr()
     assert "approach -> fast_z_search" in captured.out and "PAUSED" in captured.out
+    (shot,) = tmp_path.glob("*/snapshot.json")
+    assert json.loads(shot.read_text())["state"] == "fast_z_search"
+    assert f"(go on with: assembly-run run {ESTOP} --from {shot} --out {tmp_path})" \
+        in captured.out
     # The answers came from no terminal: said once, before the run (it ran through before
     # without a word once its input ended).
     assert "note: --step reads its answers from standard input, which is not a terminal" \
