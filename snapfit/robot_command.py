@@ -16,6 +16,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from dsl.load import SYNTAX_SUFFIXES
 from sim import ArmFile
 from sim.arm import flange_candidates, prepare_arm
 from sim.arm_drive import (
@@ -60,10 +61,17 @@ def cmd_robot(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.file}: no such file")
     if args.slot not in ESTOP_HOME_Q_BY_SLOT:
         raise UsageError(f"--slot must be 1 to 5, got {args.slot}")
+    if any(path.suffix.lower() in s for s in SYNTAX_SUFFIXES.values()):
+        raise UsageError(f"{args.file}: a task file, not an arm file: `robot` reads an "
+                         f"arm's MJCF (.xml) or URDF file (`assembly-run explain "
+                         f"{args.file}` shows a task's robot)")
     try:
         raw = mujoco.MjSpec.from_file(str(path)).compile()
     except ValueError as e:
         raise UsageError(f"{args.file}: the arm file does not load: {e}") from None
+    if not any(raw.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(raw.njnt)):
+        raise UsageError(f"{args.file}: no hinge joint: snapfit drives an arm by its hinge "
+                         "joints, base to flange, and this file has none (not an arm?)")
     candidates = flange_candidates(raw)
     flange = args.flange or (candidates[0] if candidates else None)
     if flange is None:

@@ -125,3 +125,20 @@ def test_robot_flange_world_says_what_is_wrong_and_what_would_be_right(
     assert err == (f"assembly-run: error: {arm}: 'world' is the world body, fixed in space (no "
                    "joint of the arm moves it), so it cannot be the flange; name a site or body "
                    "at the arm's end: candidate bodies are tool; sites are flange, ft_sensor\n")
+
+
+def test_robot_on_a_task_file_or_a_file_with_no_hinge_says_what_it_is(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`robot tasks/estop_button.task` gave MuJoCo's "could not find decoder for resource",
+    and a file with no hinge joint (a floor plane) "name one with --flange", which cannot
+    help: exit 2 with what the file is."""
+    assert main(["robot", ESTOP]) == 2
+    assert ("a task file, not an arm file: `robot` reads an arm's MJCF (.xml) or URDF file "
+            f"(`assembly-run explain {ESTOP}` shows a task's robot)") in capsys.readouterr().err
+    plane = tmp_path / "plane.xml"
+    plane.write_text('<mujoco><worldbody><geom type="plane" size="1 1 0.1"/>'
+                     '<body name="box"><freejoint/><geom type="box" size=".1 .1 .1"/></body>'
+                     "</worldbody></mujoco>")
+    assert main(["robot", str(plane)]) == 2
+    assert ("no hinge joint: snapfit drives an arm by its hinge joints, base to flange, and "
+            "this file has none (not an arm?)") in capsys.readouterr().err
