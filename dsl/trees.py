@@ -19,7 +19,8 @@ with. Leaves end the run in the task's first final state of that kind.
 from __future__ import annotations
 
 import math
-from typing import Literal
+from collections.abc import Mapping
+from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -87,6 +88,25 @@ class TaskTree(Node):
             if abs(total - 1.0) > 1e-6:
                 raise ValueError(f"the initial belief sums to {total:g}, not 1")
         return self
+
+
+    @classmethod
+    def from_design(cls, document: Mapping[str, Any],
+                    observations: str | None = None) -> TaskTree:
+        """The tree of the JSON ``assembly-run design ... -o OUT.json`` writes: the root
+        node at its top level, beside its ``initial_belief`` (and the ``format``,
+        ``version`` and ``design`` record, which are not the tree's); ``observations``: the
+        observation model file the task is to name. Each node keeps only its ``element``
+        and ``branches``, or its ``result``."""
+        def node(n: Mapping[str, Any]) -> dict[str, Any]:
+            if "result" in n:
+                return {"result": n["result"]}
+            return {"element": n.get("element"),
+                    "branches": {label: node(c) for label, c in n.get("branches", {}).items()}}
+
+        return cls.model_validate({"root": node(document),
+                                   "initial_belief": dict(document.get("initial_belief", {})),
+                                   "observations": observations})
 
 
 TreeNode.model_rebuild()

@@ -77,6 +77,7 @@ from dsl.builder.state import FinalState, StateBuilder
 from dsl.builder.task import ChainBuilder
 from dsl.builder.task import TaskBuilder as _TaskBuilder
 from dsl.model import Task
+from dsl.trees import TaskTree
 from runtime.run_options import RunOptions
 from snapfit.episode import resolved
 from snapfit.errors import UsageError
@@ -168,6 +169,7 @@ __all__ = [
     "Signal",
     "StateBuilder",
     "TaskBuilder",
+    "TaskTree",
     "Unit",
     "constant",
     "deg",

@@ -255,8 +255,9 @@ class TaskBuilder:
         return self._add("element", self._elements, name, builder, pos, "elements")
 
     def tree(self, tree: TaskTree) -> None:
-        """The task sequence tree (``dsl.trees``; ``TaskTree.model_validate(json)`` reads
-        the designer's JSON), entered by a transition to ``"tree"``."""
+        """The task sequence tree (``dsl.trees``; ``TaskTree.from_design(json)`` reads the
+        file ``assembly-run design -o OUT.json`` writes), entered by a transition to
+        ``"tree"``."""
         pos = caller_pos()
         if self._tree is not None:
             self._record.problem("the tree is given twice", pos, "tree")

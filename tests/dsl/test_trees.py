@@ -75,3 +75,25 @@ def test_the_json_schema_takes_the_tree_and_refuses_a_bad_leaf() -> None:
     data["tree"]["root"]["branches"]["blocked"] = {"result": "maybe"}
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(data, task_schema())
+
+
+def test_a_designed_document_becomes_the_tree_it_describes() -> None:
+    """TaskTree.from_design reads what `assembly-run design -o OUT.json` writes (the root at
+    the top level beside initial_belief, format, version and design, and per node the
+    designer's own figures): model_validate of it refused format, version and the rest."""
+    from dsl.trees import TaskTree
+
+    document = {
+        "format": "snapfit-designed-tree", "version": 1,
+        "initial_belief": {"S5": 0.5, "S6": 0.5},
+        "element": "Downward", "entropy": 1.0,
+        "branches": {"blocked": {"result": "success", "belief": {"S5": 1.0}},
+                     "free": {"element": "Left", "branches": {"x": {"result": "failure"}}}},
+        "design": {"depth": 2},
+    }
+    tree = TaskTree.from_design(document, "models/peg_observation.json")
+    assert tree.observations == "models/peg_observation.json"
+    assert tree.initial_belief == {"S5": 0.5, "S6": 0.5}
+    assert tree.root.element == "Downward" and tree.root.depth() == 2
+    assert tree.root.branches["blocked"].result == "success"
+    assert tree.root.branches["free"].branches["x"].result == "failure"
