@@ -13,6 +13,7 @@ each at the line of the call at fault.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -76,12 +77,13 @@ from dsl.builder.signal_objects import (
 from dsl.builder.state import FinalState, StateBuilder
 from dsl.builder.task import ChainBuilder
 from dsl.builder.task import TaskBuilder as _TaskBuilder
+from dsl.file_paths import beside_task
 from dsl.model import Task
 from dsl.trees import TaskTree
 from runtime.run_options import RunOptions
 from snapfit.episode import resolved
 from snapfit.errors import UsageError
-from snapfit.model_files import check_model_files
+from snapfit.model_files import check_model_files, named_files
 from snapfit.report import timeline_text
 from snapfit.runner import RunReport, compile_for_scene, run_episode, run_folder, write_outputs
 
@@ -104,6 +106,11 @@ class TaskBuilder(_TaskBuilder):
 
 class SaveError(UsageError):
     """A task could not be saved: unknown extension, or the file exists."""
+
+
+class SaveWarning(UserWarning):
+    """A saved task names a file by a relative path that is not beside the saved file
+    (it is read from there): :func:`save` wrote it all the same."""
 
 
 def _task(task: Task | TaskBuilder) -> Task:
@@ -131,19 +138,31 @@ def run(task: Task | TaskBuilder, seed: int = 0, out: str | Path | None = None) 
 def save(task: Task | TaskBuilder, path: str | Path) -> Path:
     """Write ``task`` as a task file: ``.yaml``/``.yml`` or ``.task``, by extension.
 
-    Never overwrites: an existing ``path`` is a SaveError. Returns the path written.
+    Never overwrites: an existing ``path`` is a SaveError. Returns the path written. The
+    paths the task names (snap and approach models, the observation model, an arm file)
+    are written as given, and a relative one is read from the saved file's folder: a
+    Python warning names each that is found from where the task was built but not beside
+    the saved file (as ``fmt -o`` warns).
     """
     target = Path(path)
     writer = WRITERS.get(target.suffix)
     if writer is None:
         raise SaveError(f"cannot save '{target}': the extension must be one of "
                         f"{', '.join(WRITERS)}")
-    text = writer(_task(task))
+    model = _task(task)
+    text = writer(model)
     try:
         with target.open("x", encoding="utf-8") as f:
             f.write(text)
     except FileExistsError as e:
         raise SaveError(f"'{target}' exists; save() never overwrites a file") from e
+    for named in named_files(model):
+        there = beside_task(named.written, str(target.absolute()))
+        if named.path.exists() and not there.exists():
+            warnings.warn(f"{target}: {named.what} '{named.written}' is read from the saved "
+                          f"file's folder, {there.parent}, where there is no such file (it "
+                          f"is {named.path}): copy it there, or give an absolute path",
+                          SaveWarning, stacklevel=2)
     return target
 
 
@@ -166,6 +185,7 @@ __all__ = [
     "RangeError",
     "RunReport",
     "SaveError",
+    "SaveWarning",
     "Signal",
     "StateBuilder",
     "TaskBuilder",

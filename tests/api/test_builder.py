@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from snapfit.api import (
     Nm,
     RangeError,
     SaveError,
+    SaveWarning,
     deg,
     deg_s,
     fixed,
@@ -193,8 +195,11 @@ def test_save_refuses_an_unknown_extension(tmp_path: Path) -> None:
 
 
 def test_save_writes_and_never_overwrites(tmp_path: Path) -> None:
-    """save() writes the .task writer's text, and refuses a path that exists."""
-    path = save(shipped(), tmp_path / "t.task")
+    """save() writes the .task writer's text, and refuses a path that exists. The shipped
+    task's snap model is not beside the new file: a SaveWarning says so."""
+    with pytest.warns(SaveWarning, match=r"snap model 'models/snap.json' is read from the "
+                                         r"saved file's folder, .*, where there is no such"):
+        path = save(shipped(), tmp_path / "t.task")
     written = dsl.write_task(shipped())
     assert path.read_text(encoding="utf-8") == written
     with pytest.raises(SaveError, match="never overwrites"):
@@ -205,7 +210,11 @@ def test_save_writes_and_never_overwrites(tmp_path: Path) -> None:
 def test_saved_yaml_loads_back_equal(tmp_path: Path) -> None:
     """A task saved as YAML loads back into an equal task."""
     task = shipped()
-    path = save(task, tmp_path / "estop.yaml")
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "snap.json").write_text("{}")  # beside it: no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SaveWarning)
+        path = save(task, tmp_path / "estop.yaml")
     assert dsl.to_json(dsl.load(path)) == dsl.to_json(task)
 
 
