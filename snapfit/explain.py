@@ -239,6 +239,16 @@ def explain_text(task: m.Task, warnings: Sequence[Diagnostic], source: str,
         lines += _table([[name, p.text, "" if p.text == (v := format_quantity(
             p.value_si, p.dims)) else f"= {v}"] for name, p in task.params.items()])
         lines.append("")
+    if task.scene.uncertainties:
+        # Each seed samples these; the chains' uncertainty coordinates are among them, the
+        # rest place the scene (a part's pose): `sweep --vary NAME=RANGE` overrides any.
+        chain_of = {c: n for n, chain in task.chains.items() for c in chain.uncertainty_coords()}
+        lines.append("uncertainties (sampled by each run's seed; sweep --vary overrides them)")
+        lines += _table([[name, _distribution(d),
+                          f"coordinate of chain {chain_of[name]}" if name in chain_of
+                          else "places the scene (in no chain)"]
+                         for name, d in task.scene.uncertainties.items()])
+        lines.append("")
     for name, chain in task.chains.items():
         lines += [*_chain_lines(task, name, chain), ""]
     dims = output_dims(task)
