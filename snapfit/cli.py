@@ -61,8 +61,12 @@ def _load(path: str) -> tuple[dsl.Task, list[dsl.Diagnostic]]:
 
 
 def _print_diagnostics(diags: Sequence[dsl.Diagnostic]) -> None:
+    """Each diagnostic as it renders: ``file:line:col: error: ...`` at a place in a file,
+    and one at none (an option's value, a snapshot) after the program's name, as every
+    other error line of the command says it (``assembly-run: error: ...``)."""
     for d in diags:
-        print(d.render(), file=sys.stderr)
+        text = d.render()
+        print(text if d.pos is not None else f"{PROG}: {text}", file=sys.stderr)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
