@@ -23,6 +23,7 @@ speed the state's entry writes and the run caps.
 
 from __future__ import annotations
 
+from dsl.builder.caller import source_line
 from dsl.control_modes import VelocityMode
 from dsl.errors import Diagnostic
 from dsl.model import Task
@@ -68,7 +69,8 @@ def cap_warnings(task: Task, caps: list[SpeedCap]) -> list[Diagnostic]:
         if cap.profile is not None and isinstance(c, VelocityMode):  # at the model's path
             pos, key_path = c.profile_pos or pos, ProfileRef(cap.state, cap.output, c).key_path
         out.append(Diagnostic(f"{cap.text()}; at home, it is recomputed at the state's "
-                              "entry", pos, key_path=key_path, severity="warning"))
+                              "entry", pos, key_path=key_path, severity="warning",
+                              source_line=source_line(pos)))  # the caret, as every warning
     return out
 
 
