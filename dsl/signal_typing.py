@@ -46,6 +46,7 @@ from dsl.units import (
     TIME,
     TORQUE,
     TORQUE_GAIN,
+    UNITS,
     Dims,
     dims_words,
     div,
@@ -313,12 +314,21 @@ def _effort_twin(name: str, signals: Mapping[str, ExprType]) -> str:
     return ""
 
 
+def _unit_as_name(name: str) -> str:
+    """The hint for a name that is a unit symbol (``8 /s * 1 mm``: the ``s`` after a ``/``
+    with no number before it reads as a name), else ``""``."""
+    if name not in UNITS:
+        return ""
+    return (f" ('{name}' is a unit, read here as a name: a unit follows its number, "
+            f"'8 Hz' for a rate, '5 mm/s', '2 N m')")
+
+
 def infer(e: Expr, ctx: Context) -> ExprType:
     """The type of ``e``: a dimension, or BOOL for a condition. Raises TypeProblem."""
     if isinstance(e, Num):
         return e.dims
     if isinstance(e, Name):
-        twin = _effort_twin(e.id, ctx.signals)
+        twin = _effort_twin(e.id, ctx.signals) or _unit_as_name(e.id)
         if e.id not in ctx.signals and ctx.params:
             near = twin or did_you_mean(e.id, [*ctx.signals, *ctx.params])
             raise TypeProblem(

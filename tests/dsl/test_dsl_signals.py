@@ -93,6 +93,10 @@ SIGNALS = ("x, y, z, phi, theta, psi, tilt, area, Fx, Fy, Fz, Mphi, Mtheta, Mpsi
         ("min(z, Fz) > 1 mm", "'min(z, Fz)' mixes a length [mm] and a force [N]"),
         ("(z < 1 mm) < (y < 1 mm)", "'<' compares quantities; '(z < 1 mm) < (y < 1 mm)' "
                                     "compares a condition with a condition"),
+        # A unit with no number before it reads as a name: the unit's rule is the hint.
+        ("rate(z) > 8 /s * 1 mm", "unknown signal 's' ('s' is a unit, read here as a name: a "
+                                  "unit follows its number, '8 Hz' for a rate, '5 mm/s', "
+                                  "'2 N m'); signals are " + SIGNALS),
     ],
 )
 def test_ill_typed_expressions_raise_with_plain_messages(task: Task, text: str,
