@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
 from dsl.model import Task
+from dsl.tree_lowering import final_of
 from dsl.trees import TREE_STATE
 from dsl.units import TIME, format_quantity
 from snapfit.errors import UsageError
@@ -79,6 +80,18 @@ def state_graph(task: Task) -> StateGraph:
         if st.timeout is not None:
             edges.append(GraphEdge(name, st.timeout.target, "timeout",
                                    f"after {format_quantity(st.timeout.after_s, TIME)}"))
+    if task.tree is not None:  # its leaves end the run in the first final of their kind
+        kinds = {n.result for _, n in task.tree.root.walk() if n.result is not None}
+        for kind in ("success", "failure"):
+            if kind not in kinds:
+                continue
+            try:
+                final = final_of(task, kind)
+            except ValueError:  # no final state of the kind: check reports it
+                continue
+            edges.append(GraphEdge(TREE_STATE, final,
+                                   "transition" if kind == "success" else "failure",
+                                   f"a {kind} leaf"))
     return StateGraph(tuple(nodes), tuple(edges))
 
 

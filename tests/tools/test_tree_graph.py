@@ -20,9 +20,14 @@ PEG_TREE = ROOT / "tasks" / "peg_in_hole.task"
 
 
 def test_the_state_graph_has_the_tree_state() -> None:
+    """The tree is a state of the graph, with an edge to the final state each kind of its
+    leaves ends the run in (it was drawn with no edge out, and 'done' unconnected)."""
     graph = state_graph(dsl.load(PEG_TREE))
     names = {n.name for n in graph.nodes}
     assert "tree" in names and all(e.target in names for e in graph.edges)
+    out = [(e.target, e.kind, e.label) for e in graph.edges if e.source == "tree"]
+    assert out == [("done", "transition", "a success leaf"),
+                   ("failed", "failure", "a failure leaf")]
 
 
 def test_explain_graph_draws_the_tree_and_never_overwrites(
