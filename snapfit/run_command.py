@@ -115,6 +115,13 @@ def tripping_values(visit: StateVisit, task: Task | None) -> str:
     return ", ".join(shown)
 
 
+def _is_terminal(stream: TextIO) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):  # closed, or no file behind it
+        return False
+
+
 def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
                 ) -> Callable[[StateVisit, str], bool]:
     """The ``--step`` callback: show each transition and the values that tripped it, wait
@@ -127,6 +134,8 @@ def step_prompt(inp: TextIO, out: TextIO, task: Task | None = None
                   + "  Enter: go on, q: stop here > ")
         out.flush()
         answer = inp.readline()
+        if not _is_terminal(inp):  # no terminal echoed it: the answer, or its input's end
+            out.write(f"{answer.rstrip(chr(10))}\n" if answer else "(end of input)\n")
         return answer.strip().lower() not in ("q", "quit")
 
     return ask

@@ -108,6 +108,13 @@ def test_step_prompt_goes_on_and_stops() -> None:
     assert step_prompt(io.StringIO("\n"), out)(visit, "x_search") is True
     assert "y_search -> x_search" in out.getvalue() and "Fy < -3 N" in out.getvalue()
     assert step_prompt(io.StringIO("q\n"), io.StringIO())(visit, "x_search") is False
+    # Answers from no terminal are echoed (they ran into the next line), and so is the end.
+    out = io.StringIO()
+    step_prompt(io.StringIO("q\n"), out)(visit, "x_search")
+    assert out.getvalue().endswith("q: stop here > q\n")
+    out = io.StringIO()
+    assert step_prompt(io.StringIO(""), out)(visit, "x_search") is True
+    assert out.getvalue().endswith("> (end of input)\n")
 
 
 def test_step_quit_pauses_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[str],
