@@ -81,13 +81,26 @@ def _check_header(header: list[str], columns: Sequence[str]) -> None:
                             "of one trace")
 
 
+def _loadtxt_number(cell: str) -> bool:
+    """Whether ``np.loadtxt`` reads ``cell`` as a float: as ``float()`` does, but not the
+    digit separator ``_`` (``1_0``) that ``float()`` takes."""
+    if "_" in cell:
+        return False
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
 def _row_problem(text: str, columns: Sequence[str], wanted: Sequence[str]) -> str:
     """Where and why ``np.loadtxt`` refused the trace ``text``, found again row by row (only
     on a refusal: this is slow): a row with too few cells (a run killed as it wrote), a
     cell that is no number."""
     at = [list(columns).index(name) for name in wanted]
     try:
-        reader = csv.reader(io.StringIO(text, newline=""))
+        # Quotes kept in their cells, as np.loadtxt reads them: '"1"' is no number there.
+        reader = csv.reader(io.StringIO(text, newline=""), quoting=csv.QUOTE_NONE)
         next(reader, None)
         for line, row in enumerate(reader, start=2):
             if not row:
@@ -96,9 +109,7 @@ def _row_problem(text: str, columns: Sequence[str], wanted: Sequence[str]) -> st
                 return (f"line {line} has {len(row)} cells where the header has "
                         f"{len(columns)}")
             for name, i in zip(wanted, at, strict=True):
-                try:
-                    float(row[i])
-                except ValueError:
+                if not _loadtxt_number(row[i]):
                     return f"column {name}, line {line}: {_short(row[i])} is not a number"
     except csv.Error as e:
         return f"not a trace as a run writes it ({e})"

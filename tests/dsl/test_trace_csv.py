@@ -41,6 +41,10 @@ def test_the_wanted_columns_are_read_as_numbers() -> None:
     (_text(rows="0,0,1.5\r\n"), "line 2 has 3 cells where the header has 4"),  # name lost
     (_text(rows=ROWS + "0.002,0,1.0,push,7\r\n"), "line 4 has 5 cells where the header has 4"),
     (_text(rows="0,0,x,push\r\n"), "column f_Fz, line 2: 'x' is not a number"),
+    # Cells float() takes but np.loadtxt does not: named by their line too (they fell
+    # through to the generic "not a trace as a run writes it").
+    (_text(rows='0,0,"1",push\r\n'), "column f_Fz, line 2: '\"1\"' is not a number"),
+    (_text(rows="0,0,1_0,push\r\n"), "column f_Fz, line 2: '1_0' is not a number"),
 ])
 def test_each_defect_is_named_by_its_line_and_column(text: str, problem: str) -> None:
     with pytest.raises(DamagedTraceError) as info:
