@@ -266,11 +266,9 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
         # PyYAML's words for a line that is indented less than its block but more than the
         # block's parent: name the two indentations instead, or the mapping's first key
         # when it alone is out of line with the keys after it.
-        key_above = next((i for i in range(mark.line - 1, -1, -1) if lines[i].strip()
-                          and not lines[i].lstrip().startswith("#")), None)
-        if (key_above is not None and _indent(lines[key_above]) < mark.column
-                and _first_key_alone(lines, key_above, mark.line, mark.column)):
-            return _first_key_out_of_line(filename, lines, key_above, mark.line)
+        odd = _odd_first_key(lines, mark.line)
+        if odd is not None:
+            return _first_key_out_of_line(filename, lines, odd, mark.line)
         above = [ln for ln in text.split("\n")[context_mark.line:mark.line]
                  if ln.strip() and not ln.lstrip().startswith("#")]
         inner = len(above[-1]) - len(above[-1].lstrip(" ")) if above else context_mark.column
@@ -296,8 +294,9 @@ def _yaml_error(e: yaml.YAMLError, filename: str, text: str) -> Diagnostic:
         deeper = _deeper_than_the_key_above(lines, mark.line)
         if deeper is not None:
             key_above, width, above_width = deeper
-            if _first_key_alone(lines, key_above, mark.line, width):
-                return _first_key_out_of_line(filename, lines, key_above, mark.line)
+            odd = _odd_first_key(lines, mark.line)
+            if odd is not None:
+                return _first_key_out_of_line(filename, lines, odd, mark.line)
             return Diagnostic(
                 f"bad indentation: this line is indented by {width} spaces, deeper than "
                 f"the key on line {key_above + 1} ({above_width}), so YAML reads it as more of "
@@ -353,19 +352,51 @@ def _first_key_out_of_line(filename: str, lines: list[str], key: int, at: int) -
                            "mapping by the same amount)")
 
 
-def _first_key_alone(lines: list[str], key: int, at: int, width: int) -> bool:
-    """Whether line ``key`` (0-based) is the first key of its mapping (the line above it,
-    blanks and comments aside, is indented less: its parent) and line ``at`` is followed by
-    another key indented by ``width`` as it is: two keys after agree against the first."""
+def _odd_first_key(lines: list[str], at: int) -> int | None:
+    """The line (0-based) of the first key of the mapping line ``at`` is in, when that key
+    alone is indented otherwise than its siblings (line ``at`` and at least one more, none
+    at the first key's indentation), so it is the one to move; else None (line ``at`` is,
+    or the two readings are as likely: then the caller's message blames line ``at``).
+
+    The first key is found back from line ``at``: the nearest line indented less than it
+    (a first key indented less), or the line after the nearest line indented less than
+    both (the parent: a first key indented deeper); lines between belong to that key (its
+    value, indented deeper still)."""
     def meant(i: int) -> bool:
         return bool(lines[i].strip()) and not lines[i].lstrip().startswith("#")
 
-    parent = next((i for i in range(key - 1, -1, -1) if meant(i)), None)
-    if parent is not None and _indent(lines[parent]) >= _indent(lines[key]):
-        return False
-    after = next((i for i in range(at + 1, len(lines)) if meant(i)), None)
-    return after is not None and _indent(lines[after]) == width
+    width = _indent(lines[at])
+    before = [i for i in range(at - 1, -1, -1) if meant(i)]
+    less = next((i for i in before if _indent(lines[i]) < width), None)
+    if less is None:
+        return None
+    parent = next((i for i in before if i < less and meant(i)), None)
+    if parent is None or _indent(lines[parent]) < _indent(lines[less]):
+        key = less  # the first key, indented less than line `at`
+    else:
+        key = next((i for i in range(less + 1, at) if meant(i)), at)  # the parent's first
+        if key == at or _indent(lines[key]) <= width:
+            return None
+    first = _indent(lines[key])
+    if not _KEY_LINE.match(lines[key]):
+        return None
+    inner = [i for i in range(key + 1, at) if meant(i)]
+    if any(_indent(lines[i]) <= max(first, width) for i in inner):
+        return None  # another line of the mapping between: not its first key alone
+    end = min(first, width)
+    at_width = at_first = 0
+    for i in range(at, len(lines)):
+        if not meant(i):
+            continue
+        indent = _indent(lines[i])
+        if indent < end:
+            break  # the mapping has ended
+        at_width += indent == width
+        at_first += indent == first
+    return key if at_width >= 2 and at_first == 0 else None
 
+
+_KEY_LINE = re.compile(r"^\s*[\w-]+:(\s|$)")
 
 _KEY_WITH_VALUE = re.compile(r"^\s*[\w-]+:\s+[^\s#]")
 

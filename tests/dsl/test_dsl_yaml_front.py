@@ -211,3 +211,29 @@ def test_the_language_reference_names_the_order_the_sections_are_read_in() -> No
     listed = re.search(r"they are read in one fixed order \(([^)]*)\)", page)
     assert listed is not None
     assert re.findall(r"`(\w+)`", listed.group(1)) == list(_TASK)
+
+
+@pytest.mark.parametrize(("edit", "at", "says"), [
+    # The first key of a state's constraints at 5, its siblings at 6: that key is moved.
+    ((93, "      x:", "     x:"), "93:6", "this key is indented by 5 spaces, the keys after it"),
+    # ... or deeper, at 7.
+    ((93, "      x:", "       x:"), "93:8", "this key is indented by 7 spaces, the keys after"),
+    # A state's first key at 3, its siblings (after the constraints' children) at 4.
+    ((91, "    description", "   description"), "91:4", "this key is indented by 3 spaces"),
+    # Two of four params at 4, the other two at 2: the two are the odd ones, not the first.
+    ((16, "  contact_gain", "    contact_gain"), "16:5", "this line is indented by 4 spaces"),
+])
+def test_the_key_out_of_line_is_the_one_blamed(edit: tuple[int, str, str], at: str,
+                                               says: str) -> None:
+    """An indentation error names the key to move: the mapping's first key when it alone
+    is out of line with its siblings, else the line where YAML stopped."""
+    lines = (ROOT / SHIPPED).read_text(encoding="utf-8").split("\n")
+    line, old, new = edit
+    assert lines[line - 1].startswith(old)
+    lines[line - 1] = new + lines[line - 1][len(old):]
+    if line == 16:  # and the next one with it
+        lines[16] = "  " + lines[16]
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text("\n".join(lines), "t.yaml")
+    d = e.value.diagnostics[0]
+    assert f"{d.pos.line}:{d.pos.col}" == at and says in d.message, d.render()
