@@ -28,7 +28,7 @@ from learn.snap_model import (
     default_offset_weights,
     remove_offset,
 )
-from learn.sweep_manifest import MANIFEST, Manifest
+from learn.sweep_manifest import MANIFEST
 from learn.traces import RunTrace, SweepRuns, load_sweep, read_sweep
 
 DETECTION_SPAN_S = 0.05
@@ -168,14 +168,16 @@ def statistic(model: SnapModel, run: RunTrace, ticks: range) -> FloatArray:
     return out
 
 
-def other_task_note(model: SnapModel, manifest: Manifest) -> str | None:
-    """What differs between the task ``model`` was learned on (its provenance's ``task`` and
-    ``task_sha256``) and the one the sweep of ``manifest`` ran, in words; None if nothing
-    does, or the model does not say (older models)."""
+def other_task_note(model: SnapModel, sweep: SweepRuns) -> str | None:
+    """What differs between the task ``model`` was learned on (its provenance's ``task``,
+    ``task_sha256`` and ``task_model_sha256``) and the one ``sweep`` ran, in words; None if
+    nothing does (its twin in the other syntax, read as the same task, included), or the
+    model does not say (older models)."""
+    manifest = sweep.manifest
     learned = LearnedOn.of(model.provenance)
     if learned is None:
         return None
-    how = learned.difference(manifest.task, manifest.source_sha256)
+    how = learned.difference(manifest.task, manifest.source_sha256, _task_as_read(sweep))
     if how is Difference.OTHER_TASK:
         return (f"the model was learned on the task '{learned.task}', the sweep ran "
                 f"'{manifest.task}': these figures measure it on another task's runs")

@@ -84,7 +84,7 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
                 plot_statistic(evals, model, Path(args.plot))
                 figures["plot"] = args.plot
             print(json.dumps(figures, indent=1) if args.json else evaluation_text(figures))
-            other = other_task_note(model, runs.manifest)
+            other = other_task_note(model, runs)
             for why in [*evaluation_notes(figures, sweep),
                         *([f"note: {other}"] if other is not None else []),
                         *_unrun(runs, f"the figures are of the other {figures['runs']} runs")]:

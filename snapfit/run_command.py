@@ -199,7 +199,7 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
             raise TaskFileError([Diagnostic(
                 f"--until {until}: the snapshot resumes in '{until}' itself, and a pause is "
                 f"taken on entering a state; name a state after it")])
-        if dict(params or {}) != shot.params:
+        if shot.params is not None and dict(params or {}) != shot.params:
             print(f"note: the snapshot's run had {_params_words(shot.params)}, this one "
                   f"has {_params_words(dict(params or {}))}; resuming in '{shot.state}' "
                   "with this run's values", file=sys.stderr)

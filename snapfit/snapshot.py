@@ -52,9 +52,9 @@ class Snapshot:
     peak_raw_torque_nm: float = 0.0
     source_file: str = ""
     """The task file it was taken with, absolute ("" in older snapshots)."""
-    params: dict[str, str] = field(default_factory=dict)
-    """The ``--param`` overrides the paused run was given, name -> value as typed (none in
-    older snapshots)."""
+    params: dict[str, str] | None = None
+    """The ``--param`` overrides the paused run was given, name -> value as typed; None in
+    older snapshots, which did not record them."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -67,7 +67,7 @@ class Snapshot:
             "peak_raw_force_n": self.peak_raw_force_n,
             "peak_raw_torque_nm": self.peak_raw_torque_nm,
             "source_file": self.source_file,
-            "params": dict(self.params),
+            "params": dict(self.params or {}),
         }
 
     def resume(self) -> Resume:
@@ -130,9 +130,9 @@ def load(path: Path, task: Task) -> Snapshot:
             raise TypeError("estimates is not a JSON object")
         estimates = {str(n): (float(e["value_m"]), float(e["std_m"]))
                      for n, e in raw_estimates.items()}
-        raw_params = data.get("params", {})
-        if not isinstance(raw_params, dict) or not all(
-                isinstance(v, str) for v in raw_params.values()):
+        raw_params = data.get("params")
+        if raw_params is not None and (not isinstance(raw_params, dict) or not all(
+                isinstance(v, str) for v in raw_params.values())):
             raise TypeError("params is not a JSON object of strings")
         if seed < 0 or not isinstance(data["robot"], dict):
             raise ValueError("bad seed or robot state")
@@ -145,7 +145,8 @@ def load(path: Path, task: Task) -> Snapshot:
                         peak_raw_force_n=float(data.get("peak_raw_force_n", 0.0)),
                         peak_raw_torque_nm=float(data.get("peak_raw_torque_nm", 0.0)),
                         source_file=str(data.get("source_file", "")),
-                        params={str(n): v for n, v in raw_params.items()})
+                        params=None if raw_params is None else
+                        {str(n): v for n, v in raw_params.items()})
     except (KeyError, TypeError, ValueError) as e:
         raise _bad(path, f"snapshot {path} is damaged ({type(e).__name__}: {e}); take a new "
                    "one with --until") from e

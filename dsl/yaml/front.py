@@ -18,7 +18,7 @@ import re
 from typing import Any
 
 import yaml
-from yaml.nodes import MappingNode, Node, ScalarNode
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
@@ -105,7 +105,9 @@ def _distribution(r: Reader, node: Node, path: str, name: str) -> Distribution:
             and isinstance(node.value[0][0], ScalarNode) and node.value[0][0].value == "fixed"):
         # The .task syntax's fixed(8 mm): in YAML a fixed value is the bare quantity.
         given = node.value[0][1]
-        value = given.value if isinstance(given, ScalarNode) and given.value else "8 mm"
+        if isinstance(given, SequenceNode) and len(given.value) == 1:
+            given = given.value[0]  # {fixed: [3 mm]}
+        value = given.value if isinstance(given, ScalarNode) and given.value else "VALUE"
         raise r.fail(node.value[0][0], f"uncertainty '{name}': a fixed value is written as "
                      f"the bare quantity in YAML, '{name}: {value}' (the .task syntax writes "
                      f"'fixed({value})'); a range as {{uniform: [low, high]}} or {{normal: "

@@ -83,3 +83,19 @@ def test_a_pause_no_exit_leads_to_from_the_snapshot_is_noted(
     assert main(["run", ESTOP, "--from", shot, "--until", "level_on_top", "--out",
                  str(out)]) == 0
     assert "will not pause" not in capsys.readouterr().err
+
+
+def test_an_older_snapshot_without_params_gets_no_params_note(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A snapshot from before they were recorded does not say its run had no --param:
+    it does not know, so a resume with some gets no note on them."""
+    out = tmp_path / "runs"
+    assert main(["run", ESTOP, "--until", "slow_z_search", "--json", "--out", str(out)]) == 0
+    shot = Path(json.loads(capsys.readouterr().out)["snapshot"])
+    data = json.loads(shot.read_text())
+    del data["params"]
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(data))
+    assert main(["run", ESTOP, "--from", str(old), "--param", "level_speed=1 deg/s",
+                 "--until", "level_on_top", "--out", str(out)]) == 0
+    assert "the snapshot's run had" not in capsys.readouterr().err

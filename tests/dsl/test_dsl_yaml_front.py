@@ -137,6 +137,13 @@ def test_the_task_syntax_fixed_in_yaml_says_how_yaml_writes_it() -> None:
     assert d.message.startswith("uncertainty 'z_u': a fixed value is written as the bare "
                                 "quantity in YAML, 'z_u: 8 mm' (the .task syntax writes "
                                 "'fixed(8 mm)')"), d.message
+    with pytest.raises(TaskFileError) as e:  # the value as given, even in a list
+        dsl.load_text(_edit("z_u: {uniform: [-5 mm, 5 mm]}", "z_u: {fixed: [3 mm]}"),
+                      "t.yaml")
+    assert "'z_u: 3 mm' (the .task syntax writes 'fixed(3 mm)')" in e.value.first.message
+    with pytest.raises(TaskFileError) as e:  # none given: a placeholder, not an invention
+        dsl.load_text(_edit("z_u: {uniform: [-5 mm, 5 mm]}", "z_u: {fixed: }"), "t.yaml")
+    assert "'z_u: VALUE'" in e.value.first.message
     task = dsl.load_text(_edit("z_u: {uniform: [-5 mm, 5 mm]}", "z_u: 8 mm"), "t.yaml")
     assert task.scene.uncertainties["z_u"].kind == "fixed"
 

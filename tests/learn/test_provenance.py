@@ -54,3 +54,30 @@ def test_a_hand_edited_record_is_refused_in_an_approach_model(
         load_model(path)
     assert info.value.reason.startswith(says), info.value.reason
     assert record_problem(model, "")  # the same words, the one rule
+
+
+def test_evaluate_on_a_sweep_of_the_yaml_twin_is_no_other_task(tmp_path: Path) -> None:
+    """learn snap --evaluate's note compares the task as read too: a model learned on the
+    .task file, measured on a sweep of its .yaml twin, gets no "another text" note."""
+    from learn.snap import other_task_note
+    from learn.snap_model import SnapModel
+    from learn.sweep_manifest import MANIFEST, Manifest, read_manifest
+    from learn.traces import SweepRuns
+
+    def sweep(folder: Path, name: str) -> SweepRuns:
+        text = (TASKS / name).read_text(encoding="utf-8")
+        made = Manifest(task="estop_button", file=str(TASKS / name), source=text, seeds=(),
+                        vary=(), traces=True)
+        folder.mkdir()
+        (folder / MANIFEST).write_text(json.dumps(made.to_json()), encoding="utf-8")
+        return SweepRuns(folder, read_manifest(folder), [], (), 0)
+
+    model = SnapModel.load(TASK_MODELS / "snap.json")
+    model.provenance.update(task="estop_button",
+                            task_sha256=sweep(tmp_path / "a", "estop_button.task")
+                            .manifest.source_sha256,
+                            task_model_sha256=task_sha256(dsl.load(TASKS / "estop_button.task")))
+    assert other_task_note(model, sweep(tmp_path / "b", "estop_button.yaml")) is None
+    del model.provenance["task_model_sha256"]  # an older model: the texts differ, noted
+    assert "another text" in str(other_task_note(model, sweep(tmp_path / "c",
+                                                               "estop_button.yaml")))

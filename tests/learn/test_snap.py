@@ -262,7 +262,11 @@ def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
 
     from learn.snap import other_task_note
     from learn.sweep_manifest import read_manifest
+    from learn.traces import SweepRuns
     from tests.learn.synthetic import TASK, TASK_SOURCE, write_manifest
+
+    def sweep(folder: Path) -> SweepRuns:  # its manifest alone: what the note compares
+        return SweepRuns(folder, read_manifest(folder), [], (), 0)
 
     train = tmp_path / "train"
     for s in range(3):
@@ -274,22 +278,22 @@ def test_the_model_records_the_task_it_was_learned_on(tmp_path: Path) -> None:
     assert model.provenance["task_file"] == f"{TASK}.task"
     back = SnapModel.from_json(model.to_json())
     assert back.provenance == model.provenance
-    assert other_task_note(model, read_manifest(train)) is None
+    assert other_task_note(model, sweep(train)) is None
     other = tmp_path / "other"
     write_manifest(other, task="peg_in_hole", source="task peg_in_hole\n")
-    assert other_task_note(model, read_manifest(other)) == (
+    assert other_task_note(model, sweep(other)) == (
         "the model was learned on the task 'synthetic', the sweep ran 'peg_in_hole': these "
         "figures measure it on another task's runs")
     edited = tmp_path / "edited"
     write_manifest(edited, source=TASK_SOURCE + "# edited\n")
-    note = other_task_note(model, read_manifest(edited))
+    note = other_task_note(model, sweep(edited))
     assert note is not None and note.startswith(
         f"the model was learned on another text of the task 'synthetic' (sha256 "
         f"{model.provenance['task_sha256'][:12]}, the sweep's ")
     # An older model records no task: nothing to compare, no note.
     data = json.loads(json.dumps(model.to_json()))
     del data["provenance"]["task"], data["provenance"]["task_sha256"]
-    assert other_task_note(SnapModel.from_json(data), read_manifest(other)) is None
+    assert other_task_note(SnapModel.from_json(data), sweep(other)) is None
 
 
 def test_evaluate_refuses_a_spacing_the_traces_cannot_sample(tmp_path: Path) -> None:
