@@ -208,11 +208,12 @@ COMPOUND_UNITS = ("mm/s", "m/s", "deg/s", "rad/s", "mm/s^2", "m/s^2", "deg/s^2",
                   "N/m", "N m", "N mm", "N/s", "N m/s", "mm/s/N", "deg/s/(N m)", "N m/deg",
                   "N m/rad", "kg m^2")
 """Units of more than one symbol that task files write often: a word that is one of them
-with its '/', '^' and blanks left out (``mms``, ``degs``) is taken for it first."""
+with its '/', '^' and blanks left out, in its own case (``mms``, ``degs``), is taken for it
+after a slip of the shift key (``MM``) and before the closest symbol."""
 
 
 def _squeezed(unit: str) -> str:
-    return "".join(ch for ch in unit if ch not in "/^ *()").lower()
+    return "".join(ch for ch in unit if ch not in "/^ *()")
 
 
 def unknown_unit(word: str, offset: int = 0) -> UnitError:
@@ -220,7 +221,7 @@ def unknown_unit(word: str, offset: int = 0) -> UnitError:
     # A slip of the shift key ("MM", "nm") is the likeliest mistake: try that first; then a
     # compound unit whose separators were left out ("mms" for "mm/s", not "ms").
     close = next((u for u in UNITS if u.lower() == word.lower()), None)
-    close = close or next((u for u in COMPOUND_UNITS if _squeezed(u) == word.lower()), None)
+    close = close or next((u for u in COMPOUND_UNITS if _squeezed(u) == word), None)
     close = close or closest(word, list(UNITS), cutoff=0.5)
     guess = f" (did you mean '{close}'?)" if close else ""
     if word in _OTHER_TIME:

@@ -160,8 +160,8 @@ def save(task: Task | TaskBuilder, path: str | Path) -> Path:
         there = beside_task(named.written, str(target.absolute()))
         if named.path.exists() and not there.exists():
             warnings.warn(f"{target}: {named.what} '{named.written}' is read from the saved "
-                          f"file's folder, {there.parent}, where there is no such file (it "
-                          f"is {named.path}): copy it there, or give an absolute path",
+                          f"file's folder, as {there}, where there is no such file (it is "
+                          f"{named.path}): copy it there, or give an absolute path",
                           SaveWarning, stacklevel=2)
     return target
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 import warnings
 from collections.abc import Sequence
@@ -226,10 +227,15 @@ def cmd_fmt(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+_QUOTED = re.compile(r'"[^"]*"|\'[^\']*\'')
+_COMMENT = re.compile(r"(^|\s)#")
+
+
 def _comment_lines(text: str) -> int:
-    """How many lines of a task file's ``text`` are comments alone (``# ...``, in either
-    syntax): what a conversion that writes from the parsed task drops."""
-    return sum(1 for line in text.splitlines() if line.lstrip().startswith("#"))
+    """How many lines of a task file's ``text`` hold a comment (``# ...``, alone or after
+    the line's text, outside quotes, in either syntax): what a conversion that writes from
+    the parsed task drops."""
+    return sum(1 for line in text.splitlines() if _COMMENT.search(_QUOTED.sub("", line)))
 
 
 def _warn_unfound_files(source_task: dsl.Task, written: Path) -> None:

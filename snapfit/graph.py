@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
 from dsl.model import Task
-from dsl.tree_lowering import final_of
+from dsl.tree_lowering import NODE_TIMEOUT_S, final_of
 from dsl.trees import TREE_STATE
 from dsl.units import TIME, format_quantity
 from snapfit.errors import UsageError
@@ -82,16 +82,19 @@ def state_graph(task: Task) -> StateGraph:
                                    f"after {format_quantity(st.timeout.after_s, TIME)}"))
     if task.tree is not None:  # its leaves end the run in the first final of their kind
         kinds = {n.result for _, n in task.tree.root.walk() if n.result is not None}
+        timeout = f"an element over {format_quantity(NODE_TIMEOUT_S, TIME)}"
         for kind in ("success", "failure"):
-            if kind not in kinds:
+            # An element that outlasts its timeout ends a tree in failure, leaves or none.
+            label = ("a success leaf" if kind == "success" else
+                     f"a failure leaf, or {timeout}" if kind in kinds else timeout)
+            if kind == "success" and kind not in kinds:
                 continue
             try:
                 final = final_of(task, kind)
             except ValueError:  # no final state of the kind: check reports it
                 continue
             edges.append(GraphEdge(TREE_STATE, final,
-                                   "transition" if kind == "success" else "failure",
-                                   f"a {kind} leaf"))
+                                   "transition" if kind == "success" else "failure", label))
     return StateGraph(tuple(nodes), tuple(edges))
 
 

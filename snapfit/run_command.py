@@ -184,8 +184,9 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
         print("note: --step reads its answers from standard input, which is not a terminal "
               "here: each pause takes the next line (q stops), and at its end the run goes "
               "on without pausing", file=sys.stderr)
+    prompts = sys.stderr if as_json else sys.stdout  # with --json, stdout is the JSON alone
     options = RunOptions(stop_at=until,
-                         on_transition=step_prompt(sys.stdin, sys.stdout, task) if step else None)
+                         on_transition=step_prompt(sys.stdin, prompts, task) if step else None)
     robot_state = None
     if from_snapshot is not None:
         shot = snap.load(Path(from_snapshot), task)

@@ -262,3 +262,14 @@ def test_a_resume_beside_a_trace_csv_that_is_a_pipe_says_the_start_is_not_shown(
     assert (f"note: {trace}: not a regular file (a pipe or a device is never read), so the "
             "run before the snapshot is not shown: the new trace.csv and states.png start "
             "where it resumed, in 'lift'\n") in capsys.readouterr().err
+
+
+def test_step_with_json_keeps_stdout_the_json(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    """--step --json: the prompts go to stderr, so stdout is one JSON document (the prompts
+    came before it there)."""
+    monkeypatch.setattr("sys.stdin", io.StringIO("\nq\n"))
+    assert main(["run", ESTOP, "--step", "--json", "--out", str(tmp_path)]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["status"] == "paused"
+    assert "Enter: go on, q: stop here > q" in captured.err

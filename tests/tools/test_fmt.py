@@ -90,9 +90,9 @@ def test_a_conversion_that_drops_comments_says_so(tmp_path: Path,
     comment lines not written; .task --to task keeps them and says nothing; a file with no
     comment gets no note."""
     src = tmp_path / "t.task"
-    src.write_text("# one\n  # two\n" + dsl.write_task(dsl.load(ESTOP)))
+    src.write_text("# one\n  # two\nparam p = 1 N  # three\n" + dsl.write_task(dsl.load(ESTOP)))
     _convert(src, "yaml", tmp_path / "u.yaml")
-    assert (f"note: {src}'s comments (2 comment lines) are not in the yaml text written: fmt "
+    assert (f"note: {src}'s comments (3 comment lines) are not in the yaml text written: fmt "
             "keeps comments only from a .task file to the .task syntax") in capsys.readouterr().err
     _convert(src, "task", tmp_path / "v.task")
     assert "note" not in capsys.readouterr().err
