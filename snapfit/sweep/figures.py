@@ -15,7 +15,6 @@ from collections import Counter
 from typing import Any
 
 import numpy as np
-from scipy.stats import binomtest
 
 from snapfit.report import truth_words
 
@@ -93,6 +92,8 @@ def row_of(summary: dict[str, Any]) -> dict[str, Any]:
 
 def wilson_ci95(successes: int, runs: int) -> tuple[float, float]:
     """The 95 % Wilson score interval of a success rate (scipy's ``binomtest``)."""
+    from scipy.stats import binomtest  # here: scipy.stats costs every command ~0.7 s
+
     ci = binomtest(successes, runs).proportion_ci(confidence_level=0.95, method="wilson")
     return round(float(ci.low), 4), round(float(ci.high), 4)
 

@@ -32,18 +32,26 @@ def test_check_json_mirrors_sections(capsys: pytest.CaptureFixture[str]) -> None
     assert '"pos":' not in json.dumps(model)
 
 
-def test_bad_file_exits_2_without_traceback() -> None:
-    """Every file of the bad-input corpus: exit 2, a file:line:col message, no traceback."""
+def test_bad_file_exits_2_without_traceback(capsys: pytest.CaptureFixture[str]) -> None:
+    """Every file of the bad-input corpus: exit 2, a file:line:col message, no traceback.
+    In this process (an exception main() let through would fail the test: the same proof
+    as a traceback, at a 40th of the time of a process each), and the first three also as
+    the command a user runs, a process of its own."""
     files = sorted(BAD.glob("*.yaml"))
     assert len(files) >= 20
     for f in files:
+        code = main(["check", str(f)])
+        err = capsys.readouterr().err
+        if code == 0:
+            continue  # a warning-only file (pinned by the dsl golden tests)
+        assert code == 2, (f, err)
+        assert "Traceback" not in err, f
+        assert ":" in err.splitlines()[0]
+    for f in files[:3]:
         proc = subprocess.run([sys.executable, "-m", "snapfit.cli", "check", str(f)],
                               capture_output=True, text=True, cwd=ROOT, check=False)
-        if proc.returncode == 0:
-            continue  # a warning-only file (pinned by the dsl golden tests)
-        assert proc.returncode == 2, (f, proc.stderr)
+        assert proc.returncode in (0, 2), (f, proc.stderr)
         assert "Traceback" not in proc.stderr, f
-        assert ":" in proc.stderr.splitlines()[0]
 
 
 def test_missing_file_is_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
