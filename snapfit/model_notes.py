@@ -21,6 +21,7 @@ with its own error (:mod:`snapfit.model_files`).
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import dsl
@@ -77,19 +78,34 @@ def _reads_as_this(learned: LearnedOn, task: Task) -> bool:
         return False  # no longer a task: not known to be this one
 
 
-def _difference(learned: LearnedOn | None, task: Task, sha256: str | None
-                ) -> Difference | None:
-    """How ``task`` (its text's ``sha256``) differs from the task ``learned`` records, where
-    it is worth a note: not for a model that records none, nor for another text that
-    reads as the same task (by the recorded digest of the task as read, or for an older
-    model by reading the file it was learned on again)."""
-    if learned is None:
-        return None
-    how = learned.difference(task.task, sha256, task_sha256(task))
-    if (how is Difference.OTHER_TEXT and learned.model_sha256 is None
-            and _reads_as_this(learned, task)):
-        return None
-    return how
+class _ThisTask:
+    """The task that names the models, with its two digests made on first use, once for
+    all its models: its file is read again, and its model dumped, only when a model
+    records a task to compare them with."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+
+    @functools.cached_property
+    def text_sha256(self) -> str | None:
+        return task_text_sha256(self.task)
+
+    @functools.cached_property
+    def read_sha256(self) -> str:
+        return task_sha256(self.task)
+
+    def difference(self, learned: LearnedOn | None) -> Difference | None:
+        """How this task differs from the task ``learned`` records, where it is worth a
+        note: not for a model that records none, nor for another text that reads as the
+        same task (by the recorded digest of the task as read, or for an older model by
+        reading the file it was learned on again)."""
+        if learned is None:
+            return None
+        how = learned.difference(self.task.task, self.text_sha256, self.read_sha256)
+        if (how is Difference.OTHER_TEXT and learned.model_sha256 is None
+                and _reads_as_this(learned, self.task)):
+            return None
+        return how
 
 
 def _texts(learned: LearnedOn, sha256: str | None) -> str:
@@ -134,7 +150,7 @@ def provenance_notes(task: Task) -> list[Diagnostic]:
     """A note per model file ``task`` names that was learned on another task or another
     text of this one, at the first place the task names it; in file order, the snap
     models first."""
-    sha256 = task_text_sha256(task)
+    this = _ThisTask(task)
     notes: list[Diagnostic] = []
     seen: set[str] = set()
     for ref in model_refs(task):
@@ -146,9 +162,9 @@ def provenance_notes(task: Task) -> list[Diagnostic]:
             learned = LearnedOn.of(SnapModel.load(model_path(task, written)).provenance)
         except ModelError:
             continue
-        how = _difference(learned, task, sha256)
+        how = this.difference(learned)
         if learned is not None and how is not None:
-            message, hint = _snap_note(task, written, learned, how, sha256)
+            message, hint = _snap_note(task, written, learned, how, this.text_sha256)
             notes.append(_note(message, ref.keyword.pos, ref.key_path, hint))
     profiled: dict[str, list[str]] = {}
     first: dict[str, ProfileRef] = {}
@@ -162,10 +178,11 @@ def provenance_notes(task: Task) -> list[Diagnostic]:
             learned = LearnedOn.of(load_model(model_path(task, written)))
         except ModelError:
             continue
-        how = _difference(learned, task, sha256)
+        how = this.difference(learned)
         if learned is not None and how is not None:
             pref = first[written]
-            notes.append(_note(_approach_note(task, written, learned, how, sha256, states),
+            notes.append(_note(_approach_note(task, written, learned, how, this.text_sha256,
+                                              states),
                                pref.mode.profile_pos or pref.mode.pos, pref.key_path))
     return notes
 
