@@ -87,9 +87,10 @@ class Executor:
         robot = self.robot
         # A robot that writes its readings into the tick's inputs needs no copy a tick
         # (runtime.robot.WritesReadings); the others are read by the copies of the tick.
-        self._copy_readings = not isinstance(robot, WritesReadings)
+        self._copy_readings = True
         if isinstance(robot, WritesReadings):
             robot.write_readings_into(self.in_p, self._in_r33, self._in_jq6, self.in_w)
+            self._copy_readings = False
         lo, hi = robot.joint_limits()
         self._shaping: JointShaping | None = JointShaping(
             lo, hi, robot.joint_positions().copy(), robot.control_period_s)

@@ -34,7 +34,7 @@ from snapfit.runner import compile_for_scene, run_episode, run_folder, write_out
 from snapfit.tree_wiring import tree_options_note, tree_router
 from snapfit.video import VideoRecorder
 from snapfit.watcher import Watcher
-from solver.compile import CompiledTask
+from solver.compile import CompiledState, CompiledTask
 
 
 def go_on_command(file: str, snapshot: Path, params: Mapping[str, str] | None,
@@ -49,30 +49,30 @@ def go_on_command(file: str, snapshot: Path, params: Mapping[str, str] | None,
     return shlex.join(words)
 
 
+def _exits(st: CompiledState) -> list[int]:
+    """The states (indices) an exit of ``st`` leads to: its transitions, its timeout and its
+    ``on_failure``, in that order."""
+    return [*(i for _, i in st.transitions),
+            *(i for i in (st.timeout_target, st.on_failure) if i is not None)]
+
+
 def _first_after(compiled: CompiledTask, name: str) -> str:
-    """The working states a transition of state ``name`` leads to, as a message lists
-    them (``y_search``; ``a or b``), or ``none`` when every exit is a final state."""
+    """The working states an exit of state ``name`` leads to, as a message lists them
+    (``y_search``; ``a or b``), or ``none`` when every exit is a final state."""
     states = compiled.states
     st = next(s for s in states if s.name == name)
-    targets = [i for _, i in st.transitions]
-    if st.timeout_target is not None:
-        targets.append(st.timeout_target)
-    names = list(dict.fromkeys(states[i].name for i in targets if states[i].final is None))
+    names = list(dict.fromkeys(states[i].name for i in _exits(st) if states[i].final is None))
     return " or ".join(f"'{n}'" for n in names) if names else "none"
 
 
 def _entered_after(compiled: CompiledTask, start: str) -> set[str]:
-    """The states a run in state ``start`` may enter after it (by a transition, a timeout
-    or ``on_failure``, one after another; ``start`` itself only if an exit leads back)."""
+    """The states a run in state ``start`` may enter after it (by its exits, one after
+    another; ``start`` itself only if an exit leads back)."""
     states = compiled.states
-    by_name = {s.name: s for s in states}
     seen: set[str] = set()
-    todo = [by_name[start]] if start in by_name else []
+    todo = [s for s in states if s.name == start]
     while todo:
-        st = todo.pop()
-        nxt = [i for _, i in st.transitions]
-        nxt += [i for i in (st.timeout_target, st.on_failure) if i is not None]
-        for i in nxt:
+        for i in _exits(todo.pop()):
             if states[i].name not in seen:
                 seen.add(states[i].name)
                 todo.append(states[i])

@@ -26,9 +26,14 @@ class NotASweepFolderError(UsageError):
     """A folder given as a sweep folder holds sweep folders instead (the ``--out`` parent)."""
 
 
+def _has_manifest(folder: Path) -> bool:
+    """Whether ``folder`` holds a sweep's manifest (or something under its name)."""
+    return os.path.lexists(folder / MANIFEST)
+
+
 def _is_sweep(folder: Path) -> bool:
     """Whether ``folder`` looks like a folder ``sweep`` made: its manifest or its runs."""
-    return os.path.lexists(folder / MANIFEST) or (folder / "runs").is_dir()
+    return _has_manifest(folder) or (folder / "runs").is_dir()
 
 
 def _made_at(folder: Path) -> float:
@@ -48,8 +53,7 @@ def sweeps_in(parent: Path) -> list[Path]:
     is given (its own checks say what is missing), but not listed as one: ``run`` makes a
     ``runs/`` too, in a checkout's root, say."""
     try:
-        found = [p for p in parent.iterdir()
-                 if p.is_dir() and os.path.lexists(p / MANIFEST)]
+        found = [p for p in parent.iterdir() if p.is_dir() and _has_manifest(p)]
     except OSError:
         return []
     return sorted(found, key=lambda p: (_made_at(p), p.name), reverse=True)
