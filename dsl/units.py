@@ -204,10 +204,11 @@ _OTHER_TIME = {"min": "1 min is 60 s", "minute": "1 min is 60 s", "h": "1 h is 3
                "secs": "write 's'", "msec": "write 'ms'", "us": "1 us is 0.001 ms"}
 
 
-COMPOUND_UNITS = ("mm/s", "m/s", "deg/s", "rad/s", "mm/s^2", "m/s^2", "deg/s^2", "N/mm",
-                  "N/m", "N m", "N mm", "N/s", "N m/s", "mm/s/N", "deg/s/(N m)", "N m/deg",
-                  "N m/rad", "kg m^2")
-"""Units of more than one symbol that task files write often: a word that is one of them
+COMPOUND_UNITS = tuple(dict.fromkeys([
+    *(u for u, _ in _DISPLAY.values() if u[:1].isalpha() and any(c in u for c in " /^")),
+    "m/s", "rad/s", "mm/s^2", "m/s^2", "deg/s^2", "N/mm", "N mm", "N m/rad", "kg m^2"]))
+"""Units of more than one symbol that task files write often (the units messages show each
+dimension in, :data:`_DISPLAY`, and more): a word that is one of them
 with its '/', '^' and blanks left out, in its own case (``mms``, ``degs``), is taken for it
 after a slip of the shift key (``MM``) and before the closest symbol."""
 
