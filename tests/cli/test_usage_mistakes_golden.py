@@ -5,7 +5,11 @@ right (tests/golden/cli/usage_mistakes/).
 - ``run --vary`` says it is ``sweep``'s option, and what fixes an uncertainty for one run;
 - ``run --from`` a task file (the arguments swapped) says what ``--from`` takes;
 - a ``.task`` text saved under another suffix is read as YAML: the error says that the
-  suffix picks the syntax.
+  suffix picks the syntax;
+- ``run --until`` the initial state says that the run starts there, and names the next;
+- ``robot`` given a task file says it is one, and what shows a task's robot;
+- YAML's ``{fixed: 8 mm}`` (the ``.task`` syntax's ``fixed``) says how YAML writes it;
+- a unit with its ``/`` left out (``mms``) is suggested as the compound unit.
 
 Each exits 2 without a traceback and without running physics. Rewrite with
 ``pytest --update-golden``.
@@ -79,3 +83,33 @@ def test_an_unknown_option_gets_its_command_usage_and_the_near_option(
     err = capsys.readouterr().err.replace(str(ROOT) + "/", "")
     assert "Traceback" not in err
     assert_golden(f"cli/usage_mistakes/{golden}.txt", err, request)
+
+
+def test_until_the_initial_state_names_the_state_after_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    err = _err(["run", str(TASK), "--until", "approach", "--out", str(tmp_path / "runs")],
+               tmp_path, capsys)
+    assert_golden("cli/usage_mistakes/until_the_initial_state.txt", err, request)
+
+
+def test_robot_of_a_task_file_says_it_is_one(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    err = _err(["robot", str(TASK)], tmp_path, capsys)
+    assert_golden("cli/usage_mistakes/robot_of_a_task_file.txt", err, request)
+
+
+@pytest.mark.parametrize(("name", "old", "new"), [
+    ("yaml_fixed_uncertainty", "z_u: {uniform: [-5 mm, 5 mm]}", "z_u: {fixed: 8 mm}"),
+    ("unit_without_its_slash", "z: {velocity: -40 mm/s}", "z: {velocity: -40 mms}"),
+])
+def test_yaml_mistakes_say_what_to_write(
+        name: str, old: str, new: str, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        request: pytest.FixtureRequest) -> None:
+    text = (ROOT / "tasks" / "estop_button.yaml").read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / "t.yaml"
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+    err = _err(["check", str(path)], tmp_path, capsys)
+    assert_golden(f"cli/usage_mistakes/{name}.txt", err, request)
