@@ -25,19 +25,23 @@ from lark.tree import Meta
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.expression_tree import BinOp, BoolOp, Call, Compare, Expr, Keyword, Name, Neg, Not, Num
 from dsl.limits import MAX_EXPRESSION_DEPTH
+from dsl.parser_cache import ParserSpec, cached_parser
 from dsl.units import UnitError, non_ascii_sign, normalize_unit_text, parse_unit
+
+
+def parser_spec() -> ParserSpec:
+    """How the expressions' parser is built: LALR, three start rules."""
+    text = resources.files("dsl").joinpath("expressions.lark").read_text(encoding="utf-8")
+    options: dict[str, object] = {"parser": "lalr",
+                                  "start": ["expression", "transition", "timeout"],
+                                  "propagate_positions": True, "maybe_placeholders": True}
+    return ParserSpec("expressions", (text,), options, lambda: Lark(text, **options))
 
 
 @functools.cache
 def _parser() -> Lark:
-    text = resources.files("dsl").joinpath("expressions.lark").read_text(encoding="utf-8")
-    return Lark(
-        text,
-        parser="lalr",
-        start=["expression", "transition", "timeout"],
-        propagate_positions=True,
-        maybe_placeholders=True,
-    )
+    """The expressions' parser, from the cache folder's tables (:mod:`dsl.parser_cache`)."""
+    return cached_parser(parser_spec())
 
 
 @dataclass(frozen=True)

@@ -29,20 +29,13 @@ from pathlib import Path
 
 import casadi as ca
 
+from dsl.cache import cache_dir
+
 CC_FLAGS = ("-O2", "-fPIC", "-shared")
 
 
 class NativeTickWarning(UserWarning):
     """The native tick could not be built or cached: the tick runs, slower, in the VM."""
-
-
-def cache_dir() -> Path:
-    """Where compiled ticks live: ``$SNAPFIT_CACHE``, else ``$XDG_CACHE_HOME/snapfit``."""
-    env = os.environ.get("SNAPFIT_CACHE")
-    if env:
-        return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "snapfit"
 
 
 def find_compiler() -> str | None:

@@ -16,6 +16,7 @@ import dataclasses
 import functools
 import re
 from collections.abc import Iterator
+from importlib import resources
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -24,6 +25,7 @@ from dsl import model as m
 from dsl.errors import Diagnostic, SourcePos, TaskFileError
 from dsl.fields import quantity_fields
 from dsl.name_suggestions import did_you_mean
+from dsl.parser_cache import ParserSpec, cached_parser
 from dsl.robot_spec import Limits, RobotSpec
 from dsl.scene_spec import SensorSpec
 from dsl.units import non_ascii_sign
@@ -127,13 +129,22 @@ class _Layout:
             yield Token("_DEDENT", "", 0, last.line if last else 1, 1)
 
 
+def parser_spec() -> ParserSpec:
+    """How the .task parser is built: LALR, contextual lexer, the layout postlexer."""
+    package = resources.files("dsl")
+    texts = tuple(package.joinpath(name).read_text(encoding="utf-8")
+                  for name in ("task.lark", "expressions.lark"))
+    options: dict[str, object] = {"parser": "lalr", "postlex": _Layout(),
+                                  "propagate_positions": True, "maybe_placeholders": True}
+    return ParserSpec("task", texts, options,
+                      lambda: Lark.open_from_package("dsl", "task.lark", ("",), **options))
+
+
 @functools.cache
 def parser() -> Lark:
-    """The compiled .task parser (LALR, contextual lexer), built on first use."""
-    return Lark.open_from_package(
-        "dsl", "task.lark", ("",),
-        parser="lalr", postlex=_Layout(), propagate_positions=True, maybe_placeholders=True,
-    )
+    """The compiled .task parser, made on first use from the cache folder's tables, which
+    are built and stored there the first time (:mod:`dsl.parser_cache`)."""
+    return cached_parser(parser_spec())
 
 
 # --- readable errors -------------------------------------------------------------------------

@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dsl.cache import cache_dir
 from solver.chain import build_chain
 from solver.compile import compile_task
 from solver.controller import build_tick
-from solver.native import NativeTickWarning, cache_dir, find_compiler, native_tick
+from solver.native import NativeTickWarning, find_compiler, native_tick
 from tests.paths import unwritable_folder
 from tests.runtime.tasks import probe_task
 from tests.solver.chains import estop_chain
