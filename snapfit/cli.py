@@ -49,7 +49,9 @@ from snapfit.subcommand import (
     parse_seed,
     parse_workers,
     refuse_unknown,
+    whole_number,
 )
+from snapfit.tree_graph import MAX_DEPTH as TREE_DEPTH
 from snapfit.watcher import Watcher
 from solver.errors import SolverError
 
@@ -283,6 +285,10 @@ def cmd_explain(args: argparse.Namespace) -> int:
     from snapfit.graph import PICTURE_SUFFIXES, GraphError, write_graph
 
     picture = Path(args.graph) if args.graph is not None else None
+    if picture is None and args.tree_depth is not None:
+        raise UsageError("--tree-depth needs --graph PATH: it sets how deep the tree's "
+                         "picture is drawn, and without --graph nothing is drawn (give "
+                         "--graph, or leave out --tree-depth)")
     if picture is not None:
         # Refuse before any work, so a bad --graph leaves nothing half done.
         if picture.suffix.lower() not in PICTURE_SUFFIXES:
@@ -298,6 +304,9 @@ def cmd_explain(args: argparse.Namespace) -> int:
                     f"nothing is ever overwritten (give the picture another name, or "
                     f"remove {side})")
     task, warnings = _load(args.file)
+    if args.tree_depth is not None and task.tree is None:
+        raise UsageError(f"--tree-depth: {args.file} has no tree section, so no tree is "
+                         f"drawn (leave out --tree-depth; it is for a task sequence tree)")
     from snapfit.model_notes import provenance_notes
     from snapfit.preflight import cap_warnings, preflight
 
@@ -310,7 +319,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
         text += "\n".join(drive_lines(task)) + "\n"
     # The picture first: a write that still fails (a full disk) is then the only output,
     # not an error after the whole explanation.
-    written = write_graph(task, picture) if picture is not None else ()
+    written = write_graph(task, picture, args.tree_depth) if picture is not None else ()
     print(text, end="")
     if written:
         print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
@@ -396,6 +405,10 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--graph", metavar="PATH", default=None,
                    help="also draw the state graph into PATH (.png or .svg) and write its "
                    "Mermaid text to PATH with the suffix .mmd; neither may exist yet")
+    e.add_argument("--tree-depth", type=whole_number(1, "--tree-depth"), default=None,
+                   metavar="N", help="with --graph, for a task with a tree: the elements "
+                   "drawn along a path of the tree's picture before the rest of a subtree "
+                   f"is one box (default {TREE_DEPTH})")
 
     from snapfit.compare import add_parser as add_compare
     from snapfit.design_command import add_parser as add_design

@@ -233,9 +233,10 @@ def _draw_edge(ax: Axes, a: tuple[float, float], b: tuple[float, float], step: i
             bbox={"fc": "white", "ec": "none", "pad": 0.5, "alpha": 0.85})
 
 
-def write_graph(task: Task, path: Path) -> tuple[Path, ...]:
+def write_graph(task: Task, path: Path, tree_depth: int | None = None) -> tuple[Path, ...]:
     """Write the picture (``.png`` or ``.svg``) and the Mermaid text (``.mmd``) beside it;
-    for a task with a tree also the tree's picture (:func:`snapfit.tree_graph.tree_path`)."""
+    for a task with a tree also the tree's picture (:func:`snapfit.tree_graph.tree_path`),
+    ``tree_depth`` elements deep (None: :data:`snapfit.tree_graph.MAX_DEPTH`)."""
     if path.suffix.lower() not in PICTURE_SUFFIXES:
         raise GraphError(f"graph picture must end in .png or .svg, got '{path.name}'")
     graph = state_graph(task)
@@ -245,10 +246,11 @@ def write_graph(task: Task, path: Path) -> tuple[Path, ...]:
         draw_graph(graph, path, f"task '{task.task}': states")
         mmd.write_text(mermaid_text(graph), encoding="utf-8")
         if task.tree is not None:  # the tree beside the states it is lowered onto
-            from snapfit.tree_graph import draw_tree, tree_path
+            from snapfit.tree_graph import MAX_DEPTH, draw_tree, tree_path
 
             written.append(draw_tree(task.tree, tree_path(path),
-                                     f"task '{task.task}': its task sequence tree"))
+                                     f"task '{task.task}': its task sequence tree",
+                                     MAX_DEPTH if tree_depth is None else tree_depth))
     except OSError as e:
         raise GraphError(f"cannot write {e.filename or path}: {e.strerror or e}") from e
     return tuple(written)

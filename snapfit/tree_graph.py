@@ -10,11 +10,12 @@ red.
 from __future__ import annotations
 
 from pathlib import Path
-
-from matplotlib.figure import Figure
-from matplotlib.patches import FancyBboxPatch
+from typing import TYPE_CHECKING
 
 from dsl.trees import TaskTree, TreeNode
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 MAX_DEPTH = 4
 """Elements drawn along a path before the rest of a subtree is summarised in one box."""
@@ -46,6 +47,10 @@ def draw_tree(tree: TaskTree, path: Path, title: str, max_depth: int = MAX_DEPTH
 
 def tree_figure(tree: TaskTree, title: str, max_depth: int = MAX_DEPTH) -> Figure:
     """The picture of ``tree`` (see the module docstring), titled ``title``."""
+    # matplotlib on first use: the CLI reads MAX_DEPTH from here at start-up
+    from matplotlib.figure import Figure
+    from matplotlib.patches import FancyBboxPatch
+
     boxes: list[tuple[int, float, str, str]] = []  # column, row, text, kind
     edges: list[tuple[int, float, int, float, str]] = []
     next_row = [0.0]

@@ -65,3 +65,41 @@ def test_the_title_clears_every_box(max_depth: int) -> None:
     title = fig.texts[0].get_window_extent(renderer)
     boxes = [p.get_window_extent(renderer) for p in fig.axes[0].patches]
     assert boxes and not any(title.overlaps(b) for b in boxes)
+
+
+def test_tree_depth_sets_how_deep_the_picture_goes(tmp_path: Path) -> None:
+    """``--tree-depth 2``: fewer rows than the default depth's picture, as wide or less."""
+    sizes = []
+    for depth in ([], ["--tree-depth", "2"]):
+        picture = tmp_path / f"g{len(depth)}.png"
+        assert main(["explain", str(PEG_TREE), "--graph", str(picture), *depth]) == 0
+        with Image.open(tree_path(picture)) as im:
+            sizes.append(im.size)
+    (w_default, h_default), (w_two, h_two) = sizes
+    assert h_two < h_default / 2 and w_two < w_default
+
+
+@pytest.mark.parametrize(("argv", "said"), [
+    (["--tree-depth", "2"], "--tree-depth needs --graph PATH"),
+    (["--graph", "G.png", "--tree-depth", "0"], "--tree-depth is a whole number >= 1, not '0'"),
+])
+def test_tree_depth_refused_where_it_would_draw_nothing(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str],
+        said: str) -> None:
+    argv = [str(tmp_path / a) if a == "G.png" else a for a in argv]
+    try:
+        code = main(["explain", str(PEG_TREE), *argv])
+    except SystemExit as e:  # argparse's own refusal of the value
+        code = e.code
+    assert code == 2
+    assert said in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_tree_depth_of_a_task_without_a_tree_is_refused_and_nothing_drawn(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    picture = tmp_path / "g.png"
+    estop = ROOT / "tasks" / "estop_button.task"
+    assert main(["explain", str(estop), "--graph", str(picture), "--tree-depth", "2"]) == 2
+    assert "has no tree section" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
