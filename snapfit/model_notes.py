@@ -11,9 +11,9 @@ and this one, and what has to hold for the model to fit. Another text that reads
 same task (its twin in the other syntax, other comments: the model's record of the task as
 read, :func:`learn.provenance.task_sha256`, or for an older model :func:`_reads_as_this`)
 gets none, from any folder or checkout.
-``check``, ``explain`` and ``run`` print them. A model that records no task (an older one,
-such as the shipped ``tasks/models/snap.json``) gets none: there is nothing to compare, and
-a note on every run of such a model would say nothing the operator can act on.
+``check``, ``explain`` and ``run`` print them. A model that records no task (an older one)
+gets none: there is nothing to compare, and a note on every run of such a model would say
+nothing the operator can act on.
 
 A model file that cannot be read gets no note either: ``check`` and ``run`` refuse it
 with its own error (:mod:`snapfit.model_files`).

@@ -4,8 +4,8 @@ A snap model records the task its sweep ran (``provenance.task``, ``task_file``,
 ``task_sha256``: learn/provenance.py). Naming one learned on another task, or on another
 text of this task, is no fault (a faster design of a task may use its snap model), so it is
 a note at the model's path, which ``check --strict`` does not count; another text that
-reads as the same task (the twin in the other syntax) and a model that records no task
-(the shipped one) get none.
+reads as the same task (the twin in the other syntax), the shipped model (learned on
+the shipped task) and a model that records no task (an older one) get none.
 """
 
 from __future__ import annotations
@@ -23,11 +23,17 @@ from tests.paths import TASK_MODELS, TASKS
 NOTE = "note: snap model 'models/snap.json' was learned on "
 
 
+TASK_KEYS = ("task", "task_file", "task_sha256", "task_model_sha256")
+
+
 def _folder(tmp_path: Path, **provenance: str) -> Path:
     """``tmp_path`` with the shipped e-stop task in both syntaxes and ``models/snap.json``:
-    the shipped model, its provenance given ``provenance``."""
+    the shipped model without the task it records (as an older model, which records
+    none), then ``provenance`` given."""
     (tmp_path / "models").mkdir(parents=True)
     model = json.loads((TASK_MODELS / "snap.json").read_text(encoding="utf-8"))
+    for key in TASK_KEYS:
+        model["provenance"].pop(key, None)
     model["provenance"].update(provenance)
     (tmp_path / "models" / "snap.json").write_text(json.dumps(model), encoding="utf-8")
     for name in ("estop_button.task", "estop_button.yaml"):
@@ -79,15 +85,30 @@ def test_another_text_of_the_task_is_noted_unless_it_reads_as_the_same(
 
 
 def test_a_model_that_records_no_task_gets_no_note(
-        capsys: pytest.CaptureFixture[str]) -> None:
-    """The shipped model records no task: nothing to compare, nothing said; explain says
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An older model records no task: nothing to compare, nothing said; explain says
     its task is not recorded."""
-    out, err = _check(TASKS / "estop_button.task", capsys)
+    task = _folder(tmp_path) / "estop_button.task"
+    out, err = _check(task, capsys)
     assert "note" not in err and "note" not in out
-    assert main(["explain", str(TASKS / "estop_button.task")]) == 0
+    assert main(["explain", str(task)]) == 0
     out = capsys.readouterr().out
     assert "fitted on 40 snaps (of a task it does not record: an older model)" in out
     assert "notes:" not in out
+
+
+def test_the_shipped_model_records_the_shipped_task_and_notes_nothing_there(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The shipped model was learned on the shipped e-stop task (docs/learning.md's
+    commands): that task and its YAML twin read as the task it records, so no note; the
+    task model's digest says so in any checkout, wherever the file was learned."""
+    model = json.loads((TASK_MODELS / "snap.json").read_text(encoding="utf-8"))
+    assert model["provenance"]["task"] == "estop_button"
+    for name in ("estop_button.task", "estop_button.yaml"):
+        out, err = _check(TASKS / name, capsys)
+        assert "note" not in err and out.rstrip().endswith("0 warnings"), name
+    assert main(["explain", str(TASKS / "estop_button.task")]) == 0
+    assert "fitted on 40 snaps of the task 'estop_button' (" in capsys.readouterr().out
 
 
 def test_explain_and_run_say_it_too(tmp_path: Path,
@@ -112,16 +133,18 @@ def test_the_shipped_fast_task_notes_the_twin_its_profiles_were_learned_on(
         capsys: pytest.CaptureFixture[str]) -> None:
     """The fast task's profiles were learned on its twin without them (docs/approach.md),
     on purpose: one note for the model (named by three searches), at its first path, in
-    words that hold for that case; check --strict passes."""
+    words that hold for that case; and one for the snap model, learned on the plain task
+    (measured on the fast task's runs in docs/learning.md); check --strict passes."""
     out, err = _check(TASKS / "estop_button_fast.task", capsys)
-    assert err.count("note:") == 1
-    assert err.startswith(
-        f"{TASKS / 'estop_button_fast.task'}:57:32: {APPROACH_NOTE}the task "
+    assert err.count("note:") == 2
+    assert (f"{TASKS / 'estop_button_fast.task'}:172:22: {NOTE}the task 'estop_button' "
+            in err)
+    assert (f"{TASKS / 'estop_button_fast.task'}:57:32: {APPROACH_NOTE}the task "
         "'estop_button_fast_plain' (/tmp/estop_plain/estop_button_fast_plain.task), another "
         "task than 'estop_button_fast': its contact positions hold if that task's searches "
         "are the same as this one's (slow_z_search, y_search, drop) "
-        "[states.slow_z_search.constraints.z.profile]\n")
-    assert out.rstrip().endswith("0 warnings, 1 note")
+        "[states.slow_z_search.constraints.z.profile]\n") in err
+    assert out.rstrip().endswith("0 warnings, 2 notes")
 
 
 def _fast(tmp_path: Path, **record: str | None) -> Path:
@@ -147,7 +170,7 @@ def test_an_approach_model_of_this_text_or_of_no_recorded_task_gets_no_note(
     text = (TASKS / "estop_button_fast.task").read_text(encoding="utf-8")
     same = _fast(tmp_path / "same", task="estop_button_fast", task_sha256=text_sha256(text))
     _, err = _check(same, capsys)
-    assert "note" not in err
+    assert APPROACH_NOTE not in err  # the snap model's note (the plain task's) stays
     edited = _fast(tmp_path / "edited", task="estop_button_fast", task_sha256="0" * 64)
     _, err = _check(edited, capsys)
     assert (f"{APPROACH_NOTE}another text of this task (the task 'estop_button_fast' "
@@ -156,7 +179,7 @@ def test_an_approach_model_of_this_text_or_of_no_recorded_task_gets_no_note(
             "(slow_z_search, y_search, drop) are unchanged since") in err
     older = _fast(tmp_path / "older", task=None, task_file=None, task_sha256=None)
     _, err = _check(older, capsys)
-    assert "note" not in err
+    assert APPROACH_NOTE not in err
 
 
 def test_a_model_recording_the_task_as_read_needs_no_file_to_know_its_twin(
