@@ -45,7 +45,8 @@ class PositionMode(_Varying):
     """``ydot_d = gain * (setpoint - y)``. ``relative``: setpoint is added to the entry value."""
 
     mode: Literal["position"] = "position"
-    setpoint_si: Annotated[float, Q(None, "position", "a position setpoint")]
+    setpoint_si: Annotated[float, Q(None, "position", "a position setpoint",
+                                           example="'25 mm' ('10 deg' for an angle)")]
     relative: bool = False
     gain_per_s: Annotated[float | None, POSITION_GAIN] = None
 
@@ -67,7 +68,8 @@ class VelocityMode(_Varying):
     """
 
     mode: Literal["velocity"] = "velocity"
-    velocity_si: Annotated[float, Q(None, "velocity", "a velocity setpoint")]
+    velocity_si: Annotated[float, Q(None, "velocity", "a velocity setpoint",
+                                           example="'-8 mm/s' ('-10 deg/s' for an angle)")]
     profile: str | None = None
     profile_pos: SourcePos | None = Field(default=None, exclude=True, repr=False)
     _omit_if_empty: ClassVar[tuple[str, ...]] = ("param_exprs", "expr", "profile")
@@ -89,7 +91,8 @@ class ForceMode(_Varying):
     """
 
     mode: Literal["force"] = "force"
-    setpoint_si: Annotated[float, Q(None, "force", "a force setpoint")]
+    setpoint_si: Annotated[float, Q(None, "force", "a force setpoint",
+                                           example="'10 N' ('0.5 N m' for an angle)")]
     gain_si: Annotated[float | None, _EFFORT_GAIN] = None
 
 

@@ -27,7 +27,7 @@ from typing import Any, get_args, get_origin
 from pydantic import BaseModel, GetCoreSchemaHandler
 from pydantic_core import PydanticCustomError, core_schema
 
-from dsl.units import Dims, format_quantity
+from dsl.units import Dims, dims_unit, format_quantity
 
 PHYSICS_STEP_S = 0.001
 """The physics timestep [s] the language assumes: the simulator pins every model to it
@@ -70,6 +70,16 @@ class Q:
     step: float | None = None
     renamed: tuple[str, ...] = ()
     doc: str = ""
+    example: str = ""
+
+    def example_words(self) -> str:
+        """What a value looks like, for a message: ``"a quantity such as '10 N'"``; for a
+        field in its output's units, the ``example`` it gives."""
+        if self.example:
+            return f"a quantity such as {self.example}"
+        if self.dims is not None:
+            return f"a quantity such as '10 {dims_unit(self.dims)}'"
+        return "a quantity with its unit, such as '10 mm'"
 
     def show(self, value_si: float) -> str:
         return format_quantity(value_si, self.dims) if self.dims is not None else repr(value_si)

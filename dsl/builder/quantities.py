@@ -20,7 +20,17 @@ from dsl.builder.caller import caller_pos, diagnostic
 from dsl.errors import TaskFileError
 from dsl.expression_tree import BinOp, Expr, Name, Neg, Num
 from dsl.fields import Q, Sourced
-from dsl.units import DIMENSIONLESS, Dims, dims_noun, dims_words, div, mul, parse_unit
+from dsl.units import (
+    DIMENSIONLESS,
+    Dims,
+    UnitError,
+    dims_noun,
+    dims_words,
+    div,
+    mul,
+    parse_quantity,
+    parse_unit,
+)
 
 Number = int | float
 
@@ -96,19 +106,54 @@ def _unit(text: str) -> Unit:
 m, mm, rad, deg, N, Nm, s, ms = map(_unit, ("m", "mm", "rad", "deg", "N", "N m", "s", "ms"))
 m_s, mm_s, rad_s, deg_s = map(_unit, ("m/s", "mm/s", "rad/s", "deg/s"))
 
+# Each unit's name in Python by the text a task file writes it with: "mm/s" -> mm_s.
+_PYTHON_NAME = {u.text: name for name, u in (
+    ("m", m), ("mm", mm), ("rad", rad), ("deg", deg), ("N", N), ("Nm", Nm), ("s", s),
+    ("ms", ms), ("m_s", m_s), ("mm_s", mm_s), ("rad_s", rad_s), ("deg_s", deg_s))}
+
 # The units a hint names, readable ones first: '10 * N', '8 / s', '0.5 * mm_s / N'.
 _HINT_UNITS = {"mm": mm, "deg": deg, "N": N, "Nm": Nm, "s": s, "mm_s": mm_s, "deg_s": deg_s}
 
 
+def _spelling(dims: Dims) -> tuple[str, float] | None:
+    """How a quantity of ``dims`` is written in Python (``"* mm_s"``) and that unit's SI
+    scale, found by the dimension rules from the named units (one, its inverse, or one
+    over another); None for a dimension none of them spells."""
+    spellings = [(f"* {a}", u.dims, u.scale) for a, u in _HINT_UNITS.items()]
+    spellings += [(f"/ {a}", div(DIMENSIONLESS, u.dims), 1 / u.scale)
+                  for a, u in _HINT_UNITS.items()]
+    spellings += [(f"* {a} / {b}", div(u.dims, v.dims), u.scale / v.scale)
+                  for a, u in _HINT_UNITS.items() for b, v in _HINT_UNITS.items() if a != b]
+    return next(((text, scale) for text, d, scale in spellings if d == dims), None)
+
+
 def example(number: float, dims: Dims) -> str:
-    """``"10 * N"``: how to write ``number`` as a quantity of ``dims`` in Python, found by
-    the dimension rules from the named units (one, its inverse, or one over another)."""
-    spellings = [(f"* {a}", u.dims) for a, u in _HINT_UNITS.items()]
-    spellings += [(f"/ {a}", div(DIMENSIONLESS, u.dims)) for a, u in _HINT_UNITS.items()]
-    spellings += [(f"* {a} / {b}", div(u.dims, v.dims)) for a, u in _HINT_UNITS.items()
-                  for b, v in _HINT_UNITS.items() if a != b]
-    unit = next((text for text, d in spellings if d == dims), "")
-    return f"{number:g} {unit}".strip()
+    """``"10 * N"``: ``number`` written as a quantity of ``dims`` in Python."""
+    spelled = _spelling(dims)
+    return f"{number:g} {spelled[0] if spelled else ''}".strip()
+
+
+def not_a_quantity(value: object, what: str) -> str:
+    """Why ``value`` is no quantity, for ``what``: a task file's text (``"-5 mm/s"``) is
+    shown as Python writes it (``-5 * mm_s``); anything else gets the general form."""
+    if isinstance(value, str):
+        try:
+            q = parse_quantity(value)
+        except UnitError:
+            q = None
+        spelled = _spelling(q.dims) if q is not None and q.dims != DIMENSIONLESS else None
+        if q is not None and q.unit_text in _PYTHON_NAME:  # the unit as the user wrote it
+            code = f"{q.written:g} * {_PYTHON_NAME[q.unit_text]}"
+        elif q is not None and spelled is not None:
+            code = f"{q.value_si / spelled[1]:g} {spelled[0]}"
+        else:
+            code = None
+        if code is not None:
+            return f"{what} must be a quantity, not the text {value!r}: in Python, write {code}"
+        return (f"{what} must be a quantity, not the text {value!r}: in Python a quantity is "
+                f"a number times a unit, such as 5 * mm or -8 * mm_s")
+    return (f"{what} must be a quantity such as 5 * mm or -8 * mm_s, got "
+            f"{type(value).__name__}")
 
 
 @total_ordering
@@ -278,7 +323,7 @@ def _as_quantity(value: object) -> Quantity:
         return Quantity(1.0, value)
     if isinstance(value, int | float) and not isinstance(value, bool):
         return Quantity(float(value), ONE)
-    raise TypeError(f"expected a quantity such as 5 * mm, got {type(value).__name__}")
+    raise TypeError(not_a_quantity(value, "the value"))
 
 
 def _same_dims(a: Quantity, b: Quantity, verb: str, op: str) -> None:
@@ -306,6 +351,8 @@ def si(value: object, dims: Dims, what: str) -> float:
                              f"unit, e.g. {example(value, dims)}")
     if isinstance(value, int | float) and not isinstance(value, bool):
         return float(value)
+    if isinstance(value, str):
+        raise DimensionError(not_a_quantity(value, what))
     raise DimensionError(f"{what} must be {dims_words(dims)}, got {type(value).__name__}")
 
 
@@ -334,8 +381,7 @@ def as_quantity(value: object, what: str) -> Quantity:
     if isinstance(value, Quantity | Unit) or (
             isinstance(value, int | float) and not isinstance(value, bool)):
         return _as_quantity(value)
-    raise DimensionError(f"{what} must be a quantity such as 5 * mm, got "
-                         f"{type(value).__name__}")
+    raise DimensionError(not_a_quantity(value, what))
 
 
 __all__ = [

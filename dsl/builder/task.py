@@ -104,6 +104,37 @@ class ChainBuilder:
         return Chain(o1=o1, f1=f1, f2=f2, o2=o2, pos=self.pos, **links)
 
 
+# Each section TaskBuilder takes whole: its type, and the call that makes one.
+_SECTIONS: tuple[tuple[str, type, str], ...] = (
+    ("robot", RobotSpec, "ur5e(limits=limits(...), ...), or a loaded task's .robot"),
+    ("scene", SceneSpec, "estop_box(sensor=ft_sensor(...), ...) or scene(NAME, ...), or a "
+                         "loaded task's .scene"),
+    ("gains", m.Defaults, "gains(position_gain=..., ...), or a loaded task's .defaults"),
+)
+
+
+def _shown(value: object) -> str:
+    """``the str 'ur5e'``: a wrong argument as the message names it."""
+    text = repr(value)
+    return f"the {type(value).__name__} {text if len(text) <= 40 else text[:37] + '...'}"
+
+
+def _check_arguments(name: object, description: object, robot: object, scene: object,
+                     gains: object) -> None:
+    """TypeError naming the first argument of TaskBuilder that is of the wrong kind (a
+    section given as its name: ``robot="ur5e"``), and what makes a right one."""
+    if not isinstance(name, str):
+        raise TypeError(f"TaskBuilder: the task's name is a text such as 'estop_button', "
+                        f"got {_shown(name)}")
+    if not isinstance(description, str):
+        raise TypeError(f"TaskBuilder: description is a text, got {_shown(description)}")
+    given = {"robot": robot, "scene": scene, "gains": gains}
+    for key, kind, maker in _SECTIONS:
+        if not isinstance(given[key], kind):
+            raise TypeError(f"TaskBuilder: {key}= is the task's {key} section, made with "
+                            f"{maker}; got {_shown(given[key])}")
+
+
 class TaskBuilder:
     """A task built in code. ``build()`` returns the frozen, checked ``dsl.model.Task``.
 
@@ -114,6 +145,7 @@ class TaskBuilder:
     def __init__(self, name: str, description: str = "", *, robot: RobotSpec,
                  scene: SceneSpec, gains: m.Defaults) -> None:
         self.pos = caller_pos()
+        _check_arguments(name, description, robot, scene, gains)
         self.name = name
         self.description = description
         self.warnings: list[Diagnostic] = []

@@ -53,6 +53,11 @@ _GLUED_COLON = re.compile(r":(?=\S)")
 """A ':' with no space after it, inside a plain key: no key of a task file has one."""
 
 
+def is_null(node: Node) -> bool:
+    """The key was given no value (``timeout:``)."""
+    return isinstance(node, ScalarNode) and node.tag == _NULL
+
+
 def kind_of(node: Node) -> str:
     """What a node is, in words, for "expected X, got Y" messages."""
     if isinstance(node, MappingNode):
@@ -274,6 +279,9 @@ class Reader(Collector):
 
     def field_value(self, node: Node, path: str, field: Q) -> Quantity:
         """A quantity of a model field: its dimension (unless the output's) and its range."""
+        if not isinstance(node, ScalarNode) or node.tag in (_NULL, _BOOL):
+            raise self.fail(node, f"{field.what} must be {field.example_words()}, got "
+                            f"{kind_of(node)}", path)
         q = self.quantity(node, path)
         why = field_problem(field, q, str(getattr(node, "value", "")))
         if why is not None:

@@ -21,7 +21,7 @@ from dsl.name_suggestions import did_you_mean
 from dsl.node import Node as ModelNode
 from dsl.stored import read_store
 from dsl.units import Quantity, UnitError
-from dsl.yaml.reader import Key, Reader, Skip, field_problem, join, kind_of
+from dsl.yaml.reader import Key, Reader, Skip, field_problem, is_null, join, kind_of
 from dsl.yaml.values import expr_value, mapping_of, names_value, quantity_value, text_value
 
 # YAML scalars that are no text: never a setpoint expression.
@@ -216,6 +216,10 @@ def _timeout(r: Reader, node: Node, path: str) -> m.Timeout:
         return m.Timeout(after_s=timeout.after_s, target=timeout.target,
                          param_exprs=timeout.param_exprs,
                          pos=r.source.values[join(path, "goto")])
+    if not isinstance(node, ScalarNode) or is_null(node):
+        raise r.fail(node, f"a timeout is a time and the state it goes to, such as "
+                     f"'2 s -> failed' (or {{after: 2 s, goto: failed}}), got {kind_of(node)}",
+                     path)
     text = r.text(node, path, "timeout")
     try:
         num, target = parse_timeout(text, r.pos(node))

@@ -61,3 +61,31 @@ def test_no_initial_state_is_said_once() -> None:
     messages = [d.message for d in info.value.diagnostics]
     assert any(m.startswith("no initial state") for m in messages)
     assert not any("unknown state ''" in m for m in messages)
+
+
+@pytest.mark.parametrize(("change", "text"), [
+    ({"robot": "ur5e"}, "TaskBuilder: robot= is the task's robot section, made with "
+                        "ur5e(limits=limits(...), ...), or a loaded task's .robot; got the str "
+                        "'ur5e'"),
+    ({"scene": "estop_box"}, "TaskBuilder: scene= is the task's scene section, made with "
+                             "estop_box(sensor=ft_sensor(...), ...)"),
+    ({"gains": {"position_gain": 8}}, "TaskBuilder: gains= is the task's gains section, made "
+                                      "with gains(position_gain=..., ...)"),
+    ({"gains": None}, "got the NoneType None"),
+    ({"name": 5}, "TaskBuilder: the task's name is a text such as 'estop_button', got the "
+                  "int 5"),
+    ({"description": ["a", "list"]}, "TaskBuilder: description is a text, got the list"),
+])
+def test_a_section_given_by_its_name_or_a_wrong_type_is_refused_at_the_call(
+        change: dict[str, object], text: str) -> None:
+    """A robot given as its name crashed with AttributeError ('str' object has no
+    attribute 'pos') inside the builder, and a number for the task's name passed until
+    build() raised pydantic's own error: each is a TypeError at the call that names the
+    argument and what makes a right one."""
+    y = shipped()
+    args: dict[str, object] = {"name": "t", "description": "", "robot": y.robot,
+                               "scene": y.scene, "gains": y.defaults, **change}
+    name, description = args.pop("name"), args.pop("description")
+    with pytest.raises(TypeError) as info:
+        TaskBuilder(name, description, **args)  # type: ignore[arg-type]
+    assert text in str(info.value)

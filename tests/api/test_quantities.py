@@ -85,3 +85,33 @@ def test_converting_to_a_unit_of_another_dimension_is_an_error() -> None:
     """q.to(unit) needs the unit's dimension."""
     with pytest.raises(DimensionError, match="cannot convert a length"):
         (5 * mm).to(N)
+
+
+@pytest.mark.parametrize(("given", "said"), [
+    ("-5 mm/s", "not the text '-5 mm/s': in Python, write -5 * mm_s"),
+    ("-0.005 m/s", "in Python, write -0.005 * m_s"),
+    ("-3 cm/s", "in Python, write -30 * mm_s"),   # no cm in Python: the dimension's unit
+    ("fast", "not the text 'fast': in Python a quantity is a number times a unit, such as "
+             "5 * mm or -8 * mm_s"),
+    ([1], "must be a quantity such as 5 * mm or -8 * mm_s, got list"),
+])
+def test_a_task_files_text_for_a_quantity_is_shown_as_python_writes_it(
+        given: object, said: str) -> None:
+    """A velocity given as the text '-5 mm/s' was told 'a quantity such as 5 * mm': a
+    length, for a velocity. The text is read as a task file reads it and shown in Python."""
+    from tests.api.helpers import small_task
+
+    t, outs = small_task()
+    with pytest.raises(DimensionError) as info:
+        t.state("a").move(outs[2], given)  # type: ignore[arg-type]
+    assert said in str(info.value)
+    assert "a velocity setpoint must be a quantity" in str(info.value)
+
+
+def test_a_text_for_a_quantity_of_known_dimension_is_shown_in_its_own_unit() -> None:
+    from snapfit.api import ur5e
+    from tests.api.helpers import shipped
+
+    with pytest.raises(DimensionError, match=r"a control period must be a quantity, not the "
+                                             r"text '1 ms': in Python, write 1 \* ms"):
+        ur5e(limits=shipped().robot.limits, period="1 ms")  # type: ignore[arg-type]

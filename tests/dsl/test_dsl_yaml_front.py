@@ -244,3 +244,25 @@ def test_the_key_out_of_line_is_the_one_blamed(edit: tuple[int, str, str], at: s
         dsl.load_text("\n".join(lines), "t.yaml")
     d = e.value.diagnostics[0]
     assert f"{d.pos.line}:{d.pos.col}" == at and says in d.message, d.render()
+
+
+@pytest.mark.parametrize(("old", "new", "said"), [
+    ("z: {velocity: -8 mm/s}", "z: {velocity: }",
+     "a velocity setpoint must be a quantity such as '-8 mm/s' ('-10 deg/s' for an angle), "
+     "got nothing"),
+    ("z: {position: 25 mm}", "z: {position: }",
+     "a position setpoint must be a quantity such as '25 mm' ('10 deg' for an angle), got "
+     "nothing"),
+    ("limits: {force: 60 N,", "limits: {force: ,",
+     "a force limit must be a quantity such as '10 N', got nothing"),
+    ("timeout: 4 s -> failed", "timeout:",
+     "a timeout is a time and the state it goes to, such as '2 s -> failed' (or {after: 2 s, "
+     "goto: failed}), got nothing"),
+])
+def test_a_key_given_no_value_is_told_what_its_value_looks_like(
+        old: str, new: str, said: str) -> None:
+    """An empty velocity was told "a quantity such as '10 mm'" (a length, for a velocity)
+    and an empty timeout "must be a name or text": each now shows a value of its kind."""
+    with pytest.raises(TaskFileError) as info:
+        _front(_edit(old, new))
+    assert said in info.value.diagnostics[0].message
