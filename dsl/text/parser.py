@@ -289,8 +289,19 @@ def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic
         # the arrow (a comment's own position would be the _NL token's)
         return Diagnostic("the line ends after '->'; name the state to go to",
                           SourcePos("", pos.line, len(code.rstrip()) + 1))
+    last = code.split()[-1] if code.split() else ""
+    if first == "move" and last in _MOVE_VALUES and len(code.split()) == 3:
+        return Diagnostic(f"the line ends early: 'move {code.split()[1]} {last}' needs "
+                          f"{_MOVE_VALUES[last]}", pos)
     return Diagnostic(f"the line ends early; expected {_expected(expected)}", pos)
 
+
+# What ``move OUT at|to|by`` is followed by, for a line that ends there.
+_MOVE_VALUES = {
+    "at": "a velocity, such as 'at -40 mm/s' ('-10 deg/s' for an angle)",
+    "to": "a position, such as 'to 25 mm' ('10 deg' for an angle)",
+    "by": "a distance to move by, such as 'by -5 mm' ('3 deg' for an angle)",
+}
 
 _CMP = ("<", ">", "<=", ">=", "==", "!=")
 _MOVE_AT = re.compile(r"\s*move\s+\w+\s+at\b")
@@ -305,6 +316,44 @@ def _indented_line(tok: Token, lines: list[str]) -> SourcePos:
         if code.strip():
             return SourcePos("", n + 1, len(code) - len(code.lstrip(" ")) + 1)
     return SourcePos("", tok.line or 1, tok.column or 1)
+
+
+_TOO_DEEP = ("unexpected indentation: a line goes deeper than the line above it only under "
+             "a header that ends with ':'")
+_INDENT_LIKE = "indent this line like the line above it"
+
+
+def _width(code: str) -> int:
+    return len(code) - len(code.lstrip(" "))
+
+
+def _code_lines(lines: list[str]) -> list[tuple[int, str]]:
+    """(line number, code) of every line with code on it, comments cut."""
+    out = []
+    for n, text in enumerate(lines, start=1):
+        code = text.split("#", 1)[0].rstrip()
+        if code.strip():
+            out.append((n, code))
+    return out
+
+
+def _indent_hint(deeper: SourcePos, lines: list[str]) -> str:
+    """The hint of an unexpected indentation at ``deeper`` in the whole file ``lines``.
+    When the line above is the first of its block and is indented unlike the first lines
+    of the file's other blocks under headers as deep, while this line is indented like
+    them, the block was begun too shallow: that fix is named too."""
+    code = _code_lines(lines)
+    at = next((i for i, (n, _) in enumerate(code) if n == deeper.line), None)
+    if at is None or at < 2 or not code[at - 2][1].endswith(":"):
+        return _INDENT_LIKE
+    header, first = _width(code[at - 2][1]), _width(code[at - 1][1])
+    usual = {_width(code[i + 1][1]) for i in range(len(code) - 1)
+             if i != at - 2 and code[i][1].endswith(":") and _width(code[i][1]) == header}
+    if deeper.col - 1 not in usual or first in usual:
+        return _INDENT_LIKE
+    return (f"{_INDENT_LIKE}; or, if line {code[at - 1][0]} (the block's first line, indented "
+            f"by {first}) is the one too shallow, indent it by {deeper.col - 1} as this one "
+            f"and the first lines of the other blocks")
 
 
 def _chained_comparison(tok: Token, lines: list[str]) -> Diagnostic | None:
@@ -373,9 +422,7 @@ def _explain(e: UnexpectedInput, text: str, lines: list[str]) -> Diagnostic:
     if tok.type == "_EQ" and expected & _EXPR_TOKENS:
         return Diagnostic(_FOREIGN["="], pos)
     if tok.type == "_INDENT":
-        return Diagnostic("unexpected indentation: a line goes deeper than the line above "
-                          "it only under a header that ends with ':'", _indented_line(tok, lines),
-                          hint="indent this line like the line above it")
+        return Diagnostic(_TOO_DEEP, _indented_line(tok, lines), hint=_INDENT_LIKE)
     if str(tok) in _CMP:
         chained = _chained_comparison(tok, lines)
         if chained is not None:
@@ -446,8 +493,11 @@ def parse_tree(text: str, filename: str) -> Tree[Token]:
         # with the file's other lines would make this loop quadratic in the file's length.
         d = _first_error("\n".join(lines[first:end]) + "\n", lines[first:end], first)
         if d is not None and d.pos is not None:
-            line = d.pos.line + first
-            d = dataclasses.replace(d, pos=SourcePos("", line, d.pos.col))
+            at = SourcePos("", d.pos.line + first, d.pos.col)
+            d = dataclasses.replace(d, pos=at)
+            if d.message == _TOO_DEEP:  # the other blocks show which line is at fault
+                d = dataclasses.replace(d, hint=_indent_hint(at, lines))
+            line = at.line
             if whole is not None and (whole.line, whole.message) == (line, d.message):
                 d = dataclasses.replace(d, hint=whole.hint_at(0))
         if d is not None and d not in found:
