@@ -67,14 +67,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     json_option(d, "the figures")
 
 
-def declared_elements(task: Any) -> set[str] | None:
-    """The element names ``task`` declares, or ``None`` if its language has no elements
-    yet (then the model's are taken as they are). FOR THE LEAD: point this at the task
-    model's elements section once the elements syntax is merged."""
-    elements = getattr(task, "elements", None)
-    return set(elements) if elements is not None else None
-
-
 def _made_by(document: dict[str, Any]) -> str:
     d = document["design"]
     return (f"{MADE_BY} --observations {d['observations']} --weights "
@@ -190,9 +182,8 @@ def cmd_design(args: argparse.Namespace) -> int:
         model = load(Path(args.observations))
     except ObservationModelError as e:
         raise UsageError(str(e)) from None
-    declared = declared_elements(task)
-    if declared is not None and not set(model.elements) <= declared:
-        missing = sorted(set(model.elements) - declared)
+    if not set(model.elements) <= set(task.elements):
+        missing = sorted(set(model.elements) - set(task.elements))
         raise UsageError(f"{args.file}: declares no element {', '.join(missing)} of "
                          f"{args.observations}")
     belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief

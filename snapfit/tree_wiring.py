@@ -31,6 +31,7 @@ from dsl.model import Task
 from dsl.name_suggestions import did_you_mean, listing, unknown
 from dsl.sampling import periods_words, spacing_words, whole_periods
 from dsl.trees import TreeNode
+from learn.errors import ModelError
 from learn.tree_design import replan as design_replan
 from runtime.tree import Replanner, TreeRouter
 from runtime.tree_sensing import Classifier
@@ -143,6 +144,14 @@ def model_classifier(model: om.ObservationModel) -> Classifier:
     return classify
 
 
+def declared_only(model: om.ObservationModel, task: Task) -> om.ObservationModel:
+    """``model`` with only the elements ``task`` declares: what the runtime can run. A tree
+    needs only its own elements declared, and a re-plan from the whole model chose one the
+    task has no state for (an internal error, 'unknown state tree:Left')."""
+    return model.model_copy(update={"elements": {
+        name: e for name, e in model.elements.items() if name in task.elements}})
+
+
 def model_replanner(model: om.ObservationModel, depth: int = REPLAN_DEPTH) -> Replanner:
     """The designer, online: a subtree from the router's belief (None when it cannot)."""
     def replan(belief: Mapping[str, float], _records: list[dict[str, Any]],
@@ -150,7 +159,7 @@ def model_replanner(model: om.ObservationModel, depth: int = REPLAN_DEPTH) -> Re
         try:
             return TreeNode.model_validate(design_replan(model, dict(belief), depth,
                                                          avoid=avoid))
-        except om.ObservationModelError:
+        except (om.ObservationModelError, ModelError):
             return None  # nothing to plan from (every state a dead end): the run fails
     return replan
 
@@ -166,7 +175,7 @@ def tree_router(task: Task, seed: int, misclassify: float = 0.0,
         return TreeRouter(task, classifier, misclassify=misclassify, seed=seed)
     model = observation_model(task)
     return TreeRouter(task, model_classifier(model),
-                      replan=model_replanner(model) if replan else None,
+                      replan=model_replanner(declared_only(model, task)) if replan else None,
                       observations=model, pose=pose_sense(task), misclassify=misclassify,
                       seed=seed)
 
@@ -183,5 +192,5 @@ def tree_options_note(task: Task, misclassify: float, replan: bool) -> str | Non
     return None
 
 
-__all__ = ["REPLAN_DEPTH", "model_classifier", "model_replanner", "observation_model",
-           "observations_path", "tree_options_note", "tree_router"]
+__all__ = ["REPLAN_DEPTH", "declared_only", "model_classifier", "model_replanner",
+           "observation_model", "observations_path", "tree_options_note", "tree_router"]
