@@ -57,7 +57,7 @@ def element_diagnostics(task: m.Task) -> list[Diagnostic]:
         kinds = set(task.final.values())
         for path, node in task.tree.root.walk("tree.root"):
             if node.element is not None and node.element not in task.elements:
-                out.append(_unknown_element(node.element, task, path))
+                out.append(_unknown_element(node.element, task, f"{path}.element"))
             if node.result is not None and node.result not in kinds:
                 out.append(Diagnostic(f"a tree leaf is '{node.result}' but no final state "
                                       f"is a {node.result}", None, key_path=path))

@@ -55,10 +55,12 @@ class TreeNode(Node):
         return self
 
     def walk(self, path: str = "root") -> list[tuple[str, TreeNode]]:
-        """Every node with its path (``root``, ``root.in_hole``, ...), root first."""
+        """Every node with its key path, root first: ``root``, ``root.branches.in_hole``,
+        ... (the key paths of the task file's source map: a message at one points at that
+        node's line)."""
         out: list[tuple[str, TreeNode]] = [(path, self)]
         for label, child in self.branches.items():
-            out.extend(child.walk(f"{path}.{label}"))
+            out.extend(child.walk(f"{path}.branches.{label}"))
         return out
 
     def depth(self) -> int:

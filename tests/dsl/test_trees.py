@@ -97,3 +97,21 @@ def test_a_designed_document_becomes_the_tree_it_describes() -> None:
     assert tree.root.element == "Downward" and tree.root.depth() == 2
     assert tree.root.branches["blocked"].result == "success"
     assert tree.root.branches["free"].branches["x"].result == "failure"
+
+
+@pytest.mark.parametrize("syntax", ["task", "yaml"])
+def test_an_unknown_element_deep_in_the_tree_is_shown_at_its_own_name(syntax: str) -> None:
+    """A misspelt element two levels down was reported at the root's line, because the
+    checks' key paths left out the source map's 'branches'; it is now at the name itself."""
+    task = dsl.load(TREE)
+    text = dsl.write_task(task) if syntax == "task" else dsl.write_yaml(task)
+    lines = text.split("\n")
+    second = [i for i, ln in enumerate(lines) if "Downward" in ln and (
+        ln.strip().startswith("free -> Downward") or ln.strip() == "element: Downward")][1]
+    lines[second] = lines[second].replace("Downward", "Dowward")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text("\n".join(lines), f"bad.{syntax}", syntax)
+    (d,) = e.value.diagnostics
+    assert "unknown element 'Dowward'" in d.message and "did you mean 'Downward'?" in d.hint
+    assert d.pos is not None and d.pos.line == second + 1
+    assert d.pos.col == lines[second].index("Dowward") + 1
