@@ -63,6 +63,9 @@ FloatArray = NDArray[np.float64]
 
 # The longest control period the simulated robot accepts [s].
 MAX_CONTROL_PERIOD_S = 1.0
+HOME_RANGE_SLACK_RAD = 1e-9
+"""How far past a joint's range a home may be [rad]: a home written in degrees, at the
+range's end, converts to radians a few ulps away from MuJoCo's own conversion of it."""
 
 
 class MujocoRobot:
@@ -344,6 +347,17 @@ class MujocoRobot:
         home = np.asarray(home_q, dtype=float)
         if home.shape != (self._n,):
             raise SimError(f"home_q has {home.size} values; the robot has {self._n} joints")
+        slack = HOME_RANGE_SLACK_RAD
+        outside = [i for i in range(self._n)
+                   if not self._q_lo[i] - slack <= home[i] <= self._q_hi[i] + slack]
+        if outside:
+            i = outside[0]
+            raise SimError(
+                f"joint '{self._joint_names[i]}' is at {math.degrees(home[i]):.6g} deg at home, "
+                f"outside its range {math.degrees(self._q_lo[i]):.6g} .. "
+                f"{math.degrees(self._q_hi[i]):.6g} deg (the arm's joint range, within its "
+                f"servo's control range): the servo would pull it there at the first step; "
+                f"give a home inside the range")
         d.qpos[self._qadr] = home
         self._q_ref[:] = home
         self._ref_room = -1.0

@@ -212,3 +212,20 @@ def test_the_arm_files_add_nothing_but_contacts_to_the_tools_cfrc_ext(
     episode = build_episode(dsl.load(task_for(key, tmp_path)), 0)
     assert episode.sim.model.neq == 0 and cfrc_ext_is_contacts_only(episode.sim.model)
     assert episode.robot.contact_peak.reads_cfrc_ext
+
+
+def test_a_home_outside_a_joints_range_is_refused_at_the_home_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """robosuite's UR5e elbow turns +-180 deg; a home of 200 deg passed check (the language
+    allows +-360 deg) and the run started with the servo pulling the elbow back into range.
+    It is refused at the home line, naming the joint, the value and the range."""
+    path = task_for("robosuite_ur5e", tmp_path)
+    text = path.read_text().replace(
+        "    period", "    home 0 deg, -90 deg, 200 deg, -90 deg, -90 deg, 0 deg\n    period", 1)
+    path.write_text(text)
+    home_line = text.split("\n").index(
+        "    home 0 deg, -90 deg, 200 deg, -90 deg, -90 deg, 0 deg") + 1
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert (f"{path}:{home_line}:5: error: joint 'elbow_joint' is at 200 deg at home, outside "
+            f"its range -180 .. 180 deg") in err
