@@ -27,7 +27,14 @@ def closest(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str | Non
         return None
     short = [c for c in choices if len(c) <= MAX_NAME_LENGTH]
     close = difflib.get_close_matches(name, short, n=1, cutoff=cutoff)
-    return close[0] if close else None
+    if close:
+        return close[0]
+    # The name in other case ('Z_U', 'fz'): compared without case, the choice as written.
+    folded: dict[str, str] = {}
+    for c in short:
+        folded.setdefault(c.lower(), c)
+    close = difflib.get_close_matches(name.lower(), list(folded), n=1, cutoff=cutoff)
+    return folded[close[0]] if close else None
 
 
 def suggestion(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:

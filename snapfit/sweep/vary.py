@@ -1,9 +1,10 @@
 """``--vary NAME=RANGE``: override a declared uncertainty of the task's scene for one sweep.
 
-RANGE is written as in a ``.task`` file: ``uniform(-10 mm, 10 mm)``, ``normal(0 mm, 2 mm)``
-or a fixed value (``3 mm``). The quantities are read by ``dsl.units`` (the task files'
-own units and dimensions), and the override is applied by building a modified task model
-(``model_copy`` of the frozen model), never by editing a file. Only a declared uncertainty
+RANGE is written as in a ``.task`` file: ``uniform(-10 mm, 10 mm)``, ``normal(0 mm, 2 mm)``,
+``fixed(3 mm)``, or the fixed value alone (``3 mm``, as YAML writes it). The quantities
+are read by ``dsl.units`` (the task files' own units and dimensions), and the override is
+applied by building a modified task model (``model_copy`` of the frozen model), never by
+editing a file. Only a declared uncertainty
 can be overridden, with a quantity of its declared dimension: a sweep must not silently vary
 something the task does not model.
 
@@ -16,6 +17,7 @@ beyond the declared ranges (the README's: twice as far) gets none.
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any, Literal
 
@@ -30,7 +32,7 @@ from dsl.units import UnitError, dims_words, format_quantity, parse_quantity
 from snapfit.errors import UsageError
 
 _CALL = re.compile(r"^\s*(?P<kind>[A-Za-z_]+)\s*\((?P<args>.*)\)\s*$", re.DOTALL)
-_ARITY = {"uniform": ("low", "high"), "normal": ("mean", "std")}
+_ARITY = {"uniform": ("low", "high"), "normal": ("mean", "std"), "fixed": ("value",)}
 
 FAR_BEYOND = 5.0
 """An override reaching more than this many times the declared range's reach (both from
@@ -45,31 +47,48 @@ class VaryError(UsageError):
 
 
 def parse_range(text: str, where: str) -> Distribution:
-    """Read ``uniform(lo, hi)``, ``normal(mean, std)`` or a single quantity.
+    """Read ``uniform(lo, hi)``, ``normal(mean, std)``, ``fixed(value)`` or a single quantity.
 
     ``where`` names the argument in messages (``--vary z_u``).
     """
     call = _CALL.match(text)
+    if call is None and text.count("(") > text.count(")"):
+        raise VaryError(f"{where}: {text.strip()!r} opens a '(' it does not close; write "
+                        f"uniform(low, high), normal(mean, std) or fixed(value)")
     try:
         if call is None:
             q = parse_quantity(text)
-            return _distribution("fixed", (q.value_si,), q.dims, where, text)
+            return _distribution("fixed", (_finite(q.value_si, text, where),), q.dims, where,
+                                 text)
         kind = call.group("kind")
         if kind not in _ARITY:
             raise VaryError(f"{where}: unknown distribution '{kind}'; write uniform(low, high), "
-                            "normal(mean, std) or a fixed value such as '3 mm'")
+                            "normal(mean, std), fixed(value) or a fixed value such as '3 mm'")
         parts = call.group("args").split(",")
-        if len(parts) != 2:
-            raise VaryError(f"{where}: {kind} takes two quantities ({', '.join(_ARITY[kind])}), "
+        if len(parts) != len(_ARITY[kind]):
+            count = "one quantity" if len(_ARITY[kind]) == 1 else "two quantities"
+            raise VaryError(f"{where}: {kind} takes {count} ({', '.join(_ARITY[kind])}), "
                             f"got {len(parts)}")
         qs = [parse_quantity(p) for p in parts]
     except UnitError as e:
         raise VaryError(f"{where}: {e} in {text.strip()!r}") from e
+    for q, part in zip(qs, parts, strict=True):
+        _finite(q.value_si, part, where)
+    if kind == "fixed":
+        return _distribution("fixed", (qs[0].value_si,), qs[0].dims, where, text)
     if qs[0].dims != qs[1].dims:
         raise VaryError(f"{where}: the two values of {kind} must have one dimension; got "
                         f"{dims_words(qs[0].dims)} and {dims_words(qs[1].dims)}")
     return _distribution("uniform" if kind == "uniform" else "normal",
                          (qs[0].value_si, qs[1].value_si), qs[0].dims, where, text)
+
+
+def _finite(value_si: float, text: str, where: str) -> float:
+    """``value_si``, or a VaryError naming the value as written (``1e400 mm`` is no
+    number a run can use; the model's own words would show it in SI, as inf)."""
+    if not math.isfinite(value_si):
+        raise VaryError(f"{where}: {text.strip()!r} is not a finite quantity")
+    return value_si
 
 
 def _distribution(kind: Literal["uniform", "normal", "fixed"], params_si: tuple[float, ...],

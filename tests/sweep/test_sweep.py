@@ -190,6 +190,10 @@ def test_vary_a_fixed_value_reaches_the_scene(tmp_path: Path) -> None:
     ("z_u=uniform(1 mm)", "uniform takes two quantities"),
     ("z_u=uniform(1 mm, 2 furlongs)", "--vary z_u:"),
     ("z_u", "write NAME=RANGE"),
+    ("z_u=uniform(-8 mm, 8 mm", "'uniform(-8 mm, 8 mm' opens a '(' it does not close"),
+    ("z_u=uniform(-8 mm, 1e400 mm)", "--vary z_u: '1e400 mm' is not a finite quantity"),
+    ("z_u=fixed(1 mm, 2 mm)", "fixed takes one quantity (value), got 2"),
+    ("Z_U=1 mm", "declares no uncertainty 'Z_U' (did you mean 'z_u'?)"),
 ])
 def test_bad_vary_is_bad_input_and_makes_no_folder(vary: str, message: str, tmp_path: Path,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
@@ -763,3 +767,13 @@ def test_a_summary_link_to_nothing_is_kept_aside_not_replaced(tmp_path: Path) ->
     assert kept.path == run / "summary.damaged.json" and kept.path.is_symlink()
     assert kept.problem == f"a link to {tmp_path / 'gone.json'}, which is not there"
     assert not os.path.lexists(run / "summary.json")
+
+
+def test_vary_takes_the_task_syntaxs_fixed_as_the_bare_value() -> None:
+    """sweeps.md says RANGE is written as in a .task file, whose fixed value is
+    fixed(3 mm): it was refused as an unknown distribution."""
+    from snapfit.sweep.vary import parse_range
+
+    assert parse_range("fixed(3 mm)", "--vary z_u") == parse_range("3 mm", "--vary z_u")
+    assert parse_range(" fixed( -2 deg ) ", "--vary box_yaw").params_si == (
+        parse_range("-2 deg", "--vary box_yaw").params_si)
