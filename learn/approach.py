@@ -49,7 +49,7 @@ from typing import Any
 
 import numpy as np
 
-from dsl.name_suggestions import first_unknown_key
+from dsl.name_suggestions import did_you_mean, first_unknown_key
 from dsl.transient_contact import capped_speed_m_s, impact_force_n, stiffness_from_impact
 from dsl.versioned import VersionedFileError, read_versioned
 from learn.approach_data import Contacts, SweepTask, extract_contacts
@@ -207,8 +207,9 @@ def learn_approach(sweep_dir: Path | str, m_eff_kg: float, k_sigma: float = 2.0,
         known = {c.search.state for c in contacts}
         unknown = [s for s in searches if s not in known]
         if unknown:
-            raise ApproachModelError(root, f"not a guarded search of the task: "
-                                           f"{', '.join(unknown)} (its searches: "
+            guess = did_you_mean(unknown[0], sorted(known))
+            raise ApproachModelError(root, f"--search {unknown[0]}{guess}: not a guarded "
+                                           f"search of the task this sweep ran (its searches: "
                                            f"{', '.join(sorted(known))})")
         contacts = [c for c in contacts if c.search.state in searches]
     timing = GuardTiming(task.robot.control_period_s, task.scene.sensor.filter_window_s,

@@ -165,12 +165,14 @@ def resume_command(sweep_dir: Path | str) -> str:
     return f"assembly-run sweep --resume {shlex.quote(str(sweep_dir))}"
 
 
-def unrun_note(sweep_dir: Path | str, unrun: int, asked: int, used: str) -> str:
+def unrun_note(sweep_dir: Path | str, unrun: int, asked: int, used: str,
+               again: str = "learn again") -> str:
     """The note on a sweep whose ``unrun`` of ``asked`` seeds have no run (``used``: what was
-    made of the other runs, "the profiles are fitted on the other 10")."""
+    made of the other runs, "the profiles are fitted on the other 10"; ``again``: what to
+    do once they are there, "learn again" or "evaluate again")."""
     return (f"note: {unrun} of the sweep's {asked} seeds have no run under runs/ (the sweep "
             f"was stopped before them, or their folders were moved out): {used}; for all of "
-            f"them, finish the sweep with '{resume_command(sweep_dir)}' and learn again")
+            f"them, finish the sweep with '{resume_command(sweep_dir)}' and {again}")
 
 
 __all__ = ["MANIFEST", "MANIFEST_FORMAT", "MANIFEST_VERSION", "Manifest", "read_manifest",

@@ -127,10 +127,15 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     if not Path(args.sweep).is_dir():
         raise UsageError(f"{args.sweep}: no such sweep folder")
     # Written so that NaN fails each (it passed 'not <= 0' and made a model of NaNs).
-    if not (0 < args.effective_mass < math.inf and 1 <= args.speed_factor < math.inf
-            and 0 <= args.k_sigma < math.inf):
-        raise UsageError("--effective-mass must be > 0, --speed-factor >= 1, --k-sigma >= 0, "
-                         "each a finite number")
+    for option, value, fits, rule in (
+            ("--effective-mass", args.effective_mass, 0 < args.effective_mass < math.inf,
+             "a mass in kg above 0"),
+            ("--speed-factor", args.speed_factor, 1 <= args.speed_factor < math.inf,
+             "at least 1 (the fast speed over the slow one)"),
+            ("--k-sigma", args.k_sigma, 0 <= args.k_sigma < math.inf,
+             "at least 0 (the margin in standard deviations)")):
+        if not fits:
+            raise UsageError(f"{option} {value:g}: it is {rule}, a finite number")
     task = dsl.load(Path(args.task)) if args.task is not None else None
     if task is not None:
         for option, path in (("--write-task", args.write_task),

@@ -87,7 +87,8 @@ def cmd_learn_snap(args: argparse.Namespace) -> int:
             other = other_task_note(model, runs)
             for why in [*evaluation_notes(figures, sweep),
                         *([f"note: {other}"] if other is not None else []),
-                        *_unrun(runs, f"the figures are of the other {figures['runs']} runs")]:
+                        *_unrun(runs, f"the figures are of the other {figures['runs']} runs",
+                                "evaluate again")]:
                 print(why, file=sys.stderr)
             return 0
         if not args.out:
@@ -126,11 +127,11 @@ def evaluation_text(figures: dict[str, Any]) -> str:
                else "no latency (no snap detected)"))
 
 
-def _unrun(runs: SweepRuns, used: str) -> list[str]:
+def _unrun(runs: SweepRuns, used: str, again: str = "learn again") -> list[str]:
     """The note on the seeds of the sweep with no run (an interrupted sweep: learned from,
     or measured on, the runs it stored, as ``learn approach`` does), if there are any."""
-    return ([unrun_note(runs.folder, len(runs.unrun), runs.asked, used)] if runs.unrun
-            else [])
+    return ([unrun_note(runs.folder, len(runs.unrun), runs.asked, used, again)]
+            if runs.unrun else [])
 
 
 def evaluation_notes(figures: dict[str, Any], sweep: Path) -> list[str]:

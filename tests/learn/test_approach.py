@@ -319,7 +319,16 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
 
     assert main(["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "a.json"),
                  "--search", "push"]) == 2
-    assert "not a guarded search of the task: push" in capsys.readouterr().err
+    assert "--search push: not a guarded search of the task this sweep ran" in \
+        capsys.readouterr().err
+    assert main(["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "a.json"),
+                 "--search", "y_serch"]) == 2
+    assert "--search y_serch (did you mean 'y_search'?): not a guarded search" in \
+        capsys.readouterr().err
+    assert main(["learn", "approach", "--from", str(sweep), "--out", str(tmp_path / "a.json"),
+                 "--k-sigma", "-1"]) == 2
+    assert ("--k-sigma -1: it is at least 0 (the margin in standard deviations), a finite "
+            "number") in capsys.readouterr().err
     assert main(["learn", "approach", "--from", str(tmp_path), "--out",
                  str(tmp_path / "b.json")]) == 2
     # tmp_path holds the sweep folder: the one it holds is named as what was meant.

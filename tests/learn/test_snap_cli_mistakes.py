@@ -154,12 +154,14 @@ def test_the_seeds_of_an_interrupted_sweep_with_no_run_are_named(
     (sweep / MANIFEST).write_text(json.dumps({**meta, "seeds": list(range(8))}))
     note = ("note: 4 of the sweep's 8 seeds have no run under runs/ (the sweep was stopped "
             "before them, or their folders were moved out): {}; for all of them, finish the "
-            f"sweep with 'assembly-run sweep --resume {sweep}' and learn again")
+            f"sweep with 'assembly-run sweep --resume {sweep}' and {{}}")
     capsys.readouterr()
     assert main(["learn", "snap", "--from", str(sweep), "--out", str(tmp_path / "m.json")]) == 0
-    assert note.format("the model is fitted on the runs there are") in capsys.readouterr().err
+    assert note.format("the model is fitted on the runs there are", "learn again") in \
+        capsys.readouterr().err
     assert main(_evaluate(model, sweep, "--states", "push")) == 0
-    assert note.format("the figures are of the other 4 runs") in capsys.readouterr().err
+    assert note.format("the figures are of the other 4 runs", "evaluate again") in \
+        capsys.readouterr().err
     (sweep / MANIFEST).write_text(json.dumps({**meta, "seeds": list(range(4))}))
     assert main(_evaluate(model, sweep, "--states", "push")) == 0
     assert "have no run" not in capsys.readouterr().err
