@@ -114,11 +114,14 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
         try:
             spec = mujoco.MjSpec.from_file(str(robot.path))
         except ValueError as e:
-            raise RobotModelError(f"{label}: the robot MJCF does not load: {e}", "mjcf") from e
+            raise RobotModelError(f"{label}: the arm file does not load: {load_problem(e)}",
+                                  "mjcf") from e
     try:
         model = spec.compile()
     except ValueError as e:
         raise RobotModelError(f"{label}: the robot MJCF does not compile: {e}", "mjcf") from e
+    if not any(model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(model.njnt)):
+        raise RobotModelError(no_hinge(label), "mjcf")  # before its flange: no arm at all
     flange_id = _flange(model, flange, label)
     given_flange = flange
     if flange_id < 0:  # a body: its frame is the flange
@@ -159,6 +162,22 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
             geom.contype, geom.conaffinity = ARM_COLLISION_BITS
     return PreparedArm(spec, mount_body, mount_pos, mount_quat, label, tuple(joints), flange,
                        ft, drive)
+
+
+def load_problem(e: ValueError) -> str:
+    """MuJoCo's reason a file does not load, with what it reads: MuJoCo picks a reader by
+    the suffix and says only 'could not find decoder' for any other (an .sdf, a .txt)."""
+    text = str(e)
+    if "could not find decoder" in text:
+        return (f"{text}; an arm file is MJCF (.xml) or URDF (.urdf), which MuJoCo reads by "
+                f"that suffix")
+    return text
+
+
+def no_hinge(label: str) -> str:
+    """The refusal of a file with no hinge joint: ``robot`` and a task say it alike."""
+    return (f"{label}: no hinge joint: snapfit drives an arm by its hinge joints, base to "
+            "flange, and this file has none (not an arm?)")
 
 
 def _recompile(spec: mujoco.MjSpec, label: str) -> mujoco.MjModel:
@@ -249,8 +268,10 @@ def _body_name(model: mujoco.MjModel, body: int) -> str:
 def _check_joint(model: mujoco.MjModel, name: str, label: str) -> None:
     j = mujoco.mj_name2id(model, _JNT, name)
     if j < 0:
+        names = [n for n in _names(model, _JNT).split(", ") if n != "(none)"]
         raise RobotModelError(
-            f"{label}: no <joint name=\"{name}\">; joints are {_names(model, _JNT)}", "joints")
+            f"{label}: no <joint name=\"{name}\">{did_you_mean(name, names)}; joints are "
+            f"{_names(model, _JNT)}", "joints")
     kind = int(model.jnt_type[j])
     if kind not in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
         raise RobotModelError(
@@ -270,8 +291,13 @@ def _check_joint(model: mujoco.MjModel, name: str, label: str) -> None:
 def _site(model: mujoco.MjModel, name: str, label: str, field: str) -> int:
     s = mujoco.mj_name2id(model, _SITE, name)
     if s < 0:
+        own = [n for n in _names(model, _SITE).split(", ")
+               if n not in ("(none)", ADDED_FLANGE_SITE, ADDED_FT_SITE)]
+        without = (" (or leave out the ft_sensor line: snapfit then adds the sensor's site "
+                   "at the flange)") if field == "ft_site" else ""
         raise RobotModelError(
-            f"{label}: no <site name=\"{name}\">; sites are {_names(model, _SITE)}", field)
+            f"{label}: no <site name=\"{name}\">{did_you_mean(name, own)}; the file's sites "
+            f"are {', '.join(own) or '(none)'}{without}", field)
     return int(s)
 
 

@@ -79,14 +79,12 @@ def cmd_check(args: argparse.Namespace) -> int:
     from snapfit.model_notes import provenance_notes
     from snapfit.preflight import cap_warnings, preflight
 
-    # Models learned on another task: notes, which --strict does not count (no fault),
-    # printed with the file's warnings before what run would refuse, as run prints them.
+    # What run would refuse, refused here (no physics is run); the speeds it would cap.
+    warnings = [*warnings, *cap_warnings(task, preflight(task))]
+    # Models learned on another task: notes, which --strict does not count (no fault), for
+    # a task run would take (as run prints them: a mistake first, and alone).
     notes = provenance_notes(task)
     _print_diagnostics([*warnings, *notes])
-    # What run would refuse, refused here (no physics is run); the speeds it would cap.
-    caps = cap_warnings(task, preflight(task))
-    _print_diagnostics(caps)
-    warnings = [*warnings, *caps]
     if args.strict and warnings:
         print(f"{args.file}: error: {len(warnings)} warning(s), treated as errors (--strict)",
               file=sys.stderr)

@@ -18,7 +18,7 @@ import numpy as np
 
 from dsl.load import SYNTAX_SUFFIXES
 from sim import ArmFile
-from sim.arm import flange_candidates, prepare_arm
+from sim.arm import flange_candidates, load_problem, no_hinge, prepare_arm
 from sim.arm_drive import (
     IMPEDANCE_DAMPING_RATIO,
     IMPEDANCE_FLANGE_STIFFNESS_N_M,
@@ -68,10 +68,9 @@ def cmd_robot(args: argparse.Namespace) -> int:
     try:
         raw = mujoco.MjSpec.from_file(str(path)).compile()
     except ValueError as e:
-        raise UsageError(f"{args.file}: the arm file does not load: {e}") from None
+        raise UsageError(f"{args.file}: the arm file does not load: {load_problem(e)}") from None
     if not any(raw.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(raw.njnt)):
-        raise UsageError(f"{args.file}: no hinge joint: snapfit drives an arm by its hinge "
-                         "joints, base to flange, and this file has none (not an arm?)")
+        raise UsageError(no_hinge(args.file))
     candidates = flange_candidates(raw)
     flange = args.flange or (candidates[0] if candidates else None)
     if flange is None:

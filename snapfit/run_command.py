@@ -26,7 +26,9 @@ from runtime.run_options import RunOptions
 from runtime.run_result import Status
 from runtime.trace import StateVisit, UnreadableTraceError, read_rows
 from snapfit import snapshot as snap
+from snapfit.episode import build_episode
 from snapfit.errors import InternalError, UsageError, report_interrupted
+from snapfit.model_files import check_model_files
 from snapfit.model_notes import provenance_notes
 from snapfit.outdir import RUN_OUT, check_out_parent
 from snapfit.report import timeline_text
@@ -153,8 +155,9 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     path = Path(file)
     check_out_parent(Path(out))  # a bad --out is found before the run, not after it
     task, warnings = dsl.load_file_with_warnings(path, params, pending=until)
-    for w in [*warnings, *provenance_notes(task)]:  # models learned on another task: notes
+    for w in warnings:
         print(w.render(), file=sys.stderr)
+    notes = provenance_notes(task)  # models learned on another task: after what is refused
     if until is not None and is_pending(task, until):
         print(f"note: '{until}' is not written yet; the run pauses when the machine would "
               f"enter it", file=sys.stderr)
@@ -223,8 +226,15 @@ def run_command(file: str, seed: int | None, out: str, as_json: bool, until: str
     # The folder exists before the run, so that a run that fails has its traceback in it.
     folder = run_folder(Path(out), task, seed)
     try:
-        report = run_episode(compiled, seed, options, robot_state=robot_state, watch=watch,
-                             misclassify=misclassify, replan=replan)
+        # The scene, the robot and the model files first: their mistakes are refused (exit
+        # 2) before the notes are printed, as check refuses them before its notes.
+        episode = build_episode(compiled.task, seed)
+        check_model_files(compiled.task)
+        for n in notes:
+            print(n.render(), file=sys.stderr)
+        report = run_episode(compiled, seed, options, episode=episode,
+                             robot_state=robot_state, watch=watch, misclassify=misclassify,
+                             replan=replan)
     except (TaskFileError, UsageError):
         # The snapshot did not fit, or the video cannot be made (no camera of that name, no
         # offscreen OpenGL): nothing ran, leave no empty folder.

@@ -253,8 +253,8 @@ def test_unknown_joint_lists_the_valid_joints(file_robot: ArmFile) -> None:
     bad = ArmFile(file_robot.path, ("shoulder_pan", "elbw"), UR5E_FLANGE_SITE, UR5E_FT_SITE)
     e = _error(bad)
     assert e.field == "joints"
-    assert str(e) == (f'{file_robot.path}: no <joint name="elbw">; joints are shoulder_pan, '
-                      "shoulder_lift, elbow, wrist_1, wrist_2, wrist_3")
+    assert str(e) == (f'{file_robot.path}: no <joint name="elbw"> (did you mean \'elbow\'?); '
+                      "joints are shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3")
 
 
 @pytest.mark.parametrize("field", ["flange_site", "ft_site"])
@@ -263,7 +263,9 @@ def test_unknown_site_lists_the_valid_sites(file_robot: ArmFile, field: str) -> 
     e = _error(ArmFile(file_robot.path, UR5E_JOINT_NAMES, **sites))
     assert e.field == field
     if field == "ft_site":
-        assert str(e) == f'{file_robot.path}: no <site name="nope">; sites are flange, ft_sensor'
+        assert str(e) == (f'{file_robot.path}: no <site name="nope">; the file\'s sites are '
+                          "flange, ft_sensor (or leave out the ft_sensor line: snapfit then "
+                          "adds the sensor's site at the flange)")
     else:  # a flange may be a body too: both lists
         assert str(e) == (f"{file_robot.path}: no site or body named 'nope'; sites are flange, "
                           "ft_sensor; bodies are base, link1, link2, link3, link4, link5, "
@@ -345,7 +347,7 @@ def test_a_missing_or_broken_file_is_named(tmp_path: Path) -> None:
                        ("j1",), "flange", "ft")
     e = _error(broken)
     assert e.field == "mjcf"
-    assert str(e).startswith(f"{broken.path}: the robot MJCF does not load:")
+    assert str(e).startswith(f"{broken.path}: the arm file does not load:")
     assert "bogus" in str(e)
 
 
@@ -363,3 +365,26 @@ def test_saved_scene_mjcf_compiles_to_the_same_model(tmp_path: Path, from_file: 
     assert np.array_equal(saved.geom_contype, built.geom_contype)
     assert np.array_equal(saved.geom_conaffinity, built.geom_conaffinity)
     assert saved.opt.timestep == built.opt.timestep and saved.opt.impratio == built.opt.impratio
+
+
+def test_a_file_mujoco_has_no_reader_for_says_which_files_are_arms(tmp_path: Path) -> None:
+    """An .sdf (or any other suffix) got MuJoCo's 'could not find decoder' alone."""
+    sdf = tmp_path / "arm.sdf"
+    sdf.write_text("<sdf/>")
+    e = _error(ArmFile(sdf, (), "tool"))
+    assert "could not find decoder" in str(e)
+    assert str(e).endswith("an arm file is MJCF (.xml) or URDF (.urdf), which MuJoCo reads by "
+                           "that suffix")
+
+
+def test_a_file_with_no_hinge_joint_is_no_arm_before_its_flange_is_looked_for(
+        tmp_path: Path) -> None:
+    """A plane's file in a task said its flange was missing (sites and bodies: none);
+    `robot` said it has no hinge joint: both say the latter now."""
+    plane = tmp_path / "plane.xml"
+    plane.write_text('<mujoco><worldbody><geom type="plane" size="1 1 0.1"/></worldbody>'
+                     '</mujoco>')
+    e = _error(ArmFile(plane, (), "right_hand"))
+    assert e.field == "mjcf"
+    assert str(e) == (f"{plane}: no hinge joint: snapfit drives an arm by its hinge joints, "
+                      "base to flange, and this file has none (not an arm?)")
