@@ -85,8 +85,11 @@ def state_graph(task: Task) -> StateGraph:
         timeout = f"an element over {format_quantity(NODE_TIMEOUT_S, TIME)}"
         for kind in ("success", "failure"):
             # An element that outlasts its timeout ends a tree in failure, leaves or none.
+            # A failure leaf is re-planned from (docs/elements.md): the run ends there only
+            # when the re-plan finds no element to go on with, or with --no-replan.
             label = ("a success leaf" if kind == "success" else
-                     f"a failure leaf, or {timeout}" if kind in kinds else timeout)
+                     f"a failure leaf no re-plan goes on from, or {timeout}" if kind in kinds
+                     else timeout)
             if kind == "success" and kind not in kinds:
                 continue
             try:

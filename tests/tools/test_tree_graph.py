@@ -27,7 +27,8 @@ def test_the_state_graph_has_the_tree_state() -> None:
     assert "tree" in names and all(e.target in names for e in graph.edges)
     out = [(e.target, e.kind, e.label) for e in graph.edges if e.source == "tree"]
     assert out == [("done", "transition", "a success leaf"),
-                   ("failed", "failure", "a failure leaf, or an element over 5 s")]
+                   ("failed", "failure",
+                    "a failure leaf no re-plan goes on from, or an element over 5 s")]
 
 
 def test_explain_graph_draws_the_tree_and_never_overwrites(
