@@ -140,6 +140,18 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
                 f"(joints are {_names(model, _JNT)})", "joints")
     for name in joints:
         _check_joint(model, name, label)
+    undriven = [j for j in _chain_joints(model, int(model.site_bodyid[flange_id]))
+                if j and j not in joints]
+    if undriven:
+        # A hinge between the base and the flange that nothing drives swings freely: the
+        # flange goes where gravity and contact take it, and the task times out.
+        raise RobotModelError(
+            f"{label}: {', '.join(undriven)} {'is a hinge' if len(undriven) == 1 else 'are hinges'}"
+            f" between the base and the flange '{given_flange}' and not in the robot's joints, "
+            f"so nothing would drive {'it' if len(undriven) == 1 else 'them'}; list every hinge "
+            f"from the base to the flange (they are "
+            f"{', '.join(_chain_joints(model, int(model.site_bodyid[flange_id])))}), or leave "
+            f"out the joints line", "joints")
     kinds = [actuation_of(model, mujoco.mj_name2id(model, _JNT, j)) for j in joints]
     drive = drive_kind(kinds)
     if drive is None:

@@ -388,3 +388,12 @@ def test_a_file_with_no_hinge_joint_is_no_arm_before_its_flange_is_looked_for(
     assert e.field == "mjcf"
     assert str(e) == (f"{plane}: no hinge joint: snapfit drives an arm by its hinge joints, "
                       "base to flange, and this file has none (not an arm?)")
+
+
+def test_a_hinge_of_the_arm_left_out_of_the_joints_is_refused(file_robot: ArmFile) -> None:
+    """The joints without wrist_3 passed (with a home given, check said ok) and the run
+    timed out: the undriven wrist swung freely under the tool."""
+    e = _error(ArmFile(file_robot.path, UR5E_JOINT_NAMES[:-1], UR5E_FLANGE_SITE, UR5E_FT_SITE))
+    assert e.field == "joints"
+    assert (f"{file_robot.path}: wrist_3 is a hinge between the base and the flange "
+            f"'{UR5E_FLANGE_SITE}' and not in the robot's joints") in str(e)
