@@ -21,6 +21,7 @@ from __future__ import annotations
 from dsl import model as m
 from dsl.errors import Diagnostic
 from dsl.expression_tree import BoolOp, Compare, Expr, Name, Num
+from dsl.trees import TREE_STATE
 from dsl.units import TIME, format_quantity
 
 # a < b is b > a: the comparison turned so that time_in_state is on the left.
@@ -88,6 +89,13 @@ def unreachable_diagnostics(task: m.Task, reached: set[str]) -> list[Diagnostic]
                 "can reach leads to it, so it never runs", key_path=f"states.{name}",
                 severity="warning",
                 hint=f"give a reachable state an exit to '{name}', or remove the state"))
+    if task.tree is not None and TREE_STATE not in reached:
+        out.append(Diagnostic(
+            f"the tree is unreachable from '{start}': no exit of a state the run can reach "
+            f"goes to '{TREE_STATE}', so its elements never run", key_path="tree",
+            severity="warning",
+            hint=f"give a reachable state an exit to '{TREE_STATE}' (-> {TREE_STATE}), or "
+                 f"remove the tree section"))
     for name, kind in task.final.items():
         if name not in reached:
             then = ("so the task can never succeed" if kind == "success" and not succeeds

@@ -10,6 +10,7 @@ import pytest
 
 import dsl
 from dsl.errors import TaskFileError
+from dsl.load import load_with_warnings
 from dsl.tree_lowering import element_state, lower_tree, settle_state
 from dsl.trees import TaskTree
 from dsl.yaml.elements import node_data
@@ -115,3 +116,18 @@ def test_an_unknown_element_deep_in_the_tree_is_shown_at_its_own_name(syntax: st
     assert "unknown element 'Dowward'" in d.message and "did you mean 'Downward'?" in d.hint
     assert d.pos is not None and d.pos.line == second + 1
     assert d.pos.col == lines[second].index("Dowward") + 1
+
+
+def test_a_tree_no_state_enters_is_warned_of_at_the_tree() -> None:
+    """A settle state ending in '-> done' instead of '-> tree' passed with 0 warnings: the
+    tree's elements never ran."""
+    text = TREE.read_text(encoding="utf-8")
+    old = "until time_in_state > 0.2 s -> tree"
+    assert old in text
+    _, warnings = load_with_warnings(text.replace(old, old[:-4] + "done"),
+                                     "t.task", "task")
+    (w,) = [d for d in warnings if "tree is unreachable" in d.message]
+    assert w.severity == "warning" and w.pos is not None
+    assert text.split("\n")[w.pos.line - 1].startswith("tree")
+    _, none = load_with_warnings(text, "t.task", "task")
+    assert not [d for d in none if "tree is unreachable" in d.message]
