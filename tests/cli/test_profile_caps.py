@@ -32,7 +32,9 @@ def test_check_of_the_shipped_fast_task_predicts_no_cap(
     assert main(["check", "tasks/estop_button_fast.task"]) == 0
     out = capsys.readouterr()
     assert "capped" not in out.err
-    assert_golden("tools/check_estop_button_fast.txt", out.err + out.out, request)
+    # The snap model's note names the model by its absolute path: the checkout's own.
+    text = (out.err + out.out).replace(f"--evaluate {ROOT}/", "--evaluate ")
+    assert_golden("tools/check_estop_button_fast.txt", text, request)
 
 
 def _edited(tmp_path: Path, fast_m_s: float) -> Path:
