@@ -110,10 +110,15 @@ def check_text(task: Task, source: str, n_warnings: int, n_notes: int = 0) -> st
     where there are any: ``snapfit.model_notes``)."""
     n_coords = sum(len(c.feature_coords()) for c in task.chains.values())
     n_unc = sum(len(c.uncertainty_coords()) for c in task.chains.values())
+    n_sampled = len(task.scene.uncertainties)
+    # The elements and the tree where there are any: a peg task's run is theirs.
+    sections = (f", {counted(len(task.elements), 'element')}" if task.elements else "") + (
+        ", a tree" if task.tree is not None else "")
     return (f"{source}: ok: task '{task.task}', {counted(len(task.chains), 'chain')}, "
             f"{counted(n_coords, 'feature coordinate')}, "
             f"{counted(n_unc, 'uncertainty coordinate')}, "
+            f"{counted(n_sampled, 'uncertainty', 'uncertainties')} sampled per seed, "
             f"{counted(len(task.outputs), 'output')}, {counted(len(task.states), 'state')} "
-            f"(initial '{task.initial}', final {', '.join(task.final)}), "
+            f"(initial '{task.initial}', final {', '.join(task.final)}){sections}, "
             f"{counted(n_warnings, 'warning')}"
             + (f", {counted(n_notes, 'note')}" if n_notes else ""))
