@@ -223,7 +223,10 @@ class _Task:
         name = str(tree.children[0])
         path = f"{section}.{name}"
         if name in self.fields[section]:
-            raise self.b.fail(tree.children[0], f"{what} '{name}' is defined twice", path)
+            first = self.b.out.source.values.get(path)
+            where = f" (first at line {first.line})" if first is not None else ""
+            raise self.b.fail(tree.children[0], f"{what} '{name}' is defined twice{where}",
+                              path)
         self.seen.setdefault(section, tree)
         self.b.mark(path, tree)
         self.fields[section][name] = read(self.b, tree, path)
