@@ -124,8 +124,6 @@ def cmd_learn_approach(args: argparse.Namespace) -> int:
     refuse_existing(out, args.write_task, args.write_yaml)
     _refuse_one_path_twice(out, args.write_task, args.write_yaml)
     check_given_sweep(Path(args.sweep), f"--from {args.sweep}")
-    if not Path(args.sweep).is_dir():
-        raise UsageError(f"{args.sweep}: no such sweep folder")
     # Written so that NaN fails each (it passed 'not <= 0' and made a model of NaNs).
     for option, value, fits, rule in (
             ("--effective-mass", args.effective_mass, 0 < args.effective_mass < math.inf,

@@ -5,7 +5,9 @@
 ``--out`` parent, ``sweeps/``), they said "not a sweep folder (no runs/)" or "no sweep.json
 there", which does not say what to give. :func:`check_given_sweep` names the sweep folders
 that folder holds, the newest first, as what was probably meant. Each command's own
-refusals of a folder that is no sweep at all (or a damaged one) follow it unchanged.
+A folder that is not there, a file, and a folder with neither a manifest nor ``runs/``
+are refused here too, in one wording for the four; each command's own refusals of a
+partial or damaged sweep (no manifest, no runs, no traces) follow it.
 
 Kept light (no numpy, no learner): the CLI's parser reaches the commands that call it.
 """
@@ -59,15 +61,25 @@ def sweeps_in(parent: Path) -> list[Path]:
     return sorted(found, key=lambda p: (_made_at(p), p.name), reverse=True)
 
 
+WHAT_A_SWEEP_IS = "a folder `assembly-run sweep` made holds its sweep.json and runs/"
+
+
 def check_given_sweep(folder: Path, given: str) -> None:
-    """Refuse a ``folder`` that is no sweep folder but holds some (``given``: how the
-    command names it, ``--resume DIR``), naming the newest of them; else return, for the
-    command's own checks."""
-    if not folder.is_dir() or _is_sweep(folder):
+    """Refuse, in the same words for every command (``given``: how the command names the
+    folder, ``--resume DIR``), a ``folder`` that is not there, is a file, or holds neither a
+    manifest nor ``runs/``; one that holds sweep folders instead is refused naming the
+    newest of them. A folder that looks like a sweep returns, for the command's own checks
+    of what it needs (the manifest, the runs, their traces)."""
+    if not os.path.lexists(folder):
+        raise NotASweepFolderError(f"{given}: no such folder ({WHAT_A_SWEEP_IS})")
+    if not folder.is_dir():
+        raise NotASweepFolderError(f"{given}: a file, not a sweep folder ({WHAT_A_SWEEP_IS})")
+    if _is_sweep(folder):
         return
     inside = sweeps_in(folder)
     if not inside:
-        return
+        raise NotASweepFolderError(f"{given}: not a sweep folder: it holds neither sweep.json "
+                                   f"nor runs/ ({WHAT_A_SWEEP_IS})")
     head = f"{given}: not a sweep folder, but the folder"
     if len(inside) == 1:
         raise NotASweepFolderError(f"{head} a sweep was made in (sweep --out); did you mean "

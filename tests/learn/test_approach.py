@@ -338,6 +338,11 @@ def test_learn_approach_command_bad_input_is_exit_2(sweep: Path, tmp_path: Path,
     empty.mkdir()
     assert main(["learn", "approach", "--from", str(empty), "--out",
                  str(tmp_path / "b.json")]) == 2
+    assert (f"--from {empty}: not a sweep folder: it holds neither sweep.json nor runs/"
+            in capsys.readouterr().err)
+    (empty / "runs").mkdir()  # runs but no manifest: learn approach needs the manifest
+    assert main(["learn", "approach", "--from", str(empty), "--out",
+                 str(tmp_path / "b.json")]) == 2
     assert (f"{empty / 'sweep.json'}: no such file, so not a sweep folder: give a folder "
             "that 'assembly-run sweep' made") in capsys.readouterr().err
 

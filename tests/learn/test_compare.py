@@ -75,7 +75,7 @@ def test_compare_command_prints_both_and_draws(tmp_path: Path,
                 if ln.startswith("cycle_time_s_median"))
     assert line.split()[-1] == "0.500"
     assert main(["compare", str(a), str(tmp_path / "nowhere")]) == 2
-    assert "not a sweep folder" in capsys.readouterr().err
+    assert f"{tmp_path / 'nowhere'}: no such folder" in capsys.readouterr().err
 
 
 def test_compare_lists_the_states_whose_exits_differ(

@@ -73,6 +73,7 @@ def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert "not a sweep folder" in capsys.readouterr().err
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"format": "snapfit-snap-model", "version": 0}))
+    (tmp_path / "runs").mkdir()  # a folder that looks like a sweep: the model is read
     assert main(["learn", "snap", "--evaluate", str(bad), "--from", str(tmp_path)]) == 2
     assert "version 0" in capsys.readouterr().err
 

@@ -66,14 +66,28 @@ def test_one_sweep_inside_is_named_as_what_was_meant(
             f"did you mean {only}?") in err, err
 
 
-def test_a_folder_with_no_sweep_inside_keeps_each_commands_words(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    (tmp_path / "empty" / "other").mkdir(parents=True)
-    err = _run(["compare", str(tmp_path / "empty"), str(tmp_path / "empty")], tmp_path,
-               tmp_path, capsys)
-    assert "not a sweep folder (no runs/)" in err, err
-    err = _run(["sweep", "--resume", str(tmp_path / "empty")], tmp_path, tmp_path, capsys)
-    assert "no such file, so not a sweep folder" in err, err
+@pytest.mark.parametrize("case", ["empty", "missing", "file"])
+def test_a_folder_that_is_no_sweep_is_refused_in_one_wording_by_the_four_commands(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str) -> None:
+    """An empty folder, a path that is not there and a file were refused in four wordings
+    (resume: 'sweep.json: no such file', compare and learn snap: 'no runs/', learn
+    approach: 'no such sweep folder', even for a file that exists): now in one."""
+    given = tmp_path / case
+    if case == "empty":
+        (given / "other").mkdir(parents=True)
+    elif case == "file":
+        given.write_text("not a sweep\n")
+    said = {"empty": "not a sweep folder: it holds neither sweep.json nor runs/",
+            "missing": "no such folder", "file": "a file, not a sweep folder"}[case]
+    for argv, name in ((["compare", str(given), str(given)], str(given)),
+                       (["sweep", "--resume", str(given)], f"--resume {given}"),
+                       (["learn", "snap", "--from", str(given), "--out",
+                         str(tmp_path / "m.json")], f"--from {given}"),
+                       (["learn", "approach", "--from", str(given), "--out",
+                         str(tmp_path / "a.json")], f"--from {given}")):
+        err = _run(argv, tmp_path, tmp_path, capsys)
+        assert f"{name}: {said} (a folder `assembly-run sweep` made holds its sweep.json " \
+               "and runs/)" in err, (argv, err)
 
 
 def test_a_folder_with_runs_but_no_manifest_is_not_listed_as_a_sweep(
