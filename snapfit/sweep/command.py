@@ -154,6 +154,9 @@ def _run(args: argparse.Namespace, session: SweepSession,
         print(f"{PROG}: error: {e}: {done} of {len(session.folder.manifest.seeds)} runs "
               f"stored in {root}; {hint}", file=sys.stderr)
         return EXIT_FAILED
+    if session.stopped_when_whole:
+        print(f"note: stopped after every run was stored: the sweep is whole and its report "
+              f"is written in {root}", file=sys.stderr)
     if args.json:
         print(json.dumps(finite(report), indent=2))
     else:

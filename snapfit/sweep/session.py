@@ -131,6 +131,8 @@ class SweepSession:
 
     def __init__(self, folder: SweepFolder) -> None:
         self.folder = folder
+        self.stopped_when_whole = False
+        """A Ctrl-C reached :meth:`run` after every seed was stored: the report is written."""
         m = folder.manifest
         trace_dir = str(folder.runs_dir.resolve()) if m.traces else None
         self.job = SweepJob(source=m.source, file=m.task_file, vary=m.vary, trace_dir=trace_dir,
@@ -220,6 +222,12 @@ class SweepSession:
                 self.folder.store_run(summary, traces)
                 if bar is not None:
                     bar.add(summary)
+        except KeyboardInterrupt:
+            if self.folder.missing_seeds():
+                raise
+            # Every seed is stored: the sweep is whole, so its report is written as if
+            # the stop had not been asked for (it said 'interrupted' and left no report).
+            self.stopped_when_whole = True
         finally:
             if bar is not None:
                 bar.close()

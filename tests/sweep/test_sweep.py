@@ -308,7 +308,7 @@ def test_ctrl_c_with_traces_starts_no_seed_and_leaves_no_trace_without_its_summa
     are stored, so every runs/<seed>/ holding a trace has its summary.json; --resume then
     runs the rest."""
     out = tmp_path / "out"
-    proc = _sweep_with_a_run_stored(out, "--seeds", "4", "--workers", "2", "--traces",
+    proc = _sweep_with_a_run_stored(out, "--seeds", "8", "--workers", "2", "--traces",
                                     new_session=True)
     stored_before = len(list(out.glob("*/runs/*/summary.json")))
     os.kill(proc.pid, signal.SIGINT)
@@ -321,11 +321,11 @@ def test_ctrl_c_with_traces_starts_no_seed_and_leaves_no_trace_without_its_summa
     assert all(files == ["summary.json", "trace.csv", "trace.json"] for files in runs.values()
                ), runs
     assert len(runs) <= stored_before + 2, runs  # the two in progress, no other
-    assert f"assembly-run: interrupted: {len(runs)} of 4 runs stored in {folder}" in err
+    assert f"assembly-run: interrupted: {len(runs)} of 8 runs stored in {folder}" in err
     assert main(["sweep", "--resume", str(folder), "--workers", "1"]) == 0
-    assert [r["seed"] for r in report_of(folder)["rows"]] == [0, 1, 2, 3]
+    assert [r["seed"] for r in report_of(folder)["rows"]] == list(range(8))
     assert all(sorted(f.name for f in (folder / "runs" / str(s)).iterdir())
-               == ["summary.json", "trace.csv", "trace.json"] for s in range(4))
+               == ["summary.json", "trace.csv", "trace.json"] for s in range(8))
 
 
 def test_sigterm_stops_a_sweep_as_ctrl_c_does(tmp_path: Path) -> None:
@@ -335,7 +335,7 @@ def test_sigterm_stops_a_sweep_as_ctrl_c_does(tmp_path: Path) -> None:
     sweep where it was: the runs whose results were on their way were lost, and their
     traces left with no summary.)"""
     out = tmp_path / "out"
-    proc = _sweep_with_a_run_stored(out, "--seeds", "4", "--workers", "2", "--traces",
+    proc = _sweep_with_a_run_stored(out, "--seeds", "8", "--workers", "2", "--traces",
                                     new_session=True, why="terminated")
     os.kill(proc.pid, signal.SIGTERM)
     os.killpg(proc.pid, signal.SIGTERM)
@@ -346,7 +346,7 @@ def test_sigterm_stops_a_sweep_as_ctrl_c_does(tmp_path: Path) -> None:
     runs = {int(p.name): sorted(f.name for f in p.iterdir()) for p in folder.glob("runs/*")}
     assert all(files == ["summary.json", "trace.csv", "trace.json"] for files in runs.values()
                ), runs
-    assert f"assembly-run: interrupted: {len(runs)} of 4 runs stored in {folder}" in err
+    assert f"assembly-run: interrupted: {len(runs)} of 8 runs stored in {folder}" in err
 
 
 def test_a_scheduler_that_is_not_there_is_bad_input(tmp_path: Path,
@@ -777,3 +777,28 @@ def test_vary_takes_the_task_syntaxs_fixed_as_the_bare_value() -> None:
     assert parse_range("fixed(3 mm)", "--vary z_u") == parse_range("3 mm", "--vary z_u")
     assert parse_range(" fixed( -2 deg ) ", "--vary box_yaw").params_si == (
         parse_range("-2 deg", "--vary box_yaw").params_si)
+
+
+def test_a_ctrl_c_after_every_run_is_stored_still_writes_the_report(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """A Ctrl-C that took effect after the last run was stored exited 130 with 'N of N runs
+    stored' and no report (a --resume wrote it, with no throughput): the sweep is whole,
+    so its report is written, with a note, and it exits as a finished sweep."""
+    from snapfit.sweep.pool import LocalPool
+
+    results = LocalPool.results
+
+    def then_interrupted(self: LocalPool, *args: Any, **kw: Any) -> Any:
+        yield from results(self, *args, **kw)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(LocalPool, "results", then_interrupted)
+    code = main(["sweep", str(ESTOP_TASK), "--seeds", "1", "--workers", "1", "--out",
+                 str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    folder = only_folder(tmp_path)
+    assert f"note: stopped after every run was stored: the sweep is whole and its report is " \
+           f"written in {folder}" in err
+    assert report_of(folder)["runs"] == 1 and report_of(folder)["episodes_per_min"] > 0
