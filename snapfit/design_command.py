@@ -182,10 +182,16 @@ def cmd_design(args: argparse.Namespace) -> int:
         model = load(Path(args.observations))
     except ObservationModelError as e:
         raise UsageError(str(e)) from None
-    if not set(model.elements) <= set(task.elements):
-        missing = sorted(set(model.elements) - set(task.elements))
-        raise UsageError(f"{args.file}: declares no element {', '.join(missing)} of "
-                         f"{args.observations}")
+    # The tree is designed from the elements the task declares, as the runtime re-plans
+    # (a task needs to declare only its tree's elements; the model may know more).
+    from snapfit.tree_wiring import declared_only
+
+    known = sorted(model.elements)
+    model = declared_only(model, task)
+    if not model.elements:
+        raise UsageError(f"{args.file}: declares none of the elements of {args.observations}"
+                         f" ({', '.join(known)}); a tree is designed from the elements "
+                         "both have")
     belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief
     tried = {r.initial_state for e in model.elements.values() for r in e.transitions}
     unknown = sorted(set(belief) - tried - {model.goal})

@@ -81,3 +81,19 @@ def test_a_run_of_a_two_element_tree_ends_in_a_verdict_not_an_internal_error(
     err = capsys.readouterr().err
     assert code in (0, 1), err
     assert "internal error" not in err
+
+
+def test_design_designs_from_the_declared_elements(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """design refused the two-element task ('declares no element CCW, CW, Left of ...')
+    though check and run take it: it now designs from the elements the task declares."""
+    import json
+
+    path = _two_element_task(beside_task_models(tmp_path))
+    out = tmp_path / "tree.json"
+    assert main(["design", str(path), "--observations",
+                 str(path.parent / "models" / "peg_observation.json"), "--initial-belief",
+                 "S0=1", "--weights", "0,1", "-o", str(out)]) == 0, capsys.readouterr().err
+    document = json.loads(out.read_text(encoding="utf-8"))
+    node = TreeNode.model_validate({k: document[k] for k in ("element", "branches")})
+    assert _elements(node) and _elements(node) <= set(KEPT)
