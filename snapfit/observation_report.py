@@ -10,6 +10,7 @@ import numpy as np
 
 from dsl.contact_states import state_key
 from dsl.observation_model import ObservationModel
+from learn.goal_check import FOLDS
 from learn.observation import ElementFit
 from learn.tree_design import Node
 
@@ -40,6 +41,11 @@ def transition_table_text(model: ObservationModel) -> str:
                      f"trials ({g.goal_trials} in the goal): {g.false_in} false in, "
                      f"{g.false_out} false out; in 10-fold cross-validation "
                      f"{g.cv_false_in} false in, {g.cv_false_out} false out")
+    else:
+        lines.append(f"no goal test: it is fitted from at least {2 * FOLDS} finished trials "
+                     f"with {FOLDS} or more in {model.goal} and {FOLDS} or more not, which "
+                     f"these trials do not hold (prepare more: --per-pair); a tree's run "
+                     f"then ends in success at a success leaf, unconfirmed")
     return "\n".join(lines)
 
 
