@@ -18,7 +18,9 @@ from pathlib import Path
 from typing import Any
 
 import dsl
+from dsl.contact_states import state_key
 from dsl.load import syntax_of
+from dsl.name_suggestions import did_you_mean
 from dsl.observation_model import ObservationModelError, load
 from learn.errors import ModelError
 from learn.tree_design import Weights, design, report_figures, tree_document, tree_text
@@ -194,11 +196,13 @@ def cmd_design(args: argparse.Namespace) -> int:
                          "both have")
     belief = parse_belief(args.initial_belief) if args.initial_belief else model.initial_belief
     tried = {r.initial_state for e in model.elements.values() for r in e.transitions}
-    unknown = sorted(set(belief) - tried - {model.goal})
+    unknown = sorted(set(belief) - tried - {model.goal}, key=state_key)
     if unknown and args.initial_belief:
+        starts = sorted(tried, key=state_key)
         raise UsageError(f"--initial-belief: no trial of {args.observations} started from "
-                         f"{', '.join(unknown)} (the trials started from "
-                         f"{', '.join(sorted(tried))})")
+                         f"{', '.join(unknown)}{did_you_mean(unknown[0], starts)} (the "
+                         f"trials started from {', '.join(starts)}; a tree is designed from "
+                         f"where trials started)")
     if not belief:
         raise UsageError(f"{args.observations}: holds no initial concept; give "
                          "--initial-belief S1=1,S2=1,...")
