@@ -13,6 +13,8 @@ import json
 import math
 from pathlib import Path
 
+from dsl.contact_states import state_key
+from dsl.name_suggestions import did_you_mean
 from dsl.observation_model import ObservationModelError
 from learn.errors import ModelError
 from learn.observation import fit_observation_model
@@ -78,6 +80,14 @@ def cmd_learn_observation(args: argparse.Namespace) -> int:
     belief = parse_belief(args.initial_belief) if args.initial_belief else None
     try:
         data = merge_datasets([read_dataset(Path(d)) for d in args.dataset])
+        reached = {t.next_state for t in data.trials}
+        if args.goal not in reached:
+            # The model was written, and only design refused it ('no trial reached').
+            ends = sorted(reached, key=state_key)
+            raise UsageError(f"--goal {args.goal}: no trial of the dataset ended there"
+                             f"{did_you_mean(args.goal, ends)}; they ended in "
+                             f"{', '.join(ends)} (the goal is where an inserted peg is: "
+                             f"S18 in the peg-in-hole)")
         model, fits = fit_observation_model(data, args.goal, belief)
     except (ModelError, ObservationModelError) as e:
         raise UsageError(str(e)) from None

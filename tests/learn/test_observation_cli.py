@@ -250,6 +250,18 @@ def test_a_model_in_which_no_trial_reached_the_goal_is_refused(
     assert code == 2 and "goal: no trial reached 'S99'" in capsys.readouterr().err
 
 
+def test_learning_with_a_goal_no_trial_reached_is_refused_before_a_model_is_written(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--goal Sfoo wrote a model (exit 0) that only design refused later."""
+    out = tmp_path / "m.json"
+    assert main(["learn", "observation", "--from", str(DATA), "--out", str(out),
+                 "--goal", "S19"]) == 2
+    err = capsys.readouterr().err
+    assert ("--goal S19: no trial of the dataset ended there (did you mean 'S1'?); they "
+            "ended in S1, S2, S4, S7, S8, S12, S18") in err, err
+    assert not out.exists()
+
+
 @pytest.mark.parametrize("argv", [["design", "--help"], ["learn", "observation", "--help"]])
 def test_the_commands_answer_help(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as e:
