@@ -71,7 +71,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def _made_by(document: dict[str, Any]) -> str:
     d = document["design"]
-    return (f"{MADE_BY} --observations {d['observations']} --weights "
+    belief = ",".join(f"{k}={v:g}" for k, v in document["initial_belief"].items())
+    return (f"{MADE_BY} --observations {d['observations']} --initial-belief {belief} --weights "
             f"{d['weights'][0]:g},{d['weights'][1]:g} --depth {d['depth_bound']}: depth "
             f"{d['depth']}, expected elements {d['expected_elements']}, success "
             f"{d['success_probability']}")

@@ -64,7 +64,8 @@ def tree_figure(tree: TaskTree, title: str, max_depth: int = MAX_DEPTH) -> Figur
         elif depth >= max_depth:
             elements, leaves = _count(node)
             row, kind = next_row[0], "more"
-            text = f"{node.element} ...\n({elements} elements, {leaves} leaves)"
+            text = (f"{node.element} ...\n({elements} element{'s' * (elements != 1)}, "
+                    f"{leaves} lea{'f' if leaves == 1 else 'ves'})")
             next_row[0] += 1.0
         else:
             kids = [(label, place(child, depth + 1)) for label, child in node.branches.items()]
