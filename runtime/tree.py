@@ -360,6 +360,11 @@ class TreeRouter:
             self.failure = (f"the tree has no branch for label '{label}' after "
                             f"{self.node.element}")
             return final_of(self.task, "failure")
+        if nxt.result == "failure":
+            # What ends the run is the tree, not the settle's exit the verdict names else.
+            again = " and no re-plan went on from it" if self.replan is not None else ""
+            self.failure = (f"the tree reached a failure leaf after {self.node.element} "
+                            f"(label '{label}'){again}")
         if nxt.result is not None:
             return final_of(self.task, nxt.result)
         if nxt.element is not None and cycling(self.records, nxt.element):
