@@ -347,7 +347,10 @@ class TaskBuilder:
         self.warnings = [d for d in placed if d.severity != "error"]
         if errors:
             raise TaskFileError(errors)
-        self._check_runnable(task)
+        try:
+            self._check_runnable(task)
+        except TaskFileError as e:  # at the call at fault, as the text's own problems
+            raise TaskFileError(_placed(e.diagnostics, self._record)) from None
         for w in self.warnings:  # shown, not only kept: nobody reads t.warnings unasked
             warnings.warn(w.render(), TaskWarning, stacklevel=2)
         return task

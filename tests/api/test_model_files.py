@@ -147,3 +147,21 @@ def test_a_model_sampled_at_no_whole_number_of_periods_is_refused(tmp_path: Path
                          "every 5 ms, not a whole number, from 1 to 10,000, of the robot's "
                          "control periods (2 ms): learn it from trials at this period "
                          "(assembly-run prepare)")
+
+
+def test_what_build_refuses_beyond_the_text_is_placed_at_the_call_at_fault() -> None:
+    """A model-file refusal of a builder task (an unknown tree label, say) came with its
+    key path and no position, though every other builder error is at the user's line: it
+    is now placed by the builder's record, as the text's own problems are."""
+
+    class Refusing(TextBuilder):
+        def _check_runnable(self, task: dsl.Task) -> None:
+            raise TaskFileError([Diagnostic("a refusal found beyond the text", None,
+                                            key_path="states.hold.constraints.x")])
+
+    t, outs = small_task(Refusing)
+    t.initial(holding(t, "hold", outs))
+    with pytest.raises(TaskFileError) as e:
+        t.build()
+    (d,) = e.value.diagnostics
+    assert d.pos is not None and d.source_line.strip() == "st.hold(*outs)", d  # x is held
