@@ -261,8 +261,12 @@ def _check_targets(task: m.Task, f: _Found) -> None:
                 return
             suggested += 1
             first_error[name] = len(f.diags)
+            # '-> tree' enters a tree section; without one it is no state at all.
+            no_tree = (f"'{TREE_STATE}' enters the task's tree section, and this task has "
+                       f"none: add one (a 'tree' block, or t.tree(...) in code)"
+                       if name == TREE_STATE else "")
             f.error(unknown("state", name, names, plural, suggest=suggested <= MAX_SUGGESTIONS),
-                    key_path, pos)
+                    key_path, pos, hint=no_tree)
 
     if task.initial in task.final:
         f.error(f"the initial state '{task.initial}' is a final state", "initial")

@@ -131,3 +131,12 @@ def test_a_tree_no_state_enters_is_warned_of_at_the_tree() -> None:
     assert text.split("\n")[w.pos.line - 1].startswith("tree")
     _, none = load_with_warnings(text, "t.task", "task")
     assert not [d for d in none if "tree is unreachable" in d.message]
+
+
+def test_a_transition_to_tree_without_a_tree_section_says_what_tree_is() -> None:
+    """'-> tree' with no tree section was only "unknown state 'tree'; states are ..."."""
+    text = TREE.read_text(encoding="utf-8")
+    with pytest.raises(TaskFileError) as e:
+        dsl.load_text(text[:text.index("\ntree")] + "\n", "t.task", "task")
+    (d,) = [d for d in e.value.diagnostics if "unknown state 'tree'" in d.message]
+    assert d.hint.startswith("'tree' enters the task's tree section, and this task has none")
