@@ -167,13 +167,19 @@ def _outputs(outputs: Mapping[str, m.Output]) -> Any:
     return _FlowList(items) if all(isinstance(i, str) for i in items) else items
 
 
+# The fields of a constraint that an expression read every tick (``c.expr``) stands for.
+_SETPOINT_FIELDS = ("setpoint_si", "velocity_si")
+
+
 def _constraint(c: Any, out_dims: Dims | None, output: str) -> Any:
     def q(value_si: float, field: str, model_field: str) -> Any:
         want = constraint_dims(c.mode, field, out_dims) if out_dims is not None else None
         if want is None:
             raise NotWritableError(f"constraints.{output}", f"{c.mode} control on an output "
                                    "that is neither a length nor an angle")
-        if getattr(c, "expr", None) is not None:  # a setpoint read every tick
+        # A setpoint read every tick is written as its expression; only the setpoint: a
+        # force's gain beside it was written as the setpoint's expression too.
+        if model_field in _SETPOINT_FIELDS and getattr(c, "expr", None) is not None:
             return c.expr.to_text()
         return _quantity(value_si, want, c.src(model_field))
 

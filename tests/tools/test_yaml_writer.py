@@ -83,3 +83,17 @@ def test_a_task_no_yaml_file_can_say_is_refused() -> None:
     robot = task.robot.model_copy(update={"model": None})
     with pytest.raises(NotWritableError, match=r"robot\.model"):
         dsl.write_yaml(task.model_copy(update={"robot": robot}))
+
+
+def test_a_force_setpoint_that_varies_keeps_its_own_gain() -> None:
+    """'force z 3 N + 2 N/s * time_in_state gain contact_gain' was written with the
+    setpoint's expression as its gain too, so fmt --to yaml refused its own output."""
+    text = (ROOT / "tasks" / "estop_button.task").read_text(encoding="utf-8")
+    old = "    force z 8 N gain contact_gain\n"
+    assert old in text
+    task = dsl.load_text(text.replace(
+        old, "    force z 3 N + 2 N/s * time_in_state gain contact_gain\n", 1),
+        str(ROOT / "tasks" / "x.task"), "task")
+    written = dsl.write_yaml(task)
+    assert "{force: 3 N + 2 N/s * time_in_state, gain: contact_gain}" in written
+    assert dsl.load_text(written, str(ROOT / "tasks" / "x.yaml"), "yaml").states == task.states
