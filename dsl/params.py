@@ -119,6 +119,9 @@ class ParamTable:
     # The signals of the outputs declared so far (an output, its force or moment): names a
     # store may not take (dsl.stored.taken).
     output_signal_names: set[str] = field(default_factory=set)
+    # Every parameter a .task file declares, by name, at its declaration: a name used
+    # before that line is told where it is (the file is read top down).
+    declared_below: dict[str, SourcePos] = field(default_factory=dict)
 
     def declare(self, name: str, text: str, pos: SourcePos,
                 name_pos: SourcePos | None = None) -> m.Param:
@@ -164,6 +167,10 @@ class ParamTable:
                 raise ParamError(name, None, self._unknown(name))
 
     def _unknown(self, name: str) -> str:
+        if name in self.declared_below:
+            return (f"parameter '{name}' is used before it is declared, at line "
+                    f"{self.declared_below[name].line}: declare it above the first line "
+                    f"that uses it (a .task file is read from the top)")
         if not self.params:
             return (f"unknown parameter '{name}'; the task declares no parameters "
                     f"(in .task: 'param {name} = ...'; in YAML: 'params: {{{name}: ...}}')")

@@ -326,6 +326,9 @@ def parse_task(text: str, filename: str, table: ParamTable | None = None
         raise TaskFileError([Diagnostic("the file is empty; a task file starts with "
                                         "'task NAME'", SourcePos(filename, 1, 1))])
     t = _Task(b)
+    # Where each parameter is declared: a use above its declaration is told where it is.
+    b.table.declared_below = {str(item.children[0]): b.pos(item.children[0])
+                              for item in sections if str(item.data) == "param_line"}
     failed = False
     for item in sections:
         try:

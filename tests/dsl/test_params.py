@@ -108,7 +108,8 @@ def test_a_parameter_is_used_after_its_declaration_only() -> None:
         "param wait = 3 s\n", "param wait = 3 s\nparam contact = 4 N\n")
     with pytest.raises(TaskFileError) as e:
         dsl.load_text(text, "p.task", "task")
-    assert "unknown parameter 'contact'" in e.value.first.message
+    assert "parameter 'contact' is used before it is declared, at line " in \
+        e.value.first.message
 
 
 def test_a_parameter_declared_twice_is_an_error() -> None:
@@ -237,3 +238,26 @@ def test_an_infinite_parameter_is_a_positioned_error(syntax: str) -> None:
         dsl.load_with_warnings(text, "p", syntax, params={"wait": "1e400 s"})
     assert o.value.first.message == ("--param wait=1e400 s: 1e400 s is out of range; a "
                                      "parameter value is a finite number")
+
+
+def test_a_parameter_used_above_its_declaration_is_told_where_it_is() -> None:
+    """'param press = contact_force + 1 N' above contact_force's line said 'the task
+    declares no parameters', though it declares five."""
+    from pathlib import Path
+
+    import dsl
+    from dsl.errors import TaskFileError
+
+    path = Path(__file__).resolve().parents[2] / "tasks" / "estop_button.task"
+    text = path.read_text(encoding="utf-8")
+    at = text.index("\nparam contact_force") + 1
+    line = text[:at].count("\n") + 2  # the declaration, one line down after the insert
+    bad = text[:at] + "param press = contact_force + 1 N\n" + text[at:]
+    try:
+        dsl.load_text(bad, str(path), "task")
+    except TaskFileError as e:
+        messages = [d.message for d in e.diagnostics]
+    else:
+        raise AssertionError("accepted")
+    assert (f"parameter 'contact_force' is used before it is declared, at line {line}: "
+            "declare it above the first line that uses it") in messages[0], messages
