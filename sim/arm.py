@@ -120,7 +120,7 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
         model = spec.compile()
     except ValueError as e:
         raise RobotModelError(f"{label}: the robot MJCF does not compile: {e}", "mjcf") from e
-    if not any(model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(model.njnt)):
+    if not has_hinge(model):
         raise RobotModelError(no_hinge(label), "mjcf")  # before its flange: no arm at all
     flange_id = _flange(model, flange, label)
     given_flange = flange
@@ -140,8 +140,8 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
                 f"(joints are {_names(model, _JNT)})", "joints")
     for name in joints:
         _check_joint(model, name, label)
-    undriven = [j for j in _chain_joints(model, int(model.site_bodyid[flange_id]))
-                if j and j not in joints]
+    chain = _chain_joints(model, int(model.site_bodyid[flange_id]))
+    undriven = [j for j in chain if j and j not in joints]
     if undriven:
         # A hinge between the base and the flange that nothing drives swings freely: the
         # flange goes where gravity and contact take it, and the task times out.
@@ -149,9 +149,8 @@ def prepare_arm(robot: ArmFile | None) -> PreparedArm:
             f"{label}: {', '.join(undriven)} {'is a hinge' if len(undriven) == 1 else 'are hinges'}"
             f" between the base and the flange '{given_flange}' and not in the robot's joints, "
             f"so nothing would drive {'it' if len(undriven) == 1 else 'them'}; list every hinge "
-            f"from the base to the flange (they are "
-            f"{', '.join(_chain_joints(model, int(model.site_bodyid[flange_id])))}), or leave "
-            f"out the joints line", "joints")
+            f"from the base to the flange (they are {', '.join(chain)}), or leave out the "
+            f"joints line", "joints")
     kinds = [actuation_of(model, mujoco.mj_name2id(model, _JNT, j)) for j in joints]
     drive = drive_kind(kinds)
     if drive is None:
@@ -215,7 +214,7 @@ def _flange(model: mujoco.MjModel, name: str, label: str) -> int:
             "it), so it cannot be the flange; name a site or body at the arm's end: "
             f"candidate bodies are {listing(flange_candidates(model))}; sites are {sites}",
             "flange_site")
-    names = [n for n in (*sites.split(", "), *bodies.split(", ")) if n != "(none)"]
+    names = [*_name_list(model, _SITE), *_name_list(model, _BODY, skip_world=True)]
     raise RobotModelError(
         f"{label}: no site or body named '{name}'{did_you_mean(name, names)}; sites are "
         f"{sites}; bodies are {bodies}", "flange_site")
@@ -264,13 +263,24 @@ _SENSOR = mujoco.mjtObj.mjOBJ_SENSOR
 _COUNT = {_JNT: "njnt", _SITE: "nsite", _BODY: "nbody", _ACT: "nu", _SENSOR: "nsensor"}
 
 
-def _names(model: mujoco.MjModel, kind: mujoco.mjtObj, skip_world: bool = False) -> str:
+def _name_list(model: mujoco.MjModel, kind: mujoco.mjtObj,
+               skip_world: bool = False) -> list[str]:
     """The named elements of ``kind``, in file order (``skip_world``: without body 0, the
     world, which no file declares and no role can take)."""
     first = 1 if skip_world else 0
     names = [mujoco.mj_id2name(model, kind, i)
              for i in range(first, getattr(model, _COUNT[kind]))]
-    return ", ".join(n for n in names if n) or "(none)"
+    return [n for n in names if n]
+
+
+def _names(model: mujoco.MjModel, kind: mujoco.mjtObj, skip_world: bool = False) -> str:
+    """:func:`_name_list` as a message lists it: ``"a, b"``, or ``"(none)"``."""
+    return ", ".join(_name_list(model, kind, skip_world)) or "(none)"
+
+
+def has_hinge(model: mujoco.MjModel) -> bool:
+    """Whether ``model`` has a hinge joint: what ``robot`` and a task's arm file need."""
+    return any(model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(model.njnt))
 
 
 def _body_name(model: mujoco.MjModel, body: int) -> str:
@@ -280,9 +290,9 @@ def _body_name(model: mujoco.MjModel, body: int) -> str:
 def _check_joint(model: mujoco.MjModel, name: str, label: str) -> None:
     j = mujoco.mj_name2id(model, _JNT, name)
     if j < 0:
-        names = [n for n in _names(model, _JNT).split(", ") if n != "(none)"]
         raise RobotModelError(
-            f"{label}: no <joint name=\"{name}\">{did_you_mean(name, names)}; joints are "
+            f"{label}: no <joint name=\"{name}\">"
+            f"{did_you_mean(name, _name_list(model, _JNT))}; joints are "
             f"{_names(model, _JNT)}", "joints")
     kind = int(model.jnt_type[j])
     if kind not in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
@@ -303,8 +313,8 @@ def _check_joint(model: mujoco.MjModel, name: str, label: str) -> None:
 def _site(model: mujoco.MjModel, name: str, label: str, field: str) -> int:
     s = mujoco.mj_name2id(model, _SITE, name)
     if s < 0:
-        own = [n for n in _names(model, _SITE).split(", ")
-               if n not in ("(none)", ADDED_FLANGE_SITE, ADDED_FT_SITE)]
+        own = [n for n in _name_list(model, _SITE)
+               if n not in (ADDED_FLANGE_SITE, ADDED_FT_SITE)]
         without = (" (or leave out the ft_sensor line: snapfit then adds the sensor's site "
                    "at the flange)") if field == "ft_site" else ""
         raise RobotModelError(

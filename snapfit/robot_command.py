@@ -18,7 +18,7 @@ import numpy as np
 
 from dsl.load import SYNTAX_SUFFIXES
 from sim import ArmFile
-from sim.arm import flange_candidates, load_problem, no_hinge, prepare_arm
+from sim.arm import flange_candidates, has_hinge, load_problem, no_hinge, prepare_arm
 from sim.arm_drive import (
     IMPEDANCE_DAMPING_RATIO,
     IMPEDANCE_FLANGE_STIFFNESS_N_M,
@@ -69,7 +69,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
         raw = mujoco.MjSpec.from_file(str(path)).compile()
     except ValueError as e:
         raise UsageError(f"{args.file}: the arm file does not load: {load_problem(e)}") from None
-    if not any(raw.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in range(raw.njnt)):
+    if not has_hinge(raw):
         raise UsageError(no_hinge(args.file))
     candidates = flange_candidates(raw)
     flange = args.flange or (candidates[0] if candidates else None)
