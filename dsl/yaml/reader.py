@@ -262,12 +262,13 @@ class Reader(Collector):
                             f"the word to mean it as a name", path)
         return self._construct.construct_object(node)
 
-    def quantity(self, node: Node, path: str) -> Quantity:
+    def quantity(self, node: Node, path: str,
+                 expected: str = "expected a quantity such as '10 mm'") -> Quantity:
         """A quantity with any dimension: ``-3 mm``, ``8 /s``, a bare number, or an
-        expression of parameters (``push_force + 5 N``, folded by ``dsl.params``)."""
+        expression of parameters (``push_force + 5 N``, folded by ``dsl.params``).
+        ``expected``: what a value would be, for a key given none (or a boolean)."""
         if not isinstance(node, ScalarNode) or node.tag in (_NULL, _BOOL):
-            raise self.fail(node, f"expected a quantity such as '10 mm', got {kind_of(node)}",
-                            path)
+            raise self.fail(node, f"{expected}, got {kind_of(node)}", path)
         try:
             return self.table.value(str(node.value), self.pos(node), path)
         except UnitError as e:
@@ -279,10 +280,7 @@ class Reader(Collector):
 
     def field_value(self, node: Node, path: str, field: Q) -> Quantity:
         """A quantity of a model field: its dimension (unless the output's) and its range."""
-        if not isinstance(node, ScalarNode) or node.tag in (_NULL, _BOOL):
-            raise self.fail(node, f"{field.what} must be {field.example_words()}, got "
-                            f"{kind_of(node)}", path)
-        q = self.quantity(node, path)
+        q = self.quantity(node, path, f"{field.what} must be {field.example_words()}")
         why = field_problem(field, q, str(getattr(node, "value", "")))
         if why is not None:
             raise self.fail(node, why, path)
