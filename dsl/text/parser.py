@@ -289,10 +289,11 @@ def _at_line_end(tok: Token, expected: set[str], lines: list[str]) -> Diagnostic
         # the arrow (a comment's own position would be the _NL token's)
         return Diagnostic("the line ends after '->'; name the state to go to",
                           SourcePos("", pos.line, len(code.rstrip()) + 1))
-    last = code.split()[-1] if code.split() else ""
-    if first == "move" and last in _MOVE_VALUES and len(code.split()) == 3:
-        return Diagnostic(f"the line ends early: 'move {code.split()[1]} {last}' needs "
-                          f"{_MOVE_VALUES[last]}", pos)
+    code_words = code.split()
+    if len(code_words) == 3 and first == "move" and code_words[2] in _MOVE_VALUES:
+        output, verb = code_words[1], code_words[2]
+        return Diagnostic(f"the line ends early: 'move {output} {verb}' needs "
+                          f"{_MOVE_VALUES[verb]}", pos)
     return Diagnostic(f"the line ends early; expected {_expected(expected)}", pos)
 
 
