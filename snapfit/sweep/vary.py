@@ -56,19 +56,19 @@ def parse_range(text: str, where: str) -> Distribution:
         raise VaryError(f"{where}: {text.strip()!r} opens a '(' it does not close; write "
                         f"uniform(low, high), normal(mean, std) or fixed(value)")
     try:
-        if call is None:
-            q = parse_quantity(text)
-            return _distribution("fixed", (_finite(q.value_si, text, where),), q.dims, where,
-                                 text)
-        kind = call.group("kind")
-        if kind not in _ARITY:
-            raise VaryError(f"{where}: unknown distribution '{kind}'; write uniform(low, high), "
-                            "normal(mean, std), fixed(value) or a fixed value such as '3 mm'")
-        parts = call.group("args").split(",")
-        if len(parts) != len(_ARITY[kind]):
-            count = "one quantity" if len(_ARITY[kind]) == 1 else "two quantities"
-            raise VaryError(f"{where}: {kind} takes {count} ({', '.join(_ARITY[kind])}), "
-                            f"got {len(parts)}")
+        if call is None:  # a fixed value alone, as YAML writes it
+            kind, parts = "fixed", [text]
+        else:
+            kind = call.group("kind")
+            if kind not in _ARITY:
+                raise VaryError(f"{where}: unknown distribution '{kind}'; write uniform(low, "
+                                "high), normal(mean, std), fixed(value) or a fixed value such "
+                                "as '3 mm'")
+            parts = call.group("args").split(",")
+            if len(parts) != len(_ARITY[kind]):
+                count = "one quantity" if len(_ARITY[kind]) == 1 else "two quantities"
+                raise VaryError(f"{where}: {kind} takes {count} ({', '.join(_ARITY[kind])}), "
+                                f"got {len(parts)}")
         qs = [parse_quantity(p) for p in parts]
     except UnitError as e:
         raise VaryError(f"{where}: {e} in {text.strip()!r}") from e
@@ -83,12 +83,11 @@ def parse_range(text: str, where: str) -> Distribution:
                          (qs[0].value_si, qs[1].value_si), qs[0].dims, where, text)
 
 
-def _finite(value_si: float, text: str, where: str) -> float:
-    """``value_si``, or a VaryError naming the value as written (``1e400 mm`` is no
+def _finite(value_si: float, text: str, where: str) -> None:
+    """A VaryError naming the value as written when it is not finite (``1e400 mm`` is no
     number a run can use; the model's own words would show it in SI, as inf)."""
     if not math.isfinite(value_si):
         raise VaryError(f"{where}: {text.strip()!r} is not a finite quantity")
-    return value_si
 
 
 def _distribution(kind: Literal["uniform", "normal", "fixed"], params_si: tuple[float, ...],
