@@ -348,10 +348,9 @@ class MujocoRobot:
         if home.shape != (self._n,):
             raise SimError(f"home_q has {home.size} values; the robot has {self._n} joints")
         slack = HOME_RANGE_SLACK_RAD
-        outside = [i for i in range(self._n)
-                   if not self._q_lo[i] - slack <= home[i] <= self._q_hi[i] + slack]
-        if outside:
-            i = outside[0]
+        i = next((i for i in range(self._n)
+                  if not self._q_lo[i] - slack <= home[i] <= self._q_hi[i] + slack), None)
+        if i is not None:
             raise SimError(
                 f"joint '{self._joint_names[i]}' is at {math.degrees(home[i]):.6g} deg at home, "
                 f"outside its range {math.degrees(self._q_lo[i]):.6g} .. "

@@ -4,10 +4,10 @@
 --from DIR`` each read a folder ``sweep`` made. Given the folder sweeps are made in (the
 ``--out`` parent, ``sweeps/``), they said "not a sweep folder (no runs/)" or "no sweep.json
 there", which does not say what to give. :func:`check_given_sweep` names the sweep folders
-that folder holds, the newest first, as what was probably meant. Each command's own
-A folder that is not there, a file, and a folder with neither a manifest nor ``runs/``
-are refused here too, in one wording for the four; each command's own refusals of a
-partial or damaged sweep (no manifest, no runs, no traces) follow it.
+that folder holds, the newest first, as what was probably meant. A folder that is not
+there, a file, and a folder with neither a manifest nor ``runs/`` are refused here too, in
+one wording for the four; each command's own refusals of a partial or damaged sweep (no
+manifest, no runs, no traces) follow it.
 
 Kept light (no numpy, no learner): the CLI's parser reaches the commands that call it.
 """
